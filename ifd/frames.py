@@ -1,0 +1,167 @@
+"""Frames and the FLU/NWU <-> FRD/NED map of CONVENTIONS.md.
+
+World ``W`` is North-West-Up, body ``B`` is Forward-Left-Up (seed 000, Sec. II). The aeronautical
+frames ``NED`` and ``FRD`` appear only at the JSBSim boundary. One constant matrix
+``D = diag(1, -1, -1)`` maps NWU to NED and FLU to FRD, so every conversion below is a
+conjugation or a product with ``D``.
+
+All functions accept leading batch dimensions: a vector argument has shape ``(..., 3)``, a
+matrix argument ``(..., 3, 3)``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: The NWU->NED and FLU->FRD map (it is its own inverse).
+D = np.diag([1.0, -1.0, -1.0])
+_D_DIAG = np.array([1.0, -1.0, -1.0])
+
+
+def skew(x: np.ndarray) -> np.ndarray:
+    """Skew operator ``[x]_x`` of seed 000 Sec. II: ``skew(x) @ y == cross(x, y)``."""
+    x = np.asarray(x, dtype=float)
+    z = np.zeros(x.shape[:-1])
+    return np.stack(
+        [
+            np.stack([z, -x[..., 2], x[..., 1]], axis=-1),
+            np.stack([x[..., 2], z, -x[..., 0]], axis=-1),
+            np.stack([-x[..., 1], x[..., 0], z], axis=-1),
+        ],
+        axis=-2,
+    )
+
+
+def vee(S: np.ndarray) -> np.ndarray:
+    """Inverse of :func:`skew` (takes the skew-symmetric part first)."""
+    S = np.asarray(S, dtype=float)
+    return 0.5 * np.stack(
+        [S[..., 2, 1] - S[..., 1, 2], S[..., 0, 2] - S[..., 2, 0], S[..., 1, 0] - S[..., 0, 1]], axis=-1
+    )
+
+
+# --- vectors, rotations, tensors ---------------------------------------------------------------
+
+def flu_to_frd(x_B: np.ndarray) -> np.ndarray:
+    """Body vector FLU -> FRD (also NWU -> NED for world vectors): ``D @ x``."""
+    return np.asarray(x_B, dtype=float) * _D_DIAG
+
+
+#: The map is an involution: FRD -> FLU and NED -> NWU are the same operation.
+frd_to_flu = flu_to_frd
+nwu_to_ned = flu_to_frd
+ned_to_nwu = flu_to_frd
+
+
+def rotation_flu_to_frd(R_W_B: np.ndarray) -> np.ndarray:
+    """``R_NED_FRD = D @ R_W_B @ D`` (and back, the same formula)."""
+    R = np.asarray(R_W_B, dtype=float)
+    return R * _D_DIAG[:, None] * _D_DIAG[None, :]
+
+
+rotation_frd_to_flu = rotation_flu_to_frd
+
+
+def inertia_flu_to_frd(I_B: np.ndarray) -> np.ndarray:
+    """``I_FRD = D @ I_B @ D``: Ixy and Ixz change sign, Iyz does not."""
+    return rotation_flu_to_frd(I_B)
+
+
+inertia_frd_to_flu = inertia_flu_to_frd
+
+
+def moment_coefficients_flu_to_frd(C_B: np.ndarray) -> np.ndarray:
+    """``(C_l, C_m, C_n)`` FLU -> FRD: C_l unchanged, C_m and C_n change sign (footnote to eq. 26)."""
+    return flu_to_frd(C_B)
+
+
+moment_coefficients_frd_to_flu = moment_coefficients_flu_to_frd
+
+
+# --- rotation checks ---------------------------------------------------------------------------
+
+def rotation_error(R: np.ndarray) -> np.ndarray:
+    """Largest deviation from a rotation: ``max(|R^T R - I|, |det R - 1|)`` per matrix."""
+    R = np.asarray(R, dtype=float)
+    orth = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-1, -2))
+    return np.maximum(orth, np.abs(np.linalg.det(R) - 1.0))
+
+
+def is_rotation(R: np.ndarray, tol: float = 1e-9) -> np.ndarray:
+    """True where ``R`` is in SO(3) to ``tol`` (orthonormal and right-handed)."""
+    return rotation_error(R) <= tol
+
+
+# --- aeronautical 3-2-1 Euler angles -----------------------------------------------------------
+
+def rot_x(a: np.ndarray) -> np.ndarray:
+    a = np.asarray(a, dtype=float)
+    c, s, o, z = np.cos(a), np.sin(a), np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([o, z, z], -1), np.stack([z, c, -s], -1), np.stack([z, s, c], -1)], -2)
+
+
+def rot_y(a: np.ndarray) -> np.ndarray:
+    a = np.asarray(a, dtype=float)
+    c, s, o, z = np.cos(a), np.sin(a), np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1), np.stack([-s, z, c], -1)], -2)
+
+
+def rot_z(a: np.ndarray) -> np.ndarray:
+    a = np.asarray(a, dtype=float)
+    c, s, o, z = np.cos(a), np.sin(a), np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2)
+
+
+def euler321_to_rotation(phi: np.ndarray, theta: np.ndarray, psi: np.ndarray) -> np.ndarray:
+    """``R_NED_FRD = Rz(psi) Ry(theta) Rx(phi)``, JSBSim's attitude/{psi,theta,phi}-rad."""
+    return rot_z(psi) @ rot_y(theta) @ rot_x(phi)
+
+
+def rotation_to_euler321(R_NED_FRD: np.ndarray, gimbal_tol: float = 1e-9):
+    """Aeronautical 3-2-1 angles ``(phi, theta, psi)`` of ``R_NED_FRD``.
+
+    ``theta`` is in [-pi/2, pi/2], ``phi`` and ``psi`` in (-pi, pi]. At the gimbal lock
+    (``|cos theta| < gimbal_tol``, pitch +-90 deg) only ``psi -+ phi`` is defined: the function then
+    sets ``phi = 0`` and puts the whole rotation about the vertical into ``psi``, so that
+    ``euler321_to_rotation`` of the result still reproduces ``R``.
+    """
+    R = np.asarray(R_NED_FRD, dtype=float)
+    s_theta = np.clip(-R[..., 2, 0], -1.0, 1.0)
+    theta = np.arcsin(s_theta)
+    cos_theta = np.sqrt(R[..., 0, 0] ** 2 + R[..., 1, 0] ** 2)
+    regular = cos_theta >= gimbal_tol
+    phi_reg = np.arctan2(R[..., 2, 1], R[..., 2, 2])
+    psi_reg = np.arctan2(R[..., 1, 0], R[..., 0, 0])
+    # Gimbal lock: R = Rz(psi) Ry(+-pi/2) with phi = 0, so psi is read from the second row.
+    theta_lock = np.where(s_theta >= 0, np.pi / 2, -np.pi / 2)
+    psi_lock = np.arctan2(-R[..., 0, 1], R[..., 1, 1])
+    phi = np.where(regular, phi_reg, 0.0)
+    psi = np.where(regular, psi_reg, psi_lock)
+    theta = np.where(regular, theta, theta_lock)
+    return phi, theta, psi
+
+
+def euler321_from_flu(R_W_B: np.ndarray, gimbal_tol: float = 1e-9):
+    """3-2-1 Euler angles in the JSBSim convention of an FLU/NWU attitude ``R_W_B``."""
+    return rotation_to_euler321(rotation_flu_to_frd(R_W_B), gimbal_tol)
+
+
+def random_rotation(rng: np.random.Generator, size=None) -> np.ndarray:
+    """Uniform random rotations (unit quaternions from a normal sample)."""
+    shape = () if size is None else (size if isinstance(size, tuple) else (size,))
+    q = rng.normal(size=shape + (4,))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    return quaternion_to_rotation(q)
+
+
+def quaternion_to_rotation(q: np.ndarray) -> np.ndarray:
+    """Rotation matrix of a unit quaternion ``(w, x, y, z)``."""
+    q = np.asarray(q, dtype=float)
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
