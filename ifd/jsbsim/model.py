@@ -1,0 +1,302 @@
+"""JSBSim aircraft definitions generated from an :class:`ifd.aircraft.Aircraft`.
+
+The XML implements the SAME model as the IFD (seed 000 eqs. 10, 12, 13 with the linear
+stability/control model of eq. 27), so that residuals between the two can reach rounding level:
+
+* forces in JSBSim's DRAG/SIDE/LIFT wind axes, ``C_L = CL0 + CL_alpha alpha + CL_de de``,
+  ``C_D = CD0 + k_alpha alpha^2 + CD_de de``, ``C_Y = CY_beta beta`` (``aero/alpha-rad``,
+  ``aero/beta-rad``); at beta = 0 these axes are the seed's eq. 7 directions;
+* moments in FRD body axes about the CG (AERORP = CG = structural origin), with FRD rates
+  ``velocities/{p,q,r}-aero-rad_sec`` nondimensionalised by ``aero/bi2vel`` = b/2V and
+  ``aero/ci2vel`` = c/2V, plus the direct coefficient inputs ``ifd/Cl-extra``, ``ifd/Cm-extra``,
+  ``ifd/Cn-extra`` (FRD) for sign experiments; no alpha-dot terms;
+* deflections ``da = aileron_max (aileron-cmd-norm + roll-trim-cmd-norm)``,
+  ``de = elevator_max (elevator-cmd-norm + pitch-trim-cmd-norm)``,
+  ``dr = rudder_max (rudder-cmd-norm + yaw-trim-cmd-norm)`` (the stated deflection scale
+  ``Aircraft.deflection_max_rad``), so that FGTrim's controls move them;
+* thrust from an electric engine with an inline ``direct`` thruster at the CG along body x:
+  ``T = throttle * T_max`` (notes Sec. 5), ``T_max`` from the parameter file;
+* mass, inertia and geometry in JSBSim's internal units (LBS, SLUG*FT2, FT, FT2) computed with the
+  exact factors, products of inertia in JSBSim's ``negated_crossproduct_inertia`` convention;
+* the tether as two ``external_reactions`` forces at the CG: ``tether`` (LOCAL frame, magnitude and
+  NED direction set from Python, for static checks) and ``tether_sys`` (INERTIAL frame, direction
+  and spring tension computed inside JSBSim's step by the ``ifd-tether`` system, for time-domain
+  runs, Sec. IV of seed 000: a force towards the anchor).
+
+The planet (:mod:`ifd.jsbsim.planet`) is a separate file ``planet.xml`` beside the aircraft file.
+"""
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..aircraft import REPO_AIRCRAFT_DIR, Aircraft, load_aircraft
+from ..polar import LinearParabolicPolar
+from .planet import SpherePlanet
+from .units import FT2_M2, FT_M, JSBSIM_HPTOFTLBSSEC, JSBSIM_HPTOWATTS, JSBSIM_SLUGTOLB, LBF_N, SLUG_KG, SLUGFT2_KGM2
+
+#: Name of the planet file written beside every aircraft file.
+PLANET_FILE = "planet.xml"
+
+
+class ModelError(ValueError):
+    """An aircraft that cannot be written as a JSBSim model."""
+
+
+def _f(x: float) -> str:
+    """A float written so that JSBSim's strtod reads back the identical double."""
+    return repr(float(x))
+
+
+def thrust_scale_N(aircraft: Aircraft) -> float:
+    """Thrust at full throttle in the JSBSim model: ``T_max`` from the parameter file.
+
+    An aircraft without a thrust limit gets ``5 m g0`` (throttle is linear, so only the scale changes).
+    """
+    T = aircraft.T_max_N
+    return float(T) if math.isfinite(T) else 5.0 * aircraft.mass_kg * 9.80665
+
+
+def jsbsim_inertia_elements(I_FRD: np.ndarray) -> dict:
+    """XML ``ixx .. iyz`` (slug ft^2) that make JSBSim's J equal ``I_FRD``.
+
+    JSBSim's default ``negated_crossproduct_inertia`` reads (``FGMassBalance.cpp``, ``ReadInertiaMatrix``)
+    ``J = [[ixx, -ixy, ixz], [-ixy, iyy, -iyz], [ixz, -iyz, izz]]``, so ``ixy = -J12``, ``ixz = +J13``,
+    ``iyz = -J23`` where ``J = I_FRD`` (``J13 = -int x z dm``).
+    """
+    J = np.asarray(I_FRD, dtype=float) / SLUGFT2_KGM2
+    return {"ixx": J[0, 0], "iyy": J[1, 1], "izz": J[2, 2], "ixy": -J[0, 1], "ixz": J[0, 2], "iyz": -J[1, 2]}
+
+
+def _prop(name: str) -> str:
+    return f"<property>{name}</property>"
+
+
+def _prod(*items: str) -> str:
+    return "<product>" + "".join(items) + "</product>"
+
+
+def _val(x: float) -> str:
+    return f"<value>{_f(x)}</value>"
+
+
+def _sum_function(name: str, terms: list[str], desc: str) -> str:
+    if len(terms) == 1:  # JSBSim warns about a one-argument <sum>
+        terms = terms + [_val(0.0)]
+    body = "\n".join("        " + t for t in terms)
+    return (f'    <function name="{name}">\n      <description>{desc}</description>\n      <sum>\n'
+            f"{body}\n      </sum>\n    </function>\n")
+
+
+def aerodynamics_xml(ac: Aircraft) -> str:
+    pol = ac.polar
+    if not isinstance(pol, LinearParabolicPolar):
+        raise ModelError(
+            f"aircraft {ac.name!r}: the JSBSim model supports the linear-parabolic polar only "
+            f"(got {getattr(pol, 'name', type(pol).__name__)!r})")
+    d = ac.derivatives
+    da_max, de_max, dr_max = (float(x) for x in ac.deflection_max_rad)
+    alpha, beta = _prop("aero/alpha-rad"), _prop("aero/beta-rad")
+    da, de, dr = _prop("ifd/da-rad"), _prop("ifd/de-rad"), _prop("ifd/dr-rad")
+    bi2, ci2 = _prop("aero/bi2vel"), _prop("aero/ci2vel")
+    p, q, r = _prop("velocities/p-aero-rad_sec"), _prop("velocities/q-aero-rad_sec"), _prop("velocities/r-aero-rad_sec")
+    qS = _prop("aero/qbar-psf") + _prop("metrics/Sw-sqft")
+    out = ["  <aerodynamics>\n",
+           "    <!-- Direct moment-coefficient inputs, FRD (sign experiments). -->\n"]
+    for k in ("Cl", "Cm", "Cn"):
+        out.append(f'    <property value="0.0">ifd/{k}-extra</property>\n')
+
+    def defl(name, scale, cmd, trim, what):
+        return (f'    <function name="{name}">\n      <description>{what} [rad] = {_f(scale)} rad per unit command'
+                f"</description>\n      <product>{_val(scale)}<sum>{_prop(cmd)}{_prop(trim)}</sum></product>\n"
+                "    </function>\n")
+
+    out.append(defl("ifd/da-rad", da_max, "fcs/aileron-cmd-norm", "fcs/roll-trim-cmd-norm", "aileron"))
+    out.append(defl("ifd/de-rad", de_max, "fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm", "elevator"))
+    out.append(defl("ifd/dr-rad", dr_max, "fcs/rudder-cmd-norm", "fcs/yaw-trim-cmd-norm", "rudder"))
+    out.append(_sum_function("ifd/CL", [_val(pol.CL0), _prod(_val(pol.CL_alpha), alpha), _prod(_val(d.CL_de), de)],
+                             "lift coefficient CL0 + CL_alpha alpha + CL_de de"))
+    out.append(_sum_function("ifd/CD", [_val(pol.CD0), _prod(_val(pol.k_alpha), alpha, alpha), _prod(_val(d.CD_de), de)],
+                             "drag coefficient CD0 + k_alpha alpha^2 + CD_de de"))
+    out.append(_sum_function("ifd/CY", [_prod(_val(d.CY_beta), beta)], "side-force coefficient CY_beta beta"))
+    out.append(_sum_function("ifd/Cl", [
+        _val(d.Cl0), _prod(_val(d.Cl_beta), beta), _prod(_val(d.Cl_p), bi2, p), _prod(_val(d.Cl_r), bi2, r),
+        _prod(_val(d.Cl_da), da), _prod(_val(d.Cl_dr), dr), _prop("ifd/Cl-extra")],
+        "rolling-moment coefficient (FRD)"))
+    out.append(_sum_function("ifd/Cm", [
+        _val(d.Cm0), _prod(_val(d.Cm_alpha), alpha), _prod(_val(d.Cm_q), ci2, q), _prod(_val(d.Cm_de), de),
+        _prop("ifd/Cm-extra")], "pitching-moment coefficient (FRD, positive nose-up)"))
+    out.append(_sum_function("ifd/Cn", [
+        _val(d.Cn0), _prod(_val(d.Cn_beta), beta), _prod(_val(d.Cn_p), bi2, p), _prod(_val(d.Cn_r), bi2, r),
+        _prod(_val(d.Cn_da), da), _prod(_val(d.Cn_dr), dr), _prop("ifd/Cn-extra")],
+        "yawing-moment coefficient (FRD)"))
+    axes = [("DRAG", "aero/force/drag", [qS, _prop("ifd/CD")]),
+            ("SIDE", "aero/force/side", [qS, _prop("ifd/CY")]),
+            ("LIFT", "aero/force/lift", [qS, _prop("ifd/CL")]),
+            ("ROLL", "aero/moment/roll", [qS, _prop("metrics/bw-ft"), _prop("ifd/Cl")]),
+            ("PITCH", "aero/moment/pitch", [qS, _prop("metrics/cbarw-ft"), _prop("ifd/Cm")]),
+            ("YAW", "aero/moment/yaw", [qS, _prop("metrics/bw-ft"), _prop("ifd/Cn")])]
+    for axis, fname, items in axes:
+        out.append(f'    <axis name="{axis}">\n      <function name="{fname}">{_prod(*items)}</function>\n    </axis>\n')
+    out.append("  </aerodynamics>\n")
+    return "".join(out)
+
+
+def _tether_system_xml() -> str:
+    """The ``ifd-tether`` system: direction and tension computed inside JSBSim's step.
+
+    Systems run after Propagate and before External in each ``run()`` (``FGFDMExec.h``, ``eModels``), so
+    the force uses the position of the same step (a direction set from Python would lag one step,
+    notes Sec. 4). The anchor is given in ECEF; it is rotated into ECI by the Earth position angle
+    ``position/epa-rad`` (zero at all times on the non-rotating planet), and the force acts in the
+    INERTIAL frame. Tension ``enable * max(0, T0 + k (length - L0))`` (a constant pull with k = 0).
+    """
+    def fn(name, body, output=None):
+        o = f"\n      <output>{output}</output>" if output else ""
+        return f'    <fcs_function name="{name}">\n      <function>{body}</function>{o}\n    </fcs_function>\n'
+
+    epa = _prop("position/epa-rad")
+    ax, ay, az = _prop("tether/anchor-ecef-x-ft"), _prop("tether/anchor-ecef-y-ft"), _prop("tether/anchor-ecef-z-ft")
+    cos_, sin_ = f"<cos>{epa}</cos>", f"<sin>{epa}</sin>"
+    parts = [
+        '  <system name="ifd-tether">\n',
+        '    <property value="0.0">tether/enable</property>\n',
+        '    <property value="0.0">tether/anchor-ecef-x-ft</property>\n',
+        '    <property value="0.0">tether/anchor-ecef-y-ft</property>\n',
+        '    <property value="0.0">tether/anchor-ecef-z-ft</property>\n',
+        '    <property value="0.0">tether/T0-lbs</property>\n',
+        '    <property value="0.0">tether/k-lbs_ft</property>\n',
+        '    <property value="0.0">tether/L0-ft</property>\n',
+        '    <channel name="tether">\n',
+        fn("tether/dx-ft", f"<difference><difference>{_prod(ax, cos_)}{_prod(ay, sin_)}</difference>"
+                           f"{_prop('position/eci-x-ft')}</difference>"),
+        fn("tether/dy-ft", f"<difference><sum>{_prod(ax, sin_)}{_prod(ay, cos_)}</sum>"
+                           f"{_prop('position/eci-y-ft')}</difference>"),
+        fn("tether/dz-ft", f"<difference>{az}{_prop('position/eci-z-ft')}</difference>"),
+        fn("tether/length-ft", "<pow><sum>" + "".join(
+            f"<pow>{_prop('tether/d' + c + '-ft')}<value>2</value></pow>" for c in "xyz") + "</sum><value>0.5</value></pow>"),
+    ]
+    for c in "xyz":
+        parts.append(fn(f"tether/u{c}", f"<quotient>{_prop('tether/d' + c + '-ft')}{_prop('tether/length-ft')}</quotient>",
+                        f"external_reactions/tether_sys/{c}"))
+    parts.append(fn("tether/tension-lbs",
+                    _prod(_prop("tether/enable"),
+                          f"<max><value>0</value><sum>{_prop('tether/T0-lbs')}"
+                          + _prod(_prop("tether/k-lbs_ft"),
+                                  f"<difference>{_prop('tether/length-ft')}{_prop('tether/L0-ft')}</difference>")
+                          + "</sum></max>")))
+    parts.append("    </channel>\n  </system>\n")
+    return "".join(parts)
+
+
+def aircraft_xml(ac: Aircraft) -> str:
+    """The JSBSim ``fdm_config`` text of ``ac`` (deterministic: same input, same bytes)."""
+    S_ft2 = ac.S_m2 / FT2_M2
+    b_ft = ac.b_m / FT_M
+    c_ft = ac.c_m / FT_M
+    m_slug = ac.mass_kg / SLUG_KG
+    inertia = jsbsim_inertia_elements(ac.I_FRD)
+    T_lbf = thrust_scale_N(ac) / LBF_N
+    power_W = T_lbf * JSBSIM_HPTOWATTS / JSBSIM_HPTOFTLBSSEC
+    origin = '<location name="{n}" unit="IN"> <x>0.0</x> <y>0.0</y> <z>0.0</z> </location>'
+    src = Path(ac.path).name if ac.path else ac.name
+    text = [
+        '<?xml version="1.0"?>\n',
+        f"<!-- Generated by `ifd aircraft build {ac.name}` from {src}; do not edit (ifd/jsbsim/model.py).\n"
+        "     Units are JSBSim's internal ones (FT, FT2, LBS, SLUG*FT2, WATTS) computed with exact factors.\n"
+        "     Forces: DRAG/SIDE/LIFT wind axes; moments: FRD body axes about the CG. -->\n",
+        f'<fdm_config name="{ac.name}" version="2.0" release="ALPHA">\n',
+        "  <fileheader>\n    <author>ifd</author>\n"
+        f"    <description>{_xml_escape(ac.description or ac.name)}</description>\n  </fileheader>\n",
+        "  <metrics>\n",
+        f'    <wingarea unit="FT2"> {_f(S_ft2)} </wingarea>\n',
+        f'    <wingspan unit="FT"> {_f(b_ft)} </wingspan>\n',
+        f'    <chord unit="FT"> {_f(c_ft)} </chord>\n',
+        "    " + origin.format(n="AERORP") + "\n",
+        "    " + origin.format(n="EYEPOINT") + "\n",
+        "    " + origin.format(n="VRP") + "\n",
+        "  </metrics>\n",
+        "  <mass_balance>\n",
+    ]
+    for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"):
+        text.append(f'    <{k} unit="SLUG*FT2"> {_f(inertia[k])} </{k}>\n')
+    text += [
+        f"    <!-- mass {_f(ac.mass_kg)} kg = {_f(m_slug)} slug; JSBSim divides by slugtolb = {JSBSIM_SLUGTOLB} -->\n",
+        f'    <emptywt unit="LBS"> {_f(m_slug * JSBSIM_SLUGTOLB)} </emptywt>\n',
+        "    " + origin.format(n="CG") + "\n",
+        "  </mass_balance>\n",
+        "  <ground_reactions/>\n",
+        "  <external_reactions>\n",
+        '    <force name="tether" frame="LOCAL">\n'
+        '      <location unit="IN"> <x>0.0</x> <y>0.0</y> <z>0.0</z> </location>\n'
+        "      <direction> <x>0.0</x> <y>0.0</y> <z>1.0</z> </direction>\n"
+        "    </force>\n",
+        '    <force name="tether_sys" frame="INERTIAL">\n'
+        f"      <function>{_prop('tether/tension-lbs')}</function>\n"
+        '      <location unit="IN"> <x>0.0</x> <y>0.0</y> <z>0.0</z> </location>\n'
+        "      <direction> <x>0.0</x> <y>0.0</y> <z>1.0</z> </direction>\n"
+        "    </force>\n",
+        "  </external_reactions>\n",
+        "  <propulsion>\n    <engine>\n",
+        f"      <!-- thrust [lbf] = throttle * W / {JSBSIM_HPTOWATTS} * {JSBSIM_HPTOFTLBSSEC}; full throttle "
+        f"= {_f(thrust_scale_N(ac))} N -->\n",
+        f'      <electric_engine name="ifd_motor">\n        <power unit="WATTS"> {_f(power_W)} </power>\n'
+        "      </electric_engine>\n",
+        '      <thruster>\n        <direct name="ifd_direct"/>\n'
+        '        <location unit="IN"> <x>0.0</x> <y>0.0</y> <z>0.0</z> </location>\n'
+        '        <orient unit="DEG"> <roll>0.0</roll> <pitch>0.0</pitch> <yaw>0.0</yaw> </orient>\n'
+        "      </thruster>\n    </engine>\n  </propulsion>\n",
+        _tether_system_xml(),
+        aerodynamics_xml(ac),
+        "</fdm_config>\n",
+    ]
+    return "".join(text)
+
+
+def _xml_escape(s: str) -> str:
+    return s.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def model_files(ac: Aircraft, planet: SpherePlanet | None = None) -> dict[str, str]:
+    """File name -> text of everything JSBSim needs for ``ac`` (aircraft XML and planet)."""
+    planet = planet or SpherePlanet()
+    return {f"{ac.name}.xml": aircraft_xml(ac), PLANET_FILE: planet.xml()}
+
+
+def write_model(ac: Aircraft, out_dir: str | os.PathLike, planet: SpherePlanet | None = None) -> list[Path]:
+    """Write the aircraft XML and its planet into ``out_dir`` (each file atomically). Returns the paths."""
+    files = model_files(ac, planet)  # build all texts first: nothing half-written on error
+    out = []
+    for name, text in files.items():
+        p = Path(out_dir) / name
+        _write_atomic(p, text)
+        out.append(p)
+    return out
+
+
+def build(name_or_path: str, out_dir: str | os.PathLike | None = None) -> list[Path]:
+    """``ifd aircraft build NAME``: load the TOML, write ``NAME.xml`` and ``planet.xml`` beside it."""
+    ac = load_aircraft(name_or_path)
+    return write_model(ac, out_dir if out_dir is not None else Path(ac.path).parent)
+
+
+def all_aircraft_names(base: Path = REPO_AIRCRAFT_DIR) -> list[str]:
+    """Every ``aircraft/NAME/NAME.toml`` in the repository."""
+    return sorted(p.name for p in base.iterdir() if p.is_dir() and (p / f"{p.name}.toml").is_file())
