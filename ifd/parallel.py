@@ -161,18 +161,30 @@ class ParallelSolution:
         """App. B: tilt of the specific force from the body z axis about x, ``atan2(f_y, f_z)`` (FLU)."""
         return np.arctan2(self.specific_force_B[..., 1], self.specific_force_B[..., 2])
 
-    @property
-    def reasons(self):
-        """Reason codes (in the order of :data:`REASONS`): a list for a single circle, nested lists for a batch."""
+    def _flat_reasons(self) -> list:
         shape = self.shape
         flat = [[] for _ in range(int(np.prod(shape)))]
         for code in REASONS:
             mask = np.broadcast_to(self.flags.get(code, False), shape).reshape(-1)
             for i in np.flatnonzero(mask):
                 flat[i].append(code)
+        return flat
+
+    @property
+    def reasons(self):
+        """Reason codes (in the order of :data:`REASONS`): a list for a single circle, nested lists for a batch."""
+        flat = self._flat_reasons()
+        shape = self.shape
         if shape == ():
             return flat[0]
-        return np.array(flat + [None], dtype=object)[:-1].reshape(shape).tolist()
+
+        def nest(items, dims):
+            if len(dims) == 1:
+                return items
+            step = len(items) // dims[0]
+            return [nest(items[i * step:(i + 1) * step], dims[1:]) for i in range(dims[0])]
+
+        return nest(flat, list(shape))
 
     # --- the state along the circle --------------------------------------------------------------
     def state_at(self, psi) -> dict:
@@ -224,7 +236,7 @@ class ParallelSolution:
         geo = self.geometry
         phi, th, ps = (f(a) for a in self.euler_frd)
         R = np.broadcast_to(self.R_W_B, self.shape + (3, 3))[index]
-        reasons = self.reasons if self.shape == () else np.array(self.reasons, dtype=object)[index]
+        reasons = self._flat_reasons()[int(np.ravel_multi_index(index, self.shape)) if self.shape else 0]
         ac = self.aircraft
         u = np.broadcast_to(self.u, self.shape + (3,))[index]
         return {
@@ -283,10 +295,7 @@ class ParallelSolution:
             "lateral_specific_force_mps2": b(self.lateral_specific_force),
             "feasible": b(self.feasible),
         }
-        r = self.reasons
-        cols["reasons"] = [";".join(x) for x in (np.array([r], dtype=object).reshape(-1) if S == () else
-                                                 np.array(r + [None], dtype=object)[:-1].reshape(-1))] \
-            if S != () else [";".join(r)]
+        cols["reasons"] = [";".join(x) for x in self._flat_reasons()]
         return pd.DataFrame(cols)
 
 
