@@ -1,0 +1,183 @@
+"""``ifd parallel``: the steady tethered circle of seed 000 Sec. IV (thin: parse, call, print).
+
+One circle: a readable summary, or ``--json`` one JSON object (see :meth:`ParallelSolution.to_dict`).
+``--sweep NAME=START:STOP:STEP`` (inclusive stop) solves a batch over one parameter and prints a table;
+``--csv FILE`` also writes it (atomically: temp file, then rename).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from . import CliError
+
+#: Sweepable parameters: CLI name -> (solve_parallel argument, factor to SI, unit shown).
+SWEEPABLE = {
+    "tension": ("F_ext", 1.0, "N"),
+    "speed": ("v0", 1.0, "m/s"),
+    "colatitude": ("colatitude", math.pi / 180.0, "deg"),
+    "radius": ("radius", 1.0, "m"),
+    "height": ("height", 1.0, "m"),
+    "tether-length": ("L", 1.0, "m"),
+    "rho": ("rho", 1.0, "kg/m^3"),
+    "g": ("g", 1.0, "m/s^2"),
+}
+_GEOMETRY = ("colatitude", "radius", "height")
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "parallel", help="tethered flight on a spherical parallel (seed 000 Sec. IV)",
+        description="Steady tethered circle of seed 000 Sec. IV: bank law, trim (all branches), attitude, "
+                    "moments, deflections, specific force, feasibility.")
+    p.add_argument("--aircraft", required=True, help="aircraft name (aircraft/NAME/NAME.toml) or TOML path")
+    p.add_argument("--tether-length", type=float, required=True, metavar="M", help="tether length L [m]")
+    p.add_argument("--colatitude-deg", type=float, metavar="D", help="colatitude theta [deg] (0 = overhead)")
+    p.add_argument("--radius", type=float, metavar="M", help="circle radius r = L sin(theta) [m]")
+    p.add_argument("--height", type=float, metavar="M", help="circle height z0 = L cos(theta) [m]")
+    p.add_argument("--speed", type=float, metavar="MS", help="tangential speed v0 [m/s]")
+    p.add_argument("--tension", type=float, metavar="N", help="tether tension F_ext [N] (> 0 pulls to the centre)")
+    p.add_argument("--clockwise", action="store_true", help="fly clockwise seen from above (default: the seed's counter-clockwise)")
+    p.add_argument("--allow-push", action="store_true", help="accept F_ext < 0 (a pushing external force, not a tether)")
+    p.add_argument("--rho", type=float, default=1.225, help="air density [kg/m^3] (default 1.225)")
+    p.add_argument("--g", type=float, default=9.80665, help="gravity [m/s^2] (default 9.80665)")
+    p.add_argument("--branches", choices=("all", "physical"), default="all",
+                   help="list every root of eq. 37 (all, default) or only the physical one (faster)")
+    p.add_argument("--json", action="store_true", help="print one JSON object (or a JSON list with --sweep)")
+    p.add_argument("--sweep", metavar="NAME=START:STOP:STEP",
+                   help="sweep one parameter (" + ", ".join(SWEEPABLE) + "); stop inclusive; colatitude in deg")
+    p.add_argument("--csv", metavar="FILE", help="with --sweep: also write the table as CSV (atomically)")
+    p.set_defaults(func=run)
+
+
+def parse_sweep(text: str):
+    """``NAME=START:STOP:STEP`` -> (name, values); the stop is included when it lies on the grid."""
+    if "=" not in text:
+        raise CliError(f"--sweep needs NAME=START:STOP:STEP, got {text!r}")
+    name, rng = text.split("=", 1)
+    name = name.strip().replace("_", "-")
+    if name == "colatitude-deg":
+        name = "colatitude"
+    if name not in SWEEPABLE:
+        raise CliError(f"--sweep: unknown parameter {name!r}; choose one of {', '.join(SWEEPABLE)}")
+    parts = rng.split(":")
+    if len(parts) != 3:
+        raise CliError(f"--sweep {name}: need START:STOP:STEP, got {rng!r}")
+    try:
+        start, stop, step = (float(x) for x in parts)
+    except ValueError:
+        raise CliError(f"--sweep {name}: START, STOP and STEP must be numbers, got {rng!r}") from None
+    if not all(math.isfinite(x) for x in (start, stop, step)) or step == 0 or (stop - start) / step < 0:
+        raise CliError(f"--sweep {name}: STEP must be non-zero and lead from START to STOP, got {rng!r}")
+    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    if n > 1_000_000:
+        raise CliError(f"--sweep {name}: {n} points is too many (at most 1e6)")
+    return name, start + step * np.arange(n)
+
+
+def _kwargs(args):
+    kw = dict(L=args.tether_length, v0=args.speed, F_ext=args.tension, rho=args.rho, g=args.g,
+              colatitude=None if args.colatitude_deg is None else math.radians(args.colatitude_deg),
+              radius=args.radius, height=args.height)
+    return kw
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    path = Path(path)
+    d = path.parent if str(path.parent) else Path(".")
+    if not d.is_dir():
+        raise CliError(f"--csv: folder {d} does not exist")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=d)
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def summary(d: dict) -> str:
+    """The readable text for one circle (from :meth:`ParallelSolution.to_dict`)."""
+    e = d["euler_frd_deg"]
+    u = d["deflections_rad"]
+    lines = [
+        f"Tethered circle ({d['aircraft']}, {d['direction']}): L = {d['tether_length_m']:.4g} m, "
+        f"colatitude {d['colatitude_deg']:.4f} deg, r = {d['radius_m']:.4f} m, z0 = {d['height_m']:.4f} m",
+        f"  speed {d['speed_mps']:.4g} m/s, tension {d['tension_N']:.4g} N, rho {d['rho_kgm3']:.5g} kg/m^3, "
+        f"g {d['g_mps2']:.6g} m/s^2",
+        f"  eta = {d['eta']:.6g}, kappa = {d['kappa']:.6g}; regime: {d['regime']} "
+        f"(zero-bank tension {d['zero_bank_tension_N']:.5g} N, eq. 43)",
+        f"  required force: A_h = {d['A_h_N']:.5g} N, A_z = {d['A_z_N']:.5g} N, f_perp = {d['f_perp_N']:.5g} N (eqs. 33, 35)",
+        f"  bank mu (wind axis, + inward) = {d['bank_deg']:.4f} deg;  JSBSim Euler phi = {e['phi']:.4f} deg, "
+        f"theta = {e['theta']:.4f} deg, psi = {e['psi']:.4f} deg (phase 0)",
+        f"  alpha = {d['alpha_deg']:.4f} deg, thrust = {d['thrust_N']:.5g} N (eq. 37);  "
+        f"Cardano: alpha = {d['alpha_cardano_deg']:.4f} deg, T = {d['thrust_cardano_N']:.5g} N (eqs. 38-39)",
+        f"  C_L = {d['C_L']:.5g}, C_D = {d['C_D']:.5g}, lift {d['lift_N']:.5g} N, drag {d['drag_N']:.5g} N",
+        "  omega_B (FLU) = [" + ", ".join(f"{x:.5g}" for x in d["omega_B_flu"]) + "] rad/s",
+        f"  required C_l = {d['C_l']:.4g}, C_m = {d['C_m']:.4g}, C_n = {d['C_n']:.4g} (FLU; "
+        f"FRD C_m = {d['C_m_frd']:.4g}, C_n = {d['C_n_frd']:.4g})",
+        f"  deflections: aileron {math.degrees(u['aileron']):.3f} deg, elevator {math.degrees(u['elevator']):.3f} deg, "
+        f"rudder {math.degrees(u['rudder']):.3f} deg",
+        "  specific force (FLU) = [" + ", ".join(f"{x:.4g}" for x in d["specific_force_B"]) + "] m/s^2; "
+        f"lateral (ball) {d['lateral_specific_force_mps2']:.4g} m/s^2, {d['ball_deg']:.3f} deg off the body z axis (App. B)",
+        f"  branches of eq. 37: " + "; ".join(
+            f"{b['alpha_deg']:.3f} deg / {b['thrust_N']:.4g} N" + (" (picked)" if b["picked"] else "")
+            for b in d["branches"]),
+        "  FEASIBLE" if d["feasible"] else "  NOT FEASIBLE: " + "; ".join(
+            f"{c} ({t})" for c, t in zip(d["reasons"], d["reason_text"])),
+    ]
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    from ..parallel import solve_parallel
+
+    kw = _kwargs(args)
+    sweep = None
+    if args.sweep:
+        name, values = parse_sweep(args.sweep)
+        key, factor, _ = SWEEPABLE[name]
+        if name in _GEOMETRY:
+            others = [g for g in _GEOMETRY if g != name and kw[g] is not None]
+            if others:
+                raise CliError(f"--sweep {name} replaces the circle's geometry; drop --{others[0].replace('colatitude', 'colatitude-deg')}")
+            for g_ in _GEOMETRY:
+                kw[g_] = None
+        kw[key] = values * factor
+        sweep = (name, values)
+    elif args.csv:
+        raise CliError("--csv needs --sweep")
+    for opt, key in (("--speed", "v0"), ("--tension", "F_ext")):
+        if kw[key] is None:
+            raise CliError(f"{opt} is required")
+    if all(kw[g_] is None for g_ in _GEOMETRY):
+        raise CliError("give the circle by --colatitude-deg, --radius or --height")
+    sol = solve_parallel(args.aircraft, kw.pop("L"), kw.pop("v0"), kw.pop("F_ext"), clockwise=args.clockwise,
+                         allow_push=args.allow_push, branches=args.branches, **kw)
+    if sweep is None:
+        d = sol.to_dict()
+        print(json.dumps(d, indent=2) if args.json else summary(d))
+        return 0
+    table = sol.table()
+    if args.csv:
+        _atomic_write(Path(args.csv), table.to_csv(index=False))
+    if args.json:
+        print(json.dumps([sol.to_dict(i) for i in range(len(table))], indent=2))
+    else:
+        cols = ["tension_N", "speed_mps", "colatitude_deg", "radius_m", "bank_deg", "phi_deg", "alpha_deg",
+                "thrust_N", "drag_N", "alpha_cardano_deg", "regime", "feasible", "reasons"]
+        with_pd = table[cols]
+        sys.stdout.write(with_pd.to_string(index=False, float_format=lambda x: f"{x:.4f}") + "\n")
+        if args.csv:
+            print(f"wrote {args.csv}")
+    return 0
