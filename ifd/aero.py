@@ -58,7 +58,7 @@ def angle_of_attack(e_a_B):
 def sideslip(e_a_B):
     """``beta = atan2(-e_a . s, sqrt(1 - (e_a . s)^2))`` (eq. 9); positive = wind from starboard."""
     e_a = np.asarray(e_a_B, dtype=float)
-    s = e_a[..., 1] / np.linalg.norm(e_a, axis=-1)
+    s = e_a[..., 1] / np.maximum(np.linalg.norm(e_a, axis=-1), 1e-300)  # beta = 0 for a zero flow
     return np.arctan2(-s, np.sqrt(np.maximum(1.0 - s * s, 0.0)))
 
 
