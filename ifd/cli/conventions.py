@@ -1,0 +1,45 @@
+"""``ifd conventions``: the convention table of CONVENTIONS.md, every row checked live; exit 1 if one fails."""
+from __future__ import annotations
+
+import json
+import textwrap
+
+
+def register(sub) -> None:
+    p = sub.add_parser("conventions", help="print the convention table, each row checked live (exit 1 if one fails)",
+                       description="Frames, rotations, Euler angles, rates, inertia products, C_l/C_m/C_n signs, "
+                                   "alpha/beta invariance, wind-axis bank vs Euler roll: each row is checked with "
+                                   "ifd.frames/ifd.aero (pure numpy) and, when the JSBSim bridge is there, by "
+                                   "experiments inside JSBSim.")
+    p.add_argument("--json", action="store_true", help="print the rows as JSON")
+    p.add_argument("--no-jsbsim", action="store_true", help="skip the JSBSim experiments")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from .. import conventions as conv
+
+    sign, why = None, "skipped (--no-jsbsim)"
+    if not args.no_jsbsim:
+        try:
+            sign = conv.jsbsim_sign_checks()
+            why = ""
+        except LookupError as exc:
+            why = str(exc)
+    rows = conv.check_all(jsbsim_sign_checks=sign)
+    failed = [r for r in rows if not r.ok]
+    if args.json:
+        print(json.dumps({"ok": not failed, "jsbsim": why or "ran", "rows": [r.to_dict() for r in rows]}, indent=2,
+                         default=str))
+    else:
+        print(f"{'quantity':28s} {'numpy':7s} {'JSBSim':7s} convention / check")
+        for r in rows:
+            print(f"{r.quantity[:28]:28s} {r.numpy_status:7s} {r.jsbsim_status:7s} {r.convention}")
+            for line in textwrap.wrap(f"check: {r.check}; {r.detail}", 100):
+                print(f"{'':44s}{line}")
+            for s in r.jsbsim:
+                print(f"{'':44s}JSBSim {s.get('name')}: expected {s.get('expected')}, observed {s.get('observed')}"
+                      f" -> {'ok' if s.get('ok') else 'FAIL'}")
+        print(f"{len(rows)} rows: {len(rows) - len(failed)} pass, {len(failed)} fail"
+              + (f"; JSBSim: {why}" if why else ""))
+    return 1 if failed else 0

@@ -1,0 +1,56 @@
+"""``ifd report``: the validation report (index.html, report.md, summary.json, data/*.csv, figures)."""
+from __future__ import annotations
+
+import sys
+import time
+
+from . import CliError
+
+DEFAULT_OUT = "reports/latest"
+
+
+def register(sub) -> None:
+    p = sub.add_parser("report", help="write the validation report (html, markdown, summary.json, CSV, figures)",
+                       description="Run the IFD and every JSBSim check for a case and write a report folder: "
+                                   "index.html, report.md, summary.json, data/*.csv, figures/*.png|svg. The folder is "
+                                   "written aside and moved into place at the end, so a failure leaves the previous "
+                                   "report untouched.")
+    p.add_argument("--case", metavar="FILE.toml", help="case file (default: the embedded default case, "
+                   "paper-2kg on L = 20 m, r = 18.544 m, v0 = 11.7 m/s, tension 10-16 N)")
+    p.add_argument("--out", metavar="DIR", default=DEFAULT_OUT, help=f"output folder (default: {DEFAULT_OUT})")
+    p.add_argument("--strict", action="store_true", help="exit 1 unless every check passed (none failed or not run)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument("--print-default-case", action="store_true", help="print the default case file and exit")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..report import DEFAULT_CASE_TOML, load_case, write_report
+    from ..report.writer import ReportWriteError
+
+    if args.print_default_case:
+        sys.stdout.write(DEFAULT_CASE_TOML)
+        return 0
+    case = load_case(args.case)  # CaseError is a ValueError: one line, exit 2
+    progress = (lambda m: None) if args.quiet else (lambda m: print(f"ifd report: {m}", file=sys.stderr, flush=True))
+    t0 = time.perf_counter()
+    try:
+        summary = write_report(case, args.out, progress)
+    except ReportWriteError as exc:
+        raise CliError(f"{exc}; the previous report in {args.out} is untouched") from None
+    except OSError as exc:
+        raise CliError(f"writing the report failed ({exc}); the previous report in {args.out} is untouched") from None
+    v = summary["verdict"]
+    print(f"ifd report: wrote {args.out}/index.html, report.md, summary.json in {time.perf_counter() - t0:.1f} s")
+    print(f"verdict: {v['overall']} (passed {v['passed']}, failed {v['failed']}, not run {v['not_run']}, "
+          f"information {v['info']})")
+    for key, c in summary["checks"].items():
+        if c["status"] in ("fail", "not_run"):
+            word = "FAIL   " if c["status"] == "fail" else "not run"
+            tail = f": {c['detail']}" if c["detail"] else ""
+            val = "" if c["value"] is None else f" = {c['value']:.3g}"
+            tol = "" if c["tolerance"] is None else f" (tolerance {c['op']} {c['tolerance']:g})"
+            print(f"  {word} {key}{val}{tol}{tail}")
+    if args.strict and v["overall"] != "PASS":
+        return 1
+    return 0

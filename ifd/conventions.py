@@ -1,0 +1,309 @@
+"""The convention table of CONVENTIONS.md, each row checked live (layer: comparison).
+
+Every row states a convention and runs a check that fails if the code (``ifd.frames``, ``ifd.aero``,
+``ifd.inverse``, ``ifd.parallel``) or the stated rule were wrong: algebraic identities over random rotations and
+vectors, and physical meanings (a positive FLU C_m must turn the nose down, an inward bank on the seed's
+counter-clockwise circle must be a negative JSBSim roll, ...). Where the JSBSim bridge is available, its sign
+experiments (a converted FLU C_l / C_m / C_n, a product of inertia, alpha and beta read back from JSBSim) are
+attached to the matching rows and reported beside the pure-numpy result.
+
+``check_all(jsbsim_sign_checks=None) -> list[Row]``; ``jsbsim_sign_checks()`` asks the bridge for its sign
+experiments (or raises ``LookupError`` saying why it cannot).
+"""
+from __future__ import annotations
+
+import importlib
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import frames
+
+#: Random samples per algebraic row (fixed seed: the table is reproducible).
+N_SAMPLES = 2000
+#: Tolerance of the exact algebraic identities: a few ulp of O(1) numbers (products of 3x3 rotations).
+TOL_EXACT = 1e-13
+
+
+@dataclass
+class Row:
+    id: str
+    quantity: str
+    convention: str
+    check: str
+    status: str = "pass"  # pass | fail | not_run (numpy side)
+    value: float | None = None  # the measured error (or margin)
+    tolerance: float | None = None
+    detail: str = ""
+    jsbsim: list = field(default_factory=list)  # the bridge's sign checks attached to this row
+
+    @property
+    def numpy_status(self) -> str:
+        return self.status
+
+    @property
+    def jsbsim_status(self) -> str:
+        if not self.jsbsim:
+            return "-"
+        return "pass" if all(bool(s.get("ok")) for s in self.jsbsim) else "fail"
+
+    @property
+    def ok(self) -> bool:
+        return self.status != "fail" and self.jsbsim_status != "fail"
+
+    def to_dict(self) -> dict:
+        return {"id": self.id, "quantity": self.quantity, "convention": self.convention, "check": self.check,
+                "numpy": self.status, "jsbsim": self.jsbsim_status, "ok": self.ok, "value": self.value,
+                "tolerance": self.tolerance, "detail": self.detail, "jsbsim_checks": self.jsbsim}
+
+
+def _err_row(id, quantity, convention, check, err, tol, detail="") -> Row:
+    err = float(err)
+    ok = math.isfinite(err) and err <= tol
+    return Row(id, quantity, convention, check, "pass" if ok else "fail", err, tol, detail or f"max error {err:.3g}")
+
+
+def _truth_row(id, quantity, convention, check, ok, detail) -> Row:
+    return Row(id, quantity, convention, check, "pass" if ok else "fail", None, None, detail)
+
+
+def _optional(modname: str):
+    try:
+        return importlib.import_module(modname)
+    except ModuleNotFoundError as exc:
+        if exc.name and modname.startswith(exc.name):
+            return None
+        raise
+
+
+def _rows_frames(rng) -> list[Row]:
+    D = np.diag([1.0, -1.0, -1.0])
+    R = frames.random_rotation(rng, N_SAMPLES)
+    x_B = rng.normal(size=(N_SAMPLES, 3))
+    rows = []
+    # World vectors: North stays, West -> -East, Up -> -Down; gravity -g e3 (NWU) is +g along NED's Down.
+    basis = frames.nwu_to_ned(np.eye(3))
+    g_ned = frames.nwu_to_ned(np.array([0.0, 0.0, -9.80665]))
+    err = max(np.abs(basis - np.diag([1.0, -1.0, -1.0])).max(), abs(g_ned[2] - 9.80665), abs(g_ned[:2]).max())
+    rows.append(_err_row("world_vectors", "world vectors", "W = NWU; NED = D W, D = diag(1,-1,-1)",
+                         "North -> North, West -> -East, Up -> -Down; gravity points Down in NED", err, 0.0))
+    # Body vectors + rotations: R_NED_FRD (D x_B) == D (R_W_B x_B).
+    R_ned = frames.rotation_flu_to_frd(R)
+    lhs = np.einsum("nij,nj->ni", R_ned, frames.flu_to_frd(x_B))
+    rhs = frames.nwu_to_ned(np.einsum("nij,nj->ni", R, x_B))
+    rows.append(_err_row("body_vectors", "body vectors", "B = FLU; v_FRD = D v_B",
+                         "R_NED_FRD (D x_B) = D (R_W_B x_B) for random R, x", np.abs(lhs - rhs).max(), TOL_EXACT))
+    err = max(np.abs(R_ned - D @ R @ D).max(), frames.rotation_error(R_ned).max())
+    rows.append(_err_row("rotations", "rotations", "R_NED_FRD = D R_W_B D; x_W = R_W_B x_B",
+                         "D R D equals the explicit product and stays in SO(3) (det +1)", err, TOL_EXACT))
+    # Euler 3-2-1: round trip, and the meaning of each angle.
+    phi, th, psi = frames.rotation_to_euler321(R_ned)
+    back = frames.euler321_to_rotation(phi, th, psi)
+    rows.append(_err_row("euler_roundtrip", "Euler angles", "R_NED_FRD = Rz(psi) Ry(theta) Rx(phi) (JSBSim)",
+                         "angles -> matrix reproduces R_NED_FRD for random attitudes", np.abs(back - R_ned).max(), 1e-12))
+    a = 0.3
+    p_up = frames.euler321_from_flu(frames.rot_y(-a))   # nose up: negative rotation about the left axis
+    y_w = frames.euler321_from_flu(frames.rot_z(a))      # yaw towards West (about Up)
+    r_l = frames.euler321_from_flu(frames.rot_x(a))      # left wing up = right wing down
+    got = np.array([p_up[1], y_w[2], r_l[0]])
+    want = np.array([a, -a, a])
+    rows.append(_err_row("euler_meaning", "Euler angles", "theta > 0 nose up, psi > 0 towards East, phi > 0 right wing down",
+                         "FLU nose-up pitch -> +theta; yaw to West -> -psi; left wing up -> +phi",
+                         np.abs(got - want).max(), TOL_EXACT,
+                         f"theta={got[0]:+.3f}, psi={got[1]:+.3f}, phi={got[2]:+.3f} for a={a}"))
+    # Rates: dR/dt = R [omega]x in both frames gives omega_FRD = D omega_B = (p, -q, -r).
+    om = rng.normal(size=(N_SAMPLES, 3))
+    Rdot_ned = frames.rotation_flu_to_frd(R @ frames.skew(om))
+    om_frd = frames.vee(np.swapaxes(R_ned, -1, -2) @ Rdot_ned)
+    rule = om * np.array([1.0, -1.0, -1.0])
+    err = max(np.abs(om_frd - rule).max(), np.abs(frames.flu_to_frd(om) - rule).max())
+    rows.append(_err_row("rates", "body rates", "p_FRD = p, q_FRD = -q, r_FRD = -r",
+                         "vee(R_NED_FRD^T dR_NED_FRD/dt) from dR/dt = R[omega]x equals (p, -q, -r)", err, TOL_EXACT))
+    # Inertia: a random point-mass cloud, the tensor computed directly in each frame.
+    m = rng.uniform(0.1, 1.0, size=64)
+    x = rng.normal(size=(64, 3))
+    def tensor(pts):
+        r2 = (pts**2).sum(-1)
+        return np.einsum("n,nij->ij", m, r2[:, None, None] * np.eye(3) - pts[:, :, None] * pts[:, None, :])
+    I_B, I_F = tensor(x), tensor(frames.flu_to_frd(x))
+    err = np.abs(frames.inertia_flu_to_frd(I_B) - I_F).max() / np.abs(I_B).max()
+    ixz_b, ixz_f = (m * x[:, 0] * x[:, 2]).sum(), (m * frames.flu_to_frd(x)[:, 0] * frames.flu_to_frd(x)[:, 2]).sum()
+    iyz_b, iyz_f = (m * x[:, 1] * x[:, 2]).sum(), (m * frames.flu_to_frd(x)[:, 1] * frames.flu_to_frd(x)[:, 2]).sum()
+    sign_ok = (np.sign(ixz_f) == -np.sign(ixz_b)) and (np.sign(iyz_f) == np.sign(iyz_b))
+    rows.append(_err_row("inertia", "inertia products", "I_FRD = D I_B D: Ixy, Ixz change sign, Iyz does not",
+                         "tensor of a point-mass cloud computed in FRD equals D I_B D; int xz dm flips, int yz dm not",
+                         err if sign_ok else float("inf"), TOL_EXACT,
+                         f"int xz dm: FLU {ixz_b:+.3f}, FRD {ixz_f:+.3f}; int yz dm: FLU {iyz_b:+.3f}, FRD {iyz_f:+.3f}"))
+    return rows
+
+
+def _nose_and_wing_motion(omega):
+    """Velocity of the nose tip and of the right wing tip for a body rate ``omega`` (same frame)."""
+    return np.cross(omega, [1.0, 0.0, 0.0]), omega
+
+
+def _rows_moments(rng) -> list[Row]:
+    rows = []
+    aero = _optional("ifd.aero")
+    I_B = np.diag([0.02, 0.03, 0.04])
+    q, S, b, c = 80.0, 0.25, 1.2, 0.21
+    results = {}
+    for k, name in enumerate(("C_l", "C_m", "C_n")):
+        C_B = np.zeros(3)
+        C_B[k] = 0.01
+        if aero is not None:
+            tau_B = aero.aero_moment_B(q, S, b, c, C_B, np.zeros((3, 3)), np.zeros(3))
+        else:
+            tau_B = q * S * np.array([b, c, b]) * C_B
+        w_B = np.linalg.solve(I_B, tau_B)  # angular acceleration from rest: the rate after a short time
+        nose_B = np.cross(w_B, [1.0, 0.0, 0.0])
+        rwing_B = np.cross(w_B, [0.0, -1.0, 0.0])
+        C_F = frames.moment_coefficients_flu_to_frd(C_B)
+        w_F = np.linalg.solve(frames.inertia_flu_to_frd(I_B), frames.flu_to_frd(tau_B))
+        nose_F = np.cross(w_F, [1.0, 0.0, 0.0])
+        rwing_F = np.cross(w_F, [0.0, 1.0, 0.0])
+        results[name] = (tau_B, nose_B, rwing_B, C_F, nose_F, rwing_F)
+    src = "ifd.aero.aero_moment_B (eq. 12)" if aero is not None else "tau = q S (b C_l, c C_m, b C_n) (ifd.aero missing)"
+    t, nB, wB, CF, nF, wF = results["C_l"]
+    ok = wB[2] < 0 and wF[2] > 0 and CF[0] > 0  # right wing goes down (FLU z up, FRD z down); C_l unchanged
+    rows.append(_truth_row("C_l", "C_l (roll)", "same in FLU and FRD; positive = right wing down",
+                           "positive FLU C_l accelerates the right wing down in both frames", ok,
+                           f"right-wing tip velocity z: FLU {wB[2]:+.3g}, FRD {wF[2]:+.3g}; C_l_FRD {CF[0]:+.3g}; via {src}"))
+    t, nB, wB, CF, nF, wF = results["C_m"]
+    ok = nB[2] < 0 and nF[2] > 0 and CF[1] < 0  # nose down; the FRD coefficient is negative = nose-down
+    rows.append(_truth_row("C_m", "C_m (pitch)", "changes sign; positive FLU = nose-down, positive FRD = nose-up",
+                           "positive FLU C_m moves the nose down; its FRD value is negative (nose-down in FRD)", ok,
+                           f"nose-tip velocity z: FLU {nB[2]:+.3g} (up +), FRD {nF[2]:+.3g} (down +); C_m_FRD {CF[1]:+.3g}"))
+    t, nB, wB, CF, nF, wF = results["C_n"]
+    ok = nB[1] > 0 and nF[1] < 0 and CF[2] < 0  # nose left (FLU y left, FRD y right); FRD coefficient negative
+    rows.append(_truth_row("C_n", "C_n (yaw)", "changes sign; positive FLU = nose left, positive FRD = nose right",
+                           "positive FLU C_n moves the nose left; its FRD value is negative (nose left in FRD)", ok,
+                           f"nose-tip velocity y: FLU {nB[1]:+.3g} (left +), FRD {nF[1]:+.3g} (right +); C_n_FRD {CF[2]:+.3g}"))
+    if aero is None:
+        rows.append(Row("alpha_beta", "alpha, beta", "alpha = atan2(w, u), beta = asin(v/|v_a|) with FRD components",
+                        "eqs. 8-9 in FLU equal the FRD formulas", "not_run", detail="ifd.aero is not in this checkout"))
+        return rows
+    v = rng.normal(size=(N_SAMPLES, 3))
+    v[:, 0] = np.abs(v[:, 0]) + 0.1
+    e_a, _ = aero.flow_direction(v)
+    vf = frames.flu_to_frd(v)
+    err = max(np.abs(aero.angle_of_attack(e_a) - np.arctan2(vf[:, 2], vf[:, 0])).max(),
+              np.abs(aero.sideslip(e_a) - np.arcsin(vf[:, 1] / np.linalg.norm(vf, axis=-1))).max())
+    rows.append(_err_row("alpha_beta", "alpha, beta", "alpha = atan2(w, u), beta = asin(v/|v_a|) with FRD components",
+                         "eqs. 8-9 (FLU, ifd.aero) equal the FRD formulas for random air velocities", err, 1e-12))
+    a = 0.2
+    e_flow_B = frames.rot_y(-a).T @ np.array([1.0, 0.0, 0.0])  # nose pitched up by a above a horizontal flow
+    e_side_B = frames.rot_z(a).T @ np.array([1.0, 0.0, 0.0])   # nose yawed left of the flow: wind from starboard
+    got = np.array([aero.angle_of_attack(e_flow_B), aero.sideslip(e_side_B)])
+    rows.append(_err_row("alpha_beta_sign", "alpha, beta", "alpha > 0 nose above the flow; beta > 0 wind from starboard",
+                         "nose up by a above the flow gives alpha = +a; nose left of the flow gives beta = +a",
+                         np.abs(got - a).max(), TOL_EXACT, f"alpha={got[0]:+.4f}, beta={got[1]:+.4f} for a={a}"))
+    return rows
+
+
+def _attitude(e_a_W, n_W, alpha):
+    """Body attitude from the flow direction, lift direction and alpha (eqs. 18-19 of ``ifd.inverse``)."""
+    inv = _optional("ifd.inverse")
+    if inv is not None and hasattr(inv, "attitude_from_flow"):
+        return inv.attitude_from_flow(e_a_W, n_W, alpha), "ifd.inverse.attitude_from_flow"
+    s = np.cross(n_W, e_a_W)
+    c = np.cos(alpha)[..., None] * e_a_W + np.sin(alpha)[..., None] * n_W
+    n = -np.sin(alpha)[..., None] * e_a_W + np.cos(alpha)[..., None] * n_W
+    return np.stack([c, s, n], axis=-1), "local construction (ifd.inverse missing)"
+
+
+def _rows_bank(rng) -> list[Row]:
+    rows = []
+    n = N_SAMPLES
+    mu = rng.uniform(-1.2, 1.2, n)
+    alpha = rng.uniform(-0.25, 0.25, n)
+    psi0 = rng.uniform(-np.pi, np.pi, n)
+    # Seed Sec. IV, counter-clockwise circle: e_a = e_t, inward = -u_rxy; mu > 0 tilts the lift inward.
+    u = np.stack([np.cos(psi0), np.sin(psi0), 0 * psi0], -1)
+    e_t = np.stack([-np.sin(psi0), np.cos(psi0), 0 * psi0], -1)
+    e3 = np.array([0.0, 0.0, 1.0])
+    n_W = np.cos(mu)[:, None] * e3 - np.sin(mu)[:, None] * u
+    R, src = _attitude(e_t, n_W, alpha)
+    phi, theta, _ = frames.euler321_from_flu(R)
+    # Level (gamma = 0), coordinated (beta = 0) flight: tan(phi) = tan(mu)/cos(alpha) with mu in the aero sign
+    # (right wing down positive) = -mu for this left turn.
+    err = np.abs(np.tan(phi) - np.tan(-mu) / np.cos(alpha)).max() / max(1.0, np.abs(np.tan(mu)).max())
+    rows.append(_err_row("bank_vs_roll", "wind-axis bank vs Euler roll",
+                         "mu (seed, wind-axis, + inward) differs from phi (Euler) when alpha != 0",
+                         "level coordinated turn: tan(phi) = tan(mu_aero)/cos(alpha) for random mu, alpha", err, 1e-12,
+                         f"max |phi| - |mu| = {np.degrees(np.abs(phi) - np.abs(mu)).max():.3g} deg; attitude from {src}"))
+    sel = np.abs(mu) > 1e-3
+    ok = bool(np.all(np.sign(phi[sel]) == -np.sign(mu[sel])))
+    rows.append(_truth_row("inward_bank_sign", "wind-axis bank vs Euler roll",
+                           "inward bank on the seed's counter-clockwise circle is a negative JSBSim phi",
+                           "sign(phi) = -sign(mu) on a counter-clockwise circle, random mu, alpha", ok,
+                           f"{int(sel.sum())} samples; attitude from {src}"))
+    par = _optional("ifd.parallel")
+    if par is None or not hasattr(par, "solve_parallel"):
+        rows.append(Row("parallel_bank_vs_roll", "wind-axis bank vs Euler roll",
+                        "ifd.parallel reports mu and phi consistently", "tan(phi) = tan(mu_aero)/cos(alpha) on its output",
+                        "not_run", detail="ifd.parallel is not in this checkout yet"))
+        return rows
+    from .aircraft import load_aircraft
+
+    ac = load_aircraft("paper-2kg")
+    worst, worst_f = 0.0, 0.0
+    for F in (0.0, 8.0, 16.0, 24.0):
+        sol = par.solve_parallel(ac, 20.0, 11.7, F, radius=18.544)
+        d = sol.to_dict()
+        mu_s, al, ph = (math.radians(d["bank_deg"]), math.radians(d["alpha_deg"]),
+                        math.radians(d["euler_frd_deg"]["phi"]))
+        worst = max(worst, abs(math.tan(ph) - math.tan(-mu_s) / math.cos(al)))
+        st = sol.state_at(0.0)
+        worst_f = max(worst_f, abs(float(np.dot(st["f_ext_W"], st["e_r_W"])) + F))
+    rows.append(_err_row("parallel_bank_vs_roll", "wind-axis bank vs Euler roll", "ifd.parallel reports mu and phi consistently",
+                         "tan(phi) = tan(mu_aero)/cos(alpha) on solve_parallel output (paper-2kg, 4 tensions)",
+                         worst, 1e-12))
+    rows.append(_err_row("tether_force", "tether force", "f_ext_W = -F_ext e_r_W (F_ext > 0 pulls to the centre)",
+                         "f_ext_W . e_r_W = -F_ext on solve_parallel's state (4 tensions)", worst_f, 1e-12))
+    return rows
+
+
+#: Which JSBSim sign experiments belong to which row (matched on the lower-cased experiment name).
+_JSBSIM_KEYS = {"C_l": ("c_l", "cl", "roll"), "C_m": ("c_m", "cm", "pitch"), "C_n": ("c_n", "cn", "yaw"),
+                "inertia": ("inertia", "ixz", "product"), "alpha_beta": ("alpha", "beta")}
+
+
+def _attach_jsbsim(rows: list[Row], sign_checks: list[dict]) -> None:
+    by_id = {r.id: r for r in rows}
+    for sc in sign_checks:
+        name = str(sc.get("name", "")).lower()
+        target = None
+        for rid, keys in _JSBSIM_KEYS.items():
+            if any(k in name.replace("-", "_").split() or name.startswith(k) or f" {k}" in name or f"_{k}" in name
+                   for k in keys):
+                target = by_id.get(rid)
+                break
+        if target is None:
+            target = Row(f"jsbsim_{len(rows)}", "JSBSim experiment", str(sc.get("name")), "inside JSBSim", "-")
+            target.status = "pass"
+            target.detail = "JSBSim only"
+            rows.append(target)
+            by_id[target.id] = target
+        target.jsbsim.append({k: sc.get(k) for k in ("name", "expected", "observed", "ok")})
+
+
+def jsbsim_sign_checks() -> list[dict]:
+    """The bridge's sign experiments (``ifd.jsbsim.checks.sign_checks``); ``LookupError`` when unavailable."""
+    mod = _optional("ifd.jsbsim.checks")
+    if mod is None or not hasattr(mod, "sign_checks"):
+        raise LookupError("the JSBSim bridge (ifd.jsbsim.checks.sign_checks) is not in this checkout yet")
+    from .aircraft import load_aircraft
+
+    out = mod.sign_checks(load_aircraft("paper-2kg"))
+    return list(out)
+
+
+def check_all(jsbsim_sign_checks: list[dict] | None = None, seed: int = 20240610) -> list[Row]:
+    """Run every row; attach the JSBSim sign experiments when given."""
+    rng = np.random.default_rng(seed)
+    rows = _rows_frames(rng) + _rows_moments(rng) + _rows_bank(rng)
+    if jsbsim_sign_checks:
+        _attach_jsbsim(rows, jsbsim_sign_checks)
+    return rows

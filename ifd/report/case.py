@@ -1,0 +1,232 @@
+"""Report case files (TOML): which aircraft, which circle, which sweep, which checks, which tolerances.
+
+A case file is small and every key has a default, so the embedded default case (:data:`DEFAULT_CASE_TOML`,
+the seed 000 Sec. V set-up) is also the documentation of the format. ``load_case(path)`` reads a file and
+merges it over the defaults; unknown keys are refused (a typo must not silently fall back to a default).
+The format is described in the README ("Report case files").
+"""
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+try:  # Python >= 3.11
+    import tomllib
+except ModuleNotFoundError:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+
+class CaseError(ValueError):
+    """A case file that cannot be used (missing, not TOML, unknown key, bad value)."""
+
+
+#: The default case: the seed's Sec. V aircraft on the r = 18.544 m reading of its geometry.
+DEFAULT_CASE_TOML = """\
+[case]
+name = "paper-2kg"
+title = "Seed 000 Sec. V: paper-2kg on L = 20 m, r = 18.544 m, v0 = 11.7 m/s"
+aircraft = "paper-2kg"          # a name (aircraft/NAME/NAME.toml) or a path to a parameter file
+
+[geometry]
+tether_length_m = 20.0
+radius_m = 18.544               # give exactly one of radius_m, colatitude_deg, height_m
+clockwise = false               # false: counter-clockwise seen from above, as in the seed
+
+[flight]
+speed_ms = 11.7
+rho_kgm3 = 1.225
+g_ms2 = 9.80665
+
+[sweep]
+tension_N = { start = 10.0, stop = 16.0, step = 1.5 }   # or tension_N = [10.0, 12.0]
+include_zero_bank = true        # add the eq. 43 zero-bank tension to the sweep and highlight it
+
+[checks]
+ifd = true                      # IFD solution over the sweep, fed back through the forward dynamics
+conventions = true              # the live convention table (ifd conventions)
+jsbsim = true                   # trim residuals, flight along the parallel, turn trim, sign experiments
+jsbsim_points = 36              # phases along the circle for the residuals
+flight_revolutions = 3
+turn_trim = true
+paper = true                    # reproduction of the seed's figures and numbers
+existence = true                # seed 001 f_t figure (existence of equilibria)
+
+[tolerances]
+inverse_forward_rel = 1e-9      # IFD -> forward dynamics residual / (m g)
+zero_bank_mu_rad = 1e-12        # |mu| at the eq. 43 tension
+classical_turn_rel = 1e-12      # eta = 0: tan(mu) against v0^2/(g r)
+jsbsim_force_residual_rel = 1e-9   # JSBSim trim residual / (m g), issue 4 goal
+jsbsim_moment_residual_rel = 1e-9  # JSBSim trim residual / (q S b)
+flight_radius_error_m = 1.0     # open-loop flight, largest radius deviation at the finest step
+"""
+
+_SCHEMA = {
+    "case": {"name": str, "title": str, "aircraft": str},
+    "geometry": {"tether_length_m": float, "radius_m": float, "colatitude_deg": float, "height_m": float,
+                 "clockwise": bool},
+    "flight": {"speed_ms": float, "rho_kgm3": float, "g_ms2": float},
+    "sweep": {"tension_N": (dict, list), "include_zero_bank": bool},
+    "checks": {"ifd": bool, "conventions": bool, "jsbsim": bool, "jsbsim_points": int, "flight_revolutions": int,
+               "turn_trim": bool, "paper": bool, "existence": bool},
+    "tolerances": {"inverse_forward_rel": float, "zero_bank_mu_rad": float, "classical_turn_rel": float,
+                   "jsbsim_force_residual_rel": float, "jsbsim_moment_residual_rel": float,
+                   "flight_radius_error_m": float},
+}
+
+
+@dataclass(frozen=True)
+class Case:
+    """A parsed, checked case. ``data`` is the merged TOML content (what summary.json records as inputs)."""
+
+    name: str
+    title: str
+    aircraft: str
+    tether_length_m: float
+    geometry: dict  # exactly one of radius_m / colatitude_deg / height_m, SI or deg as named
+    clockwise: bool
+    speed_ms: float
+    rho_kgm3: float
+    g_ms2: float
+    tensions_N: tuple[float, ...]
+    include_zero_bank: bool
+    checks: dict
+    tolerances: dict
+    source: str = "embedded default case"
+    data: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def colatitude_rad(self) -> float:
+        """The colatitude implied by the one geometry key given (r = L sin(theta), z0 = L cos(theta))."""
+        L = self.tether_length_m
+        if "colatitude_deg" in self.geometry:
+            return math.radians(self.geometry["colatitude_deg"])
+        if "radius_m" in self.geometry:
+            return math.asin(self.geometry["radius_m"] / L)
+        return math.acos(self.geometry["height_m"] / L)
+
+    def geometry_kwargs(self) -> dict:
+        """Keyword arguments for ``ifd.parallel.solve_parallel`` (``radius=``, ``colatitude=`` or ``height=``)."""
+        if "radius_m" in self.geometry:
+            return {"radius": self.geometry["radius_m"]}
+        if "colatitude_deg" in self.geometry:
+            return {"colatitude": math.radians(self.geometry["colatitude_deg"])}
+        return {"height": self.geometry["height_m"]}
+
+
+def _merge(base: dict, over: dict, where: str) -> dict:
+    out = copy.deepcopy(base)
+    for sec, tab in over.items():
+        if sec not in _SCHEMA:
+            raise CaseError(f"{where}: unknown section [{sec}] (known: {', '.join(_SCHEMA)})")
+        if not isinstance(tab, dict):
+            raise CaseError(f"{where}: [{sec}] must be a table")
+        for k, v in tab.items():
+            if k not in _SCHEMA[sec]:
+                raise CaseError(f"{where}: unknown key {k!r} in [{sec}] (known: {', '.join(_SCHEMA[sec])})")
+            want = _SCHEMA[sec][k]
+            ok = isinstance(v, want) if not (want is float) else (isinstance(v, (int, float)) and not isinstance(v, bool))
+            if want is int:
+                ok = isinstance(v, int) and not isinstance(v, bool)
+            if not ok:
+                raise CaseError(f"{where}: [{sec}] {k} has the wrong type ({v!r})")
+            out.setdefault(sec, {})[k] = v
+    # One geometry key only: a case that gives radius_m replaces the default radius_m, a case that gives
+    # colatitude_deg must not inherit the default radius_m.
+    if "geometry" in over:
+        given = [k for k in ("radius_m", "colatitude_deg", "height_m") if k in over["geometry"]]
+        if given:
+            for k in ("radius_m", "colatitude_deg", "height_m"):
+                if k not in given:
+                    out["geometry"].pop(k, None)
+    return out
+
+
+def _tensions(spec, where: str) -> tuple[float, ...]:
+    if isinstance(spec, list):
+        vals = spec
+        if not vals or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals):
+            raise CaseError(f"{where}: [sweep] tension_N must be a non-empty list of numbers")
+        return tuple(float(v) for v in vals)
+    try:
+        start, stop, step = float(spec["start"]), float(spec["stop"]), float(spec["step"])
+    except (KeyError, TypeError, ValueError):
+        raise CaseError(f"{where}: [sweep] tension_N needs start, stop and step (numbers)") from None
+    extra = set(spec) - {"start", "stop", "step"}
+    if extra:
+        raise CaseError(f"{where}: [sweep] tension_N: unknown keys {sorted(extra)}")
+    if step <= 0 or stop < start:
+        raise CaseError(f"{where}: [sweep] tension_N needs step > 0 and stop >= start (got {start}:{stop}:{step})")
+    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    if n > 1000:
+        raise CaseError(f"{where}: [sweep] tension_N has {n} points (at most 1000)")
+    return tuple(start + i * step for i in range(n))
+
+
+def _positive(v: float, what: str, where: str) -> float:
+    if not math.isfinite(v) or v <= 0:
+        raise CaseError(f"{where}: {what} must be a finite number > 0, got {v}")
+    return float(v)
+
+
+def parse_case(text: str, where: str = "case") -> Case:
+    """Parse TOML case text merged over the default case."""
+    try:
+        over = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{where}: not valid TOML ({exc})") from None
+    data = _merge(tomllib.loads(DEFAULT_CASE_TOML), over, where)
+    g = data["geometry"]
+    L = _positive(float(g["tether_length_m"]), "[geometry] tether_length_m", where)
+    geo_keys = [k for k in ("radius_m", "colatitude_deg", "height_m") if k in g]
+    if len(geo_keys) != 1:
+        raise CaseError(f"{where}: [geometry] needs exactly one of radius_m, colatitude_deg, height_m "
+                        f"(got {', '.join(geo_keys) or 'none'})")
+    key = geo_keys[0]
+    val = float(g[key])
+    if key == "radius_m" and not 0 < val <= L:
+        raise CaseError(f"{where}: [geometry] radius_m = {val} must be in (0, tether_length_m = {L}]")
+    if key == "height_m" and not 0 <= val < L:
+        raise CaseError(f"{where}: [geometry] height_m = {val} must be in [0, tether_length_m = {L})")
+    if key == "colatitude_deg" and not 0 < val <= 90:
+        raise CaseError(f"{where}: [geometry] colatitude_deg = {val} must be in (0, 90]")
+    f = data["flight"]
+    v0 = _positive(float(f["speed_ms"]), "[flight] speed_ms", where)
+    rho = _positive(float(f["rho_kgm3"]), "[flight] rho_kgm3", where)
+    gg = _positive(float(f["g_ms2"]), "[flight] g_ms2", where)
+    tensions = _tensions(data["sweep"]["tension_N"], where)
+    if not all(math.isfinite(t) for t in tensions):
+        raise CaseError(f"{where}: [sweep] tension_N values must be finite")
+    tol = dict(data["tolerances"])
+    for k, v in tol.items():
+        if not math.isfinite(v) or v < 0:
+            raise CaseError(f"{where}: [tolerances] {k} must be a finite number >= 0, got {v}")
+    checks = dict(data["checks"])
+    for k in ("jsbsim_points", "flight_revolutions"):
+        if checks[k] < 1:
+            raise CaseError(f"{where}: [checks] {k} must be >= 1, got {checks[k]}")
+    c = data["case"]
+    return Case(name=c["name"], title=c.get("title", c["name"]), aircraft=c["aircraft"], tether_length_m=L,
+                geometry={key: val}, clockwise=bool(g.get("clockwise", False)), speed_ms=v0, rho_kgm3=rho,
+                g_ms2=gg, tensions_N=tensions, include_zero_bank=bool(data["sweep"]["include_zero_bank"]),
+                checks=checks, tolerances=tol, source=where, data=data)
+
+
+def default_case() -> Case:
+    """The embedded default case (seed 000 Sec. V, r = 18.544 m reading)."""
+    return parse_case(DEFAULT_CASE_TOML, "embedded default case")
+
+
+def load_case(path: str | Path | None) -> Case:
+    """Read a case file merged over the default case; ``None`` gives the default case."""
+    if path is None:
+        return default_case()
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except FileNotFoundError:
+        raise CaseError(f"case file {p} does not exist") from None
+    except OSError as exc:
+        raise CaseError(f"case file {p}: cannot read ({exc.strerror})") from None
+    return parse_case(text, str(p))

@@ -1,0 +1,103 @@
+"""The report's content model: sections made of paragraphs, tables, figures and checks.
+
+Every section is produced from a dict of results by one producer (``ifd.report.sections``). The renderers
+(html, markdown) and ``summary.json`` only read these objects, so the three outputs cannot disagree.
+
+A :class:`Check` is one verdict line: a measured value against a tolerance. Its status is ``pass``, ``fail``,
+``not_run`` (the producer or an input is missing: counted, never faked) or ``info`` (a number shown for the
+reader that no tolerance applies to, e.g. a discrepancy with the seed's printed value).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+PASS, FAIL, NOT_RUN, INFO = "pass", "fail", "not_run", "info"
+
+
+@dataclass
+class Check:
+    id: str
+    title: str
+    status: str
+    value: float | None = None
+    tolerance: float | None = None
+    op: str = "<="  # how value is compared to tolerance ("<=", "==", "sign")
+    unit: str = ""
+    detail: str = ""
+
+    @classmethod
+    def within(cls, id: str, title: str, value, tolerance: float, unit: str = "", detail: str = "") -> "Check":
+        """``pass`` when ``|value| <= tolerance`` (NaN fails)."""
+        v = float(value)
+        ok = math.isfinite(v) and abs(v) <= tolerance
+        return cls(id, title, PASS if ok else FAIL, v, float(tolerance), "<=", unit, detail)
+
+    @classmethod
+    def truth(cls, id: str, title: str, ok: bool, detail: str = "") -> "Check":
+        return cls(id, title, PASS if bool(ok) else FAIL, None, None, "is", "", detail)
+
+    @classmethod
+    def not_run(cls, id: str, title: str, why: str) -> "Check":
+        return cls(id, title, NOT_RUN, detail=why)
+
+    def to_dict(self) -> dict:
+        return {"title": self.title, "status": self.status, "value": self.value, "tolerance": self.tolerance,
+                "op": self.op, "unit": self.unit, "detail": self.detail}
+
+
+@dataclass
+class Table:
+    id: str  # also the CSV file name: data/<id>.csv
+    title: str
+    columns: list[str]
+    rows: list[list[Any]]
+    note: str = ""
+    highlight: list[int] = field(default_factory=list)  # row indices to highlight
+    render: bool = True  # False: too long for the page, only data/<id>.csv (linked)
+
+    def to_dict(self) -> dict:
+        return {"title": self.title, "columns": self.columns, "rows": self.rows}
+
+
+@dataclass
+class Figure:
+    id: str  # files figures/<id>.png and figures/<id>.svg
+    title: str
+    caption: str = ""
+    data: list[str] = field(default_factory=list)  # the data/*.csv the figure is drawn from
+    files: dict = field(default_factory=dict)  # {"png": "figures/x.png", "svg": ...}
+
+
+@dataclass
+class Section:
+    id: str
+    title: str
+    status: str = "ok"  # ok | not_available | error
+    reason: str = ""
+    paragraphs: list[str] = field(default_factory=list)
+    tables: list[Table] = field(default_factory=list)
+    figures: list[Figure] = field(default_factory=list)
+    checks: list[Check] = field(default_factory=list)
+    results: dict = field(default_factory=dict)  # what summary.json records for this section
+    seconds: float = 0.0
+
+    def to_dict(self) -> dict:
+        return {"title": self.title, "status": self.status, "reason": self.reason,
+                "checks": {c.id: c.to_dict() for c in self.checks}, "results": self.results,
+                "tables": [t.id for t in self.tables], "figures": [f.id for f in self.figures]}
+
+
+def verdict(sections: list[Section]) -> dict:
+    """Counts of pass / fail / not_run / info over all checks, and the overall word.
+
+    ``FAIL`` when any check failed, ``INCOMPLETE`` when none failed but some did not run, else ``PASS``.
+    """
+    counts = {PASS: 0, FAIL: 0, NOT_RUN: 0, INFO: 0}
+    for s in sections:
+        for c in s.checks:
+            counts[c.status] = counts.get(c.status, 0) + 1
+    overall = "FAIL" if counts[FAIL] else ("INCOMPLETE" if counts[NOT_RUN] else "PASS")
+    return {"overall": overall, "passed": counts[PASS], "failed": counts[FAIL], "not_run": counts[NOT_RUN],
+            "info": counts[INFO]}

@@ -1,0 +1,235 @@
+"""Compare two summary.json files leaf by leaf (``ifd regress``).
+
+Every numeric leaf of the baseline is compared with the same path in the new summary with
+``|new - old| <= atol + rtol |old|`` (numpy's ``isclose`` rule; NaN/None equal NaN/None). Booleans must be
+equal. A leaf missing from the new summary fails; a leaf only in the new summary is listed as added (it does
+not fail: new results are not a regression). Strings are compared only for paths listed in
+``exact_strings`` (e.g. verdict words), others are ignored (timestamps, paths).
+
+Per-key tolerances come from a TOML file::
+
+    rtol = 1e-9            # defaults for every numeric leaf
+    atol = 1e-12
+    ignore = ["timings_s.*", "generated_utc", "git_commit", "versions.*"]   # glob patterns on dotted paths
+    exact_strings = ["verdict.overall", "sections.*.status"]
+    [keys]                 # the first matching pattern wins
+    "sections.jsbsim_flight.*" = { rtol = 1e-6, atol = 1e-9 }
+
+Paths are dotted with list indices in brackets: ``sections.ifd.results.solutions[2].alpha_deg``.
+"""
+from __future__ import annotations
+
+import fnmatch
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+try:  # Python >= 3.11
+    import tomllib
+except ModuleNotFoundError:  # pragma: no cover
+    import tomli as tomllib
+
+#: Leaves that change on every run and are never a regression.
+DEFAULT_IGNORE = ("generated_utc", "git_commit", "timings_s", "timings_s.*", "versions.*", "inputs.case.source",
+                  "sections.*.reason", "*.detail")
+DEFAULT_EXACT_STRINGS = ("verdict.overall", "sections.*.status", "checks.*.status")
+
+
+class RegressError(ValueError):
+    """Unusable input (missing file, not JSON, no schema_version, bad tolerance file): exit code 2."""
+
+
+@dataclass
+class Tolerances:
+    rtol: float = 1e-9
+    atol: float = 1e-12
+    ignore: tuple = DEFAULT_IGNORE
+    exact_strings: tuple = DEFAULT_EXACT_STRINGS
+    keys: list = field(default_factory=list)  # [(pattern, rtol, atol)]
+
+    def for_path(self, path: str) -> tuple[float, float]:
+        for pat, r, a in self.keys:
+            if fnmatch.fnmatchcase(path, pat):
+                return r, a
+        return self.rtol, self.atol
+
+    def ignored(self, path: str) -> bool:
+        return any(fnmatch.fnmatchcase(path, p) for p in self.ignore)
+
+
+def load_tolerances(path: str | Path | None, rtol: float | None = None, atol: float | None = None) -> Tolerances:
+    tol = Tolerances()
+    if path is not None:
+        p = Path(path)
+        try:
+            data = tomllib.loads(p.read_text())
+        except FileNotFoundError:
+            raise RegressError(f"tolerance file {p} does not exist") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise RegressError(f"tolerance file {p}: not valid TOML ({exc})") from None
+        known = {"rtol", "atol", "ignore", "exact_strings", "keys"}
+        if set(data) - known:
+            raise RegressError(f"tolerance file {p}: unknown keys {sorted(set(data) - known)} (known: {sorted(known)})")
+        try:
+            tol.rtol = float(data.get("rtol", tol.rtol))
+            tol.atol = float(data.get("atol", tol.atol))
+            tol.ignore = tuple(DEFAULT_IGNORE) + tuple(str(x) for x in data.get("ignore", []))
+            tol.exact_strings = tuple(DEFAULT_EXACT_STRINGS) + tuple(str(x) for x in data.get("exact_strings", []))
+            for pat, spec in data.get("keys", {}).items():
+                tol.keys.append((pat, float(spec.get("rtol", tol.rtol)), float(spec.get("atol", tol.atol))))
+        except (TypeError, ValueError, AttributeError) as exc:
+            raise RegressError(f"tolerance file {p}: bad value ({exc})") from None
+    if rtol is not None:
+        tol.rtol = rtol
+    if atol is not None:
+        tol.atol = atol
+    for v in [tol.rtol, tol.atol] + [x for _, r, a in tol.keys for x in (r, a)]:
+        if not (math.isfinite(v) and v >= 0):
+            raise RegressError(f"tolerances must be finite and >= 0, got {v}")
+    return tol
+
+
+def load_summary(path: str | Path) -> dict:
+    p = Path(path)
+    try:
+        data = json.loads(p.read_text())
+    except FileNotFoundError:
+        raise RegressError(f"summary file {p} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RegressError(f"summary file {p}: cannot read ({exc})") from None
+    except json.JSONDecodeError as exc:
+        raise RegressError(f"summary file {p}: not valid JSON ({exc})") from None
+    if not isinstance(data, dict) or "schema_version" not in data:
+        raise RegressError(f"summary file {p}: no schema_version (not an ifd summary.json)")
+    return data
+
+
+def flatten(obj, prefix: str = "") -> dict:
+    """``{dotted.path[i]: leaf}`` of a JSON tree (dict keys sorted by insertion, list items by index)."""
+    out = {}
+    if isinstance(obj, dict):
+        if not obj and prefix:
+            out[prefix] = obj
+        for k, v in obj.items():
+            out.update(flatten(v, f"{prefix}.{k}" if prefix else str(k)))
+    elif isinstance(obj, list):
+        if not obj and prefix:
+            out[prefix] = obj
+        for i, v in enumerate(obj):
+            out.update(flatten(v, f"{prefix}[{i}]"))
+    else:
+        out[prefix] = obj
+    return out
+
+
+@dataclass
+class Difference:
+    path: str
+    kind: str  # moved | missing | added | type | changed
+    old: object = None
+    new: object = None
+    abs_diff: float | None = None
+    rel_diff: float | None = None
+    allowed: float | None = None  # atol + rtol |old|
+    fails: bool = True
+
+
+@dataclass
+class Comparison:
+    compared: int
+    differences: list
+
+    @property
+    def failures(self) -> list:
+        return [d for d in self.differences if d.fails]
+
+    @property
+    def ok(self) -> bool:
+        return not self.failures
+
+
+def _is_num(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+def compare(baseline: dict, new: dict, tol: Tolerances) -> Comparison:
+    if baseline.get("schema_version") != new.get("schema_version"):
+        raise RegressError(f"schema_version differs: baseline {baseline.get('schema_version')!r}, "
+                           f"new {new.get('schema_version')!r}")
+    fb, fn = flatten(baseline), flatten(new)
+    diffs: list[Difference] = []
+    n = 0
+    for path, old in fb.items():
+        if tol.ignored(path):
+            continue
+        if path not in fn:
+            diffs.append(Difference(path, "missing", old, None))
+            continue
+        cur = fn[path]
+        if old is None or cur is None:  # NaN/inf are stored as null
+            n += 1
+            if (old is None) != (cur is None):
+                diffs.append(Difference(path, "changed", old, cur))
+            continue
+        if isinstance(old, bool) or isinstance(cur, bool):
+            n += 1
+            if old is not cur:
+                diffs.append(Difference(path, "changed", old, cur))
+            continue
+        if _is_num(old):
+            n += 1
+            if not _is_num(cur):
+                diffs.append(Difference(path, "type", old, cur))
+                continue
+            r, a = tol.for_path(path)
+            d = abs(float(cur) - float(old))
+            allowed = a + r * abs(float(old))
+            if d > allowed:
+                rel = d / abs(float(old)) if old != 0 else math.inf
+                diffs.append(Difference(path, "moved", old, cur, d, rel, allowed))
+            continue
+        if isinstance(old, str):
+            if any(fnmatch.fnmatchcase(path, p) for p in tol.exact_strings):
+                n += 1
+                if cur != old:
+                    diffs.append(Difference(path, "changed", old, cur))
+            continue
+        # empty list/dict leaves
+        if type(old) is not type(cur) or old != cur:
+            diffs.append(Difference(path, "changed", old, cur))
+    for path in fn:
+        if path not in fb and not tol.ignored(path):
+            diffs.append(Difference(path, "added", None, fn[path], fails=False))
+    return Comparison(n, diffs)
+
+
+def _short(v) -> str:
+    if _is_num(v):
+        return f"{v:.10g}"
+    s = json.dumps(v) if not isinstance(v, str) else v
+    return s if len(s) <= 40 else s[:37] + "..."
+
+
+def format_table(cmp: Comparison, limit: int = 200) -> str:
+    """A plain-text table of every difference (failing ones first)."""
+    lines = []
+    diffs = sorted(cmp.differences, key=lambda d: (not d.fails, d.kind, d.path))
+    if diffs:
+        w = min(max(len(d.path) for d in diffs), 90)
+        lines.append(f"{'status':6s}  {'kind':7s}  {'key':{w}s}  {'baseline':>16s}  {'new':>16s}  {'|diff|':>10s}  "
+                     f"{'rel':>10s}  {'allowed':>10s}")
+        for d in diffs[:limit]:
+            st = "FAIL" if d.fails else "note"
+            ad = "" if d.abs_diff is None else f"{d.abs_diff:.3e}"
+            rd = "" if d.rel_diff is None else f"{d.rel_diff:.3e}"
+            al = "" if d.allowed is None else f"{d.allowed:.3e}"
+            lines.append(f"{st:6s}  {d.kind:7s}  {d.path:{w}s}  {_short(d.old):>16s}  {_short(d.new):>16s}  "
+                         f"{ad:>10s}  {rd:>10s}  {al:>10s}")
+        if len(diffs) > limit:
+            lines.append(f"... and {len(diffs) - limit} more")
+    nf = len(cmp.failures)
+    lines.append(f"{cmp.compared} leaves compared: {nf} outside tolerance or missing, "
+                 f"{sum(1 for d in cmp.differences if d.kind == 'added')} added"
+                 + (" -> REGRESSION" if nf else " -> all within tolerance"))
+    return "\n".join(lines)

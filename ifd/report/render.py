@@ -1,0 +1,258 @@
+"""HTML and Markdown rendering of the report sections (the same content, two formats).
+
+The HTML page is self-contained apart from the figure files beside it (inline CSS, no script, no web font,
+no CDN), so it works offline and from a file:// URL.
+"""
+from __future__ import annotations
+
+import html
+import math
+
+from .model import FAIL, INFO, NOT_RUN, PASS, Section
+
+_STATUS_WORD = {PASS: "pass", FAIL: "FAIL", NOT_RUN: "not run", INFO: "info"}
+
+
+def fmt(v) -> str:
+    """Numbers for people: 6 significant digits, scientific below 1e-3 (residuals), booleans as yes/no."""
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        if v == 0.0:
+            return "0"
+        if abs(v) < 1e-3 or abs(v) >= 1e7:
+            return f"{v:.3e}"
+        return f"{v:.6g}"
+    if isinstance(v, (list, tuple)):
+        return ", ".join(fmt(x) for x in v)
+    if isinstance(v, dict):
+        return ", ".join(f"{k}={fmt(x)}" for k, x in v.items())
+    try:
+        import numpy as np
+
+        if isinstance(v, np.generic):
+            return fmt(v.item())
+    except ImportError:  # pragma: no cover
+        pass
+    return str(v)
+
+
+def _check_value(c) -> str:
+    if c.value is None:
+        return ""
+    u = f" {c.unit}" if c.unit else ""
+    return fmt(c.value) + u
+
+
+def _check_tol(c) -> str:
+    if c.tolerance is None:
+        return ""
+    u = f" {c.unit}" if c.unit else ""
+    return f"{c.op} {fmt(c.tolerance)}{u}"
+
+
+CSS = """
+:root { --fg:#1d232a; --muted:#5b6672; --line:#d9dee4; --bg:#ffffff; --pass:#1a7f37; --fail:#c62828;
+        --notrun:#9a6700; --info:#3b5b9a; --hl:#fff4c2; }
+* { box-sizing: border-box; }
+body { font: 15px/1.5 -apple-system, "Segoe UI", "DejaVu Sans", Helvetica, Arial, sans-serif; color: var(--fg);
+       background: var(--bg); margin: 0; }
+main { max-width: 1120px; margin: 0 auto; padding: 24px 28px 60px; }
+h1 { font-size: 26px; margin: 0 0 4px; }
+h2 { font-size: 20px; margin: 38px 0 8px; padding-top: 10px; border-top: 2px solid var(--line); }
+h3 { font-size: 15px; margin: 18px 0 6px; color: var(--muted); }
+p.meta { color: var(--muted); margin: 0 0 14px; font-size: 13px; }
+.verdict { border-radius: 8px; padding: 14px 18px; margin: 16px 0 10px; border: 1px solid var(--line); }
+.verdict .word { font-size: 22px; font-weight: 700; letter-spacing: .5px; }
+.verdict.PASS { background:#eaf6ec; border-color:#a6d8b0; } .verdict.PASS .word { color: var(--pass); }
+.verdict.FAIL { background:#fdecea; border-color:#f2b8b5; } .verdict.FAIL .word { color: var(--fail); }
+.verdict.INCOMPLETE { background:#fff6e0; border-color:#f0d48a; } .verdict.INCOMPLETE .word { color: var(--notrun); }
+.counts span { margin-right: 18px; }
+nav.toc { font-size: 13px; margin: 8px 0 0; } nav.toc a { margin-right: 14px; color: #2b5797; }
+.badge { display:inline-block; font-size:12px; font-weight:600; padding:1px 8px; border-radius:10px; color:#fff;
+         vertical-align: middle; margin-left: 6px; }
+.b-pass { background: var(--pass); } .b-fail { background: var(--fail); } .b-not_run { background: var(--notrun); }
+.b-info { background: var(--info); } .b-ok { background: var(--pass); } .b-not_available { background: var(--notrun); }
+.b-error { background: var(--fail); }
+.na { background:#fff6e0; border:1px solid #f0d48a; padding: 8px 12px; border-radius: 6px; }
+.err { background:#fdecea; border:1px solid #f2b8b5; padding: 8px 12px; border-radius: 6px; }
+.scroll { overflow-x: auto; margin: 6px 0 4px; }
+table { border-collapse: collapse; font-size: 13px; font-variant-numeric: tabular-nums; }
+th, td { border-bottom: 1px solid var(--line); padding: 4px 9px; text-align: left; vertical-align: top; }
+th { background: #f3f5f7; font-weight: 600; white-space: nowrap; }
+td.num { text-align: right; white-space: nowrap; font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-size: 12px; }
+tr.hl td { background: var(--hl); font-weight: 600; }
+td.st-pass { color: var(--pass); font-weight: 700; } td.st-fail { color: var(--fail); font-weight: 700; }
+td.st-not_run { color: var(--notrun); font-weight: 700; } td.st-info { color: var(--info); font-weight: 700; }
+figure { margin: 14px 0; } figure img { max-width: 100%; height: auto; border: 1px solid var(--line); }
+figcaption { font-size: 13px; color: var(--muted); }
+.files { font-size: 12px; color: var(--muted); }
+.files a { color: #2b5797; }
+.note { font-size: 12.5px; color: var(--muted); margin: 2px 0 10px; }
+"""
+
+
+def _e(x) -> str:
+    return html.escape(str(x), quote=True)
+
+
+def _table_html(t, data_dir="data") -> str:
+    if not t.render:
+        return (f'<h3>{_e(t.title)}</h3><p class="note">{len(t.rows)} rows x {len(t.columns)} columns, in '
+                f'<a href="{data_dir}/{_e(t.id)}.csv">{data_dir}/{_e(t.id)}.csv</a> (plotted above).</p>')
+    out = [f'<h3>{_e(t.title)}</h3><div class="scroll"><table><thead><tr>']
+    out += [f"<th>{_e(c)}</th>" for c in t.columns]
+    out.append("</tr></thead><tbody>")
+    for i, r in enumerate(t.rows):
+        cls = ' class="hl"' if i in t.highlight else ""
+        cells = []
+        for v in r:
+            num = isinstance(v, (int, float)) and not isinstance(v, bool)
+            cells.append(f'<td class="num">{_e(fmt(v))}</td>' if num else f"<td>{_e(fmt(v))}</td>")
+        out.append(f"<tr{cls}>{''.join(cells)}</tr>")
+    out.append("</tbody></table></div>")
+    note = f"{_e(t.note)} " if t.note else ""
+    out.append(f'<p class="note">{note}Data: <a href="{data_dir}/{_e(t.id)}.csv">{data_dir}/{_e(t.id)}.csv</a>'
+               + (" (highlighted: zero-bank tension)" if t.highlight else "") + "</p>")
+    return "".join(out)
+
+
+def _checks_html(checks) -> str:
+    if not checks:
+        return ""
+    out = ['<div class="scroll"><table><thead><tr><th>status</th><th>check</th><th>value</th><th>tolerance</th>'
+           '<th>detail</th></tr></thead><tbody>']
+    for c in checks:
+        out.append(f'<tr><td class="st-{c.status}">{_STATUS_WORD[c.status]}</td><td>{_e(c.title)}</td>'
+                   f'<td class="num">{_e(_check_value(c))}</td><td class="num">{_e(_check_tol(c))}</td>'
+                   f"<td>{_e(c.detail)}</td></tr>")
+    out.append("</tbody></table></div>")
+    return "".join(out)
+
+
+def render_html(summary: dict, sections: list[Section]) -> str:
+    v = summary["verdict"]
+    case = summary["inputs"]["case"]
+    ver = summary.get("versions", {})
+    head = (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">'
+            f'<meta name="viewport" content="width=device-width, initial-scale=1">'
+            f"<title>ifd report: {_e(case['name'])}</title><style>{CSS}</style></head><body><main>")
+    out = [head, f"<h1>ifd validation report: {_e(case['title'])}</h1>",
+           f'<p class="meta">generated {_e(summary.get("generated_utc", ""))} &middot; ifd {_e(ver.get("ifd", "?"))}'
+           f' &middot; JSBSim {_e(ver.get("jsbsim") or "not available")} &middot; git {_e(summary.get("git_commit") or "unknown")}'
+           f' &middot; case source: {_e(case.get("source", ""))}</p>']
+    out.append(f'<section class="verdict {v["overall"]}" id="verdict"><div class="word">{v["overall"]}</div>'
+               f'<div class="counts"><span>passed: <b>{v["passed"]}</b></span><span>failed: <b>{v["failed"]}</b></span>'
+               f'<span>not run: <b>{v["not_run"]}</b></span><span>information: <b>{v["info"]}</b></span></div>')
+    out.append('<p class="note">PASS: every check within its tolerance. FAIL: at least one is not. INCOMPLETE: none '
+               'failed, but some could not run (their producer is missing); nothing is filled in by hand.</p>')
+    allc = [(s, c) for s in sections for c in s.checks if c.status != INFO]
+    out.append('<div class="scroll"><table><thead><tr><th>status</th><th>section</th><th>check</th><th>value</th>'
+               '<th>tolerance</th></tr></thead><tbody>')
+    for s, c in sorted(allc, key=lambda sc: {FAIL: 0, NOT_RUN: 1, PASS: 2}.get(sc[1].status, 3)):
+        out.append(f'<tr><td class="st-{c.status}">{_STATUS_WORD[c.status]}</td><td><a href="#{s.id}">{_e(s.title)}</a>'
+                   f'</td><td>{_e(c.title)}' + (f'<br><span class="note">{_e(c.detail)}</span>' if c.status != PASS and c.detail else "")
+                   + f'</td><td class="num">{_e(_check_value(c))}</td><td class="num">{_e(_check_tol(c))}</td></tr>')
+    out.append("</tbody></table></div>")
+    out.append('<nav class="toc">' + "".join(f'<a href="#{s.id}">{_e(s.title)}</a>' for s in sections) + "</nav></section>")
+    for s in sections:
+        out.append(f'<section id="{s.id}"><h2>{_e(s.title)}<span class="badge b-{s.status}">{_e(s.status.replace("_", " "))}'
+                   f"</span></h2>")
+        if s.status == "not_available":
+            out.append(f'<p class="na">Not available: {_e(s.reason)}</p>')
+        elif s.status == "error":
+            out.append(f'<p class="err">This section failed: {_e(s.reason)}</p>')
+        for p in s.paragraphs:
+            out.append(f"<p>{_e(p)}</p>")
+        out.append(_checks_html(s.checks))
+        for f in s.figures:
+            if not f.files:
+                continue
+            out.append(f'<figure id="fig-{_e(f.id)}"><img src="{_e(f.files["png"])}" alt="{_e(f.title)}">'
+                       f"<figcaption><b>{_e(f.title)}.</b> {_e(f.caption)} "
+                       f'<span class="files">Files: <a href="{_e(f.files["png"])}">PNG</a>, '
+                       f'<a href="{_e(f.files["svg"])}">SVG</a>'
+                       + "".join(f', <a href="data/{_e(d)}.csv">data/{_e(d)}.csv</a>' for d in f.data)
+                       + "</span></figcaption></figure>")
+        for t in s.tables:
+            out.append(_table_html(t))
+        out.append("</section>")
+    timings = summary.get("timings_s", {})
+    if timings:
+        out.append('<h2 id="timings">Where the time went</h2><div class="scroll"><table><thead><tr><th>step</th>'
+                   "<th>seconds</th></tr></thead><tbody>")
+        for k, t in timings.items():
+            out.append(f'<tr><td>{_e(k)}</td><td class="num">{t:.2f}</td></tr>')
+        out.append("</tbody></table></div>")
+    out.append("</main></body></html>\n")
+    return "".join(out)
+
+
+def _md_cell(v) -> str:
+    return fmt(v).replace("|", "\\|").replace("\n", " ")
+
+
+def _md_table(columns, rows, highlight=()) -> list[str]:
+    out = ["| " + " | ".join(_md_cell(c) for c in columns) + " |", "|" + "---|" * len(columns)]
+    for i, r in enumerate(rows):
+        cells = [_md_cell(v) for v in r]
+        if i in highlight:
+            cells = [f"**{c}**" if c else c for c in cells]
+        out.append("| " + " | ".join(cells) + " |")
+    return out
+
+
+def render_markdown(summary: dict, sections: list[Section]) -> str:
+    v = summary["verdict"]
+    case = summary["inputs"]["case"]
+    ver = summary.get("versions", {})
+    out = [f"# ifd validation report: {case['title']}", "",
+           f"generated {summary.get('generated_utc', '')} · ifd {ver.get('ifd', '?')} · JSBSim "
+           f"{ver.get('jsbsim') or 'not available'} · git {summary.get('git_commit') or 'unknown'} · case source: "
+           f"{case.get('source', '')}", "",
+           f"## Verdict: **{v['overall']}**", "",
+           f"passed {v['passed']} · failed {v['failed']} · not run {v['not_run']} · information {v['info']}", ""]
+    rows = [[_STATUS_WORD[c.status], s.title, c.title + (f" ({c.detail})" if c.status != PASS and c.detail else ""),
+             _check_value(c), _check_tol(c)]
+            for s in sections for c in s.checks if c.status != INFO]
+    rows.sort(key=lambda r: {"FAIL": 0, "not run": 1, "pass": 2}.get(r[0], 3))
+    out += _md_table(["status", "section", "check", "value", "tolerance"], rows)
+    for s in sections:
+        out += ["", f"## {s.title} ({s.status.replace('_', ' ')})", ""]
+        if s.status == "not_available":
+            out += [f"> Not available: {s.reason}", ""]
+        elif s.status == "error":
+            out += [f"> This section failed: {s.reason}", ""]
+        for p in s.paragraphs:
+            out += [p, ""]
+        if s.checks:
+            out += _md_table(["status", "check", "value", "tolerance", "detail"],
+                             [[_STATUS_WORD[c.status], c.title, _check_value(c), _check_tol(c), c.detail] for c in s.checks])
+            out.append("")
+        for f in s.figures:
+            if f.files:
+                out += [f"![{f.title}]({f.files['png']})", "",
+                        f"*{f.title}.* {f.caption} Files: [PNG]({f.files['png']}), [SVG]({f.files['svg']})"
+                        + "".join(f", [data/{d}.csv](data/{d}.csv)" for d in f.data), ""]
+        for t in s.tables:
+            out += [f"### {t.title}", ""]
+            if not t.render:
+                out += [f"{len(t.rows)} rows x {len(t.columns)} columns in [data/{t.id}.csv](data/{t.id}.csv) "
+                        "(plotted above).", ""]
+                continue
+            out += _md_table(t.columns, t.rows, t.highlight)
+            out += ["", (f"{t.note} " if t.note else "") + f"Data: [data/{t.id}.csv](data/{t.id}.csv)"
+                    + (" (bold: zero-bank tension)" if t.highlight else ""), ""]
+    timings = summary.get("timings_s", {})
+    if timings:
+        out += ["## Where the time went", ""]
+        out += _md_table(["step", "seconds"], [[k, f"{t:.2f}"] for k, t in timings.items()])
+    return "\n".join(out) + "\n"
