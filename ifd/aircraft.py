@@ -108,6 +108,7 @@ def resolve_aircraft_path(name_or_path: str | os.PathLike) -> Path:
     name = str(name_or_path)
     dirs = [Path(d) for d in os.environ.get("IFD_AIRCRAFT_PATH", "").split(os.pathsep) if d]
     dirs += [Path.cwd() / "aircraft", REPO_AIRCRAFT_DIR]
+    dirs = list(dict.fromkeys(d.resolve() for d in dirs))
     for d in dirs:
         cand = d / name / f"{name}.toml"
         if cand.is_file():

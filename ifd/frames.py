@@ -31,6 +31,16 @@ def skew(x: np.ndarray) -> np.ndarray:
     )
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a x b`` over the last axis; the same as ``np.cross`` for 3-vectors, without its axis shuffling
+    (several times faster on large ``(N, 3)`` batches)."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 def vee(S: np.ndarray) -> np.ndarray:
     """Inverse of :func:`skew` (takes the skew-symmetric part first)."""
     S = np.asarray(S, dtype=float)

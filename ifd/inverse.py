@@ -22,7 +22,7 @@ import numpy as np
 from . import aero, moments
 from .aircraft import Aircraft
 from .dynamics import gravity_W
-from .frames import euler321_from_flu, flu_to_frd, vee
+from .frames import cross, euler321_from_flu, flu_to_frd, vee
 
 #: Reasons a sample can carry (machine-readable). Only those in INFEASIBLE make it infeasible.
 REASONS = {
@@ -83,7 +83,7 @@ def lift_direction_W(F_perp_W, f_perp, e_a_W, tol):
     n_level = ref - _dot(ref, e_a_W)[..., None] * e_a_W
     n = np.where(level[..., None], n_level, F_perp_W)
     n = _unit(n)
-    return n, np.cross(n, e_a_W), level
+    return n, cross(n, e_a_W), level
 
 
 def attitude_from_flow(e_a_W, n_curve_W, alpha):
@@ -91,7 +91,7 @@ def attitude_from_flow(e_a_W, n_curve_W, alpha):
     ca, sa = np.cos(alpha)[..., None], np.sin(alpha)[..., None]
     c = ca * e_a_W + sa * n_curve_W
     n = -sa * e_a_W + ca * n_curve_W
-    s = np.cross(n_curve_W, e_a_W)
+    s = cross(n_curve_W, e_a_W)
     return np.stack([c, s, n], axis=-1)
 
 
@@ -100,7 +100,7 @@ def required_moment_coefficients_B(I_B, omega_B, omega_dot_B, tau_ext_B, tau_pro
     ``(C_l, C_m, C_n) = zeta / (q S (b, c, b))`` (FLU)."""
     I_B = np.asarray(I_B, dtype=float)
     omega_B = np.asarray(omega_B, dtype=float)
-    tau = np.einsum("ij,...j->...i", I_B, omega_dot_B) + np.cross(omega_B, np.einsum("ij,...j->...i", I_B, omega_B))
+    tau = np.einsum("ij,...j->...i", I_B, omega_dot_B) + cross(omega_B, np.einsum("ij,...j->...i", I_B, omega_B))
     if tau_ext_B is not None:
         tau = tau - tau_ext_B
     if tau_prop_B is not None:
@@ -216,16 +216,28 @@ def _rates(e_a, v_a_norm, a_a, F_req, F_req_dot, f_par, F_perp, f_perp, level, n
 
 
 def _omega_from_jet(e_a, e_a_dot, n, n_dot, alpha, alpha_dot):
-    """Eq. 24, ``omega_W = (c x c_dot + s x s_dot + n x n_dot)/2``, with the derivatives of eq. 18."""
+    """Angular velocity of eq. 19's ``R = [c s n]`` from the derivatives of eq. 18.
+
+    Eq. 24, ``omega_W = (c x c_dot + s x s_dot + n x n_dot)/2``, is evaluated in the equivalent
+    closed form (see :func:`omega_eq24` and its test): the trajectory frame ``(e_a, s, n_curve)``
+    turns at ``e_a x e_a_dot - (s . n_curve_dot) e_a`` and the body pitches about ``s`` by ``alpha``
+    (eq. 18 is a rotation by ``-alpha`` about ``s``), so ``omega_W = omega_traj - alpha_dot s``.
+    """
+    s = cross(n, e_a)
+    return cross(e_a, e_a_dot) - _dot(s, n_dot)[..., None] * e_a - alpha_dot[..., None] * s
+
+
+def omega_eq24(e_a, e_a_dot, n, n_dot, alpha, alpha_dot):
+    """Eq. 24 literally, ``(c x c_dot + s x s_dot + n x n_dot)/2`` with the derivatives of eq. 18."""
     ca, sa = np.cos(alpha)[..., None], np.sin(alpha)[..., None]
     ad = alpha_dot[..., None]
     c = ca * e_a + sa * n
     nb = -sa * e_a + ca * n
-    s = np.cross(n, e_a)
+    s = cross(n, e_a)
     c_dot = ca * e_a_dot + sa * n_dot + ad * nb
     nb_dot = -sa * e_a_dot + ca * n_dot - ad * c
-    s_dot = np.cross(n_dot, e_a) + np.cross(n, e_a_dot)
-    return 0.5 * (np.cross(c, c_dot) + np.cross(s, s_dot) + np.cross(nb, nb_dot))
+    s_dot = cross(n_dot, e_a) + cross(n, e_a_dot)
+    return 0.5 * (cross(c, c_dot) + cross(s, s_dot) + cross(nb, nb_dot))
 
 
 def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None, w_dot_W=None,
@@ -312,7 +324,7 @@ def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None
             c_z = _unit(Fr)
             ref = _level_reference(c_z)
             n_z = _unit(ref - _dot(ref, c_z)[..., None] * c_z)
-            R[za] = np.stack([c_z, np.cross(n_z, c_z), n_z], axis=-1)
+            R[za] = np.stack([c_z, cross(n_z, c_z), n_z], axis=-1)
             T = np.where(za, np.linalg.norm(K["F_req"], axis=-1), T)
             alpha = np.where(za, 0.0, alpha)
 

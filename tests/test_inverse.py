@@ -245,3 +245,27 @@ def test_fast_and_full_branch_modes_agree(paper):
     b = invert(paper, **T.kwargs(3), branches="physical")
     np.testing.assert_allclose(a.alpha, b.alpha, atol=1e-12)
     np.testing.assert_allclose(a.T, b.T, rtol=1e-12)
+
+
+def test_closed_form_omega_equals_eq_24_literally(rng):
+    from ifd.inverse import _omega_from_jet, omega_eq24
+
+    e_a = rng.normal(size=(50, 3))
+    e_a /= np.linalg.norm(e_a, axis=1, keepdims=True)
+    n = rng.normal(size=(50, 3))
+    n -= np.einsum("ij,ij->i", n, e_a)[:, None] * e_a
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    # consistent derivatives: e_a_dot orthogonal to e_a, n_dot keeps n unit and orthogonal to e_a
+    e_a_dot = np.cross(rng.normal(size=(50, 3)), e_a)
+    n_dot = np.cross(rng.normal(size=(50, 3)), n)
+    n_dot -= (np.einsum("ij,ij->i", n_dot, e_a) + np.einsum("ij,ij->i", n, e_a_dot))[:, None] * e_a
+    alpha, alpha_dot = rng.uniform(-1, 1, 50), rng.uniform(-1, 1, 50)
+    np.testing.assert_allclose(_omega_from_jet(e_a, e_a_dot, n, n_dot, alpha, alpha_dot),
+                               omega_eq24(e_a, e_a_dot, n, n_dot, alpha, alpha_dot), atol=1e-12)
+
+
+def test_fast_cross_equals_numpy(rng):
+    from ifd.frames import cross
+
+    a, b = rng.normal(size=(2, 7, 4, 3))
+    np.testing.assert_allclose(cross(a, b), np.cross(a, b), atol=1e-15)

@@ -1,0 +1,39 @@
+"""IFD core throughput: invert() on 1e6 samples of a climbing helix (issue 2 target >= 1e6 samples/s)."""
+import time
+
+import numpy as np
+
+from ifd import trajectories as tr
+from ifd.aircraft import load_aircraft
+from ifd.inverse import invert
+
+N = 1_000_000
+
+
+def _rate(fn, n, repeat=3):
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return n / best
+
+
+def bench():
+    ac = load_aircraft("paper-2kg")
+    t = np.linspace(0.0, 1000.0, N)
+    T = tr.helix(t, radius=50, speed=15, climb=1.0)
+    rows = []
+    for branches in ("physical", "all"):
+        kw = T.kwargs(3)
+        rate = _rate(lambda: invert(ac, **kw, branches=branches), N, repeat=2 if branches == "all" else 3)
+        rows.append(dict(name=f"IFD invert, analytic omega, branches={branches} (1e6 helix samples)",
+                         value=rate, unit="samples/s", target=1e6 if branches == "physical" else None))
+    rate = _rate(lambda: invert(ac, **T.kwargs(2), branches="physical"), N, repeat=2)
+    rows.append(dict(name="IFD invert, numerical omega, branches=physical", value=rate, unit="samples/s"))
+    return rows
+
+
+if __name__ == "__main__":
+    for r in bench():
+        print(r)
