@@ -32,7 +32,7 @@ class Row:
     quantity: str
     convention: str
     check: str
-    status: str = "pass"  # pass | fail | not_run (numpy side)
+    status: str = "pass"  # pass | fail | not_run | "-" (no numpy side)
     value: float | None = None  # the measured error (or margin)
     tolerance: float | None = None
     detail: str = ""
@@ -265,39 +265,37 @@ def _rows_bank(rng) -> list[Row]:
     return rows
 
 
-#: Which JSBSim sign experiments belong to which row (matched on the lower-cased experiment name).
-_JSBSIM_KEYS = {"C_l": ("c_l", "cl", "roll"), "C_m": ("c_m", "cm", "pitch"), "C_n": ("c_n", "cn", "yaw"),
-                "inertia": ("inertia", "ixz", "product"), "alpha_beta": ("alpha", "beta")}
+#: Which JSBSim sign experiments belong to which row: (row id, regex on the lower-cased name), first match wins.
+_JSBSIM_ROWS = (("inertia", r"\binertia\b"), ("C_l", r"\bc_l\b"), ("C_m", r"\bc_m\b"), ("C_n", r"\bc_n\b"),
+                ("alpha_beta", r"^(alpha|beta) read"))
 
 
 def _attach_jsbsim(rows: list[Row], sign_checks: list[dict]) -> None:
+    import re
+
     by_id = {r.id: r for r in rows}
-    for sc in sign_checks:
-        name = str(sc.get("name", "")).lower()
-        target = None
-        for rid, keys in _JSBSIM_KEYS.items():
-            if any(k in name.replace("-", "_").split() or name.startswith(k) or f" {k}" in name or f"_{k}" in name
-                   for k in keys):
-                target = by_id.get(rid)
-                break
+    for k, sc in enumerate(sign_checks):
+        name = str(sc.get("name", ""))
+        rid = next((rid for rid, pat in _JSBSIM_ROWS if re.search(pat, name.lower())), None)
+        target = by_id.get(rid) if rid else None
         if target is None:
-            target = Row(f"jsbsim_{len(rows)}", "JSBSim experiment", str(sc.get("name")), "inside JSBSim", "-")
-            target.status = "pass"
-            target.detail = "JSBSim only"
+            target = Row(f"jsbsim_{k}", "JSBSim experiment", name, "inside JSBSim (no pure-numpy counterpart)", "-",
+                         detail=f"expected {sc.get('expected')}, observed {sc.get('observed')}")
             rows.append(target)
-            by_id[target.id] = target
-        target.jsbsim.append({k: sc.get(k) for k in ("name", "expected", "observed", "ok")})
+        target.jsbsim.append({key: sc.get(key) for key in ("name", "expected", "observed", "ok")})
 
 
-def jsbsim_sign_checks() -> list[dict]:
+def jsbsim_sign_checks(aircraft: str = "paper-2kg") -> list[dict]:
     """The bridge's sign experiments (``ifd.jsbsim.checks.sign_checks``); ``LookupError`` when unavailable."""
     mod = _optional("ifd.jsbsim.checks")
-    if mod is None or not hasattr(mod, "sign_checks"):
+    br = _optional("ifd.jsbsim.bridge")
+    if mod is None or br is None or not hasattr(mod, "sign_checks") or not hasattr(br, "Bridge"):
         raise LookupError("the JSBSim bridge (ifd.jsbsim.checks.sign_checks) is not in this checkout yet")
     from .aircraft import load_aircraft
 
-    out = mod.sign_checks(load_aircraft("paper-2kg"))
-    return list(out)
+    ac = load_aircraft(aircraft)
+    with br.Bridge(ac) as bridge:
+        return list(mod.sign_checks(bridge, ac))
 
 
 def check_all(jsbsim_sign_checks: list[dict] | None = None, seed: int = 20240610) -> list[Row]:

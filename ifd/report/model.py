@@ -85,7 +85,7 @@ class Section:
 
     def to_dict(self) -> dict:
         return {"title": self.title, "status": self.status, "reason": self.reason,
-                "checks": {c.id: c.to_dict() for c in self.checks}, "results": self.results,
+                "checks": [c.id for c in self.checks], "results": self.results,
                 "tables": [t.id for t in self.tables], "figures": [f.id for f in self.figures]}
 
 

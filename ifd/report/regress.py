@@ -153,6 +153,27 @@ def _is_num(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool)
 
 
+def _missing_root(path: str, new: dict) -> str:
+    """The shortest prefix of ``path`` that the new summary lacks."""
+    import re
+
+    parts = re.findall(r"[^.\[\]]+|\[\d+\]", path)
+    node, acc = new, ""
+    for p in parts:
+        if p.startswith("["):
+            i = int(p[1:-1])
+            acc += p
+            if not isinstance(node, list) or i >= len(node):
+                return acc
+            node = node[i]
+        else:
+            acc = f"{acc}.{p}" if acc else p
+            if not isinstance(node, dict) or p not in node:
+                return acc
+            node = node[p]
+    return acc
+
+
 def compare(baseline: dict, new: dict, tol: Tolerances) -> Comparison:
     if baseline.get("schema_version") != new.get("schema_version"):
         raise RegressError(f"schema_version differs: baseline {baseline.get('schema_version')!r}, "
@@ -160,11 +181,15 @@ def compare(baseline: dict, new: dict, tol: Tolerances) -> Comparison:
     fb, fn = flatten(baseline), flatten(new)
     diffs: list[Difference] = []
     n = 0
+    missing_roots: list[str] = []
     for path, old in fb.items():
         if tol.ignored(path):
             continue
         if path not in fn:
-            diffs.append(Difference(path, "missing", old, None))
+            root = _missing_root(path, new)
+            if root not in missing_roots:  # one line per missing subtree, not one per leaf
+                missing_roots.append(root)
+                diffs.append(Difference(root, "missing", old if root == path else "(subtree)", None))
             continue
         cur = fn[path]
         if old is None or cur is None:  # NaN/inf are stored as null

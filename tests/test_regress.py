@@ -1,0 +1,152 @@
+"""ifd regress: leaf-by-leaf comparison of summary.json files, per-key tolerances, exit codes."""
+from __future__ import annotations
+
+import copy
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from ifd.report import regress as rg
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def summary():
+    """A real summary (the committed baseline when present, else a freshly built fast one)."""
+    base = REPO / "reports" / "baseline" / "summary.json"
+    if base.is_file():
+        return json.loads(base.read_text())
+    from ifd.report.build import write_report
+    from ifd.report.case import parse_case
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        write_report(parse_case("[checks]\njsbsim = false\npaper = false\n"), Path(d) / "r")
+        return json.loads((Path(d) / "r" / "summary.json").read_text())
+
+
+def _numeric_paths(s):
+    return [p for p, v in rg.flatten(s).items()
+            if isinstance(v, float) and v != 0 and not rg.Tolerances().ignored(p)]
+
+
+def _set(obj, path, value):
+    import re
+
+    parts = re.findall(r"[^.\[\]]+|\[\d+\]", path)
+    for p in parts[:-1]:
+        obj = obj[int(p[1:-1])] if p.startswith("[") else obj[p]
+    last = parts[-1]
+    if last.startswith("["):
+        obj[int(last[1:-1])] = value
+    else:
+        obj[last] = value
+
+
+def _del(obj, path):
+    parts = path.split(".")
+    for p in parts[:-1]:
+        obj = obj[p]
+    del obj[parts[-1]]
+
+
+def test_identical_summaries_pass(summary):
+    cmp = rg.compare(summary, copy.deepcopy(summary), rg.Tolerances())
+    assert cmp.ok and cmp.compared > 50 and not cmp.differences
+
+
+def test_perturbed_value_beyond_tolerance_fails_and_is_named(summary):
+    path = _numeric_paths(summary)[len(_numeric_paths(summary)) // 2]
+    new = copy.deepcopy(summary)
+    old = rg.flatten(summary)[path]
+    _set(new, path, old * (1 + 1e-6))
+    cmp = rg.compare(summary, new, rg.Tolerances(rtol=1e-9, atol=0.0))
+    assert not cmp.ok
+    (d,) = cmp.failures
+    assert d.path == path and d.kind == "moved"
+    assert d.rel_diff == pytest.approx(1e-6, rel=1e-6)
+    assert path in rg.format_table(cmp)
+    # the same perturbation inside a looser tolerance passes
+    assert rg.compare(summary, new, rg.Tolerances(rtol=1e-5)).ok
+
+
+def test_per_key_tolerance(summary, tmp_path):
+    path = _numeric_paths(summary)[0]
+    new = copy.deepcopy(summary)
+    _set(new, path, rg.flatten(summary)[path] * (1 + 1e-4))
+    tf = tmp_path / "tol.toml"
+    tf.write_text(f'rtol = 1e-12\natol = 0.0\n[keys]\n"{path}" = {{ rtol = 1e-3 }}\n')
+    assert rg.compare(summary, new, rg.load_tolerances(tf)).ok
+    tf.write_text(f'rtol = 1e-12\natol = 0.0\n[keys]\n"{path}" = {{ rtol = 1e-6 }}\n')
+    assert not rg.compare(summary, new, rg.load_tolerances(tf)).ok
+
+
+def test_missing_key_is_reported(summary):
+    new = copy.deepcopy(summary)
+    _del(new, "verdict.passed")
+    cmp = rg.compare(summary, new, rg.Tolerances())
+    assert [(d.path, d.kind) for d in cmp.failures] == [("verdict.passed", "missing")]
+    assert "missing" in rg.format_table(cmp) and "verdict.passed" in rg.format_table(cmp)
+
+
+def test_missing_subtree_is_one_line(summary):
+    new = copy.deepcopy(summary)
+    del new["sections"]["ifd"]
+    cmp = rg.compare(summary, new, rg.Tolerances())
+    assert [(d.path, d.kind) for d in cmp.failures] == [("sections.ifd", "missing")]
+
+
+def test_added_key_is_noted_but_passes(summary):
+    new = copy.deepcopy(summary)
+    new["sections"]["ifd"]["results"]["new_number"] = 1.0
+    cmp = rg.compare(summary, new, rg.Tolerances())
+    assert cmp.ok and [d.kind for d in cmp.differences] == ["added"]
+
+
+def test_boolean_and_status_changes_fail(summary):
+    new = copy.deepcopy(summary)
+    new["verdict"]["overall"] = "FAIL" if summary["verdict"]["overall"] != "FAIL" else "PASS"
+    assert not rg.compare(summary, new, rg.Tolerances()).ok
+
+
+def test_ignored_leaves_do_not_count(summary):
+    new = copy.deepcopy(summary)
+    new["generated_utc"] = "1999-01-01T00:00:00Z"
+    new["timings_s"] = {"total": 1e9}
+    assert rg.compare(summary, new, rg.Tolerances()).ok
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "ifd", "regress", *args], capture_output=True, text=True, cwd=REPO)
+
+
+def test_cli_exit_codes(summary, tmp_path):
+    a = tmp_path / "a.json"
+    a.write_text(json.dumps(summary))
+    r = _cli("--baseline", str(a), "--summary", str(a))
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "all within tolerance" in r.stdout
+    new = copy.deepcopy(summary)
+    path = _numeric_paths(summary)[0]
+    _set(new, path, rg.flatten(summary)[path] * 1.01)
+    b = tmp_path / "b.json"
+    b.write_text(json.dumps(new))
+    r = _cli("--baseline", str(a), "--summary", str(b))
+    assert r.returncode == 1 and path in r.stdout
+    r = _cli("--baseline", str(a), "--summary", str(b), "--rtol", "0.1")
+    assert r.returncode == 0
+    # unusable input: exit 2, one line
+    (tmp_path / "bad.json").write_text("{not json")
+    for args in (("--baseline", str(tmp_path / "nope.json"), "--summary", str(a)),
+                 ("--baseline", str(a), "--summary", str(tmp_path / "bad.json")),
+                 ("--baseline", str(a), "--summary", str(a), "--tolerances", str(tmp_path / "none.toml"))):
+        r = _cli(*args)
+        assert r.returncode == 2, args
+        assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
+    (tmp_path / "other.json").write_text(json.dumps({"x": 1}))
+    r = _cli("--baseline", str(a), "--summary", str(tmp_path / "other.json"))
+    assert r.returncode == 2 and "schema_version" in r.stderr
