@@ -92,6 +92,25 @@ def _sum_function(name: str, terms: list[str], desc: str) -> str:
             f"{body}\n      </sum>\n    </function>\n")
 
 
+def lateral_mixing_matrix(ac: Aircraft) -> np.ndarray:
+    """(da, dr) [rad] per unit (aileron, rudder) command when ``ifd/lateral-mixing`` = 1.
+
+    FGTrim's turn mode pairs pdot with the aileron and rdot with the rudder and solves the axes one
+    after the other; when the cross derivatives dominate (paper-2kg: |Cl_dr| > |Cl_da| and
+    |Cn_da| > |Cn_dr|) that iteration does not converge. With mixing, a unit aileron command gives
+    ``dC_l = Cl_da da_max`` and no C_n, a unit rudder command ``dC_n = Cn_dr dr_max`` and no C_l:
+    ``M = B_lat^-1 diag(Cl_da da_max, Cn_dr dr_max)``, ``B_lat = [[Cl_da, Cl_dr], [Cn_da, Cn_dr]]``.
+    Identity scaling (the plain deflection scale) when ``B_lat`` is singular or diagonal.
+    """
+    d = ac.derivatives
+    da_max, _, dr_max = (float(x) for x in ac.deflection_max_rad)
+    B = np.array([[d.Cl_da, d.Cl_dr], [d.Cn_da, d.Cn_dr]])
+    target = np.diag([d.Cl_da * da_max, d.Cn_dr * dr_max])
+    if abs(np.linalg.det(B)) < 1e-12 or d.Cl_da == 0.0 or d.Cn_dr == 0.0:
+        return np.diag([da_max, dr_max])
+    return np.linalg.solve(B, target)
+
+
 def aerodynamics_xml(ac: Aircraft) -> str:
     pol = ac.polar
     if not isinstance(pol, LinearParabolicPolar):
@@ -115,9 +134,22 @@ def aerodynamics_xml(ac: Aircraft) -> str:
                 f"</description>\n      <product>{_val(scale)}<sum>{_prop(cmd)}{_prop(trim)}</sum></product>\n"
                 "    </function>\n")
 
-    out.append(defl("ifd/da-rad", da_max, "fcs/aileron-cmd-norm", "fcs/roll-trim-cmd-norm", "aileron"))
+    M = lateral_mixing_matrix(ac)
+    out.append('    <!-- ifd/lateral-mixing = 1 (only for FGTrim, see lateral_mixing_matrix): aileron-cmd-norm '
+               'commands pure roll, rudder-cmd-norm pure yaw. -->\n')
+    out.append('    <property value="0.0">ifd/lateral-mixing</property>\n')
+    mix = _prop("ifd/lateral-mixing")
+    ail, rud = _prop("fcs/aileron-cmd-norm"), _prop("fcs/rudder-cmd-norm")
+
+    def lat_defl(name, scale, cmd, trim, row, what):
+        plain = _prod(f"<difference>{_val(1.0)}{mix}</difference>", _val(scale), f"<sum>{_prop(cmd)}{_prop(trim)}</sum>")
+        mixed = _prod(mix, f"<sum>{_prod(_val(M[row, 0]), ail)}{_prod(_val(M[row, 1]), rud)}</sum>")
+        return (f'    <function name="{name}">\n      <description>{what} [rad] = {_f(scale)} rad per unit command'
+                f"</description>\n      <sum>{plain}{mixed}</sum>\n    </function>\n")
+
+    out.append(lat_defl("ifd/da-rad", da_max, "fcs/aileron-cmd-norm", "fcs/roll-trim-cmd-norm", 0, "aileron"))
     out.append(defl("ifd/de-rad", de_max, "fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm", "elevator"))
-    out.append(defl("ifd/dr-rad", dr_max, "fcs/rudder-cmd-norm", "fcs/yaw-trim-cmd-norm", "rudder"))
+    out.append(lat_defl("ifd/dr-rad", dr_max, "fcs/rudder-cmd-norm", "fcs/yaw-trim-cmd-norm", 1, "rudder"))
     out.append(_sum_function("ifd/CL", [_val(pol.CL0), _prod(_val(pol.CL_alpha), alpha), _prod(_val(d.CL_de), de)],
                              "lift coefficient CL0 + CL_alpha alpha + CL_de de"))
     out.append(_sum_function("ifd/CD", [_val(pol.CD0), _prod(_val(pol.k_alpha), alpha, alpha), _prod(_val(d.CD_de), de)],

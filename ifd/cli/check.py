@@ -1,0 +1,104 @@
+"""``ifd check``: the JSBSim cross-check of a tethered circle (issue 4, checks 1-4)."""
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+from . import CliError
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("check", help="prove the IFD solution against JSBSim (residuals, flight, turn trim, signs)")
+    p.add_argument("--aircraft", default="paper-2kg", help="aircraft name or TOML path (default: paper-2kg)")
+    p.add_argument("--tether-length", type=float, default=20.0, metavar="M", help="tether length L [m] (default 20)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--colatitude-deg", type=float, metavar="D", help="colatitude of the circle (default 60)")
+    g.add_argument("--radius", type=float, metavar="M", help="circle radius [m]")
+    g.add_argument("--height", type=float, metavar="M", help="circle height above the anchor [m]")
+    p.add_argument("--speed", type=float, default=11.7, metavar="MS", help="speed v0 [m/s] (default 11.7)")
+    p.add_argument("--tension", type=float, metavar="N", help="tether tension [N] (default: the zero-bank tension)")
+    p.add_argument("--clockwise", action="store_true", help="fly clockwise seen from above")
+    p.add_argument("--points", type=int, default=36, help="phases for the trim residuals (default 36)")
+    p.add_argument("--revolutions", type=float, default=3.0, help="revolutions flown at each time step (default 3; 0 skips)")
+    p.add_argument("--planet-radius", type=float, default=1e9, metavar="M",
+                   help="radius of the non-rotating planet for the static checks [m] (default 1e9, >= 1e8)")
+    p.add_argument("--flight-planet-radius", type=float, default=1e8, metavar="M",
+                   help="planet radius for the flight runs [m] (default 1e8: finer position quantisation)")
+    p.add_argument("--anchor-height", type=float, default=0.0, metavar="M", help="anchor height above sea level [m]")
+    p.add_argument("--earth", action="store_true", help="JSBSim's default rotating WGS84 Earth instead of the sphere")
+    p.add_argument("--no-series", action="store_true", help="leave the flight time series out of the JSON")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_run)
+
+
+def _run(args) -> int:
+    from ..aircraft import load_aircraft
+    from ..jsbsim.checks import Circle, run_checks
+    from ..jsbsim.planet import SpherePlanet
+
+    if args.points < 1:
+        raise CliError("--points must be >= 1")
+    if args.revolutions < 0:
+        raise CliError("--revolutions must be >= 0")
+    ac = load_aircraft(args.aircraft)
+    colat = None if args.colatitude_deg is None else math.radians(args.colatitude_deg)
+    if colat is None and args.radius is None and args.height is None:
+        colat = math.radians(60.0)
+    circle = Circle(L=args.tether_length, v0=args.speed, F_ext=args.tension, colatitude=colat, radius=args.radius,
+                    height=args.height, clockwise=args.clockwise)
+    out = run_checks(ac, circle, points=args.points, revolutions=args.revolutions, earth=args.earth,
+                     planet=None if args.earth else SpherePlanet(args.planet_radius),
+                     flight_planet=None if args.earth else SpherePlanet(args.flight_planet_radius),
+                     anchor_height_m=args.anchor_height, series=not args.no_series)
+    if args.json:
+        json.dump(out, sys.stdout, default=_jsonable, allow_nan=True)
+        sys.stdout.write("\n")
+    else:
+        _print_summary(out)
+    ok = out["all_signs_ok"]
+    return 0 if ok else 1
+
+
+def _jsonable(x):
+    import numpy as np
+
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if isinstance(x, (np.floating, np.integer, np.bool_)):
+        return x.item()
+    raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+
+
+def _print_summary(out: dict) -> None:
+    tr = out["trim"]
+    c = tr["circle"]
+    print(f"JSBSim {out['jsbsim_version']}  aircraft {out['aircraft']}  planet {out['planet']}")
+    print(f"circle: L = {c['tether_length_m']:g} m, r = {c['radius_m']:.4g} m, h = {c['height_m']:.4g} m, "
+          f"v0 = {c['speed_mps']:g} m/s, tension {c['tension_N']:.6g} N, bank {c['bank_deg']:.4g} deg, "
+          f"alpha {c['alpha_deg']:.4g} deg, T {c['thrust_N']:.4g} N, feasible {c['feasible']} {c['reasons']}")
+    print(f"1. trim residuals at {len(out['residuals'])} phases (rho {tr['rho_kgm3']:.7g}, g {tr['g_mps2']:.8g} from JSBSim):")
+    for name in ("closed_form", "exact"):
+        s = tr[name]
+        print(f"   {name:12s} force {s['max_force_residual_N']:.3g} N ({s['max_force_residual_rel']:.3g} m g), "
+              f"moment {s['max_moment_residual_Nm']:.3g} N m ({s['max_moment_residual_rel']:.3g} q S b)")
+    print(f"   gravity tilt at the aircraft {tr['gravity_tilt_rad']:.3g} rad (r/R_planet); {tr['limit']}")
+    if out["flight"]:
+        print(f"2. flight along the parallel (period {out['flight_period_s']:.4g} s):")
+        for r in out["flight"]:
+            print(f"   dt = 1/{1 / r['dt_s']:.0f} s, {r['revolutions']:g} rev: radius {r['max_radius_error_m']:.3g} m, "
+                  f"height {r['max_height_error_m']:.3g} m, speed {r['max_speed_error_ms']:.3g} m/s, "
+                  f"bank {r['max_bank_error_deg']:.3g} deg, alpha {r['max_alpha_error_deg']:.3g} deg")
+        v = out["flight_verdict"]
+        print(f"   verdict: {v['kind']}: {v['reason']}")
+    print("3. eta = 0: JSBSim turn trim (mode 5) vs IFD coordinated turn")
+    print("   V[m/s] phi_js  beta_js  alpha_js  alpha_ifd  T_js[N]  T_ifd[N]  mu_ifd  phi_ifd  mu_cl  (deg)")
+    for r in out["turn_trim"]:
+        print(f"   {r['speed_ms']:6.3g} {r['phi_deg_jsbsim']:7.3f} {r['beta_deg_jsbsim']:8.4f} {r['alpha_deg_jsbsim']:9.4f} "
+              f"{r['alpha_deg_ifd']:9.4f} {r['thrust_N_jsbsim']:8.4f} {r['thrust_N_ifd']:8.4f} {r['mu_deg_ifd']:7.3f} "
+              f"{r['phi_deg_ifd']:8.3f} {r['mu_classical_deg']:6.3f}")
+    t = out["turn_trim_tolerance"]
+    print(f"   FGTrim tolerance {t['accel_ft_s2']} ft/s^2, {t['angacc_rad_s2']} rad/s^2 ({t['source']})")
+    print("4. sign experiments:")
+    for s in out["sign_checks"]:
+        print(f"   [{'ok' if s['ok'] else 'FAIL'}] {s['name']}: expected {s['expected']}, observed {s['observed']}")
