@@ -8,6 +8,8 @@ Contents (all vectorised: arguments broadcast against each other, leading batch 
 
 * :func:`circle_geometry` -- the parallel of colatitude ``theta`` on the sphere of radius ``L``
   (``r = L sin theta``, ``z0 = L cos theta``, Sec. IV), from any one of ``theta``, ``r``, ``z0``.
+* :func:`circle_kinematics` -- position, velocity, acceleration (eqs. 30-32) and the tether force
+  ``f_ext = -F_ext e_r`` at any phase, for either direction of travel.
 * :func:`required_force_components` -- ``A_h``, ``A_z`` of eq. (33) and the inward ``A_h_in``.
 * :func:`bank_from_demand` (eq. 40), :func:`bank_angle` (eq. 41, in ``eta``, ``kappa``, ``theta``),
   :func:`eta_kappa` (the dimensionless groups of eq. 41).
@@ -135,6 +137,38 @@ def circle_geometry(L, colatitude=None, radius=None, height=None, rtol: float = 
     r, z0, L = np.broadcast_arrays(r, z0, L)
     theta = given["colatitude"] * np.ones_like(L) if "colatitude" in given else np.arctan2(r, z0)
     return CircleGeometry(L=L, theta=theta, r=r, z0=z0)
+
+
+E3_W = np.array([0.0, 0.0, 1.0])
+
+
+def _vec(x, y, z):
+    x, y, z = np.broadcast_arrays(x, y, z)
+    return np.stack([x, y, z], axis=-1)
+
+
+def circle_kinematics(geometry: CircleGeometry, v0, F_ext, psi, direction):
+    """Eqs. (30)-(32) and the tether force at phase ``psi`` (``direction`` +1 counter-clockwise, -1 clockwise).
+
+    Returns ``dict(u_rxy_W, e_t_W, e_a_W, e_r_W, p_W, v_W, a_W, f_ext_W)``. ``u_rxy = (cos psi, sin psi, 0)``,
+    ``e_t = (-sin psi, cos psi, 0)``, ``p = r u_rxy + z0 e3``, ``v = direction v0 e_t``,
+    ``a = -(v0^2/r) u_rxy``, ``e_r = (r/L) u_rxy + (z0/L) e3``, ``f_ext = -F_ext e_r``.
+    """
+    L, r, z0 = geometry.L, geometry.r, geometry.z0
+    v0, F_ext, psi, direction = (np.asarray(x, dtype=float) for x in (v0, F_ext, psi, direction))
+    c, s = np.cos(psi), np.sin(psi)
+    zero = np.zeros(np.broadcast_shapes(c.shape, np.shape(r)))
+    u = _vec(c + zero, s + zero, zero)
+    e_t = _vec(-s + zero, c + zero, zero)
+    e_a = direction[..., None] * e_t
+    e_r = (r / L)[..., None] * u + (z0 / L)[..., None] * E3_W
+    return dict(
+        u_rxy_W=u, e_t_W=e_t, e_a_W=e_a, e_r_W=e_r,
+        p_W=r[..., None] * u + z0[..., None] * E3_W,
+        v_W=(direction * v0)[..., None] * e_t,
+        a_W=-(v0 * v0 / r)[..., None] * u,
+        f_ext_W=-F_ext[..., None] * e_r,
+    )
 
 
 # --- eq. (33), (40), (41) ------------------------------------------------------------------------

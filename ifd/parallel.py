@@ -33,7 +33,8 @@ import numpy as np
 
 from . import bank
 from .aircraft import Aircraft, load_aircraft
-from .bank import CircleGeometry, GeometryError, ParallelInputError, circle_geometry  # noqa: F401 (API)
+from .bank import (CircleGeometry, GeometryError, ParallelInputError, circle_geometry,  # noqa: F401 (API)
+                   circle_kinematics)
 from .frames import euler321_from_flu, flu_to_frd
 from .polar import LinearParabolicPolar
 
@@ -52,35 +53,6 @@ REASONS = {
 }
 
 _E3 = np.array([0.0, 0.0, 1.0])
-
-
-def _vec(x, y, z):
-    x, y, z = np.broadcast_arrays(x, y, z)
-    return np.stack([x, y, z], axis=-1)
-
-
-def circle_kinematics(geometry: CircleGeometry, v0, F_ext, psi, direction):
-    """Eqs. (30)-(32) and the tether force at phase ``psi`` (``direction`` +1 counter-clockwise, -1 clockwise).
-
-    Returns ``dict(u_rxy_W, e_t_W, e_a_W, e_r_W, p_W, v_W, a_W, f_ext_W)``. ``u_rxy = (cos psi, sin psi, 0)``,
-    ``e_t = (-sin psi, cos psi, 0)``, ``p = r u_rxy + z0 e3``, ``v = direction v0 e_t``,
-    ``a = -(v0^2/r) u_rxy``, ``e_r = (r/L) u_rxy + (z0/L) e3``, ``f_ext = -F_ext e_r``.
-    """
-    L, r, z0 = geometry.L, geometry.r, geometry.z0
-    v0, F_ext, psi, direction = (np.asarray(x, dtype=float) for x in (v0, F_ext, psi, direction))
-    c, s = np.cos(psi), np.sin(psi)
-    zero = np.zeros(np.broadcast_shapes(c.shape, np.shape(r)))
-    u = _vec(c + zero, s + zero, zero)
-    e_t = _vec(-s + zero, c + zero, zero)
-    e_a = direction[..., None] * e_t
-    e_r = (r / L)[..., None] * u + (z0 / L)[..., None] * _E3
-    return dict(
-        u_rxy_W=u, e_t_W=e_t, e_a_W=e_a, e_r_W=e_r,
-        p_W=r[..., None] * u + z0[..., None] * _E3,
-        v_W=(direction * v0)[..., None] * e_t,
-        a_W=-(v0 * v0 / r)[..., None] * u,
-        f_ext_W=-F_ext[..., None] * e_r,
-    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -239,7 +211,7 @@ class ParallelSolution:
         reasons = self._flat_reasons()[int(np.ravel_multi_index(index, self.shape)) if self.shape else 0]
         ac = self.aircraft
         u = np.broadcast_to(self.u, self.shape + (3,))[index]
-        return {
+        return _finite_or_none({
             "aircraft": ac.name,
             "tether_length_m": f(geo.L), "colatitude_deg": math.degrees(f(geo.theta)),
             "radius_m": f(geo.r), "height_m": f(geo.z0), "speed_mps": f(self.v0), "tension_N": f(self.F_ext),
@@ -271,7 +243,7 @@ class ParallelSolution:
             "feasible": bool(np.broadcast_to(self.feasible, self.shape)[index]),
             "reasons": list(reasons),
             "reason_text": [REASONS[c] for c in reasons],
-        }
+        })
 
     def table(self):
         """One row per circle of a batch (pandas DataFrame) with the scalar outputs."""
@@ -297,6 +269,17 @@ class ParallelSolution:
         }
         cols["reasons"] = [";".join(x) for x in self._flat_reasons()]
         return pd.DataFrame(cols)
+
+
+def _finite_or_none(x):
+    """Non-finite floats become None (strict JSON has no NaN/inf)."""
+    if isinstance(x, dict):
+        return {k: _finite_or_none(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_finite_or_none(v) for v in x]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
 
 
 def _lift_direction(aircraft: Aircraft, kin: dict, g):
