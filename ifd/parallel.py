@@ -36,20 +36,16 @@ from .aircraft import Aircraft, load_aircraft
 from .bank import (CircleGeometry, GeometryError, ParallelInputError, circle_geometry,  # noqa: F401 (API)
                    circle_kinematics)
 from .frames import euler321_from_flu, flu_to_frd
+from .inverse import INFEASIBLE as IFD_INFEASIBLE
+from .inverse import REASONS as IFD_REASONS
 from .polar import LinearParabolicPolar
 
-#: Reason codes a solution can carry (machine-readable); all of them make it infeasible.
+#: Reason codes a solution can carry (machine-readable); all of them make it infeasible. The
+#: aerodynamic ones are the general IFD's (:data:`ifd.inverse.REASONS`); two belong to the tether.
 REASONS = {
     "tether_pushes_over": "A_z <= 0: the tether's vertical pull exceeds the weight, the required force points down",
     "slack_tether": "F_ext < 0: a tether cannot push (pass allow_push=True for a pushing external force)",
-    "no_attitude": "no angle of attack balances the required force (eq. 37 has no root)",
-    "negative_thrust": "the balance needs negative thrust (no positive-thrust branch of eq. 37)",
-    "alpha_beyond_validity": "the angle of attack is outside the polar's validity range (stall)",
-    "thrust_above_max": "the required thrust exceeds T_max",
-    "aileron_saturated": "the aileron deflection exceeds its limit",
-    "elevator_saturated": "the elevator deflection exceeds its limit",
-    "rudder_saturated": "the rudder deflection exceeds its limit",
-    "controls_not_converged": "the Steps 5-9 iteration on control-dependent lift/drag did not converge",
+    **{k: v for k, v in IFD_REASONS.items() if k in IFD_INFEASIBLE and k != "zero_airspeed"},
 }
 
 _E3 = np.array([0.0, 0.0, 1.0])

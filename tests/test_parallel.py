@@ -191,8 +191,6 @@ def test_general_inverse_agrees_with_closed_form(ac):
         assert res.feasible.all() == bool(sol.feasible)
 
 
-@pytest.mark.xfail(reason="inverse.invert's snap jet holds f_ext_dot fixed over t +- h, so a rotating tether "
-                   "force (f_ext_ddot != 0) gives omega_dot ~ 0.8 rad/s^2 instead of 0; reported to the lead")
 def test_general_inverse_snap_jet_with_rotating_tether(ac):
     from ifd.inverse import invert
 
@@ -203,8 +201,9 @@ def test_general_inverse_snap_jet_with_rotating_tether(ac):
     r_, L, F = float(sol.geometry.r), float(sol.geometry.L), float(sol.F_ext)
     u_rxy = st_["p_W"] * np.array([1, 1, 0]) / r_
     f_dot = -F * (r_ / L) * w * np.cross(np.array([0, 0, 1.0]), u_rxy)
+    f_ddot = F * (r_ / L) * w * w * u_rxy  # the tether force rotates with the aircraft: its second derivative
     res = invert(ac, t, st_["p_W"], st_["v_W"], st_["a_W"], j_W=-w * w * st_["v_W"], s_W=-w * w * st_["a_W"],
-                 f_ext_W=st_["f_ext_W"], f_ext_dot_W=f_dot, rho=RHO, g=G)
+                 f_ext_W=st_["f_ext_W"], f_ext_dot_W=f_dot, f_ext_ddot_W=f_ddot, rho=RHO, g=G)
     np.testing.assert_allclose(res.omega_dot_B, 0.0, atol=1e-6)  # central difference with h = 1e-5 s
 
 

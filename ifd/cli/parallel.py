@@ -8,13 +8,12 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from ..atomic import atomic_write_text
 from . import CliError
 
 #: Sweepable parameters: CLI name -> (solve_parallel argument, factor to SI, unit shown).
@@ -88,24 +87,6 @@ def _kwargs(args):
     return kw
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    path = Path(path)
-    d = path.parent if str(path.parent) else Path(".")
-    if not d.is_dir():
-        raise CliError(f"--csv: folder {d} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=d)
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-
-
 def summary(d: dict) -> str:
     """The readable text for one circle (from :meth:`ParallelSolution.to_dict`)."""
     e = d["euler_frd_deg"]
@@ -170,7 +151,7 @@ def run(args) -> int:
         return 0
     table = sol.table()
     if args.csv:
-        _atomic_write(Path(args.csv), table.to_csv(index=False))
+        atomic_write_text(Path(args.csv), table.to_csv(index=False))
     if args.json:
         print(json.dumps([sol.to_dict(i) for i in range(len(table))], indent=2))
     else:
