@@ -56,8 +56,11 @@ def _run(args) -> int:
         sys.stdout.write("\n")
     else:
         _print_summary(out)
-    ok = out["all_signs_ok"]
-    return 0 if ok else 1
+    for msg in out["turn_trim_failures"]:
+        print(f"ifd check: error: {msg}", file=sys.stderr)
+    if out["turn_trim_failures"]:
+        return 2
+    return 0 if out["all_signs_ok"] else 1
 
 
 def _jsonable(x):
@@ -94,6 +97,9 @@ def _print_summary(out: dict) -> None:
     print("3. eta = 0: JSBSim turn trim (mode 5) vs IFD coordinated turn")
     print("   V[m/s] phi_js  beta_js  alpha_js  alpha_ifd  T_js[N]  T_ifd[N]  mu_ifd  phi_ifd  mu_cl  (deg)")
     for r in out["turn_trim"]:
+        if not r["trim_ok"]:
+            print(f"   {r['speed_ms']:6.3g} {r['phi_cmd_deg']:7.3f}  trim failed: {r['trim_failure']}")
+            continue
         print(f"   {r['speed_ms']:6.3g} {r['phi_deg_jsbsim']:7.3f} {r['beta_deg_jsbsim']:8.4f} {r['alpha_deg_jsbsim']:9.4f} "
               f"{r['alpha_deg_ifd']:9.4f} {r['thrust_N_jsbsim']:8.4f} {r['thrust_N_ifd']:8.4f} {r['mu_deg_ifd']:7.3f} "
               f"{r['phi_deg_ifd']:8.3f} {r['mu_classical_deg']:6.3f}")

@@ -111,6 +111,34 @@ def T_ec2l(lat, lon) -> np.ndarray:
     return np.array([[-co * sa, -so * sa, ca], [-so, co, 0.0], [-co * ca, -so * ca, -sa]])
 
 
+#: JSBSim's default WGS84 ellipsoid (``src/models/FGInertial.cpp``), ft.
+WGS84_A_FT = 20925646.32546
+WGS84_B_FT = 20855486.5951
+
+
+def geodetic_latitude(r_ecef, a: float, b: float) -> float:
+    """Geodetic latitude of an ECEF point on the ellipsoid (a, b) (fixed-point iteration to rounding).
+
+    JSBSim's local NED frame uses the geodetic latitude (``FGLocation::ComputeDerivedUnconditional``);
+    on a sphere it equals the geocentric one.
+    """
+    x, y, z = (float(v) for v in r_ecef)
+    p = math.hypot(x, y)
+    if a == b:
+        return math.atan2(z, p)
+    e2 = 1.0 - (b / a) ** 2
+    lat = math.atan2(z, p * (1.0 - e2))
+    for _ in range(20):
+        sl = math.sin(lat)
+        N = a / math.sqrt(1.0 - e2 * sl * sl)
+        h = p / math.cos(lat) - N
+        new = math.atan2(z, p * (1.0 - e2 * N / (N + h)))
+        if new == lat:
+            break
+        lat = new
+    return lat
+
+
 @dataclass(frozen=True)
 class JSBSimState:
     """What JSBSim reports after ``run_ic()``/``run()``, in SI and FLU (body ``B``) / NWU (``W``)."""
@@ -255,11 +283,23 @@ class Bridge:
         return self.R_ECEF_W.T @ ((np.asarray(r_ecef_ft, dtype=float) - self.r_anchor_ecef_ft) * FT_M)
 
     def local_frame(self, p_W):
-        """(lat_gc, lon, radius_ft, T_ec2l) of the point ``p_W`` (on a sphere geodetic = geocentric)."""
+        """(lat_gc, lon, height above sea level [ft], T_ec2l) of the point ``p_W``.
+
+        The local NED frame uses the geodetic latitude, as JSBSim's (on the sphere it is the geocentric
+        one; on the WGS84 Earth the two differ by ~2 f lat, 1.8e-8 rad at 20 m from the equator).
+        """
         r = self.ecef_ft(p_W)
         rxy = math.hypot(r[0], r[1])
         lat, lon = math.atan2(r[2], rxy), math.atan2(r[1], r[0])
-        return lat, lon, float(np.linalg.norm(r)), T_ec2l(lat, lon)
+        radius = float(np.linalg.norm(r))
+        if self.earth:
+            a, b = WGS84_A_FT, WGS84_B_FT
+            e2 = 1.0 - (b / a) ** 2
+            slr = b / math.sqrt(1.0 - e2 * math.cos(lat) ** 2)  # FGLocation::GetSeaLevelRadius
+            lat_geod = geodetic_latitude(r, a, b)
+        else:
+            slr, lat_geod = self.sea_level_radius_ft, lat
+        return lat, lon, radius - slr, T_ec2l(lat_geod, lon)
 
     # --- state transfer --------------------------------------------------------------------
     def set_state(self, p_W, v_W, R_W_B, omega_B, *, thrust_N=0.0, u=(0.0, 0.0, 0.0),
@@ -271,7 +311,7 @@ class Bridge:
         """
         p_W = np.asarray(p_W, dtype=float)
         R_W_B = np.asarray(R_W_B, dtype=float)
-        lat, lon, radius_ft, Tl = self.local_frame(p_W)
+        lat, lon, h_ft, Tl = self.local_frame(p_W)
         R_NED_FRD = Tl @ self.R_ECEF_W @ R_W_B @ D
         phi, theta, psi = (float(x) for x in rotation_to_euler321(R_NED_FRD))
         uvw = D @ (R_W_B.T @ np.asarray(v_W, dtype=float)) / FT_M
@@ -279,7 +319,7 @@ class Bridge:
         s = self.set
         s("ic/lat-gc-rad", lat)
         s("ic/long-gc-rad", lon)
-        s("ic/h-sl-ft", radius_ft - self.sea_level_radius_ft)
+        s("ic/h-sl-ft", h_ft)
         s("ic/phi-rad", phi)
         s("ic/theta-rad", theta)
         s("ic/psi-true-rad", psi)
@@ -386,7 +426,7 @@ class Bridge:
 
     def environment(self, p_W) -> tuple[float, np.ndarray]:
         """(rho, g_W) that JSBSim uses at ``p_W`` (read after a ``run_ic()`` at rest there, level attitude)."""
-        lat, lon, radius_ft, Tl = self.local_frame(p_W)
+        lat, lon, h_ft, Tl = self.local_frame(p_W)
         R_level = (Tl @ self.R_ECEF_W).T @ D  # body axes = local NED turned to FLU
         self.set_state(p_W, np.zeros(3), R_level, np.zeros(3))
         self.run_ic()

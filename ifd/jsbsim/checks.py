@@ -32,6 +32,8 @@ from .units import FT_M, LBF_N
 TRIM_TOL_ACCEL_FT_S2 = 1e-3
 TRIM_TOL_ANGACC_RAD_S2 = 1e-4
 _E3 = np.array([0.0, 0.0, 1.0])
+#: JSBSim's default Earth rotation rate (``src/models/FGInertial.cpp``), rad/s.
+EARTH_ROTATION_RATE = 0.00007292115
 
 
 @dataclass(frozen=True)
@@ -104,6 +106,26 @@ def exact_ifd_state(bridge: Bridge, ac: Aircraft, st: dict, omega_W: np.ndarray)
     return res, g_W, rho
 
 
+def earth_terms_SI(bridge: Bridge, ac: Aircraft, p_W, v_W, R_W_B, omega_B) -> np.ndarray:
+    """The rotating-Earth terms JSBSim adds to the six derivatives, as forces and moments (FLU).
+
+    ``FGAccelerations::CalculateUVWdot``: ``-2 Omega x v - Omega x (Omega x r)``; ``CalculatePQRdot`` with
+    inertial rates ``omega_i = omega + Omega``: ``I^-1 (omega x I omega - omega_i x I omega_i) + omega_i x Omega``
+    (the IFD makes ``I^-1 (tau - omega x I omega)`` vanish). ``Omega`` is the Earth's rate (ECEF z),
+    ``r`` the position from the Earth's centre, all in body axes (D is a rotation, so FLU works as well).
+    """
+    R_W_E = bridge.R_ECEF_W.T
+    Om_B = np.asarray(R_W_B).T @ (R_W_E @ np.array([0.0, 0.0, EARTH_ROTATION_RATE]))
+    r_B = np.asarray(R_W_B).T @ (R_W_E @ (bridge.ecef_ft(p_W) * FT_M))
+    v_B = np.asarray(R_W_B).T @ np.asarray(v_W)
+    acc = -2.0 * np.cross(Om_B, v_B) - np.cross(Om_B, np.cross(Om_B, r_B))
+    I = ac.I_B
+    w = np.asarray(omega_B)
+    wi = w + Om_B
+    wdot = np.linalg.solve(I, np.cross(w, I @ w) - np.cross(wi, I @ wi)) + np.cross(wi, Om_B)
+    return np.concatenate([ac.mass_kg * acc, I @ wdot])
+
+
 def _transfer(bridge: Bridge, p_W, v_W, R_W_B, omega_B, T, u, F_ext, e_r_W) -> np.ndarray:
     bridge.set_state(p_W, v_W, R_W_B, omega_B, thrust_N=T, u=u, tether_N=F_ext, tether_dir_W=-np.asarray(e_r_W))
     bridge.run_ic()
@@ -121,7 +143,7 @@ def trim_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int =
     q = _scalar(sol.q)
     f_scale = ac.mass_kg * g
     m_scale = q * ac.S_m2 * ac.b_m
-    rows, rows_exact = [], []
+    rows, rows_exact, earth_rows = [], [], []
     max_dpsi = 0.0
     for psi in psis:
         st = {k: np.asarray(v, dtype=float) for k, v in sol.state_at(psi).items()}
@@ -131,6 +153,12 @@ def trim_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int =
                          st["e_r_W"])
         tilt = math.atan2(math.hypot(g_W[0], g_W[1]), -float(g_W[2]))
         max_dpsi = max(max_dpsi, tilt)
+        if bridge.earth:
+            et = earth_terms_SI(bridge, ac, st["p_W"], st["v_W"], ex.R_W_B[0], ex.omega_B[0])
+            earth_rows.append(dict(phase_deg=math.degrees(psi), force_N=[float(x) for x in et[:3]],
+                                   moment_Nm=[float(x) for x in et[3:]],
+                                   force_minus_terms_N=[float(x) for x in r_ex[:3] - et[:3]],
+                                   moment_minus_terms_Nm=[float(x) for x in r_ex[3:] - et[3:]]))
         for rr, out in ((r_cf, rows), (r_ex, rows_exact)):
             out.append(dict(phase_deg=math.degrees(psi), udot=rr[0] / ac.mass_kg, vdot=rr[1] / ac.mass_kg,
                             wdot=rr[2] / ac.mass_kg, pdot=None, qdot=None, rdot=None,
@@ -146,7 +174,20 @@ def trim_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int =
                     max_moment_residual_rel=float(np.abs(M).max() / m_scale))
 
     s_cf, s_ex = summary(rows), summary(rows_exact)
+    earth = None
+    if earth_rows:
+        Fe = np.array([r["force_N"] for r in earth_rows])
+        Me = np.array([r["moment_Nm"] for r in earth_rows])
+        Fr = np.array([r["force_minus_terms_N"] for r in earth_rows])
+        Mr = np.array([r["moment_minus_terms_Nm"] for r in earth_rows])
+        earth = dict(rows=earth_rows, max_terms_force_rel=float(np.abs(Fe).max() / f_scale),
+                     max_terms_moment_rel=float(np.abs(Me).max() / m_scale),
+                     max_force_residual_minus_terms_rel=float(np.abs(Fr).max() / f_scale),
+                     max_moment_residual_minus_terms_rel=float(np.abs(Mr).max() / m_scale),
+                     note="JSBSim's rotating WGS84 Earth: Coriolis and centrifugal terms (and the ECEF-rate terms of "
+                          "the rotational equation) are what the residual shows; subtracting them leaves rounding")
     return dict(
+        earth_terms=earth,
         circle=sol.to_dict(), rho_kgm3=rho, g_mps2=g, force_scale_N=f_scale, moment_scale_Nm=m_scale,
         gravity_tilt_rad=max_dpsi, gravity_tilt_expected_rad=_scalar(sol.geometry.r) / (
             bridge.sea_level_radius_ft * FT_M + bridge.anchor_height_m) if not bridge.earth else None,
@@ -218,7 +259,7 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
         wall = time.perf_counter() - t0
         bridge.set_tether_system(False)
         mx = {k: float(np.max(np.abs(v))) for k, v in series.items() if k != "t_s"}
-        runs.append(dict(revolutions=revolutions, dt_s=dt, steps=n_steps, wall_s=wall,
+        runs.append(dict(revolutions=revolutions, dt_s=dt, steps=n_steps, wall_s=wall, force_scale_N=ac.mass_kg * g,
                          initial_residual_SI=[float(x) for x in res0],
                          max_radius_error_m=mx["radius_err_m"], max_height_error_m=mx["height_err_m"],
                          max_speed_error_ms=mx["speed_err_ms"], max_bank_error_deg=mx["bank_err_deg"],
@@ -249,6 +290,13 @@ def _flight_verdict(runs: list) -> dict:
         n1 = max(1, len(s) // max(1, int(round(r["revolutions"]))))
         growth[r["dt_s"]] = float(s[-1] / max(s[:n1].max(), 1e-300))
     rmin = min(ratios.values())
+    init = max(float(np.abs(r["initial_residual_SI"]).max()) for r in runs)
+    if init > 1e-6 * a.get("force_scale_N", 1.0):
+        return dict(kind="forced by the initial residual",
+                    reason=(f"the IFD state is not a JSBSim equilibrium here (initial residual {init:.3g} N or N m, e.g. "
+                            "the rotating Earth's Coriolis and centrifugal terms): the deviation is the response to "
+                            f"that forcing; ratio {rmin:.3g} for a {dt_ratio:g}x smaller step"),
+                    ratios=ratios, dt_ratio=dt_ratio, radius_error_growth_last_over_first_rev=None)
     if rmin > 0.5 * dt_ratio:
         kind = "integration error"
         reason = (f"every deviation shrinks by >= {rmin:.3g} when dt shrinks by {dt_ratio:g} "
@@ -266,7 +314,17 @@ def _flight_verdict(runs: list) -> dict:
 
 # --- check 3: eta = 0, JSBSim's turn trim -------------------------------------------------------
 
-def turn_trim_comparison(bridge: Bridge, ac: Aircraft, speeds=(12.0, 15.0, 20.0), banks_deg=(0.0, 15.0, 30.0),
+def default_turn_speeds(ac: Aircraft, rho: float = 1.225, g: float = 9.80665, factors=(1.1, 1.4, 1.8)) -> tuple:
+    """Speeds for the turn-trim grid: multiples of the level-flight speed at the polar's alpha_max
+    (``V_min = sqrt(2 m g / (rho S C_L(alpha_max)))``), rounded to 0.1 m/s, so every trim stays pre-stall."""
+    CL = float(np.asarray(ac.polar.CL(ac.alpha_max_rad)))
+    if not CL > 0:
+        return (10.0, 15.0, 20.0)
+    v_min = math.sqrt(2 * ac.mass_kg * g / (rho * ac.S_m2 * CL))
+    return tuple(round(f * v_min, 1) for f in factors)
+
+
+def turn_trim_comparison(bridge: Bridge, ac: Aircraft, speeds=None, banks_deg=(0.0, 15.0, 30.0),
                          height_m: float = 30.0) -> list[dict]:
     """Check 3: FGTrim mode 5 (turn) at (V, Euler roll phi) beside the IFD coordinated turn.
 
@@ -279,6 +337,8 @@ def turn_trim_comparison(bridge: Bridge, ac: Aircraft, speeds=(12.0, 15.0, 20.0)
     from ..inverse import invert
 
     out = []
+    if speeds is None:
+        speeds = default_turn_speeds(ac)
     for V in speeds:
         for phi_deg in banks_deg:
             bridge.set_tether_system(False)
@@ -294,6 +354,10 @@ def turn_trim_comparison(bridge: Bridge, ac: Aircraft, speeds=(12.0, 15.0, 20.0)
             s("ic/psi-true-rad", 0.0)
             s("ic/theta-rad", 0.0)
             s("ic/phi-rad", math.radians(phi_deg))
+            for k, val in (("u", V / FT_M), ("v", 0.0), ("w", 0.0)):  # a clean velocity before vt/alpha/gamma
+                s(f"ic/{k}-fps", val)
+            for k in "pqr":
+                s(f"ic/{k}-rad_sec", 0.0)
             s("ic/vt-fps", V / FT_M)
             s("ic/alpha-rad", 0.05)
             s("ic/beta-rad", 0.0)
@@ -303,17 +367,17 @@ def turn_trim_comparison(bridge: Bridge, ac: Aircraft, speeds=(12.0, 15.0, 20.0)
             bridge.run_ic()
             try:
                 ok = jsbsim.FGTrim(bridge.fdm, jsbsim.TrimMode.TURN).do_trim()
+                why = "" if ok else _CollectingLogger_last()
             except Exception as exc:  # TrimFailureError
-                s("ifd/lateral-mixing", 0.0)
-                raise TrimError(f"JSBSim turn trim failed at V = {V} m/s, phi = {phi_deg} deg: "
-                                f"{' '.join(str(exc).split())}") from None
+                ok, why = False, " ".join(str(exc).split())
             js = bridge.read()
             resid = bridge.derivatives_raw()
             da_dr = (bridge.get("ifd/da-rad"), bridge.get("ifd/dr-rad"))
             s("ifd/lateral-mixing", 0.0)
-            if ok is False:
-                raise TrimError(f"JSBSim turn trim failed at V = {V} m/s, phi = {phi_deg} deg "
-                                f"({_CollectingLogger_last()})")
+            if not ok:
+                out.append(dict(speed_ms=V, phi_cmd_deg=phi_deg, trim_ok=False,
+                                trim_failure=f"JSBSim turn trim failed at V = {V} m/s, phi = {phi_deg} deg ({why})"))
+                continue
             phi_js = js.euler_frd[0]
             psidot = g * math.tan(phi_js) / V
             # the IFD: a level circle of radius V/|psidot| (right turn for phi > 0), or straight flight.
@@ -337,7 +401,7 @@ def turn_trim_comparison(bridge: Bridge, ac: Aircraft, speeds=(12.0, 15.0, 20.0)
             dCL = float(np.asarray(ac.polar.dCL(float(ifd.alpha[0]))))
             tol_F = TRIM_TOL_ACCEL_FT_S2 * FT_M * ac.mass_kg
             out.append(dict(
-                speed_ms=V, phi_cmd_deg=phi_deg, radius_m=r, psidot_rad_s=psidot,
+                speed_ms=V, phi_cmd_deg=phi_deg, trim_ok=True, radius_m=r, psidot_rad_s=psidot,
                 phi_deg_jsbsim=math.degrees(phi_js), beta_deg_jsbsim=math.degrees(js.beta),
                 alpha_deg_jsbsim=math.degrees(js.alpha), theta_deg_jsbsim=math.degrees(js.euler_frd[1]),
                 thrust_N_jsbsim=js.thrust,
@@ -451,7 +515,7 @@ def sign_checks(bridge: Bridge, ac: Aircraft, V: float = 12.0, height_m: float =
 def run_checks(aircraft: Aircraft, circle: Circle, *, points: int = 36, revolutions: float = 3.0,
                dts=(1 / 120, 1 / 480), earth: bool = False, planet=None, flight_planet=None,
                anchor_height_m: float = 0.0,
-               turn_speeds=(12.0, 15.0, 20.0), turn_banks_deg=(0.0, 15.0, 30.0), flight: bool = True,
+               turn_speeds=None, turn_banks_deg=(0.0, 15.0, 30.0), flight: bool = True,
                series: bool = True) -> dict:
     """All four checks; the ``ifd check --json`` content (see issue 4 for the keys).
 
@@ -498,6 +562,7 @@ def run_checks(aircraft: Aircraft, circle: Circle, *, points: int = 36, revoluti
         "turn_trim": tt,
         "turn_trim_tolerance": dict(accel_ft_s2=TRIM_TOL_ACCEL_FT_S2, angacc_rad_s2=TRIM_TOL_ANGACC_RAD_S2,
                                     source="FGTrimAxis.h DEFAULT_TOLERANCE"),
+        "turn_trim_failures": [r["trim_failure"] for r in tt if not r["trim_ok"]],
         "sign_checks": sc,
         "all_signs_ok": all(c["ok"] for c in sc),
         "wall_s": wall,

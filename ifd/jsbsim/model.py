@@ -41,6 +41,10 @@ from .units import FT2_M2, FT_M, JSBSIM_HPTOFTLBSSEC, JSBSIM_HPTOWATTS, JSBSIM_S
 
 #: Name of the planet file written beside every aircraft file.
 PLANET_FILE = "planet.xml"
+#: Authority of a unit mixed lateral command, in multiples of the stated deflection scale (FGTrim searches
+#: each control over [-1, 1]; a wider reach lets its one-axis-at-a-time iteration pass through large
+#: intermediate sideslips). The trimmed deflections are read back in rad, so the gain does not enter them.
+LATERAL_MIX_GAIN = 4.0
 
 
 class ModelError(ValueError):
@@ -98,8 +102,9 @@ def lateral_mixing_matrix(ac: Aircraft) -> np.ndarray:
     FGTrim's turn mode pairs pdot with the aileron and rdot with the rudder and solves the axes one
     after the other; when the cross derivatives dominate (paper-2kg: |Cl_dr| > |Cl_da| and
     |Cn_da| > |Cn_dr|) that iteration does not converge. With mixing, a unit aileron command gives
-    ``dC_l = Cl_da da_max`` and no C_n, a unit rudder command ``dC_n = Cn_dr dr_max`` and no C_l:
-    ``M = B_lat^-1 diag(Cl_da da_max, Cn_dr dr_max)``, ``B_lat = [[Cl_da, Cl_dr], [Cn_da, Cn_dr]]``.
+    ``dC_l = G Cl_da da_max`` and no C_n, a unit rudder command ``dC_n = G Cn_dr dr_max`` and no C_l:
+    ``M = G B_lat^-1 diag(Cl_da da_max, Cn_dr dr_max)``, ``B_lat = [[Cl_da, Cl_dr], [Cn_da, Cn_dr]]``,
+    ``G = LATERAL_MIX_GAIN`` (with G = 1 FGTrim still failed at 30 deg bank for class-a and class-b).
     Identity scaling (the plain deflection scale) when ``B_lat`` is singular or diagonal.
     """
     d = ac.derivatives
@@ -108,7 +113,7 @@ def lateral_mixing_matrix(ac: Aircraft) -> np.ndarray:
     target = np.diag([d.Cl_da * da_max, d.Cn_dr * dr_max])
     if abs(np.linalg.det(B)) < 1e-12 or d.Cl_da == 0.0 or d.Cn_dr == 0.0:
         return np.diag([da_max, dr_max])
-    return np.linalg.solve(B, target)
+    return LATERAL_MIX_GAIN * np.linalg.solve(B, target)
 
 
 def aerodynamics_xml(ac: Aircraft) -> str:
