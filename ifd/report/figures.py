@@ -85,14 +85,17 @@ def timeseries_figure(stem: Path, panels: dict) -> dict:
     """Stacked panels over time; ``panels`` maps title -> {label: (t, y)}."""
     plt = _plt()
     n = len(panels)
-    fig, axes = plt.subplots(n, 1, figsize=(9.0, 1.9 * n + 0.6), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(n, 1, figsize=(9.0, 1.7 * n + 0.8), sharex=True, squeeze=False)
+    handles = labels = None
     for ax, (title, lines) in zip(axes[:, 0], panels.items()):
         for label, (t, y) in lines.items():
             ax.plot(t, y, lw=1.0, label=label)
-        ax.set_ylabel(title, fontsize=8)
-        ax.legend(loc="upper left")
+        ax.set_title(title, fontsize=8.5, loc="left")
+        handles, labels = ax.get_legend_handles_labels()
     axes[-1, 0].set_xlabel("time [s]")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
+    if handles:
+        fig.legend(handles, labels, loc="upper right", ncol=len(labels), fontsize=8.5)
     return save(fig, stem)
 
 

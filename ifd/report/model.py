@@ -56,6 +56,7 @@ class Table:
     note: str = ""
     highlight: list[int] = field(default_factory=list)  # row indices to highlight
     render: bool = True  # False: too long for the page, only data/<id>.csv (linked)
+    display: list[str] | None = None  # columns shown on the page (the CSV has all)
 
     def to_dict(self) -> dict:
         return {"title": self.title, "columns": self.columns, "rows": self.rows}
@@ -81,6 +82,7 @@ class Section:
     figures: list[Figure] = field(default_factory=list)
     checks: list[Check] = field(default_factory=list)
     results: dict = field(default_factory=dict)  # what summary.json records for this section
+    show_checks: bool = True  # False when a table of the section already shows every check
     seconds: float = 0.0
 
     def to_dict(self) -> dict:

@@ -92,7 +92,9 @@ td.num { text-align: right; white-space: nowrap; font-family: "DejaVu Sans Mono"
 tr.hl td { background: var(--hl); font-weight: 600; }
 td.st-pass { color: var(--pass); font-weight: 700; } td.st-fail { color: var(--fail); font-weight: 700; }
 td.st-not_run { color: var(--notrun); font-weight: 700; } td.st-info { color: var(--info); font-weight: 700; }
-figure { margin: 14px 0; } figure img { max-width: 100%; height: auto; border: 1px solid var(--line); }
+.figs { display: flex; flex-wrap: wrap; gap: 10px 18px; align-items: flex-start; }
+figure { margin: 14px 0; max-width: 100%; } figure img { max-width: 100%; height: auto; border: 1px solid var(--line); }
+ul.findings { font-size: 13px; margin: 4px 0 8px; padding-left: 20px; } ul.findings li { margin: 2px 0; }
 figcaption { font-size: 13px; color: var(--muted); }
 .files { font-size: 12px; color: var(--muted); }
 .files a { color: #2b5797; }
@@ -108,10 +110,11 @@ def _table_html(t, data_dir="data") -> str:
     if not t.render:
         return (f'<h3>{_e(t.title)}</h3><p class="note">{len(t.rows)} rows x {len(t.columns)} columns, in '
                 f'<a href="{data_dir}/{_e(t.id)}.csv">{data_dir}/{_e(t.id)}.csv</a> (plotted above).</p>')
+    cols, rows = _displayed(t)
     out = [f'<h3>{_e(t.title)}</h3><div class="scroll"><table><thead><tr>']
-    out += [f"<th>{_e(c)}</th>" for c in t.columns]
+    out += [f"<th>{_e(c)}</th>" for c in cols]
     out.append("</tr></thead><tbody>")
-    for i, r in enumerate(t.rows):
+    for i, r in enumerate(rows):
         cls = ' class="hl"' if i in t.highlight else ""
         cells = []
         for v in r:
@@ -125,6 +128,13 @@ def _table_html(t, data_dir="data") -> str:
     return "".join(out)
 
 
+def _displayed(t):
+    if not t.display:
+        return t.columns, t.rows
+    idx = [t.columns.index(c) for c in t.display]
+    return list(t.display), [[r[i] for i in idx] for r in t.rows]
+
+
 def _checks_html(checks) -> str:
     if not checks:
         return ""
@@ -134,6 +144,38 @@ def _checks_html(checks) -> str:
         out.append(f'<tr><td class="st-{c.status}">{_STATUS_WORD[c.status]}</td><td>{_e(c.title)}</td>'
                    f'<td class="num">{_e(_check_value(c))}</td><td class="num">{_e(_check_tol(c))}</td>'
                    f"<td>{_e(c.detail)}</td></tr>")
+    out.append("</tbody></table></div>")
+    return "".join(out)
+
+
+def _counts(sec) -> dict:
+    c = {PASS: 0, FAIL: 0, NOT_RUN: 0, INFO: 0}
+    for ch in sec.checks:
+        c[ch.status] += 1
+    return c
+
+
+def _section_counts_html(sections) -> str:
+    out = ['<div class="scroll"><table><thead><tr><th>section</th><th>status</th><th>passed</th><th>failed</th>'
+           "<th>not run</th><th>information</th></tr></thead><tbody>"]
+    for s in sections:
+        c = _counts(s)
+        out.append(f'<tr><td><a href="#{s.id}">{_e(s.title)}</a></td><td><span class="badge b-{s.status}">'
+                   f'{_e(s.status.replace("_", " "))}</span></td><td class="num">{c[PASS]}</td>'
+                   f'<td class="num{" st-fail" if c[FAIL] else ""}">{c[FAIL]}</td>'
+                   f'<td class="num{" st-not_run" if c[NOT_RUN] else ""}">{c[NOT_RUN]}</td><td class="num">{c[INFO]}</td></tr>')
+    out.append("</tbody></table></div>")
+    return "".join(out)
+
+
+def _verdict_rows_html(pairs, detail: bool) -> str:
+    out = ['<div class="scroll"><table><thead><tr><th>status</th><th>check</th><th>value</th><th>tolerance</th>'
+           + ("<th>why</th>" if detail else "") + "<th>section</th></tr></thead><tbody>"]
+    for s, c in pairs:
+        out.append(f'<tr><td class="st-{c.status}">{_STATUS_WORD[c.status]}</td><td>{_e(c.title)}</td>'
+                   f'<td class="num">{_e(_check_value(c))}</td><td class="num">{_e(_check_tol(c))}</td>'
+                   + (f"<td>{_e(c.detail)}</td>" if detail else "")
+                   + f'<td><a href="#{s.id}">{_e(s.id)}</a></td></tr>')
     out.append("</tbody></table></div>")
     return "".join(out)
 
@@ -154,14 +196,20 @@ def render_html(summary: dict, sections: list[Section]) -> str:
                f'<span>not run: <b>{v["not_run"]}</b></span><span>information: <b>{v["info"]}</b></span></div>')
     out.append('<p class="note">PASS: every check within its tolerance. FAIL: at least one is not. INCOMPLETE: none '
                'failed, but some could not run (their producer is missing); nothing is filled in by hand.</p>')
-    allc = [(s, c) for s in sections for c in s.checks if c.status != INFO]
-    out.append('<div class="scroll"><table><thead><tr><th>status</th><th>section</th><th>check</th><th>value</th>'
-               '<th>tolerance</th></tr></thead><tbody>')
-    for s, c in sorted(allc, key=lambda sc: {FAIL: 0, NOT_RUN: 1, PASS: 2}.get(sc[1].status, 3)):
-        out.append(f'<tr><td class="st-{c.status}">{_STATUS_WORD[c.status]}</td><td><a href="#{s.id}">{_e(s.title)}</a>'
-                   f'</td><td>{_e(c.title)}' + (f'<br><span class="note">{_e(c.detail)}</span>' if c.status != PASS and c.detail else "")
-                   + f'</td><td class="num">{_e(_check_value(c))}</td><td class="num">{_e(_check_tol(c))}</td></tr>')
-    out.append("</tbody></table></div>")
+    out.append(_section_counts_html(sections))
+    bad = [(s, c) for s in sections for c in s.checks if c.status in (FAIL, NOT_RUN)]
+    good = [(s, c) for s in sections for c in s.checks if c.status == PASS]
+    if bad:
+        out.append("<h3>Did not pass</h3>" + _verdict_rows_html(bad, detail=True))
+    else:
+        out.append('<p class="note">Every check ran and passed.</p>')
+    out.append("<h3>Passed, against these tolerances</h3>" + _verdict_rows_html(good, detail=False))
+    info = [(s, c) for s in sections for c in s.checks if c.status == INFO]
+    if info:
+        out.append("<h3>Findings (information: numbers no tolerance applies to)</h3><ul class=\"findings\">"
+                   + "".join(f'<li><a href="#{s.id}">{_e(s.id)}</a>: <b>{_e(c.title)}</b>'
+                             + (f" = {_e(_check_value(c))}" if c.value is not None else "")
+                             + (f": {_e(c.detail)}" if c.detail else "") + "</li>" for s, c in info) + "</ul>")
     out.append('<nav class="toc">' + "".join(f'<a href="#{s.id}">{_e(s.title)}</a>' for s in sections) + "</nav></section>")
     for s in sections:
         out.append(f'<section id="{s.id}"><h2>{_e(s.title)}<span class="badge b-{s.status}">{_e(s.status.replace("_", " "))}'
@@ -172,16 +220,20 @@ def render_html(summary: dict, sections: list[Section]) -> str:
             out.append(f'<p class="err">This section failed: {_e(s.reason)}</p>')
         for p in s.paragraphs:
             out.append(f"<p>{_e(p)}</p>")
-        out.append(_checks_html(s.checks))
-        for f in s.figures:
-            if not f.files:
-                continue
+        if s.show_checks:
+            out.append(_checks_html(s.checks))
+        figs = [f for f in s.figures if f.files]
+        if figs:
+            out.append('<div class="figs">')
+        for f in figs:
             out.append(f'<figure id="fig-{_e(f.id)}"><img src="{_e(f.files["png"])}" alt="{_e(f.title)}">'
                        f"<figcaption><b>{_e(f.title)}.</b> {_e(f.caption)} "
                        f'<span class="files">Files: <a href="{_e(f.files["png"])}">PNG</a>, '
                        f'<a href="{_e(f.files["svg"])}">SVG</a>'
                        + "".join(f', <a href="data/{_e(d)}.csv">data/{_e(d)}.csv</a>' for d in f.data)
                        + "</span></figcaption></figure>")
+        if figs:
+            out.append("</div>")
         for t in s.tables:
             out.append(_table_html(t))
         out.append("</section>")
@@ -220,11 +272,23 @@ def render_markdown(summary: dict, sections: list[Section]) -> str:
            f"{case.get('source', '')}", "",
            f"## Verdict: **{v['overall']}**", "",
            f"passed {v['passed']} · failed {v['failed']} · not run {v['not_run']} · information {v['info']}", ""]
-    rows = [[_STATUS_WORD[c.status], s.title, c.title + (f" ({c.detail})" if c.status != PASS and c.detail else ""),
-             _check_value(c), _check_tol(c)]
-            for s in sections for c in s.checks if c.status != INFO]
-    rows.sort(key=lambda r: {"FAIL": 0, "not run": 1, "pass": 2}.get(r[0], 3))
-    out += _md_table(["status", "section", "check", "value", "tolerance"], rows)
+    out += _md_table(["section", "status", "passed", "failed", "not run", "information"],
+                     [[s.title, s.status.replace("_", " "), *(_counts(s)[k] for k in (PASS, FAIL, NOT_RUN, INFO))]
+                      for s in sections])
+    bad = [[_STATUS_WORD[c.status], c.title, _check_value(c), _check_tol(c), c.detail, s.id]
+           for s in sections for c in s.checks if c.status in (FAIL, NOT_RUN)]
+    out += ["", "### Did not pass", ""]
+    out += _md_table(["status", "check", "value", "tolerance", "why", "section"], bad) if bad else [
+        "Every check ran and passed."]
+    out += ["", "### Passed, against these tolerances", ""]
+    out += _md_table(["status", "check", "value", "tolerance", "section"],
+                     [[_STATUS_WORD[c.status], c.title, _check_value(c), _check_tol(c), s.id]
+                      for s in sections for c in s.checks if c.status == PASS])
+    info = [(s, c) for s in sections for c in s.checks if c.status == INFO]
+    if info:
+        out += ["", "### Findings (information: numbers no tolerance applies to)", ""]
+        out += [f"- {s.id}: **{c.title}**" + (f" = {_check_value(c)}" if c.value is not None else "")
+                + (f": {c.detail}" if c.detail else "") for s, c in info]
     for s in sections:
         out += ["", f"## {s.title} ({s.status.replace('_', ' ')})", ""]
         if s.status == "not_available":
@@ -233,7 +297,7 @@ def render_markdown(summary: dict, sections: list[Section]) -> str:
             out += [f"> This section failed: {s.reason}", ""]
         for p in s.paragraphs:
             out += [p, ""]
-        if s.checks:
+        if s.checks and s.show_checks:
             out += _md_table(["status", "check", "value", "tolerance", "detail"],
                              [[_STATUS_WORD[c.status], c.title, _check_value(c), _check_tol(c), c.detail] for c in s.checks])
             out.append("")
@@ -248,7 +312,7 @@ def render_markdown(summary: dict, sections: list[Section]) -> str:
                 out += [f"{len(t.rows)} rows x {len(t.columns)} columns in [data/{t.id}.csv](data/{t.id}.csv) "
                         "(plotted above).", ""]
                 continue
-            out += _md_table(t.columns, t.rows, t.highlight)
+            out += _md_table(*_displayed(t), t.highlight)
             out += ["", (f"{t.note} " if t.note else "") + f"Data: [data/{t.id}.csv](data/{t.id}.csv)"
                     + (" (bold: zero-bank tension)" if t.highlight else ""), ""]
     timings = summary.get("timings_s", {})

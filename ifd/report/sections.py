@@ -142,21 +142,59 @@ class Context:
                 "eta0": self._solve(par, 0.0)}
 
     def _jsbsim(self) -> dict:
+        """The four JSBSim checks of issue 4 for the highlighted circle.
+
+        Each check runs in its own ``Bridge`` so that one failing (a turn trim that does not converge, say)
+        leaves the others standing; its error goes to ``errors[part]`` and the sections that need it say so.
+        The keys are those of ``ifd.jsbsim.checks.run_checks`` (which is used as is when the parts are not
+        exposed).
+        """
         mod = need("ifd.jsbsim.checks", "run_checks", "Circle")
         c = self.case
         sw = self.sweep
         F = sw["highlight_N"] if sw["highlight_N"] is not None else c.tensions_N[-1]
         circle = mod.Circle(L=c.tether_length_m, v0=c.speed_ms, F_ext=F, clockwise=c.clockwise,
                             **c.geometry_kwargs())
-        kw = dict(points=c.checks["jsbsim_points"], revolutions=c.checks["flight_revolutions"],
-                  progress=self.progress)
-        params = inspect.signature(mod.run_checks).parameters
-        out = mod.run_checks(self.aircraft, circle, **{k: v for k, v in kw.items() if k in params})
-        if not isinstance(out, dict):
-            raise TypeError(f"ifd.jsbsim.checks.run_checks returned {type(out).__name__}, not a dict")
-        out = dict(out)
-        out.setdefault("tension_N", F)
-        return out
+        ac = self.aircraft
+        parts = ("trim_residuals", "flight_along_parallel", "turn_trim_comparison", "sign_checks")
+        if not all(hasattr(mod, p) for p in parts) or not hasattr(need("ifd.jsbsim.bridge"), "Bridge"):
+            params = inspect.signature(mod.run_checks).parameters
+            kw = dict(points=c.checks["jsbsim_points"], revolutions=c.checks["flight_revolutions"])
+            out = dict(mod.run_checks(ac, circle, **{k: v for k, v in kw.items() if k in params}))
+            out.setdefault("tension_N", F)
+            out.setdefault("errors", {})
+            return out
+        Bridge = need("ifd.jsbsim.bridge").Bridge
+        errors, got = {}, {}
+
+        def part(name, fn):
+            self.progress(f"JSBSim: {name.replace('_', ' ')} ...")
+            try:
+                with Bridge(ac) as br:
+                    got[name] = fn(br)
+            except Exception as exc:  # noqa: BLE001 - recorded per part, shown by the sections
+                errors[name] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+
+        part("trim_residuals", lambda br: mod.trim_residuals(br, ac, circle, c.checks["jsbsim_points"]))
+        part("flight_along_parallel", lambda br: mod.flight_along_parallel(br, ac, circle, c.checks["flight_revolutions"]))
+        if c.checks["turn_trim"]:
+            part("turn_trim_comparison", lambda br: mod.turn_trim_comparison(br, ac))
+        part("sign_checks", lambda br: mod.sign_checks(br, ac))
+        trim = got.get("trim_residuals") or {}
+        fl = got.get("flight_along_parallel") or {}
+        return {
+            "jsbsim_version": mod.jsbsim_version() if hasattr(mod, "jsbsim_version") else None,
+            "tension_N": F, "errors": errors,
+            "max_force_residual_rel": trim.get("max_force_residual_rel"),
+            "max_moment_residual_rel": trim.get("max_moment_residual_rel"),
+            "residuals": trim.get("residuals"),
+            "trim": {k: v for k, v in trim.items() if k != "residuals"},
+            "flight": fl.get("runs"), "flight_verdict": fl.get("verdict"), "flight_period_s": fl.get("period_s"),
+            "turn_trim": got.get("turn_trim_comparison"),
+            "turn_trim_tolerance": {"accel_ft_s2": getattr(mod, "TRIM_TOL_ACCEL_FT_S2", None),
+                                    "angacc_rad_s2": getattr(mod, "TRIM_TOL_ANGACC_RAD_S2", None)},
+            "sign_checks": got.get("sign_checks"),
+        }
 
 
 # ----- helpers ---------------------------------------------------------------------------------------
@@ -170,6 +208,12 @@ def _f(d: dict, *keys, default=float("nan")):
         if k in d and d[k] is not None:
             return d[k]
     return default
+
+
+def _short(v) -> str:
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
 
 
 def _defl(d: dict) -> np.ndarray:
@@ -297,7 +341,16 @@ def ifd_solution(ctx: Context) -> Section:
         + " Euler angles are JSBSim's 3-2-1 angles of R_NED_FRD at phase 0; mu is the seed's wind-axis bank "
           "(positive inward); rates and C_l, C_m, C_n are FLU; the Cardano columns are eqs. 38-39 beside the "
           "exact all-branch solution of eq. 37.")
-    sec.tables.append(Table("ifd_sweep", "IFD solution per tension (phase 0)", cols, rows, highlight=hi_rows))
+    sec.tables.append(Table("ifd_attitude", "Attitude and trim per tension (phase 0)", cols, rows, highlight=hi_rows,
+                            display=["F_ext_N", "eta", "regime", "mu_deg", "phi_deg", "theta_deg", "psi_deg",
+                                     "alpha_deg", "alpha_cardano_deg", "thrust_N", "thrust_cardano_N", "drag_N",
+                                     "C_L", "feasible"]))
+    sec.tables.append(Table("ifd_moments", "Body rates, required moment coefficients (eq. 26) and deflections (eq. 28)",
+                            cols, rows, highlight=hi_rows,
+                            display=["F_ext_N", "omega_B_x", "omega_B_y", "omega_B_z", "C_l", "C_m", "C_n",
+                                     "delta_a_deg", "delta_e_deg", "delta_r_deg", "reasons"],
+                            note="omega_B in rad/s and C_l, C_m, C_n in FLU body axes; the FRD values are in the "
+                                 "next section."))
     brows = []
     for F, d in zip(sw["tensions_N"], ds):
         for k, b in enumerate(d.get("branches") or []):
@@ -314,7 +367,7 @@ def ifd_solution(ctx: Context) -> Section:
     from . import figures
 
     fig = Figure("ifd_sweep", "Attitude, thrust and deflections against the tether tension",
-                 "Compare with seed 000 Fig. 2.", data=["ifd_sweep"])
+                 "Compare with seed 000 Fig. 2.", data=["ifd_attitude"])
     fig.files = figures.sweep_figure(ctx.out / "figures" / fig.id, F, {
         "bank [deg]": {"wind-axis bank mu (seed)": arr("bank_deg"), "Euler roll phi (JSBSim)": phi},
         "angle of attack [deg]": {"exact (eq. 37)": arr("alpha_deg"), "Cardano (eqs. 38-39)": arr("alpha_cardano_deg")},
@@ -345,10 +398,14 @@ def ifd_solution(ctx: Context) -> Section:
     except Unavailable as exc:
         for i_, t_ in IFD_CHECKS[1:]:
             sec.checks.append(Check.not_run(i_, t_, str(exc)))
+    bad = {}
     for d, F_ in zip(ds, sw["tensions_N"]):
         if not d.get("feasible", True):
-            sec.checks.append(Check(f"feasible_{F_:g}N", f"feasibility at F_ext = {F_:g} N", INFO,
-                                    detail="; ".join(d.get("reasons") or ["infeasible"])))
+            why = "; ".join(d.get("reason_text") or d.get("reasons") or ["infeasible"])
+            bad.setdefault(why, []).append(F_)
+    for k, (why, Fs) in enumerate(bad.items()):
+        sec.checks.append(Check(f"feasibility_{k}", f"IFD verdict: not feasible at {len(Fs)} of {len(ds)} tensions",
+                                INFO, detail=f"F_ext = {', '.join(f'{x:.6g}' for x in Fs)} N: {why}"))
     sec.results.update({"tensions_N": sw["tensions_N"], "zero_bank_tension_N": sw["zero_bank_tension_N"],
                         "highlight_N": hl, "solutions": ds})
     return sec
@@ -450,6 +507,11 @@ def eta0(ctx: Context) -> Section:
         sec.checks.append(Check("turn_trim_alpha", ETA0_CHECKS[1][1], FAIL, detail=f"JSBSim checks failed: {exc}"))
         return sec
     tt = js.get("turn_trim") or []
+    if js.get("errors", {}).get("turn_trim_comparison"):
+        why = js["errors"]["turn_trim_comparison"]
+        sec.paragraphs.append(f"JSBSim turn trim failed: {why}")
+        sec.checks.append(Check("turn_trim_alpha", ETA0_CHECKS[1][1], FAIL, detail=f"JSBSim turn trim failed: {why}"))
+        return sec
     if not tt:
         sec.checks.append(Check.not_run("turn_trim_alpha", ETA0_CHECKS[1][1], "the JSBSim checks returned no turn_trim"))
         return sec
@@ -482,18 +544,19 @@ def eta0(ctx: Context) -> Section:
     from . import figures
 
     get = lambda rows, k: np.array([np.nan if r_.get(k) is None else r_.get(k) for r_ in rows], dtype=float)  # noqa
-    panels = {"bank / roll [deg]": {}, "sideslip JSBSim needs [deg]": {}, "alpha: JSBSim - IFD [deg]": {}}
+    panels = {"Euler roll: IFD - JSBSim trim [deg]": {}, "sideslip JSBSim's trim needs [deg]": {},
+              "alpha: JSBSim - IFD [deg]": {}}
     for phi_cmd in sorted({row["phi_cmd_deg"] for row in tt}):
         rows = sorted([r_ for r_ in tt if r_["phi_cmd_deg"] == phi_cmd], key=lambda r_: r_["speed_ms"])
         v = get(rows, "speed_ms")
-        if phi_cmd != 0:
-            panels["bank / roll [deg]"][f"IFD mu, phi={phi_cmd:g}"] = (v, get(rows, "mu_deg_ifd"))
-            panels["bank / roll [deg]"][f"classical mu, phi={phi_cmd:g}"] = (v, get(rows, "mu_classical_deg"))
-        panels["sideslip JSBSim needs [deg]"][f"phi = {phi_cmd:g} deg"] = (v, get(rows, "beta_deg_jsbsim"))
-        panels["alpha: JSBSim - IFD [deg]"][f"phi = {phi_cmd:g} deg"] = (v, get(rows, "d_alpha_deg"))
+        lab = f"phi = {phi_cmd:g} deg"
+        panels["Euler roll: IFD - JSBSim trim [deg]"][lab] = (v, get(rows, "phi_deg_ifd") - get(rows, "phi_deg_jsbsim"))
+        panels["sideslip JSBSim's trim needs [deg]"][lab] = (v, get(rows, "beta_deg_jsbsim"))
+        panels["alpha: JSBSim - IFD [deg]"][lab] = (v, get(rows, "d_alpha_deg"))
     fig = Figure("eta0_turn_trim", "JSBSim turn trim beside the IFD coordinated turn",
-                 "JSBSim holds the Euler roll phi; the IFD's wind-axis bank mu for the same turn rate is larger, and "
-                 "JSBSim's trim flies it with a sideslip.", data=["eta0_turn_trim"])
+                 "JSBSim's turn trim holds the Euler roll phi with psi_dot = g tan(phi)/V; the IFD's coordinated turn "
+                 "at that rate has wind-axis bank mu = phi_JSBSim but a larger Euler roll, and JSBSim's trim flies "
+                 "the turn with a sideslip instead.", data=["eta0_turn_trim"])
     fig.files = figures.xy_figure(ctx.out / "figures" / fig.id, panels, "speed [m/s]")
     sec.figures.append(fig)
     sec.results["turn_trim"] = [{k: row.get(k) for k in cols} for row in tt]
@@ -511,6 +574,8 @@ def jsbsim_residuals(ctx: Context) -> Section:
     js = ctx.jsbsim
     sec = Section("jsbsim_residuals", "JSBSim trim residuals along the circle")
     res = js.get("residuals") or []
+    if js.get("errors", {}).get("trim_residuals"):
+        raise RuntimeError(f"JSBSim trim residuals failed: {js['errors']['trim_residuals']}")
     if not res:
         raise Unavailable("the JSBSim checks returned no residuals")
     trim = js.get("trim") or {}
@@ -531,6 +596,8 @@ def jsbsim_residuals(ctx: Context) -> Section:
         "read from JSBSim at the aircraft so that both sides solve the same problem. Planet: "
         f"{js.get('planet')}.")
     sec.tables.append(Table("jsbsim_residuals", "JSBSim state derivatives at the IFD state (SI, FLU)", cols, rows,
+                            display=["phase_deg", "udot", "vdot", "wdot", "pdot", "qdot", "rdot", "force_rel",
+                                     "moment_rel"],
                             note="udot..wdot in m/s^2 and pdot..rdot in rad/s^2 (FLU body axes); F, M are m a and "
                                  "I omega_dot."))
     curves = {f"F_{a} / m g": F[:, j] / fscale for j, a in enumerate("xyz")}
@@ -569,6 +636,8 @@ def jsbsim_flight(ctx: Context) -> Section:
     tol = ctx.case.tolerances
     js = ctx.jsbsim
     runs = js.get("flight") or []
+    if js.get("errors", {}).get("flight_along_parallel"):
+        raise RuntimeError(f"JSBSim flight failed: {js['errors']['flight_along_parallel']}")
     if not runs:
         raise Unavailable("the JSBSim checks returned no flight run")
     sec = Section("jsbsim_flight", "Flight along the parallel in JSBSim")
@@ -623,7 +692,11 @@ def conventions(ctx: Context) -> Section:
     why = "switched off in the case file ([checks] jsbsim = false)"
     try:
         if ctx.case.checks["jsbsim"]:
-            sign_checks = ctx.jsbsim.get("sign_checks")
+            js = ctx.jsbsim
+            sign_checks = js.get("sign_checks")
+            if js.get("errors", {}).get("sign_checks"):
+                why = f"JSBSim sign experiments failed: {js['errors']['sign_checks']}"
+                sign_checks = [{"name": "JSBSim sign experiments", "expected": "run", "observed": why, "ok": False}]
     except Unavailable as exc:
         why = str(exc)
     except Exception as exc:  # noqa: BLE001 - shown as a failed JSBSim row, the numpy rows stand
@@ -631,13 +704,25 @@ def conventions(ctx: Context) -> Section:
         sign_checks = [{"name": "JSBSim sign experiments", "expected": "run", "observed": why, "ok": False}]
     rows = conv.check_all(jsbsim_sign_checks=sign_checks)
     sec = Section("conventions", "Conventions, checked live")
-    sec.tables.append(Table("conventions", "CONVENTIONS.md, row by row", ["quantity", "convention", "check", "numpy",
-                                                                            "JSBSim", "detail"],
-                            [[r.quantity, r.convention, r.check, r.numpy_status, r.jsbsim_status, r.detail]
-                             for r in rows]))
+    def jdetail(r):
+        return "; ".join(f"{x.get('name')}: expected {_short(x.get('expected'))}, observed {_short(x.get('observed'))}"
+                         f" -> {'ok' if x.get('ok') else 'FAIL'}" for x in r.jsbsim)
+
+    sec.paragraphs.append("Each row is checked live: pure numpy with ifd.frames / ifd.aero / ifd.inverse / "
+                          "ifd.parallel, and, where the JSBSim bridge is there, by experiments inside JSBSim "
+                          "(same as `ifd conventions`).")
+    sec.tables.append(Table("conventions", "CONVENTIONS.md, row by row",
+                            ["quantity", "convention", "check", "numpy", "error", "tolerance", "detail", "JSBSim",
+                             "JSBSim experiments"],
+                            [[r.quantity, r.convention, r.check, r.numpy_status, r.value, r.tolerance, r.detail,
+                              r.jsbsim_status, jdetail(r)] for r in rows]))
+    sec.show_checks = False
     for r in rows:
-        sec.checks.append(Check(f"conv_{r.id}", f"{r.quantity}: {r.check}", PASS if r.ok else FAIL, r.value, r.tolerance,
-                                "<=", "", r.detail))
+        title = r.convention if r.quantity == "JSBSim experiment" else f"{r.quantity}: {r.check}"
+        st = PASS if r.ok else FAIL
+        if r.status == "not_run" and r.ok:
+            st = NOT_RUN
+        sec.checks.append(Check(f"conv_{r.id}", title, st, r.value, r.tolerance, "<=", "", r.detail))
     if sign_checks is None:
         sec.checks.append(Check.not_run("conv_jsbsim", "sign experiments inside JSBSim", why))
     sec.results = {"rows": [r.to_dict() for r in rows]}
@@ -646,45 +731,128 @@ def conventions(ctx: Context) -> Section:
 
 # ----- seed 001 existence ----------------------------------------------------------------------------
 
+EXISTENCE_CHECKS = [("existence_positive", "seed 001: an equilibrium with T >= 0 exists at the highlighted circle")]
+
+
 def existence(ctx: Context) -> Section:
-    ex = need("ifd.existence", "plot_ft")
+    ex = need("ifd.existence", "plot_ft", "analyse", "LongitudinalProblem")
+    ac, c = ctx.aircraft, ctx.case
+    pol = ac.polar
     sec = Section("existence", "Existence of equilibria (seed 001): f_t")
+    if getattr(pol, "periodic", False):
+        polar, how = pol, f"the aircraft's own 360-degree polar ({getattr(pol, 'name', '')})"
+    else:
+        p360 = need("ifd.polar360", "build_polar")
+        params = {"CL_alpha_per_rad": float(pol.CL_alpha), "CD0": float(pol.CD0), "k_per_rad2": float(pol.k_alpha),
+                  "alpha_stall_deg": _deg(pol.alpha_valid[1])}
+        polar = p360.build_polar("stall-symmetric", params)
+        how = ("the aircraft's small-angle polar extended over the whole circle by ifd.polar360's stall-symmetric "
+               f"model (attached part C_L = {pol.CL_alpha:.4g} alpha, C_D = {pol.CD0:.4g} + {pol.k_alpha:.4g} alpha^2 up "
+               f"to the file's validity limit {_deg(pol.alpha_valid[1]):g} deg, then a blend to a flat plate)")
     sw = ctx.sweep
     hl = sw["highlight_N"] if sw["highlight_N"] is not None else sw["tensions_N"][-1]
-    i = sw["tensions_N"].index(hl)
+    d = sw["dicts"][sw["tensions_N"].index(hl)]
+    f_perp = float(d["f_perp_N"])
+    # The steady circle is a 2D balance in the plane (e_a, n_curve) with f_par = 0 and |F_req| = f_perp: seed 001's
+    # longitudinal problem in level flight at v0 with an effective gravity f_perp / m along -n_curve.
+    prob = ex.LongitudinalProblem.from_flight(polar, speed=c.speed_ms, flight_path=0.0, mass=ac.mass_kg,
+                                              rho=c.rho_kgm3, area=ac.S_m2, g=f_perp / ac.mass_kg)
+    res = ex.analyse(prob)
     stem = ctx.out / "figures" / "existence_ft"
-    stem.parent.mkdir(parents=True, exist_ok=True)
-    result = sw["solutions"][i]
-    analyse = getattr(ex, "analyse", None) or getattr(ex, "existence", None)
-    if analyse is not None:
-        result = call_with_accepted(analyse, aircraft=ctx.aircraft, polar=ctx.aircraft.polar, solution=result)
-    out = ex.plot_ft(result, stem.with_suffix(".png"))
-    if not stem.with_suffix(".svg").exists():
-        ex.plot_ft(result, stem.with_suffix(".svg"))
-    fig = Figure("existence_ft", "f_t of seed 001 at the highlighted tension")
+    ex.plot_ft(res, stem.with_suffix(".png"))
+    ex.plot_ft(res, stem.with_suffix(".svg"))
+    sec.paragraphs.append(
+        f"At F_ext = {hl:.6g} N the steady circle needs f_perp = {f_perp:.6g} N perpendicular to the flow and "
+        "nothing along it, which is seed 001's longitudinal problem in level flight at v0 with an effective gravity "
+        f"f_perp/m. Polar: {how}. Verdict of ifd.existence: {res.verdict}.")
+    fig = Figure("existence_ft", f"f_t(theta) of seed 001 (eq. 17) at F_ext = {hl:.6g} N",
+                 "Zeros are the equilibrium orientations; filled markers have T >= 0.", data=["existence_equilibria"])
     fig.files = {"png": "figures/existence_ft.png", "svg": "figures/existence_ft.svg"}
     sec.figures.append(fig)
-    if isinstance(out, dict):
-        sec.results = out
+    eqs = [e.as_dict() for e in res.equilibria]
+    sec.tables.append(Table("existence_equilibria", "Equilibria (zeros of f_t) beside the IFD's branches",
+                            ["theta_deg", "alpha_deg", "thrust_N", "positive_thrust", "tangent"],
+                            [[e["theta_deg"], e["alpha_deg"], e["thrust_N"], e["positive_thrust"], e["tangent"]]
+                             for e in eqs]))
+    sec.checks.append(Check.truth("existence_positive", EXISTENCE_CHECKS[0][1], res.count_positive >= 1,
+                                  res.verdict))
+    pos = [e["alpha_deg"] for e in eqs if e["positive_thrust"]]
+    if pos:
+        near = min(pos, key=lambda a_: abs(a_ - d["alpha_deg"]))
+        sec.checks.append(Check("existence_vs_ifd", "alpha of the nearest T >= 0 equilibrium minus the IFD's alpha",
+                                INFO, near - d["alpha_deg"], None, "", "deg",
+                                f"equilibrium {near:.6g} deg, IFD {d['alpha_deg']:.6g} deg (the IFD uses the "
+                                "small-angle polar beyond its validity limit, the existence polar stalls)"))
+    sec.results = {"F_ext_N": hl, "f_perp_N": f_perp, **res.as_dict()}
     return sec
 
 
 # ----- seed reproduction -----------------------------------------------------------------------------
 
+PAPER_CHECKS = [("paper_table1", "Table I: signs of the sensitivities computed = the seed's printed signs")]
+
+
+def _relpaths(x, root: Path):
+    """Absolute paths inside the report folder -> paths relative to it (the temp folder name must not leak)."""
+    if isinstance(x, dict):
+        return {k: _relpaths(v, root) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_relpaths(v, root) for v in x]
+    if isinstance(x, str) and x.startswith(str(root)):
+        return str(Path(x).relative_to(root))
+    return x
+
+
 def paper(ctx: Context) -> Section:
     mod = need_script("reproduce_paper", "reproduce")
     sec = Section("paper", "Reproduction of the seed's figures and numbers")
     out = ctx.out / "paper"
-    out.mkdir(parents=True, exist_ok=True)
     res = call_with_accepted(mod.reproduce, out_dir=out, progress=ctx.progress)
     if not isinstance(res, dict):
         raise TypeError(f"reproduce() returned {type(res).__name__}, not a dict")
-    _render_generic(sec, res, ctx.out, prefix="paper")
-    disc = res.get("discrepancies") or []
-    for k, dsc in enumerate(disc):
+    for d in [out, *[p for p in out.rglob("*") if p.is_dir()]]:
+        d.chmod(0o755)  # the producer's temporary folder is private; the report is for reading
+    res = _relpaths({k: v for k, v in res.items() if k != "out_dir"}, ctx.out.resolve())
+    mr = res.get("matching_reading")
+    readings = res.get("sec5_readings") or []
+    desc = {r.get("reading"): r.get("description") for r in readings}
+    sec.paragraphs.append(
+        "scripts/reproduce_paper.py recomputes seed 000's Fig. 1, Fig. 2, Table I, the Sec. V numbers for both "
+        "readings of its geometry and Table IV's derived quantities; every number below is computed, the seed's "
+        "printed values sit beside them. Its own write-up is paper/paper.md.")
+    if mr:
+        sec.paragraphs.append(f"The reading that matches the seed's other claims (bank near zero at 16 N) is "
+                              f"{mr}: {desc.get(mr, '')}.")
+    for k, f in (res.get("figures") or {}).items():
+        png = Path(f)
+        sec.figures.append(Figure(f"paper_{k}", {"fig1a": "Fig. 1a: bank mu against eta",
+                                                 "fig1b": "Fig. 1b: bank mu against the colatitude",
+                                                 "fig1c": "Fig. 1c: mu over (eta, theta) with the zero-bank contour"}
+                                  .get(k, k.replace("_", " ").replace("fig2", "Fig. 2")),
+                                  files={"png": str(png.with_suffix(".png")), "svg": str(png.with_suffix(".svg"))}))
+    for key, title in (("sec5_readings", "Sec. V: both readings of the geometry"),
+                       ("table1", "Table I: sensitivity signs, computed and printed"),
+                       ("table4", "Table IV: derived quantities recomputed beside the printed values")):
+        rows = res.get(key) or []
+        if rows:
+            cols = list(dict.fromkeys(c for r in rows for c in r))
+            sec.tables.append(Table(f"paper_{key}", title, cols, [[r.get(c) for c in cols] for r in rows]))
+    t1 = res.get("table1") or []
+    if t1:
+        bad = [r.get("parameter") for r in t1 if not r.get("agrees")]
+        sec.checks.append(Check.truth("paper_table1", PAPER_CHECKS[0][1], not bad,
+                                      "disagree: " + ", ".join(map(str, bad)) if bad else f"{len(t1)} parameters"))
+    else:
+        sec.checks.append(Check.not_run("paper_table1", PAPER_CHECKS[0][1], "reproduce() returned no table1"))
+    for k, v in (res.get("table1_extra") or {}).items():
+        if isinstance(v, bool):
+            sec.checks.append(Check.truth(f"paper_{k}", k.replace("_", " "), v))
+        elif isinstance(v, (int, float)):
+            sec.checks.append(Check(f"paper_{k}", k.replace("_", " "), INFO, float(v)))
+    for k, dsc in enumerate(res.get("discrepancies") or []):
         text = dsc if isinstance(dsc, str) else "; ".join(f"{a} = {b}" for a, b in dsc.items())
-        sec.checks.append(Check(f"paper_discrepancy_{k}", "seed discrepancy", INFO, detail=text))
-    sec.results = res
+        sec.checks.append(Check(f"paper_discrepancy_{k}", "discrepancy with the seed", INFO, detail=text))
+    sec.results = {k: v for k, v in res.items() if k not in ("files",)}
     return sec
 
 
@@ -718,8 +886,8 @@ SECTIONS = [
     ("jsbsim_flight", "Flight along the parallel in JSBSim", jsbsim_flight, FLIGHT_CHECKS),
     ("eta0", "No tether (eta = 0): IFD, classical turn and JSBSim's turn trim", eta0, ETA0_CHECKS),
     ("conventions", "Conventions, checked live", conventions, [("conv_all", "convention table")]),
-    ("existence", "Existence of equilibria (seed 001): f_t", existence, []),
-    ("paper", "Reproduction of the seed's figures and numbers", paper, [("paper_reproduce", "seed reproduction ran")]),
+    ("existence", "Existence of equilibria (seed 001): f_t", existence, EXISTENCE_CHECKS),
+    ("paper", "Reproduction of the seed's figures and numbers", paper, PAPER_CHECKS),
 ]
 
 #: Which [checks] switch of the case file turns a section off.
