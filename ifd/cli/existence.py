@@ -1,0 +1,117 @@
+"""``ifd existence``: equilibria of seed 001's longitudinal model for one reference condition (thin CLI).
+
+``--polar`` is a built-in 360-degree polar (``lemma1``, ``stall-symmetric``, ``flat-plate``) or a CSV in the
+core's polar format (``alpha_deg, C_L, C_D`` covering the full circle). For ``lemma1`` the reference
+conditions of seed 001's proof of Lemma 1 are the defaults (delta = 90 deg, speed 1 m/s, level, k_a = 1,
+F_gr = (0, c0 + 1)); any option given overrides them. Prints a summary, or ``--json`` one JSON object;
+``--plot FILE`` draws f_t over the circle with its zeros (written atomically).
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from . import CliError
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "existence", help="existence of flight equilibria (seed 001) for a 360-degree polar",
+        description="Zeros of f_t (seed 001 eq. 17) on the circle, with thrust and its sign, the symmetry "
+                    "premises, Theorems 1-2 and the Lemma 1 counterexample.")
+    p.add_argument("--polar", required=True, metavar="NAME_OR_CSV",
+                   help="lemma1, stall-symmetric, flat-plate, or a CSV file alpha_deg,C_L,C_D spanning 360 deg")
+    p.add_argument("--delta-deg", type=float, metavar="D", help="angle from the zero-lift line to the thrust [deg] (default 0)")
+    p.add_argument("--speed", type=float, metavar="V", help="air speed of the reference velocity [m/s] (default 12)")
+    p.add_argument("--flight-path-deg", type=float, metavar="G", help="flight-path angle relative to the air, climb > 0 [deg] (default 0)")
+    p.add_argument("--accel", type=float, nargs=2, metavar=("A_H", "A_UP"),
+                   help="reference acceleration, horizontal-forward and up components [m/s^2] (default 0 0)")
+    p.add_argument("--wind", type=float, nargs=2, metavar=("W_H", "W_UP"),
+                   help="wind, horizontal-forward and up components [m/s] (default 0 0)")
+    p.add_argument("--mass", type=float, metavar="KG", help="mass [kg] (default 2)")
+    p.add_argument("--rho", type=float, metavar="KGM3", help="air density [kg/m^3] (default 1.225)")
+    p.add_argument("--area", type=float, metavar="M2", help="reference area Sigma [m^2] (default 0.25)")
+    p.add_argument("--g", type=float, metavar="MS2", help="gravity [m/s^2] (default 9.80665)")
+    p.add_argument("--c0", type=float, metavar="C0", help="lemma1 only: c0 > 0 of c_D = c0 + 1 - cos(alpha) (default 0.1)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="FILE", help="draw f_t over the circle with its zeros marked (png/svg/pdf)")
+    p.set_defaults(func=run)
+
+
+def load_polar(name: str, c0: float | None = None):
+    """A built-in 360-degree polar by name, or a tabulated CSV (must span the full circle)."""
+    from ..polar import TabulatedPolar
+    from ..polar360 import KINDS, build_polar
+
+    if name in KINDS:
+        params = {}
+        if c0 is not None:
+            if name != "lemma1":
+                raise CliError("--c0 applies to --polar lemma1 only")
+            params["c0"] = c0
+        return build_polar(name, params)
+    path = Path(name)
+    if not path.is_file():
+        raise CliError(f"--polar {name!r}: not a built-in polar ({', '.join(KINDS)}) and no such file")
+    pol = TabulatedPolar.from_csv(path)
+    if not pol.periodic:
+        raise CliError(f"--polar {name}: the table spans {pol.alpha_deg[-1] - pol.alpha_deg[0]:g} deg; the existence "
+                       "analysis needs the full circle (last alpha = first + 360, repeating the first row)")
+    return pol
+
+
+def run(args) -> int:
+    from ..existence import LongitudinalProblem, analyse, plot_ft
+
+    for key in ("delta_deg", "speed", "flight_path_deg", "mass", "rho", "area", "g", "c0"):
+        v = getattr(args, key)
+        if v is not None and not math.isfinite(v):
+            raise CliError(f"--{key.replace('_', '-')} must be a finite number, got {v}")
+    for key in ("accel", "wind"):
+        v = getattr(args, key)
+        if v is not None and not all(math.isfinite(x) for x in v):
+            raise CliError(f"--{key} must be finite numbers, got {v}")
+    if args.plot:
+        folder = Path(args.plot).parent
+        if str(folder) and not folder.is_dir():
+            raise CliError(f"--plot: folder {folder} does not exist")
+    polar = load_polar(args.polar, args.c0)
+    if args.polar == "lemma1":
+        ref = LongitudinalProblem.lemma1_reference(polar, m=args.mass or 1.0, g=args.g or 9.80665)
+        # the reference in flight variables: speed 1, level, k_a = 1 (rho = 2, area = 1), delta = 90 deg,
+        # accel_h = -(c0 + 1)/m, accel_up = -g (free fall), so F_gr = m g e1 - m a_r = (0, c0 + 1)
+        d = dict(delta_deg=90.0, speed=1.0, flight_path_deg=0.0, accel=(ref.a_r[1], -ref.a_r[0]),
+                 wind=(0.0, 0.0), mass=ref.m, rho=2.0, area=1.0, g=ref.g)
+    else:
+        d = dict(delta_deg=0.0, speed=12.0, flight_path_deg=0.0, accel=(0.0, 0.0), wind=(0.0, 0.0),
+                 mass=2.0, rho=1.225, area=0.25, g=9.80665)
+    val = {k: (getattr(args, k) if getattr(args, k) is not None else v) for k, v in d.items()}
+    if val["mass"] <= 0 or val["rho"] < 0 or val["area"] < 0 or val["speed"] < 0:
+        raise CliError("--mass must be > 0 and --rho, --area, --speed >= 0")
+    problem = LongitudinalProblem.from_flight(
+        polar, speed=val["speed"], flight_path=math.radians(val["flight_path_deg"]),
+        accel_h=val["accel"][0], accel_up=val["accel"][1], wind_h=val["wind"][0], wind_up=val["wind"][1],
+        delta=math.radians(val["delta_deg"]), mass=val["mass"], rho=val["rho"], area=val["area"], g=val["g"])
+    result = analyse(problem)
+    if args.plot:
+        plot_ft(result, args.plot)
+    if args.json:
+        print(json.dumps(result.as_dict(), indent=2))
+        return 0
+    out = result.as_dict()
+    c = out["conditions"]
+    print(f"polar {getattr(polar, 'name', args.polar)}: delta = {c['delta_deg']:.6g} deg, gamma(P) = {c['gamma_deg']:.6g} deg, "
+          f"k_a = {c['k_a']:.6g} kg/m, m = {c['m']:.6g} kg")
+    print(f"symmetric (Property 1): {out['symmetric']} (worst violation {out['symmetry_check']['worst_violation']:.3g}); "
+          f"bisymmetric (Property 2): {out['bisymmetric']} (worst {out['bisymmetry_check']['worst_violation']:.3g})")
+    print(f"Theorem 1 i) applies: {out['theorem1']['i']['applies']}; ii) applies: {out['theorem1']['ii']['applies']}; "
+          f"Theorem 2 applies: {out['theorem2']['applies']}"
+          + (f" (alpha_s = {out['alpha_s_deg']:.6g} deg)" if out["alpha_s_deg"] is not None else ""))
+    print(f"f_t over the circle: min {out['ft_min']:.6g} N, max {out['ft_max']:.6g} N")
+    if result.equilibria:
+        print(f"{'theta_deg':>12s} {'alpha_deg':>12s} {'thrust_N':>12s}  positive")
+        for e in out["equilibria"]:
+            print(f"{e['theta_deg']:12.6f} {e['alpha_deg']:12.6f} {e['thrust_N']:12.6g}  {e['positive_thrust']}")
+    print(f"verdict: {out['verdict']}")
+    return 0
