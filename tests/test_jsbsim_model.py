@@ -58,7 +58,11 @@ def test_committed_xml_loads_in_plain_jsbsim_from_a_clean_folder(name, tmp_path)
     assert fdm["metrics/Sw-sqft"] * units.FT2_M2 == pytest.approx(ac.S_m2, rel=1e-14)
     assert fdm["metrics/bw-ft"] * units.FT_M == pytest.approx(ac.b_m, rel=1e-14)
     assert fdm["metrics/cbarw-ft"] * units.FT_M == pytest.approx(ac.c_m, rel=1e-14)
-    J = np.asarray(fdm.get_mass_balance().get_J()) * units.SLUGFT2_KGM2
+    import warnings
+
+    with warnings.catch_warnings():  # jsbsim returns a numpy.matrix
+        warnings.simplefilter("ignore", PendingDeprecationWarning)
+        J = np.array(fdm.get_mass_balance().get_J(), dtype=float) * units.SLUGFT2_KGM2
     np.testing.assert_allclose(J, ac.I_FRD, rtol=0, atol=1e-14 * np.abs(ac.I_FRD).max())
 
 
@@ -68,6 +72,7 @@ def test_all_products_of_inertia_get_jsbsims_sign_convention():
     I_FRD = np.array([[0.03, 0.002, -0.004], [0.002, 0.05, 0.001], [-0.004, 0.001, 0.07]])
     ac2 = dataclasses.replace(ac, I_B=inertia_frd_to_flu(I_FRD))
     with Bridge(ac2) as br:
+        br.set_state(np.array([0.0, 0.0, 30.0]), np.array([12.0, 0.0, 0.0]), np.eye(3), np.zeros(3))
         br.run_ic()
         np.testing.assert_allclose(br.inertia_FRD_read(), I_FRD, rtol=0, atol=1e-15)
 
@@ -77,7 +82,7 @@ def test_planet_gravity_follows_inverse_square():
     ac = load_aircraft("paper-2kg")
     pl = SpherePlanet(1e8)
     with Bridge(ac, planet=pl) as br:
-        for h in (0.0, 100.0, 1000.0):
+        for h in (1.0, 100.0, 1000.0):
             rho, g_W = br.environment(np.array([0.0, 0.0, h]))
             assert np.linalg.norm(g_W) == pytest.approx(pl.gravity_at(h), rel=1e-13)
             # pointing down the local vertical at the anchor's axis
@@ -110,6 +115,7 @@ def test_lateral_mixing_decouples_roll_and_yaw_commands():
     np.testing.assert_allclose(effect, model.LATERAL_MIX_GAIN * np.diag(
         [d.Cl_da * ac.deflection_max_rad[0], d.Cn_dr * ac.deflection_max_rad[2]]), atol=1e-15)
     with Bridge(ac) as br:
+        br.set_state(np.array([0.0, 0.0, 30.0]), np.array([12.0, 0.0, 0.0]), np.eye(3), np.zeros(3))
         br.set("ifd/lateral-mixing", 1.0)
         br.set("fcs/aileron-cmd-norm", 0.3)
         br.set("fcs/rudder-cmd-norm", -0.2)

@@ -217,8 +217,8 @@ class Bridge:
         self._nodes: dict = {}
         self.T_scale_N = _model.thrust_scale_N(aircraft)
         self.u_max = np.asarray(aircraft.deflection_max_rad, dtype=float)
-        self._setup_anchor(anchor_height_m)
         self._deriv_nodes = [self.node(k) for k in _DERIV]
+        self._setup_anchor(anchor_height_m)
 
     # --- plumbing ---------------------------------------------------------------------------
     @staticmethod
@@ -266,7 +266,7 @@ class Bridge:
         for k, v in (("ic/lat-gc-rad", 0.0), ("ic/long-gc-rad", 0.0), ("ic/h-sl-ft", h_m / FT_M),
                      ("ic/u-fps", 0.0), ("ic/v-fps", 0.0), ("ic/w-fps", 0.0)):
             self.set(k, v)
-        self.run_ic()
+        self.fdm.run_ic()  # only positions are read: the derivatives at the anchor may be NaN (on the terrain)
         self.anchor_height_m = float(h_m)
         self.sea_level_radius_ft = self.get("inertial/sea-level-radius_ft")
         self.r_anchor_ecef_ft = np.array([self.get(f"position/ecef-{c}-ft") for c in "xyz"])
@@ -369,6 +369,10 @@ class Bridge:
             raise JSBSimError(f"JSBSim run_ic failed: {' '.join(str(exc).split())}") from None
         if ok is False:
             raise JSBSimError("JSBSim run_ic failed: " + self._reason())
+        if not np.isfinite(self.derivatives_raw()).all():
+            h = self.get("position/h-agl-ft") * FT_M
+            raise JSBSimError(f"JSBSim returned NaN state derivatives (height above the terrain {h:.6g} m; "
+                              "JSBSim needs the aircraft above the terrain: raise the anchor height)")
 
     def run(self):
         if not self.fdm.run():
@@ -435,4 +439,9 @@ class Bridge:
 
     def inertia_FRD_read(self) -> np.ndarray:
         """JSBSim's inertia tensor J (FRD, kg m^2) (valid after a run_ic)."""
-        return np.asarray(self.fdm.get_mass_balance().get_J(), dtype=float) * SLUGFT2_KGM2
+        import warnings
+
+        with warnings.catch_warnings():  # the jsbsim module hands back a numpy.matrix
+            warnings.simplefilter("ignore", PendingDeprecationWarning)
+            J = np.array(self.fdm.get_mass_balance().get_J(), dtype=float)
+        return J * SLUGFT2_KGM2

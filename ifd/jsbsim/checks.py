@@ -169,21 +169,18 @@ def trim_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int =
     def summary(rws):
         F = np.array([r["force_N"] for r in rws])
         M = np.array([r["moment_Nm"] for r in rws])
-        return dict(max_force_residual_N=float(np.abs(F).max()), max_moment_residual_Nm=float(np.abs(M).max()),
-                    max_force_residual_rel=float(np.abs(F).max() / f_scale),
-                    max_moment_residual_rel=float(np.abs(M).max() / m_scale))
+        Fn, Mn = np.linalg.norm(F, axis=-1).max(), np.linalg.norm(M, axis=-1).max()  # vector norms
+        return dict(max_force_residual_N=float(Fn), max_moment_residual_Nm=float(Mn),
+                    max_force_residual_rel=float(Fn / f_scale), max_moment_residual_rel=float(Mn / m_scale))
 
     s_cf, s_ex = summary(rows), summary(rows_exact)
     earth = None
     if earth_rows:
-        Fe = np.array([r["force_N"] for r in earth_rows])
-        Me = np.array([r["moment_Nm"] for r in earth_rows])
-        Fr = np.array([r["force_minus_terms_N"] for r in earth_rows])
-        Mr = np.array([r["moment_minus_terms_Nm"] for r in earth_rows])
-        earth = dict(rows=earth_rows, max_terms_force_rel=float(np.abs(Fe).max() / f_scale),
-                     max_terms_moment_rel=float(np.abs(Me).max() / m_scale),
-                     max_force_residual_minus_terms_rel=float(np.abs(Fr).max() / f_scale),
-                     max_moment_residual_minus_terms_rel=float(np.abs(Mr).max() / m_scale),
+        nmax = lambda key: float(np.linalg.norm([r[key] for r in earth_rows], axis=-1).max())  # noqa: E731
+        earth = dict(rows=earth_rows, max_terms_force_rel=nmax("force_N") / f_scale,
+                     max_terms_moment_rel=nmax("moment_Nm") / m_scale,
+                     max_force_residual_minus_terms_rel=nmax("force_minus_terms_N") / f_scale,
+                     max_moment_residual_minus_terms_rel=nmax("moment_minus_terms_Nm") / m_scale,
                      note="JSBSim's rotating WGS84 Earth: Coriolis and centrifugal terms (and the ECEF-rate terms of "
                           "the rotational equation) are what the residual shows; subtracting them leaves rounding")
     return dict(

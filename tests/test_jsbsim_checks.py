@@ -1,0 +1,151 @@
+"""The four checks of issue 4 on the aircraft files, and ``ifd check``."""
+from __future__ import annotations
+
+import functools
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from ifd.aircraft import load_aircraft
+from ifd.jsbsim import checks, model
+from ifd.jsbsim.bridge import Bridge
+from ifd.jsbsim.units import FT_M
+
+pytestmark = pytest.mark.jsbsim
+PAPER = dict(L=20.0, v0=11.7, colatitude=math.radians(60.0))
+#: The residual goal of issue 4, relative to m g and q S b.
+GOAL_REL = 1e-9
+
+
+@functools.lru_cache(maxsize=None)
+def _ac(name="paper-2kg"):
+    return load_aircraft(name)
+
+
+@functools.lru_cache(maxsize=None)
+def _bridge(name="paper-2kg"):
+    return Bridge(_ac(name))
+
+
+@pytest.mark.parametrize("dF", [0.0, -10.0], ids=["zero-bank", "10N-below"])
+def test_trim_residuals_paper_aircraft(dF):
+    """At the zero-bank tension and 10 N below it: the general IFD state (with JSBSim's gravity vector)
+    is a JSBSim equilibrium to far below the goal; the closed form misses only the gravity tilt."""
+    ac = _ac()
+    F0 = checks.zero_bank_tension(ac, checks.Circle(**PAPER))
+    c = checks.Circle(F_ext=F0 + dF, **PAPER)
+    r = checks.trim_residuals(_bridge(), ac, c, 12)
+    assert r["circle"]["tension_N"] == pytest.approx(F0 + dF)
+    assert r["max_force_residual_rel"] <= GOAL_REL * 1e-3
+    assert r["max_moment_residual_rel"] <= GOAL_REL * 1e-3
+    # the closed form (uniform gravity) is off by exactly the tilt of gravity, m g r/(R + h)
+    tilt = r["gravity_tilt_expected_rad"]
+    assert r["closed_form"]["max_force_residual_rel"] == pytest.approx(tilt, rel=0.02)
+    assert len(r["residuals"]) == 12
+    if dF == 0.0:
+        assert abs(r["circle"]["bank_deg"]) < 1e-9  # zero-bank tension: mu = 0 (eq. 43)
+    else:
+        assert r["circle"]["bank_deg"] > 1.0  # less tension: centrifugal-dominated, inward bank
+
+
+@pytest.mark.parametrize("name", [n for n in model.all_aircraft_names() if n != "paper-2kg"])
+def test_trim_residuals_other_aircraft(name):
+    """A feasible circle for each aircraft: 1.4x its stall speed, kappa = v^2/(g L) = 0.1, colatitude 60 deg."""
+    ac = _ac(name)
+    v = checks.default_turn_speeds(ac)[1]
+    c = checks.Circle(L=v * v / (0.1 * 9.80665), v0=v, colatitude=math.radians(60.0))
+    r = checks.trim_residuals(_bridge(name), ac, c, 4)
+    assert r["circle"]["feasible"], r["circle"]["reasons"]
+    assert r["max_force_residual_rel"] <= GOAL_REL * 1e-3
+    assert r["max_moment_residual_rel"] <= GOAL_REL * 1e-3
+
+
+def test_sign_experiments_all_hold():
+    rows = checks.sign_checks(_bridge(), _ac())
+    assert rows and all(r["ok"] for r in rows), [r["name"] for r in rows if not r["ok"]]
+    names = " ".join(r["name"] for r in rows)
+    for k in ("C_l", "C_m", "C_n", "product of inertia", "alpha", "beta"):
+        assert k in names
+
+
+@functools.lru_cache(maxsize=None)
+def _turn_rows():
+    return checks.turn_trim_comparison(_bridge(), _ac(), speeds=(13.0, 17.0), banks_deg=(0.0, 30.0))
+
+
+def test_turn_trim_agrees_within_jsbsims_tolerance_where_the_models_agree():
+    """Wings level (phi = 0), both solve the same problem: alpha and thrust agree within what FGTrim's
+    tolerance (1e-3 ft/s^2) allows; the IFD bank obeys the classical law exactly at every bank."""
+    rows = _turn_rows()
+    assert all(r["trim_ok"] for r in rows)
+    for r in rows:
+        assert r["mu_deg_ifd"] == pytest.approx(r["mu_classical_deg"], abs=1e-9)
+        assert r["phi_deg_jsbsim"] == pytest.approx(r["mu_classical_deg"], abs=1e-9)  # FGTrim holds phi = mu
+        if r["phi_cmd_deg"] == 0.0:
+            assert abs(r["d_alpha_deg"]) <= r["tol_alpha_deg"]
+            assert abs(r["d_thrust_N"]) <= r["tol_thrust_N"]
+            assert abs(r["beta_deg_jsbsim"]) <= 1e-9
+
+
+def test_turn_trim_sideslip_where_the_models_differ():
+    """Banked, FGTrim holds the EULER roll at mu = atan(v^2/(g r)) while the IFD's coordinated turn has
+    that as its WIND-AXIS bank and a larger Euler roll: JSBSim must sideslip (beta < 0 in a right turn).
+    The sideslip is far outside what the trim tolerance could explain."""
+    for r in _turn_rows():
+        if r["phi_cmd_deg"] == 0.0:
+            continue
+        assert r["phi_deg_ifd"] > r["mu_deg_ifd"]
+        assert r["beta_deg_jsbsim"] < 0
+        # beta tolerance equivalent: the side force FGTrim may leave, tol * m, over q S |CY_beta|
+        ac = _ac()
+        rho = 1.2
+        tol_beta_deg = math.degrees(checks.TRIM_TOL_ACCEL_FT_S2 * FT_M * ac.mass_kg /
+                                    (0.5 * rho * r["speed_ms"] ** 2 * ac.S_m2 * abs(ac.derivatives.CY_beta)))
+        assert abs(r["beta_deg_jsbsim"]) > 100 * tol_beta_deg
+
+
+def test_flight_along_parallel_error_shrinks_with_the_step():
+    """Half a revolution at 1/120 s and 1/480 s: the deviations are integration error (they shrink at
+    least 4x for a 4x smaller step; JSBSim's default integrators are Adams-Bashforth 2/3)."""
+    from ifd.jsbsim.planet import SpherePlanet
+
+    ac = _ac()
+    with Bridge(ac, planet=SpherePlanet(1e8)) as br:
+        f = checks.flight_along_parallel(br, ac, checks.Circle(**PAPER), 0.5, samples_per_rev=60)
+    a, b = f["runs"]
+    assert b["max_radius_error_m"] < a["max_radius_error_m"] / 4
+    assert b["max_speed_error_ms"] < a["max_speed_error_ms"] / 4
+    assert f["verdict"]["kind"] == "integration error"
+    assert a["max_radius_error_m"] < 0.01  # within a centimetre over half a lap
+    assert len(a["series"]["t_s"]) == len(a["series"]["radius_err_m"]) > 10
+
+
+def test_cli_check_json_has_the_agreed_keys():
+    out = subprocess.run([sys.executable, "-m", "ifd", "check", "--points", "4", "--revolutions", "0.2", "--json",
+                          "--no-series"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout)
+    for k in ("jsbsim_version", "max_force_residual_rel", "max_moment_residual_rel", "residuals", "flight",
+              "turn_trim", "sign_checks"):
+        assert k in d
+    assert set(d["residuals"][0]) >= {"phase_deg", "udot", "vdot", "wdot", "pdot", "qdot", "rdot"}
+    assert set(d["flight"][0]) >= {"revolutions", "dt_s", "max_radius_error_m", "max_height_error_m",
+                                   "max_speed_error_ms", "max_bank_error_deg"}
+    assert set(d["turn_trim"][0]) >= {"speed_ms", "phi_deg_jsbsim", "beta_deg_jsbsim", "alpha_deg_jsbsim",
+                                      "thrust_N_jsbsim", "mu_deg_ifd", "phi_deg_ifd", "alpha_deg_ifd", "thrust_N_ifd",
+                                      "mu_classical_deg"}
+    assert set(d["sign_checks"][0]) >= {"name", "expected", "observed", "ok"}
+    assert d["jsbsim_version"].startswith("1.3.")
+
+
+@pytest.mark.parametrize("args", [["--aircraft", "no-such-aircraft"], ["--tether-length", "-3"],
+                                  ["--planet-radius", "10"]])
+def test_cli_check_refuses_bad_input_in_one_line(args, tmp_path):
+    out = subprocess.run([sys.executable, "-m", "ifd", "check", "--points", "2", "--revolutions", "0"] + args,
+                         capture_output=True, text=True)
+    assert out.returncode == 2
+    assert "Traceback" not in out.stderr and len(out.stderr.strip().splitlines()) == 1
