@@ -7,7 +7,9 @@ tree is evaluated by numpy (with its exact derivative, forward mode) and printed
 function as ``ifd`` (for the post-stall cross-check of issue 6). ``alpha`` is wrapped into (-pi, pi]
 first, which is the range of JSBSim's ``aero/alpha-rad`` (``atan2(w, u)``).
 
-Built-in polars (all ``periodic = True``, trusted over the whole circle as the models they are):
+Built-in polars (all ``periodic = True``: defined and C1 over the whole circle; ``alpha_valid`` is the whole
+circle for ``lemma1`` and ``flat-plate`` and the attached-flow range ``|alpha| <= alpha_stall`` for
+``stall-symmetric``, so that the IFD's pick rule and stall check treat post-stall roots as out of range):
 
 * ``lemma1`` -- seed 001 eq. 20, the counterexample of Lemma 1: ``c_L = sin a``, ``c_D = c0 + 1 - cos a``.
 * ``flat-plate`` -- a bisymmetric body (Property 2): normal force ``C_N = CD_max sin a`` and chordwise
@@ -266,14 +268,20 @@ class ExprPolar(Polar):
     def dCD(self, alpha):
         return self.CD_expr.ev(_wrap(alpha))[1]
 
-    def jsbsim_function_xml(self, which: str, name: str | None = None, alpha_property: str = "aero/alpha-rad") -> str:
-        """The JSBSim ``<function>`` computing ``C_L`` (``which="CL"``) or ``C_D`` of this polar from
-        ``alpha_property`` (rad, in (-pi, pi]); ``name`` becomes the function's property name."""
+    def jsbsim_expression_xml(self, which: str, alpha_property: str = "aero/alpha-rad") -> str:
+        """The bare JSBSim math element (``<product>...``) for ``C_L`` (``which="CL"``) or ``C_D``, to embed in
+        a larger function (e.g. ``<sum>`` with a control term)."""
         expr = {"CL": self.CL_expr, "CD": self.CD_expr}.get(which)
         if expr is None:
             raise KeyError(f"which must be 'CL' or 'CD', got {which!r}")
+        return expr.xml(alpha_property)
+
+    def jsbsim_function_xml(self, which: str, name: str | None = None, alpha_property: str = "aero/alpha-rad") -> str:
+        """The JSBSim ``<function>`` computing ``C_L`` (``which="CL"``) or ``C_D`` of this polar from
+        ``alpha_property`` (rad, in (-pi, pi]); ``name`` becomes the function's property name."""
+        body = self.jsbsim_expression_xml(which, alpha_property)
         head = f'<function name="{name}">' if name else "<function>"
-        return f"{head}{expr.xml(alpha_property)}</function>"
+        return f"{head}{body}</function>"
 
     def jsbsim_terms(self, prefix: str = "ifd/", alpha_property: str = "aero/alpha-rad") -> dict:
         """Everything a JSBSim model needs to use this polar: the two ``<function>`` elements (named
@@ -282,6 +290,8 @@ class ExprPolar(Polar):
         return {
             "CL": self.jsbsim_function_xml("CL", prefix + "CL", alpha_property),
             "CD": self.jsbsim_function_xml("CD", prefix + "CD", alpha_property),
+            "CL_expression": self.jsbsim_expression_xml("CL", alpha_property),
+            "CD_expression": self.jsbsim_expression_xml("CD", alpha_property),
             "alpha_property": alpha_property,
             "formula": self.formula,
             "CL_text": self.CL_expr.text(),
@@ -389,7 +399,9 @@ def stall_symmetric(**params) -> ExprPolar:
         f"Hermite coefficients (x = b - b1): c_L {list(cL)}, c_D {list(cD)}"
     )
     params_out = dict(p)
-    return ExprPolar(sgn * L_b, D_b, "stall-symmetric", params_out, formula)
+    # defined (C1) on the whole circle, but trusted as an aircraft's operating range only in attached flow:
+    # alpha_valid is the IFD's stall limit (the pick rule prefers pre-stall roots, post-stall ones are flagged)
+    return ExprPolar(sgn * L_b, D_b, "stall-symmetric", params_out, formula, alpha_valid=(-b1, b1))
 
 
 _KINDS: dict[str, Callable[..., ExprPolar]] = {

@@ -156,3 +156,34 @@ def test_jsbsim_function_is_the_same_function(pol):
         assert _eval_jsbsim_xml(cd, a) == pytest.approx(float(pol.CD(np.array(a))), abs=1e-13)
     with pytest.raises(KeyError):
         pol.jsbsim_function_xml("CM")
+
+
+@pytest.mark.jsbsim
+def test_jsbsim_evaluates_the_same_function(tmp_path, paper):
+    """JSBSim itself evaluates the generated <function>s (as extra properties beside paper-2kg's own
+    aerodynamics) at its own aero/alpha-rad over the whole circle: equal to the polar to 1e-12."""
+    pytest.importorskip("jsbsim")
+    from ifd.jsbsim import model as M
+    from ifd.jsbsim.bridge import Bridge
+
+    pol = P.stall_symmetric()
+    M.write_model(paper, tmp_path)
+    xml_path = tmp_path / f"{paper.name}.xml"
+    text = xml_path.read_text()
+    extra = (pol.jsbsim_function_xml("CL", "ifd/CL360") + "\n" + pol.jsbsim_function_xml("CD", "ifd/CD360") + "\n"
+             + P.lemma1().jsbsim_function_xml("CL", "ifd/CL-lemma1") + "\n")
+    xml_path.write_text(text.replace("<aerodynamics>", "<aerodynamics>\n" + extra, 1))
+    with Bridge(paper, model_dir=tmp_path, anchor_height_m=0.0) as br:
+        for a in np.radians([-179.0, -120.0, -30.0, -15.0, -5.0, 0.0, 7.0, 14.5, 18.0, 25.0, 90.0, 150.0, 180.0]):
+            v_B = 12.0 * np.array([math.cos(a), 0.0, -math.sin(a)])  # FRD w = -z_FLU, alpha = atan2(w, u)
+            br.set_state([0.0, 0.0, 200.0], v_B, np.eye(3), np.zeros(3))
+            br.run_ic()
+            al = br.get("aero/alpha-rad")
+            assert abs(E_wrap(al - a)) < 1e-9
+            assert br.get("ifd/CL360") == pytest.approx(float(pol.CL(np.array(al))), abs=1e-12)
+            assert br.get("ifd/CD360") == pytest.approx(float(pol.CD(np.array(al))), abs=1e-12)
+            assert br.get("ifd/CL-lemma1") == pytest.approx(math.sin(al), abs=1e-12)
+
+
+def E_wrap(x):
+    return math.pi - (math.pi - x) % (2 * math.pi)
