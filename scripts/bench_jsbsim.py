@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""JSBSim bridge throughput (issue 4): residual evaluations per second through the bridge, the same loop in
+bare JSBSim calls, and flight steps per second. Run: ``python scripts/bench.py jsbsim``."""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+
+def _rate(fn, min_time=1.0):
+    n, t0 = 0, time.perf_counter()
+    while True:
+        fn()
+        n += 1
+        dt = time.perf_counter() - t0
+        if dt >= min_time:
+            return n / dt
+
+
+def bench() -> list[dict]:
+    from ifd.aircraft import load_aircraft
+    from ifd.jsbsim import checks
+    from ifd.jsbsim.bridge import Bridge
+
+    ac = load_aircraft("paper-2kg")
+    br = Bridge(ac)
+    c = checks.Circle(L=20.0, v0=11.7, colatitude=math.radians(60.0))
+    rho, g = checks.circle_environment(br, ac, c)
+    sol = checks._solve_parallel(ac, c, rho, g)
+    psis = np.linspace(0, 2 * math.pi, 36, endpoint=False)
+    states = [{k: np.asarray(v, dtype=float) for k, v in sol.state_at(p).items()} for p in psis]
+    T, u, F = float(sol.T), np.asarray(sol.u, dtype=float).reshape(3), float(sol.F_ext)
+    k = [0]
+
+    def through_bridge():
+        s = states[k[0] % 36]
+        k[0] += 1
+        br.set_state(s["p_W"], s["v_W"], s["R_W_B"], s["omega_B"], thrust_N=T, u=u, tether_N=F,
+                     tether_dir_W=-s["e_r_W"])
+        br.run_ic()
+        br.residual_SI()
+
+    # bare JSBSim: the same 12 IC values + 4 tether + throttle/controls, run_ic, read 6 derivatives
+    fdm = br.fdm
+    names = ["ic/lat-gc-rad", "ic/long-gc-rad", "ic/h-sl-ft", "ic/phi-rad", "ic/theta-rad", "ic/psi-true-rad",
+             "ic/u-fps", "ic/v-fps", "ic/w-fps", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec",
+             "external_reactions/tether/magnitude", "external_reactions/tether/x", "external_reactions/tether/y",
+             "external_reactions/tether/z", "fcs/throttle-cmd-norm", "fcs/aileron-cmd-norm",
+             "fcs/elevator-cmd-norm", "fcs/rudder-cmd-norm"]
+    through_bridge()
+    values = [fdm[n] for n in names]
+    deriv = ["accelerations/udot-ft_sec2", "accelerations/vdot-ft_sec2", "accelerations/wdot-ft_sec2",
+             "accelerations/pdot-rad_sec2", "accelerations/qdot-rad_sec2", "accelerations/rdot-rad_sec2"]
+
+    def bare():
+        for n, v in zip(names, values):
+            fdm[n] = v
+        fdm.run_ic()
+        return [fdm[d] for d in deriv]
+
+    r_bridge = _rate(through_bridge)
+    r_bare = _rate(bare)
+    # flight: steps per second with the XML tether system
+    s = states[0]
+    br.set_state(s["p_W"], s["v_W"], s["R_W_B"], s["omega_B"], thrust_N=T, u=u, tether_N=0.0)
+    br.set_tether_system(True, T0_N=F)
+    br.run_ic()
+    r_run = _rate(br.fdm.run, 0.5)
+    br.set_tether_system(False)
+    br.close()
+    return [
+        dict(name="jsbsim: residual evaluations through the bridge (set state, run_ic, read 6)", value=r_bridge,
+             unit="1/s", target=2000.0),
+        dict(name="jsbsim: same loop in bare JSBSim property calls", value=r_bare, unit="1/s"),
+        dict(name="jsbsim: flight steps (run() with the XML tether)", value=r_run, unit="steps/s"),
+    ]
+
+
+if __name__ == "__main__":
+    for row in bench():
+        print(row)
