@@ -122,6 +122,12 @@ def test_flight_along_parallel_error_shrinks_with_the_step():
     assert f["verdict"]["kind"] == "integration error"
     assert a["max_radius_error_m"] < 0.01  # within a centimetre over half a lap
     assert len(a["series"]["t_s"]) == len(a["series"]["radius_err_m"]) > 10
+    m = f["modes"]
+    lam = np.array([complex(*z) for z in m["eigenvalues"]])
+    assert m["equilibrium_residual"] < 1e-10  # linearised about a true JSBSim equilibrium
+    # the shift along the circle is neutral: one eigenvalue ~ 0 (finite differences, step 1e-6)
+    assert np.min(np.abs(lam)) < 1e-4 * np.max(np.abs(lam))
+    assert "max_mode_real_part_per_s" in f["verdict"]
 
 
 def test_cli_check_json_has_the_agreed_keys():

@@ -263,15 +263,94 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
                          max_alpha_error_deg=mx["alpha_err_deg"], max_beta_deg=mx["beta_deg"],
                          max_tether_length_error_m=mx["tether_len_err_m"], series=series))
     bridge.fdm.set_dt(1 / 120)
-    return dict(period_s=period, runs=runs, verdict=_flight_verdict(runs))
+    modes = circle_modes(bridge, ac, circle)
+    return dict(period_s=period, runs=runs, modes=modes, verdict=_flight_verdict(runs, modes, period))
+
+
+def circle_modes(bridge: Bridge, ac: Aircraft, circle: Circle, rel_step: float = 1e-6) -> dict:
+    """Open-loop modes of the tethered circle with constant inputs, linearised inside JSBSim.
+
+    In the frame turning with the circle (rate ``Omega = omega_W``) the steady circle is an equilibrium
+    of ``x = (p_r, v_B, theta, omega_B)``: ``p_r' = -Omega x p_r + R_r v_B``, ``v_B'`` and ``omega_B'`` are
+    JSBSim's (udot, vdot, wdot) and (pdot, qdot, rdot), and the attitude error ``R_r = R_0 exp([theta]x)``
+    moves with the relative rate ``theta' = omega_B - R_r^T Omega`` (first order; it is zero at the
+    equilibrium). The tether pulls towards the anchor with constant tension from the perturbed position.
+    Central differences give the 12 x 12 Jacobian; its eigenvalues are the modes. One eigenvalue is zero by
+    symmetry (a shift along the circle).
+    """
+    from ..frames import skew
+
+    rho, g = circle_environment(bridge, ac, circle)
+    sol = _solve_parallel(ac, circle, rho, g)
+    F = float(sol.F_ext)
+    Om = np.asarray(sol.omega_W, dtype=float).reshape(3)
+    st = {k: np.asarray(v, dtype=float) for k, v in sol.state_at(0.0).items()}
+    ex, _, _ = exact_ifd_state(bridge, ac, st, Om)
+    R0, w0, T, u = ex.R_W_B[0], ex.omega_B[0], float(ex.T[0]), ex.u[0]
+    p0, vB0 = st["p_W"], R0.T @ st["v_W"]
+
+    def rodrigues(th):
+        a = float(np.linalg.norm(th))
+        K = skew(th)
+        if a < 1e-300:
+            return np.eye(3) + K
+        return np.eye(3) + math.sin(a) / a * K + (1 - math.cos(a)) / a ** 2 * (K @ K)
+
+    def f(x):
+        p, vB, th, w = x[:3], x[3:6], x[6:9], x[9:]
+        R = R0 @ rodrigues(th)
+        d = -p / np.linalg.norm(p)
+        bridge.set_state(p, R @ vB, R, w, thrust_N=T, u=u, tether_N=F, tether_dir_W=d)
+        bridge.run_ic()
+        js = bridge.derivatives_raw()
+        vdot = D @ js[:3] * FT_M
+        wdot = D @ js[3:]
+        return np.concatenate([-np.cross(Om, p) + R @ vB, vdot, w - R.T @ Om, wdot])
+
+    x0 = np.concatenate([p0, vB0, np.zeros(3), w0])
+    scale = np.concatenate([np.full(3, np.linalg.norm(p0)), np.full(3, np.linalg.norm(vB0)), np.ones(3),
+                            np.full(3, max(np.linalg.norm(w0), 1e-3))])
+    f0 = f(x0)
+    J = np.empty((12, 12))
+    for i in range(12):
+        h = rel_step * scale[i]
+        e = np.zeros(12)
+        e[i] = h
+        J[:, i] = (f(x0 + e) - f(x0 - e)) / (2 * h)
+    lam = np.linalg.eigvals(J)
+    lam = lam[np.argsort(-lam.real)]
+    nonzero = lam[np.abs(lam) > 1e-6 * np.abs(lam).max()]
+    re_max = float(nonzero.real.max()) if nonzero.size else 0.0
+    return dict(eigenvalues=[[float(z.real), float(z.imag)] for z in lam], max_real_part=re_max,
+                time_to_double_s=(math.log(2) / re_max) if re_max > 0 else None,
+                stable=bool(re_max < 0), equilibrium_residual=float(np.abs(f0).max()),
+                note="zero eigenvalue(s): the shift along the circle (symmetry); constant tension gives no "
+                     "radial stiffness")
 
 
 def circle_L(sol) -> float:
     return _scalar(sol.geometry.L)
 
 
-def _flight_verdict(runs: list) -> dict:
-    """Integration error shrinks with dt (ratio ~ (dt1/dt2)^order); an open-loop instability does not."""
+def _flight_verdict(runs: list, modes: dict | None = None, period: float | None = None) -> dict:
+    """Integration error shrinks with dt (ratio ~ (dt1/dt2)^order); an open-loop instability does not.
+    With the linearised modes, the growth an unstable mode allows over the run is stated beside it."""
+    out = _flight_verdict_ratios(runs)
+    if modes is not None and out.get("kind") != "forced by the initial residual":
+        lam = modes["max_real_part"]
+        t_run = max(r["revolutions"] for r in runs) * (period or 0.0)
+        out["max_mode_real_part_per_s"] = lam
+        out["mode_growth_over_run"] = math.exp(lam * t_run) if lam > 0 else 1.0
+        if lam > 0:
+            out["reason"] += (f"; the circle is open-loop unstable (largest eigenvalue real part {lam:.3g} 1/s, "
+                              f"doubling in {math.log(2) / lam:.3g} s = {math.log(2) / lam / period:.3g} revolutions), "
+                              f"which amplifies the integration error by up to {math.exp(lam * t_run):.3g}x over the run")
+        else:
+            out["reason"] += f"; the circle is open-loop stable (largest eigenvalue real part {lam:.3g} 1/s)"
+    return out
+
+
+def _flight_verdict_ratios(runs: list) -> dict:
     if len(runs) < 2:
         return dict(kind="undetermined", reason="one time step only")
     a, b = runs[0], runs[-1]
@@ -554,6 +633,7 @@ def run_checks(aircraft: Aircraft, circle: Circle, *, points: int = 36, revoluti
         "trim": {k: v for k, v in trim.items() if k != "residuals"},
         "flight": flight_rows,
         "flight_verdict": fl["verdict"] if fl else None,
+        "flight_modes": fl["modes"] if fl else None,
         "flight_period_s": fl["period_s"] if fl else None,
         "flight_planet_radius_m": fl["planet_radius_m"] if fl else None,
         "turn_trim": tt,
