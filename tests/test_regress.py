@@ -150,3 +150,24 @@ def test_cli_exit_codes(summary, tmp_path):
     (tmp_path / "other.json").write_text(json.dumps({"x": 1}))
     r = _cli("--baseline", str(a), "--summary", str(tmp_path / "other.json"))
     assert r.returncode == 2 and "schema_version" in r.stderr
+
+
+def test_cli_update_writes_the_new_baseline(summary, tmp_path):
+    new = copy.deepcopy(summary)
+    path = _numeric_paths(summary)[0]
+    _set(new, path, rg.flatten(summary)[path] * 2.0)
+    b = tmp_path / "new.json"
+    b.write_text(json.dumps(new))
+    base = tmp_path / "base" / "summary.json"
+    r = _cli("--baseline", str(base), "--summary", str(b), "--update")  # no baseline yet: created
+    assert r.returncode == 0 and json.loads(base.read_text()) == new
+    r = _cli("--baseline", str(base), "--summary", str(b))
+    assert r.returncode == 0
+
+
+def test_committed_tolerance_file_loads_and_matches_keys(summary):
+    tol = rg.load_tolerances(REPO / "reports" / "baseline" / "tolerances.toml")
+    assert tol.keys, "per-key tolerances"
+    flat = rg.flatten(summary)
+    for pat, _, _ in tol.keys:  # every pattern matches something: a typo would silently do nothing
+        assert any(rg.fnmatch.fnmatchcase(p, pat) for p in flat), pat

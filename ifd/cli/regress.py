@@ -22,6 +22,8 @@ def register(sub) -> None:
     p.add_argument("--atol", type=float, help="absolute tolerance (default 1e-12, or the tolerance file's)")
     p.add_argument("--tolerances", metavar="FILE.toml", help="per-key tolerances and ignore patterns")
     p.add_argument("--json", action="store_true", help="print the differences as JSON")
+    p.add_argument("--update", action="store_true",
+                   help="after comparing, replace the baseline file with the new summary (atomic) and exit 0")
     p.set_defaults(func=run)
 
 
@@ -32,20 +34,42 @@ def run(args) -> int:
 
     try:
         tol = rg.load_tolerances(args.tolerances, args.rtol, args.atol)
-        base = rg.load_summary(args.baseline)
+        base = None
+        if not (args.update and not Path(args.baseline).exists()):
+            try:
+                base = rg.load_summary(args.baseline)
+            except rg.RegressError:
+                if not args.update:
+                    raise
         if args.case:
             from ..report import load_case, write_report
 
             case = load_case(args.case)
             with tempfile.TemporaryDirectory(prefix="ifd-regress-") as tmp:
-                new = write_report(case, Path(tmp) / "report", lambda m: print(f"ifd regress: {m}", file=sys.stderr))
-                new = json.loads(json.dumps(new, default=float))
+                write_report(case, Path(tmp) / "report", lambda m: print(f"ifd regress: {m}", file=sys.stderr))
                 new = rg.load_summary(Path(tmp) / "report" / "summary.json")
         else:
             new = rg.load_summary(args.summary or "reports/latest/summary.json")
-        cmp = rg.compare(base, new, tol)
+        try:
+            cmp = rg.compare(base, new, tol) if base is not None else None
+        except rg.RegressError:
+            if not args.update:
+                raise
+            cmp = None
     except rg.RegressError as exc:
         raise CliError(str(exc)) from None
+    if args.update:
+        from ..report.writer import write_json
+
+        dest = Path(args.baseline)
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        tmpf = dest.with_name(f".tmp-{dest.name}")
+        write_json(tmpf, new)
+        tmpf.replace(dest)
+        if cmp is not None:
+            print(rg.format_table(cmp))
+        print(f"ifd regress: baseline {dest} updated")
+        return 0
     if args.json:
         print(json.dumps({"ok": cmp.ok, "compared": cmp.compared,
                           "differences": [vars(d) for d in cmp.differences]}, indent=2, default=str))

@@ -83,6 +83,7 @@ class Section:
     checks: list[Check] = field(default_factory=list)
     results: dict = field(default_factory=dict)  # what summary.json records for this section
     show_checks: bool = True  # False when a table of the section already shows every check
+    layout: str = "column"  # "row": tables side by side where the page is wide enough
     seconds: float = 0.0
 
     def to_dict(self) -> dict:

@@ -32,7 +32,7 @@ except ModuleNotFoundError:  # pragma: no cover
 
 #: Leaves that change on every run and are never a regression.
 DEFAULT_IGNORE = ("generated_utc", "git_commit", "timings_s", "timings_s.*", "versions.*", "inputs.case.source",
-                  "sections.*.reason", "*.detail")
+                  "sections.*.reason", "*.detail", "*.wall_s", "*wall_s")
 DEFAULT_EXACT_STRINGS = ("verdict.overall", "sections.*.status", "checks.*.status")
 
 

@@ -92,6 +92,7 @@ td.num { text-align: right; white-space: nowrap; font-family: "DejaVu Sans Mono"
 tr.hl td { background: var(--hl); font-weight: 600; }
 td.st-pass { color: var(--pass); font-weight: 700; } td.st-fail { color: var(--fail); font-weight: 700; }
 td.st-not_run { color: var(--notrun); font-weight: 700; } td.st-info { color: var(--info); font-weight: 700; }
+.tables-row { display: flex; flex-wrap: wrap; gap: 0 28px; align-items: flex-start; }
 .figs { display: flex; flex-wrap: wrap; gap: 10px 18px; align-items: flex-start; }
 figure { margin: 14px 0; max-width: 100%; } figure img { max-width: 100%; height: auto; border: 1px solid var(--line); }
 ul.findings { font-size: 13px; margin: 4px 0 8px; padding-left: 20px; } ul.findings li { margin: 2px 0; }
@@ -234,8 +235,11 @@ def render_html(summary: dict, sections: list[Section]) -> str:
                        + "</span></figcaption></figure>")
         if figs:
             out.append("</div>")
-        for t in s.tables:
-            out.append(_table_html(t))
+        if s.layout == "row":
+            out.append('<div class="tables-row">' + "".join(f"<div>{_table_html(t)}</div>" for t in s.tables) + "</div>")
+        else:
+            for t in s.tables:
+                out.append(_table_html(t))
         out.append("</section>")
     timings = summary.get("timings_s", {})
     if timings:

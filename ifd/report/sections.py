@@ -77,16 +77,22 @@ class Context:
         self.progress = progress if progress is not None else (lambda msg: None)
         self.timings: dict[str, float] = {}
         self._cache: dict[str, tuple[bool, object]] = {}
+        self._stack: list[float] = []
 
     @contextlib.contextmanager
     def step(self, name: str):
+        """Time a step; ``timings`` records exclusive times (a nested step's time is not counted twice)."""
         self.progress(f"{name} ...")
         t0 = time.perf_counter()
+        self._stack.append(0.0)
         try:
             yield
         finally:
             dt = time.perf_counter() - t0
-            self.timings[name] = self.timings.get(name, 0.0) + dt
+            nested = self._stack.pop()
+            if self._stack:
+                self._stack[-1] += dt
+            self.timings[name] = self.timings.get(name, 0.0) + dt - nested
             if dt >= 1.0:
                 self.progress(f"{name}: {dt:.1f} s")
 
@@ -271,14 +277,17 @@ def inputs(ctx: Context) -> Section:
     lo, hi = pol.alpha_valid
     arows.append(["polar validity alpha", f"[{_deg(lo):g}, {_deg(hi):g}]", "deg"])
     I = ac.I_B
-    for (i, j), n in {(0, 0): "Ixx", (1, 1): "Iyy", (2, 2): "Izz", (0, 2): "I_B[0,2] (FLU)"}.items():
-        arows.append([n, float(I[i, j]), "kg m^2"])
-    for k, v in vars(ac.derivatives).items():
-        if v:
-            arows.append([f"{k} (FRD)", float(v), "1/rad"])
+    for (i, j), n in {(0, 0): "Ixx", (1, 1): "Iyy", (2, 2): "Izz", (0, 1): "I_B[0,1] (FLU)",
+                      (0, 2): "I_B[0,2] (FLU)", (1, 2): "I_B[1,2] (FLU)"}.items():
+        if i == j or I[i, j]:
+            arows.append([n, float(I[i, j]), "kg m^2"])
     arows.append(["deflection limits (a, e, r)", ", ".join(f"{_deg(x):g}" for x in ac.deflection_max_rad), "deg"])
-    sec.tables.append(Table("inputs_aircraft", "Aircraft parameters (from the parameter file)",
-                            ["quantity", "value", "unit"], arows))
+    sec.tables.append(Table("inputs_aircraft", "Aircraft (from the parameter file)", ["quantity", "value", "unit"], arows))
+    drows = [[k, float(v)] for k, v in vars(ac.derivatives).items() if v]
+    sec.tables.append(Table("inputs_derivatives", "Stability and control derivatives (FRD, per rad)",
+                            ["derivative", "value"], drows,
+                            note="Rates nondimensionalised as p b/2V, q c/2V, r b/2V; zero entries left out."))
+    sec.layout = "row"
     sec.results = {"case": c.data, "aircraft": {"name": ac.name, "mass_kg": ac.mass_kg, "S_m2": ac.S_m2,
                                                 "b_m": ac.b_m, "c_m": ac.c_m, "I_B": I.tolist(),
                                                 "T_max_N": ac.T_max_N}}
@@ -742,6 +751,9 @@ def existence(ctx: Context) -> Section:
     if getattr(pol, "periodic", False):
         polar, how = pol, f"the aircraft's own 360-degree polar ({getattr(pol, 'name', '')})"
     else:
+        if not all(hasattr(pol, k) for k in ("CL_alpha", "CD0", "k_alpha")):
+            raise Unavailable(f"the aircraft's polar ({getattr(pol, 'name', '?')}) is neither a 360-degree polar nor "
+                              "a linear-parabolic one that could be extended to the whole circle")
         p360 = need("ifd.polar360", "build_polar")
         params = {"CL_alpha_per_rad": float(pol.CL_alpha), "CD0": float(pol.CD0), "k_per_rad2": float(pol.k_alpha),
                   "alpha_stall_deg": _deg(pol.alpha_valid[1])}

@@ -32,7 +32,7 @@ def atomic_dir(out: str | os.PathLike):
     if out.exists() and not out.is_dir():
         raise ReportWriteError(f"{out} exists and is not a folder")
     try:
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
+        tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{out.name}-", dir=parent))
     except OSError as exc:
         raise ReportWriteError(f"cannot write into {parent} ({exc.strerror})") from None
     try:
@@ -40,7 +40,7 @@ def atomic_dir(out: str | os.PathLike):
         os.chmod(tmp, 0o755)
         old = None
         if out.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
+            old = Path(tempfile.mkdtemp(prefix=f".tmp-{out.name}-old-", dir=parent))
             os.rmdir(old)
             os.rename(out, old)
         try:

@@ -1,0 +1,44 @@
+#!/usr/bin/env python3
+"""Benchmark of ``ifd report`` on the default case (the ``make report`` command): wall time and where it goes.
+
+Runs ``python -m ifd report --out <tmp>`` in a child process (so the figure includes interpreter start-up and
+imports, as ``make report`` sees it) and reads the per-step times the report records in summary.json. The
+issue's budget is 20 s on the 2-core machine; the row "budget / measured" has target 1 (>= 1 meets it).
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+BUDGET_S = 20.0
+
+
+def bench() -> list[dict]:
+    with tempfile.TemporaryDirectory(prefix="bench-report-") as d:
+        out = Path(d) / "latest"
+        t0 = time.perf_counter()
+        r = subprocess.run([sys.executable, "-m", "ifd", "report", "--quiet", "--out", str(out)], cwd=REPO,
+                           capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        if r.returncode != 0:
+            return [{"name": f"ifd report failed: {r.stderr.strip()[:60]}", "value": float("nan"), "unit": "s"}]
+        timings = json.loads((out / "summary.json").read_text())["timings_s"]
+    rows = [{"name": "ifd report, default case: wall time (process)", "value": wall, "unit": "s"},
+            {"name": "ifd report: 20 s budget / measured wall time", "value": BUDGET_S / wall, "unit": "x",
+             "target": 1.0}]
+    inside = timings.get("total", float("nan"))
+    rows.append({"name": "  start-up and imports (wall - in-process total)", "value": wall - inside, "unit": "s"})
+    for k, v in timings.items():
+        if k != "total":
+            rows.append({"name": f"  step: {k}"[:58], "value": v, "unit": "s"})
+    return rows
+
+
+if __name__ == "__main__":
+    for row in bench():
+        print(f"{row['name']:58s} {row['value']:10.3f} {row['unit']}")
