@@ -56,9 +56,10 @@ def _run(args) -> int:
         sys.stdout.write("\n")
     else:
         _print_summary(out)
-    for msg in out["turn_trim_failures"]:
-        print(f"ifd check: error: {msg}", file=sys.stderr)
-    if out["turn_trim_failures"]:
+    fails = out["turn_trim_failures"]
+    if fails:
+        more = f" (and {len(fails) - 1} more grid point(s))" if len(fails) > 1 else ""
+        print(f"ifd check: error: {fails[0]}{more}", file=sys.stderr)
         return 2
     return 0 if out["all_signs_ok"] else 1
 

@@ -195,8 +195,10 @@ def trim_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int =
                    note="general IFD (invert, Steps 0-9) with JSBSim's gravity vector at the aircraft"),
         **{k: s_ex[k] for k in ("max_force_residual_rel", "max_moment_residual_rel")},
         residuals=rows_exact,
-        limit=("rounding: exact unit factors, positions quantised to ~1e-7 m at R = 1e9 m do not enter the "
-               "static check (the tether direction is computed from the IFD geometry)"),
+        limit=("exact figure: floating-point rounding (~1e-14, unit factors are exact); it needs rho and the gravity "
+               "vector read at each phase, since JSBSim's position is quantised (one ulp of the ECEF radius, "
+               f"{np.spacing(bridge.r_anchor_ecef_ft[0]) * FT_M:.2g} m here) and rho changes by ~1e-4/m. "
+               "Closed-form figure: the tilt of JSBSim's gravity towards the planet's centre, r/R_planet"),
     )
 
 
