@@ -91,8 +91,11 @@ class LongitudinalProblem:
 
     @property
     def gamma(self) -> float:
-        """(P) eq. 18f: ``gamma = atan2(x_a2, x_a1)``."""
+        """(P) eq. 18f: ``gamma = atan2(x_a2, x_a1)`` (0 when the air velocity vanishes: alpha is then arbitrary
+        and the aerodynamic force zero)."""
         xa = self.x_a
+        if xa[0] == 0.0 and xa[1] == 0.0:
+            return 0.0
         return math.atan2(xa[1], xa[0])
 
     @property
@@ -223,6 +226,8 @@ def find_equilibria(problem: LongitudinalProblem, n_grid: int = 7200, tangent_to
     af = np.abs(f[:-1])
     prev, nxt = np.roll(af, 1), np.roll(af, -1)
     cand = np.nonzero((af <= prev) & (af <= nxt) & (af < 1e-3 * scale))[0]
+    if cand.size > 256:  # a nearly flat f_t: refine only the deepest minima
+        cand = cand[np.argsort(af[cand])[:256]]
     for j in cand:
         lo, hi = th[j] - (th[1] - th[0]), th[j] + (th[1] - th[0])
         if any(lo <= z <= hi for z in out):
@@ -269,7 +274,7 @@ def equilibria_via_balance(problem: LongitudinalProblem, n_grid: int = 1440) -> 
     pol = thrust_line_polar(problem.polar, problem.delta)
     sol = solve_balance(f_par, f_perp, Q, pol, n_grid=n_grid)
     n = int(sol.n_branches)
-    gam = problem.gamma if Q > 0 else 0.0
+    gam = problem.gamma  # 0 when the air velocity vanishes, as seed000_forces' e_a := i0
     out = []
     for k in range(n):
         a000 = float(sol.alphas[k])

@@ -219,6 +219,18 @@ def test_count_and_location_agree_with_solve_balance(data):
     _same_equilibria(own, via)
 
 
+@pytest.mark.parametrize("v_r, k_a", [((0.0, 0.0), 0.2), ((-0.0, 0.0), 0.2), ((3.0, 4.0), 0.0)])
+def test_no_aerodynamic_force_cases(v_r, k_a):
+    """Zero air velocity or zero density: F = F_ar, f_t = F_ar . j has exactly two zeros, theta and theta + pi,
+    with T = +-|F_ar| ((P) proof of Theorem 2: |x_rw| = 0 gives at least two equilibria); both solvers agree."""
+    prob = E.LongitudinalProblem(P.stall_symmetric(), 0.3, v_r, (1.0, 2.0), (0.0, 0.0), 1.0, 9.8, k_a)
+    own, via = E.find_equilibria(prob), E.equilibria_via_balance(prob)
+    _same_equilibria(own, via)
+    assert len(own) == 2
+    F = np.hypot(9.8 - 1.0, -2.0)
+    assert sorted(e.thrust for e in own) == pytest.approx([-F, F], rel=1e-12)
+
+
 def test_delta_zero_is_seed000_balance_directly():
     """With delta = 0, seed 000's alpha (flow to chord) IS (P)'s alpha and solve_balance sees the polar itself."""
     pol = P.stall_symmetric()
