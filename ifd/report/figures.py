@@ -75,8 +75,9 @@ def residual_figure(stem: Path, phase_deg, curves: dict, tolerance: float | None
     if tolerance:
         ax.axhline(tolerance, color="crimson", lw=1.0, ls="--", label=f"tolerance {tolerance:g}")
     ax.set_xlabel("phase psi along the circle [deg]")
-    ax.set_ylabel("|residual| (forces / m g, moments / q S b)")
-    ax.legend(ncol=4)
+    ax.set_ylabel("|residual|")
+    ax.set_title("forces / (m g), moments / (q S b)", fontsize=9, loc="left")
+    ax.legend(ncol=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=7.5)
     fig.tight_layout()
     return save(fig, stem)
 

@@ -181,7 +181,14 @@ class Context:
             except Exception as exc:  # noqa: BLE001 - recorded per part, shown by the sections
                 errors[name] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
 
-        part("trim_residuals", lambda br: mod.trim_residuals(br, ac, circle, c.checks["jsbsim_points"]))
+        def trim(br):
+            pl = getattr(br, "planet", None)
+            got["planet"] = ("JSBSim default rotating WGS84 Earth" if pl is None else
+                             {"radius_m": getattr(pl, "radius_m", None), "g0": getattr(pl, "g0", None),
+                              "rotating": False, "J2": 0.0})
+            return mod.trim_residuals(br, ac, circle, c.checks["jsbsim_points"])
+
+        part("trim_residuals", trim)
         part("flight_along_parallel", lambda br: mod.flight_along_parallel(br, ac, circle, c.checks["flight_revolutions"]))
         if c.checks["turn_trim"]:
             part("turn_trim_comparison", lambda br: mod.turn_trim_comparison(br, ac))
@@ -190,7 +197,7 @@ class Context:
         fl = got.get("flight_along_parallel") or {}
         return {
             "jsbsim_version": mod.jsbsim_version() if hasattr(mod, "jsbsim_version") else None,
-            "tension_N": F, "errors": errors,
+            "tension_N": F, "errors": errors, "planet": got.get("planet"),
             "max_force_residual_rel": trim.get("max_force_residual_rel"),
             "max_moment_residual_rel": trim.get("max_moment_residual_rel"),
             "residuals": trim.get("residuals"),
@@ -214,6 +221,13 @@ def _f(d: dict, *keys, default=float("nan")):
         if k in d and d[k] is not None:
             return d[k]
     return default
+
+
+def _planet_text(pl) -> str:
+    if isinstance(pl, dict):
+        return (f"non-rotating sphere, radius {_short(pl.get('radius_m'))} m, g0 {_short(pl.get('g0'))} m/s^2, "
+                f"J2 = {_short(pl.get('J2'))}")
+    return str(pl)
 
 
 def _short(v) -> str:
@@ -357,7 +371,7 @@ def ifd_solution(ctx: Context) -> Section:
     sec.tables.append(Table("ifd_moments", "Body rates, required moment coefficients (eq. 26) and deflections (eq. 28)",
                             cols, rows, highlight=hi_rows,
                             display=["F_ext_N", "omega_B_x", "omega_B_y", "omega_B_z", "C_l", "C_m", "C_n",
-                                     "delta_a_deg", "delta_e_deg", "delta_r_deg", "reasons"],
+                                     "delta_a_deg", "delta_e_deg", "delta_r_deg"],
                             note="omega_B in rad/s and C_l, C_m, C_n in FLU body axes; the FRD values are in the "
                                  "next section."))
     brows = []
@@ -603,7 +617,7 @@ def jsbsim_residuals(ctx: Context) -> Section:
         f"Forces are scaled by m g = {fscale:.6g} N, moments by q S b = {mscale:.6g} N m; rho = "
         f"{trim.get('rho_kgm3', float('nan')):.7g} kg/m^3 and g = {trim.get('g_mps2', float('nan')):.8g} m/s^2 are "
         "read from JSBSim at the aircraft so that both sides solve the same problem. Planet: "
-        f"{js.get('planet')}.")
+        + _planet_text(js.get("planet")) + ".")
     sec.tables.append(Table("jsbsim_residuals", "JSBSim state derivatives at the IFD state (SI, FLU)", cols, rows,
                             display=["phase_deg", "udot", "vdot", "wdot", "pdot", "qdot", "rdot", "force_rel",
                                      "moment_rel"],
