@@ -177,3 +177,27 @@ def test_planet_radius_changes_only_the_closed_form_figure():
         assert r["gravity_tilt_rad"] == pytest.approx(tilt, rel=1e-6)
         assert r["closed_form"]["max_force_residual_rel"] == pytest.approx(tilt, rel=0.02)
         assert r["exact"]["max_force_residual_rel"] <= 1e-12
+
+
+@pytest.mark.parametrize("kind", ["stall-symmetric", "flat-plate"])
+def test_360_degree_polars_are_the_same_model_over_the_whole_circle(kind):
+    """With an ifd.polar360 formula polar the XML model equals the forward model at every alpha, including
+    |alpha| > 90 deg where eq. 7's lift direction is the opposite of JSBSim's wind-axis lift."""
+    import dataclasses
+
+    from ifd import polar360
+
+    ac = dataclasses.replace(_ac(), polar=polar360.build_polar(kind, {}))
+    rng = np.random.default_rng(11)
+    with Bridge(ac) as br:
+        for alpha in np.radians(np.linspace(-175.0, 175.0, 15)):
+            q = rng.normal(size=4)
+            R = quaternion_to_rotation(q / np.linalg.norm(q))
+            v_B = 12.0 * np.array([math.cos(alpha), 0.0, -math.sin(alpha)])
+            p, om, u = np.array([3.0, -2.0, 40.0]), rng.normal(size=3) * 0.3, np.radians([2.0, -3.0, 1.0])
+            br.set_state(p, R @ v_B, R, om, thrust_N=2.0, u=u)
+            br.run_ic()
+            js = br.read()
+            d = dynamics.state_derivative(ac, p, R @ v_B, R, om, 2.0, u, js.rho, js.g_W)
+            np.testing.assert_allclose(R @ (js.v_dot_B + np.cross(om, v_B)), d.v_dot_W, rtol=0, atol=1e-12 * js.g)
+            np.testing.assert_allclose(js.omega_dot_B, d.omega_dot_B, rtol=0, atol=1e-11)

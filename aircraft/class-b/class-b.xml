@@ -165,14 +165,18 @@
         <property>ifd/Cn-extra</property>
       </sum>
     </function>
+    <function name="ifd/lift-sign">
+      <description>sign(cos alpha): seed eq. 7 lift direction e_L = unit(n - (n.e_a) e_a) equals JSBSim's wind-axis lift direction for |alpha| &lt; 90 deg and is its opposite beyond (e_Y = e_a x e_L flips with it)</description>
+      <sign><cos><property>aero/alpha-rad</property></cos></sign>
+    </function>
     <axis name="DRAG">
       <function name="aero/force/drag"><product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>ifd/CD</property></product></function>
     </axis>
     <axis name="SIDE">
-      <function name="aero/force/side"><product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>ifd/CY</property></product></function>
+      <function name="aero/force/side"><product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>ifd/CY</property><property>ifd/lift-sign</property></product></function>
     </axis>
     <axis name="LIFT">
-      <function name="aero/force/lift"><product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>ifd/CL</property></product></function>
+      <function name="aero/force/lift"><product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>ifd/CL</property><property>ifd/lift-sign</property></product></function>
     </axis>
     <axis name="ROLL">
       <function name="aero/moment/roll"><product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property><property>metrics/bw-ft</property><property>ifd/Cl</property></product></function>

@@ -126,7 +126,10 @@ def earth_terms_SI(bridge: Bridge, ac: Aircraft, p_W, v_W, R_W_B, omega_B) -> np
     return np.concatenate([ac.mass_kg * acc, I @ wdot])
 
 
-def _transfer(bridge: Bridge, p_W, v_W, R_W_B, omega_B, T, u, F_ext, e_r_W) -> np.ndarray:
+def state_residual(bridge: Bridge, p_W, v_W, R_W_B, omega_B, T, u, F_ext, e_r_W) -> np.ndarray:
+    """Transfer one IFD state (SI, FLU/NWU; tension ``F_ext`` towards ``-e_r_W``) and return JSBSim's six
+    derivatives as forces and moments, FLU: ``(m v_dot_B, I_B omega_dot_B)`` (zero for an equilibrium).
+    Any branch of any solution can be checked with it (e.g. a post-stall branch of a 360-degree polar)."""
     bridge.set_state(p_W, v_W, R_W_B, omega_B, thrust_N=T, u=u, tether_N=F_ext, tether_dir_W=-np.asarray(e_r_W))
     bridge.run_ic()
     return bridge.residual_SI()
@@ -147,9 +150,9 @@ def trim_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int =
     max_dpsi = 0.0
     for psi in psis:
         st = {k: np.asarray(v, dtype=float) for k, v in sol.state_at(psi).items()}
-        r_cf = _transfer(bridge, st["p_W"], st["v_W"], st["R_W_B"], st["omega_B"], T, u, F, st["e_r_W"])
+        r_cf = state_residual(bridge, st["p_W"], st["v_W"], st["R_W_B"], st["omega_B"], T, u, F, st["e_r_W"])
         ex, g_W, _ = exact_ifd_state(bridge, ac, st, omega_W)
-        r_ex = _transfer(bridge, st["p_W"], st["v_W"], ex.R_W_B[0], ex.omega_B[0], float(ex.T[0]), ex.u[0], F,
+        r_ex = state_residual(bridge, st["p_W"], st["v_W"], ex.R_W_B[0], ex.omega_B[0], float(ex.T[0]), ex.u[0], F,
                          st["e_r_W"])
         tilt = math.atan2(math.hypot(g_W[0], g_W[1]), -float(g_W[2]))
         max_dpsi = max(max_dpsi, tilt)

@@ -4,8 +4,10 @@ The XML implements the SAME model as the IFD (seed 000 eqs. 10, 12, 13 with the 
 stability/control model of eq. 27), so that residuals between the two can reach rounding level:
 
 * forces in JSBSim's DRAG/SIDE/LIFT wind axes, ``C_L = CL0 + CL_alpha alpha + CL_de de``,
-  ``C_D = CD0 + k_alpha alpha^2 + CD_de de``, ``C_Y = CY_beta beta`` (``aero/alpha-rad``,
-  ``aero/beta-rad``); at beta = 0 these axes are the seed's eq. 7 directions;
+  ``C_D = CD0 + k_alpha alpha^2 + CD_de de`` (or the formula of an :mod:`ifd.polar360` polar),
+  ``C_Y = CY_beta beta`` (``aero/alpha-rad``, ``aero/beta-rad``); at beta = 0 these axes are the seed's
+  eq. 7 directions up to the factor ``sign(cos alpha)`` on lift and side force (eq. 7's ``e_L`` keeps the
+  side of the wing normal, JSBSim's wind axes rotate with alpha), which the XML applies;
 * moments in FRD body axes about the CG (AERORP = CG = structural origin), with FRD rates
   ``velocities/{p,q,r}-aero-rad_sec`` nondimensionalised by ``aero/bi2vel`` = b/2V and
   ``aero/ci2vel`` = c/2V, plus the direct coefficient inputs ``ifd/Cl-extra``, ``ifd/Cm-extra``,
@@ -118,10 +120,12 @@ def lateral_mixing_matrix(ac: Aircraft) -> np.ndarray:
 
 def aerodynamics_xml(ac: Aircraft) -> str:
     pol = ac.polar
-    if not isinstance(pol, LinearParabolicPolar):
+    expr_polar = hasattr(pol, "jsbsim_expression_xml")  # ifd.polar360.ExprPolar: the same formula as XML
+    if not isinstance(pol, LinearParabolicPolar) and not expr_polar:
         raise ModelError(
-            f"aircraft {ac.name!r}: the JSBSim model supports the linear-parabolic polar only "
-            f"(got {getattr(pol, 'name', type(pol).__name__)!r})")
+            f"aircraft {ac.name!r}: the JSBSim model supports the linear-parabolic polar and the formula "
+            f"polars of ifd.polar360 only (got {getattr(pol, 'name', type(pol).__name__)!r}: a table would be "
+            "interpolated differently by JSBSim)")
     d = ac.derivatives
     da_max, de_max, dr_max = (float(x) for x in ac.deflection_max_rad)
     alpha, beta = _prop("aero/alpha-rad"), _prop("aero/beta-rad")
@@ -155,10 +159,17 @@ def aerodynamics_xml(ac: Aircraft) -> str:
     out.append(lat_defl("ifd/da-rad", da_max, "fcs/aileron-cmd-norm", "fcs/roll-trim-cmd-norm", 0, "aileron"))
     out.append(defl("ifd/de-rad", de_max, "fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm", "elevator"))
     out.append(lat_defl("ifd/dr-rad", dr_max, "fcs/rudder-cmd-norm", "fcs/yaw-trim-cmd-norm", 1, "rudder"))
-    out.append(_sum_function("ifd/CL", [_val(pol.CL0), _prod(_val(pol.CL_alpha), alpha), _prod(_val(d.CL_de), de)],
-                             "lift coefficient CL0 + CL_alpha alpha + CL_de de"))
-    out.append(_sum_function("ifd/CD", [_val(pol.CD0), _prod(_val(pol.k_alpha), alpha, alpha), _prod(_val(d.CD_de), de)],
-                             "drag coefficient CD0 + k_alpha alpha^2 + CD_de de"))
+    if expr_polar:
+        text = _xml_escape(getattr(pol, "formula", "") or getattr(pol, "name", "polar"))
+        out.append(_sum_function("ifd/CL", [pol.jsbsim_expression_xml("CL", "aero/alpha-rad"), _prod(_val(d.CL_de), de)],
+                                 f"lift coefficient of the 360-degree polar {text} + CL_de de"))
+        out.append(_sum_function("ifd/CD", [pol.jsbsim_expression_xml("CD", "aero/alpha-rad"), _prod(_val(d.CD_de), de)],
+                                 f"drag coefficient of the 360-degree polar {text} + CD_de de"))
+    else:
+        out.append(_sum_function("ifd/CL", [_val(pol.CL0), _prod(_val(pol.CL_alpha), alpha), _prod(_val(d.CL_de), de)],
+                                 "lift coefficient CL0 + CL_alpha alpha + CL_de de"))
+        out.append(_sum_function("ifd/CD", [_val(pol.CD0), _prod(_val(pol.k_alpha), alpha, alpha),
+                                            _prod(_val(d.CD_de), de)], "drag coefficient CD0 + k_alpha alpha^2 + CD_de de"))
     out.append(_sum_function("ifd/CY", [_prod(_val(d.CY_beta), beta)], "side-force coefficient CY_beta beta"))
     out.append(_sum_function("ifd/Cl", [
         _val(d.Cl0), _prod(_val(d.Cl_beta), beta), _prod(_val(d.Cl_p), bi2, p), _prod(_val(d.Cl_r), bi2, r),
@@ -171,9 +182,14 @@ def aerodynamics_xml(ac: Aircraft) -> str:
         _val(d.Cn0), _prod(_val(d.Cn_beta), beta), _prod(_val(d.Cn_p), bi2, p), _prod(_val(d.Cn_r), bi2, r),
         _prod(_val(d.Cn_da), da), _prod(_val(d.Cn_dr), dr), _prop("ifd/Cn-extra")],
         "yawing-moment coefficient (FRD)"))
+    out.append('    <function name="ifd/lift-sign">\n      <description>sign(cos alpha): seed eq. 7 lift direction '
+               "e_L = unit(n - (n.e_a) e_a) equals JSBSim's wind-axis lift direction for |alpha| &lt; 90 deg and is its "
+               "opposite beyond (e_Y = e_a x e_L flips with it)</description>\n"
+               f"      <sign><cos>{alpha}</cos></sign>\n    </function>\n")
+    sgn = _prop("ifd/lift-sign")
     axes = [("DRAG", "aero/force/drag", [qS, _prop("ifd/CD")]),
-            ("SIDE", "aero/force/side", [qS, _prop("ifd/CY")]),
-            ("LIFT", "aero/force/lift", [qS, _prop("ifd/CL")]),
+            ("SIDE", "aero/force/side", [qS, _prop("ifd/CY"), sgn]),
+            ("LIFT", "aero/force/lift", [qS, _prop("ifd/CL"), sgn]),
             ("ROLL", "aero/moment/roll", [qS, _prop("metrics/bw-ft"), _prop("ifd/Cl")]),
             ("PITCH", "aero/moment/pitch", [qS, _prop("metrics/cbarw-ft"), _prop("ifd/Cm")]),
             ("YAW", "aero/moment/yaw", [qS, _prop("metrics/bw-ft"), _prop("ifd/Cn")])]
