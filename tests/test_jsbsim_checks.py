@@ -130,6 +130,22 @@ def test_flight_along_parallel_error_shrinks_with_the_step():
     assert "max_mode_real_part_per_s" in f["verdict"]
 
 
+def test_python_set_tether_direction_lags_one_step():
+    """Writing the tether direction from Python before each step makes JSBSim use it one step late: a
+    first-order error (about 4x smaller for a 4x smaller step) far above the XML system's."""
+    from ifd.jsbsim.planet import SpherePlanet
+
+    ac = _ac()
+    with Bridge(ac, planet=SpherePlanet(1e8)) as br:
+        sysf = checks.flight_along_parallel(br, ac, checks.Circle(**PAPER), 0.5, samples_per_rev=60, modes=False)
+        pyf = checks.flight_along_parallel(br, ac, checks.Circle(**PAPER), 0.5, samples_per_rev=60, modes=False,
+                                           tether="python")
+    (a, b), (sa, sb) = pyf["runs"], sysf["runs"]
+    ratio = a["max_radius_error_m"] / b["max_radius_error_m"]
+    assert 2.5 < ratio < 6.0  # first order: 4
+    assert b["max_radius_error_m"] > 10 * sb["max_radius_error_m"]
+
+
 def test_cli_check_json_has_the_agreed_keys():
     out = subprocess.run([sys.executable, "-m", "ifd", "check", "--points", "4", "--revolutions", "0.2", "--json",
                           "--no-series"], capture_output=True, text=True)

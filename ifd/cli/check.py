@@ -95,6 +95,10 @@ def _print_summary(out: dict) -> None:
                   f"bank {r['max_bank_error_deg']:.3g} deg, alpha {r['max_alpha_error_deg']:.3g} deg")
         v = out["flight_verdict"]
         print(f"   verdict: {v['kind']}: {v['reason']}")
+        for r in out.get("flight_python_tether") or []:
+            print(f"   (tether direction set from Python, one step late) dt = 1/{1 / r['dt_s']:.0f} s: "
+                  f"radius {r['max_radius_error_m']:.3g} m, speed {r['max_speed_error_ms']:.3g} m/s, "
+                  f"bank {r['max_bank_error_deg']:.3g} deg")
     print("3. eta = 0: JSBSim turn trim (mode 5) vs IFD coordinated turn")
     print("   V[m/s] phi_js  beta_js  alpha_js  alpha_ifd  T_js[N]  T_ifd[N]  mu_ifd  phi_ifd  mu_cl  (deg)")
     for r in out["turn_trim"]:

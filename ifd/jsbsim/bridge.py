@@ -355,6 +355,18 @@ class Bridge:
         s("ifd/Cm-extra", C[1])
         s("ifd/Cn-extra", C[2])
 
+    def set_tether_direction_from_state(self):
+        """Point the LOCAL-frame tether at the anchor from JSBSim's CURRENT position (Python side; JSBSim
+        uses it in the next ``run()``, i.e. one step late)."""
+        r = self._vec("position/ecef-{}-ft")
+        d = self.r_anchor_ecef_ft - r
+        d /= np.linalg.norm(d)
+        lat, lon = self.get("position/lat-geod-rad"), self.get("position/long-gc-rad")
+        d_ned = T_ec2l(lat, lon) @ d
+        self.set("external_reactions/tether/x", d_ned[0])
+        self.set("external_reactions/tether/y", d_ned[1])
+        self.set("external_reactions/tether/z", d_ned[2])
+
     def set_tether_system(self, enable: bool, T0_N: float = 0.0, k_N_m: float = 0.0, L0_m: float = 0.0):
         """The XML tether (direction and spring tension computed inside JSBSim's step)."""
         self.set("tether/enable", 1.0 if enable else 0.0)

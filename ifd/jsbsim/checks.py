@@ -219,8 +219,15 @@ def _bank_from_state(p_W, v_W, R_W_B):
 
 
 def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revolutions: float = 3.0,
-                          dts=(1 / 120, 1 / 480), samples_per_rev: int = 180) -> dict:
-    """Check 2: fly the IFD's constant inputs in JSBSim, the tether inside JSBSim's step (XML system)."""
+                          dts=(1 / 120, 1 / 480), samples_per_rev: int = 180, tether: str = "system",
+                          modes: bool = True) -> dict:
+    """Check 2: fly the IFD's constant inputs in JSBSim, the tether inside JSBSim's step (XML system).
+
+    ``tether="python"`` instead writes the LOCAL-frame direction from Python before every ``run()``: it is
+    then used one step late (notes Sec. 4), the comparison that motivates the XML system.
+    """
+    if tether not in ("system", "python"):
+        raise ValueError(f"tether must be 'system' or 'python', got {tether!r}")
     rho, g = circle_environment(bridge, ac, circle)
     sol = _solve_parallel(ac, circle, rho, g)
     F = float(sol.F_ext)
@@ -235,8 +242,10 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
     runs = []
     for dt in dts:
         bridge.fdm.set_dt(dt)
-        bridge.set_state(st["p_W"], st["v_W"], ex.R_W_B[0], ex.omega_B[0], thrust_N=T, u=u, tether_N=0.0)
-        bridge.set_tether_system(True, T0_N=F)
+        py = tether == "python"
+        bridge.set_state(st["p_W"], st["v_W"], ex.R_W_B[0], ex.omega_B[0], thrust_N=T, u=u,
+                         tether_N=F if py else 0.0)
+        bridge.set_tether_system(not py, T0_N=F)
         bridge.run_ic()
         res0 = bridge.residual_SI()
         n_steps = int(round(revolutions * period / dt))
@@ -257,6 +266,8 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
                 series["beta_deg"].append(math.degrees(s.beta))
                 series["tether_len_err_m"].append(float(np.linalg.norm(p)) - circle_L(sol))
             if k < n_steps:
+                if py:
+                    bridge.set_tether_direction_from_state()
                 bridge.run()
         wall = time.perf_counter() - t0
         bridge.set_tether_system(False)
@@ -268,8 +279,8 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
                          max_alpha_error_deg=mx["alpha_err_deg"], max_beta_deg=mx["beta_deg"],
                          max_tether_length_error_m=mx["tether_len_err_m"], series=series))
     bridge.fdm.set_dt(1 / 120)
-    modes = circle_modes(bridge, ac, circle)
-    return dict(period_s=period, runs=runs, modes=modes, verdict=_flight_verdict(runs, modes, period))
+    m = circle_modes(bridge, ac, circle) if modes else None
+    return dict(period_s=period, tether=tether, runs=runs, modes=m, verdict=_flight_verdict(runs, m, period))
 
 
 def circle_modes(bridge: Bridge, ac: Aircraft, circle: Circle, rel_step: float = 1e-6) -> dict:
@@ -612,11 +623,12 @@ def run_checks(aircraft: Aircraft, circle: Circle, *, points: int = 36, revoluti
     with Bridge(aircraft, planet=planet, earth=earth, anchor_height_m=anchor_height_m) as br:
         t0 = time.perf_counter()
         trim = trim_residuals(br, aircraft, circle, points)
-        fl = None
+        fl = fl_py = None
         if flight and revolutions > 0:
             with Bridge(aircraft, planet=flight_planet, earth=earth, anchor_height_m=anchor_height_m) as bf:
                 fl = flight_along_parallel(bf, aircraft, circle, revolutions, dts)
                 fl["planet_radius_m"] = None if earth else bf.planet.radius_m
+                fl_py = flight_along_parallel(bf, aircraft, circle, revolutions, dts, tether="python", modes=False)
         tt = turn_trim_comparison(br, aircraft, turn_speeds, turn_banks_deg)
         sc = sign_checks(br, aircraft)
         wall = time.perf_counter() - t0
@@ -639,6 +651,10 @@ def run_checks(aircraft: Aircraft, circle: Circle, *, points: int = 36, revoluti
         "flight": flight_rows,
         "flight_verdict": fl["verdict"] if fl else None,
         "flight_modes": fl["modes"] if fl else None,
+        "flight_python_tether": ([{k: v for k, v in r.items() if k != "series"} for r in fl_py["runs"]]
+                                 if fl else None),
+        "flight_python_tether_note": ("the same flight with the tether direction written from Python before each "
+                                      "step, hence used one step late: its error is first order in dt"),
         "flight_period_s": fl["period_s"] if fl else None,
         "flight_planet_radius_m": fl["planet_radius_m"] if fl else None,
         "turn_trim": tt,
