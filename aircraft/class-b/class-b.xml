@@ -98,7 +98,7 @@
     <property value="0.0">ifd/lateral-mixing</property>
     <function name="ifd/da-rad">
       <description>aileron [rad] = 0.4363323129985824 rad per unit command</description>
-      <sum><product><difference><value>1.0</value><property>ifd/lateral-mixing</property></difference><value>0.4363323129985824</value><sum><property>fcs/aileron-cmd-norm</property><property>fcs/roll-trim-cmd-norm</property></sum></product><product><property>ifd/lateral-mixing</property><sum><product><value>0.5042937793572778</value><property>fcs/aileron-cmd-norm</property></product><product><value>-0.6618855854064276</value><property>fcs/rudder-cmd-norm</property></product></sum></product></sum>
+      <sum><product><difference><value>1.0</value><property>ifd/lateral-mixing</property></difference><value>0.4363323129985824</value><sum><property>fcs/aileron-cmd-norm</property><property>fcs/roll-trim-cmd-norm</property></sum></product><product><property>ifd/lateral-mixing</property><sum><product><value>0.504293779357278</value><property>fcs/aileron-cmd-norm</property></product><product><value>-0.6618855854064275</value><property>fcs/rudder-cmd-norm</property></product></sum></product></sum>
     </function>
     <function name="ifd/de-rad">
       <description>elevator [rad] = 0.4363323129985824 rad per unit command</description>
@@ -106,7 +106,7 @@
     </function>
     <function name="ifd/dr-rad">
       <description>rudder [rad] = 0.4363323129985824 rad per unit command</description>
-      <sum><product><difference><value>1.0</value><property>ifd/lateral-mixing</property></difference><value>0.4363323129985824</value><sum><property>fcs/rudder-cmd-norm</property><property>fcs/yaw-trim-cmd-norm</property></sum></product><product><property>ifd/lateral-mixing</property><sum><product><value>0.9455508362948966</value><property>fcs/aileron-cmd-norm</property></product><product><value>0.5042937793572781</value><property>fcs/rudder-cmd-norm</property></product></sum></product></sum>
+      <sum><product><difference><value>1.0</value><property>ifd/lateral-mixing</property></difference><value>0.4363323129985824</value><sum><property>fcs/rudder-cmd-norm</property><property>fcs/yaw-trim-cmd-norm</property></sum></product><product><property>ifd/lateral-mixing</property><sum><product><value>0.9455508362948963</value><property>fcs/aileron-cmd-norm</property></product><product><value>0.5042937793572781</value><property>fcs/rudder-cmd-norm</property></product></sum></product></sum>
     </function>
     <function name="ifd/CL">
       <description>lift coefficient CL0 + CL_alpha alpha + CL_de de</description>

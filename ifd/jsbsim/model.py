@@ -111,11 +111,14 @@ def lateral_mixing_matrix(ac: Aircraft) -> np.ndarray:
     """
     d = ac.derivatives
     da_max, _, dr_max = (float(x) for x in ac.deflection_max_rad)
-    B = np.array([[d.Cl_da, d.Cl_dr], [d.Cn_da, d.Cn_dr]])
-    target = np.diag([d.Cl_da * da_max, d.Cn_dr * dr_max])
-    if abs(np.linalg.det(B)) < 1e-12 or d.Cl_da == 0.0 or d.Cn_dr == 0.0:
+    det = d.Cl_da * d.Cn_dr - d.Cl_dr * d.Cn_da
+    if abs(det) < 1e-12 or d.Cl_da == 0.0 or d.Cn_dr == 0.0:
         return np.diag([da_max, dr_max])
-    return LATERAL_MIX_GAIN * np.linalg.solve(B, target)
+    # explicit 2 x 2 inverse in plain float arithmetic (IEEE-deterministic, unlike LAPACK across machines),
+    # so the committed XML regenerates to the same bytes everywhere
+    inv = [[d.Cn_dr / det, -d.Cl_dr / det], [-d.Cn_da / det, d.Cl_da / det]]
+    t = (d.Cl_da * da_max, d.Cn_dr * dr_max)
+    return np.array([[LATERAL_MIX_GAIN * inv[i][j] * t[j] for j in range(2)] for i in range(2)])
 
 
 def aerodynamics_xml(ac: Aircraft) -> str:
