@@ -276,7 +276,8 @@ def _attach_jsbsim(rows: list[Row], sign_checks: list[dict]) -> None:
     by_id = {r.id: r for r in rows}
     for k, sc in enumerate(sign_checks):
         name = str(sc.get("name", ""))
-        rid = next((rid for rid, pat in _JSBSIM_ROWS if re.search(pat, name.lower())), None)
+        subject = name.lower().split("->")[0]  # "positive FLU C_n -> ... (C_m, C_n flip)" is about C_n
+        rid = sc.get("row") or next((rid for rid, pat in _JSBSIM_ROWS if re.search(pat, subject)), None)
         target = by_id.get(rid) if rid else None
         if target is None:
             target = Row(f"jsbsim_{k}", "JSBSim experiment", name, "inside JSBSim (no pure-numpy counterpart)", "-",
@@ -285,8 +286,73 @@ def _attach_jsbsim(rows: list[Row], sign_checks: list[dict]) -> None:
         target.jsbsim.append({key: sc.get(key) for key in ("name", "expected", "observed", "ok")})
 
 
+def jsbsim_frame_checks(bridge) -> list[dict]:
+    """Frame experiments inside JSBSim through the bridge's public state transfer (``set_state``, ``run_ic``,
+    ``run``, ``read``): world vectors (gravity), Euler angles, body rates, wind-axis bank vs Euler roll.
+
+    The aircraft sits straight above the tether anchor, where JSBSim's local NED frame is ``D`` applied to W,
+    at 1 m/s so that the aerodynamic moments (~ q) do not disturb the rate experiment.
+    """
+    rng = np.random.default_rng(7)
+    p_W = np.array([0.0, 0.0, 30.0])
+    out = []
+    # world vectors: gravity read back from JSBSim's weight vector points along -e3 of NWU
+    bridge.set_state(p_W, np.array([1.0, 0.0, 0.0]), np.eye(3), np.zeros(3))
+    bridge.run_ic()
+    st = bridge.read()
+    g_dir = np.asarray(st.g_W) / np.linalg.norm(st.g_W)
+    err = float(np.abs(g_dir - [0.0, 0.0, -1.0]).max())
+    out.append(dict(row="world_vectors", name="JSBSim's gravity (weight vector) read back in W is -|g| e3 (Up = -Down)",
+                    expected=[0.0, 0.0, -1.0], observed=[float(x) for x in g_dir], ok=err <= 1e-9))
+    # Euler angles: JSBSim's attitude/{phi,theta,psi} of a random FLU attitude = euler321_from_flu
+    worst = 0.0
+    for R in frames.random_rotation(rng, 8):
+        phi, theta, psi = frames.euler321_from_flu(R)
+        if abs(math.cos(theta)) < 0.1:
+            continue
+        bridge.set_state(p_W, R @ np.array([1.0, 0.0, 0.0]), R, np.zeros(3))
+        bridge.run_ic()
+        e = np.array(bridge.read().euler_frd, dtype=float)
+        d = np.array([phi, theta, psi]) - e
+        d = (d + math.pi) % (2 * math.pi) - math.pi
+        worst = max(worst, float(np.abs(d).max()))
+    out.append(dict(row="euler_roundtrip", name="JSBSim's Euler angles of random FLU attitudes equal euler321_from_flu",
+                    expected=0.0, observed=worst, ok=worst <= 1e-9))
+    # body rates: one step of JSBSim's integration moves (phi, theta, psi) along D omega_B at a level attitude
+    om = np.array([0.3, -0.2, 0.4])
+    bridge.set_state(p_W, np.array([1.0, 0.0, 0.0]), np.eye(3), om)
+    bridge.run_ic()
+    e0 = np.array(bridge.read().euler_frd, dtype=float)
+    bridge.run()
+    e1 = np.array(bridge.read().euler_frd, dtype=float)
+    de = (e1 - e0 + math.pi) % (2 * math.pi) - math.pi
+    pred = frames.flu_to_frd(om)
+    err = float(np.abs(de / np.linalg.norm(de) - pred / np.linalg.norm(pred)).max())
+    out.append(dict(row="rates", name="one JSBSim step with FLU omega = (0.3, -0.2, 0.4) rad/s moves (phi, theta, psi) "
+                                       "along (p, -q, -r)",
+                    expected=[float(x) for x in pred / np.linalg.norm(pred)],
+                    observed=[float(x) for x in de / np.linalg.norm(de)], ok=err <= 1e-2))
+    # wind-axis bank vs Euler roll: the IFD attitude for mu, alpha read back by JSBSim
+    mu, al = math.radians(25.0), math.radians(8.0)
+    e_t = np.array([0.0, 1.0, 0.0])
+    u = np.array([1.0, 0.0, 0.0])
+    n_W = math.cos(mu) * np.array([0.0, 0.0, 1.0]) - math.sin(mu) * u
+    R, _ = _attitude(e_t[None], n_W[None], np.array([al]))
+    bridge.set_state(p_W, 12.0 * e_t, R[0], np.zeros(3))
+    bridge.run_ic()
+    st = bridge.read()
+    phi_js = float(st.euler_frd[0])
+    err = abs(math.tan(phi_js) - math.tan(-mu) / math.cos(al))
+    out.append(dict(row="bank_vs_roll", name="JSBSim's Euler roll of the IFD attitude (mu = 25, alpha = 8 deg, left turn): "
+                                            "tan(phi) = tan(-mu)/cos(alpha), phi != -mu",
+                    expected=math.degrees(math.atan(math.tan(-mu) / math.cos(al))), observed=math.degrees(phi_js),
+                    ok=bool(err <= 1e-9 and abs(phi_js + mu) > 1e-3 and abs(st.alpha - al) <= 1e-9)))
+    return out
+
+
 def jsbsim_sign_checks(aircraft: str = "paper-2kg") -> list[dict]:
-    """The bridge's sign experiments (``ifd.jsbsim.checks.sign_checks``); ``LookupError`` when unavailable."""
+    """The bridge's sign experiments (``ifd.jsbsim.checks.sign_checks``) and :func:`jsbsim_frame_checks`;
+    ``LookupError`` when the bridge is not available."""
     mod = _optional("ifd.jsbsim.checks")
     br = _optional("ifd.jsbsim.bridge")
     if mod is None or br is None or not hasattr(mod, "sign_checks") or not hasattr(br, "Bridge"):
@@ -295,7 +361,10 @@ def jsbsim_sign_checks(aircraft: str = "paper-2kg") -> list[dict]:
 
     ac = load_aircraft(aircraft)
     with br.Bridge(ac) as bridge:
-        return list(mod.sign_checks(bridge, ac))
+        out = list(mod.sign_checks(bridge, ac))
+    with br.Bridge(ac) as bridge:
+        out += jsbsim_frame_checks(bridge)
+    return out
 
 
 def check_all(jsbsim_sign_checks: list[dict] | None = None, seed: int = 20240610) -> list[Row]:

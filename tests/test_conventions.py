@@ -94,3 +94,34 @@ def test_cli_exits_1_when_a_row_fails(tmp_path):
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO)
     assert r.returncode == 1
     assert "fail" in r.stdout
+
+
+@pytest.fixture(scope="module")
+def bridge():
+    br_mod = pytest.importorskip("ifd.jsbsim.bridge")
+    from ifd.aircraft import load_aircraft
+
+    with br_mod.Bridge(load_aircraft("paper-2kg")) as br:
+        yield br
+
+
+@pytest.mark.jsbsim
+def test_jsbsim_frame_checks_pass_and_attach(bridge):
+    checks = conv.jsbsim_frame_checks(bridge)
+    assert {c["row"] for c in checks} == {"world_vectors", "euler_roundtrip", "rates", "bank_vs_roll"}
+    assert all(c["ok"] for c in checks), [c for c in checks if not c["ok"]]
+    rows = _by_id(conv.check_all(jsbsim_sign_checks=checks))
+    for rid in ("world_vectors", "euler_roundtrip", "rates", "bank_vs_roll"):
+        assert rows[rid].jsbsim_status == "pass"
+
+
+@pytest.mark.jsbsim
+def test_jsbsim_frame_checks_fail_with_a_wrong_euler_map(bridge, monkeypatch):
+    # JSBSim is the referee here: a 1-2-3 reading of the attitude disagrees with JSBSim's attitude angles
+    def wrong(R_W_B, gimbal_tol=1e-9):
+        phi, theta, psi = frames.rotation_to_euler321(frames.rotation_flu_to_frd(R_W_B), gimbal_tol)
+        return -phi, theta, psi
+
+    monkeypatch.setattr(frames, "euler321_from_flu", wrong)
+    checks = {c["row"]: c for c in conv.jsbsim_frame_checks(bridge)}
+    assert not checks["euler_roundtrip"]["ok"]

@@ -193,6 +193,9 @@ class Context:
         if c.checks["turn_trim"]:
             part("turn_trim_comparison", lambda br: mod.turn_trim_comparison(br, ac))
         part("sign_checks", lambda br: mod.sign_checks(br, ac))
+        from .. import conventions as conv
+
+        part("frame_checks", conv.jsbsim_frame_checks)
         trim = got.get("trim_residuals") or {}
         fl = got.get("flight_along_parallel") or {}
         return {
@@ -206,7 +209,8 @@ class Context:
             "turn_trim": got.get("turn_trim_comparison"),
             "turn_trim_tolerance": {"accel_ft_s2": getattr(mod, "TRIM_TOL_ACCEL_FT_S2", None),
                                     "angacc_rad_s2": getattr(mod, "TRIM_TOL_ANGACC_RAD_S2", None)},
-            "sign_checks": got.get("sign_checks"),
+            "sign_checks": (None if "sign_checks" not in got and "frame_checks" not in got else
+                            (got.get("sign_checks") or []) + (got.get("frame_checks") or [])),
         }
 
 
@@ -717,9 +721,11 @@ def conventions(ctx: Context) -> Section:
         if ctx.case.checks["jsbsim"]:
             js = ctx.jsbsim
             sign_checks = js.get("sign_checks")
-            if js.get("errors", {}).get("sign_checks"):
-                why = f"JSBSim sign experiments failed: {js['errors']['sign_checks']}"
-                sign_checks = [{"name": "JSBSim sign experiments", "expected": "run", "observed": why, "ok": False}]
+            for key in ("sign_checks", "frame_checks"):
+                if js.get("errors", {}).get(key):
+                    why = f"JSBSim {key.replace('_', ' ')} failed: {js['errors'][key]}"
+                    sign_checks = (sign_checks or []) + [{"name": f"JSBSim {key.replace('_', ' ')}", "expected": "run",
+                                                          "observed": why, "ok": False}]
     except Unavailable as exc:
         why = str(exc)
     except Exception as exc:  # noqa: BLE001 - shown as a failed JSBSim row, the numpy rows stand
