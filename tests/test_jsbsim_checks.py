@@ -171,3 +171,23 @@ def test_cli_check_refuses_bad_input_in_one_line(args, tmp_path):
                          capture_output=True, text=True)
     assert out.returncode == 2
     assert "Traceback" not in out.stderr and len(out.stderr.strip().splitlines()) == 1
+
+
+def test_saturated_elevator_residual_is_the_missing_moment():
+    """Past the deflection limit the IFD clips the elevator; JSBSim's moment residual is then exactly the
+    moment of the clipped-off deflection, q S c B_eff (u - u_unclipped) (FLU), and nothing else."""
+    from ifd import moments
+
+    ac = _ac()
+    c = checks.Circle(F_ext=200.0, **PAPER)
+    br = _bridge()
+    rho, g = checks.circle_environment(br, ac, c)
+    sol = checks._solve_parallel(ac, c, rho, g)
+    assert bool(np.asarray(sol.u_saturated).reshape(3)[1])
+    st = {k: np.asarray(v, dtype=float) for k, v in sol.state_at(0.3).items()}
+    res = checks.state_residual(br, st["p_W"], st["v_W"], st["R_W_B"], st["omega_B"], float(sol.T),
+                                np.asarray(sol.u).reshape(3), float(sol.F_ext), st["e_r_W"])
+    du = np.asarray(sol.u).reshape(3) - np.asarray(sol.u_unclipped).reshape(3)
+    ref = np.array([ac.b_m, ac.c_m, ac.b_m])
+    expected = float(sol.q) * ac.S_m2 * ref * (moments.control_effectiveness_B(ac.derivatives) @ du)
+    np.testing.assert_allclose(res[3:], expected, rtol=1e-9, atol=1e-12)

@@ -86,6 +86,8 @@ def _print_summary(out: dict) -> None:
         s = tr[name]
         print(f"   {name:12s} force {s['max_force_residual_N']:.3g} N ({s['max_force_residual_rel']:.3g} m g), "
               f"moment {s['max_moment_residual_Nm']:.3g} N m ({s['max_moment_residual_rel']:.3g} q S b)")
+    if tr.get("saturation_note"):
+        print(f"   note: {tr['saturation_note']}")
     print(f"   gravity tilt at the aircraft {tr['gravity_tilt_rad']:.3g} rad (r/R_planet); {tr['limit']}")
     if out["flight"]:
         print(f"2. flight along the parallel (period {out['flight_period_s']:.4g} s):")

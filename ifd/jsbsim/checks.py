@@ -52,14 +52,21 @@ class Circle:
         return {k: getattr(self, k) for k in ("colatitude", "radius", "height") if getattr(self, k) is not None}
 
 
+class NoIFDSolution(ValueError):
+    """The IFD has no state to transfer for this circle (one-line reason)."""
+
+
 def _solve_parallel(ac: Aircraft, circle: Circle, rho: float, g: float):
     from ..parallel import solve_parallel
 
     F = circle.F_ext
     if F is None:
         F = zero_bank_tension(ac, circle)
-    return solve_parallel(ac, circle.L, circle.v0, F, clockwise=circle.clockwise, rho=rho, g=g,
-                          **circle.geometry_kwargs())
+    sol = solve_parallel(ac, circle.L, circle.v0, F, clockwise=circle.clockwise, rho=rho, g=g,
+                         **circle.geometry_kwargs())
+    if not (np.isfinite(sol.T).all() and np.isfinite(sol.alpha).all() and np.isfinite(sol.u).all()):
+        raise NoIFDSolution(f"the IFD has no steady circle to check here ({', '.join(sol.reasons) or 'no root'})")
+    return sol
 
 
 def zero_bank_tension(ac: Aircraft, circle: Circle) -> float:
@@ -186,7 +193,11 @@ def trim_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int =
                      max_moment_residual_minus_terms_rel=nmax("moment_minus_terms_Nm") / m_scale,
                      note="JSBSim's rotating WGS84 Earth: Coriolis and centrifugal terms (and the ECEF-rate terms of "
                           "the rotational equation) are what the residual shows; subtracting them leaves rounding")
+    sat = [k for k, b in zip(("aileron", "elevator", "rudder"), np.asarray(sol.u_saturated).reshape(3)) if b]
     return dict(
+        saturated_controls=sat,
+        saturation_note=(f"{', '.join(sat)} clipped at the deflection limit: the moment residual is the moment "
+                         "the clipped deflection cannot give (the IFD says so in its verdict)") if sat else "",
         earth_terms=earth,
         circle=sol.to_dict(), rho_kgm3=rho, g_mps2=g, force_scale_N=f_scale, moment_scale_Nm=m_scale,
         gravity_tilt_rad=max_dpsi, gravity_tilt_expected_rad=_scalar(sol.geometry.r) / (
