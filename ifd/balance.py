@@ -82,15 +82,24 @@ def balance_thrust(alpha, f_par, f_perp, Q, polar: Polar, dC_L=0.0, dC_D=0.0):
     return T_par * np.cos(alpha) + T_perp * np.sin(alpha)
 
 
+def _coefficients(polar, alpha):
+    """``(C_L, C_D, C_L', C_D')``: in one pass when the polar offers it (``coefficients``), else four calls."""
+    f = getattr(polar, "coefficients", None)
+    if f is not None:
+        return f(alpha)
+    return polar.CL(alpha), polar.CD(alpha), polar.dCL(alpha), polar.dCD(alpha)
+
+
 def _g_dg(alpha, f_par, f_perp, Q, polar, dC_L, dC_D):
     """g, g' and the force scale (for relative tolerances) at alpha."""
     s, c = np.sin(alpha), np.cos(alpha)
-    CL = polar.CL(alpha) + dC_L
-    CD = polar.CD(alpha) + dC_D
+    CL, CD, dCL, dCD = _coefficients(polar, alpha)
+    CL = CL + dC_L
+    CD = CD + dC_D
     T_par = f_par + Q * CD
     T_perp = f_perp - Q * CL
     g = T_par * s - T_perp * c
-    dg = Q * polar.dCD(alpha) * s + T_par * c + Q * polar.dCL(alpha) * c + T_perp * s
+    dg = Q * dCD * s + T_par * c + Q * dCL * c + T_perp * s
     scale = np.abs(f_par) + np.abs(f_perp) + Q * (np.abs(CL) + np.abs(CD)) + 1e-300
     return g, dg, scale
 
@@ -174,26 +183,27 @@ def _extremum(lo, hi, dglo, f_par, f_perp, Q, dC_L, dC_D, polar, n_iter=42):
     return 0.5 * (lo + hi)
 
 
-def _grid(polar: Polar, n_grid: int):
+def _grid(polar: Polar, n_grid: int, lo: float = -math.pi, hi: float = math.pi):
     """Grid over the circle and the polar's part of g and g' on it.
 
     ``g = u sin - w cos + Q H`` and ``g' = u cos + w sin + Q H'`` with per-sample ``u = f_par + Q dC_D``,
     ``w = f_perp - Q dC_L`` and the grid rows ``H = C_D sin + C_L cos``, ``H' = C_D' sin + C_D cos + C_L' cos
     - C_L sin``: both are (m, 3) @ (3, N) products.
     """
-    A = np.linspace(-math.pi, math.pi, n_grid + 1)
+    A = np.linspace(lo, hi, n_grid + 1)
     sA, cA = np.sin(A), np.cos(A)
-    CL, CD, dCL, dCD = polar.CL(A), polar.CD(A), polar.dCL(A), polar.dCD(A)
+    CL, CD, dCL, dCD = _coefficients(polar, A)
     H = CD * sA + CL * cA
     dH = dCD * sA + CD * cA + dCL * cA - CL * sA
-    if polar.periodic:  # alpha = pi and -pi are the same point: make the last node the first one
+    closed = bool(polar.periodic and lo == -math.pi and hi == math.pi)
+    if closed:  # alpha = pi and -pi are the same point: make the last node the first one
         sA[-1], cA[-1], H[-1], dH[-1] = sA[0], cA[0], H[0], dH[0]
-    return A, np.stack([sA, -cA, H]), np.stack([cA, sA, dH])
+    return A, np.stack([sA, -cA, H]), np.stack([cA, sA, dH]), closed
 
 
 def _search_chunk(fp, fq, Q, dL, dD, polar, grid, tangent_tol):
     """All roots for one chunk of samples: returns flat (sample, alpha, tangent) lists."""
-    A, MG, MD = grid
+    A, MG, MD, closed = grid
     h = A[1] - A[0]
     u = fp + Q * dD
     w = fq - Q * dL
@@ -205,8 +215,8 @@ def _search_chunk(fp, fq, Q, dL, dD, polar, grid, tangent_tol):
     db = np.signbit(dG)
     # (a) sign changes (a zero on a node counts as positive; the bracket then ends or starts on it)
     sc = sb[:, :-1] != sb[:, 1:]
-    if not polar.periodic:
-        # alpha = pi is the last node of a non-periodic circle: a zero exactly there is a root too
+    if not closed:
+        # the last node of an open range (alpha = pi of a non-periodic circle): a zero exactly there is a root
         sc_end = G[:, -1] == 0
     else:
         sc_end = np.zeros(G.shape[0], bool)
@@ -261,17 +271,20 @@ def _search_chunk(fp, fq, Q, dL, dD, polar, grid, tangent_tol):
     e_s = np.nonzero(sc_end)[0]
     if e_s.size:
         samp.append(e_s)
-        alphas.append(np.full(e_s.size, math.pi))
+        alphas.append(np.full(e_s.size, A[-1]))
         tang.append(np.zeros(e_s.size, bool))
     if not samp:
         return np.zeros(0, int), np.zeros(0), np.zeros(0, bool)
     return np.concatenate(samp), np.concatenate(alphas), np.concatenate(tang)
 
 
-def _full_search(fp, fq, Q, dL, dD, polar, n_grid, tangent_tol):
-    """Flat arrays of (sample index, alpha, tangent) for all samples, chunked."""
+def _full_search(fp, fq, Q, dL, dD, polar, n_grid, tangent_tol, lo=-math.pi, hi=math.pi):
+    """Flat arrays of (sample index, alpha, tangent) for all samples, chunked. ``n_grid`` intervals per full
+    circle; a range ``[lo, hi]`` narrower than the circle gets the same spacing."""
     n = fp.size
-    grid = _grid(polar, n_grid)
+    if lo != -math.pi or hi != math.pi:
+        n_grid = max(8, int(math.ceil(n_grid * (hi - lo) / (2.0 * math.pi))))
+    grid = _grid(polar, n_grid, lo, hi)
     chunk = max(1, _CHUNK_ELEMS // (n_grid + 1))
     S, Al, Tg = [], [], []
     for start in range(0, n, chunk):
@@ -406,6 +419,29 @@ def _fast_physical(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, n_newton=3, c
 # public solver
 # ----------------------------------------------------------------------------------------------
 
+def _empty(n: int, K: int = 1) -> dict:
+    return dict(alpha=np.full(n, np.nan), T=np.full(n, np.nan), branch=np.full(n, -1), n_branches=np.zeros(n, int),
+                alphas=np.full((n, K), np.nan), thrusts=np.full((n, K), np.nan),
+                positive_thrust=np.zeros((n, K), bool), in_validity=np.zeros((n, K), bool),
+                tangent=np.zeros((n, K), bool), converged=np.zeros(n, bool), valid=np.zeros(n, bool),
+                all_branches=np.zeros(n, bool))
+
+
+def _merge(out: dict, idx: np.ndarray, sub: dict) -> None:
+    """Write the per-sample results ``sub`` into rows ``idx`` of ``out``, widening the root lists if needed."""
+    K_out, K_sub = out["alphas"].shape[1], sub["alphas"].shape[1]
+    if K_sub > K_out:
+        for key in ("alphas", "thrusts", "positive_thrust", "in_validity", "tangent"):
+            v = out[key]
+            pad = np.full((v.shape[0], K_sub - K_out), np.nan if v.dtype.kind == "f" else False, dtype=v.dtype)
+            out[key] = np.concatenate([v, pad], axis=1)
+    for key, v in sub.items():
+        if v.ndim == 2:
+            out[key][idx, : v.shape[1]] = v
+        else:
+            out[key][idx] = v
+
+
 def solve_balance(f_par, f_perp, Q, polar: Polar, *, dC_L=0.0, dC_D=0.0, alpha_prev=None,
                   branches: str = "all", n_grid: int = 720, tangent_tol: float = 1e-10) -> BalanceSolution:
     """All solutions ``(alpha, T)`` of eq. 21 over alpha in (-pi, pi], and the physical one.
@@ -421,10 +457,13 @@ def solve_balance(f_par, f_perp, Q, polar: Polar, *, dC_L=0.0, dC_D=0.0, alpha_p
     force scale is listed as a tangent (double) root. Roots closer than the grid spacing to a third
     one may be missed; ``n_grid`` raises the resolution.
 
-    ``branches="physical"``: for a :class:`~ifd.polar.LinearParabolicPolar`, Newton from the small-angle
-    cubic (eq. 38 generalised to ``f_par`` and ``C_L0``) and a proof that it is the only root inside the
-    validity range (lower bound of g' there > 0); the samples where that fails, and any other polar, go
-    through the full search. The fast samples list only their physical root (``all_branches = False``).
+    ``branches="physical"`` gives the same pick with less work: (1) for a
+    :class:`~ifd.polar.LinearParabolicPolar`, Newton from the small-angle cubic (eq. 38 generalised to
+    ``f_par`` and ``C_L0``) and a proof that it is the only root inside the validity range (a lower bound of
+    g' there is > 0); (2) for the remaining samples (and any other polar) the search on the validity range
+    only, which decides tier 1 of the pick rule; (3) the samples without a T >= 0 root there get the full
+    search of the circle. Samples settled by (1) or (2) list only the roots they found
+    (``all_branches = False``).
     """
     if branches not in ("all", "physical"):
         raise ValueError(f"branches must be 'all' or 'physical', got {branches!r}")
@@ -445,32 +484,33 @@ def solve_balance(f_par, f_perp, Q, polar: Polar, *, dC_L=0.0, dC_D=0.0, alpha_p
     fp, fq, Qa, dL, dD = (np.where(bad, 0.0, x) for x in (fp, fq, Qa, dL, dD))
     apa = np.where(np.isfinite(apa), apa, 0.0)
 
-    if branches == "physical" and isinstance(polar, LinearParabolicPolar):
-        x, T, ok = _fast_physical(fp, fq, Qa, dL, dD, polar)
-        ok &= ~bad
-        rest = np.nonzero(~ok)[0]
-        out = None
-        if rest.size:
-            s, a, t = _full_search(fp[rest], fq[rest], Qa[rest], dL[rest], dD[rest], polar, n_grid, tangent_tol)
-            sub = _pack(rest.size, s, a, t, fp[rest], fq[rest], Qa[rest], dL[rest], dD[rest], polar, apa[rest])
-            K = sub["alphas"].shape[1]
-        else:
-            K = 1
-        out = dict(
-            alpha=np.where(ok, x, np.nan), T=np.where(ok, T, np.nan), branch=np.where(ok, 0, -1),
-            n_branches=ok.astype(int), alphas=np.full((n, K), np.nan), thrusts=np.full((n, K), np.nan),
-            positive_thrust=np.zeros((n, K), bool), in_validity=np.zeros((n, K), bool),
-            tangent=np.zeros((n, K), bool), converged=ok.copy(), valid=ok.copy(), all_branches=np.zeros(n, bool))
-        out["alphas"][ok, 0] = x[ok]
-        out["thrusts"][ok, 0] = T[ok]
-        out["positive_thrust"][ok, 0] = True
-        out["in_validity"][ok, 0] = True
-        if rest.size:
-            for key, v in sub.items():
-                if v.ndim == 2:
-                    out[key][rest, :] = v
-                else:
-                    out[key][rest] = v
+    if branches == "physical":
+        out = _empty(n)
+        todo = np.nonzero(~bad)[0]
+        if isinstance(polar, LinearParabolicPolar) and todo.size:
+            x, T, ok = _fast_physical(fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar)
+            idx = todo[ok]
+            out["alpha"][idx], out["T"][idx], out["branch"][idx] = x[ok], T[ok], 0
+            out["n_branches"][idx] = 1
+            out["alphas"][idx, 0], out["thrusts"][idx, 0] = x[ok], T[ok]
+            for key in ("positive_thrust", "in_validity"):
+                out[key][idx, 0] = True
+            out["converged"][idx] = out["valid"][idx] = True
+            todo = todo[~ok]
+        lo, hi = (max(-math.pi, float(polar.alpha_valid[0])), min(math.pi, float(polar.alpha_valid[1])))
+        if todo.size and lo < hi and (lo > -math.pi or hi < math.pi):
+            # tier 1 of the pick rule only concerns roots inside the validity range: search there first
+            s, a, t = _full_search(fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar, n_grid, tangent_tol,
+                                   lo, hi)
+            sub = _pack(todo.size, s, a, t, fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar, apa[todo])
+            good = sub["valid"]
+            sub["all_branches"][:] = False
+            _merge(out, todo[good], {k: v[good] for k, v in sub.items()})
+            todo = todo[~good]
+        if todo.size:
+            s, a, t = _full_search(fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar, n_grid, tangent_tol)
+            _merge(out, todo, _pack(todo.size, s, a, t, fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar,
+                                    apa[todo]))
     else:
         s, a, t = _full_search(fp, fq, Qa, dL, dD, polar, n_grid, tangent_tol)
         out = _pack(n, s, a, t, fp, fq, Qa, dL, dD, polar, apa)

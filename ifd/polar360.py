@@ -42,7 +42,16 @@ from .polar import Polar, PolarError
 class Expr:
     """A scalar function of alpha. ``ev(a) -> (value, d value / d alpha)`` on arrays."""
 
-    def ev(self, a):  # pragma: no cover - interface
+    def ev(self, a, m: dict | None = None):
+        """(value, derivative) at ``a``; ``m`` memoises shared sub-trees within one evaluation."""
+        if m is None:
+            m = {}
+        r = m.get(id(self))
+        if r is None:
+            r = m[id(self)] = self._ev(a, m)
+        return r
+
+    def _ev(self, a, m):  # pragma: no cover - interface
         raise NotImplementedError
 
     def xml(self, var: str) -> str:  # pragma: no cover - interface
@@ -85,7 +94,7 @@ def _fmt(v: float) -> str:
 class Const(Expr):
     v: float
 
-    def ev(self, a):
+    def _ev(self, a, m):
         return np.full_like(a, self.v), np.zeros_like(a)
 
     def xml(self, var):
@@ -99,7 +108,7 @@ class Const(Expr):
 class Alpha(Expr):
     """The angle of attack, wrapped into (-pi, pi]."""
 
-    def ev(self, a):
+    def _ev(self, a, m):
         return a, np.ones_like(a)
 
     def xml(self, var):
@@ -114,8 +123,8 @@ class Sum(Expr):
     x: Expr
     y: Expr
 
-    def ev(self, a):
-        (u, du), (v, dv) = self.x.ev(a), self.y.ev(a)
+    def _ev(self, a, m):
+        (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
         return u + v, du + dv
 
     def xml(self, var):
@@ -130,8 +139,8 @@ class Diff(Expr):
     x: Expr
     y: Expr
 
-    def ev(self, a):
-        (u, du), (v, dv) = self.x.ev(a), self.y.ev(a)
+    def _ev(self, a, m):
+        (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
         return u - v, du - dv
 
     def xml(self, var):
@@ -146,8 +155,8 @@ class Prod(Expr):
     x: Expr
     y: Expr
 
-    def ev(self, a):
-        (u, du), (v, dv) = self.x.ev(a), self.y.ev(a)
+    def _ev(self, a, m):
+        (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
         return u * v, du * v + u * dv
 
     def xml(self, var):
@@ -161,8 +170,8 @@ class Prod(Expr):
 class Sin(Expr):
     x: Expr
 
-    def ev(self, a):
-        u, du = self.x.ev(a)
+    def _ev(self, a, m):
+        u, du = self.x.ev(a, m)
         return np.sin(u), np.cos(u) * du
 
     def xml(self, var):
@@ -176,8 +185,8 @@ class Sin(Expr):
 class Cos(Expr):
     x: Expr
 
-    def ev(self, a):
-        u, du = self.x.ev(a)
+    def _ev(self, a, m):
+        u, du = self.x.ev(a, m)
         return np.cos(u), -np.sin(u) * du
 
     def xml(self, var):
@@ -191,8 +200,8 @@ class Cos(Expr):
 class Abs(Expr):
     x: Expr
 
-    def ev(self, a):
-        u, du = self.x.ev(a)
+    def _ev(self, a, m):
+        u, du = self.x.ev(a, m)
         return np.abs(u), np.where(u < 0, -du, du)
 
     def xml(self, var):
@@ -211,9 +220,9 @@ class IfLt(Expr):
     then: Expr
     other: Expr
 
-    def ev(self, a):
-        u, _ = self.x.ev(a)
-        (t, dt), (o, do) = self.then.ev(a), self.other.ev(a)
+    def _ev(self, a, m):
+        u, _ = self.x.ev(a, m)
+        (t, dt), (o, do) = self.then.ev(a, m), self.other.ev(a, m)
         m = u < self.c
         return np.where(m, t, o), np.where(m, dt, do)
 
@@ -267,6 +276,13 @@ class ExprPolar(Polar):
 
     def dCD(self, alpha):
         return self.CD_expr.ev(_wrap(alpha))[1]
+
+    def coefficients(self, alpha):
+        """``(C_L, C_D, C_L', C_D')`` in one pass over the trees (shared sub-expressions evaluated once)."""
+        a = _wrap(alpha)
+        m: dict = {}
+        (cl, dcl), (cd, dcd) = self.CL_expr.ev(a, m), self.CD_expr.ev(a, m)
+        return cl, cd, dcl, dcd
 
     def jsbsim_expression_xml(self, which: str, alpha_property: str = "aero/alpha-rad") -> str:
         """The bare JSBSim math element (``<product>...``) for ``C_L`` (``which="CL"``) or ``C_D``, to embed in

@@ -3,7 +3,9 @@
 
 1e6 samples of the paper-2kg aircraft's linear-parabolic polar, in-envelope forces (f_perp/Q in
 [0.1, 0.8], f_par/Q in [-0.02, 0.1], so the physical root lies inside the 12 deg validity range),
-solved with ``branches="physical"`` (fast path) and ``branches="all"`` (grid over the whole circle).
+solved with ``branches="physical"`` (fast path) and ``branches="all"`` (grid over the whole circle); and
+the same forces under the 360-degree ``stall-symmetric`` polar with ``branches="physical"`` (search on its
+attached-flow validity range first).
 Run: ``.venv/bin/python scripts/bench_balance.py`` or ``python scripts/bench.py balance``.
 """
 from __future__ import annotations
@@ -15,6 +17,7 @@ import numpy as np
 
 from ifd.aircraft import load_aircraft
 from ifd.balance import solve_balance
+from ifd.polar360 import build_polar
 
 N = 1_000_000
 
@@ -37,10 +40,13 @@ def bench(n: int = N) -> list[dict]:
     solve_balance(f_par[:1000], f_perp[:1000], Q[:1000], polar, branches="physical")  # warm-up
     fast = _rate(lambda: solve_balance(f_par, f_perp, Q, polar, branches="physical"), n)
     full = _rate(lambda: solve_balance(f_par, f_perp, Q, polar, branches="all"), n)
+    stall = build_polar("stall-symmetric", {})  # a 360-degree polar: no closed-form start, validity range first
+    gen = _rate(lambda: solve_balance(f_par, f_perp, Q, stall, branches="physical"), n)
     return [
         dict(name=f"balance: physical branch, {n:.0e} samples (fast path)", value=fast, unit="samples/s",
              target=1e6),
         dict(name=f"balance: all branches, {n:.0e} samples (720-pt grid)", value=full, unit="samples/s"),
+        dict(name=f"balance: physical, stall-symmetric 360 polar, {n:.0e} samples", value=gen, unit="samples/s"),
     ]
 
 

@@ -292,6 +292,26 @@ def test_fast_path_agrees_with_full_search(paper):
     assert (~fast.all_branches).mean() > 0.5  # most samples took the fast path
 
 
+def test_physical_mode_picks_the_same_root_for_any_polar():
+    """branches="physical" (validity-range search first, full circle only where needed) picks exactly what the
+    full search picks, for a 360-degree stalled polar whose validity range is the attached-flow range."""
+    from ifd.polar360 import stall_symmetric
+
+    pol = stall_symmetric()
+    rng = np.random.default_rng(7)
+    n = 3000
+    Q = rng.uniform(2, 40, n)
+    f_perp = Q * rng.uniform(-1.6, 1.6, n)
+    f_par = Q * rng.uniform(-0.3, 0.5, n)
+    ap = rng.uniform(-0.3, 0.3, n)
+    full = B.solve_balance(f_par, f_perp, Q, pol, alpha_prev=ap)
+    phys = B.solve_balance(f_par, f_perp, Q, pol, alpha_prev=ap, branches="physical")
+    np.testing.assert_allclose(phys.alpha, full.alpha, atol=1e-12, equal_nan=True)
+    np.testing.assert_allclose(phys.T, full.T, rtol=1e-10, atol=1e-12, equal_nan=True)
+    np.testing.assert_array_equal(phys.valid, full.valid)
+    assert (~phys.all_branches).any() and phys.all_branches.any() and (~full.valid).any()
+
+
 def test_control_increments_shift_the_forces(paper):
     """dC_L enters as f_perp - Q dC_L and dC_D as f_par + Q dC_D (eq. 22)."""
     pol = paper.polar
