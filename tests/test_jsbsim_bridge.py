@@ -201,3 +201,17 @@ def test_360_degree_polars_are_the_same_model_over_the_whole_circle(kind):
             d = dynamics.state_derivative(ac, p, R @ v_B, R, om, 2.0, u, js.rho, js.g_W)
             np.testing.assert_allclose(R @ (js.v_dot_B + np.cross(om, v_B)), d.v_dot_W, rtol=0, atol=1e-12 * js.g)
             np.testing.assert_allclose(js.omega_dot_B, d.omega_dot_B, rtol=0, atol=1e-11)
+
+
+def test_run_ic_evaluates_without_moving_time():
+    """notes Sec. 4, relied on by every static check: run_ic() gives the derivatives at the IC, twice the
+    same, and leaves the simulation time at 0."""
+    br = _bridge()
+    br.set_state(np.array([5.0, 5.0, 30.0]), np.array([0.0, 12.0, 1.0]), np.eye(3), np.array([0.1, 0.2, 0.3]),
+                 thrust_N=3.0, tether_N=10.0)
+    br.run_ic()
+    d1 = br.derivatives_raw()
+    br.run_ic()
+    d2 = br.derivatives_raw()
+    assert np.array_equal(d1, d2)
+    assert br.get("simulation/sim-time-sec") == 0.0

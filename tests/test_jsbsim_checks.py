@@ -85,6 +85,9 @@ def test_turn_trim_agrees_within_jsbsims_tolerance_where_the_models_agree():
     for r in rows:
         assert r["mu_deg_ifd"] == pytest.approx(r["mu_classical_deg"], abs=1e-9)
         assert r["phi_deg_jsbsim"] == pytest.approx(r["mu_classical_deg"], abs=1e-9)  # FGTrim holds phi = mu
+        # the stated FGTrim tolerance is what the trim reached (FGTrimAxis.h DEFAULT_TOLERANCE)
+        assert max(abs(x) for x in r["trim_residual_accel_ft_s2"]) <= checks.TRIM_TOL_ACCEL_FT_S2
+        assert max(abs(x) for x in r["trim_residual_angacc_rad_s2"]) <= checks.TRIM_TOL_ANGACC_RAD_S2
         if r["phi_cmd_deg"] == 0.0:
             assert abs(r["d_alpha_deg"]) <= r["tol_alpha_deg"]
             assert abs(r["d_thrust_N"]) <= r["tol_thrust_N"]
