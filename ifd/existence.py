@@ -506,19 +506,59 @@ def equilibrium_map(polar: Polar, speeds, flight_paths, *, delta: float = 0.0, m
             "count_positive": sol.positive_thrust.sum(axis=-1), "solution": sol}
 
 
-def plot_ft(result: ExistenceResult, path) -> None:
-    """Draw ``f_t(theta)`` ((P) eq. 17) over the circle with its zeros marked (filled: T >= 0, open: T < 0),
-    to ``path`` (format from the suffix; written to a temporary file first, then renamed)."""
+def _save_atomic(fig, path) -> None:
     import os
     import tempfile
     from pathlib import Path
 
+    path = Path(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, format=path.suffix.lstrip(".") or "png", dpi=120)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def plot_equilibrium_map(emap: dict, path, title: str = "") -> None:
+    """Draw an :func:`equilibrium_map`: number of equilibria with T >= 0 (colour) and in total (numbers) over
+    air speed x flight-path angle, to ``path`` (atomically)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    path = Path(path)
+    V, G = np.asarray(emap["speeds"]), np.degrees(np.asarray(emap["flight_paths"]))
+    cp, ct = np.asarray(emap["count_positive"]), np.asarray(emap["count"])
+    fig, ax = plt.subplots(figsize=(7.0, 4.0))
+    m = ax.pcolormesh(G, V, cp, shading="nearest", cmap="viridis", vmin=0, vmax=max(1, int(cp.max())))
+    fig.colorbar(m, ax=ax, label="equilibria with T >= 0")
+    if ct.size <= 400:
+        for i in range(ct.shape[0]):
+            for j in range(ct.shape[1]):
+                ax.text(G[j], V[i], str(int(ct[i, j])), ha="center", va="center", fontsize=6, color="w")
+    ax.set_xlabel("flight-path angle [deg]")
+    ax.set_ylabel("air speed [m/s]")
+    ax.set_title(title or "equilibria over the envelope (numbers: all, colour: T >= 0)", fontsize=9)
+    fig.tight_layout()
+    try:
+        _save_atomic(fig, path)
+    finally:
+        plt.close(fig)
+
+
+def plot_ft(result: ExistenceResult, path) -> None:
+    """Draw ``f_t(theta)`` ((P) eq. 17) over the circle with its zeros marked (filled: T >= 0, open: T < 0),
+    to ``path`` (format from the suffix; written to a temporary file first, then renamed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(figsize=(7.0, 3.6))
     ax.plot(np.degrees(result.theta_grid), result.ft_grid, lw=1.4, color="C0", label=r"$f_t(\theta)$ (P eq. 17)")
     ax.axhline(0.0, color="k", lw=0.6)
@@ -537,15 +577,7 @@ def plot_ft(result: ExistenceResult, path) -> None:
     ax.legend(fontsize=8, loc="best")
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    folder = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)
-    os.close(fd)
     try:
-        fig.savefig(tmp, format=path.suffix.lstrip(".") or "png", dpi=120)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+        _save_atomic(fig, path)
     finally:
         plt.close(fig)

@@ -282,6 +282,10 @@ def test_plot_ft_writes_a_figure(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["ft.png"]  # no temporary file left behind
     with pytest.raises(FileNotFoundError):
         E.plot_ft(res, tmp_path / "missing" / "ft.png")
+    emap = E.equilibrium_map(P.stall_symmetric(), [5.0, 10.0, 20.0], np.radians([-30.0, 0.0, 30.0]), mass=2.0)
+    E.plot_equilibrium_map(emap, tmp_path / "map.svg")
+    assert (tmp_path / "map.svg").read_text().lstrip().startswith("<?xml")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ft.png", "map.svg"]
 
 
 def test_non_periodic_polar_is_refused(tmp_path):
