@@ -215,3 +215,21 @@ def test_run_ic_evaluates_without_moving_time():
     d2 = br.derivatives_raw()
     assert np.array_equal(d1, d2)
     assert br.get("simulation/sim-time-sec") == 0.0
+
+
+def test_xml_tether_follows_the_anchor_on_the_rotating_earth():
+    """After 5 s on the rotating Earth (epa != 0) the XML tether still points from the aircraft to the
+    anchor fixed on the ground: the ECEF anchor is rotated into ECI by position/epa-rad."""
+    ac = _ac()
+    with Bridge(ac, earth=True, anchor_height_m=50.0) as br:
+        p, v = np.array([17.0, 0.0, 10.0]), np.array([0.0, 11.7, 0.0])
+        br.set_state(p, v, np.eye(3), np.zeros(3), thrust_N=3.0)
+        br.set_tether_system(True, T0_N=15.0)
+        br.run_ic()
+        for _ in range(600):
+            br.run()
+        s = br.read()
+        assert br.get("position/epa-rad") > 1e-4
+        expected = s.R_W_B.T @ (-s.p_W / np.linalg.norm(s.p_W)) * 15.0
+        # the Earth's radial coordinate quantum (~2e7 ft: 4e-9 ft) over the 20 m tether, times the tension
+        np.testing.assert_allclose(s.F_ext_B, expected, atol=1e-8)
