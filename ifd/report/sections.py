@@ -235,8 +235,12 @@ def _planet_text(pl) -> str:
 
 
 def _short(v) -> str:
+    if isinstance(v, bool):
+        return str(v)
     if isinstance(v, float):
         return f"{v:.4g}"
+    if isinstance(v, (list, tuple)):
+        return "(" + ", ".join(_short(x) for x in v) + ")"
     return str(v)
 
 
@@ -669,12 +673,14 @@ def jsbsim_flight(ctx: Context) -> Section:
         raise Unavailable("the JSBSim checks returned no flight run")
     sec = Section("jsbsim_flight", "Flight along the parallel in JSBSim")
     cols = [k for k in runs[0].keys() if not isinstance(runs[0][k], (list, dict))]
+    shown = [k for k in ("dt_s", "steps", "max_radius_error_m", "max_height_error_m", "max_speed_error_ms",
+                         "max_bank_error_deg", "max_alpha_error_deg", "max_beta_deg") if k in cols]
     sec.paragraphs.append(
         "From the IFD state at phase 0, JSBSim flies the IFD's constant thrust and deflections with the tether "
         "direction computed inside its own time step, for each time step below. A deviation that shrinks with the "
         "step is integration error; one that does not is the aircraft's own open-loop instability.")
     sec.tables.append(Table("jsbsim_flight", "Largest deviation from the IFD circle per time step", cols,
-                            [[r.get(k) for k in cols] for r in runs]))
+                            [[r.get(k) for k in cols] for r in runs], display=shown or None))
     panels = {}
     srows, skeys = [], None
     for r in runs:
@@ -740,11 +746,24 @@ def conventions(ctx: Context) -> Section:
     sec.paragraphs.append("Each row is checked live: pure numpy with ifd.frames / ifd.aero / ifd.inverse / "
                           "ifd.parallel, and, where the JSBSim bridge is there, by experiments inside JSBSim "
                           "(same as `ifd conventions`).")
+    def numpy_cell(r):
+        if r.value is None or r.tolerance is None:
+            return r.numpy_status
+        return f"{r.numpy_status} ({_short(r.value)} <= {_short(r.tolerance)})"
+
     sec.tables.append(Table("conventions", "CONVENTIONS.md, row by row",
                             ["quantity", "convention", "check", "numpy", "error", "tolerance", "detail", "JSBSim",
-                             "JSBSim experiments"],
+                             "JSBSim experiments", "numpy (error <= tolerance)"],
                             [[r.quantity, r.convention, r.check, r.numpy_status, r.value, r.tolerance, r.detail,
-                              r.jsbsim_status, jdetail(r)] for r in rows]))
+                              r.jsbsim_status, jdetail(r), numpy_cell(r)] for r in rows],
+                            display=["quantity", "convention", "check", "numpy (error <= tolerance)", "JSBSim"],
+                            note="The CSV also has each row's detail (the measured numbers) and the JSBSim "
+                                 "experiments' text."))
+    exp = [[r.quantity, x.get("name"), _short(x.get("expected")), _short(x.get("observed")), bool(x.get("ok"))]
+           for r in rows for x in r.jsbsim]
+    if exp:
+        sec.tables.append(Table("conventions_jsbsim", "The experiments inside JSBSim",
+                                ["row", "experiment", "expected", "observed", "ok"], exp))
     sec.show_checks = False
     for r in rows:
         title = r.convention if r.quantity == "JSBSim experiment" else f"{r.quantity}: {r.check}"
@@ -802,7 +821,7 @@ def existence(ctx: Context) -> Section:
     fig.files = {"png": "figures/existence_ft.png", "svg": "figures/existence_ft.svg"}
     sec.figures.append(fig)
     eqs = [e.as_dict() for e in res.equilibria]
-    sec.tables.append(Table("existence_equilibria", "Equilibria (zeros of f_t) beside the IFD's branches",
+    sec.tables.append(Table("existence_equilibria", "Equilibria (zeros of f_t); the IFD alpha is in the first section",
                             ["theta_deg", "alpha_deg", "thrust_N", "positive_thrust", "tangent"],
                             [[e["theta_deg"], e["alpha_deg"], e["thrust_N"], e["positive_thrust"], e["tangent"]]
                              for e in eqs]))
