@@ -200,8 +200,11 @@ def trim_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int =
                          "the clipped deflection cannot give (the IFD says so in its verdict)") if sat else "",
         earth_terms=earth,
         circle=sol.to_dict(), rho_kgm3=rho, g_mps2=g, force_scale_N=f_scale, moment_scale_Nm=m_scale,
-        gravity_tilt_rad=max_dpsi, gravity_tilt_expected_rad=_scalar(sol.geometry.r) / (
-            bridge.sea_level_radius_ft * FT_M + bridge.anchor_height_m) if not bridge.earth else None,
+        gravity_tilt_rad=max_dpsi,
+        gravity_tilt_expected_rad=math.atan2(_scalar(sol.geometry.r), bridge.sea_level_radius_ft * FT_M
+                                             + bridge.anchor_height_m + _scalar(sol.geometry.z0))
+        if not bridge.earth else None,
+        residual_axes="FLU body axes; udot..wdot = force residual / m, pdot..rdot = I_B^-1 moment residual",
         closed_form=dict(s_cf, residuals=rows,
                          note="Sec. IV closed form, uniform gravity -|g| e3: misses the tilt of JSBSim's "
                               "gravity towards the planet's centre (~r/R_planet)"),
