@@ -286,7 +286,13 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
         wall = time.perf_counter() - t0
         bridge.set_tether_system(False)
         mx = {k: float(np.max(np.abs(v))) for k, v in series.items() if k != "t_s"}
+        quantum = float(np.spacing(np.linalg.norm(bridge.r_anchor_ecef_ft)) * FT_M)
         runs.append(dict(revolutions=revolutions, dt_s=dt, steps=n_steps, wall_s=wall, force_scale_N=ac.mass_kg * g,
+                         position_quantum_m=quantum, min_resolved_vertical_speed_ms=0.5 * quantum / dt,
+                         quantum_note=("JSBSim integrates the ECEF position in ft: a height change per step below half "
+                                       "an ulp of the radius is lost, so vertical speeds below "
+                                       f"{0.5 * quantum / dt:.2g} m/s do not move the height (use a smaller planet, "
+                                       ">= 1e8 m, for flights)"),
                          initial_residual_SI=[float(x) for x in res0],
                          max_radius_error_m=mx["radius_err_m"], max_height_error_m=mx["height_err_m"],
                          max_speed_error_ms=mx["speed_err_ms"], max_bank_error_deg=mx["bank_err_deg"],
