@@ -219,3 +219,18 @@ def test_producer_exception_fails_its_checks(tmp_path, monkeypatch):
     assert s["sections"]["frd"]["status"] == "error"
     assert s["checks"]["frd.frd_moment_signs"]["status"] == "fail"
     assert s["verdict"]["overall"] == "FAIL"
+
+
+def test_cli_report_writes_and_strict_exit(tmp_path):
+    case = tmp_path / "fast.toml"
+    case.write_text(FAST)
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "ifd", "report", "--case", str(case), "--out", str(out)]
+    r = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO)
+    assert r.returncode == 0, r.stderr
+    assert "verdict: INCOMPLETE" in r.stdout and "not run" in r.stdout
+    assert "ifd report:" in r.stderr  # progress on stderr
+    assert (out / "index.html").is_file()
+    # --strict: a report with checks not run is not a pass
+    r = subprocess.run(cmd + ["--strict", "--quiet"], capture_output=True, text=True, cwd=REPO)
+    assert r.returncode == 1 and r.stderr == ""
