@@ -52,7 +52,7 @@ def _run(args) -> int:
                      flight_planet=None if args.earth else SpherePlanet(args.flight_planet_radius),
                      anchor_height_m=args.anchor_height, series=not args.no_series)
     if args.json:
-        json.dump(out, sys.stdout, default=_jsonable, allow_nan=True)
+        json.dump(_strict(out), sys.stdout, default=_jsonable, allow_nan=False)
         sys.stdout.write("\n")
     else:
         _print_summary(out)
@@ -62,6 +62,17 @@ def _run(args) -> int:
         print(f"ifd check: error: {fails[0]}{more}", file=sys.stderr)
         return 2
     return 0 if out["all_signs_ok"] else 1
+
+
+def _strict(x):
+    """NaN and infinities become null (strict JSON)."""
+    if isinstance(x, float):
+        return x if math.isfinite(x) else None
+    if isinstance(x, dict):
+        return {k: _strict(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_strict(v) for v in x]
+    return x
 
 
 def _jsonable(x):

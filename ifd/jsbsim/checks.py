@@ -513,7 +513,8 @@ def turn_trim_comparison(bridge: Bridge, ac: Aircraft, speeds=None, banks_deg=(0
             dCL = float(np.asarray(ac.polar.dCL(float(ifd.alpha[0]))))
             tol_F = TRIM_TOL_ACCEL_FT_S2 * FT_M * ac.mass_kg
             out.append(dict(
-                speed_ms=V, phi_cmd_deg=phi_deg, trim_ok=True, radius_m=r, psidot_rad_s=psidot,
+                speed_ms=V, phi_cmd_deg=phi_deg, trim_ok=True, radius_m=r if math.isfinite(r) else None,
+                psidot_rad_s=psidot,
                 phi_deg_jsbsim=math.degrees(phi_js), beta_deg_jsbsim=math.degrees(js.beta),
                 alpha_deg_jsbsim=math.degrees(js.alpha), theta_deg_jsbsim=math.degrees(js.euler_frd[1]),
                 thrust_N_jsbsim=js.thrust,
