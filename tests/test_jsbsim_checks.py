@@ -113,7 +113,7 @@ def test_turn_trim_sideslip_where_the_models_differ():
 
 def test_flight_along_parallel_error_shrinks_with_the_step():
     """Half a revolution at 1/120 s and 1/480 s: the deviations are integration error (they shrink at
-    least 4x for a 4x smaller step; JSBSim's default integrators are Adams-Bashforth 2/3)."""
+    least 4x for a 4x smaller step, at least first order; the run states JSBSim's integrators)."""
     from ifd.jsbsim.planet import SpherePlanet
 
     ac = _ac()
@@ -123,6 +123,9 @@ def test_flight_along_parallel_error_shrinks_with_the_step():
     assert b["max_radius_error_m"] < a["max_radius_error_m"] / 4
     assert b["max_speed_error_ms"] < a["max_speed_error_ms"] / 4
     assert f["verdict"]["kind"] == "integration error"
+    assert f["verdict"]["observed_order"] >= 1.0
+    assert set(f["integrators"]) == {"rate/rotational", "rate/translational", "position/rotational",
+                                     "position/translational"}
     assert a["max_radius_error_m"] < 0.01  # within a centimetre over half a lap
     assert len(a["series"]["t_s"]) == len(a["series"]["radius_err_m"]) > 10
     m = f["modes"]

@@ -300,7 +300,12 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
                          max_tether_length_error_m=mx["tether_len_err_m"], series=series))
     bridge.fdm.set_dt(1 / 120)
     m = circle_modes(bridge, ac, circle) if modes else None
-    return dict(period_s=period, tether=tether, runs=runs, modes=m, verdict=_flight_verdict(runs, m, period))
+    names = {0: "none", 1: "rectangular Euler", 2: "trapezoidal", 3: "Adams-Bashforth 2", 4: "Adams-Bashforth 3",
+             5: "Adams-Bashforth 4", 6: "Buss 1", 7: "Buss 2", 8: "local linearization", 9: "Adams-Bashforth 5"}
+    integ = {k: names.get(int(bridge.get(f"simulation/integrator/{k}")), "?")
+             for k in ("rate/rotational", "rate/translational", "position/rotational", "position/translational")}
+    return dict(period_s=period, tether=tether, runs=runs, modes=m, integrators=integ,
+                verdict=_flight_verdict(runs, m, period))
 
 
 def circle_modes(bridge: Bridge, ac: Aircraft, circle: Circle, rel_step: float = 1e-6) -> dict:
@@ -421,6 +426,7 @@ def _flight_verdict_ratios(runs: list) -> dict:
         kind = "mixed"
         reason = f"deviations shrink by {rmin:.3g} for a {dt_ratio:g}x smaller step: partly integration error"
     return dict(kind=kind, reason=reason, ratios=ratios, dt_ratio=dt_ratio,
+                observed_order=math.log(rmin) / math.log(dt_ratio) if rmin > 0 and dt_ratio > 1 else None,
                 radius_error_growth_last_over_first_rev=growth)
 
 
@@ -672,6 +678,7 @@ def run_checks(aircraft: Aircraft, circle: Circle, *, points: int = 36, revoluti
         "flight": flight_rows,
         "flight_verdict": fl["verdict"] if fl else None,
         "flight_modes": fl["modes"] if fl else None,
+        "flight_integrators": fl["integrators"] if fl else None,
         "flight_python_tether": ([{k: v for k, v in r.items() if k != "series"} for r in fl_py["runs"]]
                                  if fl else None),
         "flight_python_tether_note": ("the same flight with the tether direction written from Python before each "
