@@ -189,6 +189,21 @@ class Context:
             return mod.trim_residuals(br, ac, circle, c.checks["jsbsim_points"])
 
         part("trim_residuals", trim)
+
+        def sweep(br):
+            rows = []
+            for Fi in sw["tensions_N"]:
+                ci = mod.Circle(L=c.tether_length_m, v0=c.speed_ms, F_ext=Fi, clockwise=c.clockwise,
+                                **c.geometry_kwargs())
+                tr = mod.trim_residuals(br, ac, ci, c.checks["jsbsim_points"])
+                rows.append({"F_ext_N": Fi, "max_force_residual_rel": tr["max_force_residual_rel"],
+                             "max_moment_residual_rel": tr["max_moment_residual_rel"],
+                             "max_force_residual_N": tr.get("exact", {}).get("max_force_residual_N"),
+                             "max_moment_residual_Nm": tr.get("exact", {}).get("max_moment_residual_Nm"),
+                             "closed_form_force_rel": tr.get("closed_form", {}).get("max_force_residual_rel")})
+            return rows
+
+        part("trim_sweep", sweep)
         part("flight_along_parallel", lambda br: mod.flight_along_parallel(br, ac, circle, c.checks["flight_revolutions"]))
         if c.checks["turn_trim"]:
             part("turn_trim_comparison", lambda br: mod.turn_trim_comparison(br, ac))
@@ -203,7 +218,7 @@ class Context:
             "tension_N": F, "errors": errors, "planet": got.get("planet"),
             "max_force_residual_rel": trim.get("max_force_residual_rel"),
             "max_moment_residual_rel": trim.get("max_moment_residual_rel"),
-            "residuals": trim.get("residuals"),
+            "residuals": trim.get("residuals"), "residual_sweep": got.get("trim_sweep"),
             "trim": {k: v for k, v in trim.items() if k != "residuals"},
             "flight": fl.get("runs"), "flight_verdict": fl.get("verdict"), "flight_period_s": fl.get("period_s"),
             "turn_trim": got.get("turn_trim_comparison"),
@@ -641,8 +656,24 @@ def jsbsim_residuals(ctx: Context) -> Section:
     sec.figures.append(fig)
     fr = js.get("max_force_residual_rel")
     mr = js.get("max_moment_residual_rel")
-    sec.checks.append(Check.within("jsbsim_force_residual", RES_CHECKS[0][1], fr, tol["jsbsim_force_residual_rel"]))
-    sec.checks.append(Check.within("jsbsim_moment_residual", RES_CHECKS[1][1], mr, tol["jsbsim_moment_residual_rel"]))
+    where = f"at F_ext = {js['tension_N']:.6g} N, {len(res)} phases"
+    sweep = js.get("residual_sweep")
+    if js.get("errors", {}).get("trim_sweep"):
+        raise RuntimeError(f"JSBSim residuals over the sweep failed: {js['errors']['trim_sweep']}")
+    if sweep:
+        fr = max([fr] + [r_["max_force_residual_rel"] for r_ in sweep])
+        mr = max([mr] + [r_["max_moment_residual_rel"] for r_ in sweep])
+        where = f"max over {len(sweep)} tensions x {len(res)} phases"
+        scols = list(sweep[0].keys())
+        hl_rows = [i for i, r_ in enumerate(sweep) if r_["F_ext_N"] == js["tension_N"]]
+        sec.tables.insert(0, Table("jsbsim_residual_sweep", "Largest JSBSim residual per tension of the sweep", scols,
+                                   [[r_.get(k) for k in scols] for r_ in sweep], highlight=hl_rows,
+                                   note="closed_form_force_rel: the same check with the Sec. IV closed-form state, "
+                                        "which assumes uniform gravity (JSBSim's points to the planet's centre)."))
+    sec.checks.append(Check.within("jsbsim_force_residual", RES_CHECKS[0][1], fr, tol["jsbsim_force_residual_rel"],
+                                   "", where))
+    sec.checks.append(Check.within("jsbsim_moment_residual", RES_CHECKS[1][1], mr, tol["jsbsim_moment_residual_rel"],
+                                   "", where))
     for key in ("closed_form", "exact"):
         part = trim.get(key)
         if isinstance(part, dict):
@@ -654,7 +685,7 @@ def jsbsim_residuals(ctx: Context) -> Section:
     if js.get("trim", {}).get("limit"):
         sec.paragraphs.append(f"What limits the figure: {js['trim']['limit']}")
     sec.results = {"jsbsim_version": js.get("jsbsim_version"), "tension_N": js["tension_N"],
-                   "max_force_residual_rel": fr, "max_moment_residual_rel": mr,
+                   "max_force_residual_rel": fr, "max_moment_residual_rel": mr, "per_tension": sweep,
                    "rho_kgm3": trim.get("rho_kgm3"), "g_mps2": trim.get("g_mps2"),
                    "residuals": [dict(zip(cols, r)) for r in rows]}
     return sec
