@@ -12,7 +12,6 @@ import importlib
 import importlib.util
 import inspect
 import math
-import sys
 import time
 import traceback
 from pathlib import Path
@@ -936,28 +935,6 @@ def paper(ctx: Context) -> Section:
         sec.checks.append(Check(f"paper_discrepancy_{k}", "discrepancy with the seed", INFO, detail=text))
     sec.results = {k: v for k, v in res.items() if k not in ("files",)}
     return sec
-
-
-def _render_generic(sec: Section, res: dict, root: Path, prefix: str) -> None:
-    """Lay out a producer's dict: lists of dicts become tables, image paths figures, scalars one table."""
-    scalars = []
-    for k, v in res.items():
-        if isinstance(v, list) and v and all(isinstance(r, dict) for r in v):
-            cols = list(dict.fromkeys(c for r in v for c in r))
-            sec.tables.append(Table(f"{prefix}_{k}", k.replace("_", " "), cols, [[r.get(c) for c in cols] for r in v]))
-        elif isinstance(v, dict) and k in ("figures",):
-            for name, path in v.items():
-                p = Path(path)
-                rel = p.relative_to(root) if p.is_absolute() and root in p.parents else p
-                files = {"png": str(rel.with_suffix(".png")), "svg": str(rel.with_suffix(".svg"))}
-                sec.figures.append(Figure(f"{prefix}_{name}", name.replace("_", " "), files=files))
-        elif isinstance(v, (int, float, str, bool)) or v is None:
-            scalars.append([k, v])
-        elif isinstance(v, dict) and all(isinstance(x, (int, float, str, bool)) or x is None for x in v.values()):
-            for kk, x in v.items():
-                scalars.append([f"{k}.{kk}", x])
-    if scalars:
-        sec.tables.insert(0, Table(f"{prefix}_values", "values", ["quantity", "value"], scalars))
 
 
 SECTIONS = [
