@@ -85,6 +85,9 @@ def test_turn_trim_agrees_within_jsbsims_tolerance_where_the_models_agree():
     for r in rows:
         assert r["mu_deg_ifd"] == pytest.approx(r["mu_classical_deg"], abs=1e-9)
         assert r["phi_deg_jsbsim"] == pytest.approx(r["mu_classical_deg"], abs=1e-9)  # FGTrim holds phi = mu
+        # the IFD's coordinated turn is itself a JSBSim equilibrium (a different one, with beta = 0)
+        assert r["ifd_turn_residual_force_rel"] <= 1e-12
+        assert r["ifd_turn_residual_moment_rel"] <= 1e-12
         # the stated FGTrim tolerance is what the trim reached (FGTrimAxis.h DEFAULT_TOLERANCE)
         assert max(abs(x) for x in r["trim_residual_accel_ft_s2"]) <= checks.TRIM_TOL_ACCEL_FT_S2
         assert max(abs(x) for x in r["trim_residual_angacc_rad_s2"]) <= checks.TRIM_TOL_ANGACC_RAD_S2

@@ -113,16 +113,18 @@ def _print_summary(out: dict) -> None:
                   f"radius {r['max_radius_error_m']:.3g} m, speed {r['max_speed_error_ms']:.3g} m/s, "
                   f"bank {r['max_bank_error_deg']:.3g} deg")
     print("3. eta = 0: JSBSim turn trim (mode 5) vs IFD coordinated turn")
-    print("   V[m/s] phi_js  beta_js  alpha_js  alpha_ifd  T_js[N]  T_ifd[N]  mu_ifd  phi_ifd  mu_cl  (deg)")
+    print("   V[m/s] phi_js  beta_js  alpha_js  alpha_ifd  T_js[N]  T_ifd[N]  mu_ifd  phi_ifd  mu_cl  (deg)"
+          "  IFD-turn residual in JSBSim (m g)")
     for r in out["turn_trim"]:
         if not r["trim_ok"]:
             print(f"   {r['speed_ms']:6.3g} {r['phi_cmd_deg']:7.3f}  trim failed: {r['trim_failure']}")
             continue
         print(f"   {r['speed_ms']:6.3g} {r['phi_deg_jsbsim']:7.3f} {r['beta_deg_jsbsim']:8.4f} {r['alpha_deg_jsbsim']:9.4f} "
               f"{r['alpha_deg_ifd']:9.4f} {r['thrust_N_jsbsim']:8.4f} {r['thrust_N_ifd']:8.4f} {r['mu_deg_ifd']:7.3f} "
-              f"{r['phi_deg_ifd']:8.3f} {r['mu_classical_deg']:6.3f}")
+              f"{r['phi_deg_ifd']:8.3f} {r['mu_classical_deg']:6.3f}  {r['ifd_turn_residual_force_rel']:.2g}")
     t = out["turn_trim_tolerance"]
-    print(f"   FGTrim tolerance {t['accel_ft_s2']} ft/s^2, {t['angacc_rad_s2']} rad/s^2 ({t['source']})")
+    print(f"   FGTrim tolerance {t['accel_ft_s2']} ft/s^2, {t['angacc_rad_s2']} rad/s^2 ({t['source']}); FGTrim holds the "
+          "Euler roll at mu_cl, the IFD holds the wind-axis bank: JSBSim's beta is the difference")
     print("4. sign experiments:")
     for s in out["sign_checks"]:
         print(f"   [{'ok' if s['ok'] else 'FAIL'}] {s['name']}: expected {s['expected']}, observed {s['observed']}")

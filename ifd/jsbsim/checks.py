@@ -515,6 +515,10 @@ def turn_trim_comparison(bridge: Bridge, ac: Aircraft, speeds=None, banks_deg=(0
             ifd = invert(ac, np.zeros(1), p[None], v[None], a[None], j_W=np.cross(Om, a)[None], rho=js.rho, g=gW[None])
             R = ifd.R_W_B[0]
             mu_ifd = _bank_from_state(p, v, R) if math.isfinite(r) else 0.0
+            # the IFD turn put into JSBSim where FGTrim flew (on the anchor's vertical, so gravity is -g e3
+            # exactly): it is a JSBSim equilibrium too, with beta = 0
+            res = state_residual(bridge, np.array([0.0, 0.0, height_m]), v, R, ifd.omega_B[0], float(ifd.T[0]),
+                                 ifd.u[0], 0.0, _E3)
             Q = 0.5 * js.rho * V * V * ac.S_m2
             dCL = float(np.asarray(ac.polar.dCL(float(ifd.alpha[0]))))
             tol_F = TRIM_TOL_ACCEL_FT_S2 * FT_M * ac.mass_kg
@@ -534,6 +538,8 @@ def turn_trim_comparison(bridge: Bridge, ac: Aircraft, speeds=None, banks_deg=(0
                 trim_residual_accel_ft_s2=[float(x) for x in resid[:3]],
                 trim_residual_angacc_rad_s2=[float(x) for x in resid[3:]],
                 tol_alpha_deg=math.degrees(tol_F / (Q * dCL)), tol_thrust_N=tol_F,
+                ifd_turn_residual_force_rel=float(np.linalg.norm(res[:3]) / (ac.mass_kg * g)),
+                ifd_turn_residual_moment_rel=float(np.linalg.norm(res[3:]) / (Q * ac.b_m)),
             ))
     return out
 
