@@ -511,8 +511,10 @@ def turn_trim_comparison(bridge: Bridge, ac: Aircraft, speeds=None, banks_deg=(0
                 r, Om = math.inf, np.zeros(3)
                 p, v, a = np.array([0.0, 0.0, height_m]), np.array([V, 0.0, 0.0]), np.zeros(3)
                 mu_cl = 0.0
-            gW = np.array([0.0, 0.0, -g])
-            ifd = invert(ac, np.zeros(1), p[None], v[None], a[None], j_W=np.cross(Om, a)[None], rho=js.rho, g=gW[None])
+            # rho and g where the IFD state goes into JSBSim (read there: positions are quantised)
+            rho_i, g_i = bridge.environment(np.array([0.0, 0.0, height_m]))
+            gW = np.array([0.0, 0.0, -float(np.linalg.norm(g_i))])
+            ifd = invert(ac, np.zeros(1), p[None], v[None], a[None], j_W=np.cross(Om, a)[None], rho=rho_i, g=gW[None])
             R = ifd.R_W_B[0]
             mu_ifd = _bank_from_state(p, v, R) if math.isfinite(r) else 0.0
             # the IFD turn put into JSBSim where FGTrim flew (on the anchor's vertical, so gravity is -g e3
