@@ -742,6 +742,12 @@ def jsbsim_flight(ctx: Context) -> Section:
         sec.checks.append(Check("flight_cause", "cause of the deviation", INFO,
                                 detail=f"{verdict.get('kind')}: {verdict.get('reason')}"))
         sec.paragraphs.append(f"Verdict: {verdict.get('kind')}: {verdict.get('reason')}.")
+        for key, title, unit in (("observed_order", "observed convergence order of the deviation with dt", ""),
+                                 ("max_mode_real_part_per_s", "largest real part of the circle's open-loop modes",
+                                  "1/s"),
+                                 ("mode_growth_over_run", "growth of that mode over the run", "x")):
+            if isinstance(verdict.get(key), (int, float)):
+                sec.checks.append(Check(f"flight_{key}", title, INFO, float(verdict[key]), None, "", unit))
     sec.results = {"runs": [{k: r.get(k) for k in cols} for r in runs], "verdict": verdict}
     return sec
 
