@@ -171,3 +171,33 @@ def test_committed_tolerance_file_loads_and_matches_keys(summary):
     flat = rg.flatten(summary)
     for pat, _, _ in tol.keys:  # every pattern matches something: a typo would silently do nothing
         assert any(rg.fnmatch.fnmatchcase(p, pat) for p in flat), pat
+
+
+# ----- laws that hold for every summary: hypothesis ------------------------------------------------
+from hypothesis import given, strategies as st  # noqa: E402
+
+_leaf = st.one_of(st.floats(allow_nan=False, allow_infinity=False, width=64), st.integers(-10**6, 10**6),
+                  st.booleans(), st.text(max_size=5), st.none())
+_tree = st.recursive(_leaf, lambda kids: st.one_of(st.lists(kids, max_size=4),
+                                                    st.dictionaries(st.from_regex(r"[a-z]{1,6}", fullmatch=True),
+                                                                    kids, max_size=4)), max_leaves=25)
+
+
+@given(st.dictionaries(st.from_regex(r"[a-z]{1,6}", fullmatch=True), _tree, max_size=5))
+def test_any_summary_equals_itself(body):
+    s = {"schema_version": 1, **body}
+    assert rg.compare(s, copy.deepcopy(s), rg.Tolerances(ignore=())).ok
+
+
+@given(st.dictionaries(st.from_regex(r"[a-z]{1,6}", fullmatch=True), _tree, min_size=1, max_size=5), st.data())
+def test_any_perturbed_numeric_leaf_is_named(body, data):
+    s = {"schema_version": 1, **body}
+    nums = [p for p, v in rg.flatten(s).items() if isinstance(v, float) and p != "schema_version"]
+    if not nums:
+        return
+    path = data.draw(st.sampled_from(nums))
+    new = copy.deepcopy(s)
+    old = rg.flatten(s)[path]
+    _set(new, path, old + 1.0 + abs(old))  # far outside rtol = 1e-9, atol = 1e-12
+    cmp = rg.compare(s, new, rg.Tolerances(ignore=()))
+    assert [d.path for d in cmp.failures] == [path]
