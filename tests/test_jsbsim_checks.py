@@ -200,3 +200,13 @@ def test_saturated_elevator_residual_is_the_missing_moment():
     ref = np.array([ac.b_m, ac.c_m, ac.b_m])
     expected = float(sol.q) * ac.S_m2 * ref * (moments.control_effectiveness_B(ac.derivatives) @ du)
     np.testing.assert_allclose(res[3:], expected, rtol=1e-9, atol=1e-12)
+
+
+def test_elastic_tether_enters_the_modes():
+    """A spring tether adds radial stiffness: the linearised modes change, the radial drift mode is damped."""
+    ac, br = _ac(), _bridge()
+    c = checks.Circle(**PAPER)
+    m0 = checks.circle_modes(br, ac, c)
+    m1 = checks.circle_modes(br, ac, c, stiffness_N_m=200.0)
+    assert m1["equilibrium_residual"] < 1e-10  # the spring is unstretched on the circle
+    assert m1["max_real_part"] < m0["max_real_part"]

@@ -25,6 +25,8 @@ def register(subparsers) -> None:
                    help="radius of the non-rotating planet for the static checks [m] (default 1e9, >= 1e8)")
     p.add_argument("--flight-planet-radius", type=float, default=1e8, metavar="M",
                    help="planet radius for the flight runs [m] (default 1e8: finer position quantisation)")
+    p.add_argument("--tether-stiffness", type=float, default=0.0, metavar="N/M",
+                   help="elastic tether for the flight runs: tension + k (length - L) (default 0: constant tension)")
     p.add_argument("--anchor-height", type=float, default=0.0, metavar="M", help="anchor height above sea level [m]")
     p.add_argument("--earth", action="store_true", help="JSBSim's default rotating WGS84 Earth instead of the sphere")
     p.add_argument("--no-series", action="store_true", help="leave the flight time series out of the JSON")
@@ -41,6 +43,8 @@ def _run(args) -> int:
         raise CliError("--points must be >= 1")
     if args.revolutions < 0:
         raise CliError("--revolutions must be >= 0")
+    if args.tether_stiffness < 0:
+        raise CliError("--tether-stiffness must be >= 0")
     ac = load_aircraft(args.aircraft)
     colat = None if args.colatitude_deg is None else math.radians(args.colatitude_deg)
     if colat is None and args.radius is None and args.height is None:
@@ -50,7 +54,8 @@ def _run(args) -> int:
     out = run_checks(ac, circle, points=args.points, revolutions=args.revolutions, earth=args.earth,
                      planet=None if args.earth else SpherePlanet(args.planet_radius),
                      flight_planet=None if args.earth else SpherePlanet(args.flight_planet_radius),
-                     anchor_height_m=args.anchor_height, series=not args.no_series)
+                     anchor_height_m=args.anchor_height, series=not args.no_series,
+                     tether_stiffness_N_m=args.tether_stiffness)
     if args.json:
         json.dump(_strict(out), sys.stdout, default=_jsonable, allow_nan=False)
         sys.stdout.write("\n")

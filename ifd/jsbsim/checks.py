@@ -234,11 +234,12 @@ def _bank_from_state(p_W, v_W, R_W_B):
 
 def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revolutions: float = 3.0,
                           dts=(1 / 120, 1 / 480), samples_per_rev: int = 180, tether: str = "system",
-                          modes: bool = True) -> dict:
+                          modes: bool = True, stiffness_N_m: float = 0.0) -> dict:
     """Check 2: fly the IFD's constant inputs in JSBSim, the tether inside JSBSim's step (XML system).
 
     ``tether="python"`` instead writes the LOCAL-frame direction from Python before every ``run()``: it is
     then used one step late (notes Sec. 4), the comparison that motivates the XML system.
+    ``stiffness_N_m > 0``: an elastic tether, tension ``F_ext + k (length - L)`` (the XML system only).
     """
     if tether not in ("system", "python"):
         raise ValueError(f"tether must be 'system' or 'python', got {tether!r}")
@@ -259,7 +260,7 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
         py = tether == "python"
         bridge.set_state(st["p_W"], st["v_W"], ex.R_W_B[0], ex.omega_B[0], thrust_N=T, u=u,
                          tether_N=F if py else 0.0)
-        bridge.set_tether_system(not py, T0_N=F)
+        bridge.set_tether_system(not py, T0_N=F, k_N_m=stiffness_N_m, L0_m=circle_L(sol))
         bridge.run_ic()
         res0 = bridge.residual_SI()
         n_steps = int(round(revolutions * period / dt))
@@ -299,23 +300,25 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
                          max_alpha_error_deg=mx["alpha_err_deg"], max_beta_deg=mx["beta_deg"],
                          max_tether_length_error_m=mx["tether_len_err_m"], series=series))
     bridge.fdm.set_dt(1 / 120)
-    m = circle_modes(bridge, ac, circle) if modes else None
+    m = circle_modes(bridge, ac, circle, stiffness_N_m=stiffness_N_m) if modes else None
     names = {0: "none", 1: "rectangular Euler", 2: "trapezoidal", 3: "Adams-Bashforth 2", 4: "Adams-Bashforth 3",
              5: "Adams-Bashforth 4", 6: "Buss 1", 7: "Buss 2", 8: "local linearization", 9: "Adams-Bashforth 5"}
     integ = {k: names.get(int(bridge.get(f"simulation/integrator/{k}")), "?")
              for k in ("rate/rotational", "rate/translational", "position/rotational", "position/translational")}
-    return dict(period_s=period, tether=tether, runs=runs, modes=m, integrators=integ,
+    return dict(period_s=period, tether=tether, stiffness_N_m=stiffness_N_m, runs=runs, modes=m, integrators=integ,
                 verdict=_flight_verdict(runs, m, period))
 
 
-def circle_modes(bridge: Bridge, ac: Aircraft, circle: Circle, rel_step: float = 1e-6) -> dict:
+def circle_modes(bridge: Bridge, ac: Aircraft, circle: Circle, rel_step: float = 1e-6,
+                 stiffness_N_m: float = 0.0) -> dict:
     """Open-loop modes of the tethered circle with constant inputs, linearised inside JSBSim.
 
     In the frame turning with the circle (rate ``Omega = omega_W``) the steady circle is an equilibrium
     of ``x = (p_r, v_B, theta, omega_B)``: ``p_r' = -Omega x p_r + R_r v_B``, ``v_B'`` and ``omega_B'`` are
     JSBSim's (udot, vdot, wdot) and (pdot, qdot, rdot), and the attitude error ``R_r = R_0 exp([theta]x)``
     moves with the relative rate ``theta' = omega_B - R_r^T Omega`` (first order; it is zero at the
-    equilibrium). The tether pulls towards the anchor with constant tension from the perturbed position.
+    equilibrium). The tether pulls towards the anchor from the perturbed position with the tension
+    ``F_ext + k (|p| - L)`` (``k = stiffness_N_m``, 0: constant tension).
     Central differences give the 12 x 12 Jacobian; its eigenvalues are the modes. One eigenvalue is zero by
     symmetry (a shift along the circle).
     """
@@ -328,6 +331,7 @@ def circle_modes(bridge: Bridge, ac: Aircraft, circle: Circle, rel_step: float =
     st = {k: np.asarray(v, dtype=float) for k, v in sol.state_at(0.0).items()}
     ex, _, _ = exact_ifd_state(bridge, ac, st, Om)
     R0, w0, T, u = ex.R_W_B[0], ex.omega_B[0], float(ex.T[0]), ex.u[0]
+    L = circle_L(sol)
     p0, vB0 = st["p_W"], R0.T @ st["v_W"]
 
     def rodrigues(th):
@@ -340,8 +344,9 @@ def circle_modes(bridge: Bridge, ac: Aircraft, circle: Circle, rel_step: float =
     def f(x):
         p, vB, th, w = x[:3], x[3:6], x[6:9], x[9:]
         R = R0 @ rodrigues(th)
-        d = -p / np.linalg.norm(p)
-        bridge.set_state(p, R @ vB, R, w, thrust_N=T, u=u, tether_N=F, tether_dir_W=d)
+        n = np.linalg.norm(p)
+        tension = max(0.0, F + stiffness_N_m * (n - L))
+        bridge.set_state(p, R @ vB, R, w, thrust_N=T, u=u, tether_N=tension, tether_dir_W=-p / n)
         bridge.run_ic()
         js = bridge.derivatives_raw()
         vdot = D @ js[:3] * FT_M
@@ -365,8 +370,8 @@ def circle_modes(bridge: Bridge, ac: Aircraft, circle: Circle, rel_step: float =
     return dict(eigenvalues=[[float(z.real), float(z.imag)] for z in lam], max_real_part=re_max,
                 time_to_double_s=(math.log(2) / re_max) if re_max > 0 else None,
                 stable=bool(re_max < 0), equilibrium_residual=float(np.abs(f0).max()),
-                note="zero eigenvalue(s): the shift along the circle (symmetry); constant tension gives no "
-                     "radial stiffness")
+                stiffness_N_m=stiffness_N_m,
+                note="zero eigenvalue: the shift along the circle (symmetry)")
 
 
 def circle_L(sol) -> float:
@@ -643,7 +648,7 @@ def run_checks(aircraft: Aircraft, circle: Circle, *, points: int = 36, revoluti
                dts=(1 / 120, 1 / 480), earth: bool = False, planet=None, flight_planet=None,
                anchor_height_m: float = 0.0,
                turn_speeds=None, turn_banks_deg=(0.0, 15.0, 30.0), flight: bool = True,
-               series: bool = True) -> dict:
+               series: bool = True, tether_stiffness_N_m: float = 0.0) -> dict:
     """All four checks; the ``ifd check --json`` content (see issue 4 for the keys).
 
     ``planet`` (default: R = 1e9 m) carries the static checks; ``flight_planet`` (default: R = 1e8 m) the
@@ -661,7 +666,7 @@ def run_checks(aircraft: Aircraft, circle: Circle, *, points: int = 36, revoluti
         fl = fl_py = None
         if flight and revolutions > 0:
             with Bridge(aircraft, planet=flight_planet, earth=earth, anchor_height_m=anchor_height_m) as bf:
-                fl = flight_along_parallel(bf, aircraft, circle, revolutions, dts)
+                fl = flight_along_parallel(bf, aircraft, circle, revolutions, dts, stiffness_N_m=tether_stiffness_N_m)
                 fl["planet_radius_m"] = None if earth else bf.planet.radius_m
                 fl_py = flight_along_parallel(bf, aircraft, circle, revolutions, dts, tether="python", modes=False)
         tt = turn_trim_comparison(br, aircraft, turn_speeds, turn_banks_deg)
