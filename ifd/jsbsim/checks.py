@@ -232,17 +232,35 @@ def _bank_from_state(p_W, v_W, R_W_B):
     return math.atan2(float(e_L @ inward), float(e_L @ _E3))
 
 
+#: Planet radius for flights (m). JSBSim integrates the ECEF position in ft: one ulp of the radial
+#: coordinate is 1.45e-7 m at R = 1e9 m, and a per-step height change below half of it is lost (at
+#: dt = 1/480 s every vertical speed below ~3.5e-5 m/s), which freezes the height error; at 1e8 m the cut
+#: is 10x lower. Static checks are not affected (they read rho and g where the state is).
+FLIGHT_PLANET_RADIUS_M = 1e8
+
+
 def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revolutions: float = 3.0,
                           dts=(1 / 120, 1 / 480), samples_per_rev: int = 180, tether: str = "system",
-                          modes: bool = True, stiffness_N_m: float = 0.0) -> dict:
+                          modes: bool = True, stiffness_N_m: float = 0.0,
+                          planet_radius_m: float | None = FLIGHT_PLANET_RADIUS_M) -> dict:
     """Check 2: fly the IFD's constant inputs in JSBSim, the tether inside JSBSim's step (XML system).
 
     ``tether="python"`` instead writes the LOCAL-frame direction from Python before every ``run()``: it is
     then used one step late (notes Sec. 4), the comparison that motivates the XML system.
     ``stiffness_N_m > 0``: an elastic tether, tension ``F_ext + k (length - L)`` (the XML system only).
+    ``planet_radius_m``: when the bridge flies on a sphere of another radius, the flight runs on its own
+    bridge with this radius (see :data:`FLIGHT_PLANET_RADIUS_M`); ``None`` flies on ``bridge`` as it is.
     """
     if tether not in ("system", "python"):
         raise ValueError(f"tether must be 'system' or 'python', got {tether!r}")
+    if (planet_radius_m is not None and not bridge.earth and bridge.planet is not None
+            and bridge.planet.radius_m != planet_radius_m):
+        from .planet import SpherePlanet
+
+        with Bridge(ac, planet=SpherePlanet(planet_radius_m, bridge.planet.g0),
+                    anchor_height_m=bridge.anchor_height_m) as own:
+            return flight_along_parallel(own, ac, circle, revolutions, dts, samples_per_rev, tether, modes,
+                                         stiffness_N_m, None)
     rho, g = circle_environment(bridge, ac, circle)
     sol = _solve_parallel(ac, circle, rho, g)
     F = float(sol.F_ext)
@@ -306,6 +324,7 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
     integ = {k: names.get(int(bridge.get(f"simulation/integrator/{k}")), "?")
              for k in ("rate/rotational", "rate/translational", "position/rotational", "position/translational")}
     return dict(period_s=period, tether=tether, stiffness_N_m=stiffness_N_m, runs=runs, modes=m, integrators=integ,
+                planet_radius_m=None if bridge.earth else bridge.planet.radius_m,
                 verdict=_flight_verdict(runs, m, period))
 
 
@@ -651,24 +670,23 @@ def run_checks(aircraft: Aircraft, circle: Circle, *, points: int = 36, revoluti
                series: bool = True, tether_stiffness_N_m: float = 0.0) -> dict:
     """All four checks; the ``ifd check --json`` content (see issue 4 for the keys).
 
-    ``planet`` (default: R = 1e9 m) carries the static checks; ``flight_planet`` (default: R = 1e8 m) the
-    flight runs, because JSBSim integrates the position in ECEF feet: at R = 1e9 m one ulp of the radial
-    coordinate is 1.45e-7 m, and a per-step height change below half of it is lost (at dt = 1/480 s any
-    vertical speed below ~3.5e-5 m/s), which freezes the height error; at 1e8 m the cut is 10x lower.
+    ``planet`` (default: R = 1e9 m) carries the static checks; ``flight_planet`` (default: R =
+    :data:`FLIGHT_PLANET_RADIUS_M`) the flight runs (JSBSim's position quantisation, see there).
     """
     from .planet import SpherePlanet
 
     if flight_planet is None and not earth:
-        flight_planet = SpherePlanet(1e8)
+        flight_planet = SpherePlanet(FLIGHT_PLANET_RADIUS_M)
     with Bridge(aircraft, planet=planet, earth=earth, anchor_height_m=anchor_height_m) as br:
         t0 = time.perf_counter()
         trim = trim_residuals(br, aircraft, circle, points)
         fl = fl_py = None
         if flight and revolutions > 0:
             with Bridge(aircraft, planet=flight_planet, earth=earth, anchor_height_m=anchor_height_m) as bf:
-                fl = flight_along_parallel(bf, aircraft, circle, revolutions, dts, stiffness_N_m=tether_stiffness_N_m)
-                fl["planet_radius_m"] = None if earth else bf.planet.radius_m
-                fl_py = flight_along_parallel(bf, aircraft, circle, revolutions, dts, tether="python", modes=False)
+                fl = flight_along_parallel(bf, aircraft, circle, revolutions, dts, stiffness_N_m=tether_stiffness_N_m,
+                                           planet_radius_m=None)
+                fl_py = flight_along_parallel(bf, aircraft, circle, revolutions, dts, tether="python", modes=False,
+                                              planet_radius_m=None)
         tt = turn_trim_comparison(br, aircraft, turn_speeds, turn_banks_deg)
         sc = sign_checks(br, aircraft)
         wall = time.perf_counter() - t0
