@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .frames import norm
+
 #: Body axes of seed 000: chord c, span s (left), normal n (up) = e1, e2, e3 (FLU).
 C_B = np.array([1.0, 0.0, 0.0])
 S_B = np.array([0.0, 1.0, 0.0])
@@ -26,7 +28,7 @@ def flow_direction(v_a, eps: float = 1e-6):
     the airspeed instead of blowing up (the ``~e_a`` of Sec. II).
     """
     v_a = np.asarray(v_a, dtype=float)
-    speed = np.maximum(np.linalg.norm(v_a, axis=-1), eps)
+    speed = np.maximum(norm(v_a), eps)
     return v_a / speed[..., None], speed
 
 
@@ -44,7 +46,7 @@ def aero_directions(e_a_B):
     e_a = np.asarray(e_a_B, dtype=float)
     e_D = -e_a
     n_perp = N_B - (e_a @ N_B)[..., None] * e_a
-    e_L = n_perp / np.linalg.norm(n_perp, axis=-1, keepdims=True)
+    e_L = n_perp / norm(n_perp, keepdims=True)
     e_Y = np.cross(e_a, e_L)
     return e_D, e_Y, e_L
 
@@ -58,7 +60,7 @@ def angle_of_attack(e_a_B):
 def sideslip(e_a_B):
     """``beta = atan2(-e_a . s, sqrt(1 - (e_a . s)^2))`` (eq. 9); positive = wind from starboard."""
     e_a = np.asarray(e_a_B, dtype=float)
-    s = e_a[..., 1] / np.maximum(np.linalg.norm(e_a, axis=-1), 1e-300)  # beta = 0 for a zero flow
+    s = e_a[..., 1] / np.maximum(norm(e_a), 1e-300)  # beta = 0 for a zero flow
     return np.arctan2(-s, np.sqrt(np.maximum(1.0 - s * s, 0.0)))
 
 

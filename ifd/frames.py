@@ -41,6 +41,13 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
+def norm(x: np.ndarray, keepdims: bool = False) -> np.ndarray:
+    """Euclidean norm over the last axis (``np.linalg.norm(x, axis=-1)``, faster on large batches)."""
+    x = np.asarray(x, dtype=float)
+    n = np.sqrt(np.einsum("...i,...i->...", x, x))
+    return n[..., None] if keepdims else n
+
+
 def vee(S: np.ndarray) -> np.ndarray:
     """Inverse of :func:`skew` (takes the skew-symmetric part first)."""
     S = np.asarray(S, dtype=float)
@@ -103,6 +110,10 @@ def is_rotation(R: np.ndarray, tol: float = 1e-9) -> np.ndarray:
 
 # --- aeronautical 3-2-1 Euler angles -----------------------------------------------------------
 
+#: Switch to the gimbal-lock formulas below this |cos(theta)| (sqrt of the double epsilon).
+_GIMBAL_TOL = float(np.sqrt(np.finfo(float).eps))
+
+
 def rot_x(a: np.ndarray) -> np.ndarray:
     a = np.asarray(a, dtype=float)
     c, s, o, z = np.cos(a), np.sin(a), np.ones_like(a), np.zeros_like(a)
@@ -126,33 +137,46 @@ def euler321_to_rotation(phi: np.ndarray, theta: np.ndarray, psi: np.ndarray) ->
     return rot_z(psi) @ rot_y(theta) @ rot_x(phi)
 
 
-def rotation_to_euler321(R_NED_FRD: np.ndarray, gimbal_tol: float = 1e-9):
+def rotation_to_euler321(R_NED_FRD: np.ndarray, gimbal_tol: float = _GIMBAL_TOL):
     """Aeronautical 3-2-1 angles ``(phi, theta, psi)`` of ``R_NED_FRD``.
 
     ``theta`` is in [-pi/2, pi/2], ``phi`` and ``psi`` in (-pi, pi]. At the gimbal lock
     (``|cos theta| < gimbal_tol``, pitch +-90 deg) only ``psi -+ phi`` is defined: the function then
     sets ``phi = 0`` and puts the whole rotation about the vertical into ``psi``, so that
-    ``euler321_to_rotation`` of the result still reproduces ``R``.
+    ``euler321_to_rotation`` of the result still reproduces ``R``. Near the lock the regular formulas
+    lose ``eps/cos(theta)`` and the locked ones ``cos(theta)``; the default ``gimbal_tol = sqrt(eps)``
+    balances the two, so ``R`` is reproduced to about 1.5e-8 everywhere and to 1e-15 away from the lock.
     """
     R = np.asarray(R_NED_FRD, dtype=float)
-    s_theta = np.clip(-R[..., 2, 0], -1.0, 1.0)
-    theta = np.arcsin(s_theta)
-    cos_theta = np.sqrt(R[..., 0, 0] ** 2 + R[..., 1, 0] ** 2)
+    return _euler321(R[..., 0, 0], R[..., 1, 0], R[..., 2, 0], R[..., 2, 1], R[..., 2, 2], R[..., 0, 1],
+                     R[..., 1, 1], gimbal_tol)
+
+
+def _euler321(r00, r10, r20, r21, r22, r01, r11, gimbal_tol):
+    """The 3-2-1 angles from the seven entries of ``R_NED_FRD`` they depend on."""
+    s_theta = np.clip(-r20, -1.0, 1.0)
+    cos_theta = np.sqrt(r00 * r00 + r10 * r10)
     regular = cos_theta >= gimbal_tol
-    phi_reg = np.arctan2(R[..., 2, 1], R[..., 2, 2])
-    psi_reg = np.arctan2(R[..., 1, 0], R[..., 0, 0])
+    theta = np.arcsin(s_theta)
+    phi = np.arctan2(r21, r22)
+    psi = np.arctan2(r10, r00)
+    if np.all(regular):
+        return phi, theta, psi
     # Gimbal lock: R = Rz(psi) Ry(+-pi/2) with phi = 0, so psi is read from the second row.
     theta_lock = np.where(s_theta >= 0, np.pi / 2, -np.pi / 2)
-    psi_lock = np.arctan2(-R[..., 0, 1], R[..., 1, 1])
-    phi = np.where(regular, phi_reg, 0.0)
-    psi = np.where(regular, psi_reg, psi_lock)
-    theta = np.where(regular, theta, theta_lock)
-    return phi, theta, psi
+    psi_lock = np.arctan2(-r01, r11)
+    return (np.where(regular, phi, 0.0), np.where(regular, theta, theta_lock), np.where(regular, psi, psi_lock))
 
 
-def euler321_from_flu(R_W_B: np.ndarray, gimbal_tol: float = 1e-9):
-    """3-2-1 Euler angles in the JSBSim convention of an FLU/NWU attitude ``R_W_B``."""
-    return rotation_to_euler321(rotation_flu_to_frd(R_W_B), gimbal_tol)
+def euler321_from_flu(R_W_B: np.ndarray, gimbal_tol: float = _GIMBAL_TOL):
+    """3-2-1 Euler angles in the JSBSim convention of an FLU/NWU attitude ``R_W_B``.
+
+    Same as ``rotation_to_euler321(rotation_flu_to_frd(R_W_B))``, reading the entries of
+    ``R_NED_FRD[i, j] = d_i d_j R_W_B[i, j]`` (``d = (1, -1, -1)``) without forming the matrix.
+    """
+    R = np.asarray(R_W_B, dtype=float)
+    return _euler321(R[..., 0, 0], -R[..., 1, 0], -R[..., 2, 0], R[..., 2, 1], R[..., 2, 2], -R[..., 0, 1],
+                     R[..., 1, 1], gimbal_tol)
 
 
 def random_rotation(rng: np.random.Generator, size=None) -> np.ndarray:

@@ -22,7 +22,7 @@ import numpy as np
 from . import aero, moments
 from .aircraft import Aircraft
 from .dynamics import gravity_W
-from .frames import cross, euler321_from_flu, flu_to_frd, vee
+from .frames import cross, euler321_from_flu, flu_to_frd, norm, vee
 
 #: Reasons a sample can carry (machine-readable). Only those in INFEASIBLE make it infeasible.
 REASONS = {
@@ -49,7 +49,7 @@ def _dot(a, b):
 
 
 def _unit(x):
-    return x / np.linalg.norm(x, axis=-1, keepdims=True)
+    return x / norm(x, keepdims=True)
 
 
 def required_force_W(m, a_W, g, f_ext_W=None):
@@ -62,7 +62,7 @@ def decompose_required_force(F_req_W, e_a_W):
     """``f_par = F_req . e_a``, ``F_perp = F_req - f_par e_a``, ``f_perp = |F_perp|`` (eq. 15)."""
     f_par = _dot(F_req_W, e_a_W)
     F_perp = F_req_W - f_par[..., None] * e_a_W
-    return f_par, F_perp, np.linalg.norm(F_perp, axis=-1)
+    return f_par, F_perp, norm(F_perp)
 
 
 def _level_reference(e_a_W):
@@ -78,10 +78,12 @@ def lift_direction_W(F_perp_W, f_perp, e_a_W, tol):
     Where ``f_perp <= tol`` the roll is undetermined and the wings are kept level: ``n_curve`` is +e3
     projected onto the plane orthogonal to ``e_a`` (Sec. III-B). Returns ``(n_curve, s, level_mask)``.
     """
-    level = f_perp <= tol
-    ref = _level_reference(e_a_W)
-    n_level = ref - _dot(ref, e_a_W)[..., None] * e_a_W
-    n = np.where(level[..., None], n_level, F_perp_W)
+    level = np.asarray(f_perp <= tol)
+    n = np.array(F_perp_W, dtype=float, copy=True)
+    if level.any():
+        e = np.broadcast_to(e_a_W, n.shape)[level]
+        ref = _level_reference(e)
+        n[level] = ref - _dot(ref, e)[..., None] * e
     n = _unit(n)
     return n, cross(n, e_a_W), level
 
@@ -206,12 +208,12 @@ def _rates(e_a, v_a_norm, a_a, F_req, F_req_dot, f_par, F_perp, f_perp, level, n
     safe = np.where(level, 1.0, f_perp)
     n_dot = P(n_curve, F_perp_dot) / safe[..., None]
     f_perp_dot = _dot(n_curve, F_perp_dot)
-    # wings-level rule: n = P(ref)/|P(ref)| with P the projection off e_a
-    ref = _level_reference(e_a)
-    m = ref - _dot(ref, e_a)[..., None] * e_a
-    m_dot = -(_dot(ref, e_a_dot)[..., None] * e_a + _dot(ref, e_a)[..., None] * e_a_dot)
-    n_dot_level = P(n_curve, m_dot) / np.linalg.norm(m, axis=-1, keepdims=True)
-    n_dot = np.where(level[..., None], n_dot_level, n_dot)
+    if np.any(level):  # wings-level rule: n = P(ref)/|P(ref)| with P the projection off e_a
+        e, ed, nc = e_a[level], e_a_dot[level], n_curve[level]
+        ref = _level_reference(e)
+        m = ref - _dot(ref, e)[..., None] * e
+        m_dot = -(_dot(ref, ed)[..., None] * e + _dot(ref, e)[..., None] * ed)
+        n_dot[level] = P(nc, m_dot) / norm(m, keepdims=True)
     return e_a_dot, n_dot, f_par_dot, f_perp_dot
 
 
@@ -293,10 +295,10 @@ def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None
         q = aero.dynamic_pressure(rho, speed)
         F_req = required_force_W(ac.mass_kg, a, g_W, fe)
         f_par, F_perp, f_perp = decompose_required_force(F_req, e_a)
-        tol = 1e-12 * (np.linalg.norm(F_req, axis=-1) + ac.mass_kg * np.linalg.norm(g_W, axis=-1))
+        tol = 1e-12 * (norm(F_req) + ac.mass_kg * norm(g_W))
         n_c, s_c, level = lift_direction_W(F_perp, f_perp, e_a, tol)
         return dict(v_a=v_a, e_a=e_a, speed=speed, q=q, F_req=F_req, f_par=f_par, F_perp=F_perp,
-                    f_perp=f_perp, n_c=n_c, level=level, zero_airspeed=np.linalg.norm(v_a, axis=-1) < eps_airspeed)
+                    f_perp=f_perp, n_c=n_c, level=level, zero_airspeed=norm(v_a) < eps_airspeed)
 
     from .balance import solve_balance  # the 2D force-balance solver (eqs. 21-23)
 
@@ -325,7 +327,7 @@ def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None
             ref = _level_reference(c_z)
             n_z = _unit(ref - _dot(ref, c_z)[..., None] * c_z)
             R[za] = np.stack([c_z, cross(n_z, c_z), n_z], axis=-1)
-            T = np.where(za, np.linalg.norm(K["F_req"], axis=-1), T)
+            T = np.where(za, norm(K["F_req"]), T)
             alpha = np.where(za, 0.0, alpha)
 
         # Step 7: angular velocity

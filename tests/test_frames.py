@@ -35,7 +35,10 @@ def test_D_changes_y_and_z_only():
 @given(rotations())
 def test_euler_round_trip_reproduces_rotation(R):
     phi, theta, psi = F.rotation_to_euler321(R)
-    np.testing.assert_allclose(F.euler321_to_rotation(phi, theta, psi), R, atol=1e-9)
+    # near pitch +-90 deg the round trip is good to ~sqrt(eps) = 1.5e-8 (see rotation_to_euler321)
+    np.testing.assert_allclose(F.euler321_to_rotation(phi, theta, psi), R, atol=3e-8)
+    if np.hypot(R[0, 0], R[1, 0]) > 1e-3:
+        np.testing.assert_allclose(F.euler321_to_rotation(phi, theta, psi), R, atol=1e-13)
     assert -np.pi / 2 <= theta <= np.pi / 2
 
 
@@ -120,3 +123,18 @@ def test_batch_shapes(rng):
     assert R.shape == (4, 5, 3, 3) and F.is_rotation(R).all()
     phi, theta, psi = F.euler321_from_flu(R)
     assert phi.shape == (4, 5)
+
+
+def test_euler_from_flu_equals_conversion_then_euler(rng):
+    R = F.random_rotation(rng, 200)
+    R[0] = F.rotation_frd_to_flu(F.euler321_to_rotation(0.2, np.pi / 2, 0.4))  # one at the gimbal lock
+    got = F.euler321_from_flu(R)
+    want = F.rotation_to_euler321(F.rotation_flu_to_frd(R))
+    np.testing.assert_allclose(np.array(got), np.array(want), atol=0)
+
+
+@pytest.mark.parametrize("c", [1e-12, 1e-9, 1.4e-8, 1e-7, 1e-5])
+def test_round_trip_just_off_the_gimbal_lock(c):
+    theta = np.pi / 2 - c
+    R = F.euler321_to_rotation(0.7, theta, -0.4)
+    np.testing.assert_allclose(F.euler321_to_rotation(*F.rotation_to_euler321(R)), R, atol=3e-8)
