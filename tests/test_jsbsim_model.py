@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 import shutil
 import subprocess
 import sys
@@ -154,5 +153,4 @@ def test_broken_xml_is_a_one_line_jsbsim_error(tmp_path):
     (d / model.PLANET_FILE).write_text(SpherePlanet().xml())
     with pytest.raises(JSBSimError) as exc:
         Bridge(ac, model_dir=d)
-    assert "\n" not in str(exc.value)
-    assert math.isfinite(len(str(exc.value)))
+    assert "\n" not in str(exc.value) and "paper-2kg" in str(exc.value)

@@ -24,8 +24,8 @@ import numpy as np
 
 from ..aircraft import Aircraft
 from ..frames import D
-from .bridge import Bridge, JSBSimError, TrimError, jsbsim_version
-from .units import FT_M, LBF_N
+from .bridge import Bridge, jsbsim_version
+from .units import FT_M
 
 #: FGTrim's default tolerances (``src/initialization/FGTrimAxis.h``, DEFAULT_TOLERANCE): 1e-3 ft/s^2 on
 #: udot/vdot/wdot, 1e-4 rad/s^2 on pdot/qdot/rdot (notes Sec. 5).
