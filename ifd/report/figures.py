@@ -33,8 +33,10 @@ def _plt():
 def save(fig, stem: Path) -> dict:
     plt = _plt()
     stem.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(stem.with_suffix(".png"), bbox_inches="tight", metadata={"Software": None})
-    fig.savefig(stem.with_suffix(".svg"), bbox_inches="tight", metadata={"Date": None, "Creator": None})
+    # The layout is fixed by tight_layout in each figure function: no bbox_inches="tight" (it costs one more
+    # full draw per file).
+    fig.savefig(stem.with_suffix(".png"), metadata={"Software": None})
+    fig.savefig(stem.with_suffix(".svg"), metadata={"Date": None, "Creator": None})
     plt.close(fig)
     rel = stem.parent.name
     return {"png": f"{rel}/{stem.name}.png", "svg": f"{rel}/{stem.name}.svg"}
@@ -59,7 +61,7 @@ def sweep_figure(stem: Path, tension, series: dict, highlight: float | None, xla
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
     if highlight is not None:
-        fig.suptitle(f"dotted line: zero-bank tension {highlight:.4g} N (eq. 43)", fontsize=9, y=1.0)
+        fig.suptitle(f"dotted line: zero-bank tension {highlight:.4g} N (eq. 43)", fontsize=9)
     fig.tight_layout()
     return save(fig, stem)
 

@@ -147,29 +147,27 @@ class Context:
                 "eta0": self._solve(par, 0.0)}
 
     def _jsbsim(self) -> dict:
-        """The four JSBSim checks of issue 4 for the highlighted circle.
+        """The JSBSim checks of issue 4 for the highlighted circle, plus the residuals over the whole sweep and the
+        frame experiments of :mod:`ifd.conventions`.
 
-        Each check runs in its own ``Bridge`` so that one failing (a turn trim that does not converge, say)
-        leaves the others standing; its error goes to ``errors[part]`` and the sections that need it say so.
-        The keys are those of ``ifd.jsbsim.checks.run_checks`` (which is used as is when the parts are not
-        exposed).
+        ``ifd.jsbsim.checks.run_checks`` is the source (its planets, steps and options are the JSBSim engineer's).
+        If it raises, its four checks are run one by one, each in its own ``Bridge``, so that one failing part
+        leaves the others standing; every error goes to ``errors[part]`` and the sections that need it say so
+        (the ``run_checks`` error itself fails a check in the residual section).
         """
         mod = need("ifd.jsbsim.checks", "run_checks", "Circle")
+        bridge_mod = need("ifd.jsbsim.bridge", "Bridge")
+        Bridge = bridge_mod.Bridge
         c = self.case
         sw = self.sweep
         F = sw["highlight_N"] if sw["highlight_N"] is not None else c.tensions_N[-1]
-        circle = mod.Circle(L=c.tether_length_m, v0=c.speed_ms, F_ext=F, clockwise=c.clockwise,
-                            **c.geometry_kwargs())
         ac = self.aircraft
-        parts = ("trim_residuals", "flight_along_parallel", "turn_trim_comparison", "sign_checks")
-        if not all(hasattr(mod, p) for p in parts) or not hasattr(need("ifd.jsbsim.bridge"), "Bridge"):
-            params = inspect.signature(mod.run_checks).parameters
-            kw = dict(points=c.checks["jsbsim_points"], revolutions=c.checks["flight_revolutions"])
-            out = dict(mod.run_checks(ac, circle, **{k: v for k, v in kw.items() if k in params}))
-            out.setdefault("tension_N", F)
-            out.setdefault("errors", {})
-            return out
-        Bridge = need("ifd.jsbsim.bridge").Bridge
+
+        def circle_at(Fi):
+            return mod.Circle(L=c.tether_length_m, v0=c.speed_ms, F_ext=Fi, clockwise=c.clockwise,
+                              **c.geometry_kwargs())
+
+        circle = circle_at(F)
         errors, got = {}, {}
 
         def part(name, fn):
@@ -180,6 +178,44 @@ class Context:
             except Exception as exc:  # noqa: BLE001 - recorded per part, shown by the sections
                 errors[name] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
 
+        params = inspect.signature(mod.run_checks).parameters
+        kw = dict(points=c.checks["jsbsim_points"], revolutions=c.checks["flight_revolutions"])
+        if not c.checks["turn_trim"] and "turn_speeds" in params:
+            kw["turn_speeds"] = ()
+        self.progress("JSBSim: run_checks (residuals, flight, turn trim, signs) ...")
+        try:
+            out = dict(mod.run_checks(ac, circle, **{k: v for k, v in kw.items() if k in params}))
+        except Exception as exc:  # noqa: BLE001 - fall back to the parts, say so
+            errors["run_checks"] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+            out = self._jsbsim_parts(mod, ac, circle, part, got, errors)
+
+        def sweep(br):
+            rows = []
+            for Fi in sw["tensions_N"]:
+                tr = mod.trim_residuals(br, ac, circle_at(Fi), c.checks["jsbsim_points"])
+                rows.append({"F_ext_N": Fi, "max_force_residual_rel": tr["max_force_residual_rel"],
+                             "max_moment_residual_rel": tr["max_moment_residual_rel"],
+                             "max_force_residual_N": tr.get("exact", {}).get("max_force_residual_N"),
+                             "max_moment_residual_Nm": tr.get("exact", {}).get("max_moment_residual_Nm"),
+                             "closed_form_force_rel": tr.get("closed_form", {}).get("max_force_residual_rel")})
+            return rows
+
+        if hasattr(mod, "trim_residuals"):
+            part("trim_sweep", sweep)
+        from .. import conventions as conv
+
+        part("frame_checks", conv.jsbsim_frame_checks)
+        if out.get("sign_checks") is not None or got.get("frame_checks") is not None:
+            out["sign_checks"] = list(out.get("sign_checks") or []) + list(got.get("frame_checks") or [])
+        out["residual_sweep"] = got.get("trim_sweep")
+        out["tension_N"] = F
+        out["errors"] = errors
+        return out
+
+    def _jsbsim_parts(self, mod, ac, circle, part, got, errors) -> dict:
+        """run_checks' content assembled from its four parts (each in its own Bridge)."""
+        c = self.case
+
         def trim(br):
             pl = getattr(br, "planet", None)
             got["planet"] = ("JSBSim default rotating WGS84 Earth" if pl is None else
@@ -188,43 +224,24 @@ class Context:
             return mod.trim_residuals(br, ac, circle, c.checks["jsbsim_points"])
 
         part("trim_residuals", trim)
-
-        def sweep(br):
-            rows = []
-            for Fi in sw["tensions_N"]:
-                ci = mod.Circle(L=c.tether_length_m, v0=c.speed_ms, F_ext=Fi, clockwise=c.clockwise,
-                                **c.geometry_kwargs())
-                tr = mod.trim_residuals(br, ac, ci, c.checks["jsbsim_points"])
-                rows.append({"F_ext_N": Fi, "max_force_residual_rel": tr["max_force_residual_rel"],
-                             "max_moment_residual_rel": tr["max_moment_residual_rel"],
-                             "max_force_residual_N": tr.get("exact", {}).get("max_force_residual_N"),
-                             "max_moment_residual_Nm": tr.get("exact", {}).get("max_moment_residual_Nm"),
-                             "closed_form_force_rel": tr.get("closed_form", {}).get("max_force_residual_rel")})
-            return rows
-
-        part("trim_sweep", sweep)
         part("flight_along_parallel", lambda br: mod.flight_along_parallel(br, ac, circle, c.checks["flight_revolutions"]))
         if c.checks["turn_trim"]:
             part("turn_trim_comparison", lambda br: mod.turn_trim_comparison(br, ac))
         part("sign_checks", lambda br: mod.sign_checks(br, ac))
-        from .. import conventions as conv
-
-        part("frame_checks", conv.jsbsim_frame_checks)
-        trim = got.get("trim_residuals") or {}
+        trim_ = got.get("trim_residuals") or {}
         fl = got.get("flight_along_parallel") or {}
         return {
             "jsbsim_version": mod.jsbsim_version() if hasattr(mod, "jsbsim_version") else None,
-            "tension_N": F, "errors": errors, "planet": got.get("planet"),
-            "max_force_residual_rel": trim.get("max_force_residual_rel"),
-            "max_moment_residual_rel": trim.get("max_moment_residual_rel"),
-            "residuals": trim.get("residuals"), "residual_sweep": got.get("trim_sweep"),
-            "trim": {k: v for k, v in trim.items() if k != "residuals"},
+            "planet": got.get("planet"),
+            "max_force_residual_rel": trim_.get("max_force_residual_rel"),
+            "max_moment_residual_rel": trim_.get("max_moment_residual_rel"),
+            "residuals": trim_.get("residuals"),
+            "trim": {k: v for k, v in trim_.items() if k != "residuals"},
             "flight": fl.get("runs"), "flight_verdict": fl.get("verdict"), "flight_period_s": fl.get("period_s"),
             "turn_trim": got.get("turn_trim_comparison"),
             "turn_trim_tolerance": {"accel_ft_s2": getattr(mod, "TRIM_TOL_ACCEL_FT_S2", None),
                                     "angacc_rad_s2": getattr(mod, "TRIM_TOL_ANGACC_RAD_S2", None)},
-            "sign_checks": (None if "sign_checks" not in got and "frame_checks" not in got else
-                            (got.get("sign_checks") or []) + (got.get("frame_checks") or [])),
+            "sign_checks": got.get("sign_checks"),
         }
 
 
@@ -669,6 +686,9 @@ def jsbsim_residuals(ctx: Context) -> Section:
                                    [[r_.get(k) for k in scols] for r_ in sweep], highlight=hl_rows,
                                    note="closed_form_force_rel: the same check with the Sec. IV closed-form state, "
                                         "which assumes uniform gravity (JSBSim's points to the planet's centre)."))
+    if js.get("errors", {}).get("run_checks"):
+        sec.checks.append(Check("jsbsim_run_checks", "ifd.jsbsim.checks.run_checks() completed", FAIL,
+                                detail=f"{js['errors']['run_checks']} (the checks below ran part by part instead)"))
     sec.checks.append(Check.within("jsbsim_force_residual", RES_CHECKS[0][1], fr, tol["jsbsim_force_residual_rel"],
                                    "", where))
     sec.checks.append(Check.within("jsbsim_moment_residual", RES_CHECKS[1][1], mr, tol["jsbsim_moment_residual_rel"],
@@ -711,6 +731,20 @@ def jsbsim_flight(ctx: Context) -> Section:
         "step is integration error; one that does not is the aircraft's own open-loop instability.")
     sec.tables.append(Table("jsbsim_flight", "Largest deviation from the IFD circle per time step", cols,
                             [[r.get(k) for k in cols] for r in runs], display=shown or None))
+    py = js.get("flight_python_tether") or []
+    if py:
+        pcols = [k for k in py[0].keys() if not isinstance(py[0][k], (list, dict))]
+        pshown = [k for k in shown if k in pcols]
+        sec.tables.append(Table("jsbsim_flight_python_tether", "The same flight with the tether direction written "
+                                "from Python before each step", pcols, [[r.get(k) for k in pcols] for r in py],
+                                display=pshown or None, note=str(js.get("flight_python_tether_note") or "")))
+    extra = []
+    if js.get("flight_planet_radius_m"):
+        extra.append(f"planet radius for the flight {js['flight_planet_radius_m']:.3g} m")
+    if js.get("flight_integrators"):
+        extra.append(f"JSBSim integrators {_short(js['flight_integrators'])}")
+    if extra:
+        sec.paragraphs.append("Set-up: " + "; ".join(extra) + ".")
     panels = {}
     srows, skeys = [], None
     for r in runs:
