@@ -102,6 +102,13 @@ def _rows_frames(rng) -> list[Row]:
     back = frames.euler321_to_rotation(phi, th, psi)
     rows.append(_err_row("euler_roundtrip", "Euler angles", "R_NED_FRD = Rz(psi) Ry(theta) Rx(phi) (JSBSim)",
                          "angles -> matrix reproduces R_NED_FRD for random attitudes", np.abs(back - R_ned).max(), 1e-12))
+    # the direct FLU path (euler321_from_flu reads R_W_B's entries) agrees with the D R D path
+    direct = np.stack(frames.euler321_from_flu(R), -1)
+    via = np.stack(frames.rotation_to_euler321(frames.rotation_flu_to_frd(R)), -1)
+    d = (direct - via + np.pi) % (2 * np.pi) - np.pi
+    rows.append(_err_row("euler_paths", "Euler angles", "one attitude, one set of angles",
+                         "euler321_from_flu(R_W_B) = rotation_to_euler321(D R_W_B D) for random attitudes",
+                         np.abs(d).max(), 1e-12))
     a = 0.3
     p_up = frames.euler321_from_flu(frames.rot_y(-a))   # nose up: negative rotation about the left axis
     y_w = frames.euler321_from_flu(frames.rot_z(a))      # yaw towards West (about Up)

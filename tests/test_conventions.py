@@ -22,7 +22,7 @@ def _by_id(rows):
 def test_all_rows_pass_and_cover_the_table():
     rows = conv.check_all()
     ids = set(_by_id(rows))
-    for needed in ("world_vectors", "body_vectors", "rotations", "euler_roundtrip", "euler_meaning", "rates",
+    for needed in ("world_vectors", "body_vectors", "rotations", "euler_roundtrip", "euler_paths", "euler_meaning", "rates",
                    "inertia", "C_l", "C_m", "C_n", "alpha_beta", "alpha_beta_sign", "bank_vs_roll",
                    "inward_bank_sign"):
         assert needed in ids
@@ -35,7 +35,7 @@ def test_all_rows_pass_and_cover_the_table():
     ("flu_to_frd", lambda x: np.asarray(x, dtype=float), {"world_vectors", "rates", "C_m", "C_n"}),
     ("moment_coefficients_flu_to_frd", lambda C: np.asarray(C, dtype=float), {"C_m", "C_n"}),
     ("inertia_flu_to_frd", lambda I: np.asarray(I, dtype=float), {"inertia"}),
-    ("rotation_flu_to_frd", lambda R: np.asarray(R, dtype=float), {"body_vectors", "rotations", "euler_meaning"}),
+    ("rotation_flu_to_frd", lambda R: np.asarray(R, dtype=float), {"body_vectors", "rotations", "euler_paths"}),
 ])
 def test_rows_fail_when_the_map_is_wrong(monkeypatch, attr, fake, expect_fail):
     monkeypatch.setattr(frames, attr, fake)
@@ -44,6 +44,18 @@ def test_rows_fail_when_the_map_is_wrong(monkeypatch, attr, fake, expect_fail):
     rows = _by_id(conv.check_all())
     failed = {i for i, r in rows.items() if r.status == "fail"}
     assert expect_fail <= failed, (attr, failed)
+
+
+def test_euler_rows_fail_with_a_wrong_direct_map(monkeypatch):
+    real = frames.euler321_from_flu
+
+    def wrong(R_W_B, *a):  # forgets the sign flip of the roll
+        phi, theta, psi = real(R_W_B, *a)
+        return -phi, theta, psi
+
+    monkeypatch.setattr(frames, "euler321_from_flu", wrong)
+    rows = _by_id(conv.check_all())
+    assert rows["euler_meaning"].status == "fail" and rows["euler_paths"].status == "fail"
 
 
 def test_euler_rows_fail_with_a_wrong_sequence(monkeypatch):
