@@ -234,3 +234,12 @@ def test_cli_report_writes_and_strict_exit(tmp_path):
     # --strict: a report with checks not run is not a pass
     r = subprocess.run(cmd + ["--strict", "--quiet"], capture_output=True, text=True, cwd=REPO)
     assert r.returncode == 1 and r.stderr == ""
+
+
+def test_cli_out_is_a_file_exits_2(tmp_path):
+    f = tmp_path / "file.txt"
+    f.write_text("keep me")
+    r = subprocess.run([sys.executable, "-m", "ifd", "report", "--quiet", "--out", str(f)], capture_output=True,
+                       text=True, cwd=REPO)
+    assert r.returncode == 2 and "is not a folder" in r.stderr and "untouched" in r.stderr
+    assert f.read_text() == "keep me"
