@@ -382,7 +382,7 @@ def ifd_solution(ctx: Context) -> Section:
     ds = sw["dicts"]
     cols = ["F_ext_N", "eta", "regime", "mu_deg", "phi_deg", "theta_deg", "psi_deg", "alpha_deg", "alpha_cardano_deg",
             "thrust_N", "thrust_cardano_N", "drag_N", "C_L", "omega_B_x", "omega_B_y", "omega_B_z", "C_l", "C_m", "C_n",
-            "delta_a_deg", "delta_e_deg", "delta_r_deg", "feasible", "reasons"]
+            "delta_a_deg", "delta_e_deg", "delta_r_deg", "saturated", "feasible", "reasons"]
     rows, hi_rows = [], []
     for i, (F, d) in enumerate(zip(sw["tensions_N"], ds)):
         e = d.get("euler_frd_deg", {})
@@ -390,7 +390,9 @@ def ifd_solution(ctx: Context) -> Section:
         u = np.degrees(_defl(d))
         rows.append([F, d.get("eta"), d.get("regime"), d.get("bank_deg"), e.get("phi"), e.get("theta"), e.get("psi"),
                      d.get("alpha_deg"), d.get("alpha_cardano_deg"), d.get("thrust_N"), d.get("thrust_cardano_N"),
-                     d.get("drag_N"), d.get("C_L"), *om, d.get("C_l"), d.get("C_m"), d.get("C_n"), *u.tolist(), d.get("feasible"),
+                     d.get("drag_N"), d.get("C_L"), *om, d.get("C_l"), d.get("C_m"), d.get("C_n"), *u.tolist(),
+                     ", ".join(n for n, f in zip(("aileron", "elevator", "rudder"), d.get("deflections_saturated") or [])
+                               if f) or "none", d.get("feasible"),
                      "; ".join(d.get("reason_text") or d.get("reasons") or [])])
         if hl is not None and F == hl:
             hi_rows.append(i)
@@ -410,7 +412,7 @@ def ifd_solution(ctx: Context) -> Section:
     sec.tables.append(Table("ifd_moments", "Body rates, required moment coefficients (eq. 26) and deflections (eq. 28)",
                             cols, rows, highlight=hi_rows,
                             display=["F_ext_N", "omega_B_x", "omega_B_y", "omega_B_z", "C_l", "C_m", "C_n",
-                                     "delta_a_deg", "delta_e_deg", "delta_r_deg"],
+                                     "delta_a_deg", "delta_e_deg", "delta_r_deg", "saturated"],
                             note="omega_B in rad/s and C_l, C_m, C_n in FLU body axes; the FRD values are in the "
                                  "next section."))
     brows = []
