@@ -415,6 +415,26 @@ def ifd_solution(ctx: Context) -> Section:
                                      "delta_a_deg", "delta_e_deg", "delta_r_deg", "saturated"],
                             note="omega_B in rad/s and C_l, C_m, C_n in FLU body axes; the FRD values are in the "
                                  "next section."))
+    if hl is not None or ds:
+        i_h = sw["tensions_N"].index(hl) if hl is not None else len(ds) - 1
+        dh = ds[i_h]
+        R = dh.get("R_W_B") or [[np.nan] * 3] * 3
+        sf = dh.get("specific_force_B") or [np.nan] * 3
+        hrows = [["R_W_B row 1 (x_W = R_W_B x_B)", _short(R[0]), ""], ["R_W_B row 2", _short(R[1]), ""],
+                 ["R_W_B row 3", _short(R[2]), ""],
+                 ["omega_B (FLU)", _short(dh.get("omega_B_flu")), "rad/s"],
+                 ["omega_cir (about e3)", dh.get("omega_cir_radps"), "rad/s"],
+                 ["A_h, A_z (eq. 33)", f"{_short(dh.get('A_h_N'))}, {_short(dh.get('A_z_N'))}", "N"],
+                 ["f_par, f_perp (eq. 15, 35)", f"{_short(dh.get('f_par_N'))}, {_short(dh.get('f_perp_N'))}", "N"],
+                 ["lift, drag", f"{_short(dh.get('lift_N'))}, {_short(dh.get('drag_N'))}", "N"],
+                 ["q", dh.get("q_Pa"), "Pa"],
+                 ["specific force (App. B, FLU)", _short(sf), "m/s^2"],
+                 ["lateral specific force / ball angle", f"{_short(dh.get('lateral_specific_force_mps2'))} m/s^2, "
+                  f"{_short(dh.get('ball_deg'))} deg", ""],
+                 ["pick rule of the trim solver", dh.get("pick_rule"), ""]]
+        sec.tables.append(Table("ifd_highlight", f"The circle at F_ext = {sw['tensions_N'][i_h]:.6g} N, phase 0",
+                                ["quantity", "value", "unit"], hrows,
+                                note="The accelerometer's lateral reading (App. B) is not zero although beta = 0."))
     brows = []
     for F, d in zip(sw["tensions_N"], ds):
         for k, b in enumerate(d.get("branches") or []):
