@@ -243,3 +243,13 @@ def test_cli_out_is_a_file_exits_2(tmp_path):
                        text=True, cwd=REPO)
     assert r.returncode == 2 and "is not a folder" in r.stderr and "untouched" in r.stderr
     assert f.read_text() == "keep me"
+
+
+def test_cli_unknown_aircraft_exits_2_before_writing(tmp_path):
+    case = tmp_path / "c.toml"
+    case.write_text('[case]\naircraft = "no-such-aircraft"\n')
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "ifd", "report", "--quiet", "--case", str(case), "--out", str(out)],
+                       capture_output=True, text=True, cwd=REPO)
+    assert r.returncode == 2 and "no-such-aircraft" in r.stderr and "Traceback" not in r.stderr
+    assert not out.exists()

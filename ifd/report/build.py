@@ -73,6 +73,9 @@ def write_report(case: Case, out: str | Path, progress=None) -> dict:
     progress = progress or (lambda msg: None)
     out = Path(out)
     t_start = time.perf_counter()
+    from ..aircraft import load_aircraft
+
+    load_aircraft(case.aircraft)  # a missing or malformed aircraft file is bad input: refused before writing
     with atomic_dir(out) as tmp:
         (tmp / "data").mkdir()
         (tmp / "figures").mkdir()
