@@ -9,9 +9,22 @@ from __future__ import annotations
 
 import importlib.util
 import sys
+import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+if str(HERE) not in sys.path:  # so that bench_<area>.py can `from bench import best_rate`
+    sys.path.insert(0, str(HERE))
+
+
+def best_rate(fn, n: int, repeat: int = 3) -> float:
+    """``n / (best wall time of `repeat` calls of fn())``: items per second, least disturbed by load."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return n / best
 
 
 def main(argv: list[str]) -> int:

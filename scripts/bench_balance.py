@@ -11,9 +11,9 @@ Run: ``.venv/bin/python scripts/bench_balance.py`` or ``python scripts/bench.py 
 from __future__ import annotations
 
 import sys
-import time
 
 import numpy as np
+from bench import best_rate
 
 from ifd.aircraft import load_aircraft
 from ifd.balance import solve_balance
@@ -28,20 +28,14 @@ def _samples(n, seed=0):
     return Q * rng.uniform(-0.02, 0.1, n), Q * rng.uniform(0.1, 0.8, n), Q
 
 
-def _rate(fn, n):
-    t0 = time.perf_counter()
-    fn()
-    return n / (time.perf_counter() - t0)
-
-
 def bench(n: int = N) -> list[dict]:
     polar = load_aircraft("paper-2kg").polar
     f_par, f_perp, Q = _samples(n)
     solve_balance(f_par[:1000], f_perp[:1000], Q[:1000], polar, branches="physical")  # warm-up
-    fast = _rate(lambda: solve_balance(f_par, f_perp, Q, polar, branches="physical"), n)
-    full = _rate(lambda: solve_balance(f_par, f_perp, Q, polar, branches="all"), n)
+    fast = best_rate(lambda: solve_balance(f_par, f_perp, Q, polar, branches="physical"), n)
+    full = best_rate(lambda: solve_balance(f_par, f_perp, Q, polar, branches="all"), n)
     stall = build_polar("stall-symmetric", {})  # a 360-degree polar: no closed-form start, validity range first
-    gen = _rate(lambda: solve_balance(f_par, f_perp, Q, stall, branches="physical"), n)
+    gen = best_rate(lambda: solve_balance(f_par, f_perp, Q, stall, branches="physical"), n)
     return [
         dict(name=f"balance: physical branch, {n:.0e} samples (fast path)", value=fast, unit="samples/s",
              target=1e6),

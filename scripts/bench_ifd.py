@@ -1,22 +1,13 @@
 """IFD core throughput: invert() on 1e6 samples of a climbing helix (issue 2 target >= 1e6 samples/s)."""
-import time
 
 import numpy as np
+from bench import best_rate
 
 from ifd import trajectories as tr
 from ifd.aircraft import load_aircraft
 from ifd.inverse import invert
 
 N = 1_000_000
-
-
-def _rate(fn, n, repeat=3):
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return n / best
 
 
 def bench():
@@ -26,10 +17,10 @@ def bench():
     rows = []
     for branches in ("physical", "all"):
         kw = T.kwargs(3)
-        rate = _rate(lambda: invert(ac, **kw, branches=branches), N, repeat=2 if branches == "all" else 3)
+        rate = best_rate(lambda: invert(ac, **kw, branches=branches), N, repeat=2 if branches == "all" else 3)
         rows.append(dict(name=f"IFD invert, analytic omega, branches={branches} (1e6 helix samples)",
                          value=rate, unit="samples/s", target=1e6 if branches == "physical" else None))
-    rate = _rate(lambda: invert(ac, **T.kwargs(2), branches="physical"), N, repeat=2)
+    rate = best_rate(lambda: invert(ac, **T.kwargs(2), branches="physical"), N, repeat=2)
     rows.append(dict(name="IFD invert, numerical omega, branches=physical", value=rate, unit="samples/s"))
     return rows
 

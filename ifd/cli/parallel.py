@@ -111,7 +111,7 @@ def summary(d: dict) -> str:
         f"rudder {math.degrees(u['rudder']):.3f} deg",
         "  specific force (FLU) = [" + ", ".join(f"{x:.4g}" for x in d["specific_force_B"]) + "] m/s^2; "
         f"lateral (ball) {d['lateral_specific_force_mps2']:.4g} m/s^2, {d['ball_deg']:.3f} deg off the body z axis (App. B)",
-        f"  branches of eq. 37: " + "; ".join(
+        "  branches of eq. 37: " + "; ".join(
             f"{b['alpha_deg']:.3f} deg / {b['thrust_N']:.4g} N" + (" (picked)" if b["picked"] else "")
             for b in d["branches"]),
         "  FEASIBLE" if d["feasible"] else "  NOT FEASIBLE: " + "; ".join(

@@ -427,7 +427,6 @@ def _flight_verdict_ratios(runs: list) -> dict:
     growth = {}
     for r in (a, b):
         s = np.abs(np.asarray(r["series"]["radius_err_m"]))
-        t = np.asarray(r["series"]["t_s"])
         n1 = max(1, len(s) // max(1, int(round(r["revolutions"]))))
         growth[r["dt_s"]] = float(s[-1] / max(s[:n1].max(), 1e-300))
     rmin = min(ratios.values())
