@@ -204,13 +204,13 @@ def render_html(summary: dict, sections: list[Section]) -> str:
         out.append("<h3>Did not pass</h3>" + _verdict_rows_html(bad, detail=True))
     else:
         out.append('<p class="note">Every check ran and passed.</p>')
-    out.append("<h3>Passed, against these tolerances</h3>" + _verdict_rows_html(good, detail=False))
     info = [(s, c) for s in sections for c in s.checks if c.status == INFO]
     if info:
         out.append("<h3>Findings (information: numbers no tolerance applies to)</h3><ul class=\"findings\">"
                    + "".join(f'<li><a href="#{s.id}">{_e(s.id)}</a>: <b>{_e(c.title)}</b>'
                              + (f" = {_e(_check_value(c))}" if c.value is not None else "")
                              + (f": {_e(c.detail)}" if c.detail else "") + "</li>" for s, c in info) + "</ul>")
+    out.append("<h3>Passed, against these tolerances</h3>" + _verdict_rows_html(good, detail=False))
     out.append('<nav class="toc">' + "".join(f'<a href="#{s.id}">{_e(s.title)}</a>' for s in sections) + "</nav></section>")
     for s in sections:
         out.append(f'<section id="{s.id}"><h2>{_e(s.title)}<span class="badge b-{s.status}">{_e(s.status.replace("_", " "))}'
@@ -284,15 +284,15 @@ def render_markdown(summary: dict, sections: list[Section]) -> str:
     out += ["", "### Did not pass", ""]
     out += _md_table(["status", "check", "value", "tolerance", "why", "section"], bad) if bad else [
         "Every check ran and passed."]
-    out += ["", "### Passed, against these tolerances", ""]
-    out += _md_table(["status", "check", "value", "tolerance", "section"],
-                     [[_STATUS_WORD[c.status], c.title, _check_value(c), _check_tol(c), s.id]
-                      for s in sections for c in s.checks if c.status == PASS])
     info = [(s, c) for s in sections for c in s.checks if c.status == INFO]
     if info:
         out += ["", "### Findings (information: numbers no tolerance applies to)", ""]
         out += [f"- {s.id}: **{c.title}**" + (f" = {_check_value(c)}" if c.value is not None else "")
                 + (f": {c.detail}" if c.detail else "") for s, c in info]
+    out += ["", "### Passed, against these tolerances", ""]
+    out += _md_table(["status", "check", "value", "tolerance", "section"],
+                     [[_STATUS_WORD[c.status], c.title, _check_value(c), _check_tol(c), s.id]
+                      for s in sections for c in s.checks if c.status == PASS])
     for s in sections:
         out += ["", f"## {s.title} ({s.status.replace('_', ' ')})", ""]
         if s.status == "not_available":
