@@ -48,6 +48,7 @@ ifd = true                      # IFD solution over the sweep, fed back through 
 conventions = true              # the live convention table (ifd conventions)
 jsbsim = true                   # trim residuals, flight along the parallel, turn trim, sign experiments
 jsbsim_points = 36              # phases along the circle for the residuals
+jsbsim_earth = true             # the residuals again on JSBSim's rotating Earth, its extra terms shown apart
 flight_revolutions = 3
 turn_trim = true
 paper = true                    # reproduction of the seed's figures and numbers
@@ -68,7 +69,8 @@ _SCHEMA = {
                  "clockwise": bool},
     "flight": {"speed_ms": float, "rho_kgm3": float, "g_ms2": float},
     "sweep": {"tension_N": (dict, list), "include_zero_bank": bool},
-    "checks": {"ifd": bool, "conventions": bool, "jsbsim": bool, "jsbsim_points": int, "flight_revolutions": int,
+    "checks": {"ifd": bool, "conventions": bool, "jsbsim": bool, "jsbsim_earth": bool, "jsbsim_points": int,
+               "flight_revolutions": int,
                "turn_trim": bool, "paper": bool, "existence": bool},
     "tolerances": {"inverse_forward_rel": float, "zero_bank_mu_rad": float, "classical_turn_rel": float,
                    "jsbsim_force_residual_rel": float, "jsbsim_moment_residual_rel": float,

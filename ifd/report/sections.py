@@ -170,10 +170,10 @@ class Context:
         circle = circle_at(F)
         errors, got = {}, {}
 
-        def part(name, fn):
+        def part(name, fn, **bridge_kw):
             self.progress(f"JSBSim: {name.replace('_', ' ')} ...")
             try:
-                with Bridge(ac) as br:
+                with Bridge(ac, **bridge_kw) as br:
                     got[name] = fn(br)
             except Exception as exc:  # noqa: BLE001 - recorded per part, shown by the sections
                 errors[name] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
@@ -205,6 +205,9 @@ class Context:
         from .. import conventions as conv
 
         part("frame_checks", conv.jsbsim_frame_checks)
+        if c.checks.get("jsbsim_earth", True) and hasattr(mod, "trim_residuals"):
+            part("earth", lambda br: mod.trim_residuals(br, ac, circle, c.checks["jsbsim_points"]), earth=True)
+        out["earth"] = got.get("earth")
         if out.get("sign_checks") is not None or got.get("frame_checks") is not None:
             out["sign_checks"] = list(out.get("sign_checks") or []) + list(got.get("frame_checks") or [])
         out["residual_sweep"] = got.get("trim_sweep")
@@ -732,6 +735,46 @@ def jsbsim_residuals(ctx: Context) -> Section:
     return sec
 
 
+EARTH_CHECKS = [("earth_force_minus_terms", "rotating Earth: force residual minus Coriolis/centrifugal terms / (m g)"),
+                ("earth_moment_minus_terms", "rotating Earth: moment residual minus the ECEF-rate terms / (q S b)")]
+
+
+def jsbsim_earth(ctx: Context) -> Section:
+    tol = ctx.case.tolerances
+    if not ctx.case.checks.get("jsbsim_earth", True):
+        raise Unavailable("switched off in the case file ([checks] jsbsim_earth = false)")
+    js = ctx.jsbsim
+    if js.get("errors", {}).get("earth"):
+        raise RuntimeError(f"JSBSim on the rotating Earth failed: {js['errors']['earth']}")
+    tr = js.get("earth")
+    et = (tr or {}).get("earth_terms")
+    if not et:
+        raise Unavailable("the JSBSim bridge gave no Earth-term breakdown")
+    sec = Section("jsbsim_earth", "The same residuals on JSBSim's rotating Earth")
+    sec.paragraphs.append(
+        "The residual check again, with JSBSim's default rotating WGS84 Earth instead of the non-rotating sphere: "
+        "the IFD knows no Earth rotation, so JSBSim's derivatives now contain the Coriolis and centrifugal terms "
+        "(and the Earth-rate terms of the rotational equation). They are shown separately; what remains after "
+        f"subtracting them is the residual proper. {et.get('note', '')}.")
+    rows = et.get("rows") or []
+    fs, ms = float(tr["force_scale_N"]), float(tr["moment_scale_Nm"])
+    trows = [[r["phase_deg"], float(np.linalg.norm(r["force_N"])) / fs, float(np.linalg.norm(r["moment_Nm"])) / ms,
+              float(np.linalg.norm(r["force_minus_terms_N"])) / fs,
+              float(np.linalg.norm(r["moment_minus_terms_Nm"])) / ms] for r in rows]
+    sec.tables.append(Table("jsbsim_earth", "Earth terms and what is left after subtracting them, per phase",
+                            ["phase_deg", "earth_terms_force_rel", "earth_terms_moment_rel",
+                             "residual_minus_terms_force_rel", "residual_minus_terms_moment_rel"], trows,
+                            render=len(trows) <= 12))
+    sec.checks.append(Check("earth_terms", "size of the Earth terms, forces / (m g)", INFO, et.get("max_terms_force_rel"),
+                            detail=f"moments / (q S b): {_short(et.get('max_terms_moment_rel'))}"))
+    sec.checks.append(Check.within("earth_force_minus_terms", EARTH_CHECKS[0][1],
+                                   et.get("max_force_residual_minus_terms_rel"), tol["jsbsim_force_residual_rel"]))
+    sec.checks.append(Check.within("earth_moment_minus_terms", EARTH_CHECKS[1][1],
+                                   et.get("max_moment_residual_minus_terms_rel"), tol["jsbsim_moment_residual_rel"]))
+    sec.results = {k: v for k, v in et.items() if k != "rows"}
+    return sec
+
+
 FLIGHT_CHECKS = [("flight_radius", "open-loop flight along the parallel: radius deviation at the finest step")]
 
 
@@ -1004,6 +1047,7 @@ SECTIONS = [
     ("ifd", "IFD solution along the tension sweep", ifd_solution, IFD_CHECKS),
     ("frd", "FLU -> FRD at the JSBSim boundary", frd_table, FRD_CHECKS),
     ("jsbsim_residuals", "JSBSim trim residuals along the circle", jsbsim_residuals, RES_CHECKS),
+    ("jsbsim_earth", "The same residuals on JSBSim's rotating Earth", jsbsim_earth, EARTH_CHECKS),
     ("jsbsim_flight", "Flight along the parallel in JSBSim", jsbsim_flight, FLIGHT_CHECKS),
     ("eta0", "No tether (eta = 0): IFD, classical turn and JSBSim's turn trim", eta0, ETA0_CHECKS),
     ("conventions", "Conventions, checked live", conventions, [("conv_all", "convention table")]),
@@ -1012,7 +1056,7 @@ SECTIONS = [
 ]
 
 #: Which [checks] switch of the case file turns a section off.
-SWITCH = {"ifd": "ifd", "frd": "ifd", "jsbsim_residuals": "jsbsim", "jsbsim_flight": "jsbsim", "eta0": "ifd",
+SWITCH = {"ifd": "ifd", "frd": "ifd", "jsbsim_residuals": "jsbsim", "jsbsim_earth": "jsbsim", "jsbsim_flight": "jsbsim", "eta0": "ifd",
           "conventions": "conventions", "existence": "existence", "paper": "paper"}
 
 
