@@ -621,6 +621,12 @@ def eta0(ctx: Context) -> Section:
                                        f"{worst['tol_alpha_deg']:.3g} deg at V = {worst['speed_ms']:g} m/s"))
     else:
         sec.checks.append(Check.not_run("turn_trim_alpha", ETA0_CHECKS[1][1], "no wings-level trim in the grid"))
+    if banked:
+        worst = max(abs(r_["mu_deg_ifd"] - r_["phi_deg_jsbsim"]) for r_ in banked)
+        sec.checks.append(Check.within("turn_trim_rate", "banked turns: the IFD's wind-axis bank mu equals JSBSim's "
+                                       "trimmed Euler roll (same turn rate, psi_dot = g tan(phi)/V = g tan(mu)/V)",
+                                       worst, 1e-9, "deg", f"{len(banked)} banked trims; the Euler rolls differ, "
+                                       "see the findings"))
     for row in banked:
         sec.checks.append(Check(f"turn_trim_{row['speed_ms']:g}_{row['phi_cmd_deg']:g}",
                                 f"banked turn V = {row['speed_ms']:g} m/s, phi = {row['phi_cmd_deg']:g} deg", INFO,
