@@ -253,3 +253,29 @@ def test_cli_unknown_aircraft_exits_2_before_writing(tmp_path):
                        capture_output=True, text=True, cwd=REPO)
     assert r.returncode == 2 and "no-such-aircraft" in r.stderr and "Traceback" not in r.stderr
     assert not out.exists()
+
+
+def test_html_is_well_formed(fast_report):
+    from html.parser import HTMLParser
+
+    void = {"meta", "img", "br", "link", "hr", "input"}
+
+    class Nesting(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.stack, self.errors = [], []
+
+        def handle_starttag(self, tag, attrs):
+            if tag not in void:
+                self.stack.append(tag)
+
+        def handle_endtag(self, tag):
+            if self.stack and self.stack[-1] == tag:
+                self.stack.pop()
+            else:
+                self.errors.append((tag, self.getpos()))
+
+    out, _, _ = fast_report
+    p = Nesting()
+    p.feed((out / "index.html").read_text())
+    assert p.errors == [] and p.stack == []
