@@ -33,7 +33,7 @@ of each against the exact root (:func:`approximation_errors`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -44,6 +44,12 @@ PICK_RULE = (
     "among the roots with T >= 0 inside the polar's validity range, the one nearest (angular distance "
     "on the circle) to alpha_prev (default 0); else among the roots with T >= 0, the one nearest to "
     "alpha_prev (then flagged valid=False); else none (branch = -1, alpha = T = NaN)"
+)
+
+#: The rule with ``prefer_valid=False``: a chosen branch (e.g. post-stall), validity only reported.
+PICK_RULE_NEAREST = (
+    "among the roots with T >= 0, the one nearest (angular distance on the circle) to alpha_prev, "
+    "inside the polar's validity range or not (valid says which); else none"
 )
 
 _TWO_PI = 2.0 * math.pi
@@ -134,6 +140,19 @@ class BalanceSolution:
     def found(self) -> np.ndarray:
         """True where a root was picked."""
         return self.branch >= 0
+
+
+def pick_nearest_positive(sol: BalanceSolution, alpha_prev) -> BalanceSolution:
+    """Re-pick every sample of a full-search solution by :data:`PICK_RULE_NEAREST`: the ``T >= 0`` root
+    nearest to ``alpha_prev`` whatever the polar's validity range says (to follow a chosen branch, e.g.
+    the post-stall one of a 360-degree polar)."""
+    ap = np.broadcast_to(np.asarray(alpha_prev, dtype=float), sol.alpha.shape)[..., None]
+    dist = np.where(sol.positive_thrust, np.abs(wrap_angle(sol.alphas - ap)), np.inf)
+    k = np.argmin(dist, axis=-1)
+    ok = np.isfinite(np.take_along_axis(dist, k[..., None], -1)[..., 0])
+    take = lambda a: np.take_along_axis(a, k[..., None], -1)[..., 0]  # noqa: E731
+    return replace(sol, alpha=np.where(ok, take(sol.alphas), np.nan), T=np.where(ok, take(sol.thrusts), np.nan),
+                   branch=np.where(ok, k, -1), valid=ok & take(sol.in_validity), pick_rule=PICK_RULE_NEAREST)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -443,7 +462,8 @@ def _merge(out: dict, idx: np.ndarray, sub: dict) -> None:
 
 
 def solve_balance(f_par, f_perp, Q, polar: Polar, *, dC_L=0.0, dC_D=0.0, alpha_prev=None,
-                  branches: str = "all", n_grid: int = 720, tangent_tol: float = 1e-10) -> BalanceSolution:
+                  branches: str = "all", n_grid: int = 720, tangent_tol: float = 1e-10,
+                  prefer_valid: bool = True) -> BalanceSolution:
     """All solutions ``(alpha, T)`` of eq. 21 over alpha in (-pi, pi], and the physical one.
 
     Parameters broadcast against each other (any leading shape). ``Q = q S`` [N]. ``alpha_prev``
@@ -464,9 +484,16 @@ def solve_balance(f_par, f_perp, Q, polar: Polar, *, dC_L=0.0, dC_D=0.0, alpha_p
     only, which decides tier 1 of the pick rule; (3) the samples without a T >= 0 root there get the full
     search of the circle. Samples settled by (1) or (2) list only the roots they found
     (``all_branches = False``).
+
+    ``prefer_valid=False`` picks by :data:`PICK_RULE_NEAREST` instead (always the full search): the
+    positive-thrust root nearest to ``alpha_prev`` even outside the validity range, to follow a chosen branch.
     """
     if branches not in ("all", "physical"):
         raise ValueError(f"branches must be 'all' or 'physical', got {branches!r}")
+    if not prefer_valid:
+        full = solve_balance(f_par, f_perp, Q, polar, dC_L=dC_L, dC_D=dC_D, alpha_prev=alpha_prev,
+                             n_grid=n_grid, tangent_tol=tangent_tol)
+        return pick_nearest_positive(full, 0.0 if alpha_prev is None else alpha_prev)
     ap = 0.0 if alpha_prev is None else alpha_prev
     fp, fq, Qa, dL, dD, apa = _bcast(f_par, f_perp, Q, dC_L, dC_D, ap)
     shape = fp.shape

@@ -136,8 +136,9 @@ class IFDResult:
     C_D: np.ndarray
     C_B: np.ndarray  # required (C_l, C_m, C_n), FLU
     C_FRD: np.ndarray  # the same in FRD
-    u: np.ndarray  # deflections (delta_a, delta_e, delta_r), rad
+    u: np.ndarray  # deflections (delta_a, delta_e, delta_r), rad, within the actuator limits
     u_saturated: np.ndarray
+    u_required: np.ndarray  # the deflections eq. 28 asks for before the limits (= u where not saturated)
     euler_frd: tuple  # (phi, theta, psi) of R_NED_FRD
     q: np.ndarray
     f_par: np.ndarray
@@ -246,6 +247,7 @@ def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None
            f_ext_W=None, f_ext_dot_W=None, f_ext_ddot_W=None, w_ddot_W=None, tau_ext_B=None,
            rho=1.225, g=9.80665,
            eps_airspeed: float = 1e-3, max_iter: int = 50, u_tol: float = 1e-12, alpha_prev=None, branches: str = "all",
+           prefer_valid: bool = True,
            _jet_h: float = 1e-5) -> IFDResult:
     """Steps 0-9 of seed 000 Sec. III-A for ``N`` samples (arrays ``(N,)`` and ``(N, 3)``).
 
@@ -254,7 +256,8 @@ def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None
     given and they are not, they are differentiated numerically from the samples (zero for one sample). ``rho`` and ``g`` may be
     per-sample arrays; ``g`` may be a gravity vector ``g_W``. ``branches`` is passed to
     :func:`ifd.balance.solve_balance`: ``"all"`` lists every root per sample, ``"physical"`` is the fast
-    path that lists only the picked one (same pick).
+    path that lists only the picked one (same pick). ``prefer_valid=False`` with ``alpha_prev`` follows
+    a chosen branch outside the polar's validity range (e.g. post-stall; it is still flagged).
     """
     ac = aircraft
     t = np.asarray(t, dtype=float)
@@ -314,7 +317,7 @@ def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None
     prev = alpha_prev
     for it in range(1, max_iter + 1):  # Steps 5-9, iterated only when controls change lift/drag
         bal = solve_balance(K["f_par"], K["f_perp"], Q, ac.polar, dC_L=dCL, dC_D=dCD, alpha_prev=prev,
-                            branches=branches)
+                            branches=branches, prefer_valid=prefer_valid)
         alpha, T = _picked_or_nearest(bal, prev)
         C_L = ac.polar.CL(alpha) + dCL
         C_D = ac.polar.CD(alpha) + dCD
@@ -356,7 +359,7 @@ def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None
                                 w + w_dot * h + w_dd * h * h / 2, f_ext + f_ext_dot * h + f_dd * h * h / 2)
                 Qh = Kh["q"] * ac.S_m2
                 bal_h = solve_balance(Kh["f_par"], Kh["f_perp"], Qh, ac.polar, dC_L=dCL, dC_D=dCD, alpha_prev=alpha,
-                                      branches="physical")
+                                      branches="physical", prefer_valid=prefer_valid)
                 ah, _ = _picked_or_nearest(bal_h, alpha)
                 Rh = attitude_from_flow(Kh["e_a"], Kh["n_c"], ah)
                 om_W, _ = _analytic_omega(ac, Kh, ah, ac.polar.CL(ah) + dCL, ac.polar.CD(ah) + dCD, dCL, dCD, Qh,
@@ -408,7 +411,7 @@ def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None
     C_FRD = flu_to_frd(C_req)
     return IFDResult(
         t=t, R_W_B=R, omega_B=omega_B, omega_dot_B=omega_dot_B, alpha=alpha, beta=beta, T=T, C_L=C_L, C_D=C_D,
-        C_B=C_req, C_FRD=C_FRD, u=u, u_saturated=alloc.saturated, euler_frd=euler321_from_flu(R), q=K["q"],
+        C_B=C_req, C_FRD=C_FRD, u=u, u_saturated=alloc.saturated, u_required=alloc.u_unclipped, euler_frd=euler321_from_flu(R), q=K["q"],
         f_par=K["f_par"], f_perp=K["f_perp"], e_a_W=K["e_a"], n_curve_W=K["n_c"], F_req_W=K["F_req"],
         D_omega_B=D_omega, flags=flags, feasible=feasible, balance=bal, iterations=it, omega_method=method,
     )

@@ -315,7 +315,7 @@ def _cardano(polar, f_perp, Q):
 
 def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, height=None, clockwise=False,
                    rho=1.225, g=9.80665, allow_push: bool = False, branches: str = "all", alpha_prev=None,
-                   max_iter: int = 50, u_tol: float = 1e-12) -> ParallelSolution:
+                   max_iter: int = 50, u_tol: float = 1e-12, prefer_valid: bool = True) -> ParallelSolution:
     """The steady circle of Sec. IV for an aircraft (an :class:`~ifd.aircraft.Aircraft` or a name).
 
     ``L`` tether length [m]; the circle by ``colatitude`` [rad], ``radius`` or ``height`` [m] (any one;
@@ -323,6 +323,8 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
     tension [N] (> 0 pulls to the centre; < 0 is a verdict ``slack_tether`` unless ``allow_push``).
     All numeric arguments broadcast. ``branches``: ``"all"`` lists every root of eq. (37) (the balance
     solver's full search), ``"physical"`` uses its fast path (only the physical root listed).
+    ``prefer_valid=False`` with ``alpha_prev`` follows a chosen branch outside the polar's validity range
+    (e.g. the post-stall branch of a 360-degree polar; still flagged ``alpha_beyond_validity``).
     """
     ac = aircraft if isinstance(aircraft, Aircraft) else load_aircraft(aircraft)
     from . import moments
@@ -367,7 +369,8 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
     converged = np.ones(shape, dtype=bool)
     it = 0
     for it in range(1, max_iter + 1):
-        bal = solve_balance(f_par, f_perp, Q, ac.polar, dC_L=dCL, dC_D=dCD, alpha_prev=prev, branches=branches)
+        bal = solve_balance(f_par, f_perp, Q, ac.polar, dC_L=dCL, dC_D=dCD, alpha_prev=prev, branches=branches,
+                            prefer_valid=prefer_valid)
         alpha = np.where(np.isfinite(bal.alpha), bal.alpha, 0.0)
         R = attitude_from_flow(kin["e_a_W"], n_curve, alpha)
         omega_B = np.einsum("...ji,...j->...i", R, omega_W)

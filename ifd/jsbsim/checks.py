@@ -91,7 +91,7 @@ def circle_environment(bridge: Bridge, ac: Aircraft, circle: Circle) -> tuple[fl
     return rho, float(np.linalg.norm(g_W))
 
 
-def exact_ifd_state(bridge: Bridge, ac: Aircraft, st: dict, omega_W: np.ndarray):
+def exact_ifd_state(bridge: Bridge, ac: Aircraft, st: dict, omega_W: np.ndarray, **invert_kw):
     """The general IFD (:func:`ifd.inverse.invert`, Steps 0-9) at one circle state with JSBSim's gravity vector.
 
     The circle, the tether force and JSBSim's gravity at the aircraft all co-rotate about the anchor's
@@ -109,7 +109,7 @@ def exact_ifd_state(bridge: Bridge, ac: Aircraft, st: dict, omega_W: np.ndarray)
     j = np.cross(omega_W, a)
     f_dot = np.cross(omega_W, f_ext) + ac.mass_kg * np.cross(omega_W, g_W)
     res = invert(ac, np.zeros(1), st["p_W"][None], st["v_W"][None], a[None], j_W=j[None], f_ext_W=f_ext[None],
-                 f_ext_dot_W=f_dot[None], rho=rho, g=g_W[None])
+                 f_ext_dot_W=f_dot[None], rho=rho, g=g_W[None], **invert_kw)
     return res, g_W, rho
 
 
@@ -140,6 +140,44 @@ def state_residual(bridge: Bridge, p_W, v_W, R_W_B, omega_B, T, u, F_ext, e_r_W)
     bridge.set_state(p_W, v_W, R_W_B, omega_B, thrust_N=T, u=u, tether_N=F_ext, tether_dir_W=-np.asarray(e_r_W))
     bridge.run_ic()
     return bridge.residual_SI()
+
+
+def branch_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int = 8) -> dict:
+    """Every positive-thrust branch of the circle's balance (eq. 37), each put into JSBSim (issue 6).
+
+    Under a 360-degree polar the circle has pre-stall, post-stall and reversed (T < 0) branches (seed 001).
+    Each ``T >= 0`` branch is followed with the general IFD (``prefer_valid=False``, ``alpha_prev`` = that
+    branch) at ``n_points`` phases with JSBSim's gravity vector and rho, and transferred with the
+    deflections eq. 28 requires (beyond the actuator limits where a branch needs more: ``saturated`` says so,
+    since JSBSim's command is not clipped here). Residuals are relative to m g and q S b.
+    """
+    rho, g = circle_environment(bridge, ac, circle)
+    sol = _solve_parallel(ac, circle, rho, g)
+    d = sol.to_dict()
+    F = float(sol.F_ext)
+    omega_W = np.asarray(sol.omega_W, dtype=float).reshape(3)
+    m_scale = _scalar(sol.q) * ac.S_m2 * ac.b_m
+    rows = []
+    for br in d["branches"]:
+        row = dict(alpha_deg=br["alpha_deg"], thrust_N=br["thrust_N"], positive_thrust=br["positive_thrust"],
+                   in_validity=br["in_validity"], picked=br["picked"])
+        if br["positive_thrust"]:
+            fmax = mmax = 0.0
+            sat = False
+            for psi in 2 * math.pi * np.arange(n_points) / n_points:
+                st = {k: np.asarray(v, dtype=float) for k, v in sol.state_at(psi).items()}
+                ex, _, _ = exact_ifd_state(bridge, ac, st, omega_W, alpha_prev=math.radians(br["alpha_deg"]),
+                                           prefer_valid=False)
+                sat = sat or bool(ex.u_saturated.any())
+                r = state_residual(bridge, st["p_W"], st["v_W"], ex.R_W_B[0], ex.omega_B[0], float(ex.T[0]),
+                                   ex.u_required[0], F, st["e_r_W"])
+                fmax = max(fmax, float(np.linalg.norm(r[:3])) / (ac.mass_kg * g))
+                mmax = max(mmax, float(np.linalg.norm(r[3:])) / m_scale)
+            row.update(max_force_residual_rel=fmax, max_moment_residual_rel=mmax, saturated=sat,
+                       deflections_deg=[math.degrees(x) for x in ex.u_required[0]],
+                       alpha_ifd_deg=math.degrees(float(ex.alpha[0])))
+        rows.append(row)
+    return dict(F_ext_N=F, points=n_points, polar=ac.polar.describe(), branches=rows)
 
 
 def trim_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int = 36) -> dict:
