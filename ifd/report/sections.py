@@ -602,6 +602,16 @@ def eta0(ctx: Context) -> Section:
     if not tt:
         sec.checks.append(Check.not_run("turn_trim_alpha", ETA0_CHECKS[1][1], "the JSBSim checks returned no turn_trim"))
         return sec
+    failed = [r_ for r_ in tt if r_.get("trim_ok") is False or "mu_deg_ifd" not in r_]
+    for r_ in failed:
+        sec.checks.append(Check(f"turn_trim_failed_{r_.get('speed_ms', 0):g}_{r_.get('phi_cmd_deg', 0):g}",
+                                f"JSBSim turn trim at V = {_short(r_.get('speed_ms'))} m/s, phi = "
+                                f"{_short(r_.get('phi_cmd_deg'))} deg did not converge", INFO,
+                                detail=str(r_.get("trim_failure") or "no IFD comparison for this grid point")))
+    tt = [r_ for r_ in tt if r_ not in failed]
+    if not tt:
+        sec.checks.append(Check("turn_trim_alpha", ETA0_CHECKS[1][1], FAIL, detail="no JSBSim turn trim converged"))
+        return sec
     cols = ["speed_ms", "phi_cmd_deg", "radius_m", "phi_deg_jsbsim", "beta_deg_jsbsim", "alpha_deg_jsbsim",
             "thrust_N_jsbsim", "mu_deg_ifd", "phi_deg_ifd", "alpha_deg_ifd", "thrust_N_ifd", "mu_classical_deg",
             "d_alpha_deg", "d_thrust_N", "tol_alpha_deg", "tol_thrust_N"]
@@ -973,8 +983,11 @@ def existence(ctx: Context) -> Section:
         near = min(pos, key=lambda a_: abs(a_ - d["alpha_deg"]))
         sec.checks.append(Check("existence_vs_ifd", "alpha of the nearest T >= 0 equilibrium minus the IFD's alpha",
                                 INFO, near - d["alpha_deg"], None, "", "deg",
-                                f"equilibrium {near:.6g} deg, IFD {d['alpha_deg']:.6g} deg (the IFD uses the "
-                                "small-angle polar beyond its validity limit, the existence polar stalls)"))
+                                f"equilibrium {near:.6g} deg, IFD {d['alpha_deg']:.6g} deg "
+                                + ("(the IFD's branch is a zero of f_t: same polar)"
+                                   if abs(near - d["alpha_deg"]) <= 1e-6 else
+                                   "(the IFD uses the aircraft's polar beyond its validity limit, the existence "
+                                   "polar stalls there)")))
     sec.results = {"F_ext_N": hl, "f_perp_N": f_perp, **res.as_dict()}
     return sec
 
