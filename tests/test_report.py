@@ -279,3 +279,66 @@ def test_html_is_well_formed(fast_report):
     p = Nesting()
     p.feed((out / "index.html").read_text())
     assert p.errors == [] and p.stack == []
+
+
+def _fake_jsbsim(F, force_rel=1e-11):
+    """A JSBSim result dict of the shape ifd.jsbsim.checks.run_checks returns (numbers made up for the test)."""
+    res = [{"phase_deg": float(p), "udot": 0.0, "vdot": 0.0, "wdot": 0.0, "pdot": 0.0, "qdot": 0.0, "rdot": 0.0,
+            "force_N": [force_rel * 19.6, 0.0, 0.0], "moment_Nm": [0.0, 0.0, 0.0]} for p in range(0, 360, 90)]
+    ok_row = {"speed_ms": 12.0, "phi_cmd_deg": 0.0, "radius_m": math.inf, "phi_deg_jsbsim": 0.0,
+              "beta_deg_jsbsim": 0.0, "alpha_deg_jsbsim": 5.0, "thrust_N_jsbsim": 2.0, "mu_deg_ifd": 0.0,
+              "phi_deg_ifd": 0.0, "alpha_deg_ifd": 5.0 + 1e-5, "thrust_N_ifd": 2.0, "mu_classical_deg": 0.0,
+              "d_alpha_deg": -1e-5, "d_thrust_N": 0.0, "tol_alpha_deg": 1e-4, "tol_thrust_N": 1e-3}
+    return {"jsbsim_version": "test", "tension_N": F, "errors": {}, "max_force_residual_rel": force_rel,
+            "max_moment_residual_rel": 1e-15, "residuals": res,
+            "trim": {"force_scale_N": 19.6, "moment_scale_Nm": 24.8, "rho_kgm3": 1.225, "g_mps2": 9.8},
+            "flight": [{"dt_s": 1 / 120, "steps": 10, "max_radius_error_m": 2e-3},
+                       {"dt_s": 1 / 480, "steps": 40, "max_radius_error_m": 1e-4}],
+            "flight_verdict": {"kind": "integration error", "reason": "shrinks with dt"},
+            "turn_trim": [ok_row, {"speed_ms": 11.0, "phi_cmd_deg": 30.0, "trim_ok": False,
+                                   "trim_failure": "wdot doesn't appear to be trimmable"}],
+            "sign_checks": [{"name": "positive FLU C_m -> JSBSim FRD qdot sign", "expected": -1, "observed": -1,
+                             "ok": True}]}
+
+
+def _ctx_with(tmp_path, js, text=""):
+    ctx = sec_mod.Context(parse_case(text), tmp_path)
+    (tmp_path / "figures").mkdir(exist_ok=True)
+    F = ctx.sweep["highlight_N"]
+    ctx._cache["JSBSim checks (ifd.jsbsim)"] = (True, js(F))
+    return ctx
+
+
+def test_jsbsim_sections_render_from_a_dict(tmp_path):
+    ctx = _ctx_with(tmp_path, _fake_jsbsim)
+    res = sec_mod.jsbsim_residuals(ctx)
+    assert {c.id: c.status for c in res.checks}["jsbsim_force_residual"] == "pass"
+    assert (tmp_path / "figures" / "jsbsim_residuals.svg").is_file()
+    fl = sec_mod.jsbsim_flight(ctx)
+    assert {c.id: c.status for c in fl.checks}["flight_radius"] == "pass"
+    eta = sec_mod.eta0(ctx)
+    st = {c.id: c.status for c in eta.checks}
+    assert st["turn_trim_alpha"] == "pass" and st["classical_turn"] == "pass"
+    # the trim that did not converge is reported, not compared
+    assert st["turn_trim_failed_11_30"] == "info"
+    conv = sec_mod.conventions(ctx)
+    assert any(r[0] == "C_m (pitch)" for r in conv.tables[-1].rows)  # the JSBSim experiment sits on its row
+
+
+def test_jsbsim_residual_beyond_tolerance_fails(tmp_path):
+    ctx = _ctx_with(tmp_path, lambda F: _fake_jsbsim(F, force_rel=1e-6))
+    res = sec_mod.jsbsim_residuals(ctx)
+    c = {c.id: c for c in res.checks}["jsbsim_force_residual"]
+    assert c.status == "fail" and c.value == pytest.approx(1e-6)
+
+
+def test_jsbsim_part_error_fails_only_its_section(tmp_path):
+    def broken(F):
+        js = _fake_jsbsim(F)
+        js["errors"] = {"flight_along_parallel": "TrimError: boom"}
+        return js
+
+    ctx = _ctx_with(tmp_path, broken)
+    sec = sec_mod.produce(ctx, "jsbsim_flight", "flight", sec_mod.jsbsim_flight, sec_mod.FLIGHT_CHECKS)
+    assert sec.status == "error" and "boom" in sec.reason and sec.checks[0].status == "fail"
+    assert {c.status for c in sec_mod.jsbsim_residuals(ctx).checks} >= {"pass"}
