@@ -94,8 +94,13 @@ def test_atomic_dir_replaces_on_success_and_keeps_old_on_failure(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]  # no temporary folder left behind
 
 
-def test_failed_report_leaves_previous_report_untouched(tmp_path, monkeypatch, fast_report):
-    src, _, _ = fast_report
+def _only(monkeypatch, *ids):
+    """Run only these sections (framework tests do not need the slow ones)."""
+    monkeypatch.setattr(sec_mod, "SECTIONS", [s for s in sec_mod.SECTIONS if s[0] in ids])
+
+
+def test_failed_report_leaves_previous_report_untouched(tmp_path, monkeypatch):
+    _only(monkeypatch, "inputs", "frd")
     out = tmp_path / "latest"
     write_report(parse_case(FAST), out)
     before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
@@ -201,6 +206,7 @@ def test_missing_producer_is_not_available_and_not_run(tmp_path, monkeypatch):
         return real(modname, *attrs)
 
     monkeypatch.setattr(sec_mod, "need", fake_need)
+    _only(monkeypatch, "inputs", "ifd", "frd")
     s = write_report(parse_case(FAST), tmp_path / "r")
     ifd = s["sections"]["ifd"]
     assert ifd["status"] == "not_available" and "ifd.parallel" in ifd["reason"]
@@ -214,7 +220,7 @@ def test_producer_exception_fails_its_checks(tmp_path, monkeypatch):
         raise ZeroDivisionError("bad producer")
 
     monkeypatch.setattr(sec_mod, "SECTIONS", [(i, t, boom if i == "frd" else f, d)
-                                              for i, t, f, d in sec_mod.SECTIONS])
+                                              for i, t, f, d in sec_mod.SECTIONS if i in ("inputs", "frd")])
     s = write_report(parse_case(FAST), tmp_path / "r")
     assert s["sections"]["frd"]["status"] == "error"
     assert s["checks"]["frd.frd_moment_signs"]["status"] == "fail"
@@ -223,7 +229,7 @@ def test_producer_exception_fails_its_checks(tmp_path, monkeypatch):
 
 def test_cli_report_writes_and_strict_exit(tmp_path):
     case = tmp_path / "fast.toml"
-    case.write_text(FAST)
+    case.write_text(FAST.replace("[checks]", "[checks]\nconventions = false"))
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "ifd", "report", "--case", str(case), "--out", str(out)]
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO)
