@@ -205,6 +205,9 @@ class Context:
         from .. import conventions as conv
 
         part("frame_checks", conv.jsbsim_frame_checks)
+        if hasattr(mod, "branch_residuals"):
+            part("branch_residuals", lambda br: mod.branch_residuals(br, ac, circle))
+        out["branch_residuals"] = got.get("branch_residuals")
         if c.checks.get("jsbsim_earth", True) and hasattr(mod, "trim_residuals"):
             part("earth", lambda br: mod.trim_residuals(br, ac, circle, c.checks["jsbsim_points"]), earth=True)
         out["earth"] = got.get("earth")
@@ -669,7 +672,8 @@ def eta0(ctx: Context) -> Section:
 # ----- JSBSim residuals / flight / signs --------------------------------------------------------------
 
 RES_CHECKS = [("jsbsim_force_residual", "JSBSim trim residual, forces / (m g)"),
-              ("jsbsim_moment_residual", "JSBSim trim residual, moments / (q S b)")]
+              ("jsbsim_moment_residual", "JSBSim trim residual, moments / (q S b)"),
+              ("jsbsim_branches", "every T >= 0 branch in JSBSim: largest residual")]
 
 
 def jsbsim_residuals(ctx: Context) -> Section:
@@ -742,10 +746,30 @@ def jsbsim_residuals(ctx: Context) -> Section:
                                     f"forces/(m g) {part.get('max_force_residual_rel', float('nan')):.3g}, "
                                     f"moments/(q S b) {part.get('max_moment_residual_rel', float('nan')):.3g}: "
                                     f"{part.get('note', '')}"))
+    br_res = js.get("branch_residuals") or {}
+    if js.get("errors", {}).get("branch_residuals"):
+        sec.checks.append(Check("jsbsim_branches", "every T >= 0 branch in JSBSim: residual / (m g)", FAIL,
+                                detail=f"failed: {js['errors']['branch_residuals']}"))
+    elif br_res.get("branches"):
+        bl = br_res["branches"]
+        bcols = ["alpha_deg", "thrust_N", "positive_thrust", "in_validity", "picked", "max_force_residual_rel",
+                 "max_moment_residual_rel", "saturated", "deflections_deg"]
+        sec.tables.append(Table("jsbsim_branches", f"Every branch of eq. 37 at F_ext = {br_res.get('F_ext_N', 0):.6g} N; "
+                                "each T >= 0 branch put into JSBSim", bcols, [[b.get(k) for k in bcols] for b in bl],
+                                note=f"{br_res.get('points')} phases per branch, with the deflections eq. 28 "
+                                     "requires (beyond the limits where a branch needs more: saturated)."))
+        pos = [b for b in bl if b.get("positive_thrust")]
+        if pos:
+            worst = max(max(b.get("max_force_residual_rel", float("nan")),
+                            b.get("max_moment_residual_rel", float("nan"))) for b in pos)
+            sec.checks.append(Check.within("jsbsim_branches", "every T >= 0 branch in JSBSim: largest residual "
+                                           "(forces / m g, moments / q S b)", worst, tol["jsbsim_force_residual_rel"],
+                                           "", f"{len(pos)} of {len(bl)} branches have T >= 0"))
     if js.get("trim", {}).get("limit"):
         sec.paragraphs.append(f"What limits the figure: {js['trim']['limit']}")
     sec.results = {"jsbsim_version": js.get("jsbsim_version"), "tension_N": js["tension_N"],
                    "max_force_residual_rel": fr, "max_moment_residual_rel": mr, "per_tension": sweep,
+                   "branches": (js.get("branch_residuals") or {}).get("branches"),
                    "rho_kgm3": trim.get("rho_kgm3"), "g_mps2": trim.get("g_mps2"),
                    "residuals": [dict(zip(cols, r)) for r in rows]}
     return sec
