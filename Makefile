@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.ifd-installed
 
-.PHONY: report test bench clean-venv
+.PHONY: report test bench regress clean-venv
 
 $(STAMP): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -23,3 +23,7 @@ bench: $(STAMP)
 
 clean-venv:
 	rm -rf $(VENV)
+
+regress: $(STAMP)
+	$(VENV)/bin/ifd report --out reports/latest
+	$(VENV)/bin/ifd regress --baseline reports/baseline/summary.json --summary reports/latest/summary.json --tolerances reports/baseline/tolerances.toml
