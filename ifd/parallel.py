@@ -37,6 +37,7 @@ from .bank import (CircleGeometry, GeometryError, ParallelInputError, circle_geo
                    circle_kinematics)
 from .frames import euler321_from_flu, flu_to_frd
 from .inverse import INFEASIBLE as IFD_INFEASIBLE
+from .jsonsafe import jsonable
 from .inverse import REASONS as IFD_REASONS
 from .polar import LinearParabolicPolar
 
@@ -207,7 +208,7 @@ class ParallelSolution:
         reasons = self._flat_reasons()[int(np.ravel_multi_index(index, self.shape)) if self.shape else 0]
         ac = self.aircraft
         u = np.broadcast_to(self.u, self.shape + (3,))[index]
-        return _finite_or_none({
+        return jsonable({
             "aircraft": ac.name,
             "tether_length_m": f(geo.L), "colatitude_deg": math.degrees(f(geo.theta)),
             "radius_m": f(geo.r), "height_m": f(geo.z0), "speed_mps": f(self.v0), "tension_N": f(self.F_ext),
@@ -265,17 +266,6 @@ class ParallelSolution:
         }
         cols["reasons"] = [";".join(x) for x in self._flat_reasons()]
         return pd.DataFrame(cols)
-
-
-def _finite_or_none(x):
-    """Non-finite floats become None (strict JSON has no NaN/inf)."""
-    if isinstance(x, dict):
-        return {k: _finite_or_none(v) for k, v in x.items()}
-    if isinstance(x, list):
-        return [_finite_or_none(v) for v in x]
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
 
 
 def _lift_direction(aircraft: Aircraft, kin: dict, g):

@@ -5,6 +5,7 @@ import json
 import math
 import sys
 
+from ..jsonsafe import jsonable
 from . import CliError
 
 
@@ -57,7 +58,7 @@ def _run(args) -> int:
                      anchor_height_m=args.anchor_height, series=not args.no_series,
                      tether_stiffness_N_m=args.tether_stiffness)
     if args.json:
-        json.dump(_strict(out), sys.stdout, default=_jsonable, allow_nan=False)
+        json.dump(jsonable(out), sys.stdout, allow_nan=False)
         sys.stdout.write("\n")
     else:
         _print_summary(out)
@@ -67,27 +68,6 @@ def _run(args) -> int:
         print(f"ifd check: error: {fails[0]}{more}", file=sys.stderr)
         return 2
     return 0 if out["all_signs_ok"] else 1
-
-
-def _strict(x):
-    """NaN and infinities become null (strict JSON)."""
-    if isinstance(x, float):
-        return x if math.isfinite(x) else None
-    if isinstance(x, dict):
-        return {k: _strict(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_strict(v) for v in x]
-    return x
-
-
-def _jsonable(x):
-    import numpy as np
-
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    if isinstance(x, (np.floating, np.integer, np.bool_)):
-        return x.item()
-    raise TypeError(f"not JSON serialisable: {type(x).__name__}")
 
 
 def _print_summary(out: dict) -> None:

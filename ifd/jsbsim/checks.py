@@ -113,6 +113,17 @@ def exact_ifd_state(bridge: Bridge, ac: Aircraft, st: dict, omega_W: np.ndarray,
     return res, g_W, rho
 
 
+def _exact_state_at_phase0(bridge: Bridge, ac: Aircraft, circle: Circle):
+    """The circle solved at JSBSim's rho and |g|, and the general IFD state at phase 0 with JSBSim's gravity
+    vector: ``(solution, F_ext, omega_W, circle state dict, IFDResult)`` (the start of flights and modes)."""
+    rho, g = circle_environment(bridge, ac, circle)
+    sol = _solve_parallel(ac, circle, rho, g)
+    omega_W = np.asarray(sol.omega_W, dtype=float).reshape(3)
+    st = {k: np.asarray(v, dtype=float) for k, v in sol.state_at(0.0).items()}
+    ex, _, _ = exact_ifd_state(bridge, ac, st, omega_W)
+    return sol, float(sol.F_ext), omega_W, st, ex
+
+
 def earth_terms_SI(bridge: Bridge, ac: Aircraft, p_W, v_W, R_W_B, omega_B) -> np.ndarray:
     """The rotating-Earth terms JSBSim adds to the six derivatives, as forces and moments (FLU).
 
@@ -299,12 +310,7 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
                     anchor_height_m=bridge.anchor_height_m) as own:
             return flight_along_parallel(own, ac, circle, revolutions, dts, samples_per_rev, tether, modes,
                                          stiffness_N_m, None)
-    rho, g = circle_environment(bridge, ac, circle)
-    sol = _solve_parallel(ac, circle, rho, g)
-    F = float(sol.F_ext)
-    omega_W = np.asarray(sol.omega_W, dtype=float).reshape(3)
-    st = {k: np.asarray(v, dtype=float) for k, v in sol.state_at(0.0).items()}
-    ex, _, _ = exact_ifd_state(bridge, ac, st, omega_W)
+    sol, F, omega_W, st, ex = _exact_state_at_phase0(bridge, ac, circle)
     T, u = float(ex.T[0]), ex.u[0]
     r0, z0, v0 = _scalar(sol.geometry.r), _scalar(sol.geometry.z0), _scalar(sol.v0)
     alpha0 = float(ex.alpha[0])
@@ -381,12 +387,7 @@ def circle_modes(bridge: Bridge, ac: Aircraft, circle: Circle, rel_step: float =
     """
     from ..frames import skew
 
-    rho, g = circle_environment(bridge, ac, circle)
-    sol = _solve_parallel(ac, circle, rho, g)
-    F = float(sol.F_ext)
-    Om = np.asarray(sol.omega_W, dtype=float).reshape(3)
-    st = {k: np.asarray(v, dtype=float) for k, v in sol.state_at(0.0).items()}
-    ex, _, _ = exact_ifd_state(bridge, ac, st, Om)
+    sol, F, Om, st, ex = _exact_state_at_phase0(bridge, ac, circle)
     R0, w0, T, u = ex.R_W_B[0], ex.omega_B[0], float(ex.T[0]), ex.u[0]
     L = circle_L(sol)
     p0, vB0 = st["p_W"], R0.T @ st["v_W"]

@@ -16,6 +16,8 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from ..jsonsafe import jsonable
+
 
 class ReportWriteError(ValueError):
     """The report could not be written (the previous report is untouched)."""
@@ -56,34 +58,8 @@ def atomic_dir(out: str | os.PathLike):
         raise
 
 
-def _jsonable(x):
-    """numpy scalars/arrays -> Python; NaN and inf -> None (JSON has no NaN)."""
-    try:
-        import numpy as np
-    except ImportError:  # pragma: no cover
-        np = None
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if np is not None:
-        if isinstance(x, np.ndarray):
-            return _jsonable(x.tolist())
-        if isinstance(x, np.bool_):
-            return bool(x)
-        if isinstance(x, np.integer):
-            return int(x)
-        if isinstance(x, np.floating):
-            x = float(x)
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if isinstance(x, Path):
-        return str(x)
-    return x
-
-
 def write_json(path: Path, obj) -> None:
-    path.write_text(json.dumps(_jsonable(obj), indent=2, sort_keys=False, allow_nan=False) + "\n")
+    path.write_text(json.dumps(jsonable(obj), indent=2, sort_keys=False, allow_nan=False) + "\n")
 
 
 def fmt_csv(v) -> str:
@@ -99,5 +75,5 @@ def write_csv(path: Path, columns: list[str], rows: list[list]) -> None:
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(columns)
     for r in rows:
-        w.writerow([fmt_csv(_jsonable(v)) for v in r])
+        w.writerow([fmt_csv(jsonable(v)) for v in r])
     path.write_text(buf.getvalue())
