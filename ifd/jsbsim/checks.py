@@ -350,7 +350,7 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
         bridge.set_tether_system(False)
         mx = {k: float(np.max(np.abs(v))) for k, v in series.items() if k != "t_s"}
         quantum = float(np.spacing(np.linalg.norm(bridge.r_anchor_ecef_ft)) * FT_M)
-        runs.append(dict(revolutions=revolutions, dt_s=dt, steps=n_steps, wall_s=wall, force_scale_N=ac.mass_kg * g,
+        runs.append(dict(revolutions=revolutions, dt_s=dt, steps=n_steps, wall_s=wall, force_scale_N=ac.mass_kg * _scalar(sol.g),
                          position_quantum_m=quantum, min_resolved_vertical_speed_ms=0.5 * quantum / dt,
                          quantum_note=("JSBSim integrates the ECEF position in ft: a height change per step below half "
                                        "an ulp of the radius is lost, so vertical speeds below "
