@@ -7,19 +7,13 @@ import sys
 
 from ..jsonsafe import jsonable
 from . import CliError
+from .circle_args import add_circle_arguments
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("check", help="prove the IFD solution against JSBSim (residuals, flight, turn trim, signs)")
-    p.add_argument("--aircraft", default="paper-2kg", help="aircraft name or TOML path (default: paper-2kg)")
-    p.add_argument("--tether-length", type=float, default=20.0, metavar="M", help="tether length L [m] (default 20)")
-    # as `ifd parallel`: any of the three; two that disagree are refused by the geometry check
-    p.add_argument("--colatitude-deg", type=float, metavar="D", help="colatitude theta [deg] (default 60)")
-    p.add_argument("--radius", type=float, metavar="M", help="circle radius r = L sin(theta) [m]")
-    p.add_argument("--height", type=float, metavar="M", help="circle height z0 = L cos(theta) above the anchor [m]")
-    p.add_argument("--speed", type=float, default=11.7, metavar="MS", help="speed v0 [m/s] (default 11.7)")
-    p.add_argument("--tension", type=float, metavar="N", help="tether tension [N] (default: the zero-bank tension)")
-    p.add_argument("--clockwise", action="store_true", help="fly clockwise seen from above")
+    add_circle_arguments(p, defaults=dict(aircraft="paper-2kg", tether_length=20.0, speed=11.7, colatitude_deg=60.0),
+                         tension_help="tether tension F_ext [N] (default: the zero-bank tension, eq. 43)")
     p.add_argument("--points", type=int, default=36, help="phases for the trim residuals (default 36)")
     p.add_argument("--revolutions", type=float, default=3.0, help="revolutions flown at each time step (default 3; 0 skips)")
     p.add_argument("--planet-radius", type=float, default=1e9, metavar="M",

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..atomic import atomic_write_text
 from . import CliError
+from .circle_args import add_circle_arguments
 
 #: Sweepable parameters: CLI name -> (solve_parallel argument, factor to SI, unit shown).
 SWEEPABLE = {
@@ -35,14 +36,7 @@ def register(subparsers) -> None:
         "parallel", help="tethered flight on a spherical parallel (seed 000 Sec. IV)",
         description="Steady tethered circle of seed 000 Sec. IV: bank law, trim (all branches), attitude, "
                     "moments, deflections, specific force, feasibility.")
-    p.add_argument("--aircraft", required=True, help="aircraft name (aircraft/NAME/NAME.toml) or TOML path")
-    p.add_argument("--tether-length", type=float, required=True, metavar="M", help="tether length L [m]")
-    p.add_argument("--colatitude-deg", type=float, metavar="D", help="colatitude theta [deg] (0 = overhead)")
-    p.add_argument("--radius", type=float, metavar="M", help="circle radius r = L sin(theta) [m]")
-    p.add_argument("--height", type=float, metavar="M", help="circle height z0 = L cos(theta) [m]")
-    p.add_argument("--speed", type=float, metavar="MS", help="tangential speed v0 [m/s]")
-    p.add_argument("--tension", type=float, metavar="N", help="tether tension F_ext [N] (> 0 pulls to the centre)")
-    p.add_argument("--clockwise", action="store_true", help="fly clockwise seen from above (default: the seed's counter-clockwise)")
+    add_circle_arguments(p)
     p.add_argument("--allow-push", action="store_true", help="accept F_ext < 0 (a pushing external force, not a tether)")
     p.add_argument("--rho", type=float, default=1.225, help="air density [kg/m^3] (default 1.225)")
     p.add_argument("--g", type=float, default=9.80665, help="gravity [m/s^2] (default 9.80665)")
