@@ -88,6 +88,18 @@ def balance_thrust(alpha, f_par, f_perp, Q, polar: Polar, dC_L=0.0, dC_D=0.0):
     return T_par * np.cos(alpha) + T_perp * np.sin(alpha)
 
 
+def balance_partials(alpha, f_par, f_perp, Q, C_L, C_D, dCL, dCD):
+    """Partial derivatives of :func:`balance_residual` ``g = T_par sin(a) - T_perp cos(a)`` with respect to
+    ``(alpha, f_par, f_perp, Q)``, given the coefficients (increments included) and their alpha-derivatives
+    at ``alpha``. ``g_alpha`` polishes the roots; all four give ``alpha_dot`` by implicit differentiation
+    (:mod:`ifd.inverse`, Step 7)."""
+    sa, ca = np.sin(alpha), np.cos(alpha)
+    T_par = f_par + Q * C_D
+    T_perp = f_perp - Q * C_L
+    g_a = Q * dCD * sa + T_par * ca + Q * dCL * ca + T_perp * sa
+    return g_a, sa, -ca, C_D * sa + C_L * ca
+
+
 def _coefficients(polar, alpha):
     """``(C_L, C_D, C_L', C_D')``: in one pass when the polar offers it (``coefficients``), else four calls."""
     f = getattr(polar, "coefficients", None)
@@ -98,14 +110,11 @@ def _coefficients(polar, alpha):
 
 def _g_dg(alpha, f_par, f_perp, Q, polar, dC_L, dC_D):
     """g, g' and the force scale (for relative tolerances) at alpha."""
-    s, c = np.sin(alpha), np.cos(alpha)
     CL, CD, dCL, dCD = _coefficients(polar, alpha)
     CL = CL + dC_L
     CD = CD + dC_D
-    T_par = f_par + Q * CD
-    T_perp = f_perp - Q * CL
-    g = T_par * s - T_perp * c
-    dg = Q * dCD * s + T_par * c + Q * dCL * c + T_perp * s
+    dg, s, minus_c, _ = balance_partials(alpha, f_par, f_perp, Q, CL, CD, dCL, dCD)
+    g = (f_par + Q * CD) * s + (f_perp - Q * CL) * minus_c
     scale = np.abs(f_par) + np.abs(f_perp) + Q * (np.abs(CL) + np.abs(CD)) + 1e-300
     return g, dg, scale
 

@@ -111,16 +111,6 @@ def required_moment_coefficients_B(I_B, omega_B, omega_dot_B, tau_ext_B, tau_pro
     return zeta / (np.asarray(q, dtype=float)[..., None] * S * np.array([b, c, b]))
 
 
-def balance_partials(alpha, f_par, f_perp, Q, C_L, C_D, dCL, dCD):
-    """Partial derivatives of ``g = T_par sin(a) - T_perp cos(a)`` (eqs. 22-23, zero at a solution)
-    with respect to ``(alpha, f_par, f_perp, Q)``; used for ``alpha_dot`` by implicit differentiation."""
-    sa, ca = np.sin(alpha), np.cos(alpha)
-    T_par = f_par + Q * C_D
-    T_perp = f_perp - Q * C_L
-    g_a = Q * dCD * sa + T_par * ca + Q * dCL * ca + T_perp * sa
-    return g_a, sa, -ca, C_D * sa + C_L * ca
-
-
 @dataclass(frozen=True)
 class IFDResult:
     """Per-sample IFD output; arrays have the samples' leading shape."""
@@ -443,6 +433,8 @@ def _analytic_omega(ac, K, alpha, C_L, C_D, dCL, dCD, Q, a_W, j_W, w_dot, f_ext_
     e_a_dot, n_dot, f_par_dot, f_perp_dot = _rates(K["e_a"], K["speed"], a_a, K["F_req"], F_req_dot, K["f_par"],
                                                    K["F_perp"], K["f_perp"], K["level"], K["n_c"])
     Q_dot = rho * ac.S_m2 * _dot(K["v_a"], a_a)
+    from .balance import balance_partials
+
     g_a, g_fpar, g_fperp, g_Q = balance_partials(alpha, K["f_par"], K["f_perp"], Q, C_L, C_D,
                                                  ac.polar.dCL(alpha), ac.polar.dCD(alpha))
     f_perp_rate = np.where(K["level"], 0.0, f_perp_dot)
