@@ -243,19 +243,38 @@ def find_equilibria(problem: LongitudinalProblem, n_grid: int = 7200, tangent_to
             out.append(_brent(f_scalar, lo, t, f_scalar(lo), ft))
             out.append(_brent(f_scalar, t, hi, ft, f_scalar(hi)))
             tang += [False, False]
-    eqs = []
-    for t, tg in sorted(zip(wrap(np.array(out)) if out else [], tang)):
-        T = float(problem.thrust(np.array(t)))
-        eqs.append(Equilibrium(float(t), float(problem.alpha(np.array(t))), T, T >= 0, tg))
-    # merge duplicates (a zero on a grid node reached twice)
-    merged: list[Equilibrium] = []
-    for e in eqs:
-        if merged and abs(wrap(e.theta - merged[-1].theta)) < 1e-9:
+    return _distinct_zeros(problem, out, tang, tangent_tol * scale)
+
+
+def _distinct_zeros(problem: LongitudinalProblem, thetas, tangent, zero_tol: float) -> list[Equilibrium]:
+    """The candidate zeros of ``f_t`` ((P) eq. 17) as a sorted list of distinct equilibria, judged on the
+    residual's own scale ``zero_tol`` (the force scale times the tangency tolerance), not on an angle:
+
+    * a candidate whose ``|f_t|`` exceeds ``zero_tol`` is not a zero (a bracket end kept by the end-point
+      fallback of :func:`_brent`) and is dropped;
+    * two neighbouring zeros (also across ``theta = +-pi``) are one zero when ``f_t`` at their midpoint is
+      within ``zero_tol`` too: no excursion of the residual separates them.
+    """
+    pairs = sorted(zip(wrap(np.array(thetas)) if thetas else [], tangent))
+    f = lambda t: float(problem.f_t(np.array(t)))  # noqa: E731
+    kept = [(float(t), tg) for t, tg in pairs if abs(f(t)) <= zero_tol]
+
+    def same(a, b):
+        return abs(f(a + 0.5 * float(wrap(b - a)))) <= zero_tol
+
+    merged: list = []
+    for t, tg in kept:
+        if merged and same(merged[-1][0], t):
+            merged[-1] = (merged[-1][0], merged[-1][1] or tg)
             continue
-        merged.append(e)
-    if len(merged) > 1 and abs(wrap(merged[0].theta - merged[-1].theta)) < 1e-9:
+        merged.append((t, tg))
+    if len(merged) > 1 and same(merged[-1][0], merged[0][0]):
         merged.pop()
-    return merged
+    eqs = []
+    for t, tg in merged:
+        T = float(problem.thrust(np.array(t)))
+        eqs.append(Equilibrium(t, float(problem.alpha(np.array(t))), T, T >= 0, tg))
+    return eqs
 
 
 def _force_scale(problem: LongitudinalProblem) -> float:

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from ifd import existence as E
@@ -61,15 +61,20 @@ def series_polars(draw, k):
     return SeriesPolar(a=a, d=d, c0=draw(st.floats(0.01, 0.3, **finite)), k=k)
 
 
+def flight_kwargs(delta=None):
+    """Keyword arguments of :meth:`LongitudinalProblem.from_flight` (a plain dict, so that a failing draw can be
+    pinned with ``@example``)."""
+    return st.fixed_dictionaries(dict(
+        speed=st.floats(0.0, 40.0, **finite), flight_path=st.floats(-math.pi, math.pi, **finite),
+        accel_h=st.floats(-20, 20, **finite), accel_up=st.floats(-20, 20, **finite),
+        wind_h=st.floats(-10, 10, **finite), wind_up=st.floats(-5, 5, **finite),
+        delta=st.floats(-math.pi, math.pi, **finite) if delta is None else st.just(delta),
+        mass=st.floats(0.2, 5.0, **finite)))
+
+
 @st.composite
 def conditions(draw, polar, delta=None):
-    return E.LongitudinalProblem.from_flight(
-        polar, speed=draw(st.floats(0.0, 40.0, **finite)),
-        flight_path=draw(st.floats(-math.pi, math.pi, **finite)),
-        accel_h=draw(st.floats(-20, 20, **finite)), accel_up=draw(st.floats(-20, 20, **finite)),
-        wind_h=draw(st.floats(-10, 10, **finite)), wind_up=draw(st.floats(-5, 5, **finite)),
-        delta=draw(st.floats(-math.pi, math.pi, **finite)) if delta is None else delta,
-        mass=draw(st.floats(0.2, 5.0, **finite)))
+    return E.LongitudinalProblem.from_flight(polar, **draw(flight_kwargs(delta)))
 
 
 def _same_equilibria(a, b, tol=1e-8):
@@ -209,11 +214,17 @@ def test_ft_is_minus_the_seed000_residual(data):
     np.testing.assert_allclose(prob.f_t(th), -g, atol=1e-12 * scale)
 
 
+# issue 9 section 3: `ifd existence --polar stall-symmetric --speed 0.0625 --mass 1` listed the zero near theta = pi
+# twice, once as a bracket end point 3.8e-9 rad away whose f_t (-3.7e-8 N) is no zero on the residual's scale
+_ISSUE9_CASE = dict(speed=0.0625, flight_path=0.0, accel_h=0.0, accel_up=0.0, wind_h=0.0, wind_up=0.0, delta=0.0,
+                    mass=1.0)
+
+
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.data())
-def test_count_and_location_agree_with_solve_balance(data):
-    pol = data.draw(st.sampled_from([P.stall_symmetric(), P.flat_plate(), P.lemma1(0.2)]))
-    prob = data.draw(conditions(pol))
+@given(pol=st.sampled_from([P.stall_symmetric(), P.flat_plate(), P.lemma1(0.2)]), kw=flight_kwargs())
+@example(pol=P.stall_symmetric(), kw=_ISSUE9_CASE)
+def test_count_and_location_agree_with_solve_balance(pol, kw):
+    prob = E.LongitudinalProblem.from_flight(pol, **kw)
     own = E.find_equilibria(prob)
     via = E.equilibria_via_balance(prob)
     _same_equilibria(own, via)
@@ -293,3 +304,13 @@ def test_non_periodic_polar_is_refused(tmp_path):
 
     with pytest.raises(ValueError, match="whole circle"):
         E.analyse(E.LongitudinalProblem.from_flight(load_aircraft("paper-2kg").polar, speed=12.0))
+
+
+def test_issue9_case_lists_two_equilibria():
+    """The exact CLI case of issue 9: two equilibria (theta ~ 0 with T > 0, theta ~ pi with T < 0), each a zero of
+    f_t to rounding, agreeing with seed 000's balance solver."""
+    prob = E.LongitudinalProblem.from_flight(P.stall_symmetric(), **_ISSUE9_CASE)
+    own = E.find_equilibria(prob)
+    assert [e.positive_thrust for e in own] == [True, False]
+    assert all(abs(float(prob.f_t(np.array(e.theta)))) < 1e-13 for e in own)
+    _same_equilibria(own, E.equilibria_via_balance(prob))
