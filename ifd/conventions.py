@@ -258,7 +258,7 @@ def _rows_bank(rng) -> list[Row]:
     worst, worst_f = 0.0, 0.0
     for F in (0.0, 8.0, 16.0, 24.0):
         sol = par.solve_parallel(ac, 20.0, 11.7, F, radius=18.544)
-        d = sol.to_dict()
+        d = sol.to_summary()
         mu_s, al, ph = (math.radians(d["bank_deg"]), math.radians(d["alpha_deg"]),
                         math.radians(d["euler_frd_deg"]["phi"]))
         worst = max(worst, abs(math.tan(ph) - math.tan(-mu_s) / math.cos(al)))

@@ -31,15 +31,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import bank
+from . import bank, moments
 from .aircraft import Aircraft, load_aircraft
+from .balance import cardano_alpha_thrust
 from .bank import (CircleGeometry, GeometryError, ParallelInputError, circle_geometry,  # noqa: F401 (API)
                    circle_kinematics)
+from .dynamics import gravity_W
+from .flow import FlowState, attitude_from_flow, flow_from_force, required_force_W
 from .frames import euler321_from_flu, flu_to_frd
-from .inverse import INFEASIBLE as IFD_INFEASIBLE
 from .jsonsafe import jsonable
-from .inverse import REASONS as IFD_REASONS
 from .polar import LinearParabolicPolar
+from .steps import INFEASIBLE as IFD_INFEASIBLE
+from .steps import REASONS as IFD_REASONS
+from .steps import Omega, aerodynamic_flags, feasible_from, steps_5_to_9
 
 #: Reason codes a solution can carry (machine-readable); all of them make it infeasible. The
 #: aerodynamic ones are the general IFD's (:data:`ifd.inverse.REASONS`); two belong to the tether.
@@ -90,10 +94,8 @@ class ParallelSolution:
     R_W_B: np.ndarray = None  # phase 0
     omega_W: np.ndarray = None
     omega_B: np.ndarray = None  # constant along the circle
-    euler_frd: tuple = None  # (phi, theta, psi) at phase 0, JSBSim convention
     D_omega_B: np.ndarray = None
     C_B: np.ndarray = None  # required (C_l, C_m, C_n), FLU (eq. 26)
-    C_FRD: np.ndarray = None
     u: np.ndarray = None  # (delta_a, delta_e, delta_r) rad (eq. 28, clipped)
     u_unclipped: np.ndarray = None
     u_saturated: np.ndarray = None
@@ -106,6 +108,21 @@ class ParallelSolution:
     @property
     def shape(self):
         return np.shape(self.v0)
+
+    @property
+    def euler_frd(self) -> tuple:
+        """JSBSim's Euler angles ``(phi, theta, psi)`` [rad] at phase 0 (derived from ``R_W_B``)."""
+        return euler321_from_flu(self.R_W_B)
+
+    @property
+    def C_FRD(self) -> np.ndarray:
+        """The required moment coefficients in FRD, shape (..., 3) (derived from ``C_B``)."""
+        return flu_to_frd(self.C_B)
+
+    @property
+    def omega_FRD(self) -> np.ndarray:
+        """``omega_B`` in FRD [rad/s], shape (..., 3)."""
+        return flu_to_frd(self.omega_B)
 
     @property
     def phi(self):
@@ -162,13 +179,11 @@ class ParallelSolution:
         Returns ``dict(p_W, v_W, a_W, R_W_B, omega_B, f_ext_W, e_r_W)`` -- the input of the forward model
         (with ``T = self.T`` and ``u = self.u``) and of the JSBSim state transfer.
         """
-        from .inverse import attitude_from_flow
-
         psi = np.asarray(psi, dtype=float)
         kin = circle_kinematics(self.geometry, self.v0, self.F_ext, psi, self.direction)
-        n_curve, _ = _lift_direction(self.aircraft, kin, self.g)
+        flow = _circle_flow(self.aircraft, kin, self.v0, self.rho, self.g)
         shape = kin["p_W"].shape[:-1]
-        R = attitude_from_flow(kin["e_a_W"], n_curve, np.broadcast_to(self.alpha, shape))
+        R = attitude_from_flow(kin["e_a_W"], flow.n_curve_W, np.broadcast_to(self.alpha, shape))
         return dict(p_W=kin["p_W"], v_W=kin["v_W"], a_W=kin["a_W"], R_W_B=R,
                     omega_B=np.broadcast_to(self.omega_B, shape + (3,)).copy(),
                     f_ext_W=kin["f_ext_W"], e_r_W=kin["e_r_W"])
@@ -189,12 +204,12 @@ class ParallelSolution:
                             picked=k == int(bal.branch[index])))
         return out
 
-    def to_dict(self, index=()) -> dict:
+    def to_summary(self, index=()) -> dict:
         """JSON-ready summary of one circle (``index`` into a batch; ``()`` for a single circle)."""
         if not isinstance(index, tuple):
             index = (index,)
         if len(index) != len(self.shape):
-            raise ValueError(f"to_dict needs an index of length {len(self.shape)} for a batch of shape {self.shape}")
+            raise ValueError(f"to_summary needs an index of length {len(self.shape)} for a batch of shape {self.shape}")
 
         def f(x):
             return float(np.broadcast_to(x, self.shape)[index])
@@ -242,41 +257,15 @@ class ParallelSolution:
             "reason_text": [REASONS[c] for c in reasons],
         })
 
-    def table(self):
-        """One row per circle of a batch (pandas DataFrame) with the scalar outputs."""
-        import pandas as pd
 
-        S = self.shape
-        b = lambda x: np.broadcast_to(x, S).reshape(-1)  # noqa: E731
-        geo = self.geometry
-        cols = {
-            "tether_length_m": b(geo.L), "colatitude_deg": np.degrees(b(geo.theta)), "radius_m": b(geo.r),
-            "height_m": b(geo.z0), "speed_mps": b(self.v0), "tension_N": b(self.F_ext),
-            "eta": b(self.eta), "kappa": b(self.kappa), "A_h_N": b(self.A_h), "A_z_N": b(self.A_z),
-            "f_perp_N": b(self.f_perp), "bank_deg": np.degrees(b(self.mu)), "phi_deg": np.degrees(b(self.euler_frd[0])),
-            "theta_deg": np.degrees(b(self.euler_frd[1])), "alpha_deg": np.degrees(b(self.alpha)),
-            "thrust_N": b(self.T), "drag_N": b(self.drag), "lift_N": b(self.lift),
-            "alpha_cardano_deg": np.degrees(b(self.alpha_cardano)), "thrust_cardano_N": b(self.T_cardano),
-            "zero_bank_tension_N": b(self.zero_bank_tension),
-            "regime": [bank.REGIME_NAMES[int(x)] for x in b(self.regime)],
-            "C_l": b(self.C_B[..., 0]), "C_m": b(self.C_B[..., 1]), "C_n": b(self.C_B[..., 2]),
-            "delta_a_rad": b(self.u[..., 0]), "delta_e_rad": b(self.u[..., 1]), "delta_r_rad": b(self.u[..., 2]),
-            "lateral_specific_force_mps2": b(self.lateral_specific_force),
-            "feasible": b(self.feasible),
-        }
-        cols["reasons"] = [";".join(x) for x in self._flat_reasons()]
-        return pd.DataFrame(cols)
-
-
-def _lift_direction(aircraft: Aircraft, kin: dict, g):
-    """Eqs. (14)-(17) by the general pieces: ``F_req``, its split on ``e_a``, and ``n_curve``."""
-    from .inverse import decompose_required_force, lift_direction_W, required_force_W
-
-    F_req = required_force_W(aircraft.mass_kg, kin["a_W"], np.asarray(g, dtype=float), kin["f_ext_W"])
-    f_par, F_perp, f_perp = decompose_required_force(F_req, kin["e_a_W"])
-    tol = 1e-12 * (np.linalg.norm(F_req, axis=-1) + aircraft.mass_kg * np.abs(g))
-    n_curve, _, _ = lift_direction_W(F_perp, f_perp, kin["e_a_W"], tol)
-    return n_curve, dict(F_req_W=F_req, f_par=f_par, f_perp=f_perp)
+def _circle_flow(aircraft: Aircraft, kin: dict, v0, rho, g) -> FlowState:
+    """Steps 0-3 on the circle by the general pieces (eqs. 30-36): the flow ``e_a`` of the kinematics,
+    ``q = rho v0^2/2`` (eq. 6, constant on the circle), ``F_req`` (eq. 14), its split and ``n_curve``."""
+    g = np.asarray(g, dtype=float)
+    F_req = required_force_W(aircraft.mass_kg, kin["a_W"], g, kin["f_ext_W"])
+    q = 0.5 * rho * v0 * v0
+    return flow_from_force(kin["v_W"], kin["e_a_W"], np.broadcast_to(v0, np.shape(q)), q, F_req,
+                           np.linalg.norm(F_req, axis=-1) + aircraft.mass_kg * np.abs(g))
 
 
 def _check_inputs(v0, F_ext, rho, g, geometry):
@@ -295,8 +284,6 @@ def _check_inputs(v0, F_ext, rho, g, geometry):
 
 def _cardano(polar, f_perp, Q):
     """Eqs. (38)-(39) beside the exact root, for the small-angle polar it assumes (NaN otherwise)."""
-    from .balance import cardano_alpha_thrust
-
     if isinstance(polar, LinearParabolicPolar) and polar.CL0 == 0.0 and polar.CD0 + polar.CL_alpha > 0:
         return cardano_alpha_thrust(f_perp, Q, polar.CL_alpha, polar.CD0, polar.k_alpha)
     nan = np.full(np.shape(f_perp), np.nan)
@@ -317,10 +304,6 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
     (e.g. the post-stall branch of a 360-degree polar; still flagged ``alpha_beyond_validity``).
     """
     ac = aircraft if isinstance(aircraft, Aircraft) else load_aircraft(aircraft)
-    from . import moments
-    from .balance import solve_balance
-    from .inverse import attitude_from_flow, required_moment_coefficients_B
-
     geo = circle_geometry(L, colatitude=colatitude, radius=radius, height=height)
     v0, F_ext, rho, g = (np.asarray(x, dtype=float) for x in (v0, F_ext, rho, g))
     direction = np.where(np.asarray(clockwise, dtype=bool), -1.0, 1.0)
@@ -334,82 +317,37 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
     # Sec. IV closed forms (eqs. 33, 40, 41, 43)
     eta, kappa = bank.eta_kappa(m, g, geo.L, v0, F_ext)
     A_h, A_z, A_h_in = bank.required_force_components(m, g, geo.L, geo.r, geo.z0, v0, F_ext)
-    mu = bank.bank_from_demand(A_h_in, A_z)
-    regime = bank.regime(eta, kappa, geo.theta)
-    F0 = bank.zero_bank_tension(m, v0, geo.L, geo.r)
     omega_cir = v0 / geo.r
 
-    # Steps 0-3 by the general pieces at phase 0 (eqs. 30-36)
+    # Steps 0-3 by the general pieces at phase 0 (eqs. 30-36); Steps 5-9 by the shared core with the
+    # circle's closed-form angular velocity omega_W = +-omega_cir e3 and omega_dot = 0 (Sec. IV)
     kin = circle_kinematics(geo, v0, F_ext, 0.0, direction)
-    n_curve, req = _lift_direction(ac, kin, g)
-    q = 0.5 * rho * v0 * v0  # eq. 6, constant on the circle
-    Q = q * ac.S_m2
-    f_par, f_perp = req["f_par"], req["f_perp"]
-
-    # Steps 5-9: balance (eq. 37), attitude, moments (eq. 26), allocation (eq. 28)
-    d = ac.derivatives
-    uses_controls = (d.CL_de != 0.0) or (d.CD_de != 0.0)
-    u = np.zeros(shape + (3,))
-    dCL = np.zeros(shape)
-    dCD = np.zeros(shape)
-    D_omega = moments.damping_matrix_B(d, rho, v0, ac.S_m2, ac.b_m, ac.c_m)
-    B_eff = moments.control_effectiveness_B(d)
+    flow = _circle_flow(ac, kin, v0, rho, g)
     omega_W = (direction * omega_cir)[..., None] * _E3
-    prev = alpha_prev
-    converged = np.ones(shape, dtype=bool)
-    it = 0
-    for it in range(1, max_iter + 1):
-        bal = solve_balance(f_par, f_perp, Q, ac.polar, dC_L=dCL, dC_D=dCD, alpha_prev=prev, branches=branches,
-                            prefer_valid=prefer_valid)
-        alpha = np.where(np.isfinite(bal.alpha), bal.alpha, 0.0)
-        R = attitude_from_flow(kin["e_a_W"], n_curve, alpha)
-        omega_B = np.einsum("...ji,...j->...i", R, omega_W)
-        C_req = required_moment_coefficients_B(ac.I_B, omega_B, np.zeros(shape + (3,)), None, None, D_omega,
-                                               q, ac.S_m2, ac.b_m, ac.c_m)
-        C_pas = moments.passive_coefficients_B(d, alpha, np.zeros(shape))
-        alloc = moments.allocate_controls(C_req, C_pas, B_eff, ac.deflection_max_rad)
-        du = np.abs(alloc.u - u).max(axis=-1)
-        u = alloc.u
-        converged = du <= u_tol
-        if not uses_controls:
-            converged = np.ones(shape, dtype=bool)
-            break
-        if converged.all():
-            break
-        dCL, dCD = moments.force_coefficient_increments(d, u)
-        prev = alpha
-    T = bal.T
-    C_L = ac.polar.CL(alpha) + dCL
-    C_D = ac.polar.CD(alpha) + dCD
-    alpha_c, T_c = _cardano(ac.polar, f_perp, Q)
+
+    def omega_rule(alpha, R, C_L, C_D, dCL, dCD) -> Omega:
+        return Omega(np.einsum("...ji,...j->...i", R, omega_W), np.zeros(shape + (3,)),
+                     "closed form: omega_W = +-omega_cir e3, omega_dot = 0 (Sec. IV)")
+
+    res = steps_5_to_9(ac, flow, rho, omega_rule, alpha_prev=alpha_prev, branches=branches,
+                       prefer_valid=prefer_valid, max_iter=max_iter, u_tol=u_tol)
+    bal = res.balance
+    alpha_c, T_c = _cardano(ac.polar, flow.f_perp, flow.q * ac.S_m2)
 
     # Appendix B: specific force (constant in B: R(psi) = Rz(+-psi) R(0) and a_W - g_W co-rotates)
-    from .dynamics import gravity_W
+    f_meas_B = np.einsum("...ji,...j->...i", res.R_W_B, kin["a_W"] - gravity_W(g))
 
-    f_meas_W = kin["a_W"] - gravity_W(g)
-    f_meas_B = np.einsum("...ji,...j->...i", R, f_meas_W)
-
-    has = bal.n_branches > 0
-    flags = {
-        "tether_pushes_over": A_z <= 0,
-        "slack_tether": (F_ext < 0) & (not allow_push),
-        "no_attitude": ~has,
-        "negative_thrust": has & ~(bal.T > 0),
-        "alpha_beyond_validity": has & ~ac.polar.in_validity(alpha),
-        "thrust_above_max": bal.T > ac.T_max_N,
-        "aileron_saturated": alloc.saturated[..., 0],
-        "elevator_saturated": alloc.saturated[..., 1],
-        "rudder_saturated": alloc.saturated[..., 2],
-        "controls_not_converged": ~converged,
-    }
+    flags = {"tether_pushes_over": A_z <= 0, "slack_tether": (F_ext < 0) & (not allow_push),
+             **aerodynamic_flags(ac, res)}
     flags = {k: np.broadcast_to(v, shape) for k, v in flags.items()}
-    feasible = ~np.logical_or.reduce(list(flags.values()))
+    alloc = res.allocation
     return ParallelSolution(
         aircraft=ac, geometry=geo, v0=v0, F_ext=F_ext, rho=rho, g=g, direction=direction, allow_push=allow_push,
-        eta=eta, kappa=kappa, omega_cir=omega_cir, q=q, A_h=A_h, A_z=A_z, A_h_in=A_h_in, f_par=f_par,
-        f_perp=f_perp, mu=mu, regime=regime, zero_bank_tension=F0, alpha=np.where(has, alpha, np.nan), T=T,
-        balance=bal, alpha_cardano=alpha_c, T_cardano=T_c, C_L=C_L, C_D=C_D, R_W_B=R, omega_W=omega_W,
-        omega_B=omega_B, euler_frd=euler321_from_flu(R), D_omega_B=D_omega, C_B=C_req, C_FRD=flu_to_frd(C_req),
-        u=u, u_unclipped=alloc.u_unclipped, u_saturated=alloc.saturated, specific_force_B=f_meas_B,
-        flags=flags, feasible=feasible, iterations=it,
+        eta=eta, kappa=kappa, omega_cir=omega_cir, q=flow.q, A_h=A_h, A_z=A_z, A_h_in=A_h_in, f_par=flow.f_par,
+        f_perp=flow.f_perp, mu=bank.bank_from_demand(A_h_in, A_z), regime=bank.regime(eta, kappa, geo.theta),
+        zero_bank_tension=bank.zero_bank_tension(m, v0, geo.L, geo.r),
+        alpha=np.where(bal.n_branches > 0, res.alpha, np.nan), T=res.T, balance=bal, alpha_cardano=alpha_c,
+        T_cardano=T_c, C_L=res.C_L, C_D=res.C_D, R_W_B=res.R_W_B, omega_W=omega_W, omega_B=res.omega.omega_B,
+        D_omega_B=res.D_omega_B, C_B=res.C_B, u=alloc.u, u_unclipped=alloc.u_unclipped, u_saturated=alloc.saturated,
+        specific_force_B=f_meas_B, flags=flags, feasible=feasible_from(flags, REASONS), iterations=res.iterations,
     )

@@ -29,6 +29,7 @@ if str(REPO) not in sys.path:  # running from a checkout without installing
 from ifd import bank  # noqa: E402
 from ifd.aircraft import load_aircraft  # noqa: E402
 from ifd.parallel import solve_parallel  # noqa: E402
+from ifd.views import parallel_table  # noqa: E402
 from ifd.polar import k_alpha_from, lift_slope_finite_wing, oswald_k  # noqa: E402
 
 # --- what the seed prints (inputs and claims under test) -----------------------------------------
@@ -198,7 +199,7 @@ def sec5(out: Path) -> tuple[dict, list[dict], dict]:
     for key, rd in readings.items():
         sol = solve_parallel(ac, p["L"], p["v0"], F, rho=p["rho"], g=G, **rd["kw"])
         geo = sol.geometry
-        tab = sol.table()
+        tab = parallel_table(sol)
         tab.insert(0, "reading", key)
         rows += tab.to_dict("records")
         F0 = float(sol.zero_bank_tension[0])

@@ -10,6 +10,7 @@ from ifd import bank, parallel
 from ifd.aircraft import load_aircraft
 from ifd.bank import GeometryError, ParallelInputError
 from ifd.frames import is_rotation, rot_z
+from ifd.views import parallel_table
 from ifd.parallel import solve_parallel
 
 EPS = np.finfo(float).eps
@@ -55,7 +56,7 @@ def test_general_F_req_reproduces_eqs_33_to_36(ac):
 
 def test_seed_sec_v_point_is_reported_out_of_validity(ac):
     sol = solve_parallel(ac, 20.0, 11.7, 16.0, radius=18.544)
-    d = sol.to_dict()
+    d = sol.to_summary()
     lo, hi = ac.polar.alpha_valid
     assert d["alpha_deg"] > math.degrees(hi)  # ~16 deg vs the +-12 deg validity of App. C
     assert not d["feasible"] and "alpha_beyond_validity" in d["reasons"]
@@ -241,8 +242,8 @@ def test_batch_reasons_shape(ac):
     r = sol.reasons
     assert len(r) == 2 and len(r[0]) == 2
     assert r[0][1] == [] and "thrust_above_max" in r[1][1]
-    assert sol.to_dict((0, 1))["feasible"] is True
-    assert len(sol.table()) == 4
+    assert sol.to_summary((0, 1))["feasible"] is True
+    assert len(parallel_table(sol)) == 4
 
 
 @pytest.mark.parametrize("kw, words", [

@@ -29,7 +29,7 @@ def _solve(ac, **kw):
 
 
 def test_circle_lists_prestall_poststall_and_reversed_branches(ac360):
-    d = _solve(ac360).to_dict()
+    d = _solve(ac360).to_summary()
     br = d["branches"]
     pos = [b for b in br if b["positive_thrust"]]
     neg = [b for b in br if not b["positive_thrust"]]
@@ -43,9 +43,9 @@ def test_circle_lists_prestall_poststall_and_reversed_branches(ac360):
 
 
 def test_a_chosen_branch_can_be_followed_outside_validity(ac360):
-    d = _solve(ac360).to_dict()
+    d = _solve(ac360).to_summary()
     post = max(d["branches"], key=lambda b: b["alpha_deg"] if b["positive_thrust"] else -1e9)
-    s = _solve(ac360, alpha_prev=math.radians(post["alpha_deg"]), prefer_valid=False).to_dict()
+    s = _solve(ac360, alpha_prev=math.radians(post["alpha_deg"]), prefer_valid=False).to_summary()
     assert s["alpha_deg"] == pytest.approx(post["alpha_deg"], abs=1e-9)
     assert "alpha_beyond_validity" in s["reasons"] and not s["feasible"]
 

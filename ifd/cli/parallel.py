@@ -1,6 +1,6 @@
 """``ifd parallel``: the steady tethered circle of seed 000 Sec. IV (thin: parse, call, print).
 
-One circle: a readable summary, or ``--json`` one JSON object (see :meth:`ParallelSolution.to_dict`).
+One circle: a readable summary, or ``--json`` one JSON object (see :meth:`ParallelSolution.to_summary`).
 ``--sweep NAME=START:STOP:STEP`` (inclusive stop) solves a batch over one parameter and prints a table;
 ``--csv FILE`` also writes it (atomically: temp file, then rename).
 """
@@ -82,7 +82,7 @@ def _kwargs(args):
 
 
 def summary(d: dict) -> str:
-    """The readable text for one circle (from :meth:`ParallelSolution.to_dict`)."""
+    """The readable text for one circle (from :meth:`ParallelSolution.to_summary`)."""
     e = d["euler_frd_deg"]
     u = d["deflections_rad"]
     lines = [
@@ -116,6 +116,7 @@ def summary(d: dict) -> str:
 
 def run(args) -> int:
     from ..parallel import solve_parallel
+    from ..views import parallel_table
 
     kw = _kwargs(args)
     sweep = None
@@ -140,14 +141,14 @@ def run(args) -> int:
     sol = solve_parallel(args.aircraft, kw.pop("L"), kw.pop("v0"), kw.pop("F_ext"), clockwise=args.clockwise,
                          allow_push=args.allow_push, branches=args.branches, **kw)
     if sweep is None:
-        d = sol.to_dict()
+        d = sol.to_summary()
         print(json.dumps(d, indent=2) if args.json else summary(d))
         return 0
-    table = sol.table()
+    table = parallel_table(sol)
     if args.csv:
         atomic_write_text(Path(args.csv), table.to_csv(index=False))
     if args.json:
-        print(json.dumps([sol.to_dict(i) for i in range(len(table))], indent=2))
+        print(json.dumps([sol.to_summary(i) for i in range(len(table))], indent=2))
     else:
         cols = ["tension_N", "speed_mps", "colatitude_deg", "radius_m", "bank_deg", "phi_deg", "alpha_deg",
                 "thrust_N", "drag_N", "alpha_cardano_deg", "regime", "feasible", "reasons"]

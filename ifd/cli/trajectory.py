@@ -75,6 +75,7 @@ def run(args: argparse.Namespace) -> int:
     from ..aircraft import load_aircraft
     from ..atomic import atomic_write_text
     from ..inverse import invert
+    from ..views import trajectory_frame
 
     if not (args.rho > 0 and args.g > 0):
         raise CliError("--rho and --g must be > 0")
@@ -86,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
     res = invert(ac, cols["t"], cols["p_W"], cols["v_W"], cols["a_W"], j_W=cols.get("j_W"), s_W=cols.get("s_W"),
                  w_W=cols.get("w_W"), w_dot_W=cols.get("w_dot_W"), f_ext_W=cols.get("f_ext_W"),
                  tau_ext_B=cols.get("tau_ext_B"), rho=args.rho, g=args.g)
-    atomic_write_text(args.output, res.to_frame().to_csv(index=False))
+    atomic_write_text(args.output, trajectory_frame(res).to_csv(index=False))
     nf = int((~res.feasible).sum())
     print(f"ifd trajectory: {n} samples of {ac.name} -> {args.output} ({nf} infeasible; omega: {res.omega_method})")
     return 0

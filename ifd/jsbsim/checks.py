@@ -164,7 +164,7 @@ def branch_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int
     """
     rho, g = circle_environment(bridge, ac, circle)
     sol = _solve_parallel(ac, circle, rho, g)
-    d = sol.to_dict()
+    d = sol.to_summary()
     F = float(sol.F_ext)
     omega_W = np.asarray(sol.omega_W, dtype=float).reshape(3)
     m_scale = _scalar(sol.q) * ac.S_m2 * ac.b_m
@@ -248,7 +248,7 @@ def trim_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int =
         saturation_note=(f"{', '.join(sat)} clipped at the deflection limit: the moment residual is the moment "
                          "the clipped deflection cannot give (the IFD says so in its verdict)") if sat else "",
         earth_terms=earth,
-        circle=sol.to_dict(), rho_kgm3=rho, g_mps2=g, force_scale_N=f_scale, moment_scale_Nm=m_scale,
+        circle=sol.to_summary(), rho_kgm3=rho, g_mps2=g, force_scale_N=f_scale, moment_scale_Nm=m_scale,
         gravity_tilt_rad=max_dpsi,
         gravity_tilt_expected_rad=math.atan2(_scalar(sol.geometry.r), bridge.sea_level_radius_ft * FT_M
                                              + bridge.anchor_height_m + _scalar(sol.geometry.z0))

@@ -131,7 +131,7 @@ class Context:
         par = need("ifd.parallel", "solve_parallel")
         c = self.case
         tensions = list(c.tensions_N)
-        first = self._solve(par, tensions[0]).to_dict()
+        first = self._solve(par, tensions[0]).to_summary()
         zb = first.get("zero_bank_tension_N")
         highlight = None
         if c.include_zero_bank and zb is not None and math.isfinite(zb):
@@ -143,7 +143,7 @@ class Context:
                 highlight = float(zb)
         sols = [self._solve(par, F) for F in tensions]
         return {"tensions_N": tensions, "zero_bank_tension_N": zb, "highlight_N": highlight,
-                "solutions": sols, "dicts": [s.to_dict() for s in sols],
+                "solutions": sols, "dicts": [s.to_summary() for s in sols],
                 "eta0": self._solve(par, 0.0)}
 
     def _jsbsim(self) -> dict:
@@ -563,7 +563,7 @@ ETA0_CHECKS = [("classical_turn", "eta = 0: tan(mu) = v0^2/(g r) (eq. 41 at eta 
 def eta0(ctx: Context) -> Section:
     c, tol = ctx.case, ctx.case.tolerances
     sw = ctx.sweep
-    d = sw["eta0"].to_dict()
+    d = sw["eta0"].to_summary()
     sec = Section("eta0", "No tether (eta = 0): IFD, classical turn and JSBSim's turn trim")
     r = float(d["radius_m"])
     mu_cl = math.atan(c.speed_ms**2 / (c.g_ms2 * r))

@@ -1,0 +1,158 @@
+"""Steps 0-4 of seed 000 Sec. III-A: from the sampled motion to the flow frame and the lift direction.
+
+The required force (eq. 14), its split along the flow (eq. 15), the lift direction (eq. 16 and eq. 17)
+and the attitude built from the flow and an angle of attack (eq. 18 and eq. 19). :class:`FlowState`
+holds what Steps 0-3 produce for a batch of samples; both front ends of the inversion
+(:func:`ifd.inverse.invert` for a sampled trajectory, :func:`ifd.parallel.solve_parallel` for the
+tethered circle) build one and hand it to the shared Steps 5-9 (:mod:`ifd.steps`).
+All vectors in the world frame W (NWU), SI units.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import aero
+from .dynamics import gravity_W
+from .frames import cross, norm
+
+
+def _dot(a, b):
+    return np.einsum("...i,...i->...", a, b)
+
+
+def _unit(x):
+    return x / norm(x, keepdims=True)
+
+
+def required_force_W(m, a_W, g, f_ext_W=None):
+    """The required force of eq. 14, ``F_req^W = m a^W - m g^W - f_ext^W``.
+
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    a_W : array_like, shape (..., 3)
+        CoM acceleration in W [m/s^2].
+    g : float or array_like, shape (..., 3)
+        Gravity: a scalar ``g`` means ``-g e3`` (NWU), a vector is ``g_W`` itself [m/s^2].
+    f_ext_W : array_like, shape (..., 3), optional
+        External force in W [N] (e.g. a tether).
+    """
+    F = m * (np.asarray(a_W, dtype=float) - gravity_W(g))
+    return F if f_ext_W is None else F - np.asarray(f_ext_W, dtype=float)
+
+
+def decompose_required_force(F_req_W, e_a_W):
+    """The split of eq. 15: ``f_par = F_req . e_a``, ``F_perp = F_req - f_par e_a``, ``f_perp = |F_perp|``.
+
+    ``F_req_W`` and ``e_a_W`` are arrays of shape (..., 3) in W; returns ``(f_par, F_perp_W, f_perp)``
+    with shapes (...), (..., 3), (...) in N.
+    """
+    f_par = _dot(F_req_W, e_a_W)
+    F_perp = F_req_W - f_par[..., None] * e_a_W
+    return f_par, F_perp, norm(F_perp)
+
+
+def level_reference(e_a_W):
+    """+e3 projected off the flow; +e1 where the flow is vertical (both as in Sec. III-B)."""
+    up = np.broadcast_to(np.array([0.0, 0.0, 1.0]), e_a_W.shape)
+    return np.where((np.abs(e_a_W[..., 2]) > 1.0 - 1e-9)[..., None], np.array([1.0, 0.0, 0.0]), up)
+
+
+def lift_direction_W(F_perp_W, f_perp, e_a_W, tol):
+    """The lift direction of eq. 16, ``n_curve = F_perp/|F_perp|``, and ``s = n_curve x e_a`` of eq. 17.
+
+    Where ``f_perp <= tol`` [N] the roll is undetermined and the wings are kept level: ``n_curve`` is +e3
+    projected onto the plane orthogonal to ``e_a`` (Sec. III-B). Arrays of shape (..., 3) in W; returns
+    ``(n_curve_W, s_W, level_mask)``.
+    """
+    level = np.asarray(f_perp <= tol)
+    n = np.array(F_perp_W, dtype=float, copy=True)
+    if level.any():
+        e = np.broadcast_to(e_a_W, n.shape)[level]
+        ref = level_reference(e)
+        n[level] = ref - _dot(ref, e)[..., None] * e
+    n = _unit(n)
+    return n, cross(n, e_a_W), level
+
+
+def attitude_from_flow(e_a_W, n_curve_W, alpha):
+    """The attitude of eq. 19, ``R_W_B = [c s n]``, from the body axes of eq. 18.
+
+    Eq. 18: ``c = cos(alpha) e_a + sin(alpha) n_curve``, ``n = -sin(alpha) e_a + cos(alpha) n_curve``,
+    ``s = n_curve x e_a``.
+
+    Parameters
+    ----------
+    e_a_W, n_curve_W : array_like, shape (..., 3)
+        Unit flow direction and lift direction in W.
+    alpha : array_like, shape (...)
+        Angle of attack [rad].
+
+    Returns
+    -------
+    R_W_B : ndarray, shape (..., 3, 3)
+        Columns are the FLU body axes in W.
+    """
+    ca, sa = np.cos(alpha)[..., None], np.sin(alpha)[..., None]
+    c = ca * e_a_W + sa * n_curve_W
+    n = -sa * e_a_W + ca * n_curve_W
+    s = cross(n_curve_W, e_a_W)
+    return np.stack([c, s, n], axis=-1)
+
+
+def thrust_along_force(F_req_W):
+    """Sec. III-B at zero airspeed: the thrust carries the whole required force, ``c = F_req/|F_req|``,
+    roll kept from the level reference. Returns ``R_W_B`` of shape (..., 3, 3) and ``T = |F_req|``."""
+    c_z = _unit(F_req_W)
+    ref = level_reference(c_z)
+    n_z = _unit(ref - _dot(ref, c_z)[..., None] * c_z)
+    return np.stack([c_z, cross(n_z, c_z), n_z], axis=-1), norm(F_req_W)
+
+
+@dataclass(frozen=True, eq=False)
+class FlowState:
+    """What Steps 0-3 give for a batch of samples of leading shape ``(...)`` (W frame, SI).
+
+    ``v_a_W`` air-relative velocity, ``e_a_W`` flow direction, ``speed`` its regularised norm [m/s],
+    ``q`` dynamic pressure [Pa], ``F_req_W`` (eq. 14), ``f_par``, ``F_perp_W``, ``f_perp`` (eq. 15),
+    ``n_curve_W`` (eq. 16), ``level`` the wings-level mask and ``zero_airspeed`` the samples whose flow
+    frame is undefined (Sec. III-B).
+    """
+
+    v_a_W: np.ndarray
+    e_a_W: np.ndarray
+    speed: np.ndarray
+    q: np.ndarray
+    F_req_W: np.ndarray
+    f_par: np.ndarray
+    F_perp_W: np.ndarray
+    f_perp: np.ndarray
+    n_curve_W: np.ndarray
+    level: np.ndarray
+    zero_airspeed: np.ndarray
+
+
+def flow_from_force(v_a_W, e_a_W, speed, q, F_req_W, force_scale, zero_airspeed=None) -> FlowState:
+    """Steps 2-3 on a given flow: the split of eq. 15 and the lift direction of eq. 16.
+
+    ``force_scale`` [N] sets the wings-level threshold ``f_perp <= 1e-12 force_scale``.
+    """
+    f_par, F_perp, f_perp = decompose_required_force(F_req_W, e_a_W)
+    n_curve, _, level = lift_direction_W(F_perp, f_perp, e_a_W, 1e-12 * force_scale)
+    za = np.zeros(np.shape(f_par), bool) if zero_airspeed is None else zero_airspeed
+    return FlowState(v_a_W=v_a_W, e_a_W=e_a_W, speed=speed, q=q, F_req_W=F_req_W, f_par=f_par, F_perp_W=F_perp,
+                     f_perp=f_perp, n_curve_W=n_curve, level=level, zero_airspeed=za)
+
+
+def flow_state(m, v_W, a_W, w_W, f_ext_W, rho, g_W, eps_airspeed) -> FlowState:
+    """Steps 0-3 for sampled motion: air velocity (eq. 4), flow direction and ``q`` (eq. 6), the required
+    force (eq. 14) and Steps 2-3 (:func:`flow_from_force`). Arrays of shape (N, 3) in W, ``rho`` (N,)."""
+    v_a = v_W - w_W
+    e_a, speed = aero.flow_direction(v_a, eps_airspeed)
+    q = aero.dynamic_pressure(rho, speed)
+    F_req = required_force_W(m, a_W, g_W, f_ext_W)
+    return flow_from_force(v_a, e_a, speed, q, F_req, norm(F_req) + m * norm(g_W),
+                           zero_airspeed=norm(v_a) < eps_airspeed)

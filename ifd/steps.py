@@ -1,0 +1,210 @@
+"""Steps 5-9 of seed 000 Sec. III-A, the one inversion core of :func:`ifd.inverse.invert` and
+:func:`ifd.parallel.solve_parallel`: force balance (eq. 23) -> attitude (eq. 19) -> angular velocity
+(supplied by the caller) -> required moment coefficients (eq. 26) -> control deflections (eq. 28),
+iterated while control-dependent lift/drag increments change; plus the feasibility flags (Sec. III-B).
+
+The infeasible edge case, decided here once for both callers: where the balance has roots but none
+with ``T >= 0`` the attitude is that of the root nearest to ``alpha_prev`` (to 0 without one; wrapped
+distance), its negative thrust is reported and the sample is flagged ``negative_thrust``; where there
+is no root at all the attitude uses ``alpha = 0``, ``T = NaN`` and the sample is flagged ``no_attitude``.
+Either way every downstream quantity (``R_W_B``, moments, deflections) stays defined.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from . import aero, moments
+from .aircraft import Aircraft
+from .balance import solve_balance
+from .flow import FlowState, attitude_from_flow, thrust_along_force
+from .frames import cross
+
+#: Reasons a sample can carry (machine-readable). Only those in INFEASIBLE make it infeasible.
+REASONS = {
+    "zero_airspeed": "airspeed below eps: the flow frame is undefined; thrust carries the whole required force (Sec. III-B)",
+    "wings_level": "f_perp ~ 0: roll undetermined, wings kept level by projecting +e3 (Sec. III-B)",
+    "no_attitude": "no angle of attack balances the required force (eq. 23 has no root)",
+    "negative_thrust": "the balance needs negative thrust (no positive-thrust branch)",
+    "alpha_beyond_validity": "the angle of attack is outside the polar's validity range (stall)",
+    "thrust_above_max": "the required thrust exceeds T_max",
+    "aileron_saturated": "the aileron deflection exceeds its limit",
+    "elevator_saturated": "the elevator deflection exceeds its limit",
+    "rudder_saturated": "the rudder deflection exceeds its limit",
+    "controls_not_converged": "the Steps 5-9 iteration on control-dependent lift/drag did not converge",
+}
+INFEASIBLE = frozenset(REASONS) - {"wings_level"}
+
+
+def required_moment_coefficients_B(I_B, omega_B, omega_dot_B, tau_ext_B, tau_prop_B, D_omega_B, q, S, b, c):
+    """The required moment coefficients of eq. 26 (Step 8), FLU.
+
+    Eq. 25: ``tau_req = I omega_dot + omega x I omega - tau_ext - tau_prop``; eq. 26:
+    ``zeta = tau_req - D_omega omega``, ``(C_l, C_m, C_n) = zeta / (q S (b, c, b))``.
+
+    Parameters
+    ----------
+    I_B : array_like, shape (3, 3)
+        Inertia about the CoM in B (FLU) [kg m^2].
+    omega_B, omega_dot_B : array_like, shape (..., 3)
+        Body angular velocity [rad/s] and its rate [rad/s^2] in B.
+    tau_ext_B, tau_prop_B : array_like, shape (..., 3), or None
+        External and propeller moments in B [N m].
+    D_omega_B : array_like, shape (..., 3, 3)
+        Rate-damping matrix of eq. 12 [N m s].
+    q : array_like, shape (...)
+        Dynamic pressure [Pa]; ``S`` [m^2], ``b``, ``c`` [m] the reference area, span and chord.
+    """
+    I_B = np.asarray(I_B, dtype=float)
+    omega_B = np.asarray(omega_B, dtype=float)
+    tau = np.einsum("ij,...j->...i", I_B, omega_dot_B) + cross(omega_B, np.einsum("ij,...j->...i", I_B, omega_B))
+    if tau_ext_B is not None:
+        tau = tau - tau_ext_B
+    if tau_prop_B is not None:
+        tau = tau - tau_prop_B
+    zeta = tau - np.einsum("...ij,...j->...i", D_omega_B, omega_B)
+    return zeta / (np.asarray(q, dtype=float)[..., None] * S * np.array([b, c, b]))
+
+
+def picked_or_nearest(bal, alpha_prev):
+    """``(alpha, T)`` by the module's edge-case rule: the balance's picked root; where it picked none but
+    roots exist (all need ``T < 0``) the root nearest to ``alpha_prev`` (default 0); ``alpha = 0``,
+    ``T = NaN`` where there is no root at all."""
+    alpha = np.array(bal.alpha, dtype=float, copy=True)
+    T = np.array(bal.T, dtype=float, copy=True)
+    miss = ~np.isfinite(alpha) & (bal.n_branches > 0)
+    if np.any(miss):
+        ref = 0.0 if alpha_prev is None else np.broadcast_to(alpha_prev, alpha.shape)[miss]
+        A = bal.alphas[miss]
+        dist = np.abs(np.angle(np.exp(1j * (A - np.asarray(ref)[..., None]))))
+        dist = np.where(np.isfinite(A), dist, np.inf)
+        k = np.argmin(dist, axis=-1)
+        alpha[miss] = np.take_along_axis(A, k[:, None], -1)[:, 0]
+        T[miss] = np.take_along_axis(bal.thrusts[miss], k[:, None], -1)[:, 0]
+    alpha = np.where(np.isfinite(alpha), alpha, 0.0)
+    return alpha, T
+
+
+@dataclass(frozen=True, eq=False)
+class Omega:
+    """Step 7's output for a batch: ``omega_B`` [rad/s], ``omega_dot_B`` [rad/s^2] (shape (..., 3), FLU) and
+    how they were obtained."""
+
+    omega_B: np.ndarray
+    omega_dot_B: np.ndarray
+    method: str
+
+
+#: Step 7 as the caller supplies it: ``(alpha, R_W_B, C_L, C_D, dC_L, dC_D) -> Omega`` (the pass's angle of
+#: attack, attitude, force coefficients and the control increments held fixed in it).
+OmegaRule = Callable[..., Omega]
+
+
+@dataclass(frozen=True, eq=False)
+class StepsResult:
+    """Steps 5-9 for a batch of leading shape ``(...)``: angles [rad], thrust [N], coefficients, ``R_W_B``
+    (..., 3, 3), the required FLU moment coefficients ``C_B`` (eq. 26), the allocation (eq. 28), the
+    balance solution of the last pass and the number of passes."""
+
+    alpha: np.ndarray
+    T: np.ndarray
+    beta: np.ndarray
+    C_L: np.ndarray
+    C_D: np.ndarray
+    R_W_B: np.ndarray
+    omega: Omega
+    D_omega_B: np.ndarray
+    C_B: np.ndarray
+    allocation: moments.AllocationResult
+    converged: np.ndarray
+    balance: object
+    iterations: int
+
+    @property
+    def u(self):
+        return self.allocation.u
+
+
+def _pass(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, tau_ext_B, dCL, dCD, prev, options):
+    """One pass of Steps 5-9 with the lift/drag increments ``dCL``, ``dCD`` held fixed."""
+    Q = flow.q * ac.S_m2
+    bal = solve_balance(flow.f_par, flow.f_perp, Q, ac.polar, dC_L=dCL, dC_D=dCD, alpha_prev=prev, **options)
+    alpha, T = picked_or_nearest(bal, prev)
+    C_L = ac.polar.CL(alpha) + dCL
+    C_D = ac.polar.CD(alpha) + dCD
+    R = attitude_from_flow(flow.e_a_W, flow.n_curve_W, alpha)
+    za = flow.zero_airspeed
+    if np.any(za):  # Sec. III-B zero airspeed
+        R[za], T_z = thrust_along_force(flow.F_req_W[za])
+        T = np.array(T, copy=True)
+        T[za] = T_z
+        alpha = np.where(za, 0.0, alpha)
+    omega = omega_rule(alpha, R, C_L, C_D, dCL, dCD)
+    d = ac.derivatives
+    D_omega = moments.damping_matrix_B(d, rho, flow.speed, ac.S_m2, ac.b_m, ac.c_m)
+    C_req = required_moment_coefficients_B(ac.I_B, omega.omega_B, omega.omega_dot_B, tau_ext_B, None, D_omega,
+                                           flow.q, ac.S_m2, ac.b_m, ac.c_m)
+    beta = aero.sideslip(np.einsum("...ji,...j->...i", R, flow.e_a_W))
+    alloc = moments.allocate_controls(C_req, moments.passive_coefficients_B(d, alpha, beta),
+                                      moments.control_effectiveness_B(d), ac.deflection_max_rad)
+    return dict(alpha=alpha, T=T, beta=beta, C_L=C_L, C_D=C_D, R_W_B=R, omega=omega, D_omega_B=D_omega, C_B=C_req,
+                allocation=alloc, balance=bal)
+
+
+def steps_5_to_9(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, *, tau_ext_B=None, alpha_prev=None,
+                 branches: str = "all", prefer_valid: bool = True, max_iter: int = 50,
+                 u_tol: float = 1e-12) -> StepsResult:
+    """Steps 5-9 on a :class:`~ifd.flow.FlowState`, iterated when the controls change lift/drag
+    (``CL_de`` or ``CD_de`` non-zero) until the deflections move by at most ``u_tol`` [rad].
+
+    ``omega_rule`` is Step 7 (:data:`OmegaRule`): the general IFD passes its analytic or numerical rule,
+    the tethered circle its closed form. ``branches``/``prefer_valid``/``alpha_prev`` go to
+    :func:`ifd.balance.solve_balance`; the edge cases follow the module docstring.
+    """
+    shape = np.shape(flow.f_par)
+    d = ac.derivatives
+    uses_controls = (d.CL_de != 0.0) or (d.CD_de != 0.0)
+    options = dict(branches=branches, prefer_valid=prefer_valid)
+    u = np.zeros(shape + (3,))
+    dCL, dCD = np.zeros(shape), np.zeros(shape)
+    prev = alpha_prev
+    it = 0
+    for it in range(1, max_iter + 1):
+        p = _pass(ac, flow, rho, omega_rule, tau_ext_B, dCL, dCD, prev, options)
+        u_new = p["allocation"].u
+        converged = np.abs(u_new - u).max(axis=-1) <= u_tol if u_new.size else np.zeros(shape, bool)
+        u = u_new
+        if not uses_controls:
+            converged = np.ones(shape, bool)
+            break
+        if converged.all():
+            break
+        dCL, dCD = moments.force_coefficient_increments(d, u)
+        prev = p["alpha"]
+    return StepsResult(converged=converged, iterations=it, **p)
+
+
+def aerodynamic_flags(ac: Aircraft, res: StepsResult, zero_airspeed=None) -> dict:
+    """The feasibility flags of Steps 5-9 (reason code -> bool array, see :data:`REASONS`); samples at zero
+    airspeed carry no balance flags (their thrust carries the whole force)."""
+    bal, alpha, T = res.balance, res.alpha, res.T
+    zero = np.zeros(np.shape(alpha), bool) if zero_airspeed is None else zero_airspeed
+    has = (bal.n_branches > 0) & ~zero
+    sat = res.allocation.saturated
+    return {
+        "no_attitude": (bal.n_branches == 0) & ~zero,
+        "negative_thrust": has & ~(T > 0),
+        "alpha_beyond_validity": has & ~ac.polar.in_validity(alpha),
+        "thrust_above_max": T > ac.T_max_N,
+        "aileron_saturated": sat[..., 0],
+        "elevator_saturated": sat[..., 1],
+        "rudder_saturated": sat[..., 2],
+        "controls_not_converged": ~res.converged,
+    }
+
+
+def feasible_from(flags: dict, infeasible=INFEASIBLE) -> np.ndarray:
+    """``True`` where no flag of ``infeasible`` is set."""
+    return ~np.logical_or.reduce([np.asarray(v) for k, v in flags.items() if k in infeasible])
