@@ -37,6 +37,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .frames import wrap_angle  # noqa: F401 (also part of this module's API)
 from .polar import LinearParabolicPolar, Polar
 
 #: The rule :func:`solve_balance` uses to pick one root per sample.
@@ -52,15 +53,8 @@ PICK_RULE_NEAREST = (
     "inside the polar's validity range or not (valid says which); else none"
 )
 
-_TWO_PI = 2.0 * math.pi
 #: Grid evaluations (samples x grid points) per chunk of the full search.
 _CHUNK_ELEMS = 1 << 21
-
-
-def wrap_angle(a):
-    """Wrap angles into (-pi, pi]."""
-    a = np.asarray(a, dtype=float)
-    return math.pi - np.mod(math.pi - a, _TWO_PI)
 
 
 def _bcast(*xs):

@@ -10,11 +10,19 @@ matrix argument ``(..., 3, 3)``.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 #: The NWU->NED and FLU->FRD map (it is its own inverse).
 D = np.diag([1.0, -1.0, -1.0])
 _D_DIAG = np.array([1.0, -1.0, -1.0])
+
+
+def wrap_angle(a):
+    """Angles [rad] wrapped into (-pi, pi] (the one angle wrapping of the package); shape preserved."""
+    a = np.asarray(a, dtype=float)
+    return math.pi - np.mod(math.pi - a, 2.0 * math.pi)
 
 
 def skew(x: np.ndarray) -> np.ndarray:

@@ -20,7 +20,7 @@ from . import aero, moments
 from .aircraft import Aircraft
 from .balance import solve_balance
 from .flow import FlowState, attitude_from_flow, thrust_along_force
-from .frames import cross
+from .frames import cross, wrap_angle
 
 #: Reasons a sample can carry (machine-readable). Only those in INFEASIBLE make it infeasible.
 REASONS = {
@@ -78,7 +78,7 @@ def picked_or_nearest(bal, alpha_prev):
     if np.any(miss):
         ref = 0.0 if alpha_prev is None else np.broadcast_to(alpha_prev, alpha.shape)[miss]
         A = bal.alphas[miss]
-        dist = np.abs(np.angle(np.exp(1j * (A - np.asarray(ref)[..., None]))))
+        dist = np.abs(wrap_angle(A - np.asarray(ref)[..., None]))
         dist = np.where(np.isfinite(A), dist, np.inf)
         k = np.argmin(dist, axis=-1)
         alpha[miss] = np.take_along_axis(A, k[:, None], -1)[:, 0]

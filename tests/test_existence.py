@@ -103,7 +103,7 @@ def test_lemma1_counterexample_has_no_equilibrium():
         # it is symmetric (c_L(0) = c_L(pi) = 0) but delta = pi/2: Theorem 1 i) does not apply; nor does
         # Theorem 2: condition (16) reads 1 + cos(alpha) <= 0, false on (0, pi/2)
         assert res.symmetric.holds and not res.bisymmetric.holds
-        assert not res.theorem1["i"]["applies"] and not res.theorem2["applies"] and res.alpha_s is None
+        assert not res.theorem1.i.applies and not res.theorem2.applies and res.alpha_s is None
         # passivity (P eq. 15): v_a . F_a = -k_a |v_a|^3 c_D < 0
         assert np.all(pol.CD(th) > 0)
 
@@ -118,11 +118,11 @@ def test_lemma1_polar_with_delta_zero():
     prob0 = E.LongitudinalProblem(pol, 0.0, prob.v_r, prob.a_r, prob.v_w, prob.m, prob.g, prob.k_a)
     np.testing.assert_allclose(prob0.f_t(np.linspace(-3, 3, 101)), 0.0, atol=1e-14)
     res = E.analyse(prob0)
-    assert res.continuum and res.verdict.startswith("every orientation") and res.as_dict()["count"] is None
-    assert res.theorem1["i"]["applies"] and res.theorem1["i"]["met"]
+    assert res.continuum and res.verdict.startswith("every orientation") and res.to_summary()["count"] is None
+    assert res.theorem1.i.applies and res.theorem1.i.met
     prob1 = E.LongitudinalProblem(pol, 0.0, prob.v_r, (prob.a_r[0], 0.5), prob.v_w, prob.m, prob.g, prob.k_a)
     res1 = E.analyse(prob1)
-    assert not res1.continuum and res1.count >= 2 and res1.theorem1["i"]["met"]
+    assert not res1.continuum and res1.count >= 2 and res1.theorem1.i.met
 
 
 # ------------------------------------------------------------------------------------------ Theorems
@@ -134,8 +134,8 @@ def test_theorem1_i_symmetric_delta_zero(data):
     delta = data.draw(st.sampled_from([0.0, math.pi]))
     prob = data.draw(conditions(pol, delta))
     res = E.analyse(prob, n_grid=3600)
-    assert res.symmetric.holds and res.theorem1["i"]["applies"]
-    assert res.count >= 2 and res.theorem1["i"]["met"]
+    assert res.symmetric.holds and res.theorem1.i.applies
+    assert res.count >= 2 and res.theorem1.i.met
     # (P) proof: one zero in [theta0 - pi, theta0] and one in [theta0, theta0 + pi], theta0 = gamma - pi + delta
     th0 = prob.gamma - math.pi + delta
     rel = np.array([E.wrap(e.theta - th0) for e in res.equilibria])
@@ -148,8 +148,8 @@ def test_theorem1_ii_bisymmetric_any_delta(data):
     pol = data.draw(series_polars(2))
     prob = data.draw(conditions(pol))
     res = E.analyse(prob, n_grid=3600)
-    assert res.bisymmetric.holds and res.theorem1["ii"]["applies"]
-    assert res.count_positive >= 1 and res.theorem1["ii"]["met"]
+    assert res.bisymmetric.holds and res.theorem1.ii.applies
+    assert res.count_positive >= 1 and res.theorem1.ii.met
     # (P) eq. 25: zeros come in pairs theta, theta + pi with opposite thrust
     for e in res.equilibria:
         assert any(abs(E.wrap(o.theta - e.theta - math.pi)) < 1e-7 and o.thrust == pytest.approx(-e.thrust, abs=1e-7)
@@ -169,8 +169,8 @@ def test_theorem2_alpha_s_for_the_stalled_polar():
     assert cond(a_s) <= 1e-11 and cond(a_s + 1e-3) < 0 and cond(a_s - 1e-3) > 0
     assert float(pol.CD(np.array(math.pi))) > float(pol.CD(np.array(0.0)))
     res = E.analyse(E.LongitudinalProblem.from_flight(pol, speed=12.0, mass=2.0, delta=0.7))
-    assert res.theorem2["applies"] and res.theorem2["alpha_s_deg"] == pytest.approx(math.degrees(a_s))
-    assert not res.theorem1["i"]["applies"] and not res.bisymmetric.holds
+    assert res.theorem2.applies and res.theorem2.to_summary()["alpha_s_deg"] == pytest.approx(math.degrees(a_s))
+    assert not res.theorem1.i.applies and not res.bisymmetric.holds
 
 
 @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -179,7 +179,7 @@ def test_theorem2_guarantee_any_delta(data):
     pol = P.stall_symmetric()
     prob = data.draw(conditions(pol))
     res = E.analyse(prob, n_grid=3600)
-    assert res.theorem2["applies"] and res.count >= 1
+    assert res.theorem2.applies and res.count >= 1
 
 
 def test_premise_checks_report_the_worst_violation():
@@ -284,19 +284,6 @@ def test_equilibrium_map_counts_respect_the_theorems():
     fp = E.equilibrium_map(P.flat_plate(), [5.0, 20.0], np.radians([0.0, 30.0, -60.0]), delta=1.0, mass=2.0)
     assert np.all(fp["count_positive"] >= 1)  # Theorem 1 ii)
 
-
-def test_plot_ft_writes_a_figure(tmp_path):
-    res = E.analyse(E.LongitudinalProblem.from_flight(P.stall_symmetric(), speed=12.0, mass=2.0, delta=0.5))
-    out = tmp_path / "ft.png"
-    E.plot_ft(res, out)
-    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert [p.name for p in tmp_path.iterdir()] == ["ft.png"]  # no temporary file left behind
-    with pytest.raises(FileNotFoundError):
-        E.plot_ft(res, tmp_path / "missing" / "ft.png")
-    emap = E.equilibrium_map(P.stall_symmetric(), [5.0, 10.0, 20.0], np.radians([-30.0, 0.0, 30.0]), mass=2.0)
-    E.plot_equilibrium_map(emap, tmp_path / "map.svg")
-    assert (tmp_path / "map.svg").read_text().lstrip().startswith("<?xml")
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["ft.png", "map.svg"]
 
 
 def test_non_periodic_polar_is_refused(tmp_path):

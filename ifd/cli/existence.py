@@ -62,7 +62,8 @@ def load_polar(name: str, c0: float | None = None):
 
 
 def run(args) -> int:
-    from ..existence import LongitudinalProblem, analyse, plot_ft
+    from ..existence import LongitudinalProblem, analyse
+    from ..report.fig_existence import ft_figure, write_figure
 
     for key in ("delta_deg", "speed", "flight_path_deg", "mass", "rho", "area", "g", "c0"):
         v = getattr(args, key)
@@ -95,11 +96,11 @@ def run(args) -> int:
         delta=math.radians(val["delta_deg"]), mass=val["mass"], rho=val["rho"], area=val["area"], g=val["g"])
     result = analyse(problem)
     if args.plot:
-        plot_ft(result, args.plot)
+        write_figure(ft_figure(result), args.plot)
     if args.json:
-        print(json.dumps(result.as_dict(), indent=2))
+        print(json.dumps(result.to_summary(), indent=2))
         return 0
-    out = result.as_dict()
+    out = result.to_summary()
     c = out["conditions"]
     print(f"polar {getattr(polar, 'name', args.polar)}: delta = {c['delta_deg']:.6g} deg, gamma(P) = {c['gamma_deg']:.6g} deg, "
           f"k_a = {c['k_a']:.6g} kg/m, m = {c['m']:.6g} kg")

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .case import Case
+from .fig_existence import ft_figure_files
 from .model import FAIL, INFO, NOT_RUN, PASS, Check, Figure, Section, Table
 
 REPO = Path(__file__).resolve().parents[2]
@@ -958,7 +959,7 @@ EXISTENCE_CHECKS = [("existence_positive", "seed 001: an equilibrium with T >= 0
 
 
 def existence(ctx: Context) -> Section:
-    ex = need("ifd.existence", "plot_ft", "analyse", "LongitudinalProblem")
+    ex = need("ifd.existence", "analyse", "LongitudinalProblem")
     ac, c = ctx.aircraft, ctx.case
     pol = ac.polar
     sec = Section("existence", "Existence of equilibria (seed 001): f_t")
@@ -985,8 +986,7 @@ def existence(ctx: Context) -> Section:
                                               rho=c.rho_kgm3, area=ac.S_m2, g=f_perp / ac.mass_kg)
     res = ex.analyse(prob)
     stem = ctx.out / "figures" / "existence_ft"
-    ex.plot_ft(res, stem.with_suffix(".png"))
-    ex.plot_ft(res, stem.with_suffix(".svg"))
+    ft_figure_files(stem, res)
     sec.paragraphs.append(
         f"At F_ext = {hl:.6g} N the steady circle needs f_perp = {f_perp:.6g} N perpendicular to the flow and "
         "nothing along it, which is seed 001's longitudinal problem in level flight at v0 with an effective gravity "
@@ -995,7 +995,7 @@ def existence(ctx: Context) -> Section:
                  "Zeros are the equilibrium orientations; filled markers have T >= 0.", data=["existence_equilibria"])
     fig.files = {"png": "figures/existence_ft.png", "svg": "figures/existence_ft.svg"}
     sec.figures.append(fig)
-    eqs = [e.as_dict() for e in res.equilibria]
+    eqs = [e.to_summary() for e in res.equilibria]
     sec.tables.append(Table("existence_equilibria", "Equilibria (zeros of f_t); the IFD alpha is in the first section",
                             ["theta_deg", "alpha_deg", "thrust_N", "positive_thrust", "tangent"],
                             [[e["theta_deg"], e["alpha_deg"], e["thrust_N"], e["positive_thrust"], e["tangent"]]
@@ -1012,7 +1012,7 @@ def existence(ctx: Context) -> Section:
                                    if abs(near - d["alpha_deg"]) <= 1e-6 else
                                    "(the IFD uses the aircraft's polar beyond its validity limit, the existence "
                                    "polar stalls there)")))
-    sec.results = {"F_ext_N": hl, "f_perp_N": f_perp, **res.as_dict()}
+    sec.results = {"F_ext_N": hl, "f_perp_N": f_perp, **res.to_summary()}
     return sec
 
 
