@@ -10,7 +10,7 @@ solution from the GENERAL pieces of Sec. III (ARCHITECTURE: the tethered case ca
   (16)-(17) (:func:`ifd.inverse.decompose_required_force`, :func:`ifd.inverse.lift_direction_W`),
   which reproduce eqs. (33)-(36) -- ``f_par = 0``, ``f_perp = sqrt(A_h^2 + A_z^2)``;
 * ``(T, alpha)`` of eq. (37) from the all-branch balance solver (:func:`ifd.balance.solve_balance`),
-  with the Cardano value of eqs. (38)-(39) beside it (:func:`ifd.balance.cardano_alpha_thrust`);
+  with the Cardano value of eqs. (38)-(39) beside it (:func:`ifd.small_angle.cardano_alpha_thrust`);
 * the attitude (18)-(19) (:func:`ifd.inverse.attitude_from_flow`), ``omega_W = +-omega_cir e3`` and
   ``omega_B = R^T omega_W`` (Sec. IV, constant in B since R rotates uniformly about e3);
 * the required moment coefficients (25)-(26) with ``omega_dot = 0`` (the gyroscopic term and the
@@ -33,7 +33,7 @@ import numpy as np
 
 from . import bank, moments
 from .aircraft import Aircraft, load_aircraft
-from .balance import cardano_alpha_thrust
+from .small_angle import cardano_alpha_thrust
 from .bank import (CircleGeometry, GeometryError, ParallelInputError, circle_geometry,  # noqa: F401 (API)
                    circle_kinematics)
 from .dynamics import gravity_W

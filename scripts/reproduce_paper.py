@@ -412,7 +412,7 @@ def reproduce(out_dir=REPO / "reports" / "paper", progress=None) -> dict:
         say("paper: Table IV")
         t4, t4m = table4()
         files["table4_csv"] = _csv(tmp, "table4_derived", t4)
-        from ifd.balance import cardano_alpha_seed_printed_d
+        from ifd.small_angle import cardano_alpha_seed_printed_d
 
         ac = load_aircraft("paper-2kg")
         at16 = solve_parallel(ac, p["L"], p["v0"], p["zero_bank_tension"], radius=p["r"], rho=p["rho"], g=G)

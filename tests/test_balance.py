@@ -10,6 +10,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ifd import balance as B
+from ifd import small_angle as SA
+from ifd import root_search as RS
 from ifd.aircraft import load_aircraft
 from ifd.polar import LinearParabolicPolar, Polar
 
@@ -217,10 +219,10 @@ def test_cardano_corrected_d_vs_printed_d(paper):
     a, c0, ka = pol.CL_alpha, pol.CD0, pol.k_alpha
     k = 1.0 / (math.pi * 0.8 * 5.6)  # eq. 45 for the paper aircraft (e = 0.8, AR = 5.6)
     assert ka == pytest.approx(k * a * a, rel=1e-12)
-    al, T = B.cardano_alpha_thrust(f_perp, Q, a, c0, ka)
+    al, T = SA.cardano_alpha_thrust(f_perp, Q, a, c0, ka)
     assert ka * al**3 + (c0 + a) * al == pytest.approx(f_perp / Q, rel=1e-13)
     assert T == pytest.approx(Q * (c0 + ka * al**2) / math.cos(al), rel=1e-14)
-    al_printed = B.cardano_alpha_seed_printed_d(f_perp, Q, a, c0, ka, k)
+    al_printed = SA.cardano_alpha_seed_printed_d(f_perp, Q, a, c0, ka, k)
     assert abs(ka * al_printed**3 + (c0 + a) * al_printed - f_perp / Q) > 0.5  # not a root of eq. 38
     assert abs(al_printed - al) > 0.5
     print(f"paper-2kg F_ext=16 N: Cardano alpha corrected d = {math.degrees(al):.4f} deg, "
@@ -235,7 +237,7 @@ def test_cardano_error_scales_like_neglected_terms():
     Q = 20.0
     ratio_pred = pol.CD0 / (3 * (pol.CD0 + pol.CL_alpha))
     fq = Q * np.array([0.4, 0.1, 0.03, 0.01])
-    err = B.approximation_errors(0.0, fq, Q, pol)
+    err = SA.approximation_errors(0.0, fq, Q, pol)
     assert np.all(np.abs(err.err_alpha_eq29) < 1e-13)  # eq. 29 is the exact balance of this polar
     ratio = err.err_alpha_cardano / err.alpha_exact**3
     assert np.all(np.abs(ratio) < 1.0)
@@ -248,7 +250,7 @@ def test_small_angle_alpha_matches_solver_and_cardano_is_its_limit(paper):
     Q = 18.0
     f_par = np.array([0.0, 0.5, -0.2, 1.0])
     f_perp = np.array([1.0, 5.0, 10.0, 15.0])
-    al = B.small_angle_alpha(f_par, f_perp, Q, pol.CL_alpha, pol.CD0, pol.k_alpha)
+    al = SA.small_angle_alpha(f_par, f_perp, Q, pol.CL_alpha, pol.CD0, pol.k_alpha)
     sol = B.solve_balance(f_par, f_perp, Q, pol)
     np.testing.assert_allclose(al, sol.alpha, atol=1e-12)
 
@@ -257,7 +259,7 @@ def test_approximation_errors_against_a_360_polar():
     """Against a polar whose lift is sin-shaped, eq. 29's small-angle polar has an error growing with alpha."""
     pol = FourierPolar(a1=4.0, c0=0.03, d1=0.0, d2=0.6)  # C_L ~ 4 a, C_D ~ 0.03 + 1.2 a^2 near 0
     Q = 20.0
-    e = B.approximation_errors(0.0, Q * np.array([0.05, 0.2, 0.6]), Q, pol)
+    e = SA.approximation_errors(0.0, Q * np.array([0.05, 0.2, 0.6]), Q, pol)
     assert e.CL_alpha == pytest.approx(4.0, rel=1e-12) and e.k_alpha == pytest.approx(1.2, rel=1e-6)
     assert np.all(np.diff(np.abs(e.err_alpha_eq29)) > 0)
 
@@ -270,7 +272,7 @@ def test_broadcast_and_chunking(paper, monkeypatch):
     Q = np.array([[5.0], [15.0], [25.0]])
     sol = B.solve_balance(0.5, f_perp, Q, pol)
     assert sol.alpha.shape == (3, 4) and sol.alphas.shape[:2] == (3, 4)
-    monkeypatch.setattr(B, "_CHUNK_ELEMS", 1500)  # forces chunks of 2 samples
+    monkeypatch.setattr(RS, "_CHUNK_ELEMS", 1500)  # forces chunks of 2 samples
     sol2 = B.solve_balance(0.5, f_perp, Q, pol)
     np.testing.assert_array_equal(sol.alphas, sol2.alphas)
     np.testing.assert_array_equal(sol.branch, sol2.branch)
@@ -345,7 +347,7 @@ def test_pick_rule_tiers():
     valid_rows[3] = False  # row 3: nothing inside validity, and the root at 3.0 has T < 0:
     positive[3, 4] = False  # the nearest T >= 0 root to 3.1 is -3.0 across +-pi (not 0.4 as |diff| says)
     positive[4] = False  # row 4: no positive thrust at all
-    out = B._pick(alphas, thrusts, positive, valid_rows, np.zeros_like(has), np.full(5, 5), has, has, prev,
+    out = RS.pick_roots(alphas, thrusts, positive, valid_rows, np.zeros_like(has), np.full(5, 5), has, has, prev,
                   np.ones(5, bool))
     # row 0: valid positive roots are -0.3 and 0.4 (0.1 has T < 0): nearest to 0 is -0.3
     # row 1: nearest to -0.2 is -0.3; row 2: nearest to 3.1 among valid is 0.4 (not 3.0: invalid)
