@@ -1,4 +1,4 @@
-"""Geometric aerodynamics of seed 000 Sec. II (eqs. 4-13), FLU body axes.
+"""Geometric aerodynamics of seed 000 Sec. II (eq. 4 to eq. 13, each at its function), FLU body axes.
 
 Everything is a function of vectors, so it is valid at any attitude (no local angles). Arrays of
 shape ``(..., 3)`` are accepted throughout.
@@ -22,7 +22,7 @@ def air_relative_velocity(v_W, w_W=None):
 
 
 def flow_direction(v_a, eps: float = 1e-6):
-    """Regularised flow direction ``e_a = v_a / max(|v_a|, eps)`` and ``max(|v_a|, eps)`` (eqs. 4-6).
+    """Regularised flow direction ``e_a = v_a / max(|v_a|, eps)`` and ``max(|v_a|, eps)`` (eq. 4; the norm enters eq. 6).
 
     With ``|v_a| >= eps`` this is the exact unit vector of eq. 4; below it the vector shrinks with
     the airspeed instead of blowing up (the ``~e_a`` of Sec. II).

@@ -15,8 +15,8 @@ and the (signed) thrust at a root is ``T = T_par cos(alpha) + T_perp sin(alpha)`
 lines of eq. 21 at any alpha (``T cos - Q C_D - f_par`` and ``T sin + Q C_L - f_perp``) are exactly ``-sin(alpha) g`` and
 ``cos(alpha) g``, so ``|g|`` is the force
 error. Eq. 23 (``T = |(T_par, T_perp)|``, ``alpha = atan2(T_perp, T_par)``) is the ``T >= 0`` half of
-these roots; the other half are the reversed-thrust branches (``T < 0``). Seed 001 explains why a
-360-degree polar always has several (Theorem 1: at least two for a symmetric body with thrust along
+these roots; the other half are the reversed-thrust branches (``T < 0``). Seed 001 (P) explains why a
+360-degree polar always has several (Theorem 1 (P): at least two for a symmetric body with thrust along
 the zero-lift line); see :mod:`ifd.existence`.
 
 :func:`solve_balance` brackets the sign changes of ``g`` on a grid over the whole circle (plus the

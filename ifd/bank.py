@@ -8,9 +8,10 @@ Contents (all vectorised: arguments broadcast against each other, leading batch 
 
 * :func:`circle_geometry` -- the parallel of colatitude ``theta`` on the sphere of radius ``L``
   (``r = L sin theta``, ``z0 = L cos theta``, Sec. IV), from any one of ``theta``, ``r``, ``z0``.
-* :func:`circle_kinematics` -- position, velocity, acceleration (eqs. 30-32) and the tether force
+* :func:`circle_kinematics` -- position, velocity, acceleration (eq. 30, eq. 31, eq. 32) and the tether force
   ``f_ext = -F_ext e_r`` at any phase, for either direction of travel.
-* :func:`required_force_components` -- ``A_h``, ``A_z`` of eq. (33) and the inward ``A_h_in``.
+* :func:`required_force_components` -- ``A_h``, ``A_z`` of eq. (33) and the inward ``A_h_in``;
+  :func:`circle_lift_direction` -- ``n_curve``, ``f_perp`` and ``s`` in closed form (eq. 34, eq. 35, eq. 36).
 * :func:`bank_from_demand` (eq. 40), :func:`bank_angle` (eq. 41, in ``eta``, ``kappa``, ``theta``),
   :func:`eta_kappa` (the dimensionless groups of eq. 41).
 * :func:`zero_bank_eta` and :func:`zero_bank_tension` (eq. 43), :func:`regime` (Sec. IV-E),
@@ -18,7 +19,7 @@ Contents (all vectorised: arguments broadcast against each other, leading batch 
 * :func:`zero_bank_sensitivities` (Sec. IV-D / Table I, the seed's closed forms at the locus) and
   :func:`bank_sensitivities` (the exact gradient of eq. 41 anywhere; equal to the former on the locus).
 
-The bank ``mu`` is the wind-axis bank of ``n_curve`` about the flow, positive inward (CONVENTIONS.md,
+The bank ``mu`` is the wind-axis bank of ``n_curve`` about the flow, positive inward (docs/conventions.md,
 "Bank"). Eq. (41) gives ``tan mu``; this module returns ``mu = atan2(N, D)`` with ``N``, ``D`` the
 numerator and denominator of (40)/(41) (both multiplied by ``sin theta > 0``), which equals
 ``arctan(N/D)`` whenever ``A_z > 0`` and keeps the true direction of ``n_curve`` when the tether
@@ -148,7 +149,7 @@ def _vec(x, y, z):
 
 
 def circle_kinematics(geometry: CircleGeometry, v0, F_ext, psi, direction):
-    """Eqs. (30)-(32) and the tether force at phase ``psi`` (``direction`` +1 counter-clockwise, -1 clockwise).
+    """Eq. 30, eq. 31, eq. 32 and the tether force at phase ``psi`` (``direction`` +1 counter-clockwise, -1 clockwise).
 
     Returns ``dict(u_rxy_W, e_t_W, e_a_W, e_r_W, p_W, v_W, a_W, f_ext_W)``. ``u_rxy = (cos psi, sin psi, 0)``,
     ``e_t = (-sin psi, cos psi, 0)``, ``p = r u_rxy + z0 e3``, ``v = direction v0 e_t``,
@@ -191,6 +192,20 @@ def required_force_components(m, g, L, r, z0, v0, F_ext):
     return -A_h_in, A_z, A_h_in
 
 
+def circle_lift_direction(A_h, A_z, u_rxy_W, e_a_W):
+    """The lift direction on the circle in closed form, from eq. (33)'s components ``A_h``, ``A_z`` [N]:
+
+    eq. 34, ``n_curve = (A_h u_rxy + A_z e3)/sqrt(A_h^2 + A_z^2)``; eq. 35, ``f_perp = sqrt(A_h^2 + A_z^2)``;
+    eq. 36, ``s = n_curve x e_a``, which is ``(A_h e3 - A_z u_rxy)/sqrt(A_h^2 + A_z^2)`` for the seed's
+    direction of travel (``e_a = e_t``). ``u_rxy_W``, ``e_a_W`` of shape (..., 3) from
+    :func:`circle_kinematics`. Returns ``(n_curve_W, f_perp, s_W)``.
+    """
+    A_h, A_z = np.asarray(A_h, dtype=float), np.asarray(A_z, dtype=float)
+    f_perp = np.hypot(A_h, A_z)
+    n = (A_h[..., None] * u_rxy_W + A_z[..., None] * E3_W) / f_perp[..., None]
+    return n, f_perp, np.cross(n, e_a_W)
+
+
 def bank_from_demand(A_h_in, A_z):
     """Eq. (40): the signed wind-axis bank ``mu`` with ``tan mu = A_h_in/A_z`` (``atan2``, positive inward)."""
     return np.arctan2(A_h_in, A_z)
@@ -211,14 +226,6 @@ def bank_angle(eta, kappa, theta):
     eta, kappa, theta = (np.asarray(x, dtype=float) for x in (eta, kappa, theta))
     N, D = _numerator_denominator(eta, kappa, theta)
     return np.arctan2(N, D)
-
-
-def tan_bank(eta, kappa, theta):
-    """The right-hand side of eq. (41) itself (``inf`` at ``theta = 0``)."""
-    eta, kappa, theta = (np.asarray(x, dtype=float) for x in (eta, kappa, theta))
-    s, c = np.sin(theta), np.cos(theta)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return (kappa / s - eta * s) / (1.0 + eta * c)
 
 
 def zero_bank_eta(kappa, theta):

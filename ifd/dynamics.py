@@ -1,10 +1,10 @@
-"""The forward Newton-Euler model of seed 000 eqs. 1-3, used to check IFD results by running them back.
+"""The forward Newton-Euler model of seed 000 (eq. 1, eq. 2, eq. 3), used to check IFD results by running them back.
 
     p_dot = v,   R_dot = R [omega]x                                  (1)
     m v_dot = m g + R (F_prop + F_aero) + f_ext                        (2)
     I omega_dot + omega x I omega = tau_prop + tau_aero + tau_ext      (3)
 
-with the aerodynamics of eqs. 4-12 (:mod:`ifd.aero`), the aircraft's polar for C_L, C_D, the side
+with the aerodynamics of Sec. II (:mod:`ifd.aero`), the aircraft's polar for C_L, C_D, the side
 force ``CY_beta beta`` and the linear moment model of :mod:`ifd.moments`.
 """
 from __future__ import annotations
@@ -41,7 +41,13 @@ class Derivative:
 
 def state_derivative(aircraft: Aircraft, p_W, v_W, R_W_B, omega_B, T, u, rho, g,
                      w_W=None, f_ext_W=None, tau_ext_B=None) -> Derivative:
-    """Right-hand side of eqs. 1-3 for thrust ``T`` along the chord and deflections ``u`` (rad)."""
+    """Right-hand side of eq. 1, eq. 2 and eq. 3 for thrust ``T`` [N] along the chord and deflections ``u`` [rad].
+
+    The air velocity is taken into the body frame by eq. 5 (``v_a^B = R^T v_a^W``) and the body-frame
+    aerodynamic and propulsive forces back into W by eq. 11 (``F^W = R F^B``). ``p_W``, ``v_W`` [m, m/s] and
+    ``w_W``, ``f_ext_W`` in W, shape (..., 3); ``R_W_B`` (..., 3, 3); ``omega_B`` [rad/s] and ``tau_ext_B``
+    [N m] in B (FLU); ``rho`` [kg/m^3]; ``g`` scalar [m/s^2] or ``g_W``.
+    """
     ac = aircraft
     R = np.asarray(R_W_B, dtype=float)
     omega_B = np.asarray(omega_B, dtype=float)

@@ -103,6 +103,17 @@ def attitude_from_flow(e_a_W, n_curve_W, alpha):
     return np.stack([c, s, n], axis=-1)
 
 
+def aero_force_W(q, S, C_L, C_D, e_a_W, n_curve_W):
+    """The aerodynamic force in coordinated flight, eq. 20: ``F_aero^W = q S (C_L n_curve - C_D e_a)``
+    (lift along ``n_curve``, drag against the flow, no side force since ``beta = 0``).
+
+    ``q`` [Pa], ``C_L``, ``C_D`` of shape (...), ``S`` [m^2], ``e_a_W`` and ``n_curve_W`` of shape (..., 3);
+    returns newtons in W, shape (..., 3).
+    """
+    qS = (np.asarray(q, dtype=float) * S)[..., None]
+    return qS * (np.asarray(C_L, dtype=float)[..., None] * n_curve_W - np.asarray(C_D, dtype=float)[..., None] * e_a_W)
+
+
 def thrust_along_force(F_req_W):
     """Sec. III-B at zero airspeed: the thrust carries the whole required force, ``c = F_req/|F_req|``,
     roll kept from the level reference. Returns ``R_W_B`` of shape (..., 3, 3) and ``T = |F_req|``."""

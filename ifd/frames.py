@@ -1,4 +1,4 @@
-"""Frames and the FLU/NWU <-> FRD/NED map of CONVENTIONS.md.
+"""Frames and the FLU/NWU <-> FRD/NED map (docs/conventions.md).
 
 World ``W`` is North-West-Up, body ``B`` is Forward-Left-Up (seed 000, Sec. II). The aeronautical
 frames ``NED`` and ``FRD`` appear only at the JSBSim boundary. One constant matrix

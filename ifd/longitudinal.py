@@ -107,7 +107,7 @@ class LongitudinalProblem:
 
     # ---- the seed-000 view of the same problem ----
     def seed000_forces(self) -> tuple[float, float, float]:
-        """``(f_par, f_perp, Q)`` of seed 000 eqs. 14-15 and 21 for this condition (see the module docstring)."""
+        """``(f_par, f_perp, Q)`` of seed 000 eq. 14, eq. 15 and eq. 21 for this condition (see the module docstring)."""
         xa = self.x_a
         V = float(np.hypot(*xa))
         F_req = -self.F_ar

@@ -3,25 +3,25 @@
 The aircraft flies the parallel of colatitude ``theta`` on the sphere of radius ``L`` (the tether)
 at constant speed ``v0``, pulled towards the centre by the tension ``F_ext`` (no wind). The closed
 forms that need no aircraft live in :mod:`ifd.bank`; this module builds the full steady-circle
-solution from the GENERAL pieces of Sec. III (ARCHITECTURE: the tethered case calls them):
+solution from the GENERAL pieces of Sec. III (docs/architecture.md: the tethered case calls them):
 
-* kinematics of eqs. (30)-(32) and the tether force ``f_ext = -F_ext e_r`` (Sec. IV), at any phase;
-* ``F_req`` by eq. (14) (:func:`ifd.inverse.required_force_W`), its split (15) and the lift direction
-  (16)-(17) (:func:`ifd.inverse.decompose_required_force`, :func:`ifd.inverse.lift_direction_W`),
-  which reproduce eqs. (33)-(36) -- ``f_par = 0``, ``f_perp = sqrt(A_h^2 + A_z^2)``;
-* ``(T, alpha)`` of eq. (37) from the all-branch balance solver (:func:`ifd.balance.solve_balance`),
-  with the Cardano value of eqs. (38)-(39) beside it (:func:`ifd.small_angle.cardano_alpha_thrust`);
-* the attitude (18)-(19) (:func:`ifd.inverse.attitude_from_flow`), ``omega_W = +-omega_cir e3`` and
-  ``omega_B = R^T omega_W`` (Sec. IV, constant in B since R rotates uniformly about e3);
-* the required moment coefficients (25)-(26) with ``omega_dot = 0`` (the gyroscopic term and the
-  damping ``D_omega``) and the deflections (28), iterating Steps 5-9 when controls change lift/drag;
+* kinematics of eq. 30, eq. 31, eq. 32 and the tether force ``f_ext = -F_ext e_r`` (Sec. IV), at any phase;
+* ``F_req`` by eq. 14 (:func:`ifd.flow.required_force_W`), its split (eq. 15) and the lift direction
+  (eq. 16, eq. 17) (:func:`ifd.flow.flow_from_force`), which reproduce eq. 33 to eq. 36 of the seed
+  (:func:`ifd.bank.circle_lift_direction`) -- ``f_par = 0``, ``f_perp = sqrt(A_h^2 + A_z^2)``;
+* ``(T, alpha)`` of eq. 37 from the all-branch balance solver (:func:`ifd.balance.solve_balance`),
+  with the Cardano value of eq. 38 and eq. 39 beside it (:func:`ifd.small_angle.cardano_alpha_thrust`);
+* through the shared Steps 5-9 (:func:`ifd.steps.steps_5_to_9`): the attitude (eq. 18, eq. 19),
+  ``omega_W = +-omega_cir e3`` and ``omega_B = R^T omega_W`` (Sec. IV, constant in B since R rotates
+  uniformly about e3), the required moment coefficients (eq. 25, eq. 26) with ``omega_dot = 0`` (the
+  gyroscopic term and the damping ``D_omega``) and the deflections (eq. 28);
 * Appendix B: the specific force ``f_meas_B = R^T (a_W - g_W)`` and its lateral ("ball") part.
 
 Direction of travel: ``clockwise=False`` is the seed's (``psi`` increasing, counter-clockwise seen
 from above, a left turn): ``e_a = e_t``, ``omega_W = +omega_cir e3``, an inward bank is a negative
 JSBSim roll ``phi``. ``clockwise=True`` flies ``psi`` decreasing: ``e_a = -e_t``, ``omega_W =
 -omega_cir e3``, ``s = n_curve x e_a`` changes sign, an inward bank is a positive ``phi``. The
-wind-axis bank ``mu`` (eq. 40-41, positive inward) and ``A_h, A_z, f_perp, T, alpha`` are the same
+wind-axis bank ``mu`` (eq. 40, eq. 41, positive inward) and ``A_h, A_z, f_perp, T, alpha`` are the same
 for both directions. The phase ``psi`` is always the azimuth of the position (eq. 30).
 """
 from __future__ import annotations
@@ -259,7 +259,7 @@ class ParallelSolution:
 
 
 def _circle_flow(aircraft: Aircraft, kin: dict, v0, rho, g) -> FlowState:
-    """Steps 0-3 on the circle by the general pieces (eqs. 30-36): the flow ``e_a`` of the kinematics,
+    """Steps 0-3 on the circle by the general pieces (Sec. IV): the flow ``e_a`` of the kinematics,
     ``q = rho v0^2/2`` (eq. 6, constant on the circle), ``F_req`` (eq. 14), its split and ``n_curve``."""
     g = np.asarray(g, dtype=float)
     F_req = required_force_W(aircraft.mass_kg, kin["a_W"], g, kin["f_ext_W"])
@@ -283,7 +283,7 @@ def _check_inputs(v0, F_ext, rho, g, geometry):
 
 
 def _cardano(polar, f_perp, Q):
-    """Eqs. (38)-(39) beside the exact root, for the small-angle polar it assumes (NaN otherwise)."""
+    """Eq. 38 and eq. 39 beside the exact root, for the small-angle polar it assumes (NaN otherwise)."""
     if isinstance(polar, LinearParabolicPolar) and polar.CL0 == 0.0 and polar.CD0 + polar.CL_alpha > 0:
         return cardano_alpha_thrust(f_perp, Q, polar.CL_alpha, polar.CD0, polar.k_alpha)
     nan = np.full(np.shape(f_perp), np.nan)
@@ -298,7 +298,7 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
     ``L`` tether length [m]; the circle by ``colatitude`` [rad], ``radius`` or ``height`` [m] (any one;
     two that disagree raise :class:`~ifd.bank.GeometryError`); ``v0 > 0`` speed [m/s]; ``F_ext``
     tension [N] (> 0 pulls to the centre; < 0 is a verdict ``slack_tether`` unless ``allow_push``).
-    All numeric arguments broadcast. ``branches``: ``"all"`` lists every root of eq. (37) (the balance
+    All numeric arguments broadcast. ``branches``: ``"all"`` lists every root of eq. 37 (the balance
     solver's full search), ``"physical"`` uses its fast path (only the physical root listed).
     ``prefer_valid=False`` with ``alpha_prev`` follows a chosen branch outside the polar's validity range
     (e.g. the post-stall branch of a 360-degree polar; still flagged ``alpha_beyond_validity``).
@@ -314,12 +314,12 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
     _check_inputs(v0, F_ext, rho, g, geo)
     m = ac.mass_kg
 
-    # Sec. IV closed forms (eqs. 33, 40, 41, 43)
+    # Sec. IV closed forms (eq. 33, eq. 40, eq. 41, eq. 43)
     eta, kappa = bank.eta_kappa(m, g, geo.L, v0, F_ext)
     A_h, A_z, A_h_in = bank.required_force_components(m, g, geo.L, geo.r, geo.z0, v0, F_ext)
     omega_cir = v0 / geo.r
 
-    # Steps 0-3 by the general pieces at phase 0 (eqs. 30-36); Steps 5-9 by the shared core with the
+    # Steps 0-3 by the general pieces at phase 0 (eq. 30 to eq. 36 of the seed); Steps 5-9 by the shared core with the
     # circle's closed-form angular velocity omega_W = +-omega_cir e3 and omega_dot = 0 (Sec. IV)
     kin = circle_kinematics(geo, v0, F_ext, 0.0, direction)
     flow = _circle_flow(ac, kin, v0, rho, g)

@@ -8,7 +8,7 @@ Implemented here:
 
 * :class:`LinearParabolicPolar` -- the small-angle polar of seed 000 Sec. III-C / IV-A and App. C,
   ``C_L = C_L0 + a alpha``, ``C_D = C_D0 + k_alpha alpha^2``; built from coefficients or from wing
-  geometry with eqs. (44)-(46).
+  geometry with eq. 44, eq. 45 and eq. 46.
 * :class:`TabulatedPolar` -- a table ``alpha_deg, C_L, C_D`` (CSV), interpolated by a C2 cubic
   spline, periodic when the table covers the whole circle.
 
@@ -100,7 +100,7 @@ class LinearParabolicPolar(Polar):
     @classmethod
     def from_geometry(cls, AR: float, e: float, CD0: float, a0: float = 2.0 * math.pi,
                       CL_alpha: float | None = None, CL0: float = 0.0, **kw) -> "LinearParabolicPolar":
-        """Eqs. (44)-(46): lift slope from (AR, e, a0) unless given, ``k_alpha = C_La^2/(pi e AR)``."""
+        """Eq. 44, eq. 45 and eq. 46: lift slope from (AR, e, a0) unless given, ``k_alpha = C_La^2/(pi e AR)``."""
         if AR <= 0 or not 0 < e <= 1:
             raise PolarError(f"need AR > 0 and 0 < e <= 1, got AR = {AR}, e = {e}")
         a = lift_slope_finite_wing(AR, e, a0) if CL_alpha is None else CL_alpha

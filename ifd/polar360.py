@@ -11,7 +11,7 @@ Built-in polars (all ``periodic = True``: defined and C1 over the whole circle; 
 circle for ``lemma1`` and ``flat-plate`` and the attached-flow range ``|alpha| <= alpha_stall`` for
 ``stall-symmetric``, so that the IFD's pick rule and stall check treat post-stall roots as out of range):
 
-* ``lemma1`` -- seed 001 eq. 20, the counterexample of Lemma 1: ``c_L = sin a``, ``c_D = c0 + 1 - cos a``.
+* ``lemma1`` -- (P) eq. 20, the counterexample of Lemma 1: ``c_L = sin a``, ``c_D = c0 + 1 - cos a``.
 * ``flat-plate`` -- a bisymmetric body (Property 2): normal force ``C_N = CD_max sin a`` and chordwise
   friction ``C_T = c_f cos a`` give ``c_L = (CD_max - c_f) sin a cos a``, ``c_D = CD_max sin^2 a + c_f cos^2 a``.
 * ``stall-symmetric`` -- a symmetric airfoil (Property 1, not bisymmetric): attached flow
@@ -19,7 +19,7 @@ circle for ``lemma1`` and ``flat-plate`` and the attached-flow range ``|alpha| <
   ``transition``; beyond, a flat-plate normal force plus chordwise drag (Viterna-type post-stall):
   ``C_N = CD_max sin b``, ``C_T = CD_pi cos b + dCT sin^2 b``, ``c_L = C_N cos b - C_T sin b``,
   ``c_D = C_N sin b + C_T cos b``; ``c_L`` odd, ``c_D`` even in alpha. So ``c_D(0) = CD0``, ``c_D(pi) = CD_pi``;
-  the extra separated-flow chordwise drag ``dCT`` makes Theorem 2's condition (16) hold in stall.
+  the extra separated-flow chordwise drag ``dCT`` makes the condition of Theorem 2 (P), (P) eq. 16, hold in stall.
 
 :func:`build_polar` makes one from a kind name and a parameter dict (the aircraft loader's
 ``[polar] kind = "..."``).
@@ -327,12 +327,12 @@ class ExprPolar(Polar):
 
 
 def lemma1(c0: float = 0.1) -> ExprPolar:
-    """Seed 001 eq. 20: ``c_L = sin(alpha)``, ``c_D = c0 + 1 - cos(alpha)`` (c0 > 0)."""
+    """(P) eq. 20: ``c_L = sin(alpha)``, ``c_D = c0 + 1 - cos(alpha)`` (c0 > 0)."""
     if not c0 > 0:
         raise PolarError(f"lemma1 needs c0 > 0, got {c0}")
     a = Alpha()
     return ExprPolar(Sin(a), Const(c0 + 1.0) - Cos(a), "lemma1", {"c0": c0},
-                     "c_L = sin(alpha); c_D = c0 + 1 - cos(alpha)  (seed 001 eq. 20)")
+                     "c_L = sin(alpha); c_D = c0 + 1 - cos(alpha)  ((P) eq. 20)")
 
 
 def flat_plate(CD_max: float = 1.8, c_f: float = 0.02) -> ExprPolar:
@@ -355,7 +355,7 @@ STALL_DEFAULTS = {
     "alpha_stall_deg": 14.0,  # end of the attached model
     "transition_deg": 8.0,  # width of the C1 Hermite blend
     "CD_max": 1.8,  # flat-plate normal-force coefficient at 90 deg
-    "CD_pi": 0.04,  # c_D(pi): flow from the trailing edge (> CD0, a premise of Theorem 2)
+    "CD_pi": 0.04,  # c_D(pi): flow from the trailing edge (> CD0, a premise of Theorem 2 (P))
     "dCT": 0.1,  # separated-flow chordwise drag, dCT sin^2(alpha)
 }
 

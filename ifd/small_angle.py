@@ -76,6 +76,14 @@ def cardano_alpha_seed_printed_d(f_perp, Q, a, CD0, k_alpha, k):
     return cubic_root(p, d)
 
 
+def drag_of_lift(F_L, Q, CD0, k_alpha, a):
+    """Eq. 42: the drag of the small-angle law as a function of the lift, ``D(F_L) = Q CD0 + F_L^2 k_alpha/(Q a^2)``
+    (``F_L = Q a alpha``, ``D = Q (CD0 + k_alpha alpha^2)``; Sec. IV-C). ``F_L`` [N] and ``Q = q S`` [N] broadcast;
+    the induced part grows with ``F_L^2 ~ f_perp^2 = A_h^2 + A_z^2``, smallest on the zero-bank locus."""
+    F_L, Q = broadcast_float(F_L, Q)
+    return Q * CD0 + F_L * F_L * (k_alpha / (Q * a * a))
+
+
 @dataclass(frozen=True, eq=False)
 class ApproximationErrors:
     """The exact root (full solver) and the two approximations, with their errors (approx - exact)."""

@@ -1,5 +1,5 @@
 """The premises and theorems of seed 001 (Pucci), marked (P): Properties 1 and 2 of a polar, Theorem 1 (P)
-and Theorem 2 (P) with their condition (16), each theorem a named function returning a small frozen verdict
+and Theorem 2 (P) with its condition (P) eq. 16, each theorem a named function returning a small frozen verdict
 (does it apply, what it guarantees, is the guarantee met by the equilibria found).
 """
 from __future__ import annotations
@@ -61,10 +61,10 @@ def check_bisymmetric(polar: Polar, n: int = 3600, tol: float = 1e-9) -> Symmetr
 
 
 def theorem2_alpha_s(polar: Polar, n: int = 9000) -> float | None:
-    """The smallest ``alpha_s`` in (0, pi/2) with ``c_L(alpha_s) > 0`` and condition (16),
+    """The smallest ``alpha_s`` in (0, pi/2) with ``c_L(alpha_s) > 0`` and (P) eq. 16,
     ``tan(alpha_s) <= (c_D(alpha_s) - c_D(pi)) / c_L(alpha_s)``, i.e. ``h(a) = c_L sin a - (c_D - c_D(pi)) cos a <= 0``
-    (the form of (P)'s proof; equal to (16) times ``c_L cos a > 0``). Grid of ``n`` points, the first crossing
-    refined by bisection to 1e-13 rad (at the crossing (16) holds with equality). None if there is none."""
+    (the form of (P)'s proof; equal to (P) eq. 16 times ``c_L cos a > 0``). Grid of ``n`` points, the first crossing
+    refined by bisection to 1e-13 rad (at the crossing (P) eq. 16 holds with equality). None if there is none."""
     cDpi = float(polar.CD(np.array(math.pi)))
 
     def h(a):

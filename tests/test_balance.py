@@ -410,3 +410,18 @@ def test_property_linear_parabolic(f_par, f_perp, Q):
         assert sol.branch == -1 and np.isnan(sol.alpha)
     fast = B.solve_balance(f_par, f_perp, Q, pol, branches="physical")
     np.testing.assert_allclose(fast.alpha, sol.alpha, atol=1e-11, equal_nan=True)
+
+
+def test_eq42_drag_of_lift_is_the_small_angle_polar(paper):
+    """Eq. 42, D(F_L) = Q CD0 + F_L^2 k/(Q a^2), against the polar's own C_D at the alpha that gives F_L = Q C_L."""
+    pol = paper.polar
+    Q = 0.5 * 1.225 * 12.0**2 * paper.S_m2
+    alpha = np.linspace(-0.2, 0.2, 9)
+    F_L = Q * pol.CL(alpha)
+    D = SA.drag_of_lift(F_L, Q, pol.CD0, pol.k_alpha, pol.CL_alpha)
+    assert pol.CL0 == 0.0
+    np.testing.assert_allclose(D, Q * pol.CD(alpha), rtol=1e-13)
+    # at fixed A_z the induced drag is smallest at zero bank (A_h = 0, f_perp = |A_z|): Sec. IV-C
+    A_z, A_h = 20.0, np.linspace(-8.0, 8.0, 17)
+    D_h = SA.drag_of_lift(np.hypot(A_h, A_z), Q, pol.CD0, pol.k_alpha, pol.CL_alpha)
+    assert int(np.argmin(D_h)) == 8

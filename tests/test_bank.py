@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 from ifd import bank
 from ifd.bank import GeometryError, circle_geometry
+from ifd.flow import decompose_required_force, lift_direction_W, required_force_W
 
 EPS = np.finfo(float).eps
 G = 9.80665
@@ -176,3 +177,28 @@ def test_table_I_signs_on_the_locus():
 def test_regime_names():
     assert bank.regime_name(bank.regime(0.0, 1.0, 1.0)) == "centrifugal-dominated"
     assert bank.regime_name(np.array([1, 0, -1])) == ["centrifugal-dominated", "zero-bank", "tension-dominated"]
+
+
+@settings(max_examples=60, deadline=None)
+@given(L=st.floats(5.0, 200.0), theta=st.floats(0.05, 1.5), v0=st.floats(1.0, 60.0), F=st.floats(-50.0, 300.0),
+       psi=st.floats(-math.pi, math.pi), clockwise=st.booleans())
+def test_eq34_to_eq36_closed_forms_equal_the_general_pieces(L, theta, v0, F, psi, clockwise):
+    """n_curve, f_perp, s of eq. 34, eq. 35, eq. 36 (from A_h, A_z) against eq. 14-17 applied to the circle's
+    kinematics (ifd.flow), at any phase and for both directions of travel."""
+    m, g = 2.0, 9.80665
+    geo = circle_geometry(L, colatitude=theta)
+    direction = -1.0 if clockwise else 1.0
+    kin = bank.circle_kinematics(geo, v0, F, psi, direction)
+    A_h, A_z, _ = bank.required_force_components(m, g, geo.L, geo.r, geo.z0, v0, F)
+    n, f_perp, s = bank.circle_lift_direction(A_h, A_z, kin["u_rxy_W"], kin["e_a_W"])
+    F_req = required_force_W(m, kin["a_W"], g, kin["f_ext_W"])
+    f_par, F_perp, f_perp_gen = decompose_required_force(F_req, kin["e_a_W"])
+    n_gen, s_gen, level = lift_direction_W(F_perp, f_perp_gen, kin["e_a_W"], 1e-12 * (np.linalg.norm(F_req) + m * g))
+    scale = np.linalg.norm(F_req) + m * g
+    assert abs(f_par) <= 1e-12 * scale  # eq. 33: no component along the flow
+    assert f_perp == pytest.approx(f_perp_gen, rel=1e-12, abs=1e-12 * scale)
+    if not level:
+        np.testing.assert_allclose(n, n_gen, atol=1e-9)
+        np.testing.assert_allclose(s, s_gen, atol=1e-9)
+        if not clockwise:  # the seed's printed form of eq. 36
+            np.testing.assert_allclose(s, (A_h * bank.E3_W - A_z * kin["u_rxy_W"]) / f_perp, atol=1e-12)

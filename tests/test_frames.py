@@ -1,4 +1,4 @@
-"""Frames of CONVENTIONS.md: FLU/NWU <-> FRD/NED, Euler 3-2-1, rotation checks, sign rules."""
+"""Frames of docs/conventions.md: FLU/NWU <-> FRD/NED, Euler 3-2-1, rotation checks, sign rules."""
 import numpy as np
 import pytest
 from hypothesis import given

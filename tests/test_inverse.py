@@ -6,7 +6,11 @@ import math
 import numpy as np
 import pytest
 
+from ifd import aero
 from ifd import trajectories as tr
+from ifd.flow import aero_force_W
+from ifd.frames import wrap_angle
+from ifd.steps import picked_or_nearest
 from ifd.dynamics import state_derivative
 from ifd.frames import euler321_from_flu, is_rotation
 from ifd.inverse import INFEASIBLE, REASONS, TrajectoryError, attitude_from_flow, invert, required_force_W
@@ -269,3 +273,30 @@ def test_fast_cross_equals_numpy(rng):
 
     a, b = rng.normal(size=(2, 7, 4, 3))
     np.testing.assert_allclose(cross(a, b), np.cross(a, b), atol=1e-15)
+
+
+def test_negative_thrust_keeps_the_nearest_root_attitude(paper):
+    """The edge case decided once in ifd.steps: without a T >= 0 root the attitude is that of the root nearest to
+    alpha_prev (0 by default, wrapped distance) and its (negative) thrust is reported."""
+    r = _one(paper, [15.0, 0, 0], [-5.0, 0, 0])
+    bal = r.balance
+    roots = bal.alphas[0][np.isfinite(bal.alphas[0])]
+    assert roots.size and np.all(bal.thrusts[0][np.isfinite(bal.alphas[0])] < 0)
+    k = int(np.argmin(np.abs(wrap_angle(roots))))
+    assert r.alpha[0] == roots[k] and r.T[0] == bal.thrusts[0][k]
+    # the attitude is eq. 19 at that root, so the balance of eq. 21 holds with the negative thrust
+    F = r.T[0] * r.R_W_B[0][:, 0] + aero_force_W(r.q[0], paper.S_m2, r.C_L[0], r.C_D[0], r.e_a_W[0], r.n_curve_W[0])
+    np.testing.assert_allclose(F, r.F_req_W[0], atol=1e-9 * np.linalg.norm(r.F_req_W[0]))
+    alpha, T = picked_or_nearest(bal, np.array([roots[-1]]))
+    assert alpha[0] == roots[-1]
+
+
+def test_eq20_is_eq10_rotated_by_eq11(paper):
+    """The coordinated-flight aerodynamic force of eq. 20, from the flow and lift directions in W, equals the
+    body-frame force of eq. 10 at the IFD attitude (beta = 0, C_Y = 0) taken to W by eq. 11."""
+    r = invert(paper, **tr.helix(np.linspace(0.0, 6.0, 25), radius=40.0, speed=14.0).kwargs(3))
+    e_a_B = np.einsum("nji,nj->ni", r.R_W_B, r.e_a_W)
+    F_B = aero.aero_force_B(r.q, paper.S_m2, r.C_D, r.C_L, np.zeros_like(r.q), e_a_B)
+    F_W_from_B = np.einsum("nij,nj->ni", r.R_W_B, F_B)
+    F_W = aero_force_W(r.q, paper.S_m2, r.C_L, r.C_D, r.e_a_W, r.n_curve_W)
+    np.testing.assert_allclose(F_W, F_W_from_B, atol=1e-12 * np.abs(F_W).max())
