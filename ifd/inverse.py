@@ -328,6 +328,8 @@ def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None
     branches : {"all", "physical"}
         Passed to :func:`ifd.balance.solve_balance`: every root per sample, or the fast path that lists only
         the picked one (same pick).
+    prefer_valid : bool
+        ``False`` picks the positive-thrust root nearest to ``alpha_prev`` even outside the validity range.
 
     ``w_dot_W`` (wind rate) and ``f_ext_dot_W`` enter the analytic ``omega`` only, their second derivatives
     the snap jet of ``omega_dot`` only; when the jerk (snap) is given and they are not, they are

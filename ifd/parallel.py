@@ -293,15 +293,48 @@ def _cardano(polar, f_perp, Q):
 def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, height=None, clockwise=False,
                    rho=1.225, g=9.80665, allow_push: bool = False, branches: str = "all", alpha_prev=None,
                    max_iter: int = 50, u_tol: float = 1e-12, prefer_valid: bool = True) -> ParallelSolution:
-    """The steady circle of Sec. IV for an aircraft (an :class:`~ifd.aircraft.Aircraft` or a name).
+    """The steady tethered circle of Sec. IV, solved by the shared Steps 5-9 with its closed-form omega.
 
-    ``L`` tether length [m]; the circle by ``colatitude`` [rad], ``radius`` or ``height`` [m] (any one;
-    two that disagree raise :class:`~ifd.bank.GeometryError`); ``v0 > 0`` speed [m/s]; ``F_ext``
-    tension [N] (> 0 pulls to the centre; < 0 is a verdict ``slack_tether`` unless ``allow_push``).
-    All numeric arguments broadcast. ``branches``: ``"all"`` lists every root of eq. 37 (the balance
-    solver's full search), ``"physical"`` uses its fast path (only the physical root listed).
-    ``prefer_valid=False`` with ``alpha_prev`` follows a chosen branch outside the polar's validity range
-    (e.g. the post-stall branch of a 360-degree polar; still flagged ``alpha_beyond_validity``).
+    All numeric arguments broadcast against each other; the solution's arrays have the broadcast shape
+    ``(...)`` (vectors ``(..., 3)``, matrices ``(..., 3, 3)``), attitude quantities at phase ``psi = 0``.
+
+    Parameters
+    ----------
+    aircraft : Aircraft or str
+        The airframe, or a name/path for :func:`ifd.aircraft.load_aircraft`.
+    L : array_like, shape (...)
+        Tether length, the sphere's radius [m].
+    v0 : array_like, shape (...)
+        Speed along the circle [m/s], > 0.
+    F_ext : array_like, shape (...)
+        Tether tension [N]; > 0 pulls towards the centre, < 0 is the verdict ``slack_tether`` unless
+        ``allow_push``.
+    colatitude, radius, height : array_like, shape (...), optional
+        The circle by any one of: colatitude [rad] from the vertical, radius ``r`` [m], height ``z0`` [m];
+        two that disagree raise :class:`~ifd.bank.GeometryError`.
+    clockwise : bool or array_like of bool
+        ``False`` (the seed): counter-clockwise seen from above, ``psi`` increasing.
+    rho : array_like, shape (...)
+        Air density [kg/m^3].
+    g : array_like, shape (...)
+        Gravity [m/s^2], along ``-e3`` of W (NWU).
+    allow_push : bool
+        Let a negative ``F_ext`` push (no ``slack_tether`` verdict).
+    branches : {"all", "physical"}
+        ``"all"`` lists every root of eq. 37 (the balance solver's full search), ``"physical"`` uses its
+        fast path (only the physical root listed).
+    alpha_prev : array_like, shape (...), optional
+        Branch to follow [rad]; with ``prefer_valid=False`` also outside the polar's validity range (e.g.
+        the post-stall branch of a 360-degree polar; still flagged ``alpha_beyond_validity``).
+    max_iter, u_tol : int, float
+        Steps 5-9 iteration limit and deflection tolerance [rad] (:func:`ifd.steps.steps_5_to_9`).
+    prefer_valid : bool
+        See ``alpha_prev``.
+
+    Returns
+    -------
+    ParallelSolution
+        SI throughout, angles in rad; the infeasible edge cases follow :mod:`ifd.steps`.
     """
     ac = aircraft if isinstance(aircraft, Aircraft) else load_aircraft(aircraft)
     geo = circle_geometry(L, colatitude=colatitude, radius=radius, height=height)

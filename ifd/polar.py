@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 
 class PolarError(ValueError):
@@ -143,8 +144,6 @@ class TabulatedPolar(Polar):
     alpha_valid: tuple[float, float] = field(default=(0.0, 0.0))
 
     def __post_init__(self):
-        from scipy.interpolate import CubicSpline
-
         a = np.asarray(self.alpha_deg, dtype=float)
         cl = np.asarray(self.C_L, dtype=float)
         cd = np.asarray(self.C_D, dtype=float)
