@@ -268,6 +268,29 @@ def _circle_flow(aircraft: Aircraft, kin: dict, v0, rho, g) -> FlowState:
                            np.linalg.norm(F_req, axis=-1) + aircraft.mass_kg * np.abs(g))
 
 
+def _broadcast_inputs(geo: CircleGeometry, v0, F_ext, rho, g, clockwise):
+    """The circle's arguments broadcast to one shape as float arrays, validated (:func:`_check_inputs`);
+    ``direction`` is +1 counter-clockwise, -1 clockwise."""
+    v0, F_ext, rho, g = (np.asarray(x, dtype=float) for x in (v0, F_ext, rho, g))
+    direction = np.where(np.asarray(clockwise, dtype=bool), -1.0, 1.0)
+    shape = np.broadcast_shapes(geo.L.shape, v0.shape, F_ext.shape, rho.shape, g.shape, direction.shape)
+    B = lambda x: np.broadcast_to(x, shape).astype(float)  # noqa: E731
+    geo = CircleGeometry(L=B(geo.L), theta=B(geo.theta), r=B(geo.r), z0=B(geo.z0))
+    v0, F_ext, rho, g, direction = B(v0), B(F_ext), B(rho), B(g), B(direction)
+    _check_inputs(v0, F_ext, rho, g, geo)
+    return geo, v0, F_ext, rho, g, direction
+
+
+def _circle_omega_rule(omega_W):
+    """Step 7 on the circle (Sec. IV): ``omega_B = R^T omega_W`` with ``omega_W = +-omega_cir e3`` constant,
+    so ``omega_dot = 0`` (an :data:`ifd.steps.OmegaRule`)."""
+    def rule(alpha, R, C_L, C_D, dCL, dCD) -> Omega:
+        return Omega(np.einsum("...ji,...j->...i", R, omega_W), np.zeros(np.shape(R)[:-1]),
+                     "closed form: omega_W = +-omega_cir e3, omega_dot = 0 (Sec. IV)")
+
+    return rule
+
+
 def _check_inputs(v0, F_ext, rho, g, geometry):
     for name, x in (("speed v0", v0), ("tension F_ext", F_ext), ("rho", rho), ("g", g)):
         if not np.all(np.isfinite(x)):
@@ -314,22 +337,18 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
         two that disagree raise :class:`~ifd.bank.GeometryError`.
     clockwise : bool or array_like of bool
         ``False`` (the seed): counter-clockwise seen from above, ``psi`` increasing.
-    rho : array_like, shape (...)
-        Air density [kg/m^3].
-    g : array_like, shape (...)
-        Gravity [m/s^2], along ``-e3`` of W (NWU).
+    rho, g : array_like, shape (...)
+        Air density [kg/m^3] and gravity [m/s^2] (along ``-e3`` of W, NWU).
     allow_push : bool
         Let a negative ``F_ext`` push (no ``slack_tether`` verdict).
     branches : {"all", "physical"}
         ``"all"`` lists every root of eq. 37 (the balance solver's full search), ``"physical"`` uses its
         fast path (only the physical root listed).
-    alpha_prev : array_like, shape (...), optional
+    alpha_prev, prefer_valid : array_like, shape (...), optional; bool
         Branch to follow [rad]; with ``prefer_valid=False`` also outside the polar's validity range (e.g.
         the post-stall branch of a 360-degree polar; still flagged ``alpha_beyond_validity``).
     max_iter, u_tol : int, float
         Steps 5-9 iteration limit and deflection tolerance [rad] (:func:`ifd.steps.steps_5_to_9`).
-    prefer_valid : bool
-        See ``alpha_prev``.
 
     Returns
     -------
@@ -338,13 +357,8 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
     """
     ac = aircraft if isinstance(aircraft, Aircraft) else load_aircraft(aircraft)
     geo = circle_geometry(L, colatitude=colatitude, radius=radius, height=height)
-    v0, F_ext, rho, g = (np.asarray(x, dtype=float) for x in (v0, F_ext, rho, g))
-    direction = np.where(np.asarray(clockwise, dtype=bool), -1.0, 1.0)
-    shape = np.broadcast_shapes(geo.L.shape, v0.shape, F_ext.shape, rho.shape, g.shape, direction.shape)
-    B = lambda x: np.broadcast_to(x, shape).astype(float)  # noqa: E731
-    geo = CircleGeometry(L=B(geo.L), theta=B(geo.theta), r=B(geo.r), z0=B(geo.z0))
-    v0, F_ext, rho, g, direction = B(v0), B(F_ext), B(rho), B(g), B(direction)
-    _check_inputs(v0, F_ext, rho, g, geo)
+    geo, v0, F_ext, rho, g, direction = _broadcast_inputs(geo, v0, F_ext, rho, g, clockwise)
+    shape = v0.shape
     m = ac.mass_kg
 
     # Sec. IV closed forms (eq. 33, eq. 40, eq. 41, eq. 43)
@@ -357,12 +371,7 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
     kin = circle_kinematics(geo, v0, F_ext, 0.0, direction)
     flow = _circle_flow(ac, kin, v0, rho, g)
     omega_W = (direction * omega_cir)[..., None] * _E3
-
-    def omega_rule(alpha, R, C_L, C_D, dCL, dCD) -> Omega:
-        return Omega(np.einsum("...ji,...j->...i", R, omega_W), np.zeros(shape + (3,)),
-                     "closed form: omega_W = +-omega_cir e3, omega_dot = 0 (Sec. IV)")
-
-    res = steps_5_to_9(ac, flow, rho, omega_rule, alpha_prev=alpha_prev, branches=branches,
+    res = steps_5_to_9(ac, flow, rho, _circle_omega_rule(omega_W), alpha_prev=alpha_prev, branches=branches,
                        prefer_valid=prefer_valid, max_iter=max_iter, u_tol=u_tol)
     bal = res.balance
     alpha_c, T_c = _cardano(ac.polar, flow.f_perp, flow.q * ac.S_m2)
