@@ -31,15 +31,10 @@ import numpy as np
 
 from .equilibria import (Equilibrium, equilibria_via_balance, equilibrium_map, find_equilibria,  # noqa: F401 (API)
                          force_scale)
-from .frames import wrap_angle
 from .jsonsafe import jsonable
 from .longitudinal import LongitudinalProblem, thrust_line_polar  # noqa: F401 (API)
 from .theorems import (SymmetryCheck, Theorem1Verdict, TheoremVerdict, check_bisymmetric,  # noqa: F401 (API)
                        check_symmetric, theorem1, theorem2, theorem2_alpha_s)
-
-#: Angles wrapped into (-pi, pi] (:func:`ifd.frames.wrap_angle`).
-wrap = wrap_angle
-
 
 @dataclass(frozen=True, eq=False)
 class ExistenceResult:

@@ -15,15 +15,7 @@ import numpy as np
 
 from . import aero
 from .dynamics import gravity_W
-from .frames import cross, norm
-
-
-def _dot(a, b):
-    return np.einsum("...i,...i->...", a, b)
-
-
-def _unit(x):
-    return x / norm(x, keepdims=True)
+from .frames import cross, dot, norm, unit
 
 
 def required_force_W(m, a_W, g, f_ext_W=None):
@@ -50,7 +42,7 @@ def decompose_required_force(F_req_W, e_a_W):
     ``F_req_W`` and ``e_a_W`` are arrays of shape (..., 3) in W; returns ``(f_par, F_perp_W, f_perp)``
     with shapes (...), (..., 3), (...) in N.
     """
-    f_par = _dot(F_req_W, e_a_W)
+    f_par = dot(F_req_W, e_a_W)
     F_perp = F_req_W - f_par[..., None] * e_a_W
     return f_par, F_perp, norm(F_perp)
 
@@ -73,8 +65,8 @@ def lift_direction_W(F_perp_W, f_perp, e_a_W, tol):
     if level.any():
         e = np.broadcast_to(e_a_W, n.shape)[level]
         ref = level_reference(e)
-        n[level] = ref - _dot(ref, e)[..., None] * e
-    n = _unit(n)
+        n[level] = ref - dot(ref, e)[..., None] * e
+    n = unit(n)
     return n, cross(n, e_a_W), level
 
 
@@ -117,9 +109,9 @@ def aero_force_W(q, S, C_L, C_D, e_a_W, n_curve_W):
 def thrust_along_force(F_req_W):
     """Sec. III-B at zero airspeed: the thrust carries the whole required force, ``c = F_req/|F_req|``,
     roll kept from the level reference. Returns ``R_W_B`` of shape (..., 3, 3) and ``T = |F_req|``."""
-    c_z = _unit(F_req_W)
+    c_z = unit(F_req_W)
     ref = level_reference(c_z)
-    n_z = _unit(ref - _dot(ref, c_z)[..., None] * c_z)
+    n_z = unit(ref - dot(ref, c_z)[..., None] * c_z)
     return np.stack([c_z, cross(n_z, c_z), n_z], axis=-1), norm(F_req_W)
 
 

@@ -49,6 +49,16 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
+def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Dot product over the last axis, shapes (..., 3) -> (...)."""
+    return np.einsum("...i,...i->...", a, b)
+
+
+def unit(x: np.ndarray) -> np.ndarray:
+    """``x / |x|`` over the last axis, shape (..., 3)."""
+    return x / norm(x, keepdims=True)
+
+
 def norm(x: np.ndarray, keepdims: bool = False) -> np.ndarray:
     """Euclidean norm over the last axis (``np.linalg.norm(x, axis=-1)``, faster on large batches)."""
     x = np.asarray(x, dtype=float)

@@ -25,17 +25,13 @@ from .balance import balance_partials, solve_balance
 from .dynamics import gravity_W
 from .flow import (FlowState, attitude_from_flow, decompose_required_force, flow_state,  # noqa: F401 (API)
                    level_reference, lift_direction_W, required_force_W)
-from .frames import cross, euler321_from_flu, flu_to_frd, norm, vee
+from .frames import cross, dot, euler321_from_flu, flu_to_frd, norm, vee
 from .steps import (INFEASIBLE, REASONS, Omega, aerodynamic_flags, feasible_from, picked_or_nearest,  # noqa: F401
                     required_moment_coefficients_B, steps_5_to_9)
 
 
 class TrajectoryError(ValueError):
     """Input arrays that cannot describe a trajectory."""
-
-
-def _dot(a, b):
-    return np.einsum("...i,...i->...", a, b)
 
 
 @dataclass(frozen=True)
@@ -116,18 +112,18 @@ def _as_samples(name, x, n):
 
 def _rates(e_a, v_a_norm, a_a, F_req, F_req_dot, f_par, F_perp, f_perp, level, n_curve):
     """Time derivatives of e_a and n_curve (Step 7: they depend on v_a(t) and F_req(t))."""
-    P = lambda u, x: x - _dot(u, x)[..., None] * u  # noqa: E731 - projection off a unit vector
+    P = lambda u, x: x - dot(u, x)[..., None] * u  # noqa: E731 - projection off a unit vector
     e_a_dot = P(e_a, a_a) / v_a_norm[..., None]
-    f_par_dot = _dot(F_req_dot, e_a) + _dot(F_req, e_a_dot)
+    f_par_dot = dot(F_req_dot, e_a) + dot(F_req, e_a_dot)
     F_perp_dot = F_req_dot - f_par_dot[..., None] * e_a - f_par[..., None] * e_a_dot
     safe = np.where(level, 1.0, f_perp)
     n_dot = P(n_curve, F_perp_dot) / safe[..., None]
-    f_perp_dot = _dot(n_curve, F_perp_dot)
+    f_perp_dot = dot(n_curve, F_perp_dot)
     if np.any(level):  # wings-level rule: n = P(ref)/|P(ref)| with P the projection off e_a
         e, ed, nc = e_a[level], e_a_dot[level], n_curve[level]
         ref = level_reference(e)
-        m = ref - _dot(ref, e)[..., None] * e
-        m_dot = -(_dot(ref, ed)[..., None] * e + _dot(ref, e)[..., None] * ed)
+        m = ref - dot(ref, e)[..., None] * e
+        m_dot = -(dot(ref, ed)[..., None] * e + dot(ref, e)[..., None] * ed)
         n_dot[level] = P(nc, m_dot) / norm(m, keepdims=True)
     return e_a_dot, n_dot, f_par_dot, f_perp_dot
 
@@ -141,7 +137,7 @@ def _omega_from_jet(e_a, e_a_dot, n, n_dot, alpha, alpha_dot):
     (eq. 18 is a rotation by ``-alpha`` about ``s``), so ``omega_W = omega_traj - alpha_dot s``.
     """
     s = cross(n, e_a)
-    return cross(e_a, e_a_dot) - _dot(s, n_dot)[..., None] * e_a - alpha_dot[..., None] * s
+    return cross(e_a, e_a_dot) - dot(s, n_dot)[..., None] * e_a - alpha_dot[..., None] * s
 
 
 def omega_eq24(e_a, e_a_dot, n, n_dot, alpha, alpha_dot):
@@ -366,7 +362,7 @@ def _analytic_omega(ac, flow: FlowState, alpha, C_L, C_D, a_W, j_W, w_dot, f_ext
     e_a_dot, n_dot, f_par_dot, f_perp_dot = _rates(flow.e_a_W, flow.speed, a_a, flow.F_req_W, F_req_dot, flow.f_par,
                                                    flow.F_perp_W, flow.f_perp, flow.level, flow.n_curve_W)
     Q = flow.q * ac.S_m2
-    Q_dot = rho * ac.S_m2 * _dot(flow.v_a_W, a_a)
+    Q_dot = rho * ac.S_m2 * dot(flow.v_a_W, a_a)
     g_a, g_fpar, g_fperp, g_Q = balance_partials(alpha, flow.f_par, flow.f_perp, Q, C_L, C_D,
                                                  ac.polar.dCL(alpha), ac.polar.dCD(alpha))
     f_perp_rate = np.where(flow.level, 0.0, f_perp_dot)

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import bank, moments
+from . import bank
 from .aircraft import Aircraft, load_aircraft
 from .small_angle import cardano_alpha_thrust
 from .bank import (CircleGeometry, GeometryError, ParallelInputError, circle_geometry,  # noqa: F401 (API)

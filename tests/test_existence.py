@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from ifd import existence as E
 from ifd import polar360 as P
 from ifd.balance import balance_residual, solve_balance
+from ifd.frames import wrap_angle
 from ifd.polar import Polar
 
 finite = dict(allow_nan=False, allow_infinity=False)
@@ -80,8 +81,8 @@ def conditions(draw, polar, delta=None):
 def _same_equilibria(a, b, tol=1e-8):
     assert len(a) == len(b), (a, b)
     for x, y in zip(a, b):
-        assert abs(E.wrap(x.theta - y.theta)) < tol
-        assert abs(E.wrap(x.alpha - y.alpha)) < tol
+        assert abs(wrap_angle(x.theta - y.theta)) < tol
+        assert abs(wrap_angle(x.alpha - y.alpha)) < tol
         assert x.thrust == pytest.approx(y.thrust, rel=1e-8, abs=1e-8)
         assert x.positive_thrust == y.positive_thrust or abs(x.thrust) < 1e-9
 
@@ -96,7 +97,7 @@ def test_lemma1_counterexample_has_no_equilibrium():
         prob = E.LongitudinalProblem.lemma1_reference(pol)
         th = np.linspace(-math.pi, math.pi, 10001)
         np.testing.assert_allclose(prob.f_t(th), 1.0, atol=1e-12)
-        assert np.allclose(prob.alpha(th), E.wrap(th))  # A1 + A2 i) give alpha = theta
+        assert np.allclose(prob.alpha(th), wrap_angle(th))  # A1 + A2 i) give alpha = theta
         res = E.analyse(prob)
         assert res.count == 0 and res.verdict.startswith("no equilibrium")
         assert "identically 1" in res.verdict
@@ -138,7 +139,7 @@ def test_theorem1_i_symmetric_delta_zero(data):
     assert res.count >= 2 and res.theorem1.i.met
     # (P) proof: one zero in [theta0 - pi, theta0] and one in [theta0, theta0 + pi], theta0 = gamma - pi + delta
     th0 = prob.gamma - math.pi + delta
-    rel = np.array([E.wrap(e.theta - th0) for e in res.equilibria])
+    rel = np.array([wrap_angle(e.theta - th0) for e in res.equilibria])
     assert np.any(rel <= 1e-9) and np.any(rel >= -1e-9)
 
 
@@ -152,7 +153,7 @@ def test_theorem1_ii_bisymmetric_any_delta(data):
     assert res.count_positive >= 1 and res.theorem1.ii.met
     # (P) eq. 25: zeros come in pairs theta, theta + pi with opposite thrust
     for e in res.equilibria:
-        assert any(abs(E.wrap(o.theta - e.theta - math.pi)) < 1e-7 and o.thrust == pytest.approx(-e.thrust, abs=1e-7)
+        assert any(abs(wrap_angle(o.theta - e.theta - math.pi)) < 1e-7 and o.thrust == pytest.approx(-e.thrust, abs=1e-7)
                    for o in res.equilibria)
 
 
@@ -301,3 +302,23 @@ def test_issue9_case_lists_two_equilibria():
     assert [e.positive_thrust for e in own] == [True, False]
     assert all(abs(float(prob.f_t(np.array(e.theta)))) < 1e-13 for e in own)
     _same_equilibria(own, E.equilibria_via_balance(prob))
+
+
+def test_theorem_verdicts_by_hand():
+    """Theorem 1 (P) and Theorem 2 (P) as functions: premises decide `applies`, the counts decide `met`, a
+    continuum meets every guarantee that applies; the summaries keep the JSON keys of `ifd existence --json`."""
+    yes = E.SymmetryCheck(True, 0.0, 0.0, "c_L(a) = -c_L(-a)")
+    no = E.SymmetryCheck(False, 0.5, 10.0, "c_D(a) = c_D(a + pi)")
+    t = E.theorem1(0.0, yes, no, count=1, count_positive=1)
+    assert t.i.applies and t.i.met is False and not t.ii.applies and t.ii.met is None
+    assert E.theorem1(math.pi, yes, yes, count=2, count_positive=0).i.met is True
+    assert E.theorem1(0.3, yes, yes, count=2, count_positive=0).i.applies is False  # sin(delta) != 0
+    assert E.theorem1(0.3, yes, yes, count=0, count_positive=0, continuum=True).ii.met is True
+    assert list(t.to_summary()) == ["i", "ii"]
+    assert list(t.i.to_summary()) == ["applies", "premise", "guarantee", "met"]
+    pol = P.stall_symmetric()
+    a_s = E.theorem2_alpha_s(pol)
+    t2 = E.theorem2(pol, yes, a_s, count=0)
+    assert t2.applies and t2.met is False
+    assert list(t2.to_summary()) == ["applies", "premise", "c_D0", "c_Dpi", "alpha_s_deg", "guarantee", "met"]
+    assert not E.theorem2(pol, no, None, count=3).applies

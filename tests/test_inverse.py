@@ -12,7 +12,7 @@ from ifd.flow import aero_force_W
 from ifd.frames import wrap_angle
 from ifd.steps import picked_or_nearest
 from ifd.dynamics import state_derivative
-from ifd.frames import euler321_from_flu, is_rotation
+from ifd.frames import is_rotation
 from ifd.inverse import INFEASIBLE, REASONS, TrajectoryError, attitude_from_flow, invert, required_force_W
 from ifd.polar import Polar
 
