@@ -110,8 +110,11 @@ def _as_samples(name, x, n):
     return x
 
 
-def _rates(e_a, v_a_norm, a_a, F_req, F_req_dot, f_par, F_perp, f_perp, level, n_curve):
-    """Time derivatives of e_a and n_curve (Step 7: they depend on v_a(t) and F_req(t))."""
+def _rates(flow: FlowState, a_a, F_req_dot):
+    """Time derivatives of ``e_a`` and ``n_curve`` and of ``f_par``, ``f_perp`` (Step 7: they depend on
+    ``v_a(t)`` and ``F_req(t)``), from the air-relative acceleration ``a_a`` and ``dF_req/dt``, shape (N, 3)."""
+    e_a, v_a_norm, F_req, f_par = flow.e_a_W, flow.speed, flow.F_req_W, flow.f_par
+    f_perp, level, n_curve = flow.f_perp, flow.level, flow.n_curve_W
     P = lambda u, x: x - dot(u, x)[..., None] * u  # noqa: E731 - projection off a unit vector
     e_a_dot = P(e_a, a_a) / v_a_norm[..., None]
     f_par_dot = dot(F_req_dot, e_a) + dot(F_req, e_a_dot)
@@ -359,8 +362,7 @@ def _analytic_omega(ac, flow: FlowState, alpha, C_L, C_D, a_W, j_W, w_dot, f_ext
     """Analytic omega_W from the jerk: eq. 24 on the derivatives of eq. 18 (control increments held fixed)."""
     a_a = a_W - w_dot
     F_req_dot = ac.mass_kg * j_W - f_ext_dot
-    e_a_dot, n_dot, f_par_dot, f_perp_dot = _rates(flow.e_a_W, flow.speed, a_a, flow.F_req_W, F_req_dot, flow.f_par,
-                                                   flow.F_perp_W, flow.f_perp, flow.level, flow.n_curve_W)
+    e_a_dot, n_dot, f_par_dot, f_perp_dot = _rates(flow, a_a, F_req_dot)
     Q = flow.q * ac.S_m2
     Q_dot = rho * ac.S_m2 * dot(flow.v_a_W, a_a)
     g_a, g_fpar, g_fperp, g_Q = balance_partials(alpha, flow.f_par, flow.f_perp, Q, C_L, C_D,

@@ -11,7 +11,7 @@ Either way every downstream quantity (``R_W_B``, moments, deflections) stays def
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import numpy as np
@@ -127,8 +127,10 @@ class StepsResult:
         return self.allocation.u
 
 
-def _pass(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, tau_ext_B, dCL, dCD, prev, options):
-    """One pass of Steps 5-9 with the lift/drag increments ``dCL``, ``dCD`` held fixed."""
+def _pass(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, tau_ext_B, dCL, dCD, prev,
+          options) -> StepsResult:
+    """One pass of Steps 5-9 with the lift/drag increments ``dCL``, ``dCD`` held fixed (not yet judged for
+    convergence: ``converged`` is None)."""
     Q = flow.q * ac.S_m2
     bal = solve_balance(flow.f_par, flow.f_perp, Q, ac.polar, dC_L=dCL, dC_D=dCD, alpha_prev=prev, **options)
     alpha, T = picked_or_nearest(bal, prev)
@@ -149,8 +151,8 @@ def _pass(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, tau_ext_B, 
     beta = aero.sideslip(np.einsum("...ji,...j->...i", R, flow.e_a_W))
     alloc = moments.allocate_controls(C_req, moments.passive_coefficients_B(d, alpha, beta),
                                       moments.control_effectiveness_B(d), ac.deflection_max_rad)
-    return dict(alpha=alpha, T=T, beta=beta, C_L=C_L, C_D=C_D, R_W_B=R, omega=omega, D_omega_B=D_omega, C_B=C_req,
-                allocation=alloc, balance=bal)
+    return StepsResult(alpha=alpha, T=T, beta=beta, C_L=C_L, C_D=C_D, R_W_B=R, omega=omega, D_omega_B=D_omega,
+                       C_B=C_req, allocation=alloc, converged=None, balance=bal, iterations=1)
 
 
 def steps_5_to_9(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, *, tau_ext_B=None, alpha_prev=None,
@@ -173,7 +175,7 @@ def steps_5_to_9(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, *, t
     it = 0
     for it in range(1, max_iter + 1):
         p = _pass(ac, flow, rho, omega_rule, tau_ext_B, dCL, dCD, prev, options)
-        u_new = p["allocation"].u
+        u_new = p.u
         converged = np.abs(u_new - u).max(axis=-1) <= u_tol if u_new.size else np.zeros(shape, bool)
         u = u_new
         if not uses_controls:
@@ -182,8 +184,8 @@ def steps_5_to_9(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, *, t
         if converged.all():
             break
         dCL, dCD = moments.force_coefficient_increments(d, u)
-        prev = p["alpha"]
-    return StepsResult(converged=converged, iterations=it, **p)
+        prev = p.alpha
+    return replace(p, converged=converged, iterations=it)
 
 
 def aerodynamic_flags(ac: Aircraft, res: StepsResult, zero_airspeed=None) -> dict:
