@@ -358,17 +358,17 @@ def jsbsim_frame_checks(bridge) -> list[dict]:
 
 
 def jsbsim_sign_checks(aircraft: str = "paper-2kg") -> list[dict]:
-    """The bridge's sign experiments (``ifd.jsbsim.checks.sign_checks``) and :func:`jsbsim_frame_checks`;
+    """The bridge's sign experiments (``ifd.jsbsim.signs.sign_checks``) and :func:`jsbsim_frame_checks`;
     ``LookupError`` when the bridge is not available."""
-    mod = _optional("ifd.jsbsim.checks")
+    mod = _optional("ifd.jsbsim.signs")
     br = _optional("ifd.jsbsim.bridge")
-    if mod is None or br is None or not hasattr(mod, "sign_checks") or not hasattr(br, "Bridge"):
-        raise LookupError("the JSBSim bridge (ifd.jsbsim.checks.sign_checks) is not in this checkout yet")
+    if mod is None or br is None:
+        raise LookupError("the JSBSim bridge (ifd.jsbsim.signs.sign_checks) is not available")
     from .aircraft import load_aircraft
 
     ac = load_aircraft(aircraft)
     with br.Bridge(ac) as bridge:
-        out = list(mod.sign_checks(bridge, ac))
+        out = [s.to_summary() for s in mod.sign_checks(bridge, ac)]
     with br.Bridge(ac) as bridge:
         out += jsbsim_frame_checks(bridge)
     return out

@@ -21,14 +21,14 @@ def _rate(fn, min_time=1.0):
 
 def bench() -> list[dict]:
     from ifd.aircraft import load_aircraft
-    from ifd.jsbsim import checks
     from ifd.jsbsim.bridge import Bridge
+    from ifd.jsbsim.circle import Circle, prepare
+    from ifd.jsbsim.suite import run_suite
 
     ac = load_aircraft("paper-2kg")
     br = Bridge(ac)
-    c = checks.Circle(L=20.0, v0=11.7, colatitude=math.radians(60.0))
-    rho, g = checks.circle_environment(br, ac, c)
-    sol = checks._solve_parallel(ac, c, rho, g)
+    c = Circle(L=20.0, v0=11.7, colatitude=math.radians(60.0))
+    sol = prepare(br, ac, c).solution
     psis = np.linspace(0, 2 * math.pi, 36, endpoint=False)
     states = [{k: np.asarray(v, dtype=float) for k, v in sol.state_at(p).items()} for p in psis]
     T, u, F = float(sol.T), np.asarray(sol.u, dtype=float).reshape(3), float(sol.F_ext)
@@ -68,13 +68,20 @@ def bench() -> list[dict]:
     br.set_tether_system(True, T0_N=F)
     br.run_ic()
     r_run = _rate(br.fdm.run, 0.5)
+    r_read = _rate(br.read, 0.5)
     br.set_tether_system(False)
     br.close()
+    t0 = time.perf_counter()
+    run_suite(ac, c)
+    t_suite = time.perf_counter() - t0
     return [
         dict(name="jsbsim: residual evaluations through the bridge (set state, run_ic, read 6)", value=r_bridge,
              unit="1/s", target=2000.0),
         dict(name="jsbsim: same loop in bare JSBSim property calls", value=r_bare, unit="1/s"),
         dict(name="jsbsim: flight steps (run() with the XML tether)", value=r_run, unit="steps/s"),
+        dict(name="jsbsim: state read-backs (Bridge.read, attitude from Tec2b)", value=r_read, unit="1/s"),
+        dict(name="jsbsim: ifd check suite, default circle (36 phases, 3 revolutions x 2 steps)", value=t_suite,
+             unit="s"),
     ]
 
 

@@ -12,7 +12,9 @@ from hypothesis import strategies as st
 from ifd import dynamics
 from ifd.aircraft import load_aircraft
 from ifd.frames import quaternion_to_rotation
-from ifd.jsbsim import checks
+from ifd.jsbsim.circle import Circle
+from ifd.jsbsim.residuals import trim_residuals
+from ifd.jsbsim.signs import sign_checks
 from ifd.jsbsim.bridge import Bridge, geodetic_latitude
 from ifd.jsbsim.planet import SpherePlanet
 from ifd.jsbsim.units import FT_M
@@ -92,12 +94,12 @@ def test_state_transfer_round_trip():
 
 def test_sideslip_is_where_the_lift_directions_differ():
     """At beta != 0 JSBSim's wind-axis lift (in the symmetry plane) differs from eq. 7's (seed Sec. II remark)."""
-    rows = checks.sign_checks(_bridge(), _ac())
-    row0 = next(r for r in rows if r["name"].startswith("beta = 0"))
-    row4 = next(r for r in rows if r["name"].startswith("beta = 4"))
-    assert row0["observed"] <= 1e-12
+    rows = sign_checks(_bridge(), _ac())
+    row0 = next(r for r in rows if r.name.startswith("beta = 0"))
+    row4 = next(r for r in rows if r.name.startswith("beta = 4"))
+    assert row0.observed <= 1e-12
     # first-order difference: the lift tilts by ~alpha*beta (6 deg x 4 deg) relative to the force
-    assert row4["observed"] > 1e-3
+    assert row4.observed > 1e-3
 
 
 def test_xml_tether_system_equals_python_tether_at_a_static_state():
@@ -155,28 +157,29 @@ def test_geodetic_latitude_inverts_the_ellipsoid():
 def test_rotating_earth_residual_is_exactly_the_coriolis_and_centrifugal_terms():
     """On JSBSim's WGS84 Earth the residual of the exact IFD state is the Earth terms, to rounding."""
     ac = _ac()
-    c = checks.Circle(L=20.0, v0=11.7, colatitude=math.radians(60))
+    c = Circle(L=20.0, v0=11.7, colatitude=math.radians(60))
     with Bridge(ac, earth=True, anchor_height_m=50.0) as br:
-        r = checks.trim_residuals(br, ac, c, 4)
-    e = r["earth_terms"]
+        r = trim_residuals(br, ac, c, 4)
+    e = r.earth_terms
     # the terms are real: 2 Omega v / g ~ 1.7e-4, centrifugal Omega^2 R / g ~ 3.4e-3
-    assert e["max_terms_force_rel"] > 1e-3
-    assert r["max_force_residual_rel"] == pytest.approx(e["max_terms_force_rel"], rel=1e-6)
-    assert e["max_force_residual_minus_terms_rel"] <= 1e-12
-    assert e["max_moment_residual_minus_terms_rel"] <= 1e-12
+    assert e.max_terms_force_rel > 1e-3
+    assert r.max_force_residual_rel == pytest.approx(e.max_terms_force_rel, rel=1e-6)
+    assert e.max_force_residual_minus_terms_rel <= 1e-12
+    assert e.max_moment_residual_minus_terms_rel <= 1e-12
+    assert r.gravity_tilt_expected_rad is None
 
 
 def test_planet_radius_changes_only_the_closed_form_figure():
     """The closed-form residual is the gravity tilt m g r/R_planet; the exact one stays at rounding."""
     ac = _ac()
-    c = checks.Circle(L=20.0, v0=11.7, colatitude=math.radians(60))
+    c = Circle(L=20.0, v0=11.7, colatitude=math.radians(60))
     for R in (1e8, 1e9):
         with Bridge(ac, planet=SpherePlanet(R)) as br:
-            r = checks.trim_residuals(br, ac, c, 4)
-        tilt = r["gravity_tilt_expected_rad"]
-        assert r["gravity_tilt_rad"] == pytest.approx(tilt, rel=1e-6)
-        assert r["closed_form"]["max_force_residual_rel"] == pytest.approx(tilt, rel=0.02)
-        assert r["exact"]["max_force_residual_rel"] <= 1e-12
+            r = trim_residuals(br, ac, c, 4)
+        tilt = r.gravity_tilt_expected_rad
+        assert r.gravity_tilt_rad == pytest.approx(tilt, rel=1e-6)
+        assert r.closed_form.max_force_residual_rel == pytest.approx(tilt, rel=0.02)
+        assert r.exact.max_force_residual_rel <= 1e-12
 
 
 @pytest.mark.parametrize("kind", ["stall-symmetric", "flat-plate"])

@@ -11,8 +11,16 @@ import numpy as np
 import pytest
 
 from ifd.aircraft import load_aircraft
-from ifd.jsbsim import checks, model
+from ifd.jsbsim import model
 from ifd.jsbsim.bridge import Bridge
+from ifd.jsbsim.circle import Circle, prepare, zero_bank_tension
+from ifd.jsbsim.flight import flight_along_parallel
+from ifd.jsbsim.modes import circle_modes
+from ifd.jsbsim.planet import SpherePlanet
+from ifd.jsbsim.residuals import state_residual, trim_residuals
+from ifd.jsbsim.signs import sign_checks
+from ifd.jsbsim.turn_trim import (TRIM_TOL_ACCEL_FT_S2, TRIM_TOL_ANGACC_RAD_S2, default_turn_speeds,
+                                  turn_trim_comparison)
 from ifd.jsbsim.units import FT_M
 
 pytestmark = pytest.mark.jsbsim
@@ -36,123 +44,125 @@ def test_trim_residuals_paper_aircraft(dF):
     """At the zero-bank tension and 10 N below it: the general IFD state (with JSBSim's gravity vector)
     is a JSBSim equilibrium to far below the goal; the closed form misses only the gravity tilt."""
     ac = _ac()
-    F0 = checks.zero_bank_tension(ac, checks.Circle(**PAPER))
-    c = checks.Circle(F_ext=F0 + dF, **PAPER)
-    r = checks.trim_residuals(_bridge(), ac, c, 12)
-    assert r["circle"]["tension_N"] == pytest.approx(F0 + dF)
-    assert r["max_force_residual_rel"] <= GOAL_REL * 1e-3
-    assert r["max_moment_residual_rel"] <= GOAL_REL * 1e-3
+    F0 = zero_bank_tension(ac, Circle(**PAPER))
+    c = Circle(F_ext=F0 + dF, **PAPER)
+    r = trim_residuals(_bridge(), ac, c, 12)
+    assert float(r.circle.F_ext) == pytest.approx(F0 + dF)
+    assert r.max_force_residual_rel <= GOAL_REL * 1e-3
+    assert r.max_moment_residual_rel <= GOAL_REL * 1e-3
     # the closed form (uniform gravity) is off by exactly the tilt of gravity, m g r/(R + h)
-    tilt = r["gravity_tilt_expected_rad"]
-    assert r["closed_form"]["max_force_residual_rel"] == pytest.approx(tilt, rel=0.02)
-    assert len(r["residuals"]) == 12
+    tilt = r.gravity_tilt_expected_rad
+    assert r.closed_form.max_force_residual_rel == pytest.approx(tilt, rel=0.02)
+    assert r.gravity_tilt_rad == pytest.approx(tilt, rel=1e-6)  # JSBSim's gravity vector, read at each phase
+    assert len(r.residuals) == 12
+    bank_deg = math.degrees(float(r.circle.mu))
     if dF == 0.0:
-        assert abs(r["circle"]["bank_deg"]) < 1e-9  # zero-bank tension: mu = 0 (eq. 43)
+        assert abs(bank_deg) < 1e-9  # zero-bank tension: mu = 0 (eq. 43)
     else:
-        assert r["circle"]["bank_deg"] > 1.0  # less tension: centrifugal-dominated, inward bank
+        assert bank_deg > 1.0  # less tension: centrifugal-dominated, inward bank
+    d = r.to_summary()  # the JSON keys of ifd check --json
+    assert d["max_force_residual_rel"] == r.exact.max_force_residual_rel
+    assert [x["phase_deg"] for x in d["residuals"]] == [x.phase_deg for x in r.exact.residuals]
 
 
 @pytest.mark.parametrize("name", [n for n in model.all_aircraft_names() if n != "paper-2kg"])
 def test_trim_residuals_other_aircraft(name):
     """A feasible circle for each aircraft: 1.4x its stall speed, kappa = v^2/(g L) = 0.1, colatitude 60 deg."""
     ac = _ac(name)
-    v = checks.default_turn_speeds(ac)[1]
-    c = checks.Circle(L=v * v / (0.1 * 9.80665), v0=v, colatitude=math.radians(60.0))
-    r = checks.trim_residuals(_bridge(name), ac, c, 4)
-    assert r["circle"]["feasible"], r["circle"]["reasons"]
-    assert r["max_force_residual_rel"] <= GOAL_REL * 1e-3
-    assert r["max_moment_residual_rel"] <= GOAL_REL * 1e-3
+    v = default_turn_speeds(ac, 1.225, 9.80665)[1]
+    c = Circle(L=v * v / (0.1 * 9.80665), v0=v, colatitude=math.radians(60.0))
+    r = trim_residuals(_bridge(name), ac, c, 4)
+    assert bool(r.circle.feasible), r.circle.reasons
+    assert r.max_force_residual_rel <= GOAL_REL * 1e-3
+    assert r.max_moment_residual_rel <= GOAL_REL * 1e-3
 
 
 def test_sign_experiments_all_hold():
-    rows = checks.sign_checks(_bridge(), _ac())
-    assert rows and all(r["ok"] for r in rows), [r["name"] for r in rows if not r["ok"]]
-    names = " ".join(r["name"] for r in rows)
+    rows = sign_checks(_bridge(), _ac())
+    assert rows and all(r.ok for r in rows), [r.name for r in rows if not r.ok]
+    names = " ".join(r.name for r in rows)
     for k in ("C_l", "C_m", "C_n", "product of inertia", "alpha", "beta"):
         assert k in names
 
 
 @functools.lru_cache(maxsize=None)
 def _turn_rows():
-    return checks.turn_trim_comparison(_bridge(), _ac(), speeds=(13.0, 17.0), banks_deg=(0.0, 30.0))
+    return turn_trim_comparison(_bridge(), _ac(), speeds=(13.0, 17.0), banks_deg=(0.0, 30.0))
 
 
 def test_turn_trim_agrees_within_jsbsims_tolerance_where_the_models_agree():
     """Wings level (phi = 0), both solve the same problem: alpha and thrust agree within what FGTrim's
     tolerance (1e-3 ft/s^2) allows; the IFD bank obeys the classical law exactly at every bank."""
     rows = _turn_rows()
-    assert all(r["trim_ok"] for r in rows)
-    for r in rows:
-        assert r["mu_deg_ifd"] == pytest.approx(r["mu_classical_deg"], abs=1e-9)
-        assert r["phi_deg_jsbsim"] == pytest.approx(r["mu_classical_deg"], abs=1e-9)  # FGTrim holds phi = mu
+    assert all(r.trim_ok for r in rows.rows) and not rows.failures
+    for r in rows.rows:
+        assert r.mu_deg_ifd == pytest.approx(r.mu_classical_deg, abs=1e-9)
+        assert r.phi_deg_jsbsim == pytest.approx(r.mu_classical_deg, abs=1e-9)  # FGTrim holds phi = mu
         # the IFD's coordinated turn is itself a JSBSim equilibrium (a different one, with beta = 0)
-        assert r["ifd_turn_residual_force_rel"] <= 1e-12
-        assert r["ifd_turn_residual_moment_rel"] <= 1e-12
+        assert r.ifd_turn_residual_force_rel <= 1e-12
+        assert r.ifd_turn_residual_moment_rel <= 1e-12
         # the stated FGTrim tolerance is what the trim reached (FGTrimAxis.h DEFAULT_TOLERANCE)
-        assert max(abs(x) for x in r["trim_residual_accel_ft_s2"]) <= checks.TRIM_TOL_ACCEL_FT_S2
-        assert max(abs(x) for x in r["trim_residual_angacc_rad_s2"]) <= checks.TRIM_TOL_ANGACC_RAD_S2
-        if r["phi_cmd_deg"] == 0.0:
-            assert abs(r["d_alpha_deg"]) <= r["tol_alpha_deg"]
-            assert abs(r["d_thrust_N"]) <= r["tol_thrust_N"]
-            assert abs(r["beta_deg_jsbsim"]) <= 1e-9
+        assert max(abs(x) for x in r.trim_residual_accel_ft_s2) <= TRIM_TOL_ACCEL_FT_S2
+        assert max(abs(x) for x in r.trim_residual_angacc_rad_s2) <= TRIM_TOL_ANGACC_RAD_S2
+        if r.phi_cmd_deg == 0.0:
+            assert abs(r.d_alpha_deg) <= r.tol_alpha_deg
+            assert abs(r.d_thrust_N) <= r.tol_thrust_N
+            assert abs(r.beta_deg_jsbsim) <= 1e-9
 
 
 def test_turn_trim_sideslip_where_the_models_differ():
     """Banked, FGTrim holds the EULER roll at mu = atan(v^2/(g r)) while the IFD's coordinated turn has
     that as its WIND-AXIS bank and a larger Euler roll: JSBSim must sideslip (beta < 0 in a right turn).
     The sideslip is far outside what the trim tolerance could explain."""
-    for r in _turn_rows():
-        if r["phi_cmd_deg"] == 0.0:
+    for r in _turn_rows().rows:
+        if r.phi_cmd_deg == 0.0:
             continue
-        assert r["phi_deg_ifd"] > r["mu_deg_ifd"]
-        assert r["beta_deg_jsbsim"] < 0
+        assert r.phi_deg_ifd > r.mu_deg_ifd
+        assert r.beta_deg_jsbsim < 0
         # beta tolerance equivalent: the side force FGTrim may leave, tol * m, over q S |CY_beta|
         ac = _ac()
         rho = 1.2
-        tol_beta_deg = math.degrees(checks.TRIM_TOL_ACCEL_FT_S2 * FT_M * ac.mass_kg /
-                                    (0.5 * rho * r["speed_ms"] ** 2 * ac.S_m2 * abs(ac.derivatives.CY_beta)))
-        assert abs(r["beta_deg_jsbsim"]) > 100 * tol_beta_deg
+        tol_beta_deg = math.degrees(TRIM_TOL_ACCEL_FT_S2 * FT_M * ac.mass_kg /
+                                    (0.5 * rho * r.speed_mps ** 2 * ac.S_m2 * abs(ac.derivatives.CY_beta)))
+        assert abs(r.beta_deg_jsbsim) > 100 * tol_beta_deg
 
 
 def test_flight_along_parallel_error_shrinks_with_the_step():
     """Half a revolution at 1/120 s and 1/480 s: the deviations are integration error (they shrink at
     least 4x for a 4x smaller step, at least first order; the run states JSBSim's integrators)."""
-    from ifd.jsbsim.planet import SpherePlanet
-
     ac = _ac()
     with Bridge(ac, planet=SpherePlanet(1e8)) as br:
-        f = checks.flight_along_parallel(br, ac, checks.Circle(**PAPER), 0.5, samples_per_rev=60)
-    a, b = f["runs"]
-    assert b["max_radius_error_m"] < a["max_radius_error_m"] / 4
-    assert b["max_speed_error_ms"] < a["max_speed_error_ms"] / 4
-    assert f["verdict"]["kind"] == "integration error"
-    assert f["verdict"]["observed_order"] >= 1.0
-    assert set(f["integrators"]) == {"rate/rotational", "rate/translational", "position/rotational",
-                                     "position/translational"}
-    assert a["max_radius_error_m"] < 0.01  # within a centimetre over half a lap
-    assert len(a["series"]["t_s"]) == len(a["series"]["radius_err_m"]) > 10
-    m = f["modes"]
-    lam = np.array([complex(*z) for z in m["eigenvalues"]])
-    assert m["equilibrium_residual"] < 1e-10  # linearised about a true JSBSim equilibrium
+        f = flight_along_parallel(br, ac, Circle(**PAPER), 0.5, samples_per_rev=60)
+    a, b = f.runs
+    assert b.max_radius_error_m < a.max_radius_error_m / 4
+    assert b.max_speed_error_mps < a.max_speed_error_mps / 4
+    assert f.verdict.kind == "integration error"
+    assert f.verdict.observed_order >= 1.0
+    assert set(f.integrators) == {"rate/rotational", "rate/translational", "position/rotational",
+                                  "position/translational"}
+    assert a.max_radius_error_m < 0.01  # within a centimetre over half a lap
+    assert len(a.series.t_s) == len(a.series.radius_err_m) > 10
+    m = f.modes
+    lam = np.asarray(m.eigenvalues)
+    assert m.equilibrium_residual < 1e-10  # linearised about a true JSBSim equilibrium
     # the shift along the circle is neutral: one eigenvalue ~ 0 (finite differences, step 1e-6)
     assert np.min(np.abs(lam)) < 1e-4 * np.max(np.abs(lam))
-    assert "max_mode_real_part_per_s" in f["verdict"]
+    assert f.verdict.max_mode_real_part_per_s == m.max_real_part
+    assert "max_mode_real_part_per_s" in f.verdict.to_summary()
 
 
 def test_python_set_tether_direction_lags_one_step():
     """Writing the tether direction from Python before each step makes JSBSim use it one step late: a
     first-order error (about 4x smaller for a 4x smaller step) far above the XML system's."""
-    from ifd.jsbsim.planet import SpherePlanet
-
     ac = _ac()
     with Bridge(ac, planet=SpherePlanet(1e8)) as br:
-        sysf = checks.flight_along_parallel(br, ac, checks.Circle(**PAPER), 0.5, samples_per_rev=60, modes=False)
-        pyf = checks.flight_along_parallel(br, ac, checks.Circle(**PAPER), 0.5, samples_per_rev=60, modes=False,
-                                           tether="python")
-    (a, b), (sa, sb) = pyf["runs"], sysf["runs"]
-    ratio = a["max_radius_error_m"] / b["max_radius_error_m"]
+        sysf = flight_along_parallel(br, ac, Circle(**PAPER), 0.5, samples_per_rev=60, modes=False)
+        pyf = flight_along_parallel(br, ac, Circle(**PAPER), 0.5, samples_per_rev=60, modes=False,
+                                    tether="python")
+    (a, b), (sa, sb) = pyf.runs, sysf.runs
+    ratio = a.max_radius_error_m / b.max_radius_error_m
     assert 2.5 < ratio < 6.0  # first order: 4
-    assert b["max_radius_error_m"] > 10 * sb["max_radius_error_m"]
+    assert b.max_radius_error_m > 10 * sb.max_radius_error_m
 
 
 def test_cli_check_json_has_the_agreed_keys():
@@ -165,8 +175,8 @@ def test_cli_check_json_has_the_agreed_keys():
         assert k in d
     assert set(d["residuals"][0]) >= {"phase_deg", "udot", "vdot", "wdot", "pdot", "qdot", "rdot"}
     assert set(d["flight"][0]) >= {"revolutions", "dt_s", "max_radius_error_m", "max_height_error_m",
-                                   "max_speed_error_ms", "max_bank_error_deg"}
-    assert set(d["turn_trim"][0]) >= {"speed_ms", "phi_deg_jsbsim", "beta_deg_jsbsim", "alpha_deg_jsbsim",
+                                   "max_speed_error_mps", "max_bank_error_deg"}
+    assert set(d["turn_trim"][0]) >= {"speed_mps", "phi_deg_jsbsim", "beta_deg_jsbsim", "alpha_deg_jsbsim",
                                       "thrust_N_jsbsim", "mu_deg_ifd", "phi_deg_ifd", "alpha_deg_ifd", "thrust_N_ifd",
                                       "mu_classical_deg"}
     assert set(d["sign_checks"][0]) >= {"name", "expected", "observed", "ok"}
@@ -188,13 +198,12 @@ def test_saturated_elevator_residual_is_the_missing_moment():
     from ifd import moments
 
     ac = _ac()
-    c = checks.Circle(F_ext=200.0, **PAPER)
+    c = Circle(F_ext=200.0, **PAPER)
     br = _bridge()
-    rho, g = checks.circle_environment(br, ac, c)
-    sol = checks._solve_parallel(ac, c, rho, g)
+    sol = prepare(br, ac, c).solution
     assert bool(np.asarray(sol.u_saturated).reshape(3)[1])
     st = {k: np.asarray(v, dtype=float) for k, v in sol.state_at(0.3).items()}
-    res = checks.state_residual(br, st["p_W"], st["v_W"], st["R_W_B"], st["omega_B"], float(sol.T),
+    res = state_residual(br, st["p_W"], st["v_W"], st["R_W_B"], st["omega_B"], float(sol.T),
                                 np.asarray(sol.u).reshape(3), float(sol.F_ext), st["e_r_W"])
     du = np.asarray(sol.u).reshape(3) - np.asarray(sol.u_unclipped).reshape(3)
     ref = np.array([ac.b_m, ac.c_m, ac.b_m])
@@ -205,8 +214,8 @@ def test_saturated_elevator_residual_is_the_missing_moment():
 def test_elastic_tether_enters_the_modes():
     """A spring tether adds radial stiffness: the linearised modes change, the radial drift mode is damped."""
     ac, br = _ac(), _bridge()
-    c = checks.Circle(**PAPER)
-    m0 = checks.circle_modes(br, ac, c)
-    m1 = checks.circle_modes(br, ac, c, stiffness_N_m=200.0)
-    assert m1["equilibrium_residual"] < 1e-10  # the spring is unstretched on the circle
-    assert m1["max_real_part"] < m0["max_real_part"]
+    c = Circle(**PAPER)
+    m0 = circle_modes(br, ac, c)
+    m1 = circle_modes(br, ac, c, stiffness_N_m=200.0)
+    assert m1.equilibrium_residual < 1e-10  # the spring is unstretched on the circle
+    assert m1.max_real_part < m0.max_real_part

@@ -62,16 +62,18 @@ def test_pick_nearest_positive_ignores_validity_but_reports_it(paper):
 @pytest.mark.jsbsim
 def test_every_positive_branch_is_a_jsbsim_equilibrium(ac360):
     from ifd.jsbsim.bridge import Bridge
-    from ifd.jsbsim.checks import Circle, branch_residuals
+    from ifd.jsbsim.circle import Circle
+    from ifd.jsbsim.residuals import branch_residuals
 
     with Bridge(ac360) as br:
         out = branch_residuals(br, ac360, Circle(L=20.0, v0=11.7, F_ext=16.0, radius=18.544), n_points=4)
-    pos = [b for b in out["branches"] if b["positive_thrust"]]
+    pos = [b for b in out.branches if b.positive_thrust]
     assert len(pos) >= 2
     for b in pos:
         # limited by JSBSim's position quantum through rho (~2e-11), far below the 1e-9 goal
-        assert b["max_force_residual_rel"] <= 1e-9, b
-        assert b["max_moment_residual_rel"] <= 1e-9, b
-        assert b["alpha_ifd_deg"] == pytest.approx(b["alpha_deg"], abs=0.05)  # JSBSim's g, rho shift it slightly
-    post = max(pos, key=lambda b: b["alpha_deg"])
-    assert post["alpha_deg"] > 25 and not post["in_validity"]
+        assert b.max_force_residual_rel <= 1e-9, b
+        assert b.max_moment_residual_rel <= 1e-9, b
+        assert b.alpha_ifd_deg == pytest.approx(b.alpha_deg, abs=0.05)  # JSBSim's g, rho shift it slightly
+    post = max(pos, key=lambda b: b.alpha_deg)
+    assert post.alpha_deg > 25 and not post.in_validity
+    assert [d["alpha_deg"] for d in out.to_summary()["branches"]] == [b.alpha_deg for b in out.branches]

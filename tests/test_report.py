@@ -291,7 +291,7 @@ def _fake_jsbsim(F, force_rel=1e-11):
     """A JSBSim result dict of the shape ifd.jsbsim.checks.run_checks returns (numbers made up for the test)."""
     res = [{"phase_deg": float(p), "udot": 0.0, "vdot": 0.0, "wdot": 0.0, "pdot": 0.0, "qdot": 0.0, "rdot": 0.0,
             "force_N": [force_rel * 19.6, 0.0, 0.0], "moment_Nm": [0.0, 0.0, 0.0]} for p in range(0, 360, 90)]
-    ok_row = {"speed_ms": 12.0, "phi_cmd_deg": 0.0, "radius_m": math.inf, "phi_deg_jsbsim": 0.0,
+    ok_row = {"speed_mps": 12.0, "phi_cmd_deg": 0.0, "radius_m": math.inf, "phi_deg_jsbsim": 0.0,
               "beta_deg_jsbsim": 0.0, "alpha_deg_jsbsim": 5.0, "thrust_N_jsbsim": 2.0, "mu_deg_ifd": 0.0,
               "phi_deg_ifd": 0.0, "alpha_deg_ifd": 5.0 + 1e-5, "thrust_N_ifd": 2.0, "mu_classical_deg": 0.0,
               "d_alpha_deg": -1e-5, "d_thrust_N": 0.0, "tol_alpha_deg": 1e-4, "tol_thrust_N": 1e-3}
@@ -301,7 +301,7 @@ def _fake_jsbsim(F, force_rel=1e-11):
             "flight": [{"dt_s": 1 / 120, "steps": 10, "max_radius_error_m": 2e-3},
                        {"dt_s": 1 / 480, "steps": 40, "max_radius_error_m": 1e-4}],
             "flight_verdict": {"kind": "integration error", "reason": "shrinks with dt"},
-            "turn_trim": [ok_row, {"speed_ms": 11.0, "phi_cmd_deg": 30.0, "trim_ok": False,
+            "turn_trim": [ok_row, {"speed_mps": 11.0, "phi_cmd_deg": 30.0, "trim_ok": False,
                                    "trim_failure": "wdot doesn't appear to be trimmable"}],
             "sign_checks": [{"name": "positive FLU C_m -> JSBSim FRD qdot sign", "expected": -1, "observed": -1,
                              "ok": True}]}

@@ -1,11 +1,24 @@
-"""``ifd check``: the JSBSim cross-check of a tethered circle (issue 4, checks 1-4)."""
+"""``ifd check``: the JSBSim cross-check of a tethered circle (issue 4, checks 1-4), judged against tolerances.
+
+Exit code 0 when every check holds its tolerance, 1 when any does not (residuals, flight, sign experiments,
+turn-trim comparison), 2 for user errors. The last line printed is the one-line verdict.
+"""
 from __future__ import annotations
 
 import json
 import math
 import sys
+import tomllib
+from pathlib import Path
 
+from ..aircraft import load_aircraft
+from ..jsbsim import verdict as _verdict
+from ..jsbsim.circle import Circle
+from ..jsbsim.planet import SpherePlanet
+from ..jsbsim.results import SuiteResult, TrimResiduals
+from ..jsbsim.suite import run_suite
 from ..jsonsafe import jsonable
+from ..report.case import CaseError, default_case, parse_case
 from . import CliError
 from .circle_args import add_circle_arguments
 
@@ -24,86 +37,156 @@ def register(subparsers) -> None:
                    help="elastic tether for the flight runs: tension + k (length - L) (default 0: constant tension)")
     p.add_argument("--anchor-height", type=float, default=0.0, metavar="M", help="anchor height above sea level [m]")
     p.add_argument("--earth", action="store_true", help="JSBSim's default rotating WGS84 Earth instead of the sphere")
+    p.add_argument("--tolerances", metavar="FILE.toml",
+                   help="tolerances with the keys of a case file's [tolerances] section (default: the default case's)")
     p.add_argument("--no-series", action="store_true", help="leave the flight time series out of the JSON")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--json", action="store_true", help="print one JSON object (the verdict line goes to stderr)")
     p.set_defaults(func=_run)
 
 
-def _run(args) -> int:
-    from ..aircraft import load_aircraft
-    from ..jsbsim.checks import Circle, run_checks
-    from ..jsbsim.planet import SpherePlanet
+def load_tolerances(path: str | None) -> dict:
+    """The tolerances of a TOML file: a ``[tolerances]`` table, or its keys at the top level; validated by the
+    case-file parser (unknown keys and bad values refused), unset keys from the default case."""
+    if path is None:
+        return dict(default_case().tolerances)
+    p = Path(path)
+    try:
+        data = tomllib.loads(p.read_text())
+    except FileNotFoundError:
+        raise CliError(f"--tolerances: {p} does not exist") from None
+    except OSError as exc:
+        raise CliError(f"--tolerances: {p}: cannot read ({exc.strerror})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise CliError(f"--tolerances: {p}: not valid TOML ({exc})") from None
+    if set(data) == {"tolerances"} and isinstance(data["tolerances"], dict):
+        data = data["tolerances"]
+    bad = [k for k, v in data.items() if isinstance(v, dict)]
+    if bad:
+        raise CliError(f"--tolerances: {p}: unknown section [{bad[0]}] (only [tolerances] or its keys)")
+    text = "[tolerances]\n" + "".join(f"{k} = {json.dumps(v)}\n" for k, v in data.items())
+    try:
+        return dict(parse_case(text, f"--tolerances {p}").tolerances)
+    except CaseError as exc:
+        raise CliError(str(exc)) from None
 
+
+def _circle(args) -> Circle:
+    colat = None if args.colatitude_deg is None else math.radians(args.colatitude_deg)
+    if colat is None and args.radius is None and args.height is None:
+        colat = math.radians(60.0)
+    circle = Circle(L=args.tether_length, v0=args.speed, F_ext=args.tension, colatitude=colat, radius=args.radius,
+                    height=args.height, clockwise=args.clockwise)
+    circle.geometry()  # GeometryError (a ValueError): one line, exit 2
+    return circle
+
+
+def _run(args) -> int:
     if args.points < 1:
         raise CliError("--points must be >= 1")
     if args.revolutions < 0:
         raise CliError("--revolutions must be >= 0")
     if args.tether_stiffness < 0:
         raise CliError("--tether-stiffness must be >= 0")
+    tol = load_tolerances(args.tolerances)
     ac = load_aircraft(args.aircraft)
-    colat = None if args.colatitude_deg is None else math.radians(args.colatitude_deg)
-    if colat is None and args.radius is None and args.height is None:
-        colat = math.radians(60.0)
-    circle = Circle(L=args.tether_length, v0=args.speed, F_ext=args.tension, colatitude=colat, radius=args.radius,
-                    height=args.height, clockwise=args.clockwise)
-    out = run_checks(ac, circle, points=args.points, revolutions=args.revolutions, earth=args.earth,
-                     planet=None if args.earth else SpherePlanet(args.planet_radius),
-                     flight_planet=None if args.earth else SpherePlanet(args.flight_planet_radius),
-                     anchor_height_m=args.anchor_height, series=not args.no_series,
-                     tether_stiffness_N_m=args.tether_stiffness)
+    circle = _circle(args)
+    planets = (None, None) if args.earth else (SpherePlanet(args.planet_radius), SpherePlanet(args.flight_planet_radius))
+    suite = run_suite(ac, circle, points=args.points, revolutions=args.revolutions, earth=args.earth,
+                      planet=planets[0], flight_planet=planets[1], anchor_height_m=args.anchor_height,
+                      tether_stiffness_N_m=args.tether_stiffness)
+    verdict = _verdict.judge(suite, tol)
     if args.json:
-        json.dump(jsonable(out), sys.stdout, allow_nan=False)
+        json.dump(jsonable(suite.to_summary(series=not args.no_series)), sys.stdout, allow_nan=False)
         sys.stdout.write("\n")
+        print(verdict.line(), file=sys.stderr)
     else:
-        _print_summary(out)
-    fails = out["turn_trim_failures"]
-    if fails:
-        more = f" (and {len(fails) - 1} more grid point(s))" if len(fails) > 1 else ""
-        print(f"ifd check: error: {fails[0]}{more}", file=sys.stderr)
-        return 2
-    return 0 if out["all_signs_ok"] else 1
+        _print_summary(suite)
+        for j in verdict.judgements:
+            print(f"   [{'ok' if j.ok else 'FAIL'}] {j.name}: {_num(j.value)} <= {_num(j.tolerance)} {j.unit}"
+                  f"{' (' + j.detail + ')' if j.detail else ''}")
+        print(verdict.line())
+    return 0 if verdict.ok else 1
 
 
-def _print_summary(out: dict) -> None:
-    tr = out["trim"]
-    c = tr["circle"]
-    print(f"JSBSim {out['jsbsim_version']}  aircraft {out['aircraft']}  planet {out['planet']}")
-    print(f"circle: L = {c['tether_length_m']:g} m, r = {c['radius_m']:.4g} m, h = {c['height_m']:.4g} m, "
-          f"v0 = {c['speed_mps']:g} m/s, tension {c['tension_N']:.6g} N, bank {c['bank_deg']:.4g} deg, "
-          f"alpha {c['alpha_deg']:.4g} deg, T {c['thrust_N']:.4g} N, feasible {c['feasible']} {c['reasons']}")
-    print(f"1. trim residuals at {len(out['residuals'])} phases (rho {tr['rho_kgm3']:.7g}, g {tr['g_mps2']:.8g} from JSBSim):")
-    for name in ("closed_form", "exact"):
-        s = tr[name]
-        print(f"   {name:12s} force {s['max_force_residual_N']:.3g} N ({s['max_force_residual_rel']:.3g} m g), "
-              f"moment {s['max_moment_residual_Nm']:.3g} N m ({s['max_moment_residual_rel']:.3g} q S b)")
-    if tr.get("saturation_note"):
-        print(f"   note: {tr['saturation_note']}")
-    print(f"   gravity tilt at the aircraft {tr['gravity_tilt_rad']:.3g} rad (r/R_planet); {tr['limit']}")
-    if out["flight"]:
-        print(f"2. flight along the parallel (period {out['flight_period_s']:.4g} s):")
-        for r in out["flight"]:
-            print(f"   dt = 1/{1 / r['dt_s']:.0f} s, {r['revolutions']:g} rev: radius {r['max_radius_error_m']:.3g} m, "
-                  f"height {r['max_height_error_m']:.3g} m, speed {r['max_speed_error_ms']:.3g} m/s, "
-                  f"bank {r['max_bank_error_deg']:.3g} deg, alpha {r['max_alpha_error_deg']:.3g} deg")
-        v = out["flight_verdict"]
-        print(f"   verdict: {v['kind']}: {v['reason']}")
-        for r in out.get("flight_python_tether") or []:
-            print(f"   (tether direction set from Python, one step late) dt = 1/{1 / r['dt_s']:.0f} s: "
-                  f"radius {r['max_radius_error_m']:.3g} m, speed {r['max_speed_error_ms']:.3g} m/s, "
-                  f"bank {r['max_bank_error_deg']:.3g} deg")
+def _num(x) -> str:
+    return "-" if x is None else f"{x:.3g}"
+
+
+def _value(x) -> str:
+    """A sign experiment's expected/observed value without Python reprs."""
+    if x is None:
+        return "none"
+    if isinstance(x, (list, tuple)):
+        return "(" + ", ".join(f"{float(v):.6g}" for v in x) + ")"
+    return f"{x:.6g}" if isinstance(x, float) else str(x)
+
+
+def _print_residuals(tr: TrimResiduals) -> None:
+    sol = tr.circle
+    reasons = ", ".join(sol.reasons) or "none"
+    print(f"circle: L = {float(sol.geometry.L):g} m, r = {float(sol.geometry.r):.4g} m, h = {float(sol.geometry.z0):.4g} m, "
+          f"v0 = {float(sol.v0):g} m/s, tension {float(sol.F_ext):.6g} N, bank {math.degrees(float(sol.mu)):.4g} deg, "
+          f"alpha {math.degrees(float(sol.alpha)):.4g} deg, T {float(sol.T):.4g} N, "
+          f"feasible {'yes' if bool(sol.feasible) else 'no'} (reasons: {reasons})")
+    print(f"1. trim residuals at {len(tr.residuals)} phases (rho {tr.rho_kgm3:.7g} kg/m^3, g {tr.g_mps2:.8g} m/s^2 "
+          "from JSBSim):")
+    for name, s in (("closed_form", tr.closed_form), ("exact", tr.exact)):
+        print(f"   {name:12s} force {s.max_force_residual_N:.3g} N ({s.max_force_residual_rel:.3g} m g), "
+              f"moment {s.max_moment_residual_Nm:.3g} N m ({s.max_moment_residual_rel:.3g} q S b)")
+    if tr.saturation_note:
+        print(f"   note: {tr.saturation_note}")
+    if tr.earth_terms is not None:
+        e = tr.earth_terms
+        print(f"   rotating Earth: terms {e.max_terms_force_rel:.3g} m g, {e.max_terms_moment_rel:.3g} q S b; residual "
+              f"minus terms {e.max_force_residual_minus_terms_rel:.3g} m g, "
+              f"{e.max_moment_residual_minus_terms_rel:.3g} q S b")
+    print(f"   gravity tilt at the aircraft {tr.gravity_tilt_rad:.3g} rad (r/R_planet); {tr.limit}")
+
+
+def _print_flight(suite: SuiteResult) -> None:
+    fl = suite.flight
+    print(f"2. flight along the parallel (period {fl.period_s:.4g} s):")
+    for r in fl.runs:
+        print(f"   dt = 1/{1 / r.dt_s:.0f} s, {r.revolutions:g} rev: radius {r.max_radius_error_m:.3g} m, "
+              f"height {r.max_height_error_m:.3g} m, speed {r.max_speed_error_mps:.3g} m/s, "
+              f"bank {r.max_bank_error_deg:.3g} deg, alpha {r.max_alpha_error_deg:.3g} deg")
+    print(f"   cause: {fl.verdict.kind}: {fl.verdict.reason}")
+    for r in suite.flight_python.runs if suite.flight_python is not None else ():
+        print(f"   (tether direction set from Python, one step late) dt = 1/{1 / r.dt_s:.0f} s: "
+              f"radius {r.max_radius_error_m:.3g} m, speed {r.max_speed_error_mps:.3g} m/s, "
+              f"bank {r.max_bank_error_deg:.3g} deg")
+
+
+def _print_turn_trim(suite: SuiteResult) -> None:
+    tt = suite.turn_trim
     print("3. eta = 0: JSBSim turn trim (mode 5) vs IFD coordinated turn")
     print("   V[m/s] phi_js  beta_js  alpha_js  alpha_ifd  T_js[N]  T_ifd[N]  mu_ifd  phi_ifd  mu_cl  (deg)"
           "  IFD-turn residual in JSBSim (m g)")
-    for r in out["turn_trim"]:
-        if not r["trim_ok"]:
-            print(f"   {r['speed_ms']:6.3g} {r['phi_cmd_deg']:7.3f}  trim failed: {r['trim_failure']}")
+    for r in tt.rows:
+        if not r.trim_ok:
+            print(f"   {r.speed_mps:6.3g} {r.phi_cmd_deg:7.3f}  trim failed: {r.trim_failure}")
             continue
-        print(f"   {r['speed_ms']:6.3g} {r['phi_deg_jsbsim']:7.3f} {r['beta_deg_jsbsim']:8.4f} {r['alpha_deg_jsbsim']:9.4f} "
-              f"{r['alpha_deg_ifd']:9.4f} {r['thrust_N_jsbsim']:8.4f} {r['thrust_N_ifd']:8.4f} {r['mu_deg_ifd']:7.3f} "
-              f"{r['phi_deg_ifd']:8.3f} {r['mu_classical_deg']:6.3f}  {r['ifd_turn_residual_force_rel']:.2g}")
-    t = out["turn_trim_tolerance"]
-    print(f"   FGTrim tolerance {t['accel_ft_s2']} ft/s^2, {t['angacc_rad_s2']} rad/s^2 ({t['source']}); FGTrim holds the "
+        print(f"   {r.speed_mps:6.3g} {r.phi_deg_jsbsim:7.3f} {r.beta_deg_jsbsim:8.4f} {r.alpha_deg_jsbsim:9.4f} "
+              f"{r.alpha_deg_ifd:9.4f} {r.thrust_N_jsbsim:8.4f} {r.thrust_N_ifd:8.4f} {r.mu_deg_ifd:7.3f} "
+              f"{r.phi_deg_ifd:8.3f} {r.mu_classical_deg:6.3f}  {r.ifd_turn_residual_force_rel:.2g}")
+    print(f"   FGTrim tolerance {tt.accel_ft_s2} ft/s^2, {tt.angacc_rad_s2} rad/s^2 ({tt.source}); FGTrim holds the "
           "Euler roll at mu_cl, the IFD holds the wind-axis bank: JSBSim's beta is the difference")
-    print("4. sign experiments:")
-    for s in out["sign_checks"]:
-        print(f"   [{'ok' if s['ok'] else 'FAIL'}] {s['name']}: expected {s['expected']}, observed {s['observed']}")
+
+
+def _print_summary(suite: SuiteResult) -> None:
+    print(f"JSBSim {suite.jsbsim_version}  aircraft {suite.aircraft}  planet: {suite.planet.text()}")
+    for part, why in suite.errors.items():
+        print(f"   part {part} failed: {why}")
+    if suite.trim is not None:
+        _print_residuals(suite.trim)
+    if suite.flight is not None:
+        _print_flight(suite)
+    if suite.turn_trim is not None:
+        _print_turn_trim(suite)
+    if suite.signs is not None:
+        print("4. sign experiments:")
+        for s in suite.signs:
+            row = f" [conventions row {s.row}]" if s.row else ""
+            print(f"   [{'ok' if s.ok else 'FAIL'}] {s.name}{row}: expected {_value(s.expected)}, "
+                  f"observed {_value(s.observed)}")
+    print("verdict against the tolerances:")

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 import shutil
 import tempfile
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -169,6 +170,22 @@ class JSBSimState:
     throttle: float
     thrust: float  # N
 
+
+@dataclass(frozen=True)
+class TurnTrimState:
+    """What FGTrim's turn trim left: ``ok``, ``why`` it failed (JSBSim's message), the state read after it,
+    JSBSim's six derivatives (FRD, ft/s^2 and rad/s^2, FGTrim's own units) and the deflections
+    (aileron, elevator, rudder) [rad] as JSBSim's ``ifd/d?-rad`` properties hold them."""
+
+    ok: bool
+    why: str
+    state: JSBSimState
+    derivatives_raw: np.ndarray
+    deflections_rad: tuple
+
+
+_INTEGRATORS = {0: "none", 1: "rectangular Euler", 2: "trapezoidal", 3: "Adams-Bashforth 2", 4: "Adams-Bashforth 3",
+                5: "Adams-Bashforth 4", 6: "Buss 1", 7: "Buss 2", 8: "local linearization", 9: "Adams-Bashforth 5"}
 
 _DERIV = ["accelerations/udot-ft_sec2", "accelerations/vdot-ft_sec2", "accelerations/wdot-ft_sec2",
           "accelerations/pdot-rad_sec2", "accelerations/qdot-rad_sec2", "accelerations/rdot-rad_sec2"]
@@ -390,10 +407,89 @@ class Bridge:
         if not self.fdm.run():
             raise JSBSimError("JSBSim run() stopped: " + self._reason())
 
+    def set_dt(self, dt_s: float) -> None:
+        """JSBSim's integration time step [s]."""
+        self.fdm.set_dt(dt_s)
+
+    def integrators(self) -> dict:
+        """The names of JSBSim's four integrators (``simulation/integrator/...``)."""
+        return {k: _INTEGRATORS.get(int(self.get(f"simulation/integrator/{k}")), "?")
+                for k in ("rate/rotational", "rate/translational", "position/rotational", "position/translational")}
+
+    def trim_turn(self, speed_mps: float, phi_rad: float, height_m: float) -> "TurnTrimState":
+        """FGTrim mode 5 (turn) at speed ``speed_mps`` [m/s] and Euler roll ``phi_rad`` [rad], ``height_m`` [m]
+        above the anchor, heading North, no tether; JSBSim's own roll/yaw pairing needs the lateral mixing
+        (see :func:`ifd.jsbsim.model.lateral_mixing_matrix`), switched off again afterwards."""
+        jsbsim = _import_jsbsim()
+        self.set_tether_system(False)
+        self.set_inputs()
+        s = self.set
+        s("external_reactions/tether/magnitude", 0.0)
+        s("ic/lat-gc-rad", 0.0)
+        s("ic/long-gc-rad", 0.0)
+        s("ic/h-sl-ft", height_m / FT_M + self.anchor_height_m / FT_M)
+        s("ic/psi-true-rad", 0.0)
+        s("ic/theta-rad", 0.0)
+        s("ic/phi-rad", phi_rad)
+        for k, val in (("u", speed_mps / FT_M), ("v", 0.0), ("w", 0.0)):  # a clean velocity before vt/alpha/gamma
+            s(f"ic/{k}-fps", val)
+        for k in "pqr":
+            s(f"ic/{k}-rad_sec", 0.0)
+        s("ic/vt-fps", speed_mps / FT_M)
+        s("ic/alpha-rad", 0.05)
+        s("ic/beta-rad", 0.0)
+        s("ic/gamma-rad", 0.0)
+        s("fcs/throttle-cmd-norm", 0.2)
+        s("ifd/lateral-mixing", 1.0)
+        self.run_ic()
+        try:
+            ok = jsbsim.FGTrim(self.fdm, jsbsim.TrimMode.TURN).do_trim()
+            why = "" if ok else self.last_message()
+        except Exception as exc:  # TrimFailureError
+            ok, why = False, " ".join(str(exc).split())
+        state = self.read()
+        deriv = self.derivatives_raw()
+        defl = (self.get("ifd/da-rad"), self.get("ifd/de-rad"), self.get("ifd/dr-rad"))
+        s("ifd/lateral-mixing", 0.0)
+        return TurnTrimState(bool(ok), why, state, deriv, defl)
+
+    @staticmethod
+    def last_message() -> str:
+        """JSBSim's last WARN/ERROR message since the previous call (or a placeholder)."""
+        recs = _CollectingLogger.take()
+        return recs[-1][1] if recs else "no message from JSBSim"
+
+    # --- places and scales -----------------------------------------------------------------
+    def ecef_m(self, p_W) -> np.ndarray:
+        """ECEF position [m] (from the planet's centre) of the point ``p_W``."""
+        return self.ecef_ft(p_W) * FT_M
+
+    @property
+    def sea_level_radius_m(self) -> float:
+        return self.sea_level_radius_ft * FT_M
+
+    @property
+    def planet_radius_m(self) -> float | None:
+        """The sphere's radius [m] (None on JSBSim's rotating Earth)."""
+        return None if self.earth else self.planet.radius_m
+
+    def position_quantum_x_m(self) -> float:
+        """One ulp [m] of the anchor's ECEF x coordinate (JSBSim stores positions in ft)."""
+        return float(np.spacing(self.r_anchor_ecef_ft[0]) * FT_M)
+
+    def position_quantum_radius_m(self) -> float:
+        """One ulp [m] of the anchor's ECEF radius."""
+        return float(np.spacing(np.linalg.norm(self.r_anchor_ecef_ft)) * FT_M)
+
     # --- read-back -------------------------------------------------------------------------
     def derivatives_raw(self) -> np.ndarray:
         """(udot, vdot, wdot [ft/s^2], pdot, qdot, rdot [rad/s^2]) as JSBSim reports them (FRD)."""
         return np.array([n.get_double_value() for n in self._deriv_nodes])
+
+    def derivatives_SI(self) -> np.ndarray:
+        """The six derivatives in SI and FLU: ``(v_dot_B [m/s^2], omega_dot_B [rad/s^2])``."""
+        d = self.derivatives_raw()
+        return np.concatenate([D @ d[:3] * FT_M, D @ d[3:]])
 
     def residual_SI(self) -> np.ndarray:
         """The six derivatives as forces and moments in FLU: ``m v_dot_B`` (N), ``I_B omega_dot_B`` (N m)."""
@@ -405,17 +501,34 @@ class Bridge:
     def _vec(self, fmt: str, comps="xyz") -> np.ndarray:
         return np.array([self.get(fmt.format(c)) for c in comps])
 
+    @staticmethod
+    def _matrix(getter) -> np.ndarray:
+        """``getter()`` as an array: the jsbsim module hands back a numpy.matrix (a PendingDeprecationWarning)."""
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", PendingDeprecationWarning)
+            return np.array(getter(), dtype=float)
+
     def attitude_W_B(self) -> np.ndarray:
-        """``R_W_B`` from JSBSim's Euler angles at the aircraft's position."""
-        r = self._vec("position/ecef-{}-ft")
+        """``R_W_B`` from JSBSim's own body-from-ECEF matrix (``FGPropagate::GetTec2b``, FRD body axes):
+        ``R_W_B = R_ECEF_W^T Tec2b^T D``."""
+        return self.R_ECEF_W.T @ self._matrix(self.fdm.get_propagate().get_Tec2b).T @ D
+
+    def attitude_W_B_from_euler(self) -> np.ndarray:
+        """``R_W_B`` rebuilt from JSBSim's Euler angles 3-2-1 at the aircraft's local NED frame (the convention
+        check beside :meth:`attitude_W_B`)."""
         lat, lon = self.get("position/lat-geod-rad"), self.get("position/long-gc-rad")
         R_NED_FRD = euler321_to_rotation(self.get("attitude/phi-rad"), self.get("attitude/theta-rad"),
                                          self.get("attitude/psi-rad"))
-        return self.R_ECEF_W.T @ T_ec2l(lat, lon).T @ R_NED_FRD @ D, r
+        return self.R_ECEF_W.T @ T_ec2l(lat, lon).T @ R_NED_FRD @ D
+
+    def W_from_local_ned(self, p_W) -> np.ndarray:
+        """``R_W_NED``: the local NED frame JSBSim uses at ``p_W`` (geodetic latitude) expressed in W."""
+        return (self.local_frame(p_W)[3] @ self.R_ECEF_W).T
 
     def read(self) -> JSBSimState:
         d = self.derivatives_raw()
-        R_W_B, r_ecef = self.attitude_W_B()
+        R_W_B = self.attitude_W_B()
+        r_ecef = self._vec("position/ecef-{}-ft")
         lbf = LBF_N
         F_total = D @ self._vec("forces/fb{}-total-lbs") * lbf
         weight = D @ self._vec("forces/fb{}-weight-lbs") * lbf
@@ -451,9 +564,4 @@ class Bridge:
 
     def inertia_FRD_read(self) -> np.ndarray:
         """JSBSim's inertia tensor J (FRD, kg m^2) (valid after a run_ic)."""
-        import warnings
-
-        with warnings.catch_warnings():  # the jsbsim module hands back a numpy.matrix
-            warnings.simplefilter("ignore", PendingDeprecationWarning)
-            J = np.array(self.fdm.get_mass_balance().get_J(), dtype=float)
-        return J * SLUGFT2_KGM2
+        return self._matrix(self.fdm.get_mass_balance().get_J) * SLUGFT2_KGM2

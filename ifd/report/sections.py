@@ -147,108 +147,24 @@ class Context:
                 "eta0": self._solve(par, 0.0)}
 
     def _jsbsim(self) -> dict:
-        """The JSBSim checks of issue 4 for the highlighted circle, plus the residuals over the whole sweep and the
-        frame experiments of :mod:`ifd.conventions`.
+        """The JSBSim suite (:func:`ifd.jsbsim.suite.run_suite`) for the highlighted circle, with the residuals over
+        the whole sweep, every branch, the rotating Earth and the frame experiments of :mod:`ifd.conventions`; a part
+        that raised is None and ``errors[part]`` says why (the sections that need it say so)."""
+        suite_mod = need("ifd.jsbsim.suite", "run_suite")
+        from ..jsbsim.circle import Circle
+        from .. import conventions as conv
 
-        ``ifd.jsbsim.checks.run_checks`` is the source (its planets, steps and options are the JSBSim engineer's).
-        If it raises, its four checks are run one by one, each in its own ``Bridge``, so that one failing part
-        leaves the others standing; every error goes to ``errors[part]`` and the sections that need it say so
-        (the ``run_checks`` error itself fails a check in the residual section).
-        """
-        mod = need("ifd.jsbsim.checks", "run_checks", "Circle")
-        bridge_mod = need("ifd.jsbsim.bridge", "Bridge")
-        Bridge = bridge_mod.Bridge
         c = self.case
         sw = self.sweep
         F = sw["highlight_N"] if sw["highlight_N"] is not None else c.tensions_N[-1]
-        ac = self.aircraft
-
-        def circle_at(Fi):
-            return mod.Circle(L=c.tether_length_m, v0=c.speed_ms, F_ext=Fi, clockwise=c.clockwise,
-                              **c.geometry_kwargs())
-
-        circle = circle_at(F)
-        errors, got = {}, {}
-
-        def part(name, fn, **bridge_kw):
-            self.progress(f"JSBSim: {name.replace('_', ' ')} ...")
-            try:
-                with Bridge(ac, **bridge_kw) as br:
-                    got[name] = fn(br)
-            except Exception as exc:  # noqa: BLE001 - recorded per part, shown by the sections
-                errors[name] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
-
-        params = inspect.signature(mod.run_checks).parameters
-        kw = dict(points=c.checks["jsbsim_points"], revolutions=c.checks["flight_revolutions"])
-        if not c.checks["turn_trim"] and "turn_speeds" in params:
-            kw["turn_speeds"] = ()
-        self.progress("JSBSim: run_checks (residuals, flight, turn trim, signs) ...")
-        try:
-            out = dict(mod.run_checks(ac, circle, **{k: v for k, v in kw.items() if k in params}))
-        except Exception as exc:  # noqa: BLE001 - fall back to the parts, say so
-            errors["run_checks"] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
-            out = self._jsbsim_parts(mod, ac, circle, part, got, errors)
-
-        def sweep(br):
-            rows = []
-            for Fi in sw["tensions_N"]:
-                tr = mod.trim_residuals(br, ac, circle_at(Fi), c.checks["jsbsim_points"])
-                rows.append({"F_ext_N": Fi, "max_force_residual_rel": tr["max_force_residual_rel"],
-                             "max_moment_residual_rel": tr["max_moment_residual_rel"],
-                             "max_force_residual_N": tr.get("exact", {}).get("max_force_residual_N"),
-                             "max_moment_residual_Nm": tr.get("exact", {}).get("max_moment_residual_Nm"),
-                             "closed_form_force_rel": tr.get("closed_form", {}).get("max_force_residual_rel")})
-            return rows
-
-        if hasattr(mod, "trim_residuals"):
-            part("trim_sweep", sweep)
-        from .. import conventions as conv
-
-        part("frame_checks", conv.jsbsim_frame_checks)
-        if hasattr(mod, "branch_residuals"):
-            part("branch_residuals", lambda br: mod.branch_residuals(br, ac, circle))
-        out["branch_residuals"] = got.get("branch_residuals")
-        if c.checks.get("jsbsim_earth", True) and hasattr(mod, "trim_residuals"):
-            part("earth", lambda br: mod.trim_residuals(br, ac, circle, c.checks["jsbsim_points"]), earth=True)
-        out["earth"] = got.get("earth")
-        if out.get("sign_checks") is not None or got.get("frame_checks") is not None:
-            out["sign_checks"] = list(out.get("sign_checks") or []) + list(got.get("frame_checks") or [])
-        out["residual_sweep"] = got.get("trim_sweep")
-        out["tension_N"] = F
-        out["errors"] = errors
-        return out
-
-    def _jsbsim_parts(self, mod, ac, circle, part, got, errors) -> dict:
-        """run_checks' content assembled from its four parts (each in its own Bridge)."""
-        c = self.case
-
-        def trim(br):
-            pl = getattr(br, "planet", None)
-            got["planet"] = ("JSBSim default rotating WGS84 Earth" if pl is None else
-                             {"radius_m": getattr(pl, "radius_m", None), "g0": getattr(pl, "g0", None),
-                              "rotating": False, "J2": 0.0})
-            return mod.trim_residuals(br, ac, circle, c.checks["jsbsim_points"])
-
-        part("trim_residuals", trim)
-        part("flight_along_parallel", lambda br: mod.flight_along_parallel(br, ac, circle, c.checks["flight_revolutions"]))
-        if c.checks["turn_trim"]:
-            part("turn_trim_comparison", lambda br: mod.turn_trim_comparison(br, ac))
-        part("sign_checks", lambda br: mod.sign_checks(br, ac))
-        trim_ = got.get("trim_residuals") or {}
-        fl = got.get("flight_along_parallel") or {}
-        return {
-            "jsbsim_version": mod.jsbsim_version() if hasattr(mod, "jsbsim_version") else None,
-            "planet": got.get("planet"),
-            "max_force_residual_rel": trim_.get("max_force_residual_rel"),
-            "max_moment_residual_rel": trim_.get("max_moment_residual_rel"),
-            "residuals": trim_.get("residuals"),
-            "trim": {k: v for k, v in trim_.items() if k != "residuals"},
-            "flight": fl.get("runs"), "flight_verdict": fl.get("verdict"), "flight_period_s": fl.get("period_s"),
-            "turn_trim": got.get("turn_trim_comparison"),
-            "turn_trim_tolerance": {"accel_ft_s2": getattr(mod, "TRIM_TOL_ACCEL_FT_S2", None),
-                                    "angacc_rad_s2": getattr(mod, "TRIM_TOL_ANGACC_RAD_S2", None)},
-            "sign_checks": got.get("sign_checks"),
-        }
+        circle = Circle(L=c.tether_length_m, v0=c.speed_ms, F_ext=F, clockwise=c.clockwise, **c.geometry_kwargs())
+        suite = suite_mod.run_suite(self.aircraft, circle, points=c.checks["jsbsim_points"],
+                                    revolutions=c.checks["flight_revolutions"],
+                                    turn_speeds=None if c.checks["turn_trim"] else (),
+                                    sweep_tensions_N=sw["tensions_N"], branches=True,
+                                    earth_residuals=c.checks.get("jsbsim_earth", True),
+                                    frame_checks=conv.jsbsim_frame_checks, progress=self.progress)
+        return suite.to_summary()
 
 
 # ----- helpers ---------------------------------------------------------------------------------------
@@ -607,15 +523,15 @@ def eta0(ctx: Context) -> Section:
         return sec
     failed = [r_ for r_ in tt if r_.get("trim_ok") is False or "mu_deg_ifd" not in r_]
     for r_ in failed:
-        sec.checks.append(Check(f"turn_trim_failed_{r_.get('speed_ms', 0):g}_{r_.get('phi_cmd_deg', 0):g}",
-                                f"JSBSim turn trim at V = {_short(r_.get('speed_ms'))} m/s, phi = "
+        sec.checks.append(Check(f"turn_trim_failed_{r_.get('speed_mps', 0):g}_{r_.get('phi_cmd_deg', 0):g}",
+                                f"JSBSim turn trim at V = {_short(r_.get('speed_mps'))} m/s, phi = "
                                 f"{_short(r_.get('phi_cmd_deg'))} deg did not converge", INFO,
                                 detail=str(r_.get("trim_failure") or "no IFD comparison for this grid point")))
     tt = [r_ for r_ in tt if r_ not in failed]
     if not tt:
         sec.checks.append(Check("turn_trim_alpha", ETA0_CHECKS[1][1], FAIL, detail="no JSBSim turn trim converged"))
         return sec
-    cols = ["speed_ms", "phi_cmd_deg", "radius_m", "phi_deg_jsbsim", "beta_deg_jsbsim", "alpha_deg_jsbsim",
+    cols = ["speed_mps", "phi_cmd_deg", "radius_m", "phi_deg_jsbsim", "beta_deg_jsbsim", "alpha_deg_jsbsim",
             "thrust_N_jsbsim", "mu_deg_ifd", "phi_deg_ifd", "alpha_deg_ifd", "thrust_N_ifd", "mu_classical_deg",
             "d_alpha_deg", "d_thrust_N", "tol_alpha_deg", "tol_thrust_N"]
     cols = [k for k in cols if k in tt[0]]
@@ -631,7 +547,7 @@ def eta0(ctx: Context) -> Section:
         sec.checks.append(Check.within("turn_trim_alpha", ETA0_CHECKS[1][1] + " (wings level, where the models agree)",
                                        ratio, 1.0, "x trim tol",
                                        f"|d_alpha| = {abs(worst['d_alpha_deg']):.3g} deg against FGTrim's "
-                                       f"{worst['tol_alpha_deg']:.3g} deg at V = {worst['speed_ms']:g} m/s"))
+                                       f"{worst['tol_alpha_deg']:.3g} deg at V = {worst['speed_mps']:g} m/s"))
     else:
         sec.checks.append(Check.not_run("turn_trim_alpha", ETA0_CHECKS[1][1], "no wings-level trim in the grid"))
     if banked:
@@ -641,8 +557,8 @@ def eta0(ctx: Context) -> Section:
                                        worst, 1e-9, "deg", f"{len(banked)} banked trims; the Euler rolls differ, "
                                        "see the findings"))
     for row in banked:
-        sec.checks.append(Check(f"turn_trim_{row['speed_ms']:g}_{row['phi_cmd_deg']:g}",
-                                f"banked turn V = {row['speed_ms']:g} m/s, phi = {row['phi_cmd_deg']:g} deg", INFO,
+        sec.checks.append(Check(f"turn_trim_{row['speed_mps']:g}_{row['phi_cmd_deg']:g}",
+                                f"banked turn V = {row['speed_mps']:g} m/s, phi = {row['phi_cmd_deg']:g} deg", INFO,
                                 detail=f"JSBSim needs beta = {row['beta_deg_jsbsim']:.4g} deg; alpha differs by "
                                        f"{row['d_alpha_deg']:.3g} deg (trim tol {row['tol_alpha_deg']:.2g}), thrust "
                                        f"by {row['d_thrust_N']:.3g} N; IFD mu = {row['mu_deg_ifd']:.4g} deg vs "
@@ -653,8 +569,8 @@ def eta0(ctx: Context) -> Section:
     panels = {"Euler roll: IFD - JSBSim trim [deg]": {}, "sideslip JSBSim's trim needs [deg]": {},
               "alpha: JSBSim - IFD [deg]": {}}
     for phi_cmd in sorted({row["phi_cmd_deg"] for row in tt}):
-        rows = sorted([r_ for r_ in tt if r_["phi_cmd_deg"] == phi_cmd], key=lambda r_: r_["speed_ms"])
-        v = get(rows, "speed_ms")
+        rows = sorted([r_ for r_ in tt if r_["phi_cmd_deg"] == phi_cmd], key=lambda r_: r_["speed_mps"])
+        v = get(rows, "speed_mps")
         lab = f"phi = {phi_cmd:g} deg"
         panels["Euler roll: IFD - JSBSim trim [deg]"][lab] = (v, get(rows, "phi_deg_ifd") - get(rows, "phi_deg_jsbsim"))
         panels["sideslip JSBSim's trim needs [deg]"][lab] = (v, get(rows, "beta_deg_jsbsim"))
@@ -828,7 +744,7 @@ def jsbsim_flight(ctx: Context) -> Section:
         raise Unavailable("the JSBSim checks returned no flight run")
     sec = Section("jsbsim_flight", "Flight along the parallel in JSBSim")
     cols = [k for k in runs[0].keys() if not isinstance(runs[0][k], (list, dict))]
-    shown = [k for k in ("dt_s", "steps", "max_radius_error_m", "max_height_error_m", "max_speed_error_ms",
+    shown = [k for k in ("dt_s", "steps", "max_radius_error_m", "max_height_error_m", "max_speed_error_mps",
                          "max_bank_error_deg", "max_alpha_error_deg", "max_beta_deg") if k in cols]
     sec.paragraphs.append(
         "From the IFD state at phase 0, JSBSim flies the IFD's constant thrust and deflections with the tether "
