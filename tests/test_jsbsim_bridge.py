@@ -15,7 +15,8 @@ from ifd.frames import quaternion_to_rotation
 from ifd.jsbsim.circle import Circle
 from ifd.jsbsim.residuals import trim_residuals
 from ifd.jsbsim.signs import sign_checks
-from ifd.jsbsim.bridge import Bridge, geodetic_latitude
+from ifd.jsbsim.bridge import Bridge
+from ifd.jsbsim.geodesy import geodetic_latitude
 from ifd.jsbsim.planet import SpherePlanet
 from ifd.jsbsim.units import FT_M
 
@@ -207,7 +208,7 @@ def test_360_degree_polars_are_the_same_model_over_the_whole_circle(kind):
 
 
 def test_run_ic_evaluates_without_moving_time():
-    """notes Sec. 4, relied on by every static check: run_ic() gives the derivatives at the IC, twice the
+    """Relied on by every static check: run_ic() gives the derivatives at the IC, twice the
     same, and leaves the simulation time at 0."""
     br = _bridge()
     br.set_state(np.array([5.0, 5.0, 30.0]), np.array([0.0, 12.0, 1.0]), np.eye(3), np.array([0.1, 0.2, 0.3]),

@@ -1,33 +1,31 @@
-"""The JSBSim bridge: load an aircraft, transfer an IFD state (SI, FLU/NWU) in, read derivatives out.
+"""The JSBSim bridge: load an aircraft, transfer an IFD state (SI, FLU/NWU) in, read derivatives out. The only
+place in ``ifd`` with JSBSim property names, IC writes, JSBSim units and JSBSim's logger.
 
-State transfer (CONVENTIONS.md): the IFD's world frame ``W`` (NWU) has its origin at the anchor,
-the sphere's centre of seed 000 Sec. IV. In JSBSim the anchor sits at latitude = longitude = 0 at
-height ``anchor_height_m`` above the planet's surface; its NED frame is ``D W``. A point ``p_W`` is put
-at ``r_ECEF = r_anchor + R_ECEF_W p_W`` with ``R_ECEF_W = T_l2ec(anchor) D``. The attitude goes
-``R_W_B -> R_NED_FRD = T_ec2l(aircraft) R_ECEF_W R_W_B D`` (the NED frame AT THE AIRCRAFT, which on a
-sphere differs from the anchor's by about r/R_planet) ``-> Euler 3-2-1``; velocity and rates go to
-body FRD with ``D`` (``uvw = D R_W_B^T v_W``, ``pqr = D omega_B``); thrust to throttle
-(``T / T_max``); deflections to ``fcs/*-cmd-norm`` (``u / u_max``); the tether tension and the unit
-vector from the aircraft to the anchor to the LOCAL-frame force ``tether``.
-
-After ``run_ic()`` (which evaluates every model at the IC without moving time, notes Sec. 4) the six
-state derivatives and the force/moment breakdown are read and converted back to SI and FLU.
+State transfer (docs/conventions.md): W (NWU) has its origin at the anchor, which JSBSim places at lat = lon = 0,
+``anchor_height_m`` above the planet's surface, with NED frame ``D W``. ``r_ECEF = r_anchor + R_ECEF_W p_W``
+(``R_ECEF_W = T_l2ec(anchor) D``); attitude ``R_NED_FRD = T_ec2l(aircraft) R_ECEF_W R_W_B D`` at the NED frame OF
+THE AIRCRAFT (on a sphere it turns by ~r/R_planet) -> Euler 3-2-1; ``uvw = D R_W_B^T v_W``, ``pqr = D omega_B``;
+thrust -> throttle ``T / T_max``; deflections -> ``fcs/*-cmd-norm`` (``u / u_max``); the tether -> the LOCAL-frame
+force ``tether``. After ``run_ic()`` (every model evaluated at the IC, no time step) the derivatives and forces are
+read back in SI and FLU; the attitude comes from JSBSim's own body-from-ECEF matrix (Tec2b).
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import shutil
 import tempfile
 import warnings
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..aircraft import Aircraft
-from ..frames import D, rotation_to_euler321, euler321_to_rotation
+from ..frames import D, euler321_to_rotation, rotation_to_euler321
 from . import model as _model
+from .geodesy import WGS84_A_FT, WGS84_B_FT, T_ec2l, geodetic_latitude, sea_level_radius
 from .planet import SpherePlanet
+from .state import JSBSimState, TurnTrimState
 from .units import FT_M, LBF_N, LBFFT_NM, SLUG_KG, SLUGFT2_KGM2, SLUGFT3_KGM3
 
 _jsbsim = None
@@ -37,16 +35,12 @@ class JSBSimError(ValueError):
     """JSBSim refused a model, a state or a trim (one-line reason)."""
 
 
-class TrimError(JSBSimError):
-    """FGTrim did not converge."""
-
-
 def _import_jsbsim():
     global _jsbsim
     if _jsbsim is None:
         import jsbsim
 
-        jsbsim.FGJSBBase().debug_lvl = 0  # before any FGFDMExec: silences the banner (notes Sec. 6)
+        jsbsim.FGJSBBase().debug_lvl = 0  # before any FGFDMExec: silences the banner
         jsbsim.set_logger(_CollectingLogger.instance(jsbsim))
         _jsbsim = jsbsim
     return _jsbsim
@@ -102,86 +96,6 @@ class _CollectingLogger:
 
 def jsbsim_version() -> str:
     return _import_jsbsim().__version__
-
-
-# --- geometry of the anchor frame ------------------------------------------------------------
-
-def T_ec2l(lat, lon) -> np.ndarray:
-    """ECEF -> local NED at (geodetic) latitude/longitude (``FGLocation.cpp``, Stevens & Lewis 1.4-13)."""
-    sa, ca, so, co = math.sin(lat), math.cos(lat), math.sin(lon), math.cos(lon)
-    return np.array([[-co * sa, -so * sa, ca], [-so, co, 0.0], [-co * ca, -so * ca, -sa]])
-
-
-#: JSBSim's default WGS84 ellipsoid (``src/models/FGInertial.cpp``), ft.
-WGS84_A_FT = 20925646.32546
-WGS84_B_FT = 20855486.5951
-
-
-def geodetic_latitude(r_ecef, a: float, b: float) -> float:
-    """Geodetic latitude of an ECEF point on the ellipsoid (a, b) (fixed-point iteration to rounding).
-
-    JSBSim's local NED frame uses the geodetic latitude (``FGLocation::ComputeDerivedUnconditional``);
-    on a sphere it equals the geocentric one.
-    """
-    x, y, z = (float(v) for v in r_ecef)
-    p = math.hypot(x, y)
-    if a == b:
-        return math.atan2(z, p)
-    e2 = 1.0 - (b / a) ** 2
-    lat = math.atan2(z, p * (1.0 - e2))
-    for _ in range(20):
-        sl = math.sin(lat)
-        N = a / math.sqrt(1.0 - e2 * sl * sl)
-        h = p / math.cos(lat) - N
-        new = math.atan2(z, p * (1.0 - e2 * N / (N + h)))
-        if new == lat:
-            break
-        lat = new
-    return lat
-
-
-@dataclass(frozen=True)
-class JSBSimState:
-    """What JSBSim reports after ``run_ic()``/``run()``, in SI and FLU (body ``B``) / NWU (``W``)."""
-
-    v_dot_B: np.ndarray  # body-frame derivative of the body velocity, FLU (m/s^2): D (udot, vdot, wdot)
-    omega_dot_B: np.ndarray  # FLU (rad/s^2): D (pdot, qdot, rdot)
-    F_total_B: np.ndarray  # all non-gravity forces, FLU (N)
-    F_aero_B: np.ndarray
-    F_prop_B: np.ndarray
-    F_ext_B: np.ndarray
-    weight_B: np.ndarray  # m g in body axes (N)
-    tau_total_B: np.ndarray  # (N m) about the CG
-    tau_aero_B: np.ndarray
-    tau_ext_B: np.ndarray
-    alpha: float
-    beta: float
-    rho: float  # kg/m^3
-    g: float  # |gravitational acceleration| at the vehicle (m/s^2)
-    g_W: np.ndarray  # gravity vector in W (m/s^2), from JSBSim's weight vector
-    mass: float  # kg
-    qbar: float  # Pa
-    vt: float  # m/s
-    p_W: np.ndarray
-    v_W: np.ndarray
-    R_W_B: np.ndarray
-    omega_B: np.ndarray
-    euler_frd: tuple  # (phi, theta, psi) at the local NED frame of the aircraft
-    throttle: float
-    thrust: float  # N
-
-
-@dataclass(frozen=True)
-class TurnTrimState:
-    """What FGTrim's turn trim left: ``ok``, ``why`` it failed (JSBSim's message), the state read after it,
-    JSBSim's six derivatives (FRD, ft/s^2 and rad/s^2, FGTrim's own units) and the deflections
-    (aileron, elevator, rudder) [rad] as JSBSim's ``ifd/d?-rad`` properties hold them."""
-
-    ok: bool
-    why: str
-    state: JSBSimState
-    derivatives_raw: np.ndarray
-    deflections_rad: tuple
 
 
 _INTEGRATORS = {0: "none", 1: "rectangular Euler", 2: "trapezoidal", 3: "Adams-Bashforth 2", 4: "Adams-Bashforth 3",
@@ -240,9 +154,16 @@ class Bridge:
     # --- plumbing ---------------------------------------------------------------------------
     @staticmethod
     def _reason() -> str:
+        """JSBSim's last ERROR (else WARN) message since the previous call, at most 300 characters."""
         recs = _CollectingLogger.take()
         errs = [t for lvl, t in recs if lvl >= 4] or [t for _, t in recs]
         return (errs[-1] if errs else "no message from JSBSim")[:300]
+
+    @staticmethod
+    def _last_message() -> str:
+        """JSBSim's last WARN/ERROR message since the previous call (or a placeholder)."""
+        recs = _CollectingLogger.take()
+        return recs[-1][1] if recs else "no message from JSBSim"
 
     def node(self, name: str):
         """A cached property node; raises :class:`JSBSimError` for a property JSBSim does not have."""
@@ -266,10 +187,8 @@ class Bridge:
             self._tmp = None
 
     def __del__(self):  # pragma: no cover - best effort
-        try:
+        with contextlib.suppress(Exception):
             self.close()
-        except Exception:
-            pass
 
     def __enter__(self):
         return self
@@ -296,9 +215,6 @@ class Bridge:
     def ecef_ft(self, p_W) -> np.ndarray:
         return self.r_anchor_ecef_ft + (self.R_ECEF_W @ np.asarray(p_W, dtype=float)) / FT_M
 
-    def W_from_ecef_ft(self, r_ecef_ft) -> np.ndarray:
-        return self.R_ECEF_W.T @ ((np.asarray(r_ecef_ft, dtype=float) - self.r_anchor_ecef_ft) * FT_M)
-
     def local_frame(self, p_W):
         """(lat_gc, lon, height above sea level [ft], T_ec2l) of the point ``p_W``.
 
@@ -306,14 +222,11 @@ class Bridge:
         one; on the WGS84 Earth the two differ by ~2 f lat, 1.8e-8 rad at 20 m from the equator).
         """
         r = self.ecef_ft(p_W)
-        rxy = math.hypot(r[0], r[1])
-        lat, lon = math.atan2(r[2], rxy), math.atan2(r[1], r[0])
+        lat, lon = math.atan2(r[2], math.hypot(r[0], r[1])), math.atan2(r[1], r[0])
         radius = float(np.linalg.norm(r))
         if self.earth:
-            a, b = WGS84_A_FT, WGS84_B_FT
-            e2 = 1.0 - (b / a) ** 2
-            slr = b / math.sqrt(1.0 - e2 * math.cos(lat) ** 2)  # FGLocation::GetSeaLevelRadius
-            lat_geod = geodetic_latitude(r, a, b)
+            slr = sea_level_radius(lat, WGS84_A_FT, WGS84_B_FT)
+            lat_geod = geodetic_latitude(r, WGS84_A_FT, WGS84_B_FT)
         else:
             slr, lat_geod = self.sea_level_radius_ft, lat
         return lat, lon, radius - slr, T_ec2l(lat_geod, lon)
@@ -333,56 +246,39 @@ class Bridge:
         phi, theta, psi = (float(x) for x in rotation_to_euler321(R_NED_FRD))
         uvw = D @ (R_W_B.T @ np.asarray(v_W, dtype=float)) / FT_M
         pqr = D @ np.asarray(omega_B, dtype=float)
-        s = self.set
-        s("ic/lat-gc-rad", lat)
-        s("ic/long-gc-rad", lon)
-        s("ic/h-sl-ft", h_ft)
-        s("ic/phi-rad", phi)
-        s("ic/theta-rad", theta)
-        s("ic/psi-true-rad", psi)
-        s("ic/u-fps", uvw[0])
-        s("ic/v-fps", uvw[1])
-        s("ic/w-fps", uvw[2])
-        s("ic/p-rad_sec", pqr[0])
-        s("ic/q-rad_sec", pqr[1])
-        s("ic/r-rad_sec", pqr[2])
+        ic = dict(zip(("lat-gc-rad", "long-gc-rad", "h-sl-ft", "phi-rad", "theta-rad", "psi-true-rad"),
+                      (lat, lon, h_ft, phi, theta, psi)))
+        ic.update(zip(("u-fps", "v-fps", "w-fps", "p-rad_sec", "q-rad_sec", "r-rad_sec"), (*uvw, *pqr)))
+        for k, v in ic.items():
+            self.set(f"ic/{k}", v)
         self.set_inputs(thrust_N=thrust_N, u=u, C_extra_B=C_extra_B)
         if tether_dir_W is None:
             d = -p_W
             n = np.linalg.norm(d)
             tether_dir_W = d / n if n > 0 else np.zeros(3)
         d_ned = Tl @ self.R_ECEF_W @ np.asarray(tether_dir_W, dtype=float)
-        s("external_reactions/tether/magnitude", tether_N / LBF_N)
-        s("external_reactions/tether/x", d_ned[0])
-        s("external_reactions/tether/y", d_ned[1])
-        s("external_reactions/tether/z", d_ned[2])
+        self.set("external_reactions/tether/magnitude", tether_N / LBF_N)
+        self._set_tether_ned(d_ned)
+
+    def _set_tether_ned(self, d_ned) -> None:
+        for c, v in zip("xyz", d_ned):
+            self.set(f"external_reactions/tether/{c}", v)
 
     def set_inputs(self, *, thrust_N=0.0, u=(0.0, 0.0, 0.0), C_extra_B=(0.0, 0.0, 0.0)):
         """Throttle, control commands and extra moment coefficients (FLU in, FRD written)."""
-        s = self.set
-        s("fcs/throttle-cmd-norm", thrust_N / self.T_scale_N)
         cmd = np.asarray(u, dtype=float) / self.u_max
-        s("fcs/aileron-cmd-norm", cmd[0])
-        s("fcs/elevator-cmd-norm", cmd[1])
-        s("fcs/rudder-cmd-norm", cmd[2])
-        for k in ("roll", "pitch", "yaw"):
-            s(f"fcs/{k}-trim-cmd-norm", 0.0)
         C = D @ np.asarray(C_extra_B, dtype=float)
-        s("ifd/Cl-extra", C[0])
-        s("ifd/Cm-extra", C[1])
-        s("ifd/Cn-extra", C[2])
+        self.set("fcs/throttle-cmd-norm", thrust_N / self.T_scale_N)
+        for k, v in zip(("aileron", "elevator", "rudder", "roll-trim", "pitch-trim", "yaw-trim"), (*cmd, 0, 0, 0)):
+            self.set(f"fcs/{k}-cmd-norm", v)
+        for k, v in zip(("Cl", "Cm", "Cn"), C):
+            self.set(f"ifd/{k}-extra", v)
 
     def set_tether_direction_from_state(self):
         """Point the LOCAL-frame tether at the anchor from JSBSim's CURRENT position (Python side; JSBSim
         uses it in the next ``run()``, i.e. one step late)."""
-        r = self._vec("position/ecef-{}-ft")
-        d = self.r_anchor_ecef_ft - r
-        d /= np.linalg.norm(d)
-        lat, lon = self.get("position/lat-geod-rad"), self.get("position/long-gc-rad")
-        d_ned = T_ec2l(lat, lon) @ d
-        self.set("external_reactions/tether/x", d_ned[0])
-        self.set("external_reactions/tether/y", d_ned[1])
-        self.set("external_reactions/tether/z", d_ned[2])
+        d = self.r_anchor_ecef_ft - self._vec("position/ecef-{}-ft")
+        self._set_tether_ned(self._T_ec2l_here() @ (d / np.linalg.norm(d)))
 
     def set_tether_system(self, enable: bool, T0_N: float = 0.0, k_N_m: float = 0.0, L0_m: float = 0.0):
         """The XML tether (direction and spring tension computed inside JSBSim's step)."""
@@ -416,48 +312,35 @@ class Bridge:
         return {k: _INTEGRATORS.get(int(self.get(f"simulation/integrator/{k}")), "?")
                 for k in ("rate/rotational", "rate/translational", "position/rotational", "position/translational")}
 
-    def trim_turn(self, speed_mps: float, phi_rad: float, height_m: float) -> "TurnTrimState":
+    def trim_turn(self, speed_mps: float, phi_rad: float, height_m: float) -> TurnTrimState:
         """FGTrim mode 5 (turn) at speed ``speed_mps`` [m/s] and Euler roll ``phi_rad`` [rad], ``height_m`` [m]
         above the anchor, heading North, no tether; JSBSim's own roll/yaw pairing needs the lateral mixing
         (see :func:`ifd.jsbsim.model.lateral_mixing_matrix`), switched off again afterwards."""
         jsbsim = _import_jsbsim()
         self.set_tether_system(False)
         self.set_inputs()
-        s = self.set
-        s("external_reactions/tether/magnitude", 0.0)
-        s("ic/lat-gc-rad", 0.0)
-        s("ic/long-gc-rad", 0.0)
-        s("ic/h-sl-ft", height_m / FT_M + self.anchor_height_m / FT_M)
-        s("ic/psi-true-rad", 0.0)
-        s("ic/theta-rad", 0.0)
-        s("ic/phi-rad", phi_rad)
-        for k, val in (("u", speed_mps / FT_M), ("v", 0.0), ("w", 0.0)):  # a clean velocity before vt/alpha/gamma
-            s(f"ic/{k}-fps", val)
-        for k in "pqr":
-            s(f"ic/{k}-rad_sec", 0.0)
-        s("ic/vt-fps", speed_mps / FT_M)
-        s("ic/alpha-rad", 0.05)
-        s("ic/beta-rad", 0.0)
-        s("ic/gamma-rad", 0.0)
-        s("fcs/throttle-cmd-norm", 0.2)
-        s("ifd/lateral-mixing", 1.0)
+        V_fps = speed_mps / FT_M
+        ic = {"lat-gc-rad": 0.0, "long-gc-rad": 0.0, "h-sl-ft": height_m / FT_M + self.anchor_height_m / FT_M,
+              "psi-true-rad": 0.0, "theta-rad": 0.0, "phi-rad": phi_rad,
+              "u-fps": V_fps, "v-fps": 0.0, "w-fps": 0.0,  # a clean velocity before vt/alpha/gamma
+              "p-rad_sec": 0.0, "q-rad_sec": 0.0, "r-rad_sec": 0.0,
+              "vt-fps": V_fps, "alpha-rad": 0.05, "beta-rad": 0.0, "gamma-rad": 0.0}
+        self.set("external_reactions/tether/magnitude", 0.0)
+        for k, v in ic.items():
+            self.set(f"ic/{k}", v)
+        self.set("fcs/throttle-cmd-norm", 0.2)
+        self.set("ifd/lateral-mixing", 1.0)
         self.run_ic()
         try:
             ok = jsbsim.FGTrim(self.fdm, jsbsim.TrimMode.TURN).do_trim()
-            why = "" if ok else self.last_message()
+            why = "" if ok else self._last_message()
         except Exception as exc:  # TrimFailureError
             ok, why = False, " ".join(str(exc).split())
         state = self.read()
         deriv = self.derivatives_raw()
         defl = (self.get("ifd/da-rad"), self.get("ifd/de-rad"), self.get("ifd/dr-rad"))
-        s("ifd/lateral-mixing", 0.0)
+        self.set("ifd/lateral-mixing", 0.0)
         return TurnTrimState(bool(ok), why, state, deriv, defl)
-
-    @staticmethod
-    def last_message() -> str:
-        """JSBSim's last WARN/ERROR message since the previous call (or a placeholder)."""
-        recs = _CollectingLogger.take()
-        return recs[-1][1] if recs else "no message from JSBSim"
 
     # --- places and scales -----------------------------------------------------------------
     def ecef_m(self, p_W) -> np.ndarray:
@@ -516,10 +399,12 @@ class Bridge:
     def attitude_W_B_from_euler(self) -> np.ndarray:
         """``R_W_B`` rebuilt from JSBSim's Euler angles 3-2-1 at the aircraft's local NED frame (the convention
         check beside :meth:`attitude_W_B`)."""
-        lat, lon = self.get("position/lat-geod-rad"), self.get("position/long-gc-rad")
-        R_NED_FRD = euler321_to_rotation(self.get("attitude/phi-rad"), self.get("attitude/theta-rad"),
-                                         self.get("attitude/psi-rad"))
-        return self.R_ECEF_W.T @ T_ec2l(lat, lon).T @ R_NED_FRD @ D
+        R_NED_FRD = euler321_to_rotation(*(self.get(f"attitude/{a}-rad") for a in ("phi", "theta", "psi")))
+        return self.R_ECEF_W.T @ self._T_ec2l_here().T @ R_NED_FRD @ D
+
+    def _T_ec2l_here(self) -> np.ndarray:
+        """ECEF -> the local NED frame at JSBSim's current position."""
+        return T_ec2l(self.get("position/lat-geod-rad"), self.get("position/long-gc-rad"))
 
     def W_from_local_ned(self, p_W) -> np.ndarray:
         """``R_W_NED``: the local NED frame JSBSim uses at ``p_W`` (geodetic latitude) expressed in W."""
@@ -529,16 +414,15 @@ class Bridge:
         d = self.derivatives_raw()
         R_W_B = self.attitude_W_B()
         r_ecef = self._vec("position/ecef-{}-ft")
-        lbf = LBF_N
-        F_total = D @ self._vec("forces/fb{}-total-lbs") * lbf
-        weight = D @ self._vec("forces/fb{}-weight-lbs") * lbf
+        F_total = D @ self._vec("forces/fb{}-total-lbs") * LBF_N
+        weight = D @ self._vec("forces/fb{}-weight-lbs") * LBF_N
         mass = self.get("inertia/mass-slugs") * SLUG_KG
         uvw = self._vec("velocities/{}-fps", "uvw") * FT_M
         return JSBSimState(
             v_dot_B=D @ d[:3] * FT_M, omega_dot_B=D @ d[3:],
-            F_total_B=F_total, F_aero_B=D @ self._vec("forces/fb{}-aero-lbs") * lbf,
-            F_prop_B=D @ self._vec("forces/fb{}-prop-lbs") * lbf,
-            F_ext_B=D @ self._vec("forces/fb{}-external-lbs") * lbf, weight_B=weight,
+            F_total_B=F_total, F_aero_B=D @ self._vec("forces/fb{}-aero-lbs") * LBF_N,
+            F_prop_B=D @ self._vec("forces/fb{}-prop-lbs") * LBF_N,
+            F_ext_B=D @ self._vec("forces/fb{}-external-lbs") * LBF_N, weight_B=weight,
             tau_total_B=D @ self._vec("moments/{}-total-lbsft", "lmn") * LBFFT_NM,
             tau_aero_B=D @ self._vec("moments/{}-aero-lbsft", "lmn") * LBFFT_NM,
             tau_ext_B=D @ self._vec("moments/{}-external-lbsft", "lmn") * LBFFT_NM,
@@ -547,16 +431,15 @@ class Bridge:
             g=self.get("accelerations/gravity-ft_sec2") * FT_M,
             g_W=R_W_B @ weight / mass, mass=mass,
             qbar=self.get("aero/qbar-psf") * LBF_N / FT_M ** 2, vt=self.get("velocities/vt-fps") * FT_M,
-            p_W=self.W_from_ecef_ft(r_ecef), v_W=R_W_B @ (D @ uvw), R_W_B=R_W_B,
+            p_W=self.R_ECEF_W.T @ ((r_ecef - self.r_anchor_ecef_ft) * FT_M), v_W=R_W_B @ (D @ uvw), R_W_B=R_W_B,
             omega_B=D @ self._vec("velocities/{}-rad_sec", "pqr"),
             euler_frd=(self.get("attitude/phi-rad"), self.get("attitude/theta-rad"), self.get("attitude/psi-rad")),
-            throttle=self.get("fcs/throttle-pos-norm"), thrust=self.get("propulsion/engine/thrust-lbs") * lbf,
+            throttle=self.get("fcs/throttle-pos-norm"), thrust=self.get("propulsion/engine/thrust-lbs") * LBF_N,
         )
 
     def environment(self, p_W) -> tuple[float, np.ndarray]:
         """(rho, g_W) that JSBSim uses at ``p_W`` (read after a ``run_ic()`` at rest there, level attitude)."""
-        lat, lon, h_ft, Tl = self.local_frame(p_W)
-        R_level = (Tl @ self.R_ECEF_W).T @ D  # body axes = local NED turned to FLU
+        R_level = self.W_from_local_ned(p_W) @ D  # body axes = local NED turned to FLU
         self.set_state(p_W, np.zeros(3), R_level, np.zeros(3))
         self.run_ic()
         st = self.read()

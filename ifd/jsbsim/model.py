@@ -17,7 +17,7 @@ stability/control model of eq. 27), so that residuals between the two can reach 
   ``dr = rudder_max (rudder-cmd-norm + yaw-trim-cmd-norm)`` (the stated deflection scale
   ``Aircraft.deflection_max_rad``), so that FGTrim's controls move them;
 * thrust from an electric engine with an inline ``direct`` thruster at the CG along body x:
-  ``T = throttle * T_max`` (notes Sec. 5), ``T_max`` from the parameter file;
+  ``T = throttle * T_max``, ``T_max`` from the parameter file;
 * mass, inertia and geometry in JSBSim's internal units (LBS, SLUG*FT2, FT, FT2) computed with the
   exact factors, products of inertia in JSBSim's ``negated_crossproduct_inertia`` convention;
 * the tether as two ``external_reactions`` forces at the CG: ``tether`` (LOCAL frame, magnitude and
@@ -206,8 +206,8 @@ def _tether_system_xml() -> str:
     """The ``ifd-tether`` system: direction and tension computed inside JSBSim's step.
 
     Systems run after Propagate and before External in each ``run()`` (``FGFDMExec.h``, ``eModels``), so
-    the force uses the position of the same step (a direction set from Python would lag one step,
-    notes Sec. 4). The anchor is given in ECEF; it is rotated into ECI by the Earth position angle
+    the force uses the position of the same step (a direction set from Python would lag one step).
+    The anchor is given in ECEF; it is rotated into ECI by the Earth position angle
     ``position/epa-rad`` (zero at all times on the non-rotating planet), and the force acts in the
     INERTIAL frame. Tension ``enable * max(0, T0 + k (length - L0))`` (a constant pull with k = 0).
     """

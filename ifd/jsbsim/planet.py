@@ -6,7 +6,7 @@ always flies on a planet; a very large, non-rotating sphere without J2 comes clo
 * radius ``R`` (>= 1e8 m; default 1e9 m): the local vertical turns by ``r/R`` over a circle of radius
   ``r`` (2e-8 rad for 20 m at 1e9 m) and gravity falls as ``(R/(R+h))^2`` (``-2h/R``);
 * ``rotation_rate = 0``: no Coriolis or centrifugal terms, and ECI = ECEF at all times;
-* ``J2 = 0`` written explicitly (an omitted ``<J2>`` keeps Earth's value, notes Sec. 1);
+* ``J2 = 0`` written explicitly (an omitted ``<J2>`` keeps Earth's value);
 * ``GM = g0 R^2`` so that gravity is ``g0`` at the planet's surface (sea level).
 
 All values are written in JSBSim's internal units (FT, FT3/SEC2) with the exact factors of

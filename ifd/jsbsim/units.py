@@ -1,7 +1,7 @@
-"""Exact unit factors at the JSBSim boundary (CONVENTIONS.md, "Units").
+"""Exact unit factors at the JSBSim boundary (docs/conventions.md, "Units").
 
 JSBSim works internally in ft, slug, lbf, s and rad. Its own SI conversions in XML are rounded
-(``SLUG*FT2 -> KG*M2`` by 9e-5, ``N -> LBS`` by 5e-5, notes/jsbsim-1.3.3.md Sec. 2), so ``ifd`` writes
+(``SLUG*FT2 -> KG*M2`` by 9e-5, ``N -> LBS`` by 5e-5), so ``ifd`` writes
 every XML value in JSBSim's internal units, computed with the exact factors below, and converts
 everything it reads back with the same factors. Nothing outside :mod:`ifd.jsbsim` knows these units.
 """
