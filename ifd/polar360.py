@@ -3,7 +3,7 @@
 Each polar here is an :class:`ExprPolar`: its ``C_L`` and ``C_D`` are small expression trees built from
 ``alpha``, constants, ``+ - * /``, ``sin``, ``cos``, ``abs`` and ``if alpha' < c then ... else ...``. The same
 tree is evaluated by numpy (with its exact derivative, forward mode) and printed as a JSBSim
-``<function>`` (:meth:`ExprPolar.jsbsim_function_xml`), so that a JSBSim model uses literally the same
+``<function>`` by :mod:`ifd.jsbsim.functions`, so that a JSBSim model uses literally the same
 function as ``ifd`` (for the post-stall cross-check of issue 6). ``alpha`` is wrapped into (-pi, pi]
 first, which is the range of JSBSim's ``aero/alpha-rad`` (``atan2(w, u)``).
 
@@ -35,7 +35,7 @@ import numpy as np
 from .polar import Polar, PolarError
 
 # ----------------------------------------------------------------------------------------------
-# a tiny expression language: numpy value + derivative, and JSBSim XML
+# a tiny expression language: numpy value + derivative (JSBSim XML: ifd.jsbsim.functions)
 # ----------------------------------------------------------------------------------------------
 
 
@@ -52,9 +52,6 @@ class Expr:
         return r
 
     def _ev(self, a, m):  # pragma: no cover - interface
-        raise NotImplementedError
-
-    def xml(self, var: str) -> str:  # pragma: no cover - interface
         raise NotImplementedError
 
     def text(self) -> str:  # pragma: no cover - interface
@@ -97,9 +94,6 @@ class Const(Expr):
     def _ev(self, a, m):
         return np.full_like(a, self.v), np.zeros_like(a)
 
-    def xml(self, var):
-        return f"<value>{_fmt(self.v)}</value>"
-
     def text(self):
         return _fmt(self.v)
 
@@ -110,9 +104,6 @@ class Alpha(Expr):
 
     def _ev(self, a, m):
         return a, np.ones_like(a)
-
-    def xml(self, var):
-        return f"<property>{var}</property>"
 
     def text(self):
         return "alpha"
@@ -127,9 +118,6 @@ class Sum(Expr):
         (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
         return u + v, du + dv
 
-    def xml(self, var):
-        return f"<sum>{self.x.xml(var)}{self.y.xml(var)}</sum>"
-
     def text(self):
         return f"({self.x.text()} + {self.y.text()})"
 
@@ -142,9 +130,6 @@ class Diff(Expr):
     def _ev(self, a, m):
         (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
         return u - v, du - dv
-
-    def xml(self, var):
-        return f"<difference>{self.x.xml(var)}{self.y.xml(var)}</difference>"
 
     def text(self):
         return f"({self.x.text()} - {self.y.text()})"
@@ -159,9 +144,6 @@ class Prod(Expr):
         (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
         return u * v, du * v + u * dv
 
-    def xml(self, var):
-        return f"<product>{self.x.xml(var)}{self.y.xml(var)}</product>"
-
     def text(self):
         return f"{self.x.text()}*{self.y.text()}"
 
@@ -173,9 +155,6 @@ class Sin(Expr):
     def _ev(self, a, m):
         u, du = self.x.ev(a, m)
         return np.sin(u), np.cos(u) * du
-
-    def xml(self, var):
-        return f"<sin>{self.x.xml(var)}</sin>"
 
     def text(self):
         return f"sin({self.x.text()})"
@@ -189,9 +168,6 @@ class Cos(Expr):
         u, du = self.x.ev(a, m)
         return np.cos(u), -np.sin(u) * du
 
-    def xml(self, var):
-        return f"<cos>{self.x.xml(var)}</cos>"
-
     def text(self):
         return f"cos({self.x.text()})"
 
@@ -203,9 +179,6 @@ class Abs(Expr):
     def _ev(self, a, m):
         u, du = self.x.ev(a, m)
         return np.abs(u), np.where(u < 0, -du, du)
-
-    def xml(self, var):
-        return f"<abs>{self.x.xml(var)}</abs>"
 
     def text(self):
         return f"abs({self.x.text()})"
@@ -225,10 +198,6 @@ class IfLt(Expr):
         (t, dt), (o, do) = self.then.ev(a, m), self.other.ev(a, m)
         m = u < self.c
         return np.where(m, t, o), np.where(m, dt, do)
-
-    def xml(self, var):
-        return (f"<ifthen><lt>{self.x.xml(var)}<value>{_fmt(self.c)}</value></lt>"
-                f"{self.then.xml(var)}{self.other.xml(var)}</ifthen>")
 
     def text(self):
         return f"({self.then.text()} if {self.x.text()} < {_fmt(self.c)} else {self.other.text()})"
@@ -283,37 +252,6 @@ class ExprPolar(Polar):
         m: dict = {}
         (cl, dcl), (cd, dcd) = self.CL_expr.ev(a, m), self.CD_expr.ev(a, m)
         return cl, cd, dcl, dcd
-
-    def jsbsim_expression_xml(self, which: str, alpha_property: str = "aero/alpha-rad") -> str:
-        """The bare JSBSim math element (``<product>...``) for ``C_L`` (``which="CL"``) or ``C_D``, to embed in
-        a larger function (e.g. ``<sum>`` with a control term)."""
-        expr = {"CL": self.CL_expr, "CD": self.CD_expr}.get(which)
-        if expr is None:
-            raise KeyError(f"which must be 'CL' or 'CD', got {which!r}")
-        return expr.xml(alpha_property)
-
-    def jsbsim_function_xml(self, which: str, name: str | None = None, alpha_property: str = "aero/alpha-rad") -> str:
-        """The JSBSim ``<function>`` computing ``C_L`` (``which="CL"``) or ``C_D`` of this polar from
-        ``alpha_property`` (rad, in (-pi, pi]); ``name`` becomes the function's property name."""
-        body = self.jsbsim_expression_xml(which, alpha_property)
-        head = f'<function name="{name}">' if name else "<function>"
-        return f"{head}{body}</function>"
-
-    def jsbsim_terms(self, prefix: str = "ifd/", alpha_property: str = "aero/alpha-rad") -> dict:
-        """Everything a JSBSim model needs to use this polar: the two ``<function>`` elements (named
-        ``{prefix}CL`` and ``{prefix}CD``, to be placed in ``<aerodynamics>`` before the axes), the formula
-        as text and its parameters."""
-        return {
-            "CL": self.jsbsim_function_xml("CL", prefix + "CL", alpha_property),
-            "CD": self.jsbsim_function_xml("CD", prefix + "CD", alpha_property),
-            "CL_expression": self.jsbsim_expression_xml("CL", alpha_property),
-            "CD_expression": self.jsbsim_expression_xml("CD", alpha_property),
-            "alpha_property": alpha_property,
-            "formula": self.formula,
-            "CL_text": self.CL_expr.text(),
-            "CD_text": self.CD_expr.text(),
-            "params": dict(self.params),
-        }
 
     def describe(self) -> dict:
         d = super().describe()

@@ -2,15 +2,19 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import shutil
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
 
 from ifd.aircraft import REPO_AIRCRAFT_DIR, load_aircraft
+from ifd import polar360 as P
 from ifd.frames import inertia_frd_to_flu
+from ifd.jsbsim import functions as F
 from ifd.jsbsim import model, units
 from ifd.jsbsim.bridge import Bridge, JSBSimError, _import_jsbsim
 from ifd.jsbsim.planet import PlanetError, SpherePlanet
@@ -154,3 +158,80 @@ def test_broken_xml_is_a_one_line_jsbsim_error(tmp_path):
     with pytest.raises(JSBSimError) as exc:
         Bridge(ac, model_dir=d)
     assert "\n" not in str(exc.value) and "paper-2kg" in str(exc.value)
+
+
+# --------------------------------------------------------- the 360-degree polars as JSBSim <function>s
+
+def _eval_jsbsim_xml(el, alpha: float) -> float:
+    """A tiny interpreter of the JSBSim function elements the polars use (independent of ifd.polar360)."""
+    tag = el.tag
+    kids = list(el)
+    if tag == "function":
+        return _eval_jsbsim_xml(kids[0], alpha)
+    if tag == "value":
+        return float(el.text)
+    if tag == "property":
+        assert el.text == "aero/alpha-rad"
+        return alpha
+    vals = [_eval_jsbsim_xml(k, alpha) for k in kids]
+    if tag == "sum":
+        return sum(vals)
+    if tag == "difference":
+        return vals[0] - sum(vals[1:])
+    if tag == "product":
+        return math.prod(vals)
+    if tag == "sin":
+        return math.sin(vals[0])
+    if tag == "cos":
+        return math.cos(vals[0])
+    if tag == "abs":
+        return abs(vals[0])
+    if tag == "lt":
+        return 1.0 if vals[0] < vals[1] else 0.0
+    if tag == "ifthen":
+        return vals[1] if vals[0] != 0.0 else vals[2]
+    raise AssertionError(f"unexpected JSBSim element <{tag}>")
+
+
+@pytest.mark.parametrize("pol", [P.lemma1(), P.flat_plate(), P.stall_symmetric()], ids=lambda p: p.name)
+def test_jsbsim_function_is_the_same_function(pol):
+    terms = F.polar_terms(pol)
+    assert set(terms) >= {"CL", "CD", "formula", "params", "alpha_property"}
+    cl = ET.fromstring(terms["CL"])
+    cd = ET.fromstring(terms["CD"])
+    assert cl.get("name") == "ifd/CL" and cd.get("name") == "ifd/CD"
+    # JSBSim's alpha is atan2(w, u), i.e. in (-pi, pi]
+    for a in np.linspace(-math.pi, math.pi, 721)[1:]:
+        assert _eval_jsbsim_xml(cl, a) == pytest.approx(float(pol.CL(np.array(a))), abs=1e-13)
+        assert _eval_jsbsim_xml(cd, a) == pytest.approx(float(pol.CD(np.array(a))), abs=1e-13)
+    with pytest.raises(KeyError):
+        F.function_xml(pol, "CM")
+
+
+@pytest.mark.jsbsim
+def test_jsbsim_evaluates_the_same_function(tmp_path, paper):
+    """JSBSim itself evaluates the generated <function>s (as extra properties beside paper-2kg's own
+    aerodynamics) at its own aero/alpha-rad over the whole circle: equal to the polar to 1e-12."""
+    pol = P.stall_symmetric()
+    model.write_model(paper, tmp_path)
+    xml_path = tmp_path / f"{paper.name}.xml"
+    text = xml_path.read_text()
+    extra = (F.function_xml(pol, "CL", "ifd/CL360") + "\n" + F.function_xml(pol, "CD", "ifd/CD360") + "\n"
+             + F.function_xml(P.lemma1(), "CL", "ifd/CL-lemma1") + "\n")
+    xml_path.write_text(text.replace("<aerodynamics>", "<aerodynamics>\n" + extra, 1))
+    with Bridge(paper, model_dir=tmp_path, anchor_height_m=0.0) as br:
+        for a in np.radians([-179.0, -120.0, -30.0, -15.0, -5.0, 0.0, 7.0, 14.5, 18.0, 25.0, 90.0, 150.0, 180.0]):
+            v_B = 12.0 * np.array([math.cos(a), 0.0, -math.sin(a)])  # FRD w = -z_FLU, alpha = atan2(w, u)
+            br.set_state([0.0, 0.0, 200.0], v_B, np.eye(3), np.zeros(3))
+            br.run_ic()
+            al = br.get("aero/alpha-rad")
+            assert abs(_wrap(al - a)) < 1e-9
+            assert br.get("ifd/CL360") == pytest.approx(float(pol.CL(np.array(al))), abs=1e-12)
+            assert br.get("ifd/CD360") == pytest.approx(float(pol.CD(np.array(al))), abs=1e-12)
+            assert br.get("ifd/CL-lemma1") == pytest.approx(math.sin(al), abs=1e-12)
+
+
+
+
+def _wrap(x):
+    return math.pi - (math.pi - x) % (2 * math.pi)

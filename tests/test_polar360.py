@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -108,82 +107,3 @@ def test_aircraft_loader_builds_a_360_polar(tmp_path):
     (tmp_path / "b.toml").write_text(head + '[polar]\nkind = "nonsense"\n' + tail)
     with pytest.raises(AircraftError, match="nonsense"):
         load_aircraft(tmp_path / "b.toml")
-
-
-# ------------------------------------------------------------------------------------------ JSBSim form
-
-def _eval_jsbsim_xml(el, alpha: float) -> float:
-    """A tiny interpreter of the JSBSim function elements the polars use (independent of ifd.polar360)."""
-    tag = el.tag
-    kids = list(el)
-    if tag == "function":
-        return _eval_jsbsim_xml(kids[0], alpha)
-    if tag == "value":
-        return float(el.text)
-    if tag == "property":
-        assert el.text == "aero/alpha-rad"
-        return alpha
-    vals = [_eval_jsbsim_xml(k, alpha) for k in kids]
-    if tag == "sum":
-        return sum(vals)
-    if tag == "difference":
-        return vals[0] - sum(vals[1:])
-    if tag == "product":
-        return math.prod(vals)
-    if tag == "sin":
-        return math.sin(vals[0])
-    if tag == "cos":
-        return math.cos(vals[0])
-    if tag == "abs":
-        return abs(vals[0])
-    if tag == "lt":
-        return 1.0 if vals[0] < vals[1] else 0.0
-    if tag == "ifthen":
-        return vals[1] if vals[0] != 0.0 else vals[2]
-    raise AssertionError(f"unexpected JSBSim element <{tag}>")
-
-
-@pytest.mark.parametrize("pol", ALL, ids=lambda p: p.name)
-def test_jsbsim_function_is_the_same_function(pol):
-    terms = pol.jsbsim_terms()
-    assert set(terms) >= {"CL", "CD", "formula", "params", "alpha_property"}
-    cl = ET.fromstring(terms["CL"])
-    cd = ET.fromstring(terms["CD"])
-    assert cl.get("name") == "ifd/CL" and cd.get("name") == "ifd/CD"
-    # JSBSim's alpha is atan2(w, u), i.e. in (-pi, pi]
-    for a in np.linspace(-math.pi, math.pi, 721)[1:]:
-        assert _eval_jsbsim_xml(cl, a) == pytest.approx(float(pol.CL(np.array(a))), abs=1e-13)
-        assert _eval_jsbsim_xml(cd, a) == pytest.approx(float(pol.CD(np.array(a))), abs=1e-13)
-    with pytest.raises(KeyError):
-        pol.jsbsim_function_xml("CM")
-
-
-@pytest.mark.jsbsim
-def test_jsbsim_evaluates_the_same_function(tmp_path, paper):
-    """JSBSim itself evaluates the generated <function>s (as extra properties beside paper-2kg's own
-    aerodynamics) at its own aero/alpha-rad over the whole circle: equal to the polar to 1e-12."""
-    pytest.importorskip("jsbsim")
-    from ifd.jsbsim import model as M
-    from ifd.jsbsim.bridge import Bridge
-
-    pol = P.stall_symmetric()
-    M.write_model(paper, tmp_path)
-    xml_path = tmp_path / f"{paper.name}.xml"
-    text = xml_path.read_text()
-    extra = (pol.jsbsim_function_xml("CL", "ifd/CL360") + "\n" + pol.jsbsim_function_xml("CD", "ifd/CD360") + "\n"
-             + P.lemma1().jsbsim_function_xml("CL", "ifd/CL-lemma1") + "\n")
-    xml_path.write_text(text.replace("<aerodynamics>", "<aerodynamics>\n" + extra, 1))
-    with Bridge(paper, model_dir=tmp_path, anchor_height_m=0.0) as br:
-        for a in np.radians([-179.0, -120.0, -30.0, -15.0, -5.0, 0.0, 7.0, 14.5, 18.0, 25.0, 90.0, 150.0, 180.0]):
-            v_B = 12.0 * np.array([math.cos(a), 0.0, -math.sin(a)])  # FRD w = -z_FLU, alpha = atan2(w, u)
-            br.set_state([0.0, 0.0, 200.0], v_B, np.eye(3), np.zeros(3))
-            br.run_ic()
-            al = br.get("aero/alpha-rad")
-            assert abs(E_wrap(al - a)) < 1e-9
-            assert br.get("ifd/CL360") == pytest.approx(float(pol.CL(np.array(al))), abs=1e-12)
-            assert br.get("ifd/CD360") == pytest.approx(float(pol.CD(np.array(al))), abs=1e-12)
-            assert br.get("ifd/CL-lemma1") == pytest.approx(math.sin(al), abs=1e-12)
-
-
-def E_wrap(x):
-    return math.pi - (math.pi - x) % (2 * math.pi)

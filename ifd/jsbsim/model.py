@@ -38,6 +38,8 @@ import numpy as np
 
 from ..aircraft import REPO_AIRCRAFT_DIR, Aircraft, load_aircraft
 from ..polar import LinearParabolicPolar
+from ..polar360 import ExprPolar
+from .functions import polar_expression_xml
 from .planet import SpherePlanet
 from .units import FT2_M2, FT_M, JSBSIM_HPTOFTLBSSEC, JSBSIM_HPTOWATTS, JSBSIM_SLUGTOLB, LBF_N, SLUG_KG, SLUGFT2_KGM2
 
@@ -123,7 +125,7 @@ def lateral_mixing_matrix(ac: Aircraft) -> np.ndarray:
 
 def aerodynamics_xml(ac: Aircraft) -> str:
     pol = ac.polar
-    expr_polar = hasattr(pol, "jsbsim_expression_xml")  # ifd.polar360.ExprPolar: the same formula as XML
+    expr_polar = isinstance(pol, ExprPolar)  # the same formula as XML (ifd.jsbsim.functions)
     if not isinstance(pol, LinearParabolicPolar) and not expr_polar:
         raise ModelError(
             f"aircraft {ac.name!r}: the JSBSim model supports the linear-parabolic polar and the formula "
@@ -164,9 +166,9 @@ def aerodynamics_xml(ac: Aircraft) -> str:
     out.append(lat_defl("ifd/dr-rad", dr_max, "fcs/rudder-cmd-norm", "fcs/yaw-trim-cmd-norm", 1, "rudder"))
     if expr_polar:
         text = _xml_escape(getattr(pol, "formula", "") or getattr(pol, "name", "polar"))
-        out.append(_sum_function("ifd/CL", [pol.jsbsim_expression_xml("CL", "aero/alpha-rad"), _prod(_val(d.CL_de), de)],
+        out.append(_sum_function("ifd/CL", [polar_expression_xml(pol, "CL"), _prod(_val(d.CL_de), de)],
                                  f"lift coefficient of the 360-degree polar {text} + CL_de de"))
-        out.append(_sum_function("ifd/CD", [pol.jsbsim_expression_xml("CD", "aero/alpha-rad"), _prod(_val(d.CD_de), de)],
+        out.append(_sum_function("ifd/CD", [polar_expression_xml(pol, "CD"), _prod(_val(d.CD_de), de)],
                                  f"drag coefficient of the 360-degree polar {text} + CD_de de"))
     else:
         out.append(_sum_function("ifd/CL", [_val(pol.CL0), _prod(_val(pol.CL_alpha), alpha), _prod(_val(d.CL_de), de)],

@@ -7,16 +7,12 @@ everything it reads back with the same factors. Nothing outside :mod:`ifd.jsbsim
 """
 from __future__ import annotations
 
-import numpy as np
-
 #: 1 ft in m (exact, international foot).
 FT_M = 0.3048
 #: 1 lbf in N (exact: 0.45359237 kg * 9.80665 m/s^2).
 LBF_N = 4.4482216152605
 #: 1 slug in kg (exact: 1 lbf / (1 ft/s^2)).
 SLUG_KG = LBF_N / FT_M
-#: 1 inch in m.
-IN_M = FT_M / 12.0
 #: 1 lbm in kg (exact).
 LBM_KG = 0.45359237
 #: JSBSim's own weight-to-mass factor ``slugtolb`` (``src/FGJSBBase.h``): mass_slugs = weight_lbs / 32.174049.
@@ -35,51 +31,3 @@ FT3_M3 = FT_M ** 3
 SLUGFT2_KGM2 = SLUG_KG * FT_M * FT_M
 LBFFT_NM = LBF_N * FT_M
 SLUGFT3_KGM3 = SLUG_KG / FT3_M3
-
-
-def m_to_ft(x):
-    return np.asarray(x, dtype=float) / FT_M
-
-
-def ft_to_m(x):
-    return np.asarray(x, dtype=float) * FT_M
-
-
-def n_to_lbf(x):
-    return np.asarray(x, dtype=float) / LBF_N
-
-
-def lbf_to_n(x):
-    return np.asarray(x, dtype=float) * LBF_N
-
-
-def kg_to_slug(x):
-    return np.asarray(x, dtype=float) / SLUG_KG
-
-
-def slug_to_kg(x):
-    return np.asarray(x, dtype=float) * SLUG_KG
-
-
-def kgm2_to_slugft2(x):
-    return np.asarray(x, dtype=float) / SLUGFT2_KGM2
-
-
-def slugft2_to_kgm2(x):
-    return np.asarray(x, dtype=float) * SLUGFT2_KGM2
-
-
-def nm_to_lbfft(x):
-    return np.asarray(x, dtype=float) / LBFFT_NM
-
-
-def lbfft_to_nm(x):
-    return np.asarray(x, dtype=float) * LBFFT_NM
-
-
-def slugft3_to_kgm3(x):
-    return np.asarray(x, dtype=float) * SLUGFT3_KGM3
-
-
-def kgm3_to_slugft3(x):
-    return np.asarray(x, dtype=float) / SLUGFT3_KGM3
