@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from ifd.aircraft import load_aircraft
+from ifd.conventions import check_all
 from ifd.jsbsim import model
 from ifd.jsbsim.bridge import Bridge
 from ifd.jsbsim.circle import Circle, prepare, zero_bank_tension
@@ -18,10 +19,14 @@ from ifd.jsbsim.flight import flight_along_parallel
 from ifd.jsbsim.modes import circle_modes
 from ifd.jsbsim.planet import SpherePlanet
 from ifd.jsbsim.residuals import state_residual, trim_residuals
+from ifd.jsbsim.results import PlanetDesc, SignCheck, SuiteResult
 from ifd.jsbsim.signs import sign_checks
+from ifd.jsbsim.suite import run_suite
 from ifd.jsbsim.turn_trim import (TRIM_TOL_ACCEL_FT_S2, TRIM_TOL_ANGACC_RAD_S2, default_turn_speeds,
                                   turn_trim_comparison)
 from ifd.jsbsim.units import FT_M
+from ifd.jsbsim.verdict import judge
+from ifd.report.case import default_case
 
 pytestmark = pytest.mark.jsbsim
 PAPER = dict(L=20.0, v0=11.7, colatitude=math.radians(60.0))
@@ -219,3 +224,86 @@ def test_elastic_tether_enters_the_modes():
     m1 = circle_modes(br, ac, c, stiffness_N_m=200.0)
     assert m1.equilibrium_residual < 1e-10  # the spring is unstretched on the circle
     assert m1.max_real_part < m0.max_real_part
+
+
+# --- ifd check: verdict, exit codes, --tolerances (issue 9, section 4) ------------------------------------------
+
+def _check(*args):
+    return subprocess.run([sys.executable, "-m", "ifd", "check", "--points", "4", "--revolutions", "0.2", *args],
+                          capture_output=True, text=True)
+
+
+def test_cli_check_passes_and_ends_with_a_one_line_verdict():
+    out = _check()
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.strip().splitlines()
+    assert lines[-1].startswith("verdict: PASS (") and "checks within tolerance" in lines[-1]
+    for repr_mark in ("{'", "['", "None", "array("):  # printed from attributes, no Python reprs
+        assert repr_mark not in out.stdout, repr_mark
+
+
+@pytest.mark.parametrize("text, failed", [
+    ("flight_radius_error_m = 0.0\n", "flight radius"),
+    ("[tolerances]\njsbsim_force_residual_rel = 0.0\n", "residual force"),
+])
+def test_cli_check_exits_1_outside_a_tolerance(tmp_path, text, failed):
+    f = tmp_path / "tol.toml"
+    f.write_text(text)
+    out = _check("--tolerances", str(f))
+    assert out.returncode == 1, out.stderr
+    last = out.stdout.strip().splitlines()[-1]
+    assert last.startswith("verdict: FAIL: ") and failed in last
+
+
+@pytest.mark.parametrize("text, word", [("flight_radius_error_mm = 1.0\n", "flight_radius_error_mm"),
+                                        ("[geometry]\nradius_m = 3.0\n", "geometry"),
+                                        ("flight_radius_error_m = -1.0\n", "flight_radius_error_m"),
+                                        ("flight_radius_error_m = \n", "TOML")])
+def test_cli_check_refuses_a_bad_tolerance_file_in_one_line(tmp_path, text, word):
+    f = tmp_path / "tol.toml"
+    f.write_text(text)
+    out = _check("--tolerances", str(f))
+    assert out.returncode == 2 and out.stdout == ""
+    assert len(out.stderr.strip().splitlines()) == 1 and word in out.stderr and "--tolerances" in out.stderr
+
+
+def test_cli_check_json_keeps_stdout_json_and_the_verdict_on_stderr():
+    out = _check("--json", "--no-series")
+    assert out.returncode == 0
+    d = json.loads(out.stdout)
+    assert "series" not in d["flight"][0] and d["turn_trim_failures"] == []
+    assert out.stderr.strip().splitlines()[-1].startswith("verdict: PASS")
+
+
+# --- the suite: part by part ------------------------------------------------------------------------------------
+
+def test_suite_records_a_failing_part_and_runs_the_others():
+    def broken(bridge):
+        raise RuntimeError("frame experiment broke\non two lines")
+
+    suite = run_suite(_ac(), Circle(**PAPER), points=2, revolutions=0, turn_speeds=(), frame_checks=broken)
+    assert suite.errors == {"frame_checks": "RuntimeError: frame experiment broke on two lines"}
+    assert suite.trim is not None and suite.signs and suite.flight is None
+    d = suite.to_summary()
+    assert d["errors"] == suite.errors and d["residual_sweep"] is None and d["max_force_residual_rel"] <= 1e-12
+    v = judge(suite, default_case().tolerances)
+    assert v.ok and [j.name for j in v.judgements] == ["residual force", "residual moment", "sign experiments"]
+
+
+def test_sign_experiments_are_tagged_with_their_conventions_rows():
+    rows = sign_checks(_bridge(), _ac())
+    ids = {r.row for r in rows} - {None}
+    assert ids == {"C_l", "C_m", "C_n", "inertia", "alpha_beta", "euler_roundtrip"}
+    assert ids <= {r.id for r in check_all()}
+    att = next(r for r in rows if r.row == "euler_roundtrip")
+    assert att.ok and att.observed <= 1e-12  # Tec2b and the Euler angles 3-2-1 give one attitude
+
+
+def test_verdict_fails_a_part_that_did_not_run():
+    suite = SuiteResult(jsbsim_version="x", aircraft="a", planet=PlanetDesc(1e9, 9.8), anchor_height_m=0.0, trim=None,
+                        flight=None, flight_python=None, turn_trim=None, signs=(SignCheck("s", 1.0, 1.0, True),),
+                        wall_s=0.0, errors={"trim_residuals": "NoIFDSolution: none", "turn_trim_comparison": "X: y"})
+    v = judge(suite, default_case().tolerances)
+    assert not v.ok
+    assert v.line() == ("verdict: FAIL: residuals (not computed: NoIFDSolution: none); "
+                        "turn trim (not computed: X: y)")

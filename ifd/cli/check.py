@@ -58,7 +58,10 @@ def load_tolerances(path: str | None) -> dict:
         raise CliError(f"--tolerances: {p}: cannot read ({exc.strerror})") from None
     except tomllib.TOMLDecodeError as exc:
         raise CliError(f"--tolerances: {p}: not valid TOML ({exc})") from None
-    if set(data) == {"tolerances"} and isinstance(data["tolerances"], dict):
+    if isinstance(data.get("tolerances"), dict):
+        other = sorted(set(data) - {"tolerances"})
+        if other:
+            raise CliError(f"--tolerances: {p}: unknown key or section {other[0]!r} beside [tolerances]")
         data = data["tolerances"]
     bad = [k for k, v in data.items() if isinstance(v, dict)]
     if bad:

@@ -1,8 +1,14 @@
 """The JSBSim cross-check: the only place in ``ifd`` that knows ft, lbf, slug and JSBSim property names.
 
-* :mod:`ifd.jsbsim.units` -- exact conversion factors;
-* :mod:`ifd.jsbsim.planet` -- the non-rotating spherical planet;
-* :mod:`ifd.jsbsim.model` -- ``aircraft/NAME/NAME.xml`` generated from ``NAME.toml``;
-* :mod:`ifd.jsbsim.bridge` -- load JSBSim, transfer an IFD state (SI/FLU) in, read derivatives out;
-* :mod:`ifd.jsbsim.checks` -- trim residuals, flight along the parallel, turn trim, sign experiments.
+* :mod:`ifd.jsbsim.units` -- exact conversion factors; :mod:`ifd.jsbsim.planet` -- the non-rotating sphere;
+* :mod:`ifd.jsbsim.model` -- ``aircraft/NAME/NAME.xml`` generated from ``NAME.toml``
+  (:mod:`ifd.jsbsim.functions`: the 360-degree polars as JSBSim ``<function>``);
+* :mod:`ifd.jsbsim.bridge` -- load JSBSim, transfer an IFD state (SI/FLU) in, read derivatives out
+  (:mod:`ifd.jsbsim.geodesy`, :mod:`ifd.jsbsim.state`);
+* the checks, one module each: :mod:`ifd.jsbsim.circle` (the circle every check starts from),
+  :mod:`ifd.jsbsim.residuals` (check 1), :mod:`ifd.jsbsim.flight` and :mod:`ifd.jsbsim.modes` (check 2),
+  :mod:`ifd.jsbsim.turn_trim` (check 3), :mod:`ifd.jsbsim.signs` (check 4);
+* :mod:`ifd.jsbsim.suite` -- :func:`~ifd.jsbsim.suite.run_suite`, every check part by part;
+  :mod:`ifd.jsbsim.verdict` -- the suite against tolerances (``ifd check``'s exit code);
+* :mod:`ifd.jsbsim.results` -- the frozen result types, each with ``to_summary()`` (the JSON).
 """

@@ -38,7 +38,7 @@ class JSBSimError(ValueError):
 def _import_jsbsim():
     global _jsbsim
     if _jsbsim is None:
-        import jsbsim
+        import jsbsim  # optional heavy dependency, imported on first use
 
         jsbsim.FGJSBBase().debug_lvl = 0  # before any FGFDMExec: silences the banner
         jsbsim.set_logger(_CollectingLogger.instance(jsbsim))

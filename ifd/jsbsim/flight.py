@@ -11,7 +11,7 @@ import numpy as np
 from ..aircraft import Aircraft
 from .bridge import Bridge
 from .circle import Circle, exact_ifd_state, prepare, scalar
-from .modes import circle_modes
+from .modes import setup_modes
 from .results import FORCED, CircleModes, Flight, FlightRun, FlightSeries, FlightVerdict
 
 _E3 = np.array([0.0, 0.0, 1.0])
@@ -104,7 +104,7 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
     runs = tuple(_fly(bridge, start, revolutions, dt, samples_per_rev, tether == "python", stiffness_N_m, f_scale)
                  for dt in dts)
     bridge.set_dt(DEFAULT_DT_S)
-    m = circle_modes(bridge, ac, circle, stiffness_N_m=stiffness_N_m) if modes else None
+    m = setup_modes(bridge, ac, cs, stiffness_N_m=stiffness_N_m) if modes else None
     return Flight(period_s=period, tether=tether, stiffness_N_m=stiffness_N_m, runs=runs, modes=m,
                   integrators=bridge.integrators(), planet_radius_m=bridge.planet_radius_m,
                   verdict=flight_verdict(runs, m, period))

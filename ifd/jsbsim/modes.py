@@ -8,7 +8,7 @@ import numpy as np
 from ..aircraft import Aircraft
 from ..frames import skew
 from .bridge import Bridge
-from .circle import Circle, exact_ifd_state, prepare, scalar
+from .circle import Circle, CircleSetup, exact_ifd_state, prepare, scalar
 from .results import CircleModes
 
 
@@ -33,7 +33,12 @@ def circle_modes(bridge: Bridge, ac: Aircraft, circle: Circle, rel_step: float =
     Central differences give the 12 x 12 Jacobian; its eigenvalues are the modes. One eigenvalue is zero by
     symmetry (a shift along the circle).
     """
-    cs = prepare(bridge, ac, circle)
+    return setup_modes(bridge, ac, prepare(bridge, ac, circle), rel_step, stiffness_N_m)
+
+
+def setup_modes(bridge: Bridge, ac: Aircraft, cs: CircleSetup, rel_step: float = 1e-6,
+                stiffness_N_m: float = 0.0) -> CircleModes:
+    """:func:`circle_modes` of a circle already prepared on ``bridge``."""
     st = cs.state_at(0.0)
     ex, _ = exact_ifd_state(bridge, ac, st, cs.omega_W)
     Om, F = cs.omega_W, cs.F_ext

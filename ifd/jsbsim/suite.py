@@ -12,7 +12,7 @@ import time
 
 from ..aircraft import Aircraft
 from .bridge import Bridge, jsbsim_version
-from .circle import Circle, prepare
+from .circle import Circle, NoIFDSolution
 from .flight import FLIGHT_PLANET_RADIUS_M, flight_along_parallel
 from .planet import SpherePlanet
 from .residuals import branch_residuals, residual_sweep, trim_residuals
@@ -37,6 +37,8 @@ class _Parts:
             self.progress(f"JSBSim: {name.replace('_', ' ')} ...")
         try:
             return fn()
+        except NoIFDSolution:  # the circle itself is the input error: no part can check it
+            raise
         except Exception as exc:  # noqa: BLE001 - recorded per part, the other parts still run
             self.errors[name] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
             return None
@@ -74,7 +76,7 @@ def run_suite(aircraft: Aircraft, circle: Circle, *, points: int = 36, revolutio
     ``sweep_tensions_N`` (check 1 at each tension), ``branches``, ``earth_residuals`` (check 1 on the rotating
     Earth) and ``frame_checks`` (a callable ``bridge -> list[dict]`` of further sign experiments).
     ``progress``: a callable taking one line per part. Each part that raises is None with its reason in
-    ``errors``.
+    ``errors``; :class:`~ifd.jsbsim.circle.NoIFDSolution` (the IFD has no steady circle to check) is raised.
     """
     planet = None if earth else (planet or SpherePlanet())
     if flight_planet is None and not earth:
@@ -87,8 +89,6 @@ def run_suite(aircraft: Aircraft, circle: Circle, *, points: int = 36, revolutio
     t0 = time.perf_counter()
     with contextlib.ExitStack() as stack:
         br = parts.run("bridge", lambda: stack.enter_context(static()))
-        if br is not None:  # the circle itself is the input: no IFD solution (NoIFDSolution) is raised, not a part
-            prepare(br, aircraft, circle)
         trim = parts.run("trim_residuals", lambda: trim_residuals(_need(br), aircraft, circle, points))
         fl = fl_py = None
         if revolutions > 0:
