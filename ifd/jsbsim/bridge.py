@@ -101,6 +101,11 @@ def jsbsim_version() -> str:
 _INTEGRATORS = {0: "none", 1: "rectangular Euler", 2: "trapezoidal", 3: "Adams-Bashforth 2", 4: "Adams-Bashforth 3",
                 5: "Adams-Bashforth 4", 6: "Buss 1", 7: "Buss 2", 8: "local linearization", 9: "Adams-Bashforth 5"}
 
+_IC_STATE = ("ic/lat-gc-rad", "ic/long-gc-rad", "ic/h-sl-ft", "ic/phi-rad", "ic/theta-rad", "ic/psi-true-rad",
+             "ic/u-fps", "ic/v-fps", "ic/w-fps", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec")
+_INPUTS = ("fcs/aileron-cmd-norm", "fcs/elevator-cmd-norm", "fcs/rudder-cmd-norm", "fcs/roll-trim-cmd-norm",
+           "fcs/pitch-trim-cmd-norm", "fcs/yaw-trim-cmd-norm", "ifd/Cl-extra", "ifd/Cm-extra", "ifd/Cn-extra")
+_TETHER_DIR = ("external_reactions/tether/x", "external_reactions/tether/y", "external_reactions/tether/z")
 _DERIV = ["accelerations/udot-ft_sec2", "accelerations/vdot-ft_sec2", "accelerations/wdot-ft_sec2",
           "accelerations/pdot-rad_sec2", "accelerations/qdot-rad_sec2", "accelerations/rdot-rad_sec2"]
 
@@ -246,11 +251,8 @@ class Bridge:
         phi, theta, psi = (float(x) for x in rotation_to_euler321(R_NED_FRD))
         uvw = D @ (R_W_B.T @ np.asarray(v_W, dtype=float)) / FT_M
         pqr = D @ np.asarray(omega_B, dtype=float)
-        ic = dict(zip(("lat-gc-rad", "long-gc-rad", "h-sl-ft", "phi-rad", "theta-rad", "psi-true-rad"),
-                      (lat, lon, h_ft, phi, theta, psi)))
-        ic.update(zip(("u-fps", "v-fps", "w-fps", "p-rad_sec", "q-rad_sec", "r-rad_sec"), (*uvw, *pqr)))
-        for k, v in ic.items():
-            self.set(f"ic/{k}", v)
+        for k, v in zip(_IC_STATE, (lat, lon, h_ft, phi, theta, psi, *uvw.tolist(), *pqr.tolist())):
+            self.set(k, v)
         self.set_inputs(thrust_N=thrust_N, u=u, C_extra_B=C_extra_B)
         if tether_dir_W is None:
             d = -p_W
@@ -261,18 +263,16 @@ class Bridge:
         self._set_tether_ned(d_ned)
 
     def _set_tether_ned(self, d_ned) -> None:
-        for c, v in zip("xyz", d_ned):
-            self.set(f"external_reactions/tether/{c}", v)
+        for k, v in zip(_TETHER_DIR, d_ned):
+            self.set(k, v)
 
     def set_inputs(self, *, thrust_N=0.0, u=(0.0, 0.0, 0.0), C_extra_B=(0.0, 0.0, 0.0)):
         """Throttle, control commands and extra moment coefficients (FLU in, FRD written)."""
         cmd = np.asarray(u, dtype=float) / self.u_max
         C = D @ np.asarray(C_extra_B, dtype=float)
         self.set("fcs/throttle-cmd-norm", thrust_N / self.T_scale_N)
-        for k, v in zip(("aileron", "elevator", "rudder", "roll-trim", "pitch-trim", "yaw-trim"), (*cmd, 0, 0, 0)):
-            self.set(f"fcs/{k}-cmd-norm", v)
-        for k, v in zip(("Cl", "Cm", "Cn"), C):
-            self.set(f"ifd/{k}-extra", v)
+        for k, v in zip(_INPUTS, (*cmd.tolist(), 0.0, 0.0, 0.0, *C.tolist())):
+            self.set(k, v)
 
     def set_tether_direction_from_state(self):
         """Point the LOCAL-frame tether at the anchor from JSBSim's CURRENT position (Python side; JSBSim
