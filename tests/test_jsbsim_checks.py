@@ -9,8 +9,11 @@ import sys
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from ifd.aircraft import load_aircraft
+from ifd.cli.check import load_tolerances
 from ifd.conventions import check_all
 from ifd.jsbsim import model
 from ifd.jsbsim.bridge import Bridge
@@ -307,3 +310,14 @@ def test_verdict_fails_a_part_that_did_not_run():
     assert not v.ok
     assert v.line() == ("verdict: FAIL: residuals (not computed: NoIFDSolution: none); "
                         "turn trim (not computed: X: y)")
+
+
+@given(st.dictionaries(st.sampled_from(sorted(default_case().tolerances)),
+                       st.floats(min_value=0.0, max_value=1e6, allow_nan=False), max_size=6), st.booleans())
+def test_tolerance_file_overrides_exactly_the_keys_it_gives(tmp_path_factory, given_tol, as_table):
+    """Any subset of the case file's [tolerances] keys, as a table or at the top level, replaces exactly those
+    defaults (the same keys and validation as a case file)."""
+    f = tmp_path_factory.mktemp("tol") / "t.toml"
+    body = "".join(f"{k} = {v!r}\n" for k, v in given_tol.items())
+    f.write_text(("[tolerances]\n" if as_table else "") + body)
+    assert load_tolerances(str(f)) == {**default_case().tolerances, **given_tol}
