@@ -159,7 +159,6 @@ class Bridge:
     # --- plumbing ---------------------------------------------------------------------------
     @staticmethod
     def _reason() -> str:
-        """JSBSim's last ERROR (else WARN) message since the previous call, at most 300 characters."""
         recs = _CollectingLogger.take()
         errs = [t for lvl, t in recs if lvl >= 4] or [t for _, t in recs]
         return (errs[-1] if errs else "no message from JSBSim")[:300]
@@ -411,6 +410,7 @@ class Bridge:
         return (self.local_frame(p_W)[3] @ self.R_ECEF_W).T
 
     def read(self) -> JSBSimState:
+        """JSBSim's current state, derivatives and forces in SI and FLU/NWU (the attitude from Tec2b)."""
         d = self.derivatives_raw()
         R_W_B = self.attitude_W_B()
         r_ecef = self._vec("position/ecef-{}-ft")

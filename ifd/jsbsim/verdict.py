@@ -6,7 +6,8 @@
 * flight: the largest radius deviation at the finest time step [m];
 * sign experiments: every one holds;
 * turn trim: FGTrim converged at every grid point; wings level, JSBSim's alpha and thrust equal the IFD's within
-  FGTrim's own tolerance; the IFD's turn put into JSBSim is an equilibrium within the residual tolerances.
+  FGTrim's own tolerance; the IFD's turn put into JSBSim is an equilibrium within the residual tolerances (on
+  JSBSim's rotating Earth neither holds: the IFD knows no Earth rotation, and the detail says so).
 A part that raised fails its judgement with the reason.
 """
 from __future__ import annotations
@@ -33,7 +34,8 @@ def _residuals(tr: TrimResiduals, tol: dict) -> list[Judgement]:
                       m <= tol["jsbsim_moment_residual_rel"], f"{len(tr.residuals)} phases, {how}")]
 
 
-def _turn_trim(rows, tol: dict) -> list[Judgement]:
+def _turn_trim(rows, tol: dict, earth: bool) -> list[Judgement]:
+    why = "; the IFD knows no Earth rotation, JSBSim's rotating Earth adds it" if earth else ""
     ok_rows = [r for r in rows if r.trim_ok]
     out = [Judgement("turn trim converged", float(len(rows) - len(ok_rows)), 0.0, "failed grid points",
                      len(ok_rows) == len(rows), "; ".join(r.trim_failure for r in rows if not r.trim_ok))]
@@ -43,14 +45,14 @@ def _turn_trim(rows, tol: dict) -> list[Judgement]:
         ratio = max(abs(worst.d_alpha_deg) / worst.tol_alpha_deg, abs(worst.d_thrust_N) / worst.tol_thrust_N)
         out.append(Judgement("turn trim wings level", ratio, 1.0, "x FGTrim tolerance", ratio <= 1.0,
                              f"V = {worst.speed_mps:g} m/s: d_alpha {worst.d_alpha_deg:.3g} deg, "
-                             f"d_thrust {worst.d_thrust_N:.3g} N"))
+                             f"d_thrust {worst.d_thrust_N:.3g} N{why}"))
     if ok_rows:
         f = max(r.ifd_turn_residual_force_rel for r in ok_rows)
         m = max(r.ifd_turn_residual_moment_rel for r in ok_rows)
         ok = f <= tol["jsbsim_force_residual_rel"] and m <= tol["jsbsim_moment_residual_rel"]
         out.append(Judgement("IFD turn in JSBSim", max(f, m), min(tol["jsbsim_force_residual_rel"],
                              tol["jsbsim_moment_residual_rel"]), "m g | q S b", ok,
-                             f"force {f:.3g} m g, moment {m:.3g} q S b over {len(ok_rows)} turns"))
+                             f"force {f:.3g} m g, moment {m:.3g} q S b over {len(ok_rows)} turns{why}"))
     return out
 
 
@@ -77,7 +79,7 @@ def judge(suite: SuiteResult, tol: dict) -> Verdict:
         out.append(_failed("sign experiments", err.get("sign_checks") or err.get("bridge", "?")))
     if suite.turn_trim is not None:
         if suite.turn_trim.rows:
-            out += _turn_trim(suite.turn_trim.rows, tol)
+            out += _turn_trim(suite.turn_trim.rows, tol, suite.planet.earth)
     else:
         out.append(_failed("turn trim", err.get("turn_trim_comparison") or err.get("bridge", "?")))
     return Verdict(tuple(out))
