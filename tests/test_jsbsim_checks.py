@@ -289,6 +289,13 @@ def test_suite_records_a_failing_part_and_runs_the_others():
     assert suite.trim is not None and suite.signs and suite.flight is None
     d = suite.to_summary()
     assert d["errors"] == suite.errors and d["residual_sweep"] is None and d["max_force_residual_rel"] <= 1e-12
+    # the keys of ifd check --json (issue 4) plus the report's parts, asked for here by frame_checks
+    assert set(d) == {"jsbsim_version", "aircraft", "planet", "anchor_height_m", "max_force_residual_rel",
+                      "max_moment_residual_rel", "residuals", "trim", "flight", "flight_verdict", "flight_modes",
+                      "flight_integrators", "flight_python_tether", "flight_python_tether_note", "flight_period_s",
+                      "flight_planet_radius_m", "turn_trim", "turn_trim_tolerance", "turn_trim_failures",
+                      "sign_checks", "all_signs_ok", "wall_s", "branch_residuals", "earth", "residual_sweep",
+                      "tension_N", "errors"}
     v = judge(suite, default_case().tolerances)
     assert v.ok and [j.name for j in v.judgements] == ["residual force", "residual moment", "sign experiments"]
 
