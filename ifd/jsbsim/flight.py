@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -37,10 +38,29 @@ def bank_from_state(p_W, v_W, R_W_B) -> float:
     return math.atan2(float(e_L @ inward), float(e_L @ _E3))
 
 
-def _fly(bridge: Bridge, start, revolutions: float, dt: float, samples_per_rev: int, python_tether: bool,
+@dataclass(frozen=True)
+class _Start:
+    """Where every flight starts: the circle state at phase 0 (``st``), the general IFD there (``ex``), the
+    tension ``F`` [N], tether length ``L``, radius ``r0`` and height ``z0`` [m], speed ``v0`` [m/s], alpha0 and
+    wind-axis bank mu0 [rad], one revolution ``period`` [s]."""
+
+    st: dict
+    ex: object
+    F: float
+    L: float
+    r0: float
+    z0: float
+    v0: float
+    alpha0: float
+    mu0: float
+    period: float
+
+
+def _fly(bridge: Bridge, start: _Start, revolutions: float, dt: float, samples_per_rev: int, python_tether: bool,
          stiffness_N_m: float, force_scale_N: float) -> FlightRun:
-    """One flight from ``start = (st, ex, F, L, r0, z0, v0, alpha0, mu0, period)`` at time step ``dt``."""
-    st, ex, F, L, r0, z0, v0, alpha0, mu0, period = start
+    """One flight from ``start`` at time step ``dt`` [s]."""
+    st, ex, F, L, r0, z0, v0 = start.st, start.ex, start.F, start.L, start.r0, start.z0, start.v0
+    alpha0, mu0, period = start.alpha0, start.mu0, start.period
     bridge.set_dt(dt)
     bridge.set_state(st["p_W"], st["v_W"], ex.R_W_B[0], ex.omega_B[0], thrust_N=float(ex.T[0]), u=ex.u[0],
                      tether_N=F if python_tether else 0.0)
@@ -98,8 +118,8 @@ def flight_along_parallel(bridge: Bridge, ac: Aircraft, circle: Circle, revoluti
     r0, z0, v0 = scalar(cs.geometry.r), scalar(cs.geometry.z0), scalar(cs.solution.v0)
     L = scalar(cs.geometry.L)
     period = 2 * math.pi * r0 / v0
-    start = (st, ex, cs.F_ext, L, r0, z0, v0, float(ex.alpha[0]), bank_from_state(st["p_W"], st["v_W"], ex.R_W_B[0]),
-             period)
+    start = _Start(st, ex, cs.F_ext, L, r0, z0, v0, float(ex.alpha[0]),
+                   bank_from_state(st["p_W"], st["v_W"], ex.R_W_B[0]), period)
     f_scale = ac.mass_kg * scalar(cs.solution.g)
     runs = tuple(_fly(bridge, start, revolutions, dt, samples_per_rev, tether == "python", stiffness_N_m, f_scale)
                  for dt in dts)

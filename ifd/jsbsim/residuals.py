@@ -7,6 +7,7 @@ gravity VECTOR JSBSim uses at the aircraft (on the sphere it tilts towards the p
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -107,13 +108,8 @@ def trim_residuals(bridge: Bridge, ac: Aircraft, circle: Circle, n_points: int =
 def residual_sweep(bridge: Bridge, ac: Aircraft, circle: Circle, tensions_N, n_points: int = 36) -> ResidualSweep:
     """Check 1 at every tension of a sweep (the circle's other options unchanged)."""
     tensions = tuple(float(F) for F in tensions_N)
-    results = tuple(trim_residuals(bridge, ac, _with_tension(circle, F), n_points) for F in tensions)
+    results = tuple(trim_residuals(bridge, ac, dataclasses.replace(circle, F_ext=F), n_points) for F in tensions)
     return ResidualSweep(tensions, results)
-
-
-def _with_tension(circle: Circle, F: float) -> Circle:
-    return Circle(L=circle.L, v0=circle.v0, F_ext=F, colatitude=circle.colatitude, radius=circle.radius,
-                  height=circle.height, clockwise=circle.clockwise)
 
 
 def _follow_branch(bridge: Bridge, ac: Aircraft, cs: CircleSetup, alpha_deg: float, n_points: int, m_scale: float):
