@@ -6,8 +6,10 @@ them into the SI/FLU quantities the IFD works with. See ``aircraft/README.md`` f
 """
 from __future__ import annotations
 
+import difflib
 import math
 import os
+import re
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
@@ -118,6 +120,60 @@ def resolve_aircraft_path(name_or_path: str | os.PathLike) -> Path:
     )
 
 
+#: Known keys of every section an aircraft file may have (``[polar]`` is checked per kind; ``[nominal]`` is
+#: free documentation that ifd does not read).
+_SECTIONS = {
+    "meta": ("name", "description", "sources"),
+    "mass": ("mass_kg", "Ixx_kgm2", "Iyy_kgm2", "Izz_kgm2", "Ixy_frd_kgm2", "Ixz_frd_kgm2", "Iyz_frd_kgm2"),
+    "geometry": ("S_m2", "b_m", "AR", "c_m"),
+    "polar": None,
+    "derivatives": tuple(f.name for f in fields(StabilityDerivatives)),
+    "propulsion": ("T_max_N",),
+    "controls": ("aileron_max_deg", "elevator_max_deg", "rudder_max_deg"),
+    "nominal": None,
+}
+_POLAR_KEYS = {
+    "linear-parabolic": ("kind", "alpha_min_deg", "alpha_max_deg", "CD0", "CL0", "CL_alpha_per_rad",
+                         "k_alpha_per_rad2", "AR", "oswald_e", "a0_per_rad"),
+    "tabulated": ("kind", "csv"),
+}
+#: An aircraft name becomes a folder and file name (JSBSim model): letters, digits, '.', '_', '-' only.
+_NAME_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]{0,63}")
+
+
+def _unknown(names, known, what: str, where: str) -> None:
+    """Refuse the first name not in ``known``, naming the nearest known one (a typo must not mean a default)."""
+    for k in names:
+        if k not in known:
+            near = difflib.get_close_matches(k, list(known), n=1, cutoff=0.5)
+            hint = f"did you mean {near[0]}?" if near else "known: " + ", ".join(known)
+            raise AircraftError(f"{where}: unknown {what} {k!r} ({hint})")
+
+
+def _check_layout(data: dict, where: str) -> None:
+    """Every section a table, no unknown section or key."""
+    _unknown([f"[{k}]" for k in data], [f"[{k}]" for k in _SECTIONS], "section", where)
+    for sec, keys in _SECTIONS.items():
+        if sec in data and not isinstance(data[sec], dict):
+            raise AircraftError(f"{where}: {sec} must be a [{sec}] table, got {data[sec]!r}")
+        if keys is not None and sec in data:
+            _unknown(data[sec], keys, "key", f"{where} [{sec}]")
+
+
+def _meta(meta: dict, default_name: str, where: str) -> tuple[str, str, tuple[str, ...]]:
+    name = meta.get("name", default_name)
+    if not isinstance(name, str) or not _NAME_RE.fullmatch(name):
+        raise AircraftError(f"{where} [meta]: name must be letters, digits, '.', '_' or '-' (it names the JSBSim "
+                            f"model's files), got {name!r}")
+    desc = meta.get("description", "")
+    if not isinstance(desc, str):
+        raise AircraftError(f"{where} [meta]: description must be a string, got {desc!r}")
+    src = meta.get("sources", [])
+    if not isinstance(src, list) or not all(isinstance(x, str) for x in src):
+        raise AircraftError(f"{where} [meta]: sources must be a list of strings, got {src!r}")
+    return name, desc, tuple(src)
+
+
 def _num(table: dict, key: str, where: str, default=None, positive=False) -> float:
     if key not in table:
         if default is None:
@@ -137,6 +193,10 @@ def _num(table: dict, key: str, where: str, default=None, positive=False) -> flo
 def polar_from_table(tab: dict, base_dir: Path, where: str) -> Polar:
     """Build the polar described by an aircraft file's ``[polar]`` table."""
     kind = tab.get("kind", "linear-parabolic")
+    if not isinstance(kind, str):
+        raise AircraftError(f"{where}: kind must be a string, got {kind!r}")
+    if kind in _POLAR_KEYS:
+        _unknown(tab, _POLAR_KEYS[kind], "key", where)
     try:
         if kind == "linear-parabolic":
             lo = math.radians(_num(tab, "alpha_min_deg", where, -12.0))
@@ -180,8 +240,11 @@ def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
         raise AircraftError(f"{where}: not valid TOML ({exc})") from None
     except OSError as exc:
         raise AircraftError(f"{where}: cannot read ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise AircraftError(f"{where}: not a text file (not UTF-8)") from None
+    _check_layout(data, where)
     for section in ("mass", "geometry", "polar"):
-        if not isinstance(data.get(section), dict):
+        if section not in data:
             raise AircraftError(f"{where}: missing section [{section}]")
     m, g, pol = data["mass"], data["geometry"], data["polar"]
 
@@ -210,10 +273,6 @@ def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
     polar = polar_from_table(pol, path.parent, where + " [polar]")
 
     dtab = data.get("derivatives", {})
-    known = {f.name for f in fields(StabilityDerivatives)}
-    unknown = set(dtab) - known
-    if unknown:
-        raise AircraftError(f"{where} [derivatives]: unknown keys {sorted(unknown)}; known: {sorted(known)}")
     derivs = StabilityDerivatives(**{k: _num(dtab, k, where + " [derivatives]") for k in dtab})
 
     prop = data.get("propulsion", {})
@@ -222,9 +281,10 @@ def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
     dmax = np.radians([_num(ctl, f"{k}_max_deg", where + " [controls]", 25.0, positive=True)
                        for k in ("aileron", "elevator", "rudder")])
 
-    meta = data.get("meta", {})
+    stem = re.sub(r"[^A-Za-z0-9._-]", "_", path.stem).lstrip("._-") or "aircraft"
+    name, description, sources = _meta(data.get("meta", {}), stem, where)
     return Aircraft(
-        name=str(meta.get("name", path.stem)), mass_kg=mass, I_B=inertia_frd_to_flu(I_FRD), S_m2=S,
+        name=name, mass_kg=mass, I_B=inertia_frd_to_flu(I_FRD), S_m2=S,
         b_m=b, c_m=c, polar=polar, derivatives=derivs, T_max_N=T_max, deflection_max_rad=dmax,
-        description=str(meta.get("description", "")), sources=tuple(meta.get("sources", ())), path=path, raw=data,
+        description=description, sources=sources, path=path, raw=data,
     )

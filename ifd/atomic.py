@@ -1,26 +1,271 @@
-"""Write files so that a failure never leaves a half-written result: temp file beside it, then rename."""
+"""Every file and folder ifd writes: atomically, never over what ifd did not write, no debris on any exit.
+
+- :func:`atomic_write_text` / :func:`atomic_write_bytes`: a regular file is written to a temp file beside it and
+  renamed into place (a replaced file keeps its mode, a new one gets the mode the umask allows); an existing
+  output that is not a regular file (``/dev/stdout``, a pipe, a character device) is written into, never replaced.
+- :func:`atomic_dir`: a report folder is built in a temporary sibling and moved into place at the end; it
+  replaces only a folder that is absent, empty, or a previous ifd report (recognised by :data:`MARKER`), and
+  never one holding ``.git``, the current folder or one of its ancestors.
+- :func:`private_temp_dir`: ifd's own folders in the system temp dir, ``ifd-<kind>-<pid>-XXXX``;
+  :func:`sweep_stale_temp_dirs` removes the ones whose process is dead (debris of a ``kill -9``).
+
+Every refusal and file-system failure is an :class:`OutputError` (a ``ValueError``): one line naming the path.
+"""
 from __future__ import annotations
 
+import contextlib
+import json
 import os
+import re
+import shutil
+import stat
 import tempfile
 from pathlib import Path
 
+#: The file only ``ifd report`` writes into its folder; a folder holding it may be replaced by a new report.
+MARKER = ".ifd-report"
+_MARKER_TOOL = "ifd report"
+_PRIVATE_RE = re.compile(r"^ifd-[a-z0-9]+-(\d+)-")
+_SIBLING_RE = re.compile(r"^\.tmp-ifd-(\d+)-")
 
-def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
-    """Write ``text`` to ``path`` atomically (same-folder temp file + ``os.replace``)."""
-    path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise FileNotFoundError(f"folder {folder} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+
+class OutputError(ValueError):
+    """An output that cannot (or must not) be written; nothing was created, changed or deleted."""
+
+
+def _why(exc: OSError) -> str:
+    return exc.strerror or type(exc).__name__
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _umask_mode() -> int:
+    """The mode ``open()`` gives a new file under the current umask (0666 & ~umask)."""
+    return 0o666 & ~_umask()
+
+
+def _pid_alive(pid: int) -> bool:
     try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
+    """Write ``data`` to ``path``: temp file beside it + ``os.replace``; a non-regular target is written into."""
+    path = Path(path)
+    if str(path) == "":
+        raise OutputError("output file name is empty")
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write ({_why(exc)})") from None
+    if st is not None and stat.S_ISDIR(st.st_mode):
+        raise OutputError(f"{path} is a folder, not a file")
+    if st is not None and not stat.S_ISREG(st.st_mode):  # /dev/stdout, a pipe, a character device
         try:
+            with open(path, "wb") as fh:
+                fh.write(data)
+        except OSError as exc:
+            raise OutputError(f"{path}: cannot write ({_why(exc)})") from None
+        return path
+    target = Path(os.path.realpath(path)) if st is not None else path  # a symlink's target is what we replace
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise OutputError(f"{path}: folder {folder} does not exist")
+    mode = stat.S_IMODE(st.st_mode) if st is not None else _umask_mode()
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write into {folder} ({_why(exc)})") from None
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            os.fchmod(fh.fileno(), mode)
+        os.replace(tmp, target)
+    except BaseException as exc:
+        with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
-        except FileNotFoundError:
-            pass
+        if isinstance(exc, OSError):
+            raise OutputError(f"{path}: cannot write ({_why(exc)})") from None
         raise
     return path
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
+    """Write ``text`` (UTF-8, newlines as given) to ``path`` like :func:`atomic_write_bytes`."""
+    return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def check_writable_file(path: str | os.PathLike, option: str) -> None:
+    """Refuse, before any work is done, an output file that :func:`atomic_write_bytes` could not write."""
+    p = Path(path)
+    if str(path) == "":
+        raise OutputError(f"{option}: the file name is empty")
+    if p.is_dir():
+        raise OutputError(f"{option} {path}: is a folder, not a file")
+    if p.exists() and not p.is_file():
+        if not os.access(p, os.W_OK):
+            raise OutputError(f"{option} {path}: not writable")
+        return
+    folder = Path(os.path.realpath(p)).parent if p.exists() else (p.parent if str(p.parent) else Path("."))
+    if not folder.is_dir():
+        raise OutputError(f"{option} {path}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputError(f"{option} {path}: folder {folder} is not writable")
+    if p.exists() and not os.access(p, os.W_OK):
+        raise OutputError(f"{option} {path}: the file is not writable")
+
+
+def _is_ifd_report(folder: Path) -> bool:
+    m = folder / MARKER
+    try:
+        if not m.is_file() or m.is_symlink():
+            return False
+        data = json.loads(m.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(data, dict) and data.get("tool") == _MARKER_TOOL
+
+
+def check_replaceable_dir(out: str | os.PathLike) -> Path:
+    """The resolved folder ``out`` if a report may be written there, else :class:`OutputError` (one line)."""
+    if str(out).strip() == "":
+        raise OutputError("--out: the folder name is empty")
+    target = Path(out).resolve()
+    cwd = Path.cwd().resolve()
+    if target == cwd or target in cwd.parents:
+        raise OutputError(f"--out {out}: refusing to replace the current folder or one of its ancestors")
+    if target.parent == target:
+        raise OutputError(f"--out {out}: refusing to replace the root folder")
+    if not target.exists() and not target.is_symlink():
+        return target
+    if not target.is_dir():
+        raise OutputError(f"--out {out}: exists and is not a folder")
+    try:
+        names = os.listdir(target)
+    except OSError as exc:
+        raise OutputError(f"--out {out}: cannot read the folder ({_why(exc)})") from None
+    if ".git" in names:
+        raise OutputError(f"--out {out}: the folder holds .git; refusing to replace it")
+    if names and not _is_ifd_report(target):
+        raise OutputError(f"--out {out}: the folder is not empty and not an ifd report (no {MARKER} marker); "
+                          "choose another folder")
+    return target
+
+
+def _sweep_siblings(parent: Path) -> None:
+    """Remove ``.tmp-ifd-<pid>-*`` folders in ``parent`` whose process is dead (left by a kill -9)."""
+    with contextlib.suppress(OSError):
+        for e in os.scandir(parent):
+            m = _SIBLING_RE.match(e.name)
+            if m and e.is_dir(follow_symlinks=False) and not _pid_alive(int(m.group(1))):
+                shutil.rmtree(e.path, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def atomic_dir(out: str | os.PathLike, marker: str | None = MARKER):
+    """``with atomic_dir(out) as tmp:`` build a folder in ``tmp``; on success it replaces ``out``.
+
+    ``out`` must pass :func:`check_replaceable_dir` (checked before and again right before the swap). The
+    marker file (one line of JSON) is written into the new folder so a later run may replace it. On any
+    exception (also KeyboardInterrupt, SIGTERM via the CLI) the temporary folder is removed and ``out`` is
+    left exactly as it was.
+    """
+    target = check_replaceable_dir(out)
+    parent = target.parent
+    created = _make_parents(parent, out)
+    _sweep_siblings(parent)
+    try:
+        tmp = Path(tempfile.mkdtemp(prefix=f".tmp-ifd-{os.getpid()}-{target.name}-", dir=parent))
+    except OSError as exc:
+        _remove_empty(created)
+        raise OutputError(f"--out {out}: cannot write into {parent} ({_why(exc)})") from None
+    try:
+        yield tmp
+        if marker is not None:
+            (tmp / marker).write_text(json.dumps({"tool": _MARKER_TOOL}) + "\n", encoding="utf-8")
+        os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp gives 0700; a report folder is as shareable as mkdir's
+        check_replaceable_dir(out)
+        old = None
+        if target.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".tmp-ifd-{os.getpid()}-{target.name}-old-", dir=parent))
+            os.rmdir(old)
+            os.rename(target, old)
+        try:
+            os.rename(tmp, target)
+        except OSError:
+            if old is not None:
+                os.rename(old, target)
+            raise
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        _remove_empty(created)
+        raise
+
+
+def _make_parents(parent: Path, out) -> list[Path]:
+    """Create the missing folders above the report (like ``mkdir -p``); returns them, deepest first."""
+    missing = []
+    p = parent
+    while not p.exists() and not p.is_symlink():
+        missing.append(p)
+        p = p.parent
+    if not p.is_dir():
+        raise OutputError(f"--out {out}: {p} is not a folder")
+    for d in reversed(missing):
+        try:
+            d.mkdir()
+        except OSError as exc:
+            _remove_empty(missing)
+            raise OutputError(f"--out {out}: cannot create {d} ({_why(exc)})") from None
+    return missing
+
+
+def _remove_empty(folders: list[Path]) -> None:
+    """Undo :func:`_make_parents` (deepest first; only folders that are still empty)."""
+    for d in folders:
+        with contextlib.suppress(OSError):
+            d.rmdir()
+
+
+def sweep_stale_temp_dirs(base: str | os.PathLike | None = None) -> list[str]:
+    """Remove ``<tmp>/ifd-<kind>-<pid>-*`` folders whose process is dead; returns the names removed."""
+    base = Path(base or tempfile.gettempdir())
+    removed = []
+    with contextlib.suppress(OSError):
+        for e in os.scandir(base):
+            m = _PRIVATE_RE.match(e.name)
+            if m and int(m.group(1)) != os.getpid() and e.is_dir(follow_symlinks=False) \
+                    and e.stat(follow_symlinks=False).st_uid == os.getuid() and not _pid_alive(int(m.group(1))):
+                shutil.rmtree(e.path, ignore_errors=True)
+                removed.append(e.name)
+    return removed
+
+
+def private_temp_dir(kind: str) -> Path:
+    """A new folder ``<tmp>/ifd-<kind>-<pid>-XXXX`` (the owner removes it; a dead owner's is swept later)."""
+    if not re.fullmatch(r"[a-z0-9]+", kind):
+        raise ValueError(f"temp folder kind must be lower-case letters and digits, got {kind!r}")
+    return Path(tempfile.mkdtemp(prefix=f"ifd-{kind}-{os.getpid()}-"))
+
+
+@contextlib.contextmanager
+def private_temp_folder(kind: str):
+    """``with private_temp_folder("regress") as tmp:`` a :func:`private_temp_dir`, removed on every exit."""
+    tmp = private_temp_dir(kind)
+    try:
+        yield tmp
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)

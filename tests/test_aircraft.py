@@ -41,12 +41,13 @@ def test_frd_product_of_inertia_becomes_positive_flu_entry(tmp_path):
 
 
 @pytest.mark.parametrize("edit,msg", [
-    (lambda s: s.replace("[polar]", "[polarx]"), r"missing section \[polar\]"),
+    (lambda s: s.replace("[polar]", "[polarx]"), r"unknown section '\[polarx\]' \(did you mean \[polar\]"),
+        (lambda s: s.replace("[polar]", "[nominal]"), r"missing section \[polar\]"),
     (lambda s: s.replace("mass_kg = 2.0", "mass_kg = -2.0"), "mass_kg must be > 0"),
     (lambda s: s.replace("mass_kg = 2.0", 'mass_kg = "two"'), "must be a number"),
     (lambda s: s.replace("S_m2 = 0.25", "S_m2 = 0.25\nS_m2 = 1"), "not valid TOML"),
     (lambda s: s.replace("Ixz_frd_kgm2 = 0.003", "Ixz_frd_kgm2 = 0.5"), "not positive definite"),
-    (lambda s: s + "\n[derivatives]\nCm_foo = 1\n", "unknown keys"),
+    (lambda s: s + "\n[derivatives]\nCm_foo = 1\n", "unknown key 'Cm_foo'"),
     (lambda s: s.replace("CD0 = 0.035", 'CD0 = 0.035\nkind = "nonsense"'), "unknown polar kind"),
     (lambda s: s.replace("CD0 = 0.035", "CD0 = -1"), "drag coefficients"),
 ])

@@ -2,16 +2,28 @@
 
 Each sub-command lives in its own module of this package and exposes ``register(subparsers)``,
 which adds its parser and sets ``func`` (a callable taking the parsed args and returning the exit
-code). Errors a user can fix are raised as :class:`CliError` (or the library's ``ValueError``
-subclasses) and end with a one-line reason on stderr and exit code 2 -- never a traceback.
+code). One error contract for all of them: a user error (a :class:`CliError`, the library's ``ValueError``
+subclasses, an option error, a file-system error) ends with exactly one line on stderr naming the option,
+file or key, and exit code 2 -- never a traceback, never the usage text. SIGINT exits 130, SIGTERM 143, both
+after the context managers have removed their temporary files; a closed pipe (``ifd ... | head``) ends quietly.
 """
 from __future__ import annotations
 
 import argparse
+import difflib
 import importlib
+import math
+import os
+import re
+import signal
 import sys
+import threading
+import warnings
+
+import numpy as np
 
 from .. import __version__
+from ..atomic import sweep_stale_temp_dirs
 
 #: Sub-command modules, in the order ``ifd --help`` lists them. A module that is not there yet is skipped.
 SUBCOMMANDS = ("trajectory", "parallel", "check", "aircraft_cmd", "existence", "conventions", "report", "regress")
@@ -25,8 +37,70 @@ class CliError(Exception):
         self.code = code
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+class OptionError(Exception):
+    """An option error found by argparse: ``prog`` (e.g. ``ifd parallel``) and a one-line message."""
+
+    def __init__(self, prog: str, message: str):
+        super().__init__(message)
+        self.prog = prog
+
+
+class Terminated(KeyboardInterrupt):
+    """Raised by the SIGTERM handler so that every ``with`` block and ``finally`` cleans up as for Ctrl-C."""
+
+
+def finite_float(text: str) -> float:
+    """argparse ``type=``: a finite number (``nan``, ``inf`` and words are refused with one line)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return v
+
+
+_REWRITES = (
+    (re.compile(r"^argument (\S+): invalid (?:float|finite_float) value: (.*)$"), r"\1: expected a number, got \2"),
+    (re.compile(r"^argument (\S+): invalid int value: (.*)$"), r"\1: expected an integer, got \2"),
+    (re.compile(r"^argument (\S+): expected one argument$"), r"\1: expected a value"),
+    (re.compile(r"^argument (\S+): expected (\d+) arguments$"), r"\1: expected \2 values"),
+    (re.compile(r"^argument (\S+?)(?:/\S+)?: (.*)$"), r"\1: \2"),
+    (re.compile(r"^the following arguments are required: (.*)$"), r"missing required option(s): \1"),
+)
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line naming the sub-command and the option (no usage text)."""
+
+    def error(self, message: str):
+        msg = " ".join(str(message).split())
+        m = re.match(r"^argument (\S+): invalid choice: '([^']*)' \(choose from (.*)\)$", msg)
+        if m:
+            choices = [c.strip().strip("'") for c in m.group(3).split(",")]
+            near = difflib.get_close_matches(m.group(2), choices, n=1)
+            what = "unknown command" if m.group(1) in ("COMMAND", "ACTION") else f"{m.group(1)}: invalid choice"
+            hint = f"did you mean {near[0]}? " if near else ""
+            raise OptionError(self.prog, f"{what} {m.group(2)!r} ({hint}choose from {', '.join(choices)})")
+        for pat, rep in _REWRITES:
+            if pat.match(msg):
+                msg = pat.sub(rep, msg)
+                break
+        raise OptionError(self.prog, msg)
+
+    def unknown_arguments(self, extras: list[str]):
+        """Refuse arguments this parser does not know, naming the nearest valid option."""
+        opts = sorted({o for a in self._actions for o in a.option_strings if o.startswith("--")})
+        first = next((x for x in extras if x.startswith("-")), None)
+        if first is None:
+            raise OptionError(self.prog, f"unexpected argument {extras[0]!r}")
+        name = first.split("=", 1)[0]
+        near = difflib.get_close_matches(name, opts, n=1, cutoff=0.5)
+        raise OptionError(self.prog, f"unknown option {name}" + (f" (did you mean {near[0]}?)" if near else ""))
+
+
+def build_parser() -> Parser:
+    parser = Parser(
         prog="ifd",
         description="Geometric inverse flight dynamics of fixed-wing aircraft on SO(3), checked against JSBSim.",
     )
@@ -43,23 +117,90 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _deepest_parser(parser: argparse.ArgumentParser, args) -> Parser:
+    """The sub-parser that parsed the last sub-command (``ifd aircraft build`` -> its parser)."""
+    p = parser
+    for dest in ("command", "aircraft_command"):
+        sp = next((a for a in p._actions if isinstance(a, argparse._SubParsersAction)), None)
+        name = getattr(args, dest, None)
+        if sp is None or name not in sp.choices:
+            break
+        p = sp.choices[name]
+    return p
+
+
+def _on_term(signum, frame):
+    raise Terminated()
+
+
+def _parse(parser: Parser, argv):
+    args, extras = parser.parse_known_args(argv)
+    if extras:
+        _deepest_parser(parser, args).unknown_arguments(extras)
+    return args
+
+
+def _quiet_stdout() -> None:
+    """After a closed pipe: point stdout at /dev/null so the interpreter's final flush is silent."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    old_term = None
+    if threading.current_thread() is threading.main_thread():
+        old_term = signal.signal(signal.SIGTERM, _on_term)
+    name = "ifd"
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return _run(parser, argv)
+    except OptionError as exc:
+        print(f"{exc.prog}: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        _quiet_stdout()
+        return 141
+    except KeyboardInterrupt as exc:
+        term = isinstance(exc, Terminated)
+        print(f"{name}: {'terminated' if term else 'interrupted'}", file=sys.stderr)
+        return 143 if term else 130
+    finally:
+        if old_term is not None:
+            signal.signal(signal.SIGTERM, old_term)
+
+
+def _run(parser: Parser, argv) -> int:
+    args = _parse(parser, argv)
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    prog = f"ifd {args.command}"
+    sweep_stale_temp_dirs()
     try:
-        return int(args.func(args) or 0)
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()
+        return code
     except CliError as exc:
-        print(f"ifd {args.command}: error: {exc}", file=sys.stderr)
+        print(f"{prog}: error: {exc}", file=sys.stderr)
         return exc.code
-    except ValueError as exc:  # the library's input errors (AircraftError, GeometryError, ...)
-        print(f"ifd {args.command}: error: {exc}", file=sys.stderr)
+    except ValueError as exc:  # the library's input errors (AircraftError, GeometryError, OutputError, ...)
+        print(f"{prog}: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"ifd {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except BrokenPipeError:
+        raise
+    except OSError as exc:  # a file-system failure the command did not anticipate: one line naming the path
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"{prog}: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt as exc:
+        term = isinstance(exc, Terminated)
+        print(f"{prog}: {'terminated' if term else 'interrupted'}", file=sys.stderr)
+        return 143 if term else 130
 
 
 if __name__ == "__main__":  # pragma: no cover

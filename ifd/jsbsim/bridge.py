@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import math
 import shutil
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..aircraft import Aircraft
+from ..atomic import private_temp_dir
 from ..frames import D, rotation_to_euler321, euler321_to_rotation
 from . import model as _model
 from .planet import SpherePlanet
@@ -188,7 +188,7 @@ class Bridge:
         self.aircraft = aircraft
         self.earth = bool(earth)
         self.planet = None if earth else (planet or SpherePlanet())
-        self._tmp = Path(tempfile.mkdtemp(prefix="ifd-jsbsim-"))
+        self._tmp = private_temp_dir("jsbsim")
         try:
             ac_dir = self._tmp / "aircraft" / aircraft.name
             if model_dir is None:
