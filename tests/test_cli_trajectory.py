@@ -58,7 +58,7 @@ def _bad(tmp_path, mutate):
 
 @pytest.mark.parametrize("mutate,msg", [
     (lambda d: d.drop(columns=["a_W_y"]), "missing column"),
-    (lambda d: d.assign(v_W_x=[np.nan] + list(d.v_W_x[1:])), "NaN"),
+    (lambda d: d.assign(v_W_x=[np.nan] + list(d.v_W_x[1:])), "empty value in column v_W_x at row 1"),
     (lambda d: d.assign(t=list(d.t[::-1])), "not strictly increasing"),
     (lambda d: d.drop(columns=["j_W_z"]), "needs x, y and z"),
 ])
@@ -79,3 +79,59 @@ def test_runs_as_console_script(tmp_path, helix_csv):
     assert out.exists()
     r = subprocess.run([sys.executable, "-m", "ifd", "--version"], capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.startswith("ifd ")
+
+
+def _circle_csv(path, sol, n=13, with_rates=True):
+    """The tethered circle at n samples per revolution: every vector rotates at Omega about e3, so each time
+    derivative is Omega e3 x (the vector); the tether force is -F_ext e_r_W (seed 000 Sec. IV)."""
+    Om = float(sol.direction * sol.omega_cir)
+    t = np.arange(n) * (2 * np.pi / abs(Om)) / n
+    st = sol.state_at_time(t)
+    e3 = np.array([0.0, 0.0, 1.0])
+    dot = lambda x: Om * np.cross(e3, x)  # noqa: E731
+    f = -float(sol.F_ext) * np.asarray(st["e_r_W"])
+    groups = {"p": st["p_W"], "v": st["v_W"], "a": st["a_W"], "j": dot(st["a_W"]), "s": dot(dot(st["a_W"])),
+              "f_ext": f}
+    if with_rates:
+        groups.update(f_ext_dot=dot(f), f_ext_ddot=dot(dot(f)))
+    d = {"t": t}
+    for k, arr in groups.items():
+        for i, ax in enumerate("xyz"):
+            d[f"{k}_W_{ax}"] = np.asarray(arr)[:, i]
+    pd.DataFrame(d).to_csv(path, index=False, float_format="%.17g")
+    return st
+
+
+def test_tethered_circle_with_force_rates_is_analytic(tmp_path, capsys):
+    """With f_ext_dot_W_* and f_ext_ddot_W_* the 13-sample circle gives the closed-form omega_B (eq. 26) to
+    1e-12 and omega_dot_B ~ 0; without them the sampled force is differentiated numerically and misses."""
+    from ifd.parallel import solve_parallel
+
+    sol = solve_parallel("paper-2kg", 20.0, 11.7, 13.0, radius=18.544)
+    inp, out = tmp_path / "circle.csv", tmp_path / "out.csv"
+    st = _circle_csv(inp, sol)
+    assert main(["trajectory", "--aircraft", "paper-2kg", "--input", str(inp), "--output", str(out)]) == 0
+    df = pd.read_csv(out)
+    omega = df[["omega_B_x", "omega_B_y", "omega_B_z"]].to_numpy()
+    np.testing.assert_allclose(omega, np.asarray(st["omega_B"]), rtol=0, atol=1e-12)
+    assert np.abs(df[["omega_dot_B_x", "omega_dot_B_y", "omega_dot_B_z"]].to_numpy()).max() < 1e-9
+    _circle_csv(inp, sol, with_rates=False)
+    assert main(["trajectory", "--aircraft", "paper-2kg", "--input", str(inp), "--output", str(out)]) == 0
+    numeric = pd.read_csv(out)[["omega_B_x", "omega_B_y", "omega_B_z"]].to_numpy()
+    assert np.abs(numeric - np.asarray(st["omega_B"])).max() > 1e-6  # the defect the rate columns remove
+
+
+def test_require_feasible_and_extra_columns(tmp_path, helix_csv, capsys):
+    out = tmp_path / "o.csv"
+    base = ["trajectory", "--aircraft", "paper-2kg", "--input", str(helix_csv), "--output", str(out)]
+    assert main(base + ["--require-feasible"]) == 0
+    slow = _csv(tmp_path / "slow.csv", tr.helix(np.linspace(0, 10, 11), radius=50, speed=3))
+    assert main(["trajectory", "--aircraft", "paper-2kg", "--input", str(slow), "--output", str(out)]) == 0
+    assert main(["trajectory", "--aircraft", "paper-2kg", "--input", str(slow), "--output", str(out),
+                 "--require-feasible"]) == 1
+    df = pd.read_csv(helix_csv).assign(wind_W_x=0.0)
+    df.to_csv(helix_csv, index=False)
+    capsys.readouterr()
+    assert main(base) == 2
+    assert "unknown column 'wind_W_x' (did you mean w_W_x?" in capsys.readouterr().err
+    assert main(base + ["--allow-extra-columns"]) == 0

@@ -1,15 +1,36 @@
-"""``ifd trajectory``: the general IFD (seed 000 Sec. III) on a sampled trajectory from a CSV file."""
+"""``ifd trajectory``: the general IFD (seed 000 Sec. III) on a sampled trajectory from a CSV file.
+
+Which columns make which output analytic (nothing differentiated from the samples):
+
+- attitude ``R_W_B``, thrust, alpha, C_L, C_D: always (they need ``p, v, a`` and, when present, ``w_W_*`` and
+  ``f_ext_W_*`` only);
+- ``omega_B``: with the jerk ``j_W_*`` and -- when the wind or the external force vary -- their rates
+  ``w_dot_W_*`` and ``f_ext_dot_W_*`` (a wind or force given without its rate is differentiated numerically);
+- ``omega_dot_B``, hence the moments C_l, C_m, C_n and the deflections: additionally with the snap ``s_W_*``
+  and the second rates ``w_ddot_W_*`` and ``f_ext_ddot_W_*``.
+
+The output's ``omega_method`` (printed) says which way omega was obtained.
+"""
 from __future__ import annotations
 
 import argparse
+import csv
+import difflib
+import os
 
 import numpy as np
 
-from . import CliError
+from ..aircraft import load_aircraft
+from ..atomic import atomic_write_text, check_writable_file
+from ..inverse import invert
+from . import CliError, finite_float
 
 REQUIRED = ["t"] + [f"{q}_W_{ax}" for q in ("p", "v", "a") for ax in "xyz"]
-OPTIONAL = {"j_W": "jerk", "s_W": "snap", "w_W": "wind", "w_dot_W": "wind rate", "f_ext_W": "external force",
-            "tau_ext_B": "external moment"}
+OPTIONAL = {"j_W": "jerk", "s_W": "snap", "w_W": "wind", "w_dot_W": "wind rate", "w_ddot_W": "wind second rate",
+            "f_ext_W": "external force", "f_ext_dot_W": "external force rate",
+            "f_ext_ddot_W": "external force second rate", "tau_ext_B": "external moment"}
+GROUPS = ("p_W", "v_W", "a_W") + tuple(OPTIONAL)
+KNOWN_COLUMNS = ["t"] + [f"{g}_{ax}" for g in GROUPS for ax in "xyz"]
 
 
 def register(sub) -> None:
@@ -17,34 +38,72 @@ def register(sub) -> None:
         "trajectory", help="inverse flight dynamics of a sampled trajectory (CSV in, CSV out)",
         description="Attitude, angular velocity, thrust, angle of attack, moment coefficients and deflections "
         "for a CoM trajectory (seed 000 Sec. III). Input columns: " + ", ".join(REQUIRED)
-        + "; optional groups (x, y, z each): " + ", ".join(f"{k}_* ({v})" for k, v in OPTIONAL.items()) + ".",
+        + "; optional groups (x, y, z each): " + ", ".join(f"{k}_* ({v})" for k, v in OPTIONAL.items())
+        + ". omega_B is analytic with j_W_* (and w_dot_W_*, f_ext_dot_W_* when wind or force vary), omega_dot_B "
+        "also with s_W_*, w_ddot_W_*, f_ext_ddot_W_*.",
     )
     p.add_argument("--aircraft", required=True, help="aircraft NAME (aircraft/NAME/NAME.toml) or path to a .toml")
     p.add_argument("--input", required=True, help="trajectory CSV")
     p.add_argument("--output", required=True, help="output CSV (written atomically)")
-    p.add_argument("--rho", type=float, default=1.225, help="air density [kg/m^3] (default 1.225)")
-    p.add_argument("--g", type=float, default=9.80665, help="gravity [m/s^2] (default 9.80665)")
+    p.add_argument("--rho", type=finite_float, default=1.225, help="air density [kg/m^3] (default 1.225)")
+    p.add_argument("--g", type=finite_float, default=9.80665, help="gravity [m/s^2] (default 9.80665)")
+    p.add_argument("--allow-extra-columns", action="store_true",
+                   help="ignore input columns that are not part of the format (default: refuse them)")
+    p.add_argument("--require-feasible", action="store_true", help="exit 1 when any sample is infeasible")
     p.set_defaults(func=run)
 
 
-def read_trajectory_csv(path: str) -> dict:
-    """Columns of a trajectory CSV as arrays; raises CliError with a one-line reason."""
-    import pandas as pd
-
+def _header(path: str) -> list[str]:
+    """The first row of the CSV; file-system and encoding faults become one line naming the file."""
     try:
-        df = pd.read_csv(path)
+        with open(path, newline="", encoding="utf-8") as fh:
+            return next(csv.reader(fh), [])
     except FileNotFoundError:
-        raise CliError(f"input file {path} does not exist") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise CliError(f"{path}: not a readable CSV ({str(exc).splitlines()[0]})") from None
-    missing = [c for c in REQUIRED if c not in df.columns]
+        raise CliError(f"--input {path}: the file does not exist") from None
+    except IsADirectoryError:
+        raise CliError(f"--input {path}: is a folder, not a CSV file") from None
+    except UnicodeDecodeError:
+        raise CliError(f"--input {path}: not a text CSV file (not UTF-8)") from None
+    except csv.Error as exc:
+        raise CliError(f"--input {path}: not a readable CSV ({exc})") from None
+    except OSError as exc:
+        raise CliError(f"--input {path}: cannot read ({exc.strerror})") from None
+
+
+def _check_columns(path: str, header: list[str], allow_extra: bool) -> None:
+    seen = set()
+    for c in header:
+        if c in seen:
+            raise CliError(f"{path}: duplicate column {c!r}")
+        seen.add(c)
+    if "" in seen:
+        raise CliError(f"{path}: a column has no name")
+    if not allow_extra:
+        for c in header:
+            if c not in KNOWN_COLUMNS:
+                near = difflib.get_close_matches(c, KNOWN_COLUMNS, n=1, cutoff=0.5)
+                hint = f"did you mean {near[0]}? " if near else ""
+                raise CliError(f"{path}: unknown column {c!r} ({hint}--allow-extra-columns ignores it)")
+    missing = [c for c in REQUIRED if c not in seen]
     if missing:
         raise CliError(f"{path}: missing column(s) {', '.join(missing)}")
+
+
+def read_trajectory_csv(path: str, allow_extra_columns: bool = False) -> dict:
+    """Columns of a trajectory CSV as arrays; raises CliError with a one-line reason."""
+    import pandas as pd  # pandas is slow to import; only this command reads CSV with it
+
+    _check_columns(path, _header(path), allow_extra_columns)
+    try:
+        df = pd.read_csv(path, dtype=str, keep_default_na=False)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise CliError(f"{path}: not a readable CSV ({str(exc).splitlines()[0]})") from None
+    except OSError as exc:
+        raise CliError(f"--input {path}: cannot read ({exc.strerror})") from None
     if len(df) == 0:
         raise CliError(f"{path}: no rows")
     out = {}
-    groups = {"p_W": None, "v_W": None, "a_W": None, **{k: None for k in OPTIONAL}}
-    for key in groups:
+    for key in GROUPS:
         cols = [f"{key}_{ax}" for ax in "xyz"]
         present = [c for c in cols if c in df.columns]
         if not present:
@@ -60,33 +119,48 @@ def read_trajectory_csv(path: str) -> dict:
 
 
 def _numeric(frame, path) -> np.ndarray:
+    """Finite floats, or one line naming the first bad cell (empty, a word, nan, inf)."""
+    import pandas as pd  # see read_trajectory_csv
+
+    cols = []
+    for col in frame.columns:
+        text = frame[col].astype(str).str.strip()
+        vals = pd.to_numeric(text, errors="coerce").to_numpy(dtype=float)
+        bad = ~np.isfinite(vals)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            cell = text.iloc[i]
+            what = ("an empty value" if cell == "" else f"non-finite value {cell!r}"
+                    if _is_float(cell) else f"{cell!r} (not a number)")
+            raise CliError(f"{path}: {what} in column {col} at row {i + 1}")
+        cols.append(vals)
+    return np.column_stack(cols)
+
+
+def _is_float(text: str) -> bool:
     try:
-        arr = frame.to_numpy(dtype=float)
-    except (TypeError, ValueError):
-        raise CliError(f"{path}: non-numeric values in column(s) {', '.join(frame.columns)}") from None
-    bad = ~np.isfinite(arr)
-    if bad.any():
-        r, c = np.argwhere(bad)[0]
-        raise CliError(f"{path}: NaN or empty value in column {frame.columns[c]} at row {r + 1}")
-    return arr
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..aircraft import load_aircraft
-    from ..atomic import atomic_write_text
-    from ..inverse import invert
-
     if not (args.rho > 0 and args.g > 0):
         raise CliError("--rho and --g must be > 0")
+    check_writable_file(args.output, "--output")
+    if os.path.exists(args.output) and os.path.exists(args.input) and os.path.samefile(args.output, args.input):
+        raise CliError(f"--output {args.output} is the input file; choose another output")
     ac = load_aircraft(args.aircraft)
-    cols = read_trajectory_csv(args.input)
+    cols = read_trajectory_csv(args.input, args.allow_extra_columns)
     n = cols["t"].size
     if "j_W" not in cols and n < 3:
         raise CliError("without jerk columns (j_W_*) at least 3 samples are needed to differentiate R(t)")
     res = invert(ac, cols["t"], cols["p_W"], cols["v_W"], cols["a_W"], j_W=cols.get("j_W"), s_W=cols.get("s_W"),
-                 w_W=cols.get("w_W"), w_dot_W=cols.get("w_dot_W"), f_ext_W=cols.get("f_ext_W"),
-                 tau_ext_B=cols.get("tau_ext_B"), rho=args.rho, g=args.g)
+                 w_W=cols.get("w_W"), w_dot_W=cols.get("w_dot_W"), w_ddot_W=cols.get("w_ddot_W"),
+                 f_ext_W=cols.get("f_ext_W"), f_ext_dot_W=cols.get("f_ext_dot_W"),
+                 f_ext_ddot_W=cols.get("f_ext_ddot_W"), tau_ext_B=cols.get("tau_ext_B"), rho=args.rho, g=args.g)
     atomic_write_text(args.output, res.to_frame().to_csv(index=False))
     nf = int((~res.feasible).sum())
     print(f"ifd trajectory: {n} samples of {ac.name} -> {args.output} ({nf} infeasible; omega: {res.omega_method})")
-    return 0
+    return 1 if (args.require_feasible and nf) else 0
