@@ -1,6 +1,16 @@
-"""``ifd aircraft build NAME|--all``: write ``aircraft/NAME/NAME.xml`` (and ``planet.xml``) from the TOML."""
+"""``ifd aircraft build NAME|--all``: write ``aircraft/NAME/NAME.xml`` (and ``planet.xml``) from the TOML.
+
+Every aircraft is loaded and every text built before the first file is written, and the output folder is
+checked first, so a bad TOML or an unwritable folder writes nothing. File names come from the aircraft's
+checked name (``[meta] name``: letters, digits, ``.``, ``_``, ``-``), never from a path inside the file.
+"""
 from __future__ import annotations
 
+from pathlib import Path
+
+from ..aircraft import load_aircraft
+from ..atomic import atomic_write_text, check_writable_file
+from ..jsbsim import model
 from . import CliError
 
 
@@ -10,20 +20,34 @@ def register(subparsers) -> None:
     b = sub.add_parser("build", help="generate aircraft/NAME/NAME.xml and planet.xml from NAME.toml")
     b.add_argument("name", nargs="?", help="aircraft name (aircraft/NAME/NAME.toml) or path to a TOML file")
     b.add_argument("--all", action="store_true", help="every aircraft/NAME/NAME.toml in the repository")
-    b.add_argument("--out", help="output folder (default: beside the TOML file)")
+    b.add_argument("--out", help="output folder, which must exist (default: beside the TOML file)")
     b.set_defaults(func=_build)
-    p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+    p.set_defaults(func=_no_action)
+
+
+def _no_action(args) -> int:
+    raise CliError("give an action: ifd aircraft build NAME|--all")
 
 
 def _build(args) -> int:
-    from ..jsbsim import model
-
     if args.all == bool(args.name):
         raise CliError("give either an aircraft NAME or --all")
+    if args.out is not None:
+        out = Path(args.out)
+        if str(args.out) == "" or not out.is_dir():
+            raise CliError(f"--out {args.out}: not an existing folder")
     names = model.all_aircraft_names() if args.all else [args.name]
     if not names:
         raise CliError("no aircraft/NAME/NAME.toml found")
+    plan = []  # (path, text) for every file, built before anything is written
     for name in names:
-        for path in model.build(name, args.out):
-            print(path)
+        ac = load_aircraft(name)
+        folder = Path(args.out) if args.out is not None else Path(ac.path).parent
+        for fname, text in model.model_files(ac).items():
+            plan.append((folder / fname, text))
+    for path, _ in plan:
+        check_writable_file(path, "--out" if args.out is not None else "aircraft folder")
+    for path, text in plan:
+        atomic_write_text(path, text)
+        print(path)
     return 0

@@ -12,7 +12,11 @@ import json
 import math
 from pathlib import Path
 
-from . import CliError
+from ..atomic import atomic_write_bytes, check_writable_file, private_temp_folder
+from . import CliError, finite_float
+
+#: Image types ``--plot`` writes (by the file's suffix).
+PLOT_TYPES = (".png", ".svg", ".pdf")
 
 
 def register(subparsers) -> None:
@@ -22,18 +26,18 @@ def register(subparsers) -> None:
                     "premises, Theorems 1-2 and the Lemma 1 counterexample.")
     p.add_argument("--polar", required=True, metavar="NAME_OR_CSV",
                    help="lemma1, stall-symmetric, flat-plate, or a CSV file alpha_deg,C_L,C_D spanning 360 deg")
-    p.add_argument("--delta-deg", type=float, metavar="D", help="angle from the zero-lift line to the thrust [deg] (default 0)")
-    p.add_argument("--speed", type=float, metavar="V", help="air speed of the reference velocity [m/s] (default 12)")
-    p.add_argument("--flight-path-deg", type=float, metavar="G", help="flight-path angle relative to the air, climb > 0 [deg] (default 0)")
-    p.add_argument("--accel", type=float, nargs=2, metavar=("A_H", "A_UP"),
+    p.add_argument("--delta-deg", type=finite_float, metavar="D", help="angle from the zero-lift line to the thrust [deg] (default 0)")
+    p.add_argument("--speed", type=finite_float, metavar="V", help="air speed of the reference velocity [m/s] (default 12)")
+    p.add_argument("--flight-path-deg", type=finite_float, metavar="G", help="flight-path angle relative to the air, climb > 0 [deg] (default 0)")
+    p.add_argument("--accel", type=finite_float, nargs=2, metavar=("A_H", "A_UP"),
                    help="reference acceleration, horizontal-forward and up components [m/s^2] (default 0 0)")
-    p.add_argument("--wind", type=float, nargs=2, metavar=("W_H", "W_UP"),
+    p.add_argument("--wind", type=finite_float, nargs=2, metavar=("W_H", "W_UP"),
                    help="wind, horizontal-forward and up components [m/s] (default 0 0)")
-    p.add_argument("--mass", type=float, metavar="KG", help="mass [kg] (default 2)")
-    p.add_argument("--rho", type=float, metavar="KGM3", help="air density [kg/m^3] (default 1.225)")
-    p.add_argument("--area", type=float, metavar="M2", help="reference area Sigma [m^2] (default 0.25)")
-    p.add_argument("--g", type=float, metavar="MS2", help="gravity [m/s^2] (default 9.80665)")
-    p.add_argument("--c0", type=float, metavar="C0", help="lemma1 only: c0 > 0 of c_D = c0 + 1 - cos(alpha) (default 0.1)")
+    p.add_argument("--mass", type=finite_float, metavar="KG", help="mass [kg] (default 2)")
+    p.add_argument("--rho", type=finite_float, metavar="KGM3", help="air density [kg/m^3] (default 1.225)")
+    p.add_argument("--area", type=finite_float, metavar="M2", help="reference area Sigma [m^2] (default 0.25)")
+    p.add_argument("--g", type=finite_float, metavar="MS2", help="gravity [m/s^2] (default 9.80665)")
+    p.add_argument("--c0", type=finite_float, metavar="C0", help="lemma1 only: c0 > 0 of c_D = c0 + 1 - cos(alpha) (default 0.1)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="draw f_t over the circle with its zeros marked (png/svg/pdf)")
     p.set_defaults(func=run)
@@ -73,9 +77,9 @@ def run(args) -> int:
         if v is not None and not all(math.isfinite(x) for x in v):
             raise CliError(f"--{key} must be finite numbers, got {v}")
     if args.plot:
-        folder = Path(args.plot).parent
-        if str(folder) and not folder.is_dir():
-            raise CliError(f"--plot: folder {folder} does not exist")
+        check_writable_file(args.plot, "--plot")
+        if Path(args.plot).suffix.lower() not in PLOT_TYPES:
+            raise CliError(f"--plot {args.plot}: the name must end in {', '.join(PLOT_TYPES)} (the image type)")
     polar = load_polar(args.polar, args.c0)
     if args.polar == "lemma1":
         ref = LongitudinalProblem.lemma1_reference(polar, m=args.mass or 1.0, g=args.g or 9.80665)
@@ -95,7 +99,7 @@ def run(args) -> int:
         delta=math.radians(val["delta_deg"]), mass=val["mass"], rho=val["rho"], area=val["area"], g=val["g"])
     result = analyse(problem)
     if args.plot:
-        plot_ft(result, args.plot)
+        _plot(result, args.plot, plot_ft)
     if args.json:
         print(json.dumps(result.as_dict(), indent=2))
         return 0
@@ -115,3 +119,13 @@ def run(args) -> int:
             print(f"{e['theta_deg']:12.6f} {e['alpha_deg']:12.6f} {e['thrust_N']:12.6g}  {e['positive_thrust']}")
     print(f"verdict: {out['verdict']}")
     return 0
+
+
+def _plot(result, dest: str, plot_ft) -> None:
+    """Draw into a private temp folder, then write the bytes with :func:`ifd.atomic.atomic_write_bytes` (the
+    file gets the umask's mode, a replaced one keeps its own, /dev/stdout or a pipe is written into)."""
+    with private_temp_folder("plot") as tmp:
+        img = tmp / f"ft{Path(dest).suffix.lower()}"
+        plot_ft(result, img)
+        atomic_write_bytes(dest, img.read_bytes())
+

@@ -13,8 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..atomic import atomic_write_text
-from . import CliError
+from ..atomic import atomic_write_text, check_writable_file
+from ..jsonsafe import jsonable
+from ..parallel import solve_parallel
+from . import CliError, finite_float
 from .circle_args import add_circle_arguments
 
 #: Sweepable parameters: CLI name -> (solve_parallel argument, factor to SI, unit shown).
@@ -38,14 +40,15 @@ def register(subparsers) -> None:
                     "moments, deflections, specific force, feasibility.")
     add_circle_arguments(p)
     p.add_argument("--allow-push", action="store_true", help="accept F_ext < 0 (a pushing external force, not a tether)")
-    p.add_argument("--rho", type=float, default=1.225, help="air density [kg/m^3] (default 1.225)")
-    p.add_argument("--g", type=float, default=9.80665, help="gravity [m/s^2] (default 9.80665)")
+    p.add_argument("--rho", type=finite_float, default=1.225, help="air density [kg/m^3] (default 1.225)")
+    p.add_argument("--g", type=finite_float, default=9.80665, help="gravity [m/s^2] (default 9.80665)")
     p.add_argument("--branches", choices=("all", "physical"), default="all",
                    help="list every root of eq. 37 (all, default) or only the physical one (faster)")
     p.add_argument("--json", action="store_true", help="print one JSON object (or a JSON list with --sweep)")
     p.add_argument("--sweep", metavar="NAME=START:STOP:STEP",
                    help="sweep one parameter (" + ", ".join(SWEEPABLE) + "); stop inclusive; colatitude in deg")
     p.add_argument("--csv", metavar="FILE", help="with --sweep: also write the table as CSV (atomically)")
+    p.add_argument("--require-feasible", action="store_true", help="exit 1 when any circle is infeasible")
     p.set_defaults(func=run)
 
 
@@ -81,42 +84,55 @@ def _kwargs(args):
     return kw
 
 
+def _n(x, spec: str) -> str:
+    """A number for the text summary; ``n/a`` for a value that is not finite (``--json`` writes null)."""
+    if x is None or isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+        return "n/a"
+    return format(x, spec)
+
+
+def _deg(x):
+    return None if x is None else math.degrees(x)
+
+
 def summary(d: dict) -> str:
     """The readable text for one circle (from :meth:`ParallelSolution.to_dict`)."""
     e = d["euler_frd_deg"]
     u = d["deflections_rad"]
     lines = [
-        f"Tethered circle ({d['aircraft']}, {d['direction']}): L = {d['tether_length_m']:.4g} m, "
-        f"colatitude {d['colatitude_deg']:.4f} deg, r = {d['radius_m']:.4f} m, z0 = {d['height_m']:.4f} m",
-        f"  speed {d['speed_mps']:.4g} m/s, tension {d['tension_N']:.4g} N, rho {d['rho_kgm3']:.5g} kg/m^3, "
-        f"g {d['g_mps2']:.6g} m/s^2",
-        f"  eta = {d['eta']:.6g}, kappa = {d['kappa']:.6g}; regime: {d['regime']} "
-        f"(zero-bank tension {d['zero_bank_tension_N']:.5g} N, eq. 43)",
-        f"  required force: A_h = {d['A_h_N']:.5g} N, A_z = {d['A_z_N']:.5g} N, f_perp = {d['f_perp_N']:.5g} N (eqs. 33, 35)",
-        f"  bank mu (wind axis, + inward) = {d['bank_deg']:.4f} deg;  JSBSim Euler phi = {e['phi']:.4f} deg, "
-        f"theta = {e['theta']:.4f} deg, psi = {e['psi']:.4f} deg (phase 0)",
-        f"  alpha = {d['alpha_deg']:.4f} deg, thrust = {d['thrust_N']:.5g} N (eq. 37);  "
-        f"Cardano: alpha = {d['alpha_cardano_deg']:.4f} deg, T = {d['thrust_cardano_N']:.5g} N (eqs. 38-39)",
-        f"  C_L = {d['C_L']:.5g}, C_D = {d['C_D']:.5g}, lift {d['lift_N']:.5g} N, drag {d['drag_N']:.5g} N",
-        "  omega_B (FLU) = [" + ", ".join(f"{x:.5g}" for x in d["omega_B_flu"]) + "] rad/s",
-        f"  required C_l = {d['C_l']:.4g}, C_m = {d['C_m']:.4g}, C_n = {d['C_n']:.4g} (FLU; "
-        f"FRD C_m = {d['C_m_frd']:.4g}, C_n = {d['C_n_frd']:.4g})",
-        f"  deflections: aileron {math.degrees(u['aileron']):.3f} deg, elevator {math.degrees(u['elevator']):.3f} deg, "
-        f"rudder {math.degrees(u['rudder']):.3f} deg",
-        "  specific force (FLU) = [" + ", ".join(f"{x:.4g}" for x in d["specific_force_B"]) + "] m/s^2; "
-        f"lateral (ball) {d['lateral_specific_force_mps2']:.4g} m/s^2, {d['ball_deg']:.3f} deg off the body z axis (App. B)",
+        f"Tethered circle ({d['aircraft']}, {d['direction']}): L = {_n(d['tether_length_m'], '.4g')} m, "
+        f"colatitude {_n(d['colatitude_deg'], '.4f')} deg, r = {_n(d['radius_m'], '.4f')} m, z0 = {_n(d['height_m'], '.4f')} m",
+        f"  speed {_n(d['speed_mps'], '.4g')} m/s, tension {_n(d['tension_N'], '.4g')} N, rho {_n(d['rho_kgm3'], '.5g')} kg/m^3, "
+        f"g {_n(d['g_mps2'], '.6g')} m/s^2",
+        f"  eta = {_n(d['eta'], '.6g')}, kappa = {_n(d['kappa'], '.6g')}; regime: {d['regime']} "
+        f"(zero-bank tension {_n(d['zero_bank_tension_N'], '.5g')} N, eq. 43)",
+        f"  required force: A_h = {_n(d['A_h_N'], '.5g')} N, A_z = {_n(d['A_z_N'], '.5g')} N, f_perp = {_n(d['f_perp_N'], '.5g')} N (eqs. 33, 35)",
+        f"  bank mu (wind axis, + inward) = {_n(d['bank_deg'], '.4f')} deg;  JSBSim Euler phi = {_n(e['phi'], '.4f')} deg, "
+        f"theta = {_n(e['theta'], '.4f')} deg, psi = {_n(e['psi'], '.4f')} deg (phase 0)",
+        f"  alpha = {_n(d['alpha_deg'], '.4f')} deg, thrust = {_n(d['thrust_N'], '.5g')} N (eq. 37);  "
+        f"Cardano: alpha = {_n(d['alpha_cardano_deg'], '.4f')} deg, T = {_n(d['thrust_cardano_N'], '.5g')} N (eqs. 38-39)",
+        f"  C_L = {_n(d['C_L'], '.5g')}, C_D = {_n(d['C_D'], '.5g')}, lift {_n(d['lift_N'], '.5g')} N, drag {_n(d['drag_N'], '.5g')} N",
+        "  omega_B (FLU) = [" + ", ".join(_n(x, ".5g") for x in d["omega_B_flu"]) + "] rad/s",
+        f"  required C_l = {_n(d['C_l'], '.4g')}, C_m = {_n(d['C_m'], '.4g')}, C_n = {_n(d['C_n'], '.4g')} (FLU; "
+        f"FRD C_m = {_n(d['C_m_frd'], '.4g')}, C_n = {_n(d['C_n_frd'], '.4g')})",
+        f"  deflections: aileron {_n(_deg(u['aileron']), '.3f')} deg, elevator {_n(_deg(u['elevator']), '.3f')} deg, "
+        f"rudder {_n(_deg(u['rudder']), '.3f')} deg",
+        "  specific force (FLU) = [" + ", ".join(_n(x, ".4g") for x in d["specific_force_B"]) + "] m/s^2; "
+        f"lateral (ball) {_n(d['lateral_specific_force_mps2'], '.4g')} m/s^2, {_n(d['ball_deg'], '.3f')} deg off the body z axis (App. B)",
         "  branches of eq. 37: " + "; ".join(
-            f"{b['alpha_deg']:.3f} deg / {b['thrust_N']:.4g} N" + (" (picked)" if b["picked"] else "")
-            for b in d["branches"]),
+            f"{_n(b['alpha_deg'], '.3f')} deg / {_n(b['thrust_N'], '.4g')} N" + (" (picked)" if b["picked"] else "")
+            for b in d["branches"]) + ("none" if not d["branches"] else ""),
         "  FEASIBLE" if d["feasible"] else "  NOT FEASIBLE: " + "; ".join(
             f"{c} ({t})" for c, t in zip(d["reasons"], d["reason_text"])),
     ]
     return "\n".join(lines)
 
 
-def run(args) -> int:
-    from ..parallel import solve_parallel
+def _json(obj) -> str:
+    return json.dumps(jsonable(obj), indent=2, allow_nan=False)
 
+
+def run(args) -> int:
     kw = _kwargs(args)
     sweep = None
     if args.sweep:
@@ -132,6 +148,8 @@ def run(args) -> int:
         sweep = (name, values)
     elif args.csv:
         raise CliError("--csv needs --sweep")
+    if args.csv:
+        check_writable_file(args.csv, "--csv")
     for opt, key in (("--speed", "v0"), ("--tension", "F_ext")):
         if kw[key] is None:
             raise CliError(f"{opt} is required")
@@ -141,18 +159,18 @@ def run(args) -> int:
                          allow_push=args.allow_push, branches=args.branches, **kw)
     if sweep is None:
         d = sol.to_dict()
-        print(json.dumps(d, indent=2) if args.json else summary(d))
-        return 0
+        print(_json(d) if args.json else summary(d))
+        return 1 if (args.require_feasible and not d["feasible"]) else 0
     table = sol.table()
     if args.csv:
         atomic_write_text(Path(args.csv), table.to_csv(index=False))
     if args.json:
-        print(json.dumps([sol.to_dict(i) for i in range(len(table))], indent=2))
+        print(_json([sol.to_dict(i) for i in range(len(table))]))
     else:
         cols = ["tension_N", "speed_mps", "colatitude_deg", "radius_m", "bank_deg", "phi_deg", "alpha_deg",
                 "thrust_N", "drag_N", "alpha_cardano_deg", "regime", "feasible", "reasons"]
         with_pd = table[cols]
-        sys.stdout.write(with_pd.to_string(index=False, float_format=lambda x: f"{x:.4f}") + "\n")
+        sys.stdout.write(with_pd.to_string(index=False, na_rep="n/a", float_format=lambda x: f"{x:.4f}") + "\n")
         if args.csv:
             print(f"wrote {args.csv}")
-    return 0
+    return 1 if (args.require_feasible and not bool(np.all(table["feasible"]))) else 0
