@@ -159,6 +159,9 @@ def test_cli_update_writes_the_new_baseline(summary, tmp_path):
     b = tmp_path / "new.json"
     b.write_text(json.dumps(new))
     base = tmp_path / "base" / "summary.json"
+    r = _cli("--baseline", str(base), "--summary", str(b), "--update")  # the folder must exist: nothing made
+    assert r.returncode == 2 and "does not exist" in r.stderr and not base.parent.exists()
+    base.parent.mkdir()
     r = _cli("--baseline", str(base), "--summary", str(b), "--update")  # no baseline yet: created
     assert r.returncode == 0 and json.loads(base.read_text()) == new
     r = _cli("--baseline", str(base), "--summary", str(b))
@@ -201,3 +204,58 @@ def test_any_perturbed_numeric_leaf_is_named(body, data):
     _set(new, path, old + 1.0 + abs(old))  # far outside rtol = 1e-9, atol = 1e-12
     cmp = rg.compare(s, new, rg.Tolerances(ignore=()))
     assert [d.path for d in cmp.failures] == [path]
+
+
+def test_nan_against_a_number_is_a_difference_and_nan_against_nan_is_equal(summary):
+    path = _numeric_paths(summary)[0]
+    nan_new = copy.deepcopy(summary)
+    _set(nan_new, path, float("nan"))
+    cmp = rg.compare(summary, nan_new, rg.Tolerances())
+    assert [d.path for d in cmp.failures] == [path]
+    cmp = rg.compare(nan_new, copy.deepcopy(nan_new), rg.Tolerances())
+    assert cmp.ok and cmp.both_null >= 1 and "NaN (null) in both, equal" in rg.format_table(cmp)
+    null_new = copy.deepcopy(summary)
+    _set(null_new, path, None)
+    assert [d.path for d in rg.compare(summary, null_new, rg.Tolerances()).failures] == [path]
+
+
+def test_renamed_keys_are_compared_under_their_new_name(summary):
+    """The alias table: a baseline written with speed_ms/g_ms2 passes against a summary that says speed_mps."""
+    old = copy.deepcopy(summary)
+    new = copy.deepcopy(summary)
+    fl = new["inputs"]["case"]["flight"]
+    for o, n in (("speed_ms", "speed_mps"), ("g_ms2", "g_mps2")):
+        if o in fl:
+            fl[n] = fl.pop(o)
+    o_fl = old["inputs"]["case"]["flight"]
+    for o, n in (("speed_mps", "speed_ms"), ("g_mps2", "g_ms2")):
+        if n in o_fl:
+            o_fl[o] = o_fl.pop(n)
+    assert rg.compare(old, new, rg.Tolerances()).ok
+    new["inputs"]["case"]["flight"]["speed_mps"] *= 2
+    assert [d.path for d in rg.compare(old, new, rg.Tolerances()).failures] == ["inputs.case.flight.speed_mps"]
+
+
+@pytest.mark.parametrize("text,msg", [
+    ('ignore = "*"\n', "ignore must be a list"),
+    ("rtol = \"1e-3\"\n", "rtol must be a finite number"),
+    ("atol = true\n", "atol must be a finite number"),
+    ("exact_strings = [1]\n", "exact_strings must be a list"),
+    ("keys = 5\n", "keys must be a [keys] table"),
+    ('[keys]\n"a.*" = 1e-3\n', "must be { rtol"),
+    ('[keys]\n"a.*" = { rtl = 1e-3 }\n', "unknown key 'rtl'"),
+    ("rtol = -1.0\n", "rtol must be a finite number >= 0"),
+])
+def test_tolerance_values_of_the_wrong_type_are_refused(tmp_path, text, msg):
+    f = tmp_path / "tol.toml"
+    f.write_text(text)
+    with pytest.raises(rg.RegressError) as ei:
+        rg.load_tolerances(f)
+    assert msg in str(ei.value)
+
+
+def test_a_summary_without_report_sections_is_unusable(tmp_path):
+    f = tmp_path / "s.json"
+    f.write_text(json.dumps({"schema_version": 1, "verdict": {}}))
+    with pytest.raises(rg.RegressError, match="unusable"):
+        rg.load_summary(f)

@@ -1,11 +1,16 @@
 """``ifd regress``: compare a summary.json with a baseline, leaf by leaf; exit 0 / 1 (moved) / 2 (unusable)."""
 from __future__ import annotations
 
+import json
 import sys
-import tempfile
 from pathlib import Path
 
-from . import CliError
+from ..atomic import check_writable_file, private_temp_folder
+from ..jsonsafe import jsonable
+from ..report import load_case, write_report
+from ..report import regress as rg
+from ..report.writer import write_json
+from . import CliError, finite_float
 
 
 def register(sub) -> None:
@@ -18,8 +23,8 @@ def register(sub) -> None:
     src = p.add_mutually_exclusive_group()
     src.add_argument("--summary", metavar="FILE", help="summary.json to check (default: reports/latest/summary.json)")
     src.add_argument("--case", metavar="FILE.toml", help="run this case now (into a temporary folder) and check it")
-    p.add_argument("--rtol", type=float, help="relative tolerance (default 1e-9, or the tolerance file's)")
-    p.add_argument("--atol", type=float, help="absolute tolerance (default 1e-12, or the tolerance file's)")
+    p.add_argument("--rtol", type=finite_float, help="relative tolerance (default 1e-9, or the tolerance file's)")
+    p.add_argument("--atol", type=finite_float, help="absolute tolerance (default 1e-12, or the tolerance file's)")
     p.add_argument("--tolerances", metavar="FILE.toml", help="per-key tolerances and ignore patterns")
     p.add_argument("--json", action="store_true", help="print the differences as JSON")
     p.add_argument("--update", action="store_true",
@@ -27,11 +32,18 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
+def _new_summary(args, rg) -> dict:
+    if args.case:
+        case = load_case(args.case)
+        with private_temp_folder("regress") as tmp:
+            write_report(case, tmp / "report", lambda m: print(f"ifd regress: {m}", file=sys.stderr))
+            return rg.load_summary(tmp / "report" / "summary.json")
+    return rg.load_summary(args.summary or "reports/latest/summary.json")
+
+
 def run(args) -> int:
-    import json
-
-    from ..report import regress as rg
-
+    if args.update:
+        check_writable_file(args.baseline, "--baseline")
     try:
         tol = rg.load_tolerances(args.tolerances, args.rtol, args.atol)
         base = None
@@ -41,38 +53,27 @@ def run(args) -> int:
             except rg.RegressError:
                 if not args.update:
                     raise
-        if args.case:
-            from ..report import load_case, write_report
-
-            case = load_case(args.case)
-            with tempfile.TemporaryDirectory(prefix="ifd-regress-") as tmp:
-                write_report(case, Path(tmp) / "report", lambda m: print(f"ifd regress: {m}", file=sys.stderr))
-                new = rg.load_summary(Path(tmp) / "report" / "summary.json")
-        else:
-            new = rg.load_summary(args.summary or "reports/latest/summary.json")
+        new = _new_summary(args, rg)
         try:
             cmp = rg.compare(base, new, tol) if base is not None else None
         except rg.RegressError:
             if not args.update:
                 raise
             cmp = None
+        if cmp is not None and cmp.compared == 0 and not args.update:
+            raise rg.RegressError(f"baseline {args.baseline}: no comparable leaf (every leaf ignored or not a "
+                                  "number, boolean or checked string); unusable")
     except rg.RegressError as exc:
         raise CliError(str(exc)) from None
     if args.update:
-        from ..report.writer import write_json
-
-        dest = Path(args.baseline)
-        dest.parent.mkdir(parents=True, exist_ok=True)
-        tmpf = dest.with_name(f".tmp-{dest.name}")
-        write_json(tmpf, new)
-        tmpf.replace(dest)
+        write_json(Path(args.baseline), new)
         if cmp is not None:
             print(rg.format_table(cmp))
-        print(f"ifd regress: baseline {dest} updated")
+        print(f"ifd regress: baseline {args.baseline} updated")
         return 0
     if args.json:
-        print(json.dumps({"ok": cmp.ok, "compared": cmp.compared,
-                          "differences": [vars(d) for d in cmp.differences]}, indent=2, default=str))
+        print(json.dumps(jsonable({"ok": cmp.ok, "compared": cmp.compared, "both_null": cmp.both_null,
+                                   "differences": [vars(d) for d in cmp.differences]}), indent=2))
     else:
         print(rg.format_table(cmp))
     return 0 if cmp.ok else 1

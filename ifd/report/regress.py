@@ -1,7 +1,8 @@
 """Compare two summary.json files leaf by leaf (``ifd regress``).
 
 Every numeric leaf of the baseline is compared with the same path in the new summary with
-``|new - old| <= atol + rtol |old|`` (numpy's ``isclose`` rule; NaN/None equal NaN/None). Booleans must be
+``|new - old| <= atol + rtol |old|`` (numpy's ``isclose`` rule). NaN (``null`` in strict JSON) against a number
+is a difference; NaN against NaN is equal, and the table's last line counts those leaves. Booleans must be
 equal. A leaf missing from the new summary fails; a leaf only in the new summary is listed as added (it does
 not fail: new results are not a regression). Strings are compared only for paths listed in
 ``exact_strings`` (e.g. verdict words), others are ignored (timestamps, paths).
@@ -16,12 +17,18 @@ Per-key tolerances come from a TOML file::
     "sections.jsbsim_flight.*" = { rtol = 1e-6, atol = 1e-9 }
 
 Paths are dotted with list indices in brackets: ``sections.ifd.results.solutions[2].alpha_deg``.
+
+Keys renamed since a baseline was written are compared under their new name (:data:`ALIASES`, old -> new,
+applied to every dotted segment of both summaries), so a committed baseline keeps passing after a rename.
+A summary without the sections every report has (:data:`REPORT_KEYS`), or a comparison with no comparable
+leaf, is unusable (exit 2), never a pass.
 """
 from __future__ import annotations
 
 import fnmatch
 import json
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,6 +41,16 @@ except ModuleNotFoundError:  # pragma: no cover
 DEFAULT_IGNORE = ("generated_utc", "git_commit", "timings_s", "timings_s.*", "versions.*", "inputs.case.source",
                   "sections.*.reason", "*.detail", "*.wall_s", "*wall_s")
 DEFAULT_EXACT_STRINGS = ("verdict.overall", "sections.*.status", "checks.*.status")
+#: The top-level keys every ``ifd report`` summary has.
+REPORT_KEYS = ("schema_version", "inputs", "verdict", "checks", "sections")
+#: Renamed keys, old spelling -> new (the project's unit suffixes: ``_mps`` for m/s, ``_mps2`` for m/s^2).
+ALIASES = {
+    "speed_ms": "speed_mps",
+    "g_ms2": "g_mps2",
+    "speed_err_ms": "speed_err_mps",
+    "max_speed_error_ms": "max_speed_error_mps",
+    "min_resolved_vertical_speed_ms": "min_resolved_vertical_speed_mps",
+}
 
 
 class RegressError(ValueError):
@@ -58,50 +75,78 @@ class Tolerances:
         return any(fnmatch.fnmatchcase(path, p) for p in self.ignore)
 
 
+def _tol_number(v, what: str, where: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
+        raise RegressError(f"{where}: {what} must be a finite number >= 0, got {v!r}")
+    return float(v)
+
+
+def _tol_patterns(v, what: str, where: str) -> tuple:
+    if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
+        raise RegressError(f"{where}: {what} must be a list of glob patterns (strings), got {v!r}")
+    return tuple(v)
+
+
 def load_tolerances(path: str | Path | None, rtol: float | None = None, atol: float | None = None) -> Tolerances:
+    """Tolerances from a TOML file (see the module docstring); every value of the wrong type is refused."""
     tol = Tolerances()
     if path is not None:
         p = Path(path)
+        where = f"tolerance file {p}"
         try:
-            data = tomllib.loads(p.read_text())
+            data = tomllib.loads(p.read_text(encoding="utf-8"))
         except FileNotFoundError:
-            raise RegressError(f"tolerance file {p} does not exist") from None
+            raise RegressError(f"{where} does not exist") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise RegressError(f"{where}: cannot read ({getattr(exc, 'strerror', None) or exc})") from None
         except tomllib.TOMLDecodeError as exc:
-            raise RegressError(f"tolerance file {p}: not valid TOML ({exc})") from None
-        known = {"rtol", "atol", "ignore", "exact_strings", "keys"}
-        if set(data) - known:
-            raise RegressError(f"tolerance file {p}: unknown keys {sorted(set(data) - known)} (known: {sorted(known)})")
-        try:
-            tol.rtol = float(data.get("rtol", tol.rtol))
-            tol.atol = float(data.get("atol", tol.atol))
-            tol.ignore = tuple(DEFAULT_IGNORE) + tuple(str(x) for x in data.get("ignore", []))
-            tol.exact_strings = tuple(DEFAULT_EXACT_STRINGS) + tuple(str(x) for x in data.get("exact_strings", []))
-            for pat, spec in data.get("keys", {}).items():
-                tol.keys.append((pat, float(spec.get("rtol", tol.rtol)), float(spec.get("atol", tol.atol))))
-        except (TypeError, ValueError, AttributeError) as exc:
-            raise RegressError(f"tolerance file {p}: bad value ({exc})") from None
+            raise RegressError(f"{where}: not valid TOML ({exc})") from None
+        known = ("rtol", "atol", "ignore", "exact_strings", "keys")
+        for k in data:
+            if k not in known:
+                raise RegressError(f"{where}: unknown key {k!r} (known: {', '.join(known)})")
+        tol.rtol = _tol_number(data.get("rtol", tol.rtol), "rtol", where)
+        tol.atol = _tol_number(data.get("atol", tol.atol), "atol", where)
+        tol.ignore = tuple(DEFAULT_IGNORE) + _tol_patterns(data.get("ignore", []), "ignore", where)
+        tol.exact_strings = tuple(DEFAULT_EXACT_STRINGS) + _tol_patterns(data.get("exact_strings", []),
+                                                                         "exact_strings", where)
+        keys = data.get("keys", {})
+        if not isinstance(keys, dict):
+            raise RegressError(f"{where}: keys must be a [keys] table, got {keys!r}")
+        for pat, spec in keys.items():
+            if not isinstance(spec, dict):
+                raise RegressError(f"{where}: [keys] {pat!r} must be {{ rtol = ..., atol = ... }}, got {spec!r}")
+            for k in spec:
+                if k not in ("rtol", "atol"):
+                    raise RegressError(f"{where}: [keys] {pat!r}: unknown key {k!r} (known: rtol, atol)")
+            tol.keys.append((pat, _tol_number(spec.get("rtol", tol.rtol), f"[keys] {pat!r} rtol", where),
+                             _tol_number(spec.get("atol", tol.atol), f"[keys] {pat!r} atol", where)))
     if rtol is not None:
-        tol.rtol = rtol
+        tol.rtol = _tol_number(rtol, "--rtol", "ifd regress")
     if atol is not None:
-        tol.atol = atol
-    for v in [tol.rtol, tol.atol] + [x for _, r, a in tol.keys for x in (r, a)]:
-        if not (math.isfinite(v) and v >= 0):
-            raise RegressError(f"tolerances must be finite and >= 0, got {v}")
+        tol.atol = _tol_number(atol, "--atol", "ifd regress")
     return tol
 
 
-def load_summary(path: str | Path) -> dict:
+def load_summary(path: str | Path, require_report_keys: bool = True) -> dict:
     p = Path(path)
     try:
-        data = json.loads(p.read_text())
+        data = json.loads(p.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise RegressError(f"summary file {p} does not exist") from None
+    except IsADirectoryError:
+        raise RegressError(f"summary file {p} is a folder") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise RegressError(f"summary file {p}: cannot read ({exc})") from None
     except json.JSONDecodeError as exc:
         raise RegressError(f"summary file {p}: not valid JSON ({exc})") from None
     if not isinstance(data, dict) or "schema_version" not in data:
         raise RegressError(f"summary file {p}: no schema_version (not an ifd summary.json)")
+    if require_report_keys:
+        missing = [k for k in REPORT_KEYS if not isinstance(data.get(k), dict) and k != "schema_version"]
+        if missing:
+            raise RegressError(f"summary file {p}: no {', '.join(missing)} (every ifd report summary has them); "
+                               "unusable")
     return data
 
 
@@ -139,6 +184,7 @@ class Difference:
 class Comparison:
     compared: int
     differences: list
+    both_null: int = 0  # leaves NaN (null) in both summaries: equal
 
     @property
     def failures(self) -> list:
@@ -155,8 +201,6 @@ def _is_num(x) -> bool:
 
 def _missing_root(path: str, new: dict) -> str:
     """The shortest prefix of ``path`` that the new summary lacks."""
-    import re
-
     parts = re.findall(r"[^.\[\]]+|\[\d+\]", path)
     node, acc = new, ""
     for p in parts:
@@ -174,13 +218,27 @@ def _missing_root(path: str, new: dict) -> str:
     return acc
 
 
+def _null_nan(x):
+    return None if isinstance(x, float) and math.isnan(x) else x
+
+
+def _rename(path: str) -> str:
+    return re.sub(r"[^.\[\]]+", lambda m: ALIASES.get(m.group(0), m.group(0)), path)
+
+
+def _canonical(flat: dict) -> dict:
+    """Flattened leaves with every renamed key segment spelled the new way (:data:`ALIASES`)."""
+    return {_rename(p): v for p, v in flat.items()}
+
+
 def compare(baseline: dict, new: dict, tol: Tolerances) -> Comparison:
     if baseline.get("schema_version") != new.get("schema_version"):
         raise RegressError(f"schema_version differs: baseline {baseline.get('schema_version')!r}, "
                            f"new {new.get('schema_version')!r}")
-    fb, fn = flatten(baseline), flatten(new)
+    fb, fn = _canonical(flatten(baseline)), _canonical(flatten(new))
     diffs: list[Difference] = []
     n = 0
+    both_null = 0
     missing_roots: list[str] = []
     for path, old in fb.items():
         if tol.ignored(path):
@@ -192,10 +250,13 @@ def compare(baseline: dict, new: dict, tol: Tolerances) -> Comparison:
                 diffs.append(Difference(root, "missing", old if root == path else "(subtree)", None))
             continue
         cur = fn[path]
-        if old is None or cur is None:  # NaN/inf are stored as null
+        old, cur = _null_nan(old), _null_nan(cur)
+        if old is None or cur is None:  # NaN/inf are stored as null; NaN against a number is a difference
             n += 1
             if (old is None) != (cur is None):
                 diffs.append(Difference(path, "changed", old, cur))
+            else:
+                both_null += 1
             continue
         if isinstance(old, bool) or isinstance(cur, bool):
             n += 1
@@ -226,7 +287,7 @@ def compare(baseline: dict, new: dict, tol: Tolerances) -> Comparison:
     for path in fn:
         if path not in fb and not tol.ignored(path):
             diffs.append(Difference(path, "added", None, fn[path], fails=False))
-    return Comparison(n, diffs)
+    return Comparison(n, diffs, both_null)
 
 
 def _short(v) -> str:
@@ -256,5 +317,6 @@ def format_table(cmp: Comparison, limit: int = 200) -> str:
     nf = len(cmp.failures)
     lines.append(f"{cmp.compared} leaves compared: {nf} outside tolerance or missing, "
                  f"{sum(1 for d in cmp.differences if d.kind == 'added')} added"
+                 + (f", {cmp.both_null} NaN (null) in both, equal" if cmp.both_null else "")
                  + (" -> REGRESSION" if nf else " -> all within tolerance"))
     return "\n".join(lines)
