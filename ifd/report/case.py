@@ -8,6 +8,7 @@ The format is described in the README ("Report case files").
 from __future__ import annotations
 
 import copy
+import difflib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -35,9 +36,9 @@ radius_m = 18.544               # give exactly one of radius_m, colatitude_deg, 
 clockwise = false               # false: counter-clockwise seen from above, as in the seed
 
 [flight]
-speed_ms = 11.7
+speed_mps = 11.7               # old case files may say speed_ms and g_ms2: still read, same meaning
 rho_kgm3 = 1.225
-g_ms2 = 9.80665
+g_mps2 = 9.80665
 
 [sweep]
 tension_N = { start = 10.0, stop = 16.0, step = 1.5 }   # or tension_N = [10.0, 12.0]
@@ -67,7 +68,7 @@ _SCHEMA = {
     "case": {"name": str, "title": str, "aircraft": str},
     "geometry": {"tether_length_m": float, "radius_m": float, "colatitude_deg": float, "height_m": float,
                  "clockwise": bool},
-    "flight": {"speed_ms": float, "rho_kgm3": float, "g_ms2": float},
+    "flight": {"speed_mps": float, "rho_kgm3": float, "g_mps2": float},
     "sweep": {"tension_N": (dict, list), "include_zero_bank": bool},
     "checks": {"ifd": bool, "conventions": bool, "jsbsim": bool, "jsbsim_earth": bool, "jsbsim_points": int,
                "flight_revolutions": int,
@@ -76,6 +77,15 @@ _SCHEMA = {
                    "jsbsim_force_residual_rel": float, "jsbsim_moment_residual_rel": float,
                    "flight_radius_error_m": float},
 }
+
+#: Old key spellings still read (section, old) -> new; the unit suffix ``_ms`` read as milliseconds.
+_OLD_KEYS = {("flight", "speed_ms"): "speed_mps", ("flight", "g_ms2"): "g_mps2"}
+
+
+def _spelled(over: dict, sec: str, key: str) -> str:
+    """The key as the case file spelled it (old or new), for error messages."""
+    tab = over.get(sec, {}) if isinstance(over.get(sec), dict) else {}
+    return next((old for (s, old), new in _OLD_KEYS.items() if s == sec and new == key and old in tab), key)
 
 
 @dataclass(frozen=True)
@@ -88,15 +98,25 @@ class Case:
     tether_length_m: float
     geometry: dict  # exactly one of radius_m / colatitude_deg / height_m, SI or deg as named
     clockwise: bool
-    speed_ms: float
+    speed_mps: float
     rho_kgm3: float
-    g_ms2: float
+    g_mps2: float
     tensions_N: tuple[float, ...]
     include_zero_bank: bool
     checks: dict
     tolerances: dict
     source: str = "embedded default case"
     data: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def speed_ms(self) -> float:
+        """Old spelling of :attr:`speed_mps` (kept while callers move to the new name)."""
+        return self.speed_mps
+
+    @property
+    def g_ms2(self) -> float:
+        """Old spelling of :attr:`g_mps2`."""
+        return self.g_mps2
 
     @property
     def colatitude_rad(self) -> float:
@@ -117,22 +137,38 @@ class Case:
         return {"height": self.geometry["height_m"]}
 
 
+def _new_spelling(sec: str, tab: dict, where: str) -> dict:
+    """``speed_ms``/``g_ms2`` of old case files under their new names; both spellings given is refused."""
+    out = {}
+    for k, v in tab.items():
+        new = _OLD_KEYS.get((sec, k))
+        if new is not None and new in tab:
+            raise CaseError(f"{where}: [{sec}] gives both {k} (old spelling) and {new}; keep {new}")
+        out[new or k] = v
+    return out
+
+
 def _merge(base: dict, over: dict, where: str) -> dict:
     out = copy.deepcopy(base)
     for sec, tab in over.items():
         if sec not in _SCHEMA:
-            raise CaseError(f"{where}: unknown section [{sec}] (known: {', '.join(_SCHEMA)})")
+            near = difflib.get_close_matches(sec, list(_SCHEMA), n=1)
+            hint = f"did you mean [{near[0]}]? " if near else ""
+            raise CaseError(f"{where}: unknown section [{sec}] ({hint}known: {', '.join(_SCHEMA)})")
         if not isinstance(tab, dict):
             raise CaseError(f"{where}: [{sec}] must be a table")
+        tab = _new_spelling(sec, tab, where)
         for k, v in tab.items():
             if k not in _SCHEMA[sec]:
-                raise CaseError(f"{where}: unknown key {k!r} in [{sec}] (known: {', '.join(_SCHEMA[sec])})")
+                near = difflib.get_close_matches(k, list(_SCHEMA[sec]), n=1)
+                hint = f"did you mean {near[0]}? " if near else ""
+                raise CaseError(f"{where}: unknown key {k!r} in [{sec}] ({hint}known: {', '.join(_SCHEMA[sec])})")
             want = _SCHEMA[sec][k]
             ok = isinstance(v, want) if not (want is float) else (isinstance(v, (int, float)) and not isinstance(v, bool))
             if want is int:
                 ok = isinstance(v, int) and not isinstance(v, bool)
             if not ok:
-                raise CaseError(f"{where}: [{sec}] {k} has the wrong type ({v!r})")
+                raise CaseError(f"{where}: [{sec}] {_spelled(over, sec, k)} has the wrong type ({v!r})")
             out.setdefault(sec, {})[k] = v
     # One geometry key only: a case that gives radius_m replaces the default radius_m, a case that gives
     # colatitude_deg must not inherit the default radius_m.
@@ -194,9 +230,9 @@ def parse_case(text: str, where: str = "case") -> Case:
     if key == "colatitude_deg" and not 0 < val <= 90:
         raise CaseError(f"{where}: [geometry] colatitude_deg = {val} must be in (0, 90]")
     f = data["flight"]
-    v0 = _positive(float(f["speed_ms"]), "[flight] speed_ms", where)
+    v0 = _positive(float(f["speed_mps"]), f"[flight] {_spelled(over, 'flight', 'speed_mps')}", where)
     rho = _positive(float(f["rho_kgm3"]), "[flight] rho_kgm3", where)
-    gg = _positive(float(f["g_ms2"]), "[flight] g_ms2", where)
+    gg = _positive(float(f["g_mps2"]), f"[flight] {_spelled(over, 'flight', 'g_mps2')}", where)
     tensions = _tensions(data["sweep"]["tension_N"], where)
     if not all(math.isfinite(t) for t in tensions):
         raise CaseError(f"{where}: [sweep] tension_N values must be finite")
@@ -210,8 +246,8 @@ def parse_case(text: str, where: str = "case") -> Case:
             raise CaseError(f"{where}: [checks] {k} must be >= 1, got {checks[k]}")
     c = data["case"]
     return Case(name=c["name"], title=c.get("title", c["name"]), aircraft=c["aircraft"], tether_length_m=L,
-                geometry={key: val}, clockwise=bool(g.get("clockwise", False)), speed_ms=v0, rho_kgm3=rho,
-                g_ms2=gg, tensions_N=tensions, include_zero_bank=bool(data["sweep"]["include_zero_bank"]),
+                geometry={key: val}, clockwise=bool(g.get("clockwise", False)), speed_mps=v0, rho_kgm3=rho,
+                g_mps2=gg, tensions_N=tensions, include_zero_bank=bool(data["sweep"]["include_zero_bank"]),
                 checks=checks, tolerances=tol, source=where, data=data)
 
 
@@ -231,4 +267,6 @@ def load_case(path: str | Path | None) -> Case:
         raise CaseError(f"case file {p} does not exist") from None
     except OSError as exc:
         raise CaseError(f"case file {p}: cannot read ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise CaseError(f"case file {p}: not a text file (not UTF-8)") from None
     return parse_case(text, str(p))
