@@ -137,6 +137,24 @@ def _is_ifd_report(folder: Path) -> bool:
     return isinstance(data, dict) and data.get("tool") == _MARKER_TOOL
 
 
+#: What a report written before the marker existed holds at its top level (recognised so that such a report
+#: may still be replaced: only these names, a summary.json of ``ifd report``, and no deeper folders).
+_LEGACY_REPORT = {"index.html", "report.md", "summary.json", "data", "figures", "paper"}
+
+
+def _is_legacy_report(folder: Path, names: list[str]) -> bool:
+    if "summary.json" not in names or not set(names) <= _LEGACY_REPORT:
+        return False
+    try:
+        data = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+        for sub in ("data", "figures", "paper"):
+            if (folder / sub).exists() and any(e.is_dir() for e in os.scandir(folder / sub)):
+                return False
+    except (OSError, ValueError):
+        return False
+    return isinstance(data, dict) and data.get("tool") == _MARKER_TOOL and "schema_version" in data
+
+
 def check_replaceable_dir(out: str | os.PathLike) -> Path:
     """The resolved folder ``out`` if a report may be written there, else :class:`OutputError` (one line)."""
     if str(out).strip() == "":
@@ -157,7 +175,7 @@ def check_replaceable_dir(out: str | os.PathLike) -> Path:
         raise OutputError(f"--out {out}: cannot read the folder ({_why(exc)})") from None
     if ".git" in names:
         raise OutputError(f"--out {out}: the folder holds .git; refusing to replace it")
-    if names and not _is_ifd_report(target):
+    if names and not _is_ifd_report(target) and not _is_legacy_report(target, names):
         raise OutputError(f"--out {out}: the folder is not empty and not an ifd report (no {MARKER} marker); "
                           "choose another folder")
     return target

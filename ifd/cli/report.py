@@ -4,6 +4,8 @@ from __future__ import annotations
 import sys
 import time
 
+from ..atomic import check_replaceable_dir
+from ..report import DEFAULT_CASE_TOML, load_case, write_report
 from . import CliError
 
 DEFAULT_OUT = "reports/latest"
@@ -24,22 +26,24 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def run(args) -> int:
-    from ..report import DEFAULT_CASE_TOML, load_case, write_report
-    from ..report.writer import ReportWriteError
+def _num(v, spec: str) -> str:
+    return format(v, spec) if isinstance(v, (int, float)) and not isinstance(v, bool) else str(v)
 
+
+def run(args) -> int:
     if args.print_default_case:
         sys.stdout.write(DEFAULT_CASE_TOML)
         return 0
     case = load_case(args.case)  # CaseError is a ValueError: one line, exit 2
+    check_replaceable_dir(args.out)  # refused before any work (atomic_dir checks again before the swap)
     progress = (lambda m: None) if args.quiet else (lambda m: print(f"ifd report: {m}", file=sys.stderr, flush=True))
     t0 = time.perf_counter()
     try:
         summary = write_report(case, args.out, progress)
-    except ReportWriteError as exc:
-        raise CliError(f"{exc}; the previous report in {args.out} is untouched") from None
     except OSError as exc:
-        raise CliError(f"writing the report failed ({exc}); the previous report in {args.out} is untouched") from None
+        where = f"{exc.filename}: " if exc.filename else ""
+        raise CliError(f"writing the report failed ({where}{exc.strerror or exc}); the previous report in "
+                       f"{args.out} is untouched") from None
     v = summary["verdict"]
     print(f"ifd report: wrote {args.out}/index.html, report.md, summary.json in {time.perf_counter() - t0:.1f} s")
     print(f"verdict: {v['overall']} (passed {v['passed']}, failed {v['failed']}, not run {v['not_run']}, "
@@ -48,8 +52,8 @@ def run(args) -> int:
         if c["status"] in ("fail", "not_run"):
             word = "FAIL   " if c["status"] == "fail" else "not run"
             tail = f": {c['detail']}" if c["detail"] else ""
-            val = "" if c["value"] is None else f" = {c['value']:.3g}"
-            tol = "" if c["tolerance"] is None else f" (tolerance {c['op']} {c['tolerance']:g})"
+            val = "" if c["value"] is None else f" = {_num(c['value'], '.3g')}"
+            tol = "" if c["tolerance"] is None else f" (tolerance {c['op']} {_num(c['tolerance'], 'g')})"
             print(f"  {word} {key}{val}{tol}{tail}")
     if args.strict and v["overall"] != "PASS":
         return 1
