@@ -220,7 +220,10 @@ def polar_from_table(tab: dict, base_dir: Path, where: str) -> Polar:
             csv_path = tab.get("csv")
             if not isinstance(csv_path, str):
                 raise AircraftError(f"{where}: a tabulated polar needs csv = \"file.csv\"")
-            return TabulatedPolar.from_csv(base_dir / csv_path)
+            try:
+                return TabulatedPolar.from_csv(base_dir / csv_path)
+            except UnicodeDecodeError:
+                raise AircraftError(f"{where}: polar file {csv_path} is not a text CSV (not UTF-8)") from None
         from . import polar360  # the 360-degree polars of seed 001
 
         return polar360.build_polar(kind, {k: v for k, v in tab.items() if k != "kind"})

@@ -71,7 +71,15 @@ _REWRITES = (
 
 
 class Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose errors are one line naming the sub-command and the option (no usage text)."""
+    """An ArgumentParser whose errors are one line naming the sub-command and the option (no usage text).
+
+    Abbreviated options are not accepted (``--tens`` is refused with "did you mean --tension?"): an
+    abbreviation that means one option today could silently mean another once an option is added.
+    """
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str):
         msg = " ".join(str(message).split())

@@ -58,7 +58,10 @@ def load_polar(name: str, c0: float | None = None):
     path = Path(name)
     if not path.is_file():
         raise CliError(f"--polar {name!r}: not a built-in polar ({', '.join(KINDS)}) and no such file")
-    pol = TabulatedPolar.from_csv(path)
+    try:
+        pol = TabulatedPolar.from_csv(path)
+    except UnicodeDecodeError:
+        raise CliError(f"--polar {name}: not a text CSV file (not UTF-8)") from None
     if not pol.periodic:
         raise CliError(f"--polar {name}: the table spans {pol.alpha_deg[-1] - pol.alpha_deg[0]:g} deg; the existence "
                        "analysis needs the full circle (last alpha = first + 360, repeating the first row)")

@@ -241,7 +241,7 @@ def compare(baseline: dict, new: dict, tol: Tolerances) -> Comparison:
     both_null = 0
     missing_roots: list[str] = []
     for path, old in fb.items():
-        if tol.ignored(path):
+        if tol.ignored(path) or path == "schema_version":  # schema_version: checked above, not a result
             continue
         if path not in fn:
             root = _missing_root(path, new)
