@@ -123,6 +123,7 @@ REG = ["regress", "--baseline", "summary.json", "--summary", "summary.json"]
 # (id, argv, setup or None, a phrase the one stderr line must contain)
 CASES = [
     # --- option errors: one line naming the sub-command and the option, nearest option for a misspelling
+    ("top-no-command", [], None, "ifd: give a command"),
     ("top-unknown-command", ["paralel"], None, "did you mean parallel"),
     ("top-unknown-option", ["--verbose"], None, "unknown option --verbose"),
     ("par-tension-word", ["parallel"] + CIRCLE[:-1] + ["abc"], None, "ifd parallel: --tension: expected a number"),
@@ -418,7 +419,8 @@ def test_hostile_input_is_one_line_exit_2_and_changes_nothing(box, capsys, argv,
     assert code == 2, (code, cap.err, cap.out[-300:])
     assert len(lines) == 1 and "Traceback" not in cap.err, cap.err
     assert phrase in lines[0], lines[0]
-    assert argv[0] in lines[0] or lines[0].startswith("ifd:"), lines[0]
+    assert lines[0].startswith(f"ifd {argv[0]}" if argv and not argv[0].startswith("-") and argv[0] != "paralel"
+                               else "ifd: "), lines[0]
     assert set(os.listdir(box.parent)) == tmp_before
     assert snapshot(box.parent) == before
 
@@ -426,7 +428,7 @@ def test_hostile_input_is_one_line_exit_2_and_changes_nothing(box, capsys, argv,
 def test_the_hostile_set_is_large_enough():
     assert len(CASES) >= 150
     assert len({c[0] for c in CASES}) == len(CASES)
-    assert {c[1][0] for c in CASES} >= {"trajectory", "parallel", "check", "existence", "conventions", "report",
+    assert {c[1][0] for c in CASES if c[1]} >= {"trajectory", "parallel", "check", "existence", "conventions", "report",
                                         "regress", "aircraft"}
 
 

@@ -137,6 +137,11 @@ def _deepest_parser(parser: argparse.ArgumentParser, args) -> Parser:
     return p
 
 
+def _commands(parser: argparse.ArgumentParser) -> list[str]:
+    sp = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    return list(sp.choices)
+
+
 def _on_term(signum, frame):
     raise Terminated()
 
@@ -185,8 +190,7 @@ def main(argv: list[str] | None = None) -> int:
 def _run(parser: Parser, argv) -> int:
     args = _parse(parser, argv)
     if not getattr(args, "func", None):
-        parser.print_help()
-        return 2
+        raise OptionError("ifd", "give a command (" + ", ".join(_commands(parser)) + "); ifd --help describes them")
     prog = f"ifd {args.command}"
     sweep_stale_temp_dirs()
     try:

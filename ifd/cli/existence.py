@@ -110,18 +110,26 @@ def run(args) -> int:
     c = out["conditions"]
     print(f"polar {getattr(polar, 'name', args.polar)}: delta = {c['delta_deg']:.6g} deg, gamma(P) = {c['gamma_deg']:.6g} deg, "
           f"k_a = {c['k_a']:.6g} kg/m, m = {c['m']:.6g} kg")
-    print(f"symmetric (Property 1): {out['symmetric']} (worst violation {out['symmetry_check']['worst_violation']:.3g}); "
-          f"bisymmetric (Property 2): {out['bisymmetric']} (worst {out['bisymmetry_check']['worst_violation']:.3g})")
-    print(f"Theorem 1 i) applies: {out['theorem1']['i']['applies']}; ii) applies: {out['theorem1']['ii']['applies']}; "
-          f"Theorem 2 applies: {out['theorem2']['applies']}"
+    print(f"symmetric (Property 1): {_yn(out['symmetric'])} (worst violation {_g(out['symmetry_check']['worst_violation'])}); "
+          f"bisymmetric (Property 2): {_yn(out['bisymmetric'])} (worst {_g(out['bisymmetry_check']['worst_violation'])})")
+    print(f"Theorem 1 i) applies: {_yn(out['theorem1']['i']['applies'])}; ii) applies: {_yn(out['theorem1']['ii']['applies'])}; "
+          f"Theorem 2 applies: {_yn(out['theorem2']['applies'])}"
           + (f" (alpha_s = {out['alpha_s_deg']:.6g} deg)" if out["alpha_s_deg"] is not None else ""))
     print(f"f_t over the circle: min {out['ft_min']:.6g} N, max {out['ft_max']:.6g} N")
     if result.equilibria:
         print(f"{'theta_deg':>12s} {'alpha_deg':>12s} {'thrust_N':>12s}  positive")
         for e in out["equilibria"]:
-            print(f"{e['theta_deg']:12.6f} {e['alpha_deg']:12.6f} {e['thrust_N']:12.6g}  {e['positive_thrust']}")
+            print(f"{e['theta_deg']:12.6f} {e['alpha_deg']:12.6f} {e['thrust_N']:12.6g}  {_yn(e['positive_thrust'])}")
     print(f"verdict: {out['verdict']}")
     return 0
+
+
+def _yn(flag) -> str:
+    return "yes" if flag else "no"
+
+
+def _g(x) -> str:
+    return "n/a" if x is None or not math.isfinite(x) else f"{x:.3g}"
 
 
 def _plot(result, dest: str, plot_ft) -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 import time
 
-from ..atomic import check_replaceable_dir
+from ..atomic import OutputError, check_replaceable_dir
 from ..report import DEFAULT_CASE_TOML, load_case, write_report
 from . import CliError
 
@@ -35,7 +35,10 @@ def run(args) -> int:
         sys.stdout.write(DEFAULT_CASE_TOML)
         return 0
     case = load_case(args.case)  # CaseError is a ValueError: one line, exit 2
-    check_replaceable_dir(args.out)  # refused before any work (atomic_dir checks again before the swap)
+    try:
+        check_replaceable_dir(args.out)  # refused before any work (atomic_dir checks again before the swap)
+    except OutputError as exc:
+        raise CliError(f"{exc}; {args.out or 'nothing'} is untouched") from None
     progress = (lambda m: None) if args.quiet else (lambda m: print(f"ifd report: {m}", file=sys.stderr, flush=True))
     t0 = time.perf_counter()
     try:
