@@ -2,7 +2,13 @@
 
 The TOML file keeps the aeronautical conventions its sources use (stability derivatives and
 products of inertia in FRD body axes, angles in degrees, names carrying units); this module turns
-them into the SI/FLU quantities the IFD works with. See ``aircraft/README.md`` for the format.
+them into the SI/FLU quantities the IFD works with.
+
+The format: sections ``[meta]`` (``name``, ``description``, ``sources``), ``[mass]``, ``[geometry]``, ``[polar]``
+(by ``kind``), ``[derivatives]``, ``[propulsion]``, ``[controls]``, and ``[nominal]`` (free documentation, not
+read); the keys of each are listed in :data:`_SECTIONS` and :data:`_POLAR_KEYS`. An unknown section or key is
+refused with the nearest known name (``T_max`` -> ``T_max_N``): a typo must never fall back to a default.
+``[meta] name`` names the JSBSim model's files, so it may hold only letters, digits, ``.``, ``_`` and ``-``.
 """
 from __future__ import annotations
 
@@ -234,7 +240,7 @@ def polar_from_table(tab: dict, base_dir: Path, where: str) -> Polar:
 
 
 def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
-    """Load and check an aircraft parameter file (see ``aircraft/README.md``)."""
+    """Load and check an aircraft parameter file (the format is in this module's docstring)."""
     path = resolve_aircraft_path(name_or_path)
     where = str(path)
     try:

@@ -13,6 +13,9 @@ import math
 from pathlib import Path
 
 from ..atomic import atomic_write_bytes, check_writable_file, private_temp_folder
+from ..existence import LongitudinalProblem, analyse, plot_ft
+from ..polar import TabulatedPolar
+from ..polar360 import KINDS, build_polar
 from . import CliError, finite_float
 
 #: Image types ``--plot`` writes (by the file's suffix).
@@ -45,9 +48,6 @@ def register(subparsers) -> None:
 
 def load_polar(name: str, c0: float | None = None):
     """A built-in 360-degree polar by name, or a tabulated CSV (must span the full circle)."""
-    from ..polar import TabulatedPolar
-    from ..polar360 import KINDS, build_polar
-
     if name in KINDS:
         params = {}
         if c0 is not None:
@@ -69,8 +69,6 @@ def load_polar(name: str, c0: float | None = None):
 
 
 def run(args) -> int:
-    from ..existence import LongitudinalProblem, analyse, plot_ft
-
     for key in ("delta_deg", "speed", "flight_path_deg", "mass", "rho", "area", "g", "c0"):
         v = getattr(args, key)
         if v is not None and not math.isfinite(v):
@@ -102,7 +100,7 @@ def run(args) -> int:
         delta=math.radians(val["delta_deg"]), mass=val["mass"], rho=val["rho"], area=val["area"], g=val["g"])
     result = analyse(problem)
     if args.plot:
-        _plot(result, args.plot, plot_ft)
+        _plot(result, args.plot)
     if args.json:
         print(json.dumps(result.as_dict(), indent=2))
         return 0
@@ -132,7 +130,7 @@ def _g(x) -> str:
     return "n/a" if x is None or not math.isfinite(x) else f"{x:.3g}"
 
 
-def _plot(result, dest: str, plot_ft) -> None:
+def _plot(result, dest: str) -> None:
     """Draw into a private temp folder, then write the bytes with :func:`ifd.atomic.atomic_write_bytes` (the
     file gets the umask's mode, a replaced one keeps its own, /dev/stdout or a pipe is written into)."""
     with private_temp_folder("plot") as tmp:

@@ -19,6 +19,7 @@ import difflib
 import os
 
 import numpy as np
+import pandas as pd
 
 from ..aircraft import load_aircraft
 from ..atomic import atomic_write_text, check_writable_file
@@ -91,8 +92,6 @@ def _check_columns(path: str, header: list[str], allow_extra: bool) -> None:
 
 def read_trajectory_csv(path: str, allow_extra_columns: bool = False) -> dict:
     """Columns of a trajectory CSV as arrays; raises CliError with a one-line reason."""
-    import pandas as pd  # pandas is slow to import; only this command reads CSV with it
-
     _check_columns(path, _header(path), allow_extra_columns)
     try:
         df = pd.read_csv(path, dtype=str, keep_default_na=False)
@@ -120,8 +119,6 @@ def read_trajectory_csv(path: str, allow_extra_columns: bool = False) -> dict:
 
 def _numeric(frame, path) -> np.ndarray:
     """Finite floats, or one line naming the first bad cell (empty, a word, nan, inf)."""
-    import pandas as pd  # see read_trajectory_csv
-
     cols = []
     for col in frame.columns:
         text = frame[col].astype(str).str.strip()
