@@ -107,6 +107,20 @@ class Parser(argparse.ArgumentParser):
         raise OptionError(self.prog, f"unknown option {name}" + (f" (did you mean {near[0]}?)" if near else ""))
 
 
+    def refuse_repeats(self, argv: list[str]) -> None:
+        """An option given twice is refused: argparse would silently keep the last value."""
+        by_name = {o: a for a in self._actions for o in a.option_strings
+                   if not isinstance(a, (argparse._AppendAction, argparse._CountAction))}
+        seen = {}
+        for tok in argv:
+            a = by_name.get(tok.split("=", 1)[0]) if tok.startswith("--") else by_name.get(tok)
+            if a is None:
+                continue
+            if a in seen:
+                raise OptionError(self.prog, f"{tok.split('=', 1)[0]} given twice (first as {seen[a]})")
+            seen[a] = tok.split("=", 1)[0]
+
+
 def build_parser() -> Parser:
     parser = Parser(
         prog="ifd",
@@ -148,8 +162,10 @@ def _on_term(signum, frame):
 
 def _parse(parser: Parser, argv):
     args, extras = parser.parse_known_args(argv)
+    sub = _deepest_parser(parser, args)
     if extras:
-        _deepest_parser(parser, args).unknown_arguments(extras)
+        sub.unknown_arguments(extras)
+    sub.refuse_repeats(sys.argv[1:] if argv is None else argv)
     return args
 
 

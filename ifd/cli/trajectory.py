@@ -57,7 +57,7 @@ def register(sub) -> None:
 def _header(path: str) -> list[str]:
     """The first row of the CSV; file-system and encoding faults become one line naming the file."""
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
+        with open(path, newline="", encoding="utf-8-sig") as fh:  # a spreadsheet's byte-order mark is not a name
             return next(csv.reader(fh), [])
     except FileNotFoundError:
         raise CliError(f"--input {path}: the file does not exist") from None
@@ -94,7 +94,7 @@ def read_trajectory_csv(path: str, allow_extra_columns: bool = False) -> dict:
     """Columns of a trajectory CSV as arrays; raises CliError with a one-line reason."""
     _check_columns(path, _header(path), allow_extra_columns)
     try:
-        df = pd.read_csv(path, dtype=str, keep_default_na=False)
+        df = pd.read_csv(path, dtype=str, keep_default_na=False, encoding="utf-8-sig")
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
         raise CliError(f"{path}: not a readable CSV ({str(exc).splitlines()[0]})") from None
     except OSError as exc:
