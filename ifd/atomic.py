@@ -126,15 +126,27 @@ def check_writable_file(path: str | os.PathLike, option: str) -> None:
         raise OutputError(f"{option} {path}: the file is not writable")
 
 
-def _is_ifd_report(folder: Path) -> bool:
+def _tree(folder: Path) -> list[str]:
+    """Every file and folder below ``folder`` as a relative POSIX path (the marker itself left out)."""
+    out = []
+    for dirpath, dirnames, filenames in os.walk(folder):
+        rel = Path(dirpath).relative_to(folder)
+        out += [(rel / n).as_posix() for n in dirnames + filenames]
+    return sorted(p for p in out if p != MARKER)
+
+
+def _report_extras(folder: Path) -> list[str] | None:
+    """``None`` if ``folder`` holds no ifd marker; else what is in it that the report did not write."""
     m = folder / MARKER
     try:
         if not m.is_file() or m.is_symlink():
-            return False
+            return None
         data = json.loads(m.read_text(encoding="utf-8"))
+        if not (isinstance(data, dict) and data.get("tool") == _MARKER_TOOL and isinstance(data.get("files"), list)):
+            return None
+        return sorted(set(_tree(folder)) - set(map(str, data["files"])))
     except (OSError, ValueError):
-        return False
-    return isinstance(data, dict) and data.get("tool") == _MARKER_TOOL
+        return None
 
 
 #: What a report written before the marker existed holds at its top level (recognised so that such a report
@@ -175,7 +187,11 @@ def check_replaceable_dir(out: str | os.PathLike) -> Path:
         raise OutputError(f"--out {out}: cannot read the folder ({_why(exc)})") from None
     if ".git" in names:
         raise OutputError(f"--out {out}: the folder holds .git; refusing to replace it")
-    if names and not _is_ifd_report(target) and not _is_legacy_report(target, names):
+    extras = _report_extras(target) if names else []
+    if extras:
+        raise OutputError(f"--out {out}: the ifd report there also holds files it did not write ({extras[0]}"
+                          + (f" and {len(extras) - 1} more" if len(extras) > 1 else "") + "); refusing to replace it")
+    if names and extras is None and not _is_legacy_report(target, names):
         raise OutputError(f"--out {out}: the folder is not empty and not an ifd report (no {MARKER} marker); "
                           "choose another folder")
     return target
@@ -195,7 +211,8 @@ def atomic_dir(out: str | os.PathLike, marker: str | None = MARKER):
     """``with atomic_dir(out) as tmp:`` build a folder in ``tmp``; on success it replaces ``out``.
 
     ``out`` must pass :func:`check_replaceable_dir` (checked before and again right before the swap). The
-    marker file (one line of JSON) is written into the new folder so a later run may replace it. On any
+    marker file (one line of JSON: the tool and every path it wrote) is written into the new folder, so a later
+    run may replace it -- unless someone has put files of their own into it since. On any
     exception (also KeyboardInterrupt, SIGTERM via the CLI) the temporary folder is removed and ``out`` is
     left exactly as it was.
     """
@@ -211,7 +228,8 @@ def atomic_dir(out: str | os.PathLike, marker: str | None = MARKER):
     try:
         yield tmp
         if marker is not None:
-            (tmp / marker).write_text(json.dumps({"tool": _MARKER_TOOL}) + "\n", encoding="utf-8")
+            (tmp / marker).write_text(json.dumps({"tool": _MARKER_TOOL, "files": _tree(tmp)}) + "\n",
+                                      encoding="utf-8")
         os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp gives 0700; a report folder is as shareable as mkdir's
         check_replaceable_dir(out)
         old = None

@@ -368,6 +368,10 @@ CASES = [
     ("rep-out-reports-slash", ["report", "--out", "reports/"], None, "not an ifd report"),
     ("rep-out-file", ["report", "--out", "a_file"], None, "not a folder"),
     ("rep-out-under-file", ["report", "--out", "a_file/r"], None, "a_file"),
+    ("rep-out-user-file-in-report", ["report", "--out", "rep"], lambda b: (
+        (b / "rep" / "data").mkdir(parents=True), (b / "rep" / "data" / "x.csv").write_text("1\n"),
+        (b / "rep" / MARKER).write_text(json.dumps({"tool": "ifd report", "files": ["data", "data/x.csv"]})),
+        (b / "rep" / "data" / "mine.csv").write_text("2\n")), "did not write (data/mine.csv)"),
     ("rep-out-fake-marker", ["report", "--out", "fake"], lambda b: ((b / "fake").mkdir(),
                                                                      (b / "fake" / MARKER).write_text("hello"),
                                                                      (b / "fake" / "mine.txt").write_text("x")),
@@ -508,8 +512,11 @@ def test_atomic_dir_replaces_only_its_own_reports(tmp_path, monkeypatch):
     with atomic_dir("r") as d:  # an ifd report: replaced
         (d / "index.html").write_text("2")
     assert (tmp_path / "r" / "index.html").read_text() == "2"
+    (tmp_path / "r" / "mine.txt").write_text("user")  # a file of the user's inside a report: kept
+    with pytest.raises(OutputError, match=r"also holds files it did not write \(mine.txt\)"):
+        with atomic_dir("r"):
+            pass
     (tmp_path / "r" / MARKER).unlink()
-    (tmp_path / "r" / "mine.txt").write_text("user")
     with pytest.raises(OutputError, match="not an ifd report"):
         with atomic_dir("r"):
             pass
