@@ -169,6 +169,12 @@ def _parse(parser: Parser, argv):
     return args
 
 
+def _say(line: str) -> None:
+    """One line on stderr (nowhere if stderr is closed -- never onto stdout, where print(file=None) would go)."""
+    if sys.stderr is not None:
+        print(" ".join(line.split()), file=sys.stderr)  # a message with a newline inside is still one line
+
+
 def _quiet_stdout() -> None:
     """After a closed pipe: point stdout at /dev/null so the interpreter's final flush is silent."""
     try:
@@ -179,6 +185,8 @@ def _quiet_stdout() -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    if sys.stdout is None:  # started with stdout closed (``ifd ... >&-``): like a closed pipe, nothing to print to
+        sys.stdout = open(os.devnull, "w")
     parser = build_parser()
     old_term = None
     if threading.current_thread() is threading.main_thread():
@@ -189,14 +197,14 @@ def main(argv: list[str] | None = None) -> int:
             warnings.simplefilter("ignore", RuntimeWarning)
             return _run(parser, argv)
     except OptionError as exc:
-        print(f"{exc.prog}: {exc}", file=sys.stderr)
+        _say(f"{exc.prog}: {exc}")
         return 2
     except BrokenPipeError:
         _quiet_stdout()
         return 141
     except KeyboardInterrupt as exc:
         term = isinstance(exc, Terminated)
-        print(f"{name}: {'terminated' if term else 'interrupted'}", file=sys.stderr)
+        _say(f"{name}: {'terminated' if term else 'interrupted'}")
         return 143 if term else 130
     finally:
         if old_term is not None:
@@ -214,20 +222,20 @@ def _run(parser: Parser, argv) -> int:
         sys.stdout.flush()
         return code
     except CliError as exc:
-        print(f"{prog}: error: {exc}", file=sys.stderr)
+        _say(f"{prog}: error: {exc}")
         return exc.code
     except ValueError as exc:  # the library's input errors (AircraftError, GeometryError, OutputError, ...)
-        print(f"{prog}: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        _say(f"{prog}: error: {exc}")
         return 2
     except BrokenPipeError:
         raise
     except OSError as exc:  # a file-system failure the command did not anticipate: one line naming the path
         where = f"{exc.filename}: " if exc.filename else ""
-        print(f"{prog}: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        _say(f"{prog}: error: {where}{exc.strerror or exc}")
         return 2
     except KeyboardInterrupt as exc:
         term = isinstance(exc, Terminated)
-        print(f"{prog}: {'terminated' if term else 'interrupted'}", file=sys.stderr)
+        _say(f"{prog}: {'terminated' if term else 'interrupted'}")
         return 143 if term else 130
 
 
