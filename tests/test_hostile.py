@@ -217,6 +217,15 @@ CASES = [
     ("csv-empty-name", BADTRAJ, _header_edit(lambda L: [L[0] + ","] + [r + ",0" for r in L[1:]]), "no name"),
     ("csv-partial-group", BADTRAJ, _csv_edit(lambda d: d.drop(columns=["j_W_z"])), "needs x, y and z"),
     ("csv-partial-new-group", BADTRAJ, _csv_edit(lambda d: d.assign(f_ext_dot_W_x=0.0)), "f_ext_dot_W_*"),
+    ("csv-rate-without-force", BADTRAJ, _csv_edit(lambda d: d.assign(f_ext_dot_W_x=0.0, f_ext_dot_W_y=0.0,
+                                                                       f_ext_dot_W_z=0.0)), "need f_ext_W_*"),
+    ("csv-snap-without-jerk", BADTRAJ, _csv_edit(lambda d: d.drop(columns=["j_W_x", "j_W_y", "j_W_z"]).assign(
+        s_W_x=0.0, s_W_y=0.0, s_W_z=0.0)), "need j_W_*"),
+    ("csv-wind-rate-without-jerk", BADTRAJ, _csv_edit(lambda d: d.drop(columns=["j_W_x", "j_W_y", "j_W_z"]).assign(
+        w_W_x=0.0, w_W_y=0.0, w_W_z=0.0, w_dot_W_x=0.0, w_dot_W_y=0.0, w_dot_W_z=0.0)), "need j_W_*"),
+    ("csv-second-rate-without-snap", BADTRAJ, _csv_edit(lambda d: d.assign(
+        w_W_x=1.0, w_W_y=0.0, w_W_z=0.0, w_dot_W_x=0.0, w_dot_W_y=0.0, w_dot_W_z=0.0, w_ddot_W_x=0.0, w_ddot_W_y=0.0,
+        w_ddot_W_z=0.0)), "need s_W_*"),
     ("csv-nan", BADTRAJ, _csv_edit(lambda d: d.assign(v_W_x=["nan"] + list(d.v_W_x[1:]))), "non-finite value"),
     ("csv-inf", BADTRAJ, _csv_edit(lambda d: d.assign(p_W_z=list(d.p_W_z[:-1]) + ["inf"])), "non-finite value"),
     ("csv-empty-cell", BADTRAJ, _csv_edit(lambda d: d.assign(a_W_x=[""] + list(d.a_W_x[1:]))), "empty value"),

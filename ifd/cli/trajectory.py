@@ -1,15 +1,18 @@
 """``ifd trajectory``: the general IFD (seed 000 Sec. III) on a sampled trajectory from a CSV file.
 
-Which columns make which output analytic (nothing differentiated from the samples):
+Which columns make which output analytic (nothing differentiated over the samples):
 
-- attitude ``R_W_B``, thrust, alpha, C_L, C_D: always (they need ``p, v, a`` and, when present, ``w_W_*`` and
-  ``f_ext_W_*`` only);
-- ``omega_B``: with the jerk ``j_W_*`` and -- when the wind or the external force vary -- their rates
-  ``w_dot_W_*`` and ``f_ext_dot_W_*`` (a wind or force given without its rate is differentiated numerically);
-- ``omega_dot_B``, hence the moments C_l, C_m, C_n and the deflections: additionally with the snap ``s_W_*``
-  and the second rates ``w_ddot_W_*`` and ``f_ext_ddot_W_*``.
+- attitude ``R_W_B``, alpha, thrust, C_L, C_D: always -- they are pointwise in ``p, v, a`` (and ``w_W_*``,
+  ``f_ext_W_*`` when given);
+- ``omega_B`` (eq. 24): with the jerk ``j_W_*``, plus ``w_dot_W_*`` when ``w_W_*`` is given and
+  ``f_ext_dot_W_*`` when ``f_ext_W_*`` is given (a wind or force without its rate column is differentiated over
+  the samples); without ``j_W_*`` it is the numerical dR/dt;
+- ``omega_dot_B``, hence C_l, C_m, C_n and the deflections: additionally the snap ``s_W_*``, plus
+  ``w_ddot_W_*`` and ``f_ext_ddot_W_*`` for a wind or force (the analytic omega along the Taylor jet of those
+  columns); otherwise central differences of ``omega_B`` over the samples.
 
-The output's ``omega_method`` (printed) says which way omega was obtained.
+A rate column without its quantity, or without the jerk (snap) it is used with, is refused: it would be
+ignored. The printed ``omega:`` says which way each was obtained.
 """
 from __future__ import annotations
 
@@ -31,6 +34,10 @@ OPTIONAL = {"j_W": "jerk", "s_W": "snap", "w_W": "wind", "w_dot_W": "wind rate",
             "f_ext_W": "external force", "f_ext_dot_W": "external force rate",
             "f_ext_ddot_W": "external force second rate", "tau_ext_B": "external moment"}
 GROUPS = ("p_W", "v_W", "a_W") + tuple(OPTIONAL)
+#: A group that is used only together with others (a rate without its quantity, or a rate where nothing is
+#: analytic, would be silently ignored or mean a rate of zero): group -> the groups it needs.
+NEEDS = {"s_W": ("j_W",), "w_dot_W": ("w_W", "j_W"), "w_ddot_W": ("w_dot_W", "s_W"),
+         "f_ext_dot_W": ("f_ext_W", "j_W"), "f_ext_ddot_W": ("f_ext_dot_W", "s_W")}
 KNOWN_COLUMNS = ["t"] + [f"{g}_{ax}" for g in GROUPS for ax in "xyz"]
 
 
@@ -110,6 +117,11 @@ def read_trajectory_csv(path: str, allow_extra_columns: bool = False) -> dict:
         if len(present) != 3:
             raise CliError(f"{path}: column group {key}_* needs x, y and z (found {', '.join(present)})")
         out[key] = _numeric(df[cols], path)
+    for key, needs in NEEDS.items():
+        lacking = [g for g in needs if key in out and g not in out]
+        if lacking:
+            raise CliError(f"{path}: columns {key}_* need {lacking[0]}_* ({OPTIONAL[lacking[0]]}); without it they "
+                           "would be ignored")
     out["t"] = _numeric(df[["t"]], path)[:, 0]
     if len(out["t"]) > 1 and np.any(np.diff(out["t"]) <= 0):
         i = int(np.flatnonzero(np.diff(out["t"]) <= 0)[0]) + 1
