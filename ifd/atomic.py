@@ -177,6 +177,8 @@ def check_replaceable_dir(out: str | os.PathLike) -> Path:
         raise OutputError(f"--out {out}: refusing to replace the current folder or one of its ancestors")
     if target.parent == target:
         raise OutputError(f"--out {out}: refusing to replace the root folder")
+    if ".git" in target.parts:
+        raise OutputError(f"--out {out}: refusing to write inside a .git folder")
     if not target.exists() and not target.is_symlink():
         return target
     if not target.is_dir():

@@ -92,8 +92,8 @@ def run(args) -> int:
         d = dict(delta_deg=0.0, speed=12.0, flight_path_deg=0.0, accel=(0.0, 0.0), wind=(0.0, 0.0),
                  mass=2.0, rho=1.225, area=0.25, g=9.80665)
     val = {k: (getattr(args, k) if getattr(args, k) is not None else v) for k, v in d.items()}
-    if val["mass"] <= 0 or val["rho"] < 0 or val["area"] < 0 or val["speed"] < 0:
-        raise CliError("--mass must be > 0 and --rho, --area, --speed >= 0")
+    if val["mass"] <= 0 or val["rho"] < 0 or val["area"] < 0 or val["speed"] < 0 or val["g"] <= 0:
+        raise CliError("--mass and --g must be > 0 and --rho, --area, --speed >= 0")
     problem = LongitudinalProblem.from_flight(
         polar, speed=val["speed"], flight_path=math.radians(val["flight_path_deg"]),
         accel_h=val["accel"][0], accel_up=val["accel"][1], wind_h=val["wind"][0], wind_up=val["wind"][1],
