@@ -157,6 +157,7 @@ def _commands(parser: argparse.ArgumentParser) -> list[str]:
 
 
 def _on_term(signum, frame):
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # a second TERM must not interrupt the clean-up of the first
     raise Terminated()
 
 
