@@ -106,7 +106,6 @@ class Parser(argparse.ArgumentParser):
         near = difflib.get_close_matches(name, opts, n=1, cutoff=0.5)
         raise OptionError(self.prog, f"unknown option {name}" + (f" (did you mean {near[0]}?)" if near else ""))
 
-
     def refuse_repeats(self, argv: list[str]) -> None:
         """An option given twice is refused: argparse would silently keep the last value."""
         by_name = {o: a for a in self._actions for o in a.option_strings
