@@ -2,16 +2,28 @@
 
 Each sub-command lives in its own module of this package and exposes ``register(subparsers)``,
 which adds its parser and sets ``func`` (a callable taking the parsed args and returning the exit
-code). Errors a user can fix are raised as :class:`CliError` (or the library's ``ValueError``
-subclasses) and end with a one-line reason on stderr and exit code 2 -- never a traceback.
+code). One error contract for all of them: a user error (a :class:`CliError`, the library's ``ValueError``
+subclasses, an option error, a file-system error) ends with exactly one line on stderr naming the option,
+file or key, and exit code 2 -- never a traceback, never the usage text. SIGINT exits 130, SIGTERM 143, both
+after the context managers have removed their temporary files; a closed pipe (``ifd ... | head``) ends quietly.
 """
 from __future__ import annotations
 
 import argparse
+import difflib
 import importlib
+import math
+import os
+import re
+import signal
 import sys
+import threading
+import warnings
+
+import numpy as np
 
 from .. import __version__
+from ..atomic import sweep_stale_temp_dirs
 
 #: Sub-command modules, in the order ``ifd --help`` lists them. A module that is not there yet is skipped.
 SUBCOMMANDS = ("trajectory", "parallel", "check", "aircraft_cmd", "existence", "conventions", "report", "regress")
@@ -25,8 +37,91 @@ class CliError(Exception):
         self.code = code
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+class OptionError(Exception):
+    """An option error found by argparse: ``prog`` (e.g. ``ifd parallel``) and a one-line message."""
+
+    def __init__(self, prog: str, message: str):
+        super().__init__(message)
+        self.prog = prog
+
+
+class Terminated(KeyboardInterrupt):
+    """Raised by the SIGTERM handler so that every ``with`` block and ``finally`` cleans up as for Ctrl-C."""
+
+
+def finite_float(text: str) -> float:
+    """argparse ``type=``: a finite number (``nan``, ``inf`` and words are refused with one line)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return v
+
+
+_REWRITES = (
+    (re.compile(r"^argument (\S+): invalid (?:float|finite_float) value: (.*)$"), r"\1: expected a number, got \2"),
+    (re.compile(r"^argument (\S+): invalid int value: (.*)$"), r"\1: expected an integer, got \2"),
+    (re.compile(r"^argument (\S+): expected one argument$"), r"\1: expected a value"),
+    (re.compile(r"^argument (\S+): expected (\d+) arguments$"), r"\1: expected \2 values"),
+    (re.compile(r"^argument (\S+?)(?:/\S+)?: (.*)$"), r"\1: \2"),
+    (re.compile(r"^the following arguments are required: (.*)$"), r"missing required option(s): \1"),
+)
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line naming the sub-command and the option (no usage text).
+
+    Abbreviated options are not accepted (``--tens`` is refused with "did you mean --tension?"): an
+    abbreviation that means one option today could silently mean another once an option is added.
+    """
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+
+    def error(self, message: str):
+        msg = " ".join(str(message).split())
+        m = re.match(r"^argument (\S+): invalid choice: '([^']*)' \(choose from (.*)\)$", msg)
+        if m:
+            choices = [c.strip().strip("'") for c in m.group(3).split(",")]
+            near = difflib.get_close_matches(m.group(2), choices, n=1)
+            what = "unknown command" if m.group(1) in ("COMMAND", "ACTION") else f"{m.group(1)}: invalid choice"
+            hint = f"did you mean {near[0]}? " if near else ""
+            raise OptionError(self.prog, f"{what} {m.group(2)!r} ({hint}choose from {', '.join(choices)})")
+        for pat, rep in _REWRITES:
+            if pat.match(msg):
+                msg = pat.sub(rep, msg)
+                break
+        raise OptionError(self.prog, msg)
+
+    def unknown_arguments(self, extras: list[str]):
+        """Refuse arguments this parser does not know, naming the nearest valid option."""
+        opts = sorted({o for a in self._actions for o in a.option_strings if o.startswith("--")})
+        first = next((x for x in extras if x.startswith("-")), None)
+        if first is None:
+            raise OptionError(self.prog, f"unexpected argument {extras[0]!r}")
+        name = first.split("=", 1)[0]
+        near = difflib.get_close_matches(name, opts, n=1, cutoff=0.5)
+        raise OptionError(self.prog, f"unknown option {name}" + (f" (did you mean {near[0]}?)" if near else ""))
+
+    def refuse_repeats(self, argv: list[str]) -> None:
+        """An option given twice is refused: argparse would silently keep the last value."""
+        by_name = {o: a for a in self._actions for o in a.option_strings
+                   if not isinstance(a, (argparse._AppendAction, argparse._CountAction))}
+        seen = {}
+        for tok in argv:
+            a = by_name.get(tok.split("=", 1)[0]) if tok.startswith("--") else by_name.get(tok)
+            if a is None:
+                continue
+            if a in seen:
+                raise OptionError(self.prog, f"{tok.split('=', 1)[0]} given twice (first as {seen[a]})")
+            seen[a] = tok.split("=", 1)[0]
+
+
+def build_parser() -> Parser:
+    parser = Parser(
         prog="ifd",
         description="Geometric inverse flight dynamics of fixed-wing aircraft on SO(3), checked against JSBSim.",
     )
@@ -43,23 +138,105 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if not getattr(args, "func", None):
-        parser.print_help()
-        return 2
+def _deepest_parser(parser: argparse.ArgumentParser, args) -> Parser:
+    """The sub-parser that parsed the last sub-command (``ifd aircraft build`` -> its parser)."""
+    p = parser
+    for dest in ("command", "aircraft_command"):
+        sp = next((a for a in p._actions if isinstance(a, argparse._SubParsersAction)), None)
+        name = getattr(args, dest, None)
+        if sp is None or name not in sp.choices:
+            break
+        p = sp.choices[name]
+    return p
+
+
+def _commands(parser: argparse.ArgumentParser) -> list[str]:
+    sp = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    return list(sp.choices)
+
+
+def _on_term(signum, frame):
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # a second TERM must not interrupt the clean-up of the first
+    raise Terminated()
+
+
+def _parse(parser: Parser, argv):
+    args, extras = parser.parse_known_args(argv)
+    sub = _deepest_parser(parser, args)
+    if extras:
+        sub.unknown_arguments(extras)
+    sub.refuse_repeats(sys.argv[1:] if argv is None else argv)
+    return args
+
+
+def _say(line: str) -> None:
+    """One line on stderr (nowhere if stderr is closed -- never onto stdout, where print(file=None) would go)."""
+    if sys.stderr is not None:
+        print(" ".join(line.split()), file=sys.stderr)  # a message with a newline inside is still one line
+
+
+def _quiet_stdout() -> None:
+    """After a closed pipe: point stdout at /dev/null so the interpreter's final flush is silent."""
     try:
-        return int(args.func(args) or 0)
-    except CliError as exc:
-        print(f"ifd {args.command}: error: {exc}", file=sys.stderr)
-        return exc.code
-    except ValueError as exc:  # the library's input errors (AircraftError, GeometryError, ...)
-        print(f"ifd {args.command}: error: {exc}", file=sys.stderr)
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def main(argv: list[str] | None = None) -> int:
+    if sys.stdout is None:  # started with stdout closed (``ifd ... >&-``): like a closed pipe, nothing to print to
+        sys.stdout = open(os.devnull, "w")
+    parser = build_parser()
+    old_term = None
+    if threading.current_thread() is threading.main_thread():
+        old_term = signal.signal(signal.SIGTERM, _on_term)
+    name = "ifd"
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return _run(parser, argv)
+    except OptionError as exc:
+        _say(f"{exc.prog}: {exc}")
         return 2
-    except KeyboardInterrupt:
-        print(f"ifd {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except BrokenPipeError:
+        _quiet_stdout()
+        return 141
+    except KeyboardInterrupt as exc:
+        term = isinstance(exc, Terminated)
+        _say(f"{name}: {'terminated' if term else 'interrupted'}")
+        return 143 if term else 130
+    finally:
+        if old_term is not None:
+            signal.signal(signal.SIGTERM, old_term)
+
+
+def _run(parser: Parser, argv) -> int:
+    args = _parse(parser, argv)
+    if not getattr(args, "func", None):
+        raise OptionError("ifd", "give a command (" + ", ".join(_commands(parser)) + "); ifd --help describes them")
+    prog = f"ifd {args.command}"
+    sweep_stale_temp_dirs()
+    try:
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()
+        return code
+    except CliError as exc:
+        _say(f"{prog}: error: {exc}")
+        return exc.code
+    except ValueError as exc:  # the library's input errors (AircraftError, GeometryError, OutputError, ...)
+        _say(f"{prog}: error: {exc}")
+        return 2
+    except BrokenPipeError:
+        raise
+    except OSError as exc:  # a file-system failure the command did not anticipate: one line naming the path
+        where = f"{exc.filename}: " if exc.filename else ""
+        _say(f"{prog}: error: {where}{exc.strerror or exc}")
+        return 2
+    except KeyboardInterrupt as exc:
+        term = isinstance(exc, Terminated)
+        _say(f"{prog}: {'terminated' if term else 'interrupted'}")
+        return 143 if term else 130
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -14,13 +14,13 @@ from __future__ import annotations
 import contextlib
 import math
 import shutil
-import tempfile
 import warnings
 from pathlib import Path
 
 import numpy as np
 
 from ..aircraft import Aircraft
+from ..atomic import private_temp_dir
 from ..frames import D, euler321_to_rotation, rotation_to_euler321
 from . import model as _model
 from .geodesy import WGS84_A_FT, WGS84_B_FT, T_ec2l, geodetic_latitude, sea_level_radius
@@ -124,7 +124,7 @@ class Bridge:
         self.aircraft = aircraft
         self.earth = bool(earth)
         self.planet = None if earth else (planet or SpherePlanet())
-        self._tmp = Path(tempfile.mkdtemp(prefix="ifd-jsbsim-"))
+        self._tmp = private_temp_dir("jsbsim")
         try:
             ac_dir = self._tmp / "aircraft" / aircraft.name
             if model_dir is None:
