@@ -1,8 +1,9 @@
-"""Aircraft parameter sets, loaded from ``aircraft/NAME/NAME.toml`` (the single source of truth).
+"""Aircraft parameter sets, loaded from ``NAME/NAME.toml`` files (the single source of truth).
 
 The TOML file keeps the aeronautical conventions its sources use (stability derivatives and
 products of inertia in FRD body axes, angles in degrees, names carrying units); this module turns
-them into the SI/FLU quantities the IFD works with. See ``aircraft/README.md`` for the format.
+them into the SI/FLU quantities the IFD works with. The shipped files are package data
+(:func:`ifd.resources.aircraft_dir`); the format is described in the README ("Aircraft files").
 """
 from __future__ import annotations
 
@@ -15,14 +16,12 @@ import numpy as np
 
 from .frames import inertia_frd_to_flu
 from .polar import LinearParabolicPolar, Polar, PolarError, TabulatedPolar
+from .resources import aircraft_dir
 
 try:  # Python >= 3.11
     import tomllib
 except ModuleNotFoundError:  # pragma: no cover - Python 3.10
     import tomli as tomllib
-
-#: The repository's aircraft folder (when running from a checkout / editable install).
-REPO_AIRCRAFT_DIR = Path(__file__).resolve().parents[1] / "aircraft"
 
 
 class AircraftError(ValueError):
@@ -95,10 +94,10 @@ class Aircraft:
 
 
 def resolve_aircraft_path(name_or_path: str | os.PathLike) -> Path:
-    """A path to an existing file, or a NAME looked up as ``aircraft/NAME/NAME.toml``.
+    """A path to an existing file, or a NAME looked up as ``NAME/NAME.toml`` in the aircraft folders.
 
     Search order for a name: ``$IFD_AIRCRAFT_PATH`` (colon-separated folders), ``./aircraft``,
-    the repository's ``aircraft/``.
+    the aircraft shipped with the package (:func:`ifd.resources.aircraft_dir`).
     """
     p = Path(name_or_path)
     if p.suffix == ".toml" or p.exists():
@@ -107,7 +106,7 @@ def resolve_aircraft_path(name_or_path: str | os.PathLike) -> Path:
         return p
     name = str(name_or_path)
     dirs = [Path(d) for d in os.environ.get("IFD_AIRCRAFT_PATH", "").split(os.pathsep) if d]
-    dirs += [Path.cwd() / "aircraft", REPO_AIRCRAFT_DIR]
+    dirs += [Path.cwd() / "aircraft", aircraft_dir()]
     dirs = list(dict.fromkeys(d.resolve() for d in dirs))
     for d in dirs:
         cand = d / name / f"{name}.toml"
@@ -171,7 +170,7 @@ def polar_from_table(tab: dict, base_dir: Path, where: str) -> Polar:
 
 
 def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
-    """Load and check an aircraft parameter file (see ``aircraft/README.md``)."""
+    """Load and check an aircraft parameter file (format: the README, "Aircraft files")."""
     path = resolve_aircraft_path(name_or_path)
     where = str(path)
     try:

@@ -9,7 +9,8 @@ import sys
 import numpy as np
 import pytest
 
-from ifd.aircraft import REPO_AIRCRAFT_DIR, load_aircraft
+from ifd.aircraft import load_aircraft
+from ifd.resources import aircraft_dir
 from ifd.frames import inertia_frd_to_flu
 from ifd.jsbsim import model, units
 from ifd.jsbsim.bridge import Bridge, JSBSimError, _import_jsbsim
@@ -32,7 +33,7 @@ def test_committed_xml_is_in_sync_with_toml(name, tmp_path):
     ac = load_aircraft(name)
     model.write_model(ac, tmp_path)
     for f in (f"{name}.xml", model.PLANET_FILE):
-        committed = REPO_AIRCRAFT_DIR / name / f
+        committed = aircraft_dir() / name / f
         assert committed.is_file(), f"{committed} missing: run `ifd aircraft build {name}`"
         assert committed.read_text() == (tmp_path / f).read_text(), f"{committed} is stale: run `ifd aircraft build {name}`"
 
@@ -43,7 +44,7 @@ def test_committed_xml_loads_in_plain_jsbsim_from_a_clean_folder(name, tmp_path)
     jsbsim = _import_jsbsim()
     dst = tmp_path / "aircraft" / name
     dst.mkdir(parents=True)
-    for f in (REPO_AIRCRAFT_DIR / name).glob("*.xml"):
+    for f in (aircraft_dir() / name).glob("*.xml"):
         shutil.copy2(f, dst / f.name)
     fdm = jsbsim.FGFDMExec(str(tmp_path))
     assert fdm.load_model(name)
@@ -126,7 +127,7 @@ def test_cli_builds_and_refuses_bad_input(tmp_path):
     exe = [sys.executable, "-m", "ifd"]
     out = subprocess.run(exe + ["aircraft", "build", "paper-2kg", "--out", str(tmp_path)], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
-    assert (tmp_path / "paper-2kg.xml").read_text() == (REPO_AIRCRAFT_DIR / "paper-2kg" / "paper-2kg.xml").read_text()
+    assert (tmp_path / "paper-2kg.xml").read_text() == (aircraft_dir() / "paper-2kg" / "paper-2kg.xml").read_text()
     bad = tmp_path / "bad.toml"
     bad.write_text("[mass]\nmass_kg = -1\n")
     out = subprocess.run(exe + ["aircraft", "build", str(bad), "--out", str(tmp_path / "x")], capture_output=True, text=True)

@@ -14,6 +14,7 @@ from ifd.report import sections as sec_mod
 from ifd.report.build import write_report
 from ifd.report.case import CaseError, default_case, load_case, parse_case
 from ifd.report.writer import atomic_dir
+from ifd.resources import cases_dir
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -47,7 +48,7 @@ def test_default_case_is_the_seed_setup():
 
 
 def test_shipped_example_cases_load():
-    files = sorted((REPO / "reports" / "cases").glob("*.toml"))
+    files = sorted(cases_dir().glob("*.toml"))
     assert len(files) >= 2
     for f in files:
         c = load_case(f)

@@ -36,8 +36,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..aircraft import REPO_AIRCRAFT_DIR, Aircraft, load_aircraft
+from ..aircraft import Aircraft, load_aircraft
 from ..polar import LinearParabolicPolar
+from ..resources import aircraft_dir, aircraft_names, is_source_checkout
 from .planet import SpherePlanet
 from .units import FT2_M2, FT_M, JSBSIM_HPTOFTLBSSEC, JSBSIM_HPTOWATTS, JSBSIM_SLUGTOLB, LBF_N, SLUG_KG, SLUGFT2_KGM2
 
@@ -348,11 +349,22 @@ def write_model(ac: Aircraft, out_dir: str | os.PathLike, planet: SpherePlanet |
 
 
 def build(name_or_path: str, out_dir: str | os.PathLike | None = None) -> list[Path]:
-    """``ifd aircraft build NAME``: load the TOML, write ``NAME.xml`` and ``planet.xml`` beside it."""
+    """``ifd aircraft build NAME``: load the TOML, write ``NAME.xml`` and ``planet.xml`` beside it.
+
+    Beside a shipped aircraft's TOML only in a source checkout (there the package data is the source
+    tree, and this regenerates the committed XML); an installed package is never written into, so an
+    installed shipped aircraft needs an explicit ``out_dir``.
+    """
     ac = load_aircraft(name_or_path)
-    return write_model(ac, out_dir if out_dir is not None else Path(ac.path).parent)
+    if out_dir is None:
+        folder = Path(ac.path).resolve().parent
+        if folder.parent == aircraft_dir().resolve() and not is_source_checkout():
+            raise ModelError(f"aircraft {ac.name!r} is shipped inside the installed package ({folder}); "
+                             "give an output folder (--out DIR)")
+        out_dir = folder
+    return write_model(ac, out_dir)
 
 
-def all_aircraft_names(base: Path = REPO_AIRCRAFT_DIR) -> list[str]:
-    """Every ``aircraft/NAME/NAME.toml`` in the repository."""
-    return sorted(p.name for p in base.iterdir() if p.is_dir() and (p / f"{p.name}.toml").is_file())
+def all_aircraft_names() -> list[str]:
+    """Every aircraft shipped with the package (``NAME/NAME.toml`` under :func:`ifd.resources.aircraft_dir`)."""
+    return aircraft_names()

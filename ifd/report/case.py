@@ -12,6 +12,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..resources import case_names, cases_dir
+
 try:  # Python >= 3.11
     import tomllib
 except ModuleNotFoundError:  # pragma: no cover - Python 3.10
@@ -27,7 +29,7 @@ DEFAULT_CASE_TOML = """\
 [case]
 name = "paper-2kg"
 title = "Seed 000 Sec. V: paper-2kg on L = 20 m, r = 18.544 m, v0 = 11.7 m/s"
-aircraft = "paper-2kg"          # a name (aircraft/NAME/NAME.toml) or a path to a parameter file
+aircraft = "paper-2kg"          # a shipped aircraft NAME (ifd/data/aircraft/NAME/NAME.toml) or a TOML path
 
 [geometry]
 tether_length_m = 20.0
@@ -220,11 +222,27 @@ def default_case() -> Case:
     return parse_case(DEFAULT_CASE_TOML, "embedded default case")
 
 
+def resolve_case_path(name_or_path: str | Path) -> Path:
+    """A case file's path: an existing path as given, or a NAME of a shipped example case.
+
+    The shipped cases are package data (:func:`ifd.resources.cases_dir`), so ``--case class-b-low-circle``
+    works from any folder and from an installed wheel.
+    """
+    p = Path(name_or_path)
+    if p.exists() or p.suffix == ".toml" or len(p.parts) != 1:
+        return p
+    shipped = cases_dir() / f"{p.name}.toml"
+    if shipped.is_file():
+        return shipped
+    raise CaseError(f"case file {p} does not exist and no shipped case is named {p.name!r} "
+                    f"(shipped: {', '.join(case_names())})")
+
+
 def load_case(path: str | Path | None) -> Case:
-    """Read a case file merged over the default case; ``None`` gives the default case."""
+    """Read a case file (a path or a shipped case NAME) merged over the default case; ``None``: the default."""
     if path is None:
         return default_case()
-    p = Path(path)
+    p = resolve_case_path(path)
     try:
         text = p.read_text()
     except FileNotFoundError:
