@@ -1,4 +1,4 @@
-"""The convention table of CONVENTIONS.md, each row checked live (layer: comparison).
+"""The convention table of docs/conventions.md, each row checked live (layer: comparison).
 
 Every row states a convention and runs a check that fails if the code (``ifd.frames``, ``ifd.aero``,
 ``ifd.inverse``, ``ifd.parallel``) or the stated rule were wrong: algebraic identities over random rotations and
@@ -7,18 +7,23 @@ counter-clockwise circle must be a negative JSBSim roll, ...). Where the JSBSim 
 experiments (a converted FLU C_l / C_m / C_n, a product of inertia, alpha and beta read back from JSBSim) are
 attached to the matching rows and reported beside the pure-numpy result.
 
-``check_all(jsbsim_sign_checks=None) -> list[Row]``; ``jsbsim_sign_checks()`` asks the bridge for its sign
-experiments (or raises ``LookupError`` saying why it cannot).
+``check_all(jsbsim_sign_checks=None) -> list[Row]``; ``jsbsim_sign_checks()`` runs the bridge's sign
+experiments and the frame experiments of :func:`jsbsim_frame_checks`.
 """
 from __future__ import annotations
 
-import importlib
 import math
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import frames
+from . import aero, frames
+from .aircraft import load_aircraft
+from .inverse import attitude_from_flow
+from .jsbsim.bridge import Bridge
+from .jsbsim.checks import sign_checks
+from .parallel import solve_parallel
 
 #: Random samples per algebraic row (fixed seed: the table is reproducible).
 N_SAMPLES = 2000
@@ -66,15 +71,6 @@ def _err_row(id, quantity, convention, check, err, tol, detail="") -> Row:
 
 def _truth_row(id, quantity, convention, check, ok, detail) -> Row:
     return Row(id, quantity, convention, check, "pass" if ok else "fail", None, None, detail)
-
-
-def _optional(modname: str):
-    try:
-        return importlib.import_module(modname)
-    except ModuleNotFoundError as exc:
-        if exc.name and modname.startswith(exc.name):
-            return None
-        raise
 
 
 def _rows_frames(rng) -> list[Row]:
@@ -152,17 +148,13 @@ def _nose_and_wing_motion(omega):
 
 def _rows_moments(rng) -> list[Row]:
     rows = []
-    aero = _optional("ifd.aero")
     I_B = np.diag([0.02, 0.03, 0.04])
     q, S, b, c = 80.0, 0.25, 1.2, 0.21
     results = {}
     for k, name in enumerate(("C_l", "C_m", "C_n")):
         C_B = np.zeros(3)
         C_B[k] = 0.01
-        if aero is not None:
-            tau_B = aero.aero_moment_B(q, S, b, c, C_B, np.zeros((3, 3)), np.zeros(3))
-        else:
-            tau_B = q * S * np.array([b, c, b]) * C_B
+        tau_B = aero.aero_moment_B(q, S, b, c, C_B, np.zeros((3, 3)), np.zeros(3))
         w_B = np.linalg.solve(I_B, tau_B)  # angular acceleration from rest: the rate after a short time
         nose_B = np.cross(w_B, [1.0, 0.0, 0.0])
         rwing_B = np.cross(w_B, [0.0, -1.0, 0.0])
@@ -171,7 +163,7 @@ def _rows_moments(rng) -> list[Row]:
         nose_F = np.cross(w_F, [1.0, 0.0, 0.0])
         rwing_F = np.cross(w_F, [0.0, 1.0, 0.0])
         results[name] = (tau_B, nose_B, rwing_B, C_F, nose_F, rwing_F)
-    src = "ifd.aero.aero_moment_B (eq. 12)" if aero is not None else "tau = q S (b C_l, c C_m, b C_n) (ifd.aero missing)"
+    src = "ifd.aero.aero_moment_B (eq. 12)"
     t, nB, wB, CF, nF, wF = results["C_l"]
     ok = wB[2] < 0 and wF[2] > 0 and CF[0] > 0  # right wing goes down (FLU z up, FRD z down); C_l unchanged
     rows.append(_truth_row("C_l", "C_l (roll)", "same in FLU and FRD; positive = right wing down",
@@ -187,10 +179,6 @@ def _rows_moments(rng) -> list[Row]:
     rows.append(_truth_row("C_n", "C_n (yaw)", "changes sign; positive FLU = nose left, positive FRD = nose right",
                            "positive FLU C_n moves the nose left; its FRD value is negative (nose left in FRD)", ok,
                            f"nose-tip velocity y: FLU {nB[1]:+.3g} (left +), FRD {nF[1]:+.3g} (right +); C_n_FRD {CF[2]:+.3g}"))
-    if aero is None:
-        rows.append(Row("alpha_beta", "alpha, beta", "alpha = atan2(w, u), beta = asin(v/|v_a|) with FRD components",
-                        "eqs. 8-9 in FLU equal the FRD formulas", "not_run", detail="ifd.aero is not in this checkout"))
-        return rows
     v = rng.normal(size=(N_SAMPLES, 3))
     v[:, 0] = np.abs(v[:, 0]) + 0.1
     e_a, _ = aero.flow_direction(v)
@@ -211,13 +199,7 @@ def _rows_moments(rng) -> list[Row]:
 
 def _attitude(e_a_W, n_W, alpha):
     """Body attitude from the flow direction, lift direction and alpha (eqs. 18-19 of ``ifd.inverse``)."""
-    inv = _optional("ifd.inverse")
-    if inv is not None and hasattr(inv, "attitude_from_flow"):
-        return inv.attitude_from_flow(e_a_W, n_W, alpha), "ifd.inverse.attitude_from_flow"
-    s = np.cross(n_W, e_a_W)
-    c = np.cos(alpha)[..., None] * e_a_W + np.sin(alpha)[..., None] * n_W
-    n = -np.sin(alpha)[..., None] * e_a_W + np.cos(alpha)[..., None] * n_W
-    return np.stack([c, s, n], axis=-1), "local construction (ifd.inverse missing)"
+    return attitude_from_flow(e_a_W, n_W, alpha), "ifd.inverse.attitude_from_flow"
 
 
 def _rows_bank(rng) -> list[Row]:
@@ -246,18 +228,10 @@ def _rows_bank(rng) -> list[Row]:
                            "inward bank on the seed's counter-clockwise circle is a negative JSBSim phi",
                            "sign(phi) = -sign(mu) on a counter-clockwise circle, random mu, alpha", ok,
                            f"{int(sel.sum())} samples; attitude from {src}"))
-    par = _optional("ifd.parallel")
-    if par is None or not hasattr(par, "solve_parallel"):
-        rows.append(Row("parallel_bank_vs_roll", "wind-axis bank vs Euler roll",
-                        "ifd.parallel reports mu and phi consistently", "tan(phi) = tan(mu_aero)/cos(alpha) on its output",
-                        "not_run", detail="ifd.parallel is not in this checkout yet"))
-        return rows
-    from .aircraft import load_aircraft
-
     ac = load_aircraft("paper-2kg")
     worst, worst_f = 0.0, 0.0
     for F in (0.0, 8.0, 16.0, 24.0):
-        sol = par.solve_parallel(ac, 20.0, 11.7, F, radius=18.544)
+        sol = solve_parallel(ac, 20.0, 11.7, F, radius=18.544)
         d = sol.to_dict()
         mu_s, al, ph = (math.radians(d["bank_deg"]), math.radians(d["alpha_deg"]),
                         math.radians(d["euler_frd_deg"]["phi"]))
@@ -278,8 +252,6 @@ _JSBSIM_ROWS = (("inertia", r"\binertia\b"), ("C_l", r"\bc_l\b"), ("C_m", r"\bc_
 
 
 def _attach_jsbsim(rows: list[Row], sign_checks: list[dict]) -> None:
-    import re
-
     by_id = {r.id: r for r in rows}
     for k, sc in enumerate(sign_checks):
         name = str(sc.get("name", ""))
@@ -358,18 +330,11 @@ def jsbsim_frame_checks(bridge) -> list[dict]:
 
 
 def jsbsim_sign_checks(aircraft: str = "paper-2kg") -> list[dict]:
-    """The bridge's sign experiments (``ifd.jsbsim.checks.sign_checks``) and :func:`jsbsim_frame_checks`;
-    ``LookupError`` when the bridge is not available."""
-    mod = _optional("ifd.jsbsim.checks")
-    br = _optional("ifd.jsbsim.bridge")
-    if mod is None or br is None or not hasattr(mod, "sign_checks") or not hasattr(br, "Bridge"):
-        raise LookupError("the JSBSim bridge (ifd.jsbsim.checks.sign_checks) is not in this checkout yet")
-    from .aircraft import load_aircraft
-
+    """The bridge's sign experiments (``ifd.jsbsim.checks.sign_checks``) and :func:`jsbsim_frame_checks`."""
     ac = load_aircraft(aircraft)
-    with br.Bridge(ac) as bridge:
-        out = list(mod.sign_checks(bridge, ac))
-    with br.Bridge(ac) as bridge:
+    with Bridge(ac) as bridge:
+        out = list(sign_checks(bridge, ac))
+    with Bridge(ac) as bridge:
         out += jsbsim_frame_checks(bridge)
     return out
 

@@ -1,8 +1,10 @@
-"""``ifd conventions``: the convention table of CONVENTIONS.md, every row checked live; exit 1 if one fails."""
+"""``ifd conventions``: the convention table of docs/conventions.md, every row checked live; exit 1 if one fails."""
 from __future__ import annotations
 
 import json
 import textwrap
+
+from .. import conventions as conv
 
 
 def register(sub) -> None:
@@ -17,15 +19,9 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from .. import conventions as conv
-
     sign, why = None, "skipped (--no-jsbsim)"
     if not args.no_jsbsim:
-        try:
-            sign = conv.jsbsim_sign_checks()
-            why = ""
-        except LookupError as exc:
-            why = str(exc)
+        sign, why = conv.jsbsim_sign_checks(), ""
     rows = conv.check_all(jsbsim_sign_checks=sign)
     failed = [r for r in rows if not r.ok]
     if args.json:
