@@ -1,0 +1,132 @@
+"""Installable anywhere: a built wheel, installed into a fresh virtual environment, works outside the checkout.
+
+The wheel is built from a copy of the source (nothing is written into the checkout) with plain pip, installed
+with ``--no-deps`` into a new virtual environment, and that environment sees the test runner's third-party
+packages (numpy, jsbsim, ...) through a ``.pth`` file that lists the runner's ``site-packages`` folder: a path
+line only extends ``sys.path``, so the runner's editable install of ifd (a finder started by its own ``.pth``
+file) is not activated there. Every command then runs with an unrelated temporary folder as its working
+directory, and the test first proves that the ``ifd`` it runs is the one inside the new environment.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from ifd.resources import aircraft_names, case_names
+
+REPO = Path(__file__).resolve().parents[1]
+#: Folders of a checkout that are not part of the source distribution.
+_NOT_SOURCE = (".git", ".venv", "build", "dist", "*.egg-info", "__pycache__", ".pytest_cache", ".hypothesis", "reports")
+#: The small report case the installed package builds (all sections on; JSBSim kept short).
+SMALL_CASE = """\
+[checks]
+jsbsim_points = 4
+flight_revolutions = 1
+jsbsim_earth = false
+"""
+
+pytestmark = pytest.mark.slow
+
+
+def _run(cmd, cwd, env, timeout=300):
+    return subprocess.run([str(c) for c in cmd], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory):
+    """(python, ifd script, environment, unrelated working folder, wheel) of a fresh venv holding the wheel."""
+    base = tmp_path_factory.mktemp("pkg")
+    src = base / "src"
+    shutil.copytree(REPO, src, ignore=shutil.ignore_patterns(*_NOT_SOURCE))
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}
+    r = _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--quiet", "-w", base / "dist", src], base, env)
+    assert r.returncode == 0, r.stderr
+    (wheel,) = (base / "dist").glob("ifd-*.whl")
+    venv = base / "venv"
+    r = _run([sys.executable, "-m", "venv", "--without-pip", venv], base, env)
+    assert r.returncode == 0, r.stderr
+    py = venv / "bin" / "python"
+    purelib = Path(_run([py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"], base, env).stdout.strip())
+    runner = {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}
+    (purelib / "_ifd_test_runner_site.pth").write_text("".join(f"{p}\n" for p in sorted(runner)))
+    r = _run([sys.executable, "-m", "pip", "--python", py, "install", "--no-deps", "--quiet", wheel], base, env)
+    assert r.returncode == 0, r.stderr
+    work = base / "elsewhere"
+    work.mkdir()
+    return py, venv / "bin" / "ifd", env, work, wheel
+
+
+def test_the_wheel_ships_every_aircraft_and_case(installed):
+    # the wheel's own file list against the packaged data the checkout reads
+    *_, wheel = installed
+    names = set(zipfile.ZipFile(wheel).namelist())
+    for name in aircraft_names():
+        for f in (f"{name}.toml", f"{name}.xml", "planet.xml"):
+            assert f"ifd/data/aircraft/{name}/{f}" in names
+    for name in case_names():
+        assert f"ifd/data/cases/{name}.toml" in names
+    assert not [n for n in names if n.startswith(("tests/", "scripts/", "reports/", "aircraft/"))]
+
+
+def test_installed_ifd_is_the_one_in_the_new_environment(installed):
+    py, _, env, work, _ = installed
+    r = _run([py, "-c", "import ifd, ifd.resources as r; print(ifd.__file__); print(r.aircraft_dir()); "
+                        "print(r.is_source_checkout())"], work, env)
+    assert r.returncode == 0, r.stderr
+    ifd_file, data, checkout = r.stdout.split("\n")[:3]
+    venv = py.parent.parent.resolve()
+    assert Path(ifd_file).resolve().is_relative_to(venv), ifd_file
+    assert Path(data).resolve().is_relative_to(venv), data
+    assert checkout == "False"
+
+
+def test_parallel_and_check_run_outside_the_checkout(installed):
+    _, ifd, env, work, _ = installed
+    geom = ["--aircraft", "paper-2kg", "--tether-length", "20", "--radius", "18.544", "--speed", "11.7"]
+    r = _run([ifd, "parallel", *geom, "--tension", "16", "--json"], work, env)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["aircraft"] == "paper-2kg"
+    r = _run([ifd, "check", *geom, "--points", "4", "--revolutions", "0.5"], work, env)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr
+    assert list(work.iterdir()) == []  # neither command writes into the working folder
+
+
+def test_aircraft_build_never_writes_into_the_installed_package(installed):
+    _, ifd, env, work, _ = installed
+    r = _run([ifd, "aircraft", "build", "paper-2kg"], work, env)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert "--out" in r.stderr
+    out = work / "built"
+    r = _run([ifd, "aircraft", "build", "paper-2kg", "--out", out], work, env)
+    assert r.returncode == 0, r.stderr
+    assert (out / "paper-2kg.xml").read_text() == (REPO / "ifd" / "data" / "aircraft" / "paper-2kg" /
+                                                     "paper-2kg.xml").read_text()
+    shutil.rmtree(out)
+
+
+def test_report_runs_outside_the_checkout(installed):
+    _, ifd, env, work, _ = installed
+    (work / "small.toml").write_text(SMALL_CASE)
+    r = _run([ifd, "report", "--case", "small.toml", "--out", "X", "--quiet"], work, env, timeout=600)
+    assert r.returncode == 0, r.stderr
+    summary = json.loads((work / "X" / "summary.json").read_text())
+    sections = summary["sections"]
+    ran = {k for k, s in sections.items() if s["status"] == "ok"}
+    assert ran >= {"inputs", "ifd", "frd", "jsbsim_residuals", "jsbsim_flight", "eta0", "conventions", "existence"}
+    assert not [k for k, c in summary["checks"].items() if c["status"] == "fail"]
+    paper = sections["paper"]
+    if paper["status"] != "ok":
+        # Until the seed reproduction lives in the package, the installed report cannot find
+        # scripts/reproduce_paper.py (it is not in the wheel) and says so. Once it does, this branch is dead:
+        # the section must then run here like every other (the lead removes this branch after the merge).
+        assert "reproduce_paper" in paper["reason"], paper
+    shutil.rmtree(work / "X")
+    (work / "small.toml").unlink()
