@@ -1,0 +1,108 @@
+"""Every shell command block of the README runs as written in a fresh clone.
+
+The clone is a copy of the repository's files (tracked and new, not ignored: no ``.venv``, no ``reports/latest``)
+in a temporary folder. What ``make report`` would set up there is built the same way, only without downloading:
+a new ``.venv`` (no pip in it) holds an editable install of the *clone* made with ``--no-deps``, and sees the
+test runner's third-party packages through a ``.pth`` path line (which does not activate the runner's own
+editable install). Make's stamp file is then up to date, so ``make report`` and ``make regress`` run as
+written. The blocks run in README order with ``bash -e -o pipefail`` in the clone's top folder, with a PATH
+that holds no virtual environment (a bare ``ifd`` fails unless the block puts ``.venv/bin`` on the PATH).
+
+Two commands are checked with ``make -n`` (the target exists and what it would run) instead of being run:
+``make test`` is this very suite (running it here would recurse) and ``make bench`` takes about a minute and a
+half by design (benchmarks are not tests).
+"""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import sysconfig
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+README = REPO / "README.md"
+#: Commands replaced by a dry run, and why.
+DRY_RUN = {"make test": "this very suite", "make bench": "the benchmarks, ~1.5 min by design"}
+
+pytestmark = pytest.mark.slow
+
+
+def shell_blocks(text: str) -> list[str]:
+    """The bodies of the README's ```sh fenced blocks, in order."""
+    return re.findall(r"^```sh\n(.*?)^```", text, flags=re.S | re.M)
+
+
+def _run(cmd, cwd, env, timeout=600):
+    return subprocess.run([str(c) for c in cmd], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def clone(tmp_path_factory):
+    """(clone folder, environment) of a fresh clone with its .venv set up as make would."""
+    root = tmp_path_factory.mktemp("readme") / "ifd"
+    files = subprocess.run(["git", "-C", str(REPO), "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+                           capture_output=True, text=True, check=True).stdout.split("\0")
+    for rel in filter(None, files):
+        src = REPO / rel
+        if src.is_file():
+            (root / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, root / rel)
+    path = os.pathsep.join(p for p in os.environ.get("PATH", "").split(os.pathsep)
+                           if p and not (Path(p).parent / "pyvenv.cfg").exists())
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV", "MAKEFLAGS", "MAKELEVEL")}
+    env["PATH"] = path
+    venv = root / ".venv"
+    r = _run([sys.executable, "-m", "venv", "--without-pip", venv], root, env)
+    assert r.returncode == 0, r.stderr
+    py = venv / "bin" / "python"
+    purelib = Path(_run([py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"], root, env).stdout.strip())
+    runner = {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}
+    (purelib / "_ifd_test_runner_site.pth").write_text("".join(f"{p}\n" for p in sorted(runner)))
+    r = _run([sys.executable, "-m", "pip", "--python", py, "install", "--no-deps", "--quiet", "-e", root], root, env)
+    assert r.returncode == 0, r.stderr
+    (venv / ".ifd-installed").touch()  # the Makefile's stamp: the environment is installed
+    r = _run([venv / "bin" / "ifd", "--version"], root, env)
+    assert r.returncode == 0, r.stderr
+    r = _run([py, "-c", "import ifd; print(ifd.__file__)"], root, env)
+    assert Path(r.stdout.strip()).resolve().is_relative_to(root.resolve()), r.stdout  # the clone's code runs
+    return root, env
+
+
+def test_the_readme_starts_with_the_two_entry_points():
+    first = shell_blocks(README.read_text())[0]
+    assert [ln.split("#")[0].strip() for ln in first.splitlines()[:2]] == ["make report", "make test"]
+
+
+def test_every_command_block_runs_in_a_fresh_clone(clone):
+    root, env = clone
+    blocks = shell_blocks(README.read_text())
+    assert len(blocks) >= 8
+    for k, block in enumerate(blocks):
+        lines = []
+        for line in block.splitlines():
+            cmd = line.split("#")[0].strip()
+            if cmd in DRY_RUN:
+                line = cmd.replace("make", "make -n", 1)
+            lines.append(line)
+        script = "set -euo pipefail\n" + "\n".join(lines) + "\n"
+        r = _run(["bash", "-c", script], root, env)
+        assert r.returncode == 0, f"README block {k + 1} failed (exit {r.returncode}):\n{block}\n{r.stderr[-3000:]}"
+    # what the blocks promise to have made
+    assert (root / "reports" / "latest" / "index.html").is_file()
+    assert (root / "reports" / "class-b" / "summary.json").is_file()
+    assert (root / "helix-ifd.csv").is_file()
+    # the example trajectory regenerates to the committed bytes
+    assert (root / "examples" / "helix.csv").read_bytes() == (REPO / "examples" / "helix.csv").read_bytes()
+
+
+def test_dry_run_targets_exist():
+    # the commands the clone test only dry-runs are Makefile targets that run what the README says
+    make = (REPO / "Makefile").read_text()
+    assert re.search(r"^test: .*\n\t\$\(PY\) -m pytest", make, flags=re.M)
+    assert re.search(r"^bench: .*\n\t\$\(PY\) scripts/bench.py", make, flags=re.M)
