@@ -24,7 +24,7 @@ SCANNED = ("README.md", "Makefile", "pyproject.toml", ".ci/run", "docs/*.md", "i
 TOP = ("ifd/", "tests/", "scripts/", "docs/", "reports/", "examples/", ".ci/", "aircraft/", "notes/",
        "README.md", "Makefile", "pyproject.toml")
 #: Folders that ifd writes (git-ignored): naming a file there is naming an output, not a repository file.
-GENERATED = ("reports/latest/",)
+GENERATED = ("reports/latest",)
 #: Names of documents outside this repository (built by concatenation so that this file does not name them).
 FOREIGN = ("CONVENTIONS" + ".md", "ARCHI" + "TECTURE", "notes/" + "jsbsim", "aircraft/" + "README.md",
            "../" + "shared", "shared" + "/")
