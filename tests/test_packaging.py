@@ -130,3 +130,43 @@ def test_report_runs_outside_the_checkout(installed):
         assert "reproduce_paper" in paper["reason"], paper
     shutil.rmtree(work / "X")
     (work / "small.toml").unlink()
+
+
+# ----- the data accessor and its users, in this (editable) environment ----------------------------------------
+
+def test_the_editable_install_is_a_source_checkout_and_its_data_is_the_source_tree():
+    from ifd import resources
+
+    assert resources.is_source_checkout()
+    assert resources.aircraft_dir().resolve() == (REPO / "ifd" / "data" / "aircraft").resolve()
+    assert set(aircraft_names()) == {p.parent.name for p in (REPO / "ifd" / "data" / "aircraft").glob("*/*.toml")}
+    assert set(case_names()) == {p.stem for p in (REPO / "ifd" / "data" / "cases").glob("*.toml")}
+
+
+@pytest.mark.parametrize("checkout", [True, False])
+def test_aircraft_build_writes_beside_a_shipped_toml_only_in_a_checkout(monkeypatch, checkout, tmp_path):
+    from ifd.jsbsim import model
+
+    written = []
+    monkeypatch.setattr(model, "is_source_checkout", lambda: checkout)
+    monkeypatch.setattr(model, "write_model", lambda ac, out, planet=None: written.append(Path(out)) or [])
+    if checkout:
+        model.build("paper-2kg")
+        assert written == [(REPO / "ifd" / "data" / "aircraft" / "paper-2kg").resolve()]
+    else:
+        with pytest.raises(model.ModelError, match="--out"):
+            model.build("paper-2kg")
+        assert written == []
+    model.build("paper-2kg", tmp_path)  # an explicit folder is always written
+    assert written[-1] == tmp_path
+
+
+def test_a_shipped_case_is_found_by_name_and_a_wrong_name_is_refused(tmp_path, monkeypatch):
+    from ifd.report.case import CaseError, load_case
+
+    monkeypatch.chdir(tmp_path)
+    assert load_case("class-b-low-circle").aircraft == "class-b"
+    with pytest.raises(CaseError, match="class-b-low-circle"):  # the message lists the shipped names
+        load_case("class-b-low-circl")
+    (tmp_path / "mine").write_text('[case]\nname = "mine"\n')  # a file of that name wins over a shipped case
+    assert load_case("mine").name == "mine"
