@@ -14,6 +14,7 @@ half by design (benchmarks are not tests).
 """
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -83,6 +84,8 @@ def test_every_command_block_runs_in_a_fresh_clone(clone):
     root, env = clone
     blocks = shell_blocks(README.read_text())
     assert len(blocks) >= 8
+    assert any("ifd regress --baseline reports/baseline/summary.json --summary reports/latest/summary.json" in b
+               for b in blocks)
     for k, block in enumerate(blocks):
         lines = []
         for line in block.splitlines():
@@ -93,8 +96,11 @@ def test_every_command_block_runs_in_a_fresh_clone(clone):
         script = "set -euo pipefail\n" + "\n".join(lines) + "\n"
         r = _run(["bash", "-c", script], root, env)
         assert r.returncode == 0, f"README block {k + 1} failed (exit {r.returncode}):\n{block}\n{r.stderr[-3000:]}"
-    # what the blocks promise to have made
+    # what the blocks promise to have made; the regress block above compared this default report with the
+    # committed baseline (exit 0), and its cross-check verdict is PASS (issue 9: end-to-end regression)
     assert (root / "reports" / "latest" / "index.html").is_file()
+    summary = json.loads((root / "reports" / "latest" / "summary.json").read_text())
+    assert summary["verdict"]["overall"] == "PASS", summary["verdict"]
     assert (root / "reports" / "class-b" / "summary.json").is_file()
     assert (root / "helix-ifd.csv").is_file()
     # the example trajectory regenerates to the committed bytes
