@@ -28,7 +28,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 README = REPO / "README.md"
 #: Commands replaced by a dry run, and why.
-DRY_RUN = {"make test": "this very suite", "make bench": "the benchmarks, ~1.5 min by design"}
+DRY_RUN = {"make test": "this very suite", "make bench": "the benchmarks, 1.5-2 min of CPU by design"}
 
 pytestmark = pytest.mark.slow
 
