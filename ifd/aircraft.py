@@ -1,4 +1,4 @@
-"""Aircraft parameter sets, loaded from ``aircraft/NAME/NAME.toml`` (the single source of truth).
+"""Aircraft parameter sets, loaded from ``NAME/NAME.toml`` files (the single source of truth).
 
 The TOML file keeps the aeronautical conventions its sources use (stability derivatives and
 products of inertia in FRD body axes, angles in degrees, names carrying units); this module turns
@@ -9,6 +9,7 @@ The format: sections ``[meta]`` (``name``, ``description``, ``sources``), ``[mas
 read); the keys of each are listed in :data:`_SECTIONS` and :data:`_POLAR_KEYS`. An unknown section or key is
 refused with the nearest known name (``T_max`` -> ``T_max_N``): a typo must never fall back to a default.
 ``[meta] name`` names the JSBSim model's files, so it may hold only letters, digits, ``.``, ``_`` and ``-``.
+The shipped files are package data (:func:`ifd.resources.aircraft_dir`).
 """
 from __future__ import annotations
 
@@ -23,14 +24,12 @@ import numpy as np
 
 from .frames import inertia_frd_to_flu
 from .polar import LinearParabolicPolar, Polar, PolarError, TabulatedPolar
+from .resources import aircraft_dir
 
 try:  # Python >= 3.11
     import tomllib
 except ModuleNotFoundError:  # pragma: no cover - Python 3.10
     import tomli as tomllib
-
-#: The repository's aircraft folder (when running from a checkout / editable install).
-REPO_AIRCRAFT_DIR = Path(__file__).resolve().parents[1] / "aircraft"
 
 
 class AircraftError(ValueError):
@@ -103,10 +102,10 @@ class Aircraft:
 
 
 def resolve_aircraft_path(name_or_path: str | os.PathLike) -> Path:
-    """A path to an existing file, or a NAME looked up as ``aircraft/NAME/NAME.toml``.
+    """A path to an existing file, or a NAME looked up as ``NAME/NAME.toml`` in the aircraft folders.
 
     Search order for a name: ``$IFD_AIRCRAFT_PATH`` (colon-separated folders), ``./aircraft``,
-    the repository's ``aircraft/``.
+    the aircraft shipped with the package (:func:`ifd.resources.aircraft_dir`).
     """
     p = Path(name_or_path)
     if p.suffix == ".toml" or p.exists():
@@ -115,7 +114,7 @@ def resolve_aircraft_path(name_or_path: str | os.PathLike) -> Path:
         return p
     name = str(name_or_path)
     dirs = [Path(d) for d in os.environ.get("IFD_AIRCRAFT_PATH", "").split(os.pathsep) if d]
-    dirs += [Path.cwd() / "aircraft", REPO_AIRCRAFT_DIR]
+    dirs += [Path.cwd() / "aircraft", aircraft_dir()]
     dirs = list(dict.fromkeys(d.resolve() for d in dirs))
     for d in dirs:
         cand = d / name / f"{name}.toml"

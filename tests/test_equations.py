@@ -70,7 +70,7 @@ def test_the_two_equations_cited_nowhere_before_have_a_home(k):
 
 
 #: Ranges left in modules another branch owns, to be fixed there (each entry must still occur: see below).
-KNOWN_RANGES_ELSEWHERE = {"ifd/conventions.py:_attitude"}
+KNOWN_RANGES_ELSEWHERE: set[str] = set()
 
 
 def test_no_docstring_cites_a_range_of_equations():
