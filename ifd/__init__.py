@@ -8,7 +8,7 @@ The notebook API (walked through in docs/api.md)::
     sol = ifd.solve_parallel(ac, 20.0, 11.7, 16.0, radius=18.544)   # the tethered circle of Sec. IV
     ifd.views.parallel_table(sol)                            # a pandas table of a batch of circles
 
-and, imported on first use because they load JSBSim or the report machinery, ``ifd.run_checks`` (the JSBSim
+and, imported on first use because they load JSBSim or the report machinery, ``ifd.run_suite`` (the JSBSim
 check suite of a circle) and ``ifd.write_report`` (the HTML/Markdown report of a case).
 
 Layers (docs/architecture.md): ``frames``/``polar``/``aircraft`` (foundations); ``aero``, ``moments``,
@@ -30,8 +30,8 @@ __version__ = "0.1.0"
 
 #: Entry points that import JSBSim or the report on first use: name -> (module, attribute).
 _LAZY = {
-    "run_checks": ("ifd.jsbsim.checks", "run_checks"),
-    "Circle": ("ifd.jsbsim.checks", "Circle"),
+    "run_suite": ("ifd.jsbsim.suite", "run_suite"),
+    "Circle": ("ifd.jsbsim.circle", "Circle"),
     "write_report": ("ifd.report.build", "write_report"),
     "Case": ("ifd.report.case", "Case"),
 }

@@ -26,7 +26,7 @@ def test_the_entry_points_are_exposed():
         ifd.nope  # noqa: B018
 
 
-@pytest.mark.parametrize("name", ["run_checks", "write_report", "Circle", "Case"])
+@pytest.mark.parametrize("name", ["run_suite", "write_report", "Circle", "Case"])
 def test_the_heavy_entry_points_resolve_on_first_use(name):
     assert getattr(ifd, name) is not None
 

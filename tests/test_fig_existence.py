@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from ifd import existence as E
+from ifd.atomic import OutputError
 from ifd import polar360 as P
 from ifd.report.fig_existence import equilibrium_map_figure, ft_figure, ft_figure_files, write_figure
 
@@ -15,7 +16,7 @@ def test_plot_ft_writes_a_figure(tmp_path):
     write_figure(ft_figure(res), out)
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert [p.name for p in tmp_path.iterdir()] == ["ft.png"]  # no temporary file left behind
-    with pytest.raises(FileNotFoundError):
+    with pytest.raises(OutputError, match="does not exist"):
         write_figure(ft_figure(res), tmp_path / "missing" / "ft.png")
     emap = E.equilibrium_map(P.stall_symmetric(), [5.0, 10.0, 20.0], np.radians([-30.0, 0.0, 30.0]), mass=2.0)
     write_figure(equilibrium_map_figure(emap), tmp_path / "map.svg")

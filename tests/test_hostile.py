@@ -25,9 +25,10 @@ from ifd import trajectories as tr
 from ifd.atomic import (MARKER, OutputError, atomic_dir, atomic_write_text, private_temp_dir,
                         sweep_stale_temp_dirs)
 from ifd.cli import main
+from ifd.resources import aircraft_dir
 
 REPO = Path(__file__).resolve().parents[1]
-GOOD_TOML = (REPO / "aircraft" / "paper-2kg" / "paper-2kg.toml").read_text()
+GOOD_TOML = (aircraft_dir() / "paper-2kg" / "paper-2kg.toml").read_text()
 CIRCLE = ["--aircraft", "paper-2kg", "--tether-length", "20", "--radius", "18.544", "--speed", "11.7",
           "--tension", "13"]
 SUMMARY = {"schema_version": 1, "tool": "ifd report", "inputs": {"rho": 1.225},

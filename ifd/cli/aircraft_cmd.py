@@ -42,7 +42,7 @@ def _build(args) -> int:
     plan = []  # (path, text) for every file, built before anything is written
     for name in names:
         ac = load_aircraft(name)
-        folder = Path(args.out) if args.out is not None else Path(ac.path).parent
+        folder = model.output_folder(ac, args.out)
         for fname, text in model.model_files(ac).items():
             plan.append((folder / fname, text))
     for path, _ in plan:

@@ -350,21 +350,26 @@ def write_model(ac: Aircraft, out_dir: str | os.PathLike, planet: SpherePlanet |
     return out
 
 
-def build(name_or_path: str, out_dir: str | os.PathLike | None = None) -> list[Path]:
-    """``ifd aircraft build NAME``: load the TOML, write ``NAME.xml`` and ``planet.xml`` beside it.
+def output_folder(ac: Aircraft, out_dir: str | os.PathLike | None = None) -> Path:
+    """Where ``ifd aircraft build`` writes ``ac``'s files: ``out_dir``, else beside its TOML.
 
     Beside a shipped aircraft's TOML only in a source checkout (there the package data is the source
     tree, and this regenerates the committed XML); an installed package is never written into, so an
     installed shipped aircraft needs an explicit ``out_dir``.
     """
+    if out_dir is not None:
+        return Path(out_dir)
+    folder = Path(ac.path).resolve().parent
+    if folder.parent == aircraft_dir().resolve() and not is_source_checkout():
+        raise ModelError(f"aircraft {ac.name!r} is shipped inside the installed package ({folder}); "
+                         "give an output folder (--out DIR)")
+    return folder
+
+
+def build(name_or_path: str, out_dir: str | os.PathLike | None = None) -> list[Path]:
+    """``ifd aircraft build NAME``: load the TOML, write ``NAME.xml`` and ``planet.xml`` (see :func:`output_folder`)."""
     ac = load_aircraft(name_or_path)
-    if out_dir is None:
-        folder = Path(ac.path).resolve().parent
-        if folder.parent == aircraft_dir().resolve() and not is_source_checkout():
-            raise ModelError(f"aircraft {ac.name!r} is shipped inside the installed package ({folder}); "
-                             "give an output folder (--out DIR)")
-        out_dir = folder
-    return write_model(ac, out_dir)
+    return write_model(ac, output_folder(ac, out_dir))
 
 
 def all_aircraft_names() -> list[str]:
