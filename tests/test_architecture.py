@@ -18,13 +18,7 @@ REPO = Path(__file__).resolve().parents[1]
 DOC = REPO / "docs" / "architecture.md"
 
 #: Import-direction violations that exist today, (importer, imported). Empty it, never extend it.
-KNOWN: set[tuple[str, str]] = {
-    # presentation inside physics and inversion (issue 10: plots and data frames move to the output layer)
-    ("ifd.existence", "matplotlib"),
-    ("ifd.existence", "matplotlib.pyplot"),
-    ("ifd.inverse", "pandas"),
-    ("ifd.parallel", "pandas"),
-}
+KNOWN: set[tuple[str, str]] = set()
 
 
 def _table_rows(heading: str) -> list[list[str]]:

@@ -31,18 +31,7 @@ FOREIGN = ("CONVENTIONS" + ".md", "ARCHI" + "TECTURE", "notes/" + "jsbsim", "air
 #: References in files other helpers own that are known to point at missing files today, (file, reference).
 #: The lead empties this list after the merge; a new bad reference fails, a fixed one must be removed here.
 KNOWN: set[tuple[str, str]] = {
-    ("ifd/__init__.py", "ARCHI" + "TECTURE"),
-    ("ifd/bank.py", "CONVENTIONS" + ".md"),
-    ("ifd/balance.py", "CONVENTIONS" + ".md"),
-    ("ifd/frames.py", "CONVENTIONS" + ".md"),
-    ("ifd/parallel.py", "ARCHI" + "TECTURE"),
-    ("ifd/jsbsim/__init__.py", "aircraft/NAME/NAME.xml"),
-    ("ifd/jsbsim/bridge.py", "CONVENTIONS" + ".md"),
-    ("ifd/jsbsim/units.py", "CONVENTIONS" + ".md"),
-    ("ifd/jsbsim/units.py", "notes/" + "jsbsim"),
     ("ifd/report/sections.py", "CONVENTIONS" + ".md"),
-    ("ifd/cli/aircraft_cmd.py", "aircraft/NAME/NAME.xml"),
-    ("tests/test_frames.py", "CONVENTIONS" + ".md"),
 }
 
 _TICKED = re.compile(r"`+([^`\s]+?)`+")

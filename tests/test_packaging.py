@@ -105,6 +105,7 @@ def test_aircraft_build_never_writes_into_the_installed_package(installed):
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert "--out" in r.stderr
     out = work / "built"
+    out.mkdir()  # --out names an existing folder
     r = _run([ifd, "aircraft", "build", "paper-2kg", "--out", out], work, env)
     assert r.returncode == 0, r.stderr
     assert (out / "paper-2kg.xml").read_text() == (REPO / "ifd" / "data" / "aircraft" / "paper-2kg" /

@@ -1,4 +1,5 @@
-"""``ifd aircraft build NAME|--all``: write ``aircraft/NAME/NAME.xml`` (and ``planet.xml``) from the TOML.
+"""``ifd aircraft build NAME|--all``: write ``NAME.xml`` (and ``planet.xml``) beside the
+TOML (for a shipped aircraft ``ifd/data/aircraft/NAME/``, in a source checkout only) or into ``--out``.
 
 Every aircraft is loaded and every text built before the first file is written, and the output folder is
 checked first, so a bad TOML or an unwritable folder writes nothing. File names come from the aircraft's
@@ -17,9 +18,9 @@ from . import CliError
 def register(subparsers) -> None:
     p = subparsers.add_parser("aircraft", help="aircraft definitions: build the JSBSim XML from the TOML")
     sub = p.add_subparsers(dest="aircraft_command", metavar="ACTION")
-    b = sub.add_parser("build", help="generate aircraft/NAME/NAME.xml and planet.xml from NAME.toml")
-    b.add_argument("name", nargs="?", help="aircraft name (aircraft/NAME/NAME.toml) or path to a TOML file")
-    b.add_argument("--all", action="store_true", help="every aircraft/NAME/NAME.toml in the repository")
+    b = sub.add_parser("build", help="generate NAME.xml and planet.xml from NAME.toml")
+    b.add_argument("name", nargs="?", help="a shipped aircraft NAME or the path of a TOML file")
+    b.add_argument("--all", action="store_true", help="every shipped aircraft")
     b.add_argument("--out", help="output folder, which must exist (default: beside the TOML file)")
     b.set_defaults(func=_build)
     p.set_defaults(func=_no_action)
@@ -38,7 +39,7 @@ def _build(args) -> int:
             raise CliError(f"--out {args.out}: not an existing folder")
     names = model.all_aircraft_names() if args.all else [args.name]
     if not names:
-        raise CliError("no aircraft/NAME/NAME.toml found")
+        raise CliError("no shipped aircraft found")
     plan = []  # (path, text) for every file, built before anything is written
     for name in names:
         ac = load_aircraft(name)

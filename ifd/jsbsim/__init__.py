@@ -1,7 +1,7 @@
 """The JSBSim cross-check: the only place in ``ifd`` that knows ft, lbf, slug and JSBSim property names.
 
 * :mod:`ifd.jsbsim.units` -- exact conversion factors; :mod:`ifd.jsbsim.planet` -- the non-rotating sphere;
-* :mod:`ifd.jsbsim.model` -- ``aircraft/NAME/NAME.xml`` generated from ``NAME.toml``
+* :mod:`ifd.jsbsim.model` -- ``ifd/data/aircraft/NAME/NAME.xml`` generated from ``NAME.toml``
   (:mod:`ifd.jsbsim.functions`: the 360-degree polars as JSBSim ``<function>``);
 * :mod:`ifd.jsbsim.bridge` -- load JSBSim, transfer an IFD state (SI/FLU) in, read derivatives out
   (:mod:`ifd.jsbsim.geodesy`, :mod:`ifd.jsbsim.state`);
