@@ -14,13 +14,15 @@ from importlib import metadata
 from pathlib import Path
 
 from .. import __version__
+from ..aircraft import load_aircraft
 from .case import Case
 from .model import Section, verdict
 from .render import render_html, render_markdown
-from .sections import REPO, Context, produce_all
+from .sections import Context, produce_all
 from .writer import ReportWriteError, atomic_dir, write_csv, write_json
 
 SCHEMA_VERSION = 1
+REPO = Path(__file__).resolve().parents[2]
 
 
 def git_commit(repo: Path = REPO) -> str | None:
@@ -50,7 +52,7 @@ def build_summary(case: Case, sections: list[Section], timings: dict) -> dict:
     inputs = next((s for s in sections if s.id == "inputs"), None)
     ver = versions()
     for s in sections:
-        jv = s.results.get("jsbsim_version") if isinstance(s.results, dict) else None
+        jv = s.results.get("jsbsim_version")
         if jv:
             ver["jsbsim"] = jv
     return {
@@ -69,12 +71,14 @@ def build_summary(case: Case, sections: list[Section], timings: dict) -> dict:
 
 
 def write_report(case: Case, out: str | Path, progress=None) -> dict:
-    """Write the report for ``case`` into ``out`` atomically; returns the summary dict."""
+    """Write the report for ``case`` into ``out`` atomically; returns the summary dict.
+
+    Every section is rendered once and every figure drawn once; the page and the Markdown are rendered once, after
+    ``timings_s`` is complete up to them (their own time, and the total including them, are in summary.json only).
+    """
     progress = progress or (lambda msg: None)
     out = Path(out)
     t_start = time.perf_counter()
-    from ..aircraft import load_aircraft
-
     load_aircraft(case.aircraft)  # a missing or malformed aircraft file is bad input: refused before writing
     with atomic_dir(out) as tmp:
         (tmp / "data").mkdir()
@@ -91,15 +95,14 @@ def write_report(case: Case, out: str | Path, progress=None) -> dict:
                         raise ReportWriteError(f"section {s.id}: figure {f.id} has no {kind} file {rel}")
         timings = {k: round(v, 3) for k, v in ctx.timings.items()}
         timings["write csv"] = round(time.perf_counter() - t0, 3)
-        t0 = time.perf_counter()
+        timings["total before rendering"] = round(time.perf_counter() - t_start, 3)
         summary = build_summary(case, sections, timings)
+        t0 = time.perf_counter()
         html = render_html(summary, sections)
         md = render_markdown(summary, sections)
         timings["render html + markdown"] = round(time.perf_counter() - t0, 3)
         timings["total"] = round(time.perf_counter() - t_start, 3)
         summary["timings_s"] = timings
-        html = render_html(summary, sections)
-        md = render_markdown(summary, sections)
         write_json(tmp / "summary.json", summary)
         (tmp / "report.md").write_text(md)
         (tmp / "index.html").write_text(html)

@@ -1,8 +1,9 @@
-"""Report figures: matplotlib (Agg, no display), each saved as PNG and SVG beside the page.
+"""Figures of the report and of the seed reproduction: one style, one saver (PNG and SVG beside each other).
 
-Every function takes plain arrays (the same numbers that go to ``data/*.csv``) and a path stem
-``.../figures/<id>``; it writes ``<id>.png`` and ``<id>.svg`` and returns the relative file names.
-SVG output is made reproducible (fixed hash salt, no date) so that re-running a report gives the same bytes.
+Every function takes plain arrays (the same numbers that go to the CSV files) and a path stem
+``.../<folder>/<id>``; it draws the figure once, writes ``<id>.png`` and ``<id>.svg`` and returns their names
+relative to the stem's parent's parent (``figures/<id>.png`` for the report). SVG output is reproducible (fixed
+hash salt, no date) so that re-running gives the same bytes.
 """
 from __future__ import annotations
 
@@ -10,33 +11,43 @@ from pathlib import Path
 
 import numpy as np
 
-_READY = False
+_STYLE = {
+    "svg.hashsalt": "ifd-report", "figure.dpi": 100, "savefig.dpi": 110, "font.size": 9,
+    "axes.grid": True, "grid.alpha": 0.3, "axes.spines.top": False, "axes.spines.right": False,
+    "legend.fontsize": 8, "legend.frameon": False,
+}
+_PLT = None
 
 
 def _plt():
-    global _READY
-    import matplotlib
+    """pyplot with the Agg backend and the one style (imported on the first figure: matplotlib is heavy and
+    most ``ifd`` commands draw nothing)."""
+    global _PLT
+    if _PLT is None:
+        import matplotlib  # noqa: PLC0415 - heavy optional-at-run-time dependency, see the docstring
 
-    if not _READY:
         matplotlib.use("Agg", force=True)
-        matplotlib.rcParams.update({
-            "svg.hashsalt": "ifd-report", "figure.dpi": 100, "savefig.dpi": 110, "font.size": 9,
-            "axes.grid": True, "grid.alpha": 0.3, "axes.spines.top": False, "axes.spines.right": False,
-            "legend.fontsize": 8, "legend.frameon": False,
-        })
-        _READY = True
-    import matplotlib.pyplot as plt
+        matplotlib.rcParams.update(_STYLE)
+        import matplotlib.pyplot as plt  # noqa: PLC0415
 
-    return plt
+        _PLT = plt
+    return _PLT
 
 
-def save(fig, stem: Path) -> dict:
+def save(fig, stem: Path, dpi: float | None = None, tight: bool = False) -> dict:
+    """Write ``fig`` as ``stem.png`` and ``stem.svg`` (temporary names, then renamed) and close it.
+
+    The report's figures fix their layout with tight_layout, so ``tight`` is off by default (bbox_inches="tight"
+    costs one more full draw per file); the seed reproduction's figures use it (``tight=True``, ``dpi=120``).
+    """
     plt = _plt()
     stem.parent.mkdir(parents=True, exist_ok=True)
-    # The layout is fixed by tight_layout in each figure function: no bbox_inches="tight" (it costs one more
-    # full draw per file).
-    fig.savefig(stem.with_suffix(".png"), metadata={"Software": None})
-    fig.savefig(stem.with_suffix(".svg"), metadata={"Date": None, "Creator": None})
+    kw = {"bbox_inches": "tight"} if tight else {}
+    for ext, meta in ((".png", {"Software": None}), (".svg", {"Date": None, "Creator": None})):
+        final = stem.with_suffix(ext)
+        tmp = final.with_name(f".{final.name}.tmp{ext}")
+        fig.savefig(tmp, metadata=meta, **({"dpi": dpi} if dpi and ext == ".png" else {}), **kw)
+        tmp.replace(final)
     plt.close(fig)
     rel = stem.parent.name
     return {"png": f"{rel}/{stem.name}.png", "svg": f"{rel}/{stem.name}.svg"}
@@ -116,3 +127,100 @@ def xy_figure(stem: Path, panels: dict, xlabel: str) -> dict:
         ax.legend()
     fig.tight_layout()
     return save(fig, stem)
+
+
+def ft_figure(stem: Path, theta_deg, ft, zeros: list[tuple[float, bool]], title: str) -> dict:
+    """``f_t(theta)`` of (P) eq. 17 over the circle; ``zeros`` are (theta_deg, T >= 0) of the equilibria."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.0, 3.6))
+    ax.plot(theta_deg, ft, lw=1.4, color="C0", label=r"$f_t(\theta)$ (P eq. 17)")
+    ax.axhline(0.0, color="k", lw=0.6)
+    for th, positive in zeros:
+        ax.plot(th, 0.0, "o", ms=7, color="C3", mfc="C3" if positive else "white", zorder=3)
+    ax.plot([], [], "o", color="C3", label="equilibrium, T >= 0")
+    ax.plot([], [], "o", color="C3", mfc="white", label="equilibrium, T < 0")
+    ax.set_xlim(-180, 180)
+    ax.set_xticks(range(-180, 181, 45))
+    ax.set_xlabel(r"$\theta$ [deg]")
+    ax.set_ylabel(r"$f_t$ [N]")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return save(fig, stem)
+
+
+# ----- the seed reproduction (seed 000 Fig. 1 and Fig. 2) ------------------------------------------
+
+def paper_fig1a(stem: Path, eta, mu_by_theta: dict, zero_bank_eta: dict, kappa: float) -> dict:
+    """Fig. 1a: bank against eta per colatitude, eq. 43's zero-bank points and the -theta asymptotes."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.2, 3.6))
+    for td, mu in mu_by_theta.items():
+        line, = ax.plot(eta, mu, label=f"theta = {td:g} deg")
+        ax.axhline(-td, color=line.get_color(), ls=":", lw=0.8)
+        if zero_bank_eta[td] <= eta[-1]:
+            ax.plot([zero_bank_eta[td]], [0.0], "o", color=line.get_color(), ms=4)
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xlabel("normalised tension eta = F_ext/(m g)")
+    ax.set_ylabel("bank mu [deg] (+ inward)")
+    ax.set_title(f"Fig. 1a: bank vs tension (kappa = {kappa:.4f}); dots: eq. 43, dotted: -theta")
+    ax.legend(fontsize=7)
+    return save(fig, stem, dpi=120, tight=True)
+
+
+def paper_fig1b(stem: Path, theta_deg, mu_by_eta: dict, kappa: float) -> dict:
+    """Fig. 1b: bank against the colatitude per eta."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.2, 3.6))
+    for e, mu in mu_by_eta.items():
+        ax.plot(theta_deg, mu, label=f"eta = {e:g}")
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xlabel("colatitude theta [deg]")
+    ax.set_ylabel("bank mu [deg] (+ inward)")
+    ax.set_title(f"Fig. 1b: bank vs colatitude (kappa = {kappa:.4f})")
+    ax.legend(fontsize=7)
+    return save(fig, stem, dpi=120, tight=True)
+
+
+def paper_fig1c(stem: Path, E, TH_deg, MU, locus_eta, locus_theta_deg) -> dict:
+    """Fig. 1c: bank over (eta, theta), its mu = 0 contour and eq. 43's locus."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.6, 3.8))
+    lim = np.abs(MU).max()
+    pc = ax.pcolormesh(E, TH_deg, MU, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto", rasterized=True)
+    fig.colorbar(pc, ax=ax, label="bank mu [deg]")
+    ax.contour(E, TH_deg, MU, levels=[0.0], colors="k", linewidths=2.2)
+    keep = locus_eta <= 4.0
+    ax.plot(locus_eta[keep], locus_theta_deg[keep], "--", color="gold", lw=1.2, label="eq. 43: eta = kappa/sin^2 theta")
+    ax.set_xlabel("eta")
+    ax.set_ylabel("colatitude theta [deg]")
+    ax.set_title("Fig. 1c: bank over (eta, theta); black: mu = 0 contour")
+    ax.legend(loc="upper right", fontsize=7)
+    return save(fig, stem, dpi=120, tight=True)
+
+
+def paper_fig2(stem: Path, f2) -> dict:
+    """Fig. 2 for one reading (an :class:`ifd.compare.paper.Fig2`): attitude, and thrust and drag, against tension."""
+    plt = _plt()
+    F = f2.tensions_N
+    fig, axes = plt.subplots(1, 2, figsize=(9.5, 3.6))
+    ax = axes[0]
+    ax.plot(F, np.degrees(f2.mu_rad), "o-", label="bank mu (wind axis)")
+    ax.plot(F, np.degrees(f2.phi_rad), "s--", label="JSBSim roll phi")
+    ax.plot(F, np.degrees(f2.alpha_rad), "^-", label="alpha")
+    ax.plot(F, np.degrees(f2.pitch_rad), "v--", label="pitch theta (Euler)")
+    ax.axhline(f2.alpha_limit_deg, color="r", ls=":", lw=0.9, label="polar validity limit")
+    ax.axvline(f2.zero_bank_tension_N, color="0.4", ls=":", lw=0.9)
+    ax.set_xlabel("cable tension F_ext [N]")
+    ax.set_ylabel("[deg]")
+    ax.set_title(f"Fig. 2 reading {f2.reading}: attitude (zero bank at {f2.zero_bank_tension_N:.2f} N)")
+    ax.legend(fontsize=7)
+    ax = axes[1]
+    ax.plot(F, f2.thrust_N, "o-", label="thrust T (eq. 37)")
+    ax.plot(F, f2.thrust_cardano_N, "x--", label="thrust, Cardano (eq. 39)")
+    ax.plot(F, f2.drag_N, "s-", label="drag D")
+    ax.set_xlabel("cable tension F_ext [N]")
+    ax.set_ylabel("[N]")
+    ax.set_title(f"r = {f2.radius_m:.3f} m, theta = {f2.colatitude_deg:.2f} deg, v0 = {f2.v0} m/s")
+    ax.legend(fontsize=7)
+    return save(fig, stem, dpi=120, tight=True)

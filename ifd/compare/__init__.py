@@ -1,0 +1,11 @@
+"""Comparisons (layer: comparison): the computations the report shows, each returning a small frozen result.
+
+- :mod:`ifd.compare.sweep` -- the IFD circle over the case's tension sweep (plus the eq. 43 zero-bank tension and
+  the untethered eta = 0 circle).
+- :mod:`ifd.compare.forward` -- the IFD solution fed back through the forward dynamics (eqs. 1-3).
+- :mod:`ifd.compare.existence_at_circle` -- seed 001's existence analysis ((P) eq. 17) at the highlighted circle.
+- :mod:`ifd.compare.jsbsim_suite` -- the JSBSim checks for the case, part by part.
+- :mod:`ifd.compare.paper` -- the reproduction of seed 000's figures and numbers.
+
+Nothing here draws or writes files: :mod:`ifd.report` renders these results.
+"""

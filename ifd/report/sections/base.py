@@ -1,0 +1,53 @@
+"""What every section module shares: its declaration, the "not available" signal, number formatting."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from ..model import Section
+
+
+class NotAvailable(Exception):
+    """A section's input is switched off or absent: the section says so and its checks count as not run."""
+
+
+@dataclass(frozen=True)
+class SectionSpec:
+    """One section: its id and title, the function that renders it, the checks it declares (id, title) -- they
+    count as not run when the section is not available and fail when it raises -- and the ``[checks]`` switch of the
+    case file that turns it off."""
+    id: str
+    title: str
+    render: Callable[..., Section]
+    checks: tuple[tuple[str, str], ...] = ()
+    switch: str | None = None
+
+
+def deg(x) -> float:
+    return float(np.degrees(x))
+
+
+def short(v) -> str:
+    """A compact text for a value inside a sentence or a table cell."""
+    if isinstance(v, bool):
+        return str(v)
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    if isinstance(v, (list, tuple)):
+        return "(" + ", ".join(short(x) for x in v) + ")"
+    return str(v)
+
+
+def planet_text(pl) -> str:
+    if isinstance(pl, dict):
+        return (f"non-rotating sphere, radius {short(pl.get('radius_m'))} m, g0 {short(pl.get('g0'))} m/s^2, "
+                f"J2 = {short(pl.get('J2'))}")
+    return str(pl)
+
+
+def deflections_rad(d: dict) -> np.ndarray:
+    """(delta_a, delta_e, delta_r) rad from a solution summary."""
+    u = d["deflections_rad"]
+    return np.array([u["aileron"], u["elevator"], u["rudder"]], dtype=float)

@@ -1,0 +1,107 @@
+"""One report run's context: the case, the output folder, and every result computed once (cached, timed).
+
+Each result is a property computed on first use inside a timed step; a result whose computation raised keeps
+its exception, re-raised to every section that reads it (so a failing JSBSim run is run once, and every section
+that needs it says why).
+"""
+from __future__ import annotations
+
+import contextlib
+import time
+from pathlib import Path
+
+from ...aircraft import Aircraft, load_aircraft
+from ...compare.existence_at_circle import ExistenceAtCircle, existence_at_circle
+from ...compare.forward import ForwardSweep, forward_sweep
+from ...compare.jsbsim_suite import run_suite
+from ...compare.paper import PaperReproduction, reproduce
+from ...compare.sweep import TensionSweep, tension_sweep
+from ..case import Case
+
+
+class _Result:
+    """A cached, timed property of :class:`Context`; the step name is what ``timings`` and progress show."""
+
+    def __init__(self, step: str):
+        self.step = step
+
+    def __set_name__(self, owner, name):
+        self.name = name
+
+    def __call__(self, fn):
+        self.fn = fn
+        self.__doc__ = fn.__doc__
+        return self
+
+    def __get__(self, ctx, owner=None):
+        if ctx is None:
+            return self
+        if self.name not in ctx._cache:
+            try:
+                with ctx.step(self.step):
+                    ctx._cache[self.name] = (True, self.fn(ctx))
+            except Exception as exc:  # noqa: BLE001 - kept, re-raised to each reader
+                ctx._cache[self.name] = (False, exc)
+        ok, val = ctx._cache[self.name]
+        if not ok:
+            raise val
+        return val
+
+
+class Context:
+    """Shared state of one report run: the case, the output folder, cached results, timings, progress."""
+
+    def __init__(self, case: Case, out: Path, progress=None):
+        self.case = case
+        self.out = out
+        self.progress = progress if progress is not None else (lambda msg: None)
+        self.timings: dict[str, float] = {}
+        self._cache: dict[str, tuple[bool, object]] = {}
+        self._stack: list[float] = []
+
+    def preset(self, name: str, value) -> None:
+        """Give result ``name`` a value without computing it (tests render sections from made-up results)."""
+        self._cache[name] = (True, value)
+
+    @contextlib.contextmanager
+    def step(self, name: str):
+        """Time a step; ``timings`` records exclusive times (a nested step's time is not counted twice)."""
+        self.progress(f"{name} ...")
+        t0 = time.perf_counter()
+        self._stack.append(0.0)
+        try:
+            yield
+        finally:
+            dt = time.perf_counter() - t0
+            nested = self._stack.pop()
+            if self._stack:
+                self._stack[-1] += dt
+            self.timings[name] = self.timings.get(name, 0.0) + dt - nested
+            if dt >= 1.0:
+                self.progress(f"{name}: {dt:.1f} s")
+
+    @_Result("load aircraft")
+    def aircraft(self) -> Aircraft:
+        return load_aircraft(self.case.aircraft)
+
+    @_Result("IFD sweep (ifd.parallel)")
+    def sweep(self) -> TensionSweep:
+        return tension_sweep(self.aircraft, self.case)
+
+    @_Result("forward model (ifd.dynamics)")
+    def forward(self) -> ForwardSweep:
+        c, sw = self.case, self.sweep
+        return forward_sweep(self.aircraft, sw.solutions, sw.tensions_N, c.rho_kgm3, c.g_ms2, c.speed_ms)
+
+    @_Result("JSBSim checks (ifd.jsbsim)")
+    def jsbsim(self) -> dict:
+        return run_suite(self.aircraft, self.case, self.sweep, self.progress)
+
+    @_Result("existence (ifd.existence)")
+    def existence(self) -> ExistenceAtCircle:
+        sw, c = self.sweep, self.case
+        return existence_at_circle(self.aircraft, sw.summaries[sw.focus_index], sw.focus_N, c.speed_ms, c.rho_kgm3)
+
+    @_Result("seed reproduction (ifd.compare.paper)")
+    def paper(self) -> PaperReproduction:
+        return reproduce(self.progress)

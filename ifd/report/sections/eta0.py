@@ -1,0 +1,146 @@
+"""Section "No tether (eta = 0)": the IFD at F_ext = 0, the classical turn, and JSBSim's turn trim beside the IFD."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import figures
+from ..model import FAIL, INFO, Check, Figure, Section, Table
+from .base import NotAvailable, SectionSpec, short
+from .context import Context
+
+TITLE = "No tether (eta = 0): IFD, classical turn and JSBSim's turn trim"
+CHECKS = (("classical_turn", "eta = 0: tan(mu) = v0^2/(g r) (eq. 41 at eta = 0)"),
+          ("turn_trim_alpha", "JSBSim turn trim vs IFD: alpha difference within the trim tolerance"))
+COLUMNS = ["speed_ms", "phi_cmd_deg", "radius_m", "phi_deg_jsbsim", "beta_deg_jsbsim", "alpha_deg_jsbsim",
+           "thrust_N_jsbsim", "mu_deg_ifd", "phi_deg_ifd", "alpha_deg_ifd", "thrust_N_ifd", "mu_classical_deg",
+           "d_alpha_deg", "d_thrust_N", "tol_alpha_deg", "tol_thrust_N"]
+
+
+def _ifd_part(ctx: Context, sec: Section) -> None:
+    c, tol = ctx.case, ctx.case.tolerances
+    d = ctx.sweep.eta0.to_dict()
+    r = float(d["radius_m"])
+    mu_cl = math.atan(c.speed_ms**2 / (c.g_ms2 * r))
+    mu = math.radians(d["bank_deg"])
+    rel = abs(math.tan(mu) - math.tan(mu_cl)) / abs(math.tan(mu_cl))
+    e = d["euler_frd_deg"]
+    sec.tables.append(Table("eta0_ifd", "IFD at F_ext = 0 on the case circle beside the classical turn",
+                            ["quantity", "IFD", "classical", "unit"],
+                            [["wind-axis bank mu", d["bank_deg"], math.degrees(mu_cl), "deg"],
+                             ["Euler roll phi (JSBSim convention)", e["phi"], "", "deg"],
+                             ["Euler pitch theta", e["theta"], "", "deg"],
+                             ["alpha", d["alpha_deg"], "", "deg"], ["thrust", d["thrust_N"], "", "N"]]))
+    sec.checks.append(Check.within("classical_turn", CHECKS[0][1], rel, tol["classical_turn_rel"], "",
+                                   "relative difference of tan(mu)"))
+    sec.paragraphs.append(
+        "The seed's bank mu is the wind-axis bank; JSBSim's turn trim holds the Euler roll phi and imposes "
+        "psi_dot = g tan(phi)/V. The two agree only at alpha = 0, so the JSBSim trim needs a sideslip to fly the "
+        "IFD's turn rate.")
+    sec.results["ifd"] = {"bank_deg": d["bank_deg"], "mu_classical_deg": math.degrees(mu_cl), "tan_mu_rel": rel,
+                          "euler_frd_deg": e, "alpha_deg": d["alpha_deg"], "thrust_N": d["thrust_N"]}
+
+
+def _turn_trim_rows(ctx: Context, sec: Section) -> list[dict] | None:
+    """The converged JSBSim turn trims, or None after recording why there are none."""
+    c = ctx.case
+    title = CHECKS[1][1]
+    try:
+        if not (c.checks["jsbsim"] and c.checks["turn_trim"]):
+            raise NotAvailable("switched off in the case file ([checks] jsbsim / turn_trim)")
+        js = ctx.jsbsim
+    except NotAvailable as exc:
+        sec.paragraphs.append(f"JSBSim turn trim: not available: {exc}")
+        sec.checks.append(Check.not_run("turn_trim_alpha", title, f"not available: {exc}"))
+        return None
+    except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: that check fails, the IFD part stands
+        sec.paragraphs.append(f"JSBSim turn trim failed: {type(exc).__name__}: {exc}")
+        sec.checks.append(Check("turn_trim_alpha", title, FAIL, detail=f"JSBSim checks failed: {exc}"))
+        return None
+    why = js["errors"].get("turn_trim_comparison")
+    if why:
+        sec.paragraphs.append(f"JSBSim turn trim failed: {why}")
+        sec.checks.append(Check("turn_trim_alpha", title, FAIL, detail=f"JSBSim turn trim failed: {why}"))
+        return None
+    tt = js.get("turn_trim") or []
+    if not tt:
+        sec.checks.append(Check.not_run("turn_trim_alpha", title, "the JSBSim checks returned no turn_trim"))
+        return None
+    failed = [r for r in tt if r.get("trim_ok") is False or "mu_deg_ifd" not in r]
+    for r in failed:
+        sec.checks.append(Check(f"turn_trim_failed_{r.get('speed_ms', 0):g}_{r.get('phi_cmd_deg', 0):g}",
+                                f"JSBSim turn trim at V = {short(r.get('speed_ms'))} m/s, phi = "
+                                f"{short(r.get('phi_cmd_deg'))} deg did not converge", INFO,
+                                detail=str(r.get("trim_failure") or "no IFD comparison for this grid point")))
+    tt = [r for r in tt if r not in failed]
+    if not tt:
+        sec.checks.append(Check("turn_trim_alpha", title, FAIL, detail="no JSBSim turn trim converged"))
+        return None
+    return tt
+
+
+def _turn_trim_checks(sec: Section, tt: list[dict]) -> None:
+    level = [row for row in tt if abs(row["phi_cmd_deg"]) == 0.0]
+    banked = [row for row in tt if abs(row["phi_cmd_deg"]) > 0.0]
+    if level:
+        worst = max(level, key=lambda row: abs(row["d_alpha_deg"]) / row["tol_alpha_deg"])
+        ratio = abs(worst["d_alpha_deg"]) / worst["tol_alpha_deg"]
+        sec.checks.append(Check.within("turn_trim_alpha", CHECKS[1][1] + " (wings level, where the models agree)",
+                                       ratio, 1.0, "x trim tol",
+                                       f"|d_alpha| = {abs(worst['d_alpha_deg']):.3g} deg against FGTrim's "
+                                       f"{worst['tol_alpha_deg']:.3g} deg at V = {worst['speed_ms']:g} m/s"))
+    else:
+        sec.checks.append(Check.not_run("turn_trim_alpha", CHECKS[1][1], "no wings-level trim in the grid"))
+    if banked:
+        worst = max(abs(r["mu_deg_ifd"] - r["phi_deg_jsbsim"]) for r in banked)
+        sec.checks.append(Check.within("turn_trim_rate", "banked turns: the IFD's wind-axis bank mu equals JSBSim's "
+                                       "trimmed Euler roll (same turn rate, psi_dot = g tan(phi)/V = g tan(mu)/V)",
+                                       worst, 1e-9, "deg", f"{len(banked)} banked trims; the Euler rolls differ, "
+                                       "see the findings"))
+    for row in banked:
+        sec.checks.append(Check(f"turn_trim_{row['speed_ms']:g}_{row['phi_cmd_deg']:g}",
+                                f"banked turn V = {row['speed_ms']:g} m/s, phi = {row['phi_cmd_deg']:g} deg", INFO,
+                                detail=f"JSBSim needs beta = {row['beta_deg_jsbsim']:.4g} deg; alpha differs by "
+                                       f"{row['d_alpha_deg']:.3g} deg (trim tol {row['tol_alpha_deg']:.2g}), thrust "
+                                       f"by {row['d_thrust_N']:.3g} N; IFD mu = {row['mu_deg_ifd']:.4g} deg vs "
+                                       f"Euler phi {row['phi_deg_ifd']:.4g} deg"))
+
+
+def _figure(ctx: Context, tt: list[dict]) -> Figure:
+    get = lambda rows, k: np.array([np.nan if r.get(k) is None else r.get(k) for r in rows], dtype=float)  # noqa
+    keys = ("Euler roll: IFD - JSBSim trim [deg]", "sideslip JSBSim's trim needs [deg]", "alpha: JSBSim - IFD [deg]")
+    panels = {k: {} for k in keys}
+    for phi_cmd in sorted({row["phi_cmd_deg"] for row in tt}):
+        rows = sorted([r for r in tt if r["phi_cmd_deg"] == phi_cmd], key=lambda r: r["speed_ms"])
+        v = get(rows, "speed_ms")
+        lab = f"phi = {phi_cmd:g} deg"
+        panels[keys[0]][lab] = (v, get(rows, "phi_deg_ifd") - get(rows, "phi_deg_jsbsim"))
+        panels[keys[1]][lab] = (v, get(rows, "beta_deg_jsbsim"))
+        panels[keys[2]][lab] = (v, get(rows, "d_alpha_deg"))
+    fig = Figure("eta0_turn_trim", "JSBSim turn trim beside the IFD coordinated turn",
+                 "JSBSim's turn trim holds the Euler roll phi with psi_dot = g tan(phi)/V; the IFD's coordinated turn "
+                 "at that rate has wind-axis bank mu = phi_JSBSim but a larger Euler roll, and JSBSim's trim flies "
+                 "the turn with a sideslip instead.", data=["eta0_turn_trim"])
+    fig.files = figures.xy_figure(ctx.out / "figures" / fig.id, panels, "speed [m/s]")
+    return fig
+
+
+def render(ctx: Context) -> Section:
+    sec = Section("eta0", TITLE)
+    _ifd_part(ctx, sec)
+    tt = _turn_trim_rows(ctx, sec)
+    if tt is None:
+        return sec
+    cols = [k for k in COLUMNS if k in tt[0]]
+    sec.tables.append(Table("eta0_turn_trim", "JSBSim turn trim (FGTrim mode 5) beside the IFD coordinated turn at "
+                            "the same speed and turn rate", cols, [[row.get(k) for k in cols] for row in tt],
+                            note="tol_* convert FGTrim's own tolerance (udot..wdot 1e-3 ft/s^2, pdot..rdot 1e-4 "
+                                 "rad/s^2) into alpha and thrust."))
+    _turn_trim_checks(sec, tt)
+    sec.figures.append(_figure(ctx, tt))
+    sec.results["turn_trim"] = [{k: row.get(k) for k in cols} for row in tt]
+    return sec
+
+
+SPEC = SectionSpec("eta0", TITLE, render, CHECKS, "ifd")

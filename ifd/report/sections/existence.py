@@ -1,0 +1,57 @@
+"""Section "Existence of equilibria (seed 001)": f_t ((P) eq. 17) at the focus circle of the sweep."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ...compare.existence_at_circle import NoWholeCirclePolar
+from .. import figures
+from ..model import INFO, Check, Figure, Section, Table
+from .base import NotAvailable, SectionSpec
+from .context import Context
+
+TITLE = "Existence of equilibria (seed 001): f_t"
+CHECKS = (("existence_positive", "seed 001: an equilibrium with T >= 0 exists at the highlighted circle"),)
+
+
+def render(ctx: Context) -> Section:
+    try:
+        ex = ctx.existence
+    except NoWholeCirclePolar as exc:
+        raise NotAvailable(str(exc)) from None
+    res = ex.result
+    hl = ex.F_ext_N
+    sec = Section("existence", TITLE)
+    sec.paragraphs.append(
+        f"At F_ext = {hl:.6g} N the steady circle needs f_perp = {ex.f_perp_N:.6g} N perpendicular to the flow and "
+        "nothing along it, which is seed 001's longitudinal problem in level flight at v0 with an effective gravity "
+        f"f_perp/m. Polar: {ex.polar_text}. Verdict of ifd.existence: {res.verdict}.")
+    fig = Figure("existence_ft", f"f_t(theta) of seed 001 (eq. 17) at F_ext = {hl:.6g} N",
+                 "Zeros are the equilibrium orientations; filled markers have T >= 0.", data=["existence_equilibria"])
+    title = (f"{res.problem.polar.name}, delta = {math.degrees(res.problem.delta):.4g} deg: "
+             f"{res.verdict.split(';')[0]}")
+    fig.files = figures.ft_figure(ctx.out / "figures" / fig.id, np.degrees(res.theta_grid), res.ft_grid,
+                                  [(math.degrees(e.theta), bool(e.positive_thrust)) for e in res.equilibria], title)
+    sec.figures.append(fig)
+    eqs = ex.equilibria
+    sec.tables.append(Table("existence_equilibria", "Equilibria (zeros of f_t); the IFD alpha is in the first section",
+                            ["theta_deg", "alpha_deg", "thrust_N", "positive_thrust", "tangent"],
+                            [[e["theta_deg"], e["alpha_deg"], e["thrust_N"], e["positive_thrust"], e["tangent"]]
+                             for e in eqs]))
+    sec.checks.append(Check.truth("existence_positive", CHECKS[0][1], res.count_positive >= 1, res.verdict))
+    near = ex.nearest_positive_alpha_deg
+    if near is not None:
+        a_ifd = ex.alpha_ifd_deg
+        same = abs(near - a_ifd) <= 1e-6
+        sec.checks.append(Check("existence_vs_ifd", "alpha of the nearest T >= 0 equilibrium minus the IFD's alpha",
+                                INFO, near - a_ifd, None, "", "deg",
+                                f"equilibrium {near:.6g} deg, IFD {a_ifd:.6g} deg "
+                                + ("(the IFD's branch is a zero of f_t: same polar)" if same else
+                                   "(the IFD uses the aircraft's polar beyond its validity limit, the existence "
+                                   "polar stalls there)")))
+    sec.results = ex.to_summary()
+    return sec
+
+
+SPEC = SectionSpec("existence", TITLE, render, CHECKS, "existence")

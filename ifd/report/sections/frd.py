@@ -1,0 +1,54 @@
+"""Section "FLU -> FRD at the JSBSim boundary": the FLU values of the IFD beside their FRD form, for reading.
+
+One frame is stored (FLU) and the other derived (``omega_FRD = D omega_B``, ``C_FRD = D C_B``, footnote to eq. 26):
+this section shows both with their physical meaning and checks nothing -- comparing a derived FRD value with the
+same derivation would be an identity. The frame map is tested in ``tests/test_frames.py`` and live in the
+conventions section (inside JSBSim).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ...frames import flu_to_frd
+from ..model import Section, Table
+from .base import SectionSpec
+from .context import Context
+
+
+def _meaning(name: str, v: float, frame: str) -> str:
+    if name == "C_m":
+        return "nose-up" if (v > 0) == (frame == "FRD") else "nose-down"
+    if name == "C_n":
+        return "nose right" if (v > 0) == (frame == "FRD") else "nose left"
+    return "right wing down" if v > 0 else "right wing up"
+
+
+def render(ctx: Context) -> Section:
+    sw = ctx.sweep
+    hl = sw.focus_N
+    d = sw.summaries[sw.focus_index]
+    sec = Section("frd", "FLU -> FRD at the JSBSim boundary")
+    C_B = np.array([d["C_l"], d["C_m"], d["C_n"]], dtype=float)
+    C_FRD = np.array([d["C_l"], d["C_m_frd"], d["C_n_frd"]], dtype=float)
+    om = np.asarray(d["omega_B_flu"], dtype=float)
+    om_frd = flu_to_frd(om)
+    rows = []
+    for k, n in enumerate(("C_l", "C_m", "C_n")):
+        rows.append([n, C_B[k], _meaning(n, C_B[k], "FLU"), C_FRD[k], _meaning(n, C_FRD[k], "FRD"),
+                     "same" if k == 0 else "sign flips"])
+    for k, n in enumerate(("p", "q", "r")):
+        rows.append([f"{n} [rad/s]", om[k], "", om_frd[k], "", "same" if k == 0 else "sign flips"])
+    e = d["euler_frd_deg"]
+    rows.append(["Euler (phi, theta, psi) [deg]", "", "", f"{e['phi']:.6g}, {e['theta']:.6g}, {e['psi']:.6g}", "",
+                 "3-2-1 of R_NED_FRD = D R_W_B D"])
+    sec.tables.append(Table("frd_signs", f"Moment coefficients and rates at F_ext = {hl:.6g} N, phase 0",
+                            ["quantity", "FLU (IFD)", "meaning FLU", "FRD (JSBSim)", "meaning FRD", "rule"], rows,
+                            note="The FRD values are derived from the stored FLU ones (D = diag(1, -1, -1)); they are "
+                                 "shown for reading JSBSim's signs, not checked here (that would be an identity)."))
+    sec.paragraphs.append("Information only: the FRD column is D applied to the FLU column. Whether JSBSim reads "
+                          "these signs the same way is tested by experiments inside JSBSim (conventions section).")
+    sec.results = {"F_ext_N": hl, "C_B_flu": C_B, "C_frd": C_FRD, "omega_B_flu": om, "omega_frd": om_frd}
+    return sec
+
+
+SPEC = SectionSpec("frd", "FLU -> FRD at the JSBSim boundary", render, (), "ifd")

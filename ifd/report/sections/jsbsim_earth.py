@@ -1,0 +1,51 @@
+"""Section "The same residuals on JSBSim's rotating Earth": Coriolis and centrifugal terms shown apart."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..model import INFO, Check, Section, Table
+from .base import NotAvailable, SectionSpec, short
+from .context import Context
+
+TITLE = "The same residuals on JSBSim's rotating Earth"
+CHECKS = (("earth_force_minus_terms", "rotating Earth: force residual minus Coriolis/centrifugal terms / (m g)"),
+          ("earth_moment_minus_terms", "rotating Earth: moment residual minus the ECEF-rate terms / (q S b)"))
+
+
+def render(ctx: Context) -> Section:
+    tol = ctx.case.tolerances
+    if not ctx.case.checks.get("jsbsim_earth", True):
+        raise NotAvailable("switched off in the case file ([checks] jsbsim_earth = false)")
+    js = ctx.jsbsim
+    if js["errors"].get("earth"):
+        raise RuntimeError(f"JSBSim on the rotating Earth failed: {js['errors']['earth']}")
+    tr = js.get("earth")
+    et = (tr or {}).get("earth_terms")
+    if not et:
+        raise NotAvailable("the JSBSim bridge gave no Earth-term breakdown")
+    sec = Section("jsbsim_earth", TITLE)
+    sec.paragraphs.append(
+        "The residual check again, with JSBSim's default rotating WGS84 Earth instead of the non-rotating sphere: "
+        "the IFD knows no Earth rotation, so JSBSim's derivatives now contain the Coriolis and centrifugal terms "
+        "(and the Earth-rate terms of the rotational equation). They are shown separately; what remains after "
+        f"subtracting them is the residual proper. {et.get('note', '')}.")
+    rows = et.get("rows") or []
+    fs, ms = float(tr["force_scale_N"]), float(tr["moment_scale_Nm"])
+    trows = [[r["phase_deg"], float(np.linalg.norm(r["force_N"])) / fs, float(np.linalg.norm(r["moment_Nm"])) / ms,
+              float(np.linalg.norm(r["force_minus_terms_N"])) / fs,
+              float(np.linalg.norm(r["moment_minus_terms_Nm"])) / ms] for r in rows]
+    sec.tables.append(Table("jsbsim_earth", "Earth terms and what is left after subtracting them, per phase",
+                            ["phase_deg", "earth_terms_force_rel", "earth_terms_moment_rel",
+                             "residual_minus_terms_force_rel", "residual_minus_terms_moment_rel"], trows,
+                            render=len(trows) <= 12))
+    sec.checks.append(Check("earth_terms", "size of the Earth terms, forces / (m g)", INFO, et.get("max_terms_force_rel"),
+                            detail=f"moments / (q S b): {short(et.get('max_terms_moment_rel'))}"))
+    sec.checks.append(Check.within("earth_force_minus_terms", CHECKS[0][1],
+                                   et.get("max_force_residual_minus_terms_rel"), tol["jsbsim_force_residual_rel"]))
+    sec.checks.append(Check.within("earth_moment_minus_terms", CHECKS[1][1],
+                                   et.get("max_moment_residual_minus_terms_rel"), tol["jsbsim_moment_residual_rel"]))
+    sec.results = {k: v for k, v in et.items() if k != "rows"}
+    return sec
+
+
+SPEC = SectionSpec("jsbsim_earth", TITLE, render, CHECKS, "jsbsim")
