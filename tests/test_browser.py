@@ -7,6 +7,7 @@ carries no script.
 """
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -15,6 +16,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+from ifd.report.build import write_report
+from ifd.report.case import parse_case
 
 pytestmark = pytest.mark.browser
 
@@ -49,9 +53,6 @@ def _chromium(args, tmp_path, timeout=90):
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
-    from ifd.report.build import write_report
-    from ifd.report.case import parse_case
-
     out = tmp_path_factory.mktemp("browser") / "latest"
     write_report(parse_case("[checks]\njsbsim = false\npaper = false\n"), out)
     return out
@@ -64,8 +65,6 @@ def _probe(page: Path, tmp_path: Path) -> dict:
     probe.unlink()
     m = re.search(r"IMAGES=(\d+) BROKEN=(\[.*?\]) TEXT=(\d+) HEIGHT=(\d+)", r.stdout)
     assert m, f"the probe did not run in Chromium: {r.stderr[-500:]}"
-    import json
-
     return {"images": int(m.group(1)), "broken": json.loads(m.group(2)), "text": int(m.group(3)),
             "height": int(m.group(4))}
 

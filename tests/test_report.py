@@ -1,6 +1,7 @@
 """ifd report: case files, the atomic writer, sections from producers (and without them), the outputs."""
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import subprocess
@@ -9,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from ifd.report import case as case_mod
+from ifd.report import build, figures
 from ifd.report import sections as sec_mod
 from ifd.report.build import write_report
 from ifd.report.case import CaseError, default_case, load_case, parse_case
@@ -96,7 +97,7 @@ def test_atomic_dir_replaces_on_success_and_keeps_old_on_failure(tmp_path):
 
 def _only(monkeypatch, *ids):
     """Run only these sections (framework tests do not need the slow ones)."""
-    monkeypatch.setattr(sec_mod, "SECTIONS", [s for s in sec_mod.SECTIONS if s[0] in ids])
+    monkeypatch.setattr(sec_mod, "SECTIONS", [s for s in sec_mod.SECTIONS if s.id in ids])
 
 
 def test_failed_report_leaves_previous_report_untouched(tmp_path, monkeypatch):
@@ -104,7 +105,6 @@ def test_failed_report_leaves_previous_report_untouched(tmp_path, monkeypatch):
     out = tmp_path / "latest"
     write_report(parse_case(FAST), out)
     before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
-    from ifd.report import build
 
     def broken(*a, **k):
         raise RuntimeError("renderer exploded")
@@ -197,34 +197,93 @@ def test_progress_is_reported(fast_report):
     assert any("IFD sweep" in m for m in msgs)
 
 
-def test_missing_producer_is_not_available_and_not_run(tmp_path, monkeypatch):
-    real = sec_mod.need
+def _replace(monkeypatch, sid, render, keep):
+    """Run only the sections ``keep``, with section ``sid`` rendered by ``render``."""
+    specs = [dataclasses.replace(s, render=render) if s.id == sid else s for s in sec_mod.SECTIONS if s.id in keep]
+    monkeypatch.setattr(sec_mod, "SECTIONS", specs)
 
-    def fake_need(modname, *attrs):
-        if modname == "ifd.parallel":
-            raise sec_mod.Unavailable("module ifd.parallel is not in this checkout yet")
-        return real(modname, *attrs)
 
-    monkeypatch.setattr(sec_mod, "need", fake_need)
-    _only(monkeypatch, "inputs", "ifd", "frd")
+def test_absent_input_is_not_available_and_not_run(tmp_path, monkeypatch):
+    def absent(ctx):
+        raise sec_mod.NotAvailable("the sweep is not there")
+
+    _replace(monkeypatch, "ifd", absent, ("inputs", "ifd", "frd"))
     s = write_report(parse_case(FAST), tmp_path / "r")
     ifd = s["sections"]["ifd"]
-    assert ifd["status"] == "not_available" and "ifd.parallel" in ifd["reason"]
+    assert ifd["status"] == "not_available" and "sweep is not there" in ifd["reason"]
     assert s["checks"]["ifd.zero_bank_mu"]["status"] == "not_run"
     assert s["verdict"]["overall"] == "INCOMPLETE"
-    assert "Not available: module ifd.parallel" in (tmp_path / "r" / "index.html").read_text()
+    assert "Not available: the sweep is not there" in (tmp_path / "r" / "index.html").read_text()
 
 
 def test_producer_exception_fails_its_checks(tmp_path, monkeypatch):
     def boom(ctx):
         raise ZeroDivisionError("bad producer")
 
-    monkeypatch.setattr(sec_mod, "SECTIONS", [(i, t, boom if i == "frd" else f, d)
-                                              for i, t, f, d in sec_mod.SECTIONS if i in ("inputs", "frd")])
+    _replace(monkeypatch, "ifd", boom, ("inputs", "ifd", "frd"))
     s = write_report(parse_case(FAST), tmp_path / "r")
-    assert s["sections"]["frd"]["status"] == "error"
-    assert s["checks"]["frd.frd_moment_signs"]["status"] == "fail"
+    assert s["sections"]["ifd"]["status"] == "error" and "bad producer" in s["sections"]["ifd"]["reason"]
+    assert s["checks"]["ifd.inverse_forward"]["status"] == "fail"
+    assert s["sections"]["frd"]["status"] == "ok"  # the same result, read by another section, still renders
     assert s["verdict"]["overall"] == "FAIL"
+
+
+def test_frd_section_shows_the_derived_frame_and_checks_nothing(fast_report):
+    _, s, _ = fast_report
+    frd = s["sections"]["frd"]
+    assert frd["checks"] == [] and not any(k.startswith("frd.") for k in s["checks"])
+    r = frd["results"]
+    # information: the FRD rates are the FLU rates with q and r negated (the one stored frame is FLU)
+    assert r["omega_frd"] == pytest.approx([r["omega_B_flu"][0], -r["omega_B_flu"][1], -r["omega_B_flu"][2]])
+
+
+def test_each_figure_and_the_page_are_drawn_once(tmp_path, monkeypatch):
+    saved, pages = [], []
+    real_save, real_html = figures.save, build.render_html
+
+    def counting_save(fig, stem, *a, **k):
+        saved.append(stem.name)
+        return real_save(fig, stem, *a, **k)
+
+    def counting_html(*a, **k):
+        pages.append(1)
+        return real_html(*a, **k)
+
+    monkeypatch.setattr(figures, "save", counting_save)
+    monkeypatch.setattr(build, "render_html", counting_html)
+    _only(monkeypatch, "inputs", "ifd", "frd", "eta0")
+    s = write_report(parse_case(FAST), tmp_path / "r")
+    assert saved == ["ifd_sweep"] and pages == [1]
+    assert [f for sec in s["sections"].values() for f in sec["figures"]] == ["ifd_sweep"]
+
+
+def test_context_computes_each_result_once(tmp_path, monkeypatch):
+    calls = []
+    real = sec_mod.context.tension_sweep
+
+    def counting(ac, case):
+        calls.append(1)
+        return real(ac, case)
+
+    monkeypatch.setattr(sec_mod.context, "tension_sweep", counting)
+    ctx = sec_mod.Context(parse_case(FAST), tmp_path)
+    assert ctx.sweep is ctx.sweep and ctx.forward is ctx.forward  # the forward model reads the same sweep
+    assert calls == [1]
+
+
+def test_context_keeps_a_failure_for_every_reader(tmp_path, monkeypatch):
+    calls = []
+
+    def failing(ac, case):
+        calls.append(1)
+        raise RuntimeError("no circle")
+
+    monkeypatch.setattr(sec_mod.context, "tension_sweep", failing)
+    ctx = sec_mod.Context(parse_case(FAST), tmp_path)
+    for _ in range(2):
+        with pytest.raises(RuntimeError, match="no circle"):
+            ctx.sweep
+    assert calls == [1]
 
 
 def test_cli_report_writes_and_strict_exit(tmp_path):
@@ -310,30 +369,29 @@ def _fake_jsbsim(F, force_rel=1e-11):
 def _ctx_with(tmp_path, js, text=""):
     ctx = sec_mod.Context(parse_case(text), tmp_path)
     (tmp_path / "figures").mkdir(exist_ok=True)
-    F = ctx.sweep["highlight_N"]
-    ctx._cache["JSBSim checks (ifd.jsbsim)"] = (True, js(F))
+    ctx.preset("jsbsim", js(ctx.sweep.highlight_N))
     return ctx
 
 
 def test_jsbsim_sections_render_from_a_dict(tmp_path):
     ctx = _ctx_with(tmp_path, _fake_jsbsim)
-    res = sec_mod.jsbsim_residuals(ctx)
+    res = sec_mod.jsbsim_residuals.render(ctx)
     assert {c.id: c.status for c in res.checks}["jsbsim_force_residual"] == "pass"
     assert (tmp_path / "figures" / "jsbsim_residuals.svg").is_file()
-    fl = sec_mod.jsbsim_flight(ctx)
+    fl = sec_mod.jsbsim_flight.render(ctx)
     assert {c.id: c.status for c in fl.checks}["flight_radius"] == "pass"
-    eta = sec_mod.eta0(ctx)
+    eta = sec_mod.eta0.render(ctx)
     st = {c.id: c.status for c in eta.checks}
     assert st["turn_trim_alpha"] == "pass" and st["classical_turn"] == "pass"
     # the trim that did not converge is reported, not compared
     assert st["turn_trim_failed_11_30"] == "info"
-    conv = sec_mod.conventions(ctx)
+    conv = sec_mod.conventions.render(ctx)
     assert any(r[0] == "C_m (pitch)" for r in conv.tables[-1].rows)  # the JSBSim experiment sits on its row
 
 
 def test_jsbsim_residual_beyond_tolerance_fails(tmp_path):
     ctx = _ctx_with(tmp_path, lambda F: _fake_jsbsim(F, force_rel=1e-6))
-    res = sec_mod.jsbsim_residuals(ctx)
+    res = sec_mod.jsbsim_residuals.render(ctx)
     c = {c.id: c for c in res.checks}["jsbsim_force_residual"]
     assert c.status == "fail" and c.value == pytest.approx(1e-6)
 
@@ -345,6 +403,6 @@ def test_jsbsim_part_error_fails_only_its_section(tmp_path):
         return js
 
     ctx = _ctx_with(tmp_path, broken)
-    sec = sec_mod.produce(ctx, "jsbsim_flight", "flight", sec_mod.jsbsim_flight, sec_mod.FLIGHT_CHECKS)
+    sec = sec_mod.produce(ctx, sec_mod.jsbsim_flight.SPEC)
     assert sec.status == "error" and "boom" in sec.reason and sec.checks[0].status == "fail"
-    assert {c.status for c in sec_mod.jsbsim_residuals(ctx).checks} >= {"pass"}
+    assert {c.status for c in sec_mod.jsbsim_residuals.render(ctx).checks} >= {"pass"}

@@ -18,7 +18,7 @@ def _jsbsim_sign_checks(ctx: Context) -> tuple[list | None, str]:
     except Exception as exc:  # noqa: BLE001 - shown as a failed JSBSim row, the numpy rows stand
         why = f"JSBSim checks failed: {type(exc).__name__}: {exc}"
         return [{"name": "JSBSim sign experiments", "expected": "run", "observed": why, "ok": False}], why
-    sign_checks, why = js.get("sign_checks"), ""
+    sign_checks, why = js.get("sign_checks"), "the JSBSim checks returned no sign experiments"
     for key in ("sign_checks", "frame_checks"):
         if js["errors"].get(key):
             why = f"JSBSim {key.replace('_', ' ')} failed: {js['errors'][key]}"
