@@ -34,19 +34,19 @@ def _plt():
     return _PLT
 
 
-def save(fig, stem: Path, dpi: float | None = None, tight: bool = False) -> dict:
-    """Write ``fig`` as ``stem.png`` and ``stem.svg`` (temporary names, then renamed) and close it.
+def save(fig, stem: Path, dpi: float | None = None) -> dict:
+    """Write ``fig`` as ``stem.png`` (at ``dpi``, default ``savefig.dpi``) and ``stem.svg`` -- each to a temporary
+    name, then renamed -- and close it.
 
-    The report's figures fix their layout with tight_layout, so ``tight`` is off by default (bbox_inches="tight"
-    costs one more full draw per file); the seed reproduction's figures use it (``tight=True``, ``dpi=120``).
+    Every figure fixes its layout with tight_layout before saving: no bbox_inches="tight" (it costs one more full
+    draw per file).
     """
     plt = _plt()
     stem.parent.mkdir(parents=True, exist_ok=True)
-    kw = {"bbox_inches": "tight"} if tight else {}
     for ext, meta in ((".png", {"Software": None}), (".svg", {"Date": None, "Creator": None})):
         final = stem.with_suffix(ext)
         tmp = final.with_name(f".{final.name}.tmp{ext}")
-        fig.savefig(tmp, metadata=meta, **({"dpi": dpi} if dpi and ext == ".png" else {}), **kw)
+        fig.savefig(tmp, metadata=meta, **({"dpi": dpi} if dpi and ext == ".png" else {}))
         tmp.replace(final)
     plt.close(fig)
     rel = stem.parent.name
@@ -165,7 +165,8 @@ def paper_fig1a(stem: Path, eta, mu_by_theta: dict, zero_bank_eta: dict, kappa: 
     ax.set_ylabel("bank mu [deg] (+ inward)")
     ax.set_title(f"Fig. 1a: bank vs tension (kappa = {kappa:.4f}); dots: eq. 43, dotted: -theta")
     ax.legend(fontsize=7)
-    return save(fig, stem, dpi=120, tight=True)
+    fig.tight_layout()
+    return save(fig, stem, dpi=120)
 
 
 def paper_fig1b(stem: Path, theta_deg, mu_by_eta: dict, kappa: float) -> dict:
@@ -179,7 +180,8 @@ def paper_fig1b(stem: Path, theta_deg, mu_by_eta: dict, kappa: float) -> dict:
     ax.set_ylabel("bank mu [deg] (+ inward)")
     ax.set_title(f"Fig. 1b: bank vs colatitude (kappa = {kappa:.4f})")
     ax.legend(fontsize=7)
-    return save(fig, stem, dpi=120, tight=True)
+    fig.tight_layout()
+    return save(fig, stem, dpi=120)
 
 
 def paper_fig1c(stem: Path, E, TH_deg, MU, locus_eta, locus_theta_deg) -> dict:
@@ -196,7 +198,8 @@ def paper_fig1c(stem: Path, E, TH_deg, MU, locus_eta, locus_theta_deg) -> dict:
     ax.set_ylabel("colatitude theta [deg]")
     ax.set_title("Fig. 1c: bank over (eta, theta); black: mu = 0 contour")
     ax.legend(loc="upper right", fontsize=7)
-    return save(fig, stem, dpi=120, tight=True)
+    fig.tight_layout()
+    return save(fig, stem, dpi=120)
 
 
 def paper_fig2(stem: Path, f2) -> dict:
@@ -223,4 +226,5 @@ def paper_fig2(stem: Path, f2) -> dict:
     ax.set_ylabel("[N]")
     ax.set_title(f"r = {f2.radius_m:.3f} m, theta = {f2.colatitude_deg:.2f} deg, v0 = {f2.v0} m/s")
     ax.legend(fontsize=7)
-    return save(fig, stem, dpi=120, tight=True)
+    fig.tight_layout()
+    return save(fig, stem, dpi=120)

@@ -8,6 +8,8 @@ from __future__ import annotations
 import html
 import math
 
+import numpy as np
+
 from .model import FAIL, INFO, NOT_RUN, PASS, Section
 
 _STATUS_WORD = {PASS: "pass", FAIL: "FAIL", NOT_RUN: "not run", INFO: "info"}
@@ -35,13 +37,8 @@ def fmt(v) -> str:
         return ", ".join(fmt(x) for x in v)
     if isinstance(v, dict):
         return ", ".join(f"{k}={fmt(x)}" for k, x in v.items())
-    try:
-        import numpy as np
-
-        if isinstance(v, np.generic):
-            return fmt(v.item())
-    except ImportError:  # pragma: no cover
-        pass
+    if isinstance(v, np.generic):
+        return fmt(v.item())
     return str(v)
 
 
