@@ -8,8 +8,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from ifd.jsbsim import results as jr
 from ifd.report import build, figures
 from ifd.report import sections as sec_mod
 from ifd.report.build import write_report
@@ -346,24 +348,31 @@ def test_html_is_well_formed(fast_report):
     assert p.errors == [] and p.stack == []
 
 
-def _fake_jsbsim(F, force_rel=1e-11):
-    """A JSBSim result dict of the shape ifd.jsbsim.checks.run_checks returns (numbers made up for the test)."""
-    res = [{"phase_deg": float(p), "udot": 0.0, "vdot": 0.0, "wdot": 0.0, "pdot": 0.0, "qdot": 0.0, "rdot": 0.0,
-            "force_N": [force_rel * 19.6, 0.0, 0.0], "moment_Nm": [0.0, 0.0, 0.0]} for p in range(0, 360, 90)]
-    ok_row = {"speed_ms": 12.0, "phi_cmd_deg": 0.0, "radius_m": math.inf, "phi_deg_jsbsim": 0.0,
-              "beta_deg_jsbsim": 0.0, "alpha_deg_jsbsim": 5.0, "thrust_N_jsbsim": 2.0, "mu_deg_ifd": 0.0,
-              "phi_deg_ifd": 0.0, "alpha_deg_ifd": 5.0 + 1e-5, "thrust_N_ifd": 2.0, "mu_classical_deg": 0.0,
-              "d_alpha_deg": -1e-5, "d_thrust_N": 0.0, "tol_alpha_deg": 1e-4, "tol_thrust_N": 1e-3}
-    return {"jsbsim_version": "test", "tension_N": F, "errors": {}, "max_force_residual_rel": force_rel,
-            "max_moment_residual_rel": 1e-15, "residuals": res,
-            "trim": {"force_scale_N": 19.6, "moment_scale_Nm": 24.8, "rho_kgm3": 1.225, "g_mps2": 9.8},
-            "flight": [{"dt_s": 1 / 120, "steps": 10, "max_radius_error_m": 2e-3},
-                       {"dt_s": 1 / 480, "steps": 40, "max_radius_error_m": 1e-4}],
-            "flight_verdict": {"kind": "integration error", "reason": "shrinks with dt"},
-            "turn_trim": [ok_row, {"speed_ms": 11.0, "phi_cmd_deg": 30.0, "trim_ok": False,
-                                   "trim_failure": "wdot doesn't appear to be trimmable"}],
-            "sign_checks": [{"name": "positive FLU C_m -> JSBSim FRD qdot sign", "expected": -1, "observed": -1,
-                             "ok": True}]}
+def _fake_jsbsim(F, force_rel=1e-11, errors=None):
+    """A JSBSim suite result (ifd.jsbsim.results types) with made-up numbers: what the sections render from."""
+    zero = np.zeros(3)
+    res = tuple(jr.PhaseResidual(float(p), np.array([force_rel * 19.6, 0.0, 0.0]), zero, zero, zero)
+                for p in range(0, 360, 90))
+    exact = jr.ResidualSeries(force_rel * 19.6, 0.0, force_rel, 1e-15, res, "exact")
+    closed = jr.ResidualSeries(1e-8 * 19.6, 0.0, 1e-8, 1e-15, res, "closed form")
+    trim = jr.TrimResiduals(None, 1.225, 9.8, 19.6, 24.8, closed, exact, 1e-9, 1e-9, (), None, 1e-9)
+    series = jr.FlightSeries(*[(0.0, 1.0)] * len(jr.FlightSeries.KEYS))
+
+    def run(dt, steps, radius_err):
+        return jr.FlightRun(3.0, dt, steps, 0.1, 19.6, 1e-9, (0.0,) * 6, radius_err, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                            series)
+
+    verdict = jr.FlightVerdict("integration error", "shrinks with dt", observed_order=2.0)
+    flight = jr.Flight(7.0, "system", 0.0, (run(1 / 120, 10, 2e-3), run(1 / 480, 40, 1e-4)), None, {}, 1e8, verdict)
+    ok_row = jr.TurnTrimRow(12.0, 0.0, radius_m=math.inf, psidot_rad_s=0.0, phi_deg_jsbsim=0.0, beta_deg_jsbsim=0.0,
+                            alpha_deg_jsbsim=5.0, theta_deg_jsbsim=5.0, thrust_N_jsbsim=2.0, mu_deg_ifd=0.0,
+                            phi_deg_ifd=0.0, alpha_deg_ifd=5.0 + 1e-5, thrust_N_ifd=2.0, mu_classical_deg=0.0,
+                            d_alpha_deg=-1e-5, d_thrust_N=0.0, tol_alpha_deg=1e-4, tol_thrust_N=1e-3)
+    bad_row = jr.TurnTrimRow(11.0, 30.0, trim_failure="wdot doesn't appear to be trimmable")
+    signs = (jr.SignCheck("positive FLU C_m -> JSBSim FRD qdot sign", -1, -1, True),)
+    return jr.SuiteResult("test", "paper-2kg", jr.PlanetDesc(1e9, 9.8), 0.0, trim, flight, None,
+                          jr.TurnTrim((ok_row, bad_row), 1e-3, 1e-4), signs, 1.0, dict(errors or {}), tension_N=F,
+                          extended=True)
 
 
 def _ctx_with(tmp_path, js, text=""):
@@ -373,7 +382,7 @@ def _ctx_with(tmp_path, js, text=""):
     return ctx
 
 
-def test_jsbsim_sections_render_from_a_dict(tmp_path):
+def test_jsbsim_sections_render_from_the_typed_suite(tmp_path):
     ctx = _ctx_with(tmp_path, _fake_jsbsim)
     res = sec_mod.jsbsim_residuals.render(ctx)
     assert {c.id: c.status for c in res.checks}["jsbsim_force_residual"] == "pass"
@@ -397,12 +406,7 @@ def test_jsbsim_residual_beyond_tolerance_fails(tmp_path):
 
 
 def test_jsbsim_part_error_fails_only_its_section(tmp_path):
-    def broken(F):
-        js = _fake_jsbsim(F)
-        js["errors"] = {"flight_along_parallel": "TrimError: boom"}
-        return js
-
-    ctx = _ctx_with(tmp_path, broken)
+    ctx = _ctx_with(tmp_path, lambda F: _fake_jsbsim(F, errors={"flight_along_parallel": "TrimError: boom"}))
     sec = sec_mod.produce(ctx, sec_mod.jsbsim_flight.SPEC)
     assert sec.status == "error" and "boom" in sec.reason and sec.checks[0].status == "fail"
     assert {c.status for c in sec_mod.jsbsim_residuals.render(ctx).checks} >= {"pass"}

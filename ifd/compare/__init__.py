@@ -4,8 +4,8 @@
   the untethered eta = 0 circle).
 - :mod:`ifd.compare.forward` -- the IFD solution fed back through the forward dynamics (eqs. 1-3).
 - :mod:`ifd.compare.existence_at_circle` -- seed 001's existence analysis ((P) eq. 17) at the highlighted circle.
-- :mod:`ifd.compare.jsbsim_suite` -- the JSBSim checks for the case, part by part.
 - :mod:`ifd.compare.paper` -- the reproduction of seed 000's figures and numbers.
 
+The JSBSim checks are :func:`ifd.jsbsim.suite.run_suite` (typed results of :mod:`ifd.jsbsim.results`).
 Nothing here draws or writes files: :mod:`ifd.report` renders these results.
 """

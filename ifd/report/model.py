@@ -1,10 +1,10 @@
 """The report's content model: sections made of paragraphs, tables, figures and checks.
 
-Every section is produced from a dict of results by one producer (``ifd.report.sections``). The renderers
+Every section is rendered from one typed result by its module in ``ifd.report.sections``. The renderers
 (html, markdown) and ``summary.json`` only read these objects, so the three outputs cannot disagree.
 
 A :class:`Check` is one verdict line: a measured value against a tolerance. Its status is ``pass``, ``fail``,
-``not_run`` (the producer or an input is missing: counted, never faked) or ``info`` (a number shown for the
+``not_run`` (the section is switched off or its input is absent: counted, never faked) or ``info`` (a number shown for the
 reader that no tolerance applies to, e.g. a discrepancy with the seed's printed value).
 """
 from __future__ import annotations

@@ -193,7 +193,7 @@ def render_html(summary: dict, sections: list[Section]) -> str:
                f'<div class="counts"><span>passed: <b>{v["passed"]}</b></span><span>failed: <b>{v["failed"]}</b></span>'
                f'<span>not run: <b>{v["not_run"]}</b></span><span>information: <b>{v["info"]}</b></span></div>')
     out.append('<p class="note">PASS: every check within its tolerance. FAIL: at least one is not. INCOMPLETE: none '
-               'failed, but some could not run (their producer is missing); nothing is filled in by hand.</p>')
+               'failed, but some could not run (switched off, or their input is absent); nothing is filled in by hand.</p>')
     out.append(_section_counts_html(sections))
     bad = [(s, c) for s in sections for c in s.checks if c.status in (FAIL, NOT_RUN)]
     good = [(s, c) for s in sections for c in s.checks if c.status == PASS]

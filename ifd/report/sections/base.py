@@ -40,13 +40,6 @@ def short(v) -> str:
     return str(v)
 
 
-def planet_text(pl) -> str:
-    if isinstance(pl, dict):
-        return (f"non-rotating sphere, radius {short(pl.get('radius_m'))} m, g0 {short(pl.get('g0'))} m/s^2, "
-                f"J2 = {short(pl.get('J2'))}")
-    return str(pl)
-
-
 def deflections_rad(d: dict) -> np.ndarray:
     """(delta_a, delta_e, delta_r) rad from a solution summary."""
     u = d["deflections_rad"]

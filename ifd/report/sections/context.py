@@ -13,9 +13,12 @@ from pathlib import Path
 from ...aircraft import Aircraft, load_aircraft
 from ...compare.existence_at_circle import ExistenceAtCircle, existence_at_circle
 from ...compare.forward import ForwardSweep, forward_sweep
-from ...compare.jsbsim_suite import run_suite
 from ...compare.paper import PaperReproduction, reproduce
 from ...compare.sweep import TensionSweep, tension_sweep
+from ...conventions import jsbsim_frame_checks
+from ...jsbsim.circle import Circle
+from ...jsbsim.results import SuiteResult
+from ...jsbsim.suite import run_suite
 from ..case import Case
 
 
@@ -94,8 +97,17 @@ class Context:
         return forward_sweep(self.aircraft, sw.solutions, sw.tensions_N, c.rho_kgm3, c.g_ms2, c.speed_ms)
 
     @_Result("JSBSim checks (ifd.jsbsim)")
-    def jsbsim(self) -> dict:
-        return run_suite(self.aircraft, self.case, self.sweep, self.progress)
+    def jsbsim(self) -> SuiteResult:
+        """The JSBSim suite at the focus circle, with the report's parts: the residuals over the whole sweep, every
+        branch, the rotating Earth and the frame experiments of :mod:`ifd.conventions` (part by part)."""
+        c, sw = self.case, self.sweep
+        circle = Circle(L=c.tether_length_m, v0=c.speed_ms, F_ext=sw.focus_N, clockwise=c.clockwise,
+                        **c.geometry_kwargs())
+        return run_suite(self.aircraft, circle, points=c.checks["jsbsim_points"],
+                         revolutions=c.checks["flight_revolutions"], turn_speeds=None if c.checks["turn_trim"] else (),
+                         sweep_tensions_N=sw.tensions_N, branches=True,
+                         earth_residuals=c.checks.get("jsbsim_earth", True), frame_checks=jsbsim_frame_checks,
+                         progress=self.progress)
 
     @_Result("existence (ifd.existence)")
     def existence(self) -> ExistenceAtCircle:
