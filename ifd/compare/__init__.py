@@ -2,7 +2,7 @@
 
 - :mod:`ifd.compare.sweep` -- the IFD circle over the case's tension sweep (plus the eq. 43 zero-bank tension and
   the untethered eta = 0 circle).
-- :mod:`ifd.compare.forward` -- the IFD solution fed back through the forward dynamics (eqs. 1-3).
+- :mod:`ifd.compare.forward` -- the IFD solution fed back through the forward dynamics (eq. 1, eq. 2, eq. 3).
 - :mod:`ifd.compare.existence_at_circle` -- seed 001's existence analysis ((P) eq. 17) at the highlighted circle.
 - :mod:`ifd.compare.paper` -- the reproduction of seed 000's figures and numbers.
 

@@ -1,8 +1,8 @@
-"""The IFD solution fed back through the forward dynamics (eqs. 1-3): two independent computations compared.
+"""The IFD solution fed back through the forward dynamics (eq. 1, eq. 2, eq. 3): two independent computations.
 
 The inverse side solves the circle (balance, attitude, eq. 26, eq. 28); the forward side
-(:func:`ifd.dynamics.state_derivative`) evaluates eqs. 1-3 at that state with the IFD's thrust and deflections.
-The residual is what the forward model's accelerations miss of the circle's kinematics.
+(:func:`ifd.dynamics.state_derivative`) evaluates eq. 1, eq. 2 and eq. 3 at that state with the IFD's thrust and
+deflections. The residual is what the forward model's accelerations miss of the circle's kinematics.
 """
 from __future__ import annotations
 

@@ -4,8 +4,8 @@ Every section is rendered from one typed result by its module in ``ifd.report.se
 (html, markdown) and ``summary.json`` only read these objects, so the three outputs cannot disagree.
 
 A :class:`Check` is one verdict line: a measured value against a tolerance. Its status is ``pass``, ``fail``,
-``not_run`` (the section is switched off or its input is absent: counted, never faked) or ``info`` (a number shown for the
-reader that no tolerance applies to, e.g. a discrepancy with the seed's printed value).
+``not_run`` (the section is switched off or its input is absent: counted, never faked) or ``info`` (a number
+shown for the reader that no tolerance applies to, e.g. a discrepancy with the seed's printed value).
 """
 from __future__ import annotations
 
