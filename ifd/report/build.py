@@ -64,8 +64,8 @@ def build_summary(case: Case, sections: list[Section], timings: dict) -> dict:
         "inputs": {"case": {"name": case.name, "title": case.title, "source": case.source, **case.data},
                    "aircraft": (inputs.results.get("aircraft") if inputs else None)},
         "verdict": verdict(sections),
-        "checks": {f"{s.id}.{c.id}": c.to_dict() for s in sections for c in s.checks},
-        "sections": {s.id: s.to_dict() for s in sections},
+        "checks": {f"{s.id}.{c.id}": c.to_summary() for s in sections for c in s.checks},
+        "sections": {s.id: s.to_summary() for s in sections},
         "timings_s": timings,
     }
 

@@ -42,7 +42,7 @@ class Check:
     def not_run(cls, id: str, title: str, why: str) -> "Check":
         return cls(id, title, NOT_RUN, detail=why)
 
-    def to_dict(self) -> dict:
+    def to_summary(self) -> dict:
         return {"title": self.title, "status": self.status, "value": self.value, "tolerance": self.tolerance,
                 "op": self.op, "unit": self.unit, "detail": self.detail}
 
@@ -58,7 +58,7 @@ class Table:
     render: bool = True  # False: too long for the page, only data/<id>.csv (linked)
     display: list[str] | None = None  # columns shown on the page (the CSV has all)
 
-    def to_dict(self) -> dict:
+    def to_summary(self) -> dict:
         return {"title": self.title, "columns": self.columns, "rows": self.rows}
 
 
@@ -86,7 +86,7 @@ class Section:
     layout: str = "column"  # "row": tables side by side where the page is wide enough
     seconds: float = 0.0
 
-    def to_dict(self) -> dict:
+    def to_summary(self) -> dict:
         return {"title": self.title, "status": self.status, "reason": self.reason,
                 "checks": [c.id for c in self.checks], "results": self.results,
                 "tables": [t.id for t in self.tables], "figures": [f.id for f in self.figures]}

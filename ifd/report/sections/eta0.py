@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 
+from ...compare.sweep import solution_summary
 from ...jsbsim.results import TurnTrimRow
 from .. import figures
 from ..model import FAIL, INFO, Check, Figure, Section, Table
@@ -21,7 +22,7 @@ COLUMNS = ["speed_mps", "phi_cmd_deg", "radius_m", "phi_deg_jsbsim", "beta_deg_j
 
 def _ifd_part(ctx: Context, sec: Section) -> None:
     c, tol = ctx.case, ctx.case.tolerances
-    d = ctx.sweep.eta0.to_dict()
+    d = solution_summary(ctx.sweep.eta0)
     r = float(d["radius_m"])
     mu_cl = math.atan(c.speed_ms**2 / (c.g_ms2 * r))
     mu = math.radians(d["bank_deg"])
