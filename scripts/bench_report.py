@@ -2,8 +2,9 @@
 """Benchmark of ``ifd report`` on the default case (the ``make report`` command): wall time and where it goes.
 
 Runs ``python -m ifd report --out <tmp>`` in a child process (so the figure includes interpreter start-up and
-imports, as ``make report`` sees it) and reads the per-step times the report records in summary.json. The
-issue's budget is 20 s on the 2-core machine; the row "budget / measured" has target 1 (>= 1 meets it).
+imports, as ``make report`` sees it) and reads the per-step times the report records in summary.json (each
+result of the report's context once, each section's rendering with its figures, the CSV files, the page). The
+budget is 20 s on the 2-core machine and the aim 5 s; the rows "budget / measured" have target 1 (>= 1 meets it).
 """
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 BUDGET_S = 20.0
+AIM_S = 5.0
 
 
 def bench() -> list[dict]:
@@ -30,7 +32,8 @@ def bench() -> list[dict]:
         timings = json.loads((out / "summary.json").read_text())["timings_s"]
     rows = [{"name": "ifd report, default case: wall time (process)", "value": wall, "unit": "s"},
             {"name": "ifd report: 20 s budget / measured wall time", "value": BUDGET_S / wall, "unit": "x",
-             "target": 1.0}]
+             "target": 1.0},
+            {"name": "ifd report: 5 s aim / measured wall time", "value": AIM_S / wall, "unit": "x", "target": 1.0}]
     inside = timings.get("total", float("nan"))
     rows.append({"name": "  start-up and imports (wall - in-process total)", "value": wall - inside, "unit": "s"})
     for k, v in timings.items():
