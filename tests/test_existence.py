@@ -6,12 +6,13 @@ from dataclasses import dataclass
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from ifd import existence as E
 from ifd import polar360 as P
 from ifd.balance import balance_residual, solve_balance
+from ifd.frames import wrap_angle
 from ifd.polar import Polar
 
 finite = dict(allow_nan=False, allow_infinity=False)
@@ -61,22 +62,27 @@ def series_polars(draw, k):
     return SeriesPolar(a=a, d=d, c0=draw(st.floats(0.01, 0.3, **finite)), k=k)
 
 
+def flight_kwargs(delta=None):
+    """Keyword arguments of :meth:`LongitudinalProblem.from_flight` (a plain dict, so that a failing draw can be
+    pinned with ``@example``)."""
+    return st.fixed_dictionaries(dict(
+        speed=st.floats(0.0, 40.0, **finite), flight_path=st.floats(-math.pi, math.pi, **finite),
+        accel_h=st.floats(-20, 20, **finite), accel_up=st.floats(-20, 20, **finite),
+        wind_h=st.floats(-10, 10, **finite), wind_up=st.floats(-5, 5, **finite),
+        delta=st.floats(-math.pi, math.pi, **finite) if delta is None else st.just(delta),
+        mass=st.floats(0.2, 5.0, **finite)))
+
+
 @st.composite
 def conditions(draw, polar, delta=None):
-    return E.LongitudinalProblem.from_flight(
-        polar, speed=draw(st.floats(0.0, 40.0, **finite)),
-        flight_path=draw(st.floats(-math.pi, math.pi, **finite)),
-        accel_h=draw(st.floats(-20, 20, **finite)), accel_up=draw(st.floats(-20, 20, **finite)),
-        wind_h=draw(st.floats(-10, 10, **finite)), wind_up=draw(st.floats(-5, 5, **finite)),
-        delta=draw(st.floats(-math.pi, math.pi, **finite)) if delta is None else delta,
-        mass=draw(st.floats(0.2, 5.0, **finite)))
+    return E.LongitudinalProblem.from_flight(polar, **draw(flight_kwargs(delta)))
 
 
 def _same_equilibria(a, b, tol=1e-8):
     assert len(a) == len(b), (a, b)
     for x, y in zip(a, b):
-        assert abs(E.wrap(x.theta - y.theta)) < tol
-        assert abs(E.wrap(x.alpha - y.alpha)) < tol
+        assert abs(wrap_angle(x.theta - y.theta)) < tol
+        assert abs(wrap_angle(x.alpha - y.alpha)) < tol
         assert x.thrust == pytest.approx(y.thrust, rel=1e-8, abs=1e-8)
         assert x.positive_thrust == y.positive_thrust or abs(x.thrust) < 1e-9
 
@@ -91,14 +97,14 @@ def test_lemma1_counterexample_has_no_equilibrium():
         prob = E.LongitudinalProblem.lemma1_reference(pol)
         th = np.linspace(-math.pi, math.pi, 10001)
         np.testing.assert_allclose(prob.f_t(th), 1.0, atol=1e-12)
-        assert np.allclose(prob.alpha(th), E.wrap(th))  # A1 + A2 i) give alpha = theta
+        assert np.allclose(prob.alpha(th), wrap_angle(th))  # A1 + A2 i) give alpha = theta
         res = E.analyse(prob)
         assert res.count == 0 and res.verdict.startswith("no equilibrium")
         assert "identically 1" in res.verdict
         # it is symmetric (c_L(0) = c_L(pi) = 0) but delta = pi/2: Theorem 1 i) does not apply; nor does
         # Theorem 2: condition (16) reads 1 + cos(alpha) <= 0, false on (0, pi/2)
         assert res.symmetric.holds and not res.bisymmetric.holds
-        assert not res.theorem1["i"]["applies"] and not res.theorem2["applies"] and res.alpha_s is None
+        assert not res.theorem1.i.applies and not res.theorem2.applies and res.alpha_s is None
         # passivity (P eq. 15): v_a . F_a = -k_a |v_a|^3 c_D < 0
         assert np.all(pol.CD(th) > 0)
 
@@ -113,11 +119,11 @@ def test_lemma1_polar_with_delta_zero():
     prob0 = E.LongitudinalProblem(pol, 0.0, prob.v_r, prob.a_r, prob.v_w, prob.m, prob.g, prob.k_a)
     np.testing.assert_allclose(prob0.f_t(np.linspace(-3, 3, 101)), 0.0, atol=1e-14)
     res = E.analyse(prob0)
-    assert res.continuum and res.verdict.startswith("every orientation") and res.as_dict()["count"] is None
-    assert res.theorem1["i"]["applies"] and res.theorem1["i"]["met"]
+    assert res.continuum and res.verdict.startswith("every orientation") and res.to_summary()["count"] is None
+    assert res.theorem1.i.applies and res.theorem1.i.met
     prob1 = E.LongitudinalProblem(pol, 0.0, prob.v_r, (prob.a_r[0], 0.5), prob.v_w, prob.m, prob.g, prob.k_a)
     res1 = E.analyse(prob1)
-    assert not res1.continuum and res1.count >= 2 and res1.theorem1["i"]["met"]
+    assert not res1.continuum and res1.count >= 2 and res1.theorem1.i.met
 
 
 # ------------------------------------------------------------------------------------------ Theorems
@@ -129,11 +135,11 @@ def test_theorem1_i_symmetric_delta_zero(data):
     delta = data.draw(st.sampled_from([0.0, math.pi]))
     prob = data.draw(conditions(pol, delta))
     res = E.analyse(prob, n_grid=3600)
-    assert res.symmetric.holds and res.theorem1["i"]["applies"]
-    assert res.count >= 2 and res.theorem1["i"]["met"]
+    assert res.symmetric.holds and res.theorem1.i.applies
+    assert res.count >= 2 and res.theorem1.i.met
     # (P) proof: one zero in [theta0 - pi, theta0] and one in [theta0, theta0 + pi], theta0 = gamma - pi + delta
     th0 = prob.gamma - math.pi + delta
-    rel = np.array([E.wrap(e.theta - th0) for e in res.equilibria])
+    rel = np.array([wrap_angle(e.theta - th0) for e in res.equilibria])
     assert np.any(rel <= 1e-9) and np.any(rel >= -1e-9)
 
 
@@ -143,11 +149,11 @@ def test_theorem1_ii_bisymmetric_any_delta(data):
     pol = data.draw(series_polars(2))
     prob = data.draw(conditions(pol))
     res = E.analyse(prob, n_grid=3600)
-    assert res.bisymmetric.holds and res.theorem1["ii"]["applies"]
-    assert res.count_positive >= 1 and res.theorem1["ii"]["met"]
+    assert res.bisymmetric.holds and res.theorem1.ii.applies
+    assert res.count_positive >= 1 and res.theorem1.ii.met
     # (P) eq. 25: zeros come in pairs theta, theta + pi with opposite thrust
     for e in res.equilibria:
-        assert any(abs(E.wrap(o.theta - e.theta - math.pi)) < 1e-7 and o.thrust == pytest.approx(-e.thrust, abs=1e-7)
+        assert any(abs(wrap_angle(o.theta - e.theta - math.pi)) < 1e-7 and o.thrust == pytest.approx(-e.thrust, abs=1e-7)
                    for o in res.equilibria)
 
 
@@ -164,8 +170,8 @@ def test_theorem2_alpha_s_for_the_stalled_polar():
     assert cond(a_s) <= 1e-11 and cond(a_s + 1e-3) < 0 and cond(a_s - 1e-3) > 0
     assert float(pol.CD(np.array(math.pi))) > float(pol.CD(np.array(0.0)))
     res = E.analyse(E.LongitudinalProblem.from_flight(pol, speed=12.0, mass=2.0, delta=0.7))
-    assert res.theorem2["applies"] and res.theorem2["alpha_s_deg"] == pytest.approx(math.degrees(a_s))
-    assert not res.theorem1["i"]["applies"] and not res.bisymmetric.holds
+    assert res.theorem2.applies and res.theorem2.to_summary()["alpha_s_deg"] == pytest.approx(math.degrees(a_s))
+    assert not res.theorem1.i.applies and not res.bisymmetric.holds
 
 
 @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -174,7 +180,7 @@ def test_theorem2_guarantee_any_delta(data):
     pol = P.stall_symmetric()
     prob = data.draw(conditions(pol))
     res = E.analyse(prob, n_grid=3600)
-    assert res.theorem2["applies"] and res.count >= 1
+    assert res.theorem2.applies and res.count >= 1
 
 
 def test_premise_checks_report_the_worst_violation():
@@ -209,11 +215,17 @@ def test_ft_is_minus_the_seed000_residual(data):
     np.testing.assert_allclose(prob.f_t(th), -g, atol=1e-12 * scale)
 
 
+# issue 9 section 3: `ifd existence --polar stall-symmetric --speed 0.0625 --mass 1` listed the zero near theta = pi
+# twice, once as a bracket end point 3.8e-9 rad away whose f_t (-3.7e-8 N) is no zero on the residual's scale
+_ISSUE9_CASE = dict(speed=0.0625, flight_path=0.0, accel_h=0.0, accel_up=0.0, wind_h=0.0, wind_up=0.0, delta=0.0,
+                    mass=1.0)
+
+
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.data())
-def test_count_and_location_agree_with_solve_balance(data):
-    pol = data.draw(st.sampled_from([P.stall_symmetric(), P.flat_plate(), P.lemma1(0.2)]))
-    prob = data.draw(conditions(pol))
+@given(pol=st.sampled_from([P.stall_symmetric(), P.flat_plate(), P.lemma1(0.2)]), kw=flight_kwargs())
+@example(pol=P.stall_symmetric(), kw=_ISSUE9_CASE)
+def test_count_and_location_agree_with_solve_balance(pol, kw):
+    prob = E.LongitudinalProblem.from_flight(pol, **kw)
     own = E.find_equilibria(prob)
     via = E.equilibria_via_balance(prob)
     _same_equilibria(own, via)
@@ -274,22 +286,39 @@ def test_equilibrium_map_counts_respect_the_theorems():
     assert np.all(fp["count_positive"] >= 1)  # Theorem 1 ii)
 
 
-def test_plot_ft_writes_a_figure(tmp_path):
-    res = E.analyse(E.LongitudinalProblem.from_flight(P.stall_symmetric(), speed=12.0, mass=2.0, delta=0.5))
-    out = tmp_path / "ft.png"
-    E.plot_ft(res, out)
-    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert [p.name for p in tmp_path.iterdir()] == ["ft.png"]  # no temporary file left behind
-    with pytest.raises(FileNotFoundError):
-        E.plot_ft(res, tmp_path / "missing" / "ft.png")
-    emap = E.equilibrium_map(P.stall_symmetric(), [5.0, 10.0, 20.0], np.radians([-30.0, 0.0, 30.0]), mass=2.0)
-    E.plot_equilibrium_map(emap, tmp_path / "map.svg")
-    assert (tmp_path / "map.svg").read_text().lstrip().startswith("<?xml")
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["ft.png", "map.svg"]
-
 
 def test_non_periodic_polar_is_refused(tmp_path):
     from ifd.aircraft import load_aircraft
 
     with pytest.raises(ValueError, match="whole circle"):
         E.analyse(E.LongitudinalProblem.from_flight(load_aircraft("paper-2kg").polar, speed=12.0))
+
+
+def test_issue9_case_lists_two_equilibria():
+    """The exact CLI case of issue 9: two equilibria (theta ~ 0 with T > 0, theta ~ pi with T < 0), each a zero of
+    f_t to rounding, agreeing with seed 000's balance solver."""
+    prob = E.LongitudinalProblem.from_flight(P.stall_symmetric(), **_ISSUE9_CASE)
+    own = E.find_equilibria(prob)
+    assert [e.positive_thrust for e in own] == [True, False]
+    assert all(abs(float(prob.f_t(np.array(e.theta)))) < 1e-13 for e in own)
+    _same_equilibria(own, E.equilibria_via_balance(prob))
+
+
+def test_theorem_verdicts_by_hand():
+    """Theorem 1 (P) and Theorem 2 (P) as functions: premises decide `applies`, the counts decide `met`, a
+    continuum meets every guarantee that applies; the summaries keep the JSON keys of `ifd existence --json`."""
+    yes = E.SymmetryCheck(True, 0.0, 0.0, "c_L(a) = -c_L(-a)")
+    no = E.SymmetryCheck(False, 0.5, 10.0, "c_D(a) = c_D(a + pi)")
+    t = E.theorem1(0.0, yes, no, count=1, count_positive=1)
+    assert t.i.applies and t.i.met is False and not t.ii.applies and t.ii.met is None
+    assert E.theorem1(math.pi, yes, yes, count=2, count_positive=0).i.met is True
+    assert E.theorem1(0.3, yes, yes, count=2, count_positive=0).i.applies is False  # sin(delta) != 0
+    assert E.theorem1(0.3, yes, yes, count=0, count_positive=0, continuum=True).ii.met is True
+    assert list(t.to_summary()) == ["i", "ii"]
+    assert list(t.i.to_summary()) == ["applies", "premise", "guarantee", "met"]
+    pol = P.stall_symmetric()
+    a_s = E.theorem2_alpha_s(pol)
+    t2 = E.theorem2(pol, yes, a_s, count=0)
+    assert t2.applies and t2.met is False
+    assert list(t2.to_summary()) == ["applies", "premise", "c_D0", "c_Dpi", "alpha_s_deg", "guarantee", "met"]
+    assert not E.theorem2(pol, no, None, count=3).applies

@@ -31,7 +31,7 @@ class ExistenceAtCircle:
 
     @property
     def equilibria(self) -> list[dict]:
-        return [e.as_dict() for e in self.result.equilibria]
+        return [e.to_summary() for e in self.result.equilibria]
 
     @property
     def nearest_positive_alpha_deg(self) -> float | None:
@@ -40,7 +40,7 @@ class ExistenceAtCircle:
         return min(pos, key=lambda a: abs(a - self.alpha_ifd_deg)) if pos else None
 
     def to_summary(self) -> dict:
-        return {"F_ext_N": self.F_ext_N, "f_perp_N": self.f_perp_N, **self.result.as_dict()}
+        return {"F_ext_N": self.F_ext_N, "f_perp_N": self.f_perp_N, **self.result.to_summary()}
 
 
 def whole_circle_polar(ac: Aircraft):

@@ -14,9 +14,10 @@ import numpy as np
 
 from .. import bank
 from ..aircraft import load_aircraft
-from ..balance import cardano_alpha_seed_printed_d
 from ..parallel import solve_parallel
 from ..polar import k_alpha_from, lift_slope_finite_wing, oswald_k
+from ..small_angle import cardano_alpha_seed_printed_d
+from ..views import parallel_table
 
 # --- what the seed prints (inputs and claims under test) -----------------------------------------
 #: Sec. V: the aircraft is aircraft/paper-2kg; the circle and speed as printed.
@@ -193,7 +194,7 @@ def _reading(ac, key: str, F: np.ndarray) -> tuple[dict, Fig2]:
     p, rd = SEED_SEC_V, READINGS[key]
     sol = solve_parallel(ac, p["L"], p["v0"], F, rho=p["rho"], g=G, **rd["kw"])
     geo = sol.geometry
-    tab = sol.table()
+    tab = parallel_table(sol)
     tab.insert(0, "reading", key)
     rows = tab.to_dict("records")
     F0 = float(sol.zero_bank_tension[0])

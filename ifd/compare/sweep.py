@@ -42,7 +42,7 @@ class TensionSweep:
 
 def solution_summary(sol: ParallelSolution) -> dict:
     """The one place that turns a :class:`ParallelSolution` into its summary dict."""
-    return sol.to_dict()
+    return sol.to_summary()
 
 
 def solve_case(ac: Aircraft, case: Case, F_ext_N: float) -> ParallelSolution:

@@ -129,26 +129,6 @@ def xy_figure(stem: Path, panels: dict, xlabel: str) -> dict:
     return save(fig, stem)
 
 
-def ft_figure(stem: Path, theta_deg, ft, zeros: list[tuple[float, bool]], title: str) -> dict:
-    """``f_t(theta)`` of (P) eq. 17 over the circle; ``zeros`` are (theta_deg, T >= 0) of the equilibria."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(7.0, 3.6))
-    ax.plot(theta_deg, ft, lw=1.4, color="C0", label=r"$f_t(\theta)$ (P eq. 17)")
-    ax.axhline(0.0, color="k", lw=0.6)
-    for th, positive in zeros:
-        ax.plot(th, 0.0, "o", ms=7, color="C3", mfc="C3" if positive else "white", zorder=3)
-    ax.plot([], [], "o", color="C3", label="equilibrium, T >= 0")
-    ax.plot([], [], "o", color="C3", mfc="white", label="equilibrium, T < 0")
-    ax.set_xlim(-180, 180)
-    ax.set_xticks(range(-180, 181, 45))
-    ax.set_xlabel(r"$\theta$ [deg]")
-    ax.set_ylabel(r"$f_t$ [N]")
-    ax.set_title(title, fontsize=9)
-    ax.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    return save(fig, stem)
-
-
 # ----- the seed reproduction (seed 000 Fig. 1 and Fig. 2) ------------------------------------------
 
 def paper_fig1a(stem: Path, eta, mu_by_theta: dict, zero_bank_eta: dict, kappa: float) -> dict:

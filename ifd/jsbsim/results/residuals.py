@@ -167,7 +167,7 @@ class TrimResiduals:
 
 def circle_summary(sol) -> dict:
     """The JSON of a :class:`ifd.parallel.ParallelSolution` (the one call site of its summary method)."""
-    return sol.to_dict()
+    return sol.to_summary()
 
 
 @dataclass(frozen=True)

@@ -1,12 +1,8 @@
 """Section "Existence of equilibria (seed 001)": f_t ((P) eq. 17) at the focus circle of the sweep."""
 from __future__ import annotations
 
-import math
-
-import numpy as np
-
 from ...compare.existence_at_circle import NoWholeCirclePolar
-from .. import figures
+from ..fig_existence import ft_figure_files
 from ..model import INFO, Check, Figure, Section, Table
 from .base import NotAvailable, SectionSpec
 from .context import Context
@@ -29,10 +25,7 @@ def render(ctx: Context) -> Section:
         f"f_perp/m. Polar: {ex.polar_text}. Verdict of ifd.existence: {res.verdict}.")
     fig = Figure("existence_ft", f"f_t(theta) of seed 001 (eq. 17) at F_ext = {hl:.6g} N",
                  "Zeros are the equilibrium orientations; filled markers have T >= 0.", data=["existence_equilibria"])
-    title = (f"{res.problem.polar.name}, delta = {math.degrees(res.problem.delta):.4g} deg: "
-             f"{res.verdict.split(';')[0]}")
-    fig.files = figures.ft_figure(ctx.out / "figures" / fig.id, np.degrees(res.theta_grid), res.ft_grid,
-                                  [(math.degrees(e.theta), bool(e.positive_thrust)) for e in res.equilibria], title)
+    fig.files = ft_figure_files(ctx.out / "figures" / fig.id, res)
     sec.figures.append(fig)
     eqs = ex.equilibria
     sec.tables.append(Table("existence_equilibria", "Equilibria (zeros of f_t); the IFD alpha is in the first section",
