@@ -1,6 +1,7 @@
 """ifd report: case files, the atomic writer, sections from producers (and without them), the outputs."""
 from __future__ import annotations
 
+import ast
 import dataclasses
 import json
 import math
@@ -410,3 +411,42 @@ def test_jsbsim_part_error_fails_only_its_section(tmp_path):
     sec = sec_mod.produce(ctx, sec_mod.jsbsim_flight.SPEC)
     assert sec.status == "error" and "boom" in sec.reason and sec.checks[0].status == "fail"
     assert {c.status for c in sec_mod.jsbsim_residuals.render(ctx).checks} >= {"pass"}
+
+
+# ----- layering ---------------------------------------------------------------------------------
+
+def _imports(path: Path, package: str):
+    """(module imported, inside a function?) for every import of a source file (relative imports resolved)."""
+    tree = ast.parse(path.read_text())
+    funcs = [n for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))]
+    local = {id(m) for f in funcs for m in ast.walk(f) if isinstance(m, (ast.Import, ast.ImportFrom))}
+    guarded = {id(m) for n in ast.walk(tree) if isinstance(n, ast.If) and "TYPE_CHECKING" in ast.unparse(n.test)
+               for m in ast.walk(n) if isinstance(m, (ast.Import, ast.ImportFrom))}
+    for node in ast.walk(tree):
+        if id(node) in guarded:
+            continue
+        if isinstance(node, ast.Import):
+            yield from ((a.name, id(node) in local) for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = package.split(".")[: len(package.split(".")) - node.level + 1] if node.level else []
+            mod = ".".join(base + ([node.module] if node.module else []))
+            yield from ((f"{mod}.{a.name}" if not node.module else mod, id(node) in local) for a in node.names)
+
+
+COMPUTING = ("ifd.parallel", "ifd.inverse", "ifd.dynamics", "ifd.existence", "ifd.bank", "ifd.jsbsim.bridge",
+             "ifd.jsbsim.suite", "ifd.conventions", "ifd.compare.paper.reproduce")
+
+
+def test_sections_render_only_and_imports_are_at_the_top():
+    pkg = REPO / "ifd" / "report" / "sections"
+    for f in sorted(pkg.glob("*.py")):
+        for mod, local in _imports(f, "ifd.report.sections"):
+            assert not local, f"{f.name}: function-local import of {mod}"
+            if f.name != "context.py":  # the context computes each result (with ifd.compare), sections render
+                assert not mod.startswith(COMPUTING), f"{f.name} imports {mod}"
+
+
+def test_compare_layer_does_not_import_the_report():
+    for f in sorted((REPO / "ifd" / "compare").glob("*.py")):
+        for mod, local in _imports(f, "ifd.compare"):
+            assert not local and not mod.startswith("ifd.report"), f"{f.name}: {mod}"

@@ -4,6 +4,7 @@
   the untethered eta = 0 circle).
 - :mod:`ifd.compare.forward` -- the IFD solution fed back through the forward dynamics (eq. 1, eq. 2, eq. 3).
 - :mod:`ifd.compare.existence_at_circle` -- seed 001's existence analysis ((P) eq. 17) at the highlighted circle.
+- :mod:`ifd.compare.conventions_live` -- the conventions table checked live, JSBSim's sign experiments attached.
 - :mod:`ifd.compare.paper` -- the reproduction of seed 000's figures and numbers.
 
 The JSBSim checks are :func:`ifd.jsbsim.suite.run_suite` (typed results of :mod:`ifd.jsbsim.results`).

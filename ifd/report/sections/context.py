@@ -11,6 +11,7 @@ import time
 from pathlib import Path
 
 from ...aircraft import Aircraft, load_aircraft
+from ...compare.conventions_live import LiveConventions, live_conventions
 from ...compare.existence_at_circle import ExistenceAtCircle, existence_at_circle
 from ...compare.forward import ForwardSweep, forward_sweep
 from ...compare.paper import PaperReproduction, reproduce
@@ -108,6 +109,17 @@ class Context:
                          sweep_tensions_N=sw.tensions_N, branches=True,
                          earth_residuals=c.checks.get("jsbsim_earth", True), frame_checks=jsbsim_frame_checks,
                          progress=self.progress)
+
+    @_Result("conventions (ifd.conventions)")
+    def conventions(self) -> LiveConventions:
+        """The conventions table checked live, with the JSBSim suite's sign experiments when it ran."""
+        if not self.case.checks["jsbsim"]:
+            return live_conventions(None, "switched off in the case file ([checks] jsbsim = false)")
+        try:
+            suite = self.jsbsim
+        except Exception as exc:  # noqa: BLE001 - shown as a failed JSBSim row, the numpy rows stand
+            return live_conventions(exc)
+        return live_conventions(suite)
 
     @_Result("existence (ifd.existence)")
     def existence(self) -> ExistenceAtCircle:
