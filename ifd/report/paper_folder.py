@@ -7,15 +7,14 @@ Fig. 2 for both readings (PNG + SVG, CSV of the data beside each), ``table1_sign
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from ..compare.paper import FIG1_ETA, FIG1_THETA, LOCUS_THETA, SEED_SEC_V, PaperReproduction
-from ..jsonsafe import jsonable
 from . import figures
+from .writer import write_json
 
 
 def _csv(out: Path, name: str, rows: list[dict]) -> str:
@@ -61,7 +60,7 @@ def write_paper_folder(out: Path, res: PaperReproduction, progress=None) -> dict
     files["table4_csv"] = _csv(out, "table4_derived", res.table4)
     files["paper_md"] = "paper.md"
     (out / "paper.md").write_text(markdown(res, files))
-    (out / "results.json").write_text(json.dumps(jsonable(res.results_json(files)), indent=2))
+    write_json(out / "results.json", res.results_json(files))
     return files
 
 
