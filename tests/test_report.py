@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from ifd.compare.sweep import classical_turn
 from ifd.jsbsim import results as jr
 from ifd.report import build, figures
 from ifd.report import sections as sec_mod
@@ -450,3 +451,12 @@ def test_compare_layer_does_not_import_the_report():
     for f in sorted((REPO / "ifd" / "compare").glob("*.py")):
         for mod, local in _imports(f, "ifd.compare"):
             assert not local and not mod.startswith("ifd.report"), f"{f.name}: {mod}"
+
+
+def test_classical_turn_against_hand_values():
+    # v0 = 10 m/s, g = 10 m/s^2, r = 10 m: tan(mu) = 1, mu = 45 deg
+    same = classical_turn({"radius_m": 10.0, "bank_deg": 45.0}, 10.0, 10.0)
+    assert same.mu_classical_deg == pytest.approx(45.0, abs=1e-12) and same.tan_rel < 1e-15
+    # a bank of 60 deg instead: |tan 60 - 1| / 1 = sqrt(3) - 1
+    off = classical_turn({"radius_m": 10.0, "bank_deg": 60.0}, 10.0, 10.0)
+    assert off.tan_rel == pytest.approx(math.sqrt(3.0) - 1.0, rel=1e-12)

@@ -66,3 +66,20 @@ def tension_sweep(ac: Aircraft, case: Case) -> TensionSweep:
     sols = tuple(solve_case(ac, case, F) for F in tensions)
     return TensionSweep(tuple(tensions), zb, highlight, sols, tuple(solution_summary(s) for s in sols),
                         solve_case(ac, case, 0.0))
+
+
+@dataclass(frozen=True)
+class ClassicalTurn:
+    """The untethered circle (eta = 0) beside the classical coordinated turn ``tan(mu) = v0^2 / (g r)``
+    (eq. 41 at eta = 0): the IFD's wind-axis bank, the classical one and the relative difference of their tangents."""
+    mu_ifd_deg: float
+    mu_classical_deg: float
+    tan_rel: float
+
+
+def classical_turn(eta0_summary: dict, speed: float, g: float) -> ClassicalTurn:
+    """Compare the IFD at F_ext = 0 (its summary) with the classical turn on the same radius and speed."""
+    mu_cl = math.atan(speed**2 / (g * float(eta0_summary["radius_m"])))
+    mu = math.radians(eta0_summary["bank_deg"])
+    rel = abs(math.tan(mu) - math.tan(mu_cl)) / abs(math.tan(mu_cl))
+    return ClassicalTurn(float(eta0_summary["bank_deg"]), math.degrees(mu_cl), rel)

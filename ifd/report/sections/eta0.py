@@ -1,11 +1,9 @@
 """Section "No tether (eta = 0)": the IFD at F_ext = 0, the classical turn, and JSBSim's turn trim beside the IFD."""
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from ...compare.sweep import solution_summary
+from ...compare.sweep import classical_turn, solution_summary
 from ...jsbsim.results import TurnTrimRow
 from .. import figures
 from ..model import FAIL, INFO, Check, Figure, Section, Table
@@ -23,24 +21,22 @@ COLUMNS = ["speed_mps", "phi_cmd_deg", "radius_m", "phi_deg_jsbsim", "beta_deg_j
 def _ifd_part(ctx: Context, sec: Section) -> None:
     c, tol = ctx.case, ctx.case.tolerances
     d = solution_summary(ctx.sweep.eta0)
-    r = float(d["radius_m"])
-    mu_cl = math.atan(c.speed_ms**2 / (c.g_ms2 * r))
-    mu = math.radians(d["bank_deg"])
-    rel = abs(math.tan(mu) - math.tan(mu_cl)) / abs(math.tan(mu_cl))
+    turn = classical_turn(d, c.speed_ms, c.g_ms2)
     e = d["euler_frd_deg"]
     sec.tables.append(Table("eta0_ifd", "IFD at F_ext = 0 on the case circle beside the classical turn",
                             ["quantity", "IFD", "classical", "unit"],
-                            [["wind-axis bank mu", d["bank_deg"], math.degrees(mu_cl), "deg"],
+                            [["wind-axis bank mu", d["bank_deg"], turn.mu_classical_deg, "deg"],
                              ["Euler roll phi (JSBSim convention)", e["phi"], "", "deg"],
                              ["Euler pitch theta", e["theta"], "", "deg"],
                              ["alpha", d["alpha_deg"], "", "deg"], ["thrust", d["thrust_N"], "", "N"]]))
-    sec.checks.append(Check.within("classical_turn", CHECKS[0][1], rel, tol["classical_turn_rel"], "",
+    sec.checks.append(Check.within("classical_turn", CHECKS[0][1], turn.tan_rel, tol["classical_turn_rel"], "",
                                    "relative difference of tan(mu)"))
     sec.paragraphs.append(
         "The seed's bank mu is the wind-axis bank; JSBSim's turn trim holds the Euler roll phi and imposes "
         "psi_dot = g tan(phi)/V. The two agree only at alpha = 0, so the JSBSim trim needs a sideslip to fly the "
         "IFD's turn rate.")
-    sec.results["ifd"] = {"bank_deg": d["bank_deg"], "mu_classical_deg": math.degrees(mu_cl), "tan_mu_rel": rel,
+    sec.results["ifd"] = {"bank_deg": d["bank_deg"], "mu_classical_deg": turn.mu_classical_deg,
+                          "tan_mu_rel": turn.tan_rel,
                           "euler_frd_deg": e, "alpha_deg": d["alpha_deg"], "thrust_N": d["thrust_N"]}
 
 
@@ -109,7 +105,9 @@ def _turn_trim_checks(sec: Section, tt: list[TurnTrimRow]) -> None:
 
 
 def _figure(ctx: Context, tt: list[TurnTrimRow]) -> Figure:
-    get = lambda rows, k: np.array([np.nan if getattr(r, k) is None else getattr(r, k) for r in rows], dtype=float)  # noqa
+    def get(rows, k):
+        return np.array([np.nan if getattr(r, k) is None else getattr(r, k) for r in rows], dtype=float)
+
     keys = ("Euler roll: IFD - JSBSim trim [deg]", "sideslip JSBSim's trim needs [deg]", "alpha: JSBSim - IFD [deg]")
     panels: dict = {k: {} for k in keys}
     for phi_cmd in sorted({row.phi_cmd_deg for row in tt}):
