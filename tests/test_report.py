@@ -12,7 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ifd.compare.sweep import classical_turn
+from ifd.aircraft import load_aircraft
+from ifd.compare.existence_at_circle import NoWholeCirclePolar
+from ifd.compare.forward import forward_residual
+from ifd.compare.sweep import classical_turn, tension_sweep
 from ifd.jsbsim import results as jr
 from ifd.report import build, figures
 from ifd.report import sections as sec_mod
@@ -460,3 +463,27 @@ def test_classical_turn_against_hand_values():
     # a bank of 60 deg instead: |tan 60 - 1| / 1 = sqrt(3) - 1
     off = classical_turn({"radius_m": 10.0, "bank_deg": 60.0}, 10.0, 10.0)
     assert off.tan_rel == pytest.approx(math.sqrt(3.0) - 1.0, rel=1e-12)
+
+
+def test_forward_residual_is_small_for_the_ifd_state_and_fails_for_a_wrong_one():
+    """The forward model (eq. 1, eq. 2, eq. 3) is an independent computation: at the IFD's state it balances, at a
+    10 % denser air than the IFD solved for it does not (the check can fail)."""
+    c = default_case()
+    ac = load_aircraft(c.aircraft)
+    sw = tension_sweep(ac, c)
+    sol, F = sw.solutions[0], sw.tensions_N[0]
+    good = forward_residual(ac, sol, F, c.rho_kgm3, c.g_ms2, c.speed_ms)
+    assert good.force_rel < 1e-12 and good.moment_rel < 1e-12
+    bad = forward_residual(ac, sol, F, 1.1 * c.rho_kgm3, c.g_ms2, c.speed_ms)
+    assert bad.force_rel > 1e-2
+
+
+def test_a_polar_that_cannot_cover_the_circle_makes_the_existence_section_not_available(tmp_path, monkeypatch):
+    def refuse(ac, summary, F, speed, rho):
+        raise NoWholeCirclePolar("the aircraft's polar (tabulated) is neither ...")
+
+    monkeypatch.setattr(sec_mod.context, "existence_at_circle", refuse)
+    ctx = sec_mod.Context(parse_case(FAST), tmp_path)
+    sec = sec_mod.produce(ctx, sec_mod.existence.SPEC)
+    assert sec.status == "not_available" and "tabulated" in sec.reason
+    assert [c.status for c in sec.checks] == ["not_run"]
