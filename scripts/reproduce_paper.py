@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ifd.compare.paper import reproduce
 from ifd.report.paper_folder import write_paper_folder
-from ifd.report.writer import atomic_dir
+from ifd.report.writer import ReportWriteError, atomic_dir
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -25,9 +25,13 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(REPO / "reports" / "paper"), help="output folder (default reports/paper)")
     args = ap.parse_args(argv)
     say = lambda m: print(m, file=sys.stderr)  # noqa: E731
-    res = reproduce(progress=say)
-    with atomic_dir(args.out) as tmp:
-        write_paper_folder(tmp, res, progress=say)
+    try:
+        with atomic_dir(args.out) as tmp:  # --out is checked first: a bad one is refused before any work
+            res = reproduce(progress=say)
+            write_paper_folder(tmp, res, progress=say)
+    except ReportWriteError as exc:  # bad --out: one line, exit code 2, nothing written or deleted
+        print(f"reproduce_paper: {exc}", file=sys.stderr)
+        return 2
     print(f"wrote {Path(args.out).resolve()} (matching reading: {res.matching_reading}; "
           f"{len(res.discrepancies)} discrepancies, see paper.md)")
     return 0

@@ -128,3 +128,11 @@ def test_failed_write_leaves_old_folder(res, tmp_path, monkeypatch):
             write_paper_folder(tmp, res)
     assert (out / "keep.txt").read_text() == "old"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["paper"]
+
+
+def test_out_is_a_file_exits_2_with_one_line(tmp_path):
+    f = tmp_path / "file.txt"
+    f.write_text("keep me")
+    r = subprocess.run([sys.executable, str(SCRIPT), "--out", str(f)], capture_output=True, text=True, cwd=REPO)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "not a folder" in r.stderr and r.stdout == ""
+    assert f.read_text() == "keep me"
