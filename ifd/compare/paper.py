@@ -234,6 +234,8 @@ def sec5(ac) -> tuple[dict, list[dict], dict, dict]:
 # --- Table IV ------------------------------------------------------------------------------------
 
 def _derived(b, S, e, V, CL_alpha_used=None):
+    """App. C's derived quantities: AR = b^2/S, the finite-wing lift slope (eq. 44), k = 1/(pi e AR) (eq. 45),
+    k_alpha = CL_alpha^2 k (eq. 46, with the printed slope when given) and q = rho V^2 / 2."""
     AR = b * b / S
     a44 = lift_slope_finite_wing(AR, e)
     a = a44 if CL_alpha_used is None else CL_alpha_used
