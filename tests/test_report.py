@@ -487,3 +487,16 @@ def test_a_polar_that_cannot_cover_the_circle_makes_the_existence_section_not_av
     sec = sec_mod.produce(ctx, sec_mod.existence.SPEC)
     assert sec.status == "not_available" and "tabulated" in sec.reason
     assert [c.status for c in sec.checks] == ["not_run"]
+
+
+def test_the_reports_paper_folder_is_what_the_entry_point_writes(tmp_path, monkeypatch):
+    """One writer for the seed reproduction: the report's paper/ has the same data and write-up as the committed
+    reports/paper/ that scripts/reproduce_paper.py writes."""
+    _only(monkeypatch, "inputs", "paper")
+    s = write_report(parse_case("[checks]\njsbsim = false\nexistence = false\n"), tmp_path / "r")
+    assert s["sections"]["paper"]["status"] == "ok"
+    for name in ("paper.md", "results.json", "table1_signs.csv", "table4_derived.csv", "sec5_both_readings.csv",
+                 "fig1c_bank_heatmap.csv"):
+        assert (tmp_path / "r" / "paper" / name).read_text() == (REPO / "reports" / "paper" / name).read_text(), name
+    for f in s["sections"]["paper"]["results"]["figures"].values():
+        assert (tmp_path / "r" / f).stat().st_size > 1000
