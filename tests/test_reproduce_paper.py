@@ -122,7 +122,7 @@ def test_failed_write_leaves_old_folder(res, tmp_path, monkeypatch):
     def boom(*a, **k):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(figures, "paper_fig2", boom)
+    monkeypatch.setattr(figures, "paper_fig1b", boom)  # after the first figure is written: a half-built folder
     with pytest.raises(RuntimeError):
         with atomic_dir(out) as tmp:
             write_paper_folder(tmp, res)
