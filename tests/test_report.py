@@ -261,6 +261,7 @@ def test_each_figure_and_the_page_are_drawn_once(tmp_path, monkeypatch):
     _only(monkeypatch, "inputs", "ifd", "frd", "eta0")
     s = write_report(parse_case(FAST), tmp_path / "r")
     assert saved == ["ifd_sweep"] and pages == [1]
+    assert "of which: saving 1 figure as PNG + SVG" in s["timings_s"]
     assert [f for sec in s["sections"].values() for f in sec["figures"]] == ["ifd_sweep"]
 
 

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from .. import __version__
 from ..aircraft import load_aircraft
+from . import figures
 from .case import Case
 from .model import Section, verdict
 from .render import render_html, render_markdown
@@ -84,7 +85,8 @@ def write_report(case: Case, out: str | Path, progress=None) -> dict:
         (tmp / "data").mkdir()
         (tmp / "figures").mkdir()
         ctx = Context(case, tmp, progress)
-        sections = produce_all(ctx)
+        with figures.timed() as drawing:
+            sections = produce_all(ctx)
         t0 = time.perf_counter()
         for s in sections:
             for t in s.tables:
@@ -94,6 +96,8 @@ def write_report(case: Case, out: str | Path, progress=None) -> dict:
                     if not (tmp / rel).is_file():
                         raise ReportWriteError(f"section {s.id}: figure {f.id} has no {kind} file {rel}")
         timings = {k: round(v, 3) for k, v in ctx.timings.items()}
+        n = drawing[1]
+        timings[f"of which: saving {n} figure{'' if n == 1 else 's'} as PNG + SVG"] = round(drawing[0], 3)
         timings["write csv"] = round(time.perf_counter() - t0, 3)
         timings["total before rendering"] = round(time.perf_counter() - t_start, 3)
         summary = build_summary(case, sections, timings)

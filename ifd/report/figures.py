@@ -7,6 +7,9 @@ hash salt, no date) so that re-running gives the same bytes.
 """
 from __future__ import annotations
 
+import contextlib
+import contextvars
+import time
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +20,20 @@ _STYLE = {
     "legend.fontsize": 8, "legend.frameon": False,
 }
 _PLT = None
+#: [seconds, figures] spent in :func:`save` inside the innermost :func:`timed` block (None outside one).
+_SPENT: contextvars.ContextVar[list | None] = contextvars.ContextVar("ifd_figure_seconds", default=None)
+
+
+@contextlib.contextmanager
+def timed():
+    """Count the figures saved inside the block and the time their drawing and saving took: yields a list
+    ``[seconds, figures]`` filled in as they are saved (the report's "where the time went" shows it)."""
+    spent = [0.0, 0]
+    token = _SPENT.set(spent)
+    try:
+        yield spent
+    finally:
+        _SPENT.reset(token)
 
 
 def _plt():
@@ -42,6 +59,7 @@ def save(fig, stem: Path, dpi: float | None = None) -> dict:
     draw per file).
     """
     plt = _plt()
+    t0 = time.perf_counter()
     stem.parent.mkdir(parents=True, exist_ok=True)
     for ext, meta in ((".png", {"Software": None}), (".svg", {"Date": None, "Creator": None})):
         final = stem.with_suffix(ext)
@@ -49,6 +67,10 @@ def save(fig, stem: Path, dpi: float | None = None) -> dict:
         fig.savefig(tmp, metadata=meta, **({"dpi": dpi} if dpi and ext == ".png" else {}))
         tmp.replace(final)
     plt.close(fig)
+    spent = _SPENT.get()
+    if spent is not None:
+        spent[0] += time.perf_counter() - t0
+        spent[1] += 1
     rel = stem.parent.name
     return {"png": f"{rel}/{stem.name}.png", "svg": f"{rel}/{stem.name}.svg"}
 
