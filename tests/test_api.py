@@ -52,9 +52,6 @@ def test_docs_api_example_runs_as_written(tmp_path, monkeypatch, capsys):
         exec(compile(code, str(API_MD), "exec"), namespace)
     out = capsys.readouterr().out
     assert "forward model: acceleration error" in out and "invert vs closed form" in out
+    force = float(re.search(r"JSBSim residuals: force (\S+) m g", out).group(1))
+    assert force < 1e-9 and "sign experiments all hold: True" in out
     assert (tmp_path / "circle_sweep.png").stat().st_size > 0
-
-
-def test_the_jsbsim_step_is_kept_apart_until_enabled():
-    """The JSBSim block waits for the reshaped check suite (issue 10): it is fenced ``python-jsbsim``."""
-    assert len(_blocks("python-jsbsim")) == 1

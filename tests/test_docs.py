@@ -30,9 +30,7 @@ FOREIGN = ("CONVENTIONS" + ".md", "ARCHI" + "TECTURE", "notes/" + "jsbsim", "air
            "../" + "shared", "shared" + "/")
 #: References in files other helpers own that are known to point at missing files today, (file, reference).
 #: The lead empties this list after the merge; a new bad reference fails, a fixed one must be removed here.
-KNOWN: set[tuple[str, str]] = {
-    ("ifd/report/sections.py", "CONVENTIONS" + ".md"),
-}
+KNOWN: set[tuple[str, str]] = set()
 
 _TICKED = re.compile(r"`+([^`\s]+?)`+")
 _LINK = re.compile(r"\]\(([^)\s#]+)\)")

@@ -121,14 +121,9 @@ def test_report_runs_outside_the_checkout(installed):
     summary = json.loads((work / "X" / "summary.json").read_text())
     sections = summary["sections"]
     ran = {k for k, s in sections.items() if s["status"] == "ok"}
-    assert ran >= {"inputs", "ifd", "frd", "jsbsim_residuals", "jsbsim_flight", "eta0", "conventions", "existence"}
+    assert ran >= {"inputs", "ifd", "frd", "jsbsim_residuals", "jsbsim_flight", "eta0", "conventions", "existence",
+                   "paper"}  # the seed reproduction too: it lives in the package (ifd.compare.paper)
     assert not [k for k, c in summary["checks"].items() if c["status"] == "fail"]
-    paper = sections["paper"]
-    if paper["status"] != "ok":
-        # Until the seed reproduction lives in the package, the installed report cannot find
-        # scripts/reproduce_paper.py (it is not in the wheel) and says so. Once it does, this branch is dead:
-        # the section must then run here like every other (the lead removes this branch after the merge).
-        assert "reproduce_paper" in paper["reason"], paper
     shutil.rmtree(work / "X")
     (work / "small.toml").unlink()
 
