@@ -116,8 +116,8 @@ def test_paper_md_says_what_matches(run, res):
 
 def test_failed_write_leaves_old_folder(res, tmp_path, monkeypatch):
     out = tmp_path / "paper"
-    out.mkdir()
-    (out / "keep.txt").write_text("old")
+    with atomic_dir(out) as tmp:  # a previous folder of ifd's own (it carries the marker): it may be replaced
+        (tmp / "keep.txt").write_text("old")
 
     def boom(*a, **k):
         raise RuntimeError("boom")
