@@ -25,11 +25,7 @@ import numpy as np
 from .frames import inertia_frd_to_flu
 from .polar import LinearParabolicPolar, Polar, PolarError, TabulatedPolar
 from .resources import aircraft_dir
-
-try:  # Python >= 3.11
-    import tomllib
-except ModuleNotFoundError:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
+from .tomlfile import read_toml
 
 
 class AircraftError(ValueError):
@@ -242,14 +238,7 @@ def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
     """Load and check an aircraft parameter file (the format is in this module's docstring)."""
     path = resolve_aircraft_path(name_or_path)
     where = str(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise AircraftError(f"{where}: not valid TOML ({exc})") from None
-    except OSError as exc:
-        raise AircraftError(f"{where}: cannot read ({exc.strerror})") from None
-    except UnicodeDecodeError:
-        raise AircraftError(f"{where}: not a text file (not UTF-8)") from None
+    data = read_toml(path, where, AircraftError)
     _check_layout(data, where)
     for section in ("mass", "geometry", "polar"):
         if section not in data:

@@ -217,3 +217,28 @@ def quaternion_to_rotation(q: np.ndarray) -> np.ndarray:
         ],
         -2,
     )
+
+
+class FRDViews:
+    """Derived FRD/NED views of a result that stores FLU/NWU values (``C_B``, ``omega_B``, ``R_W_B``).
+
+    One frame is stored and the others derived: the FRD moment coefficients and body rates are
+    ``D @ x_B`` (``C_m``, ``C_n``, ``q``, ``r`` change sign), the Euler angles are JSBSim's 3-2-1 angles of
+    ``R_NED_FRD = D R_W_B D``. A mix-in for the frozen result dataclasses of the inversion.
+    """
+
+    @property
+    def C_FRD(self) -> np.ndarray:
+        """The required moment coefficients in FRD, shape (..., 3) (derived from ``C_B``)."""
+        return flu_to_frd(self.C_B)
+
+    @property
+    def omega_FRD(self) -> np.ndarray:
+        """``omega_B`` in FRD [rad/s], shape (..., 3)."""
+        return flu_to_frd(self.omega_B)
+
+    @property
+    def euler_frd(self) -> tuple:
+        """JSBSim's Euler angles ``(phi, theta, psi)`` [rad] of ``R_NED_FRD`` (derived from ``R_W_B``)."""
+        return euler321_from_flu(self.R_W_B)
+

@@ -25,7 +25,7 @@ from .balance import balance_partials, solve_balance
 from .dynamics import gravity_W
 from .flow import (FlowState, attitude_from_flow, decompose_required_force, flow_state,  # noqa: F401 (API)
                    level_reference, lift_direction_W, required_force_W)
-from .frames import cross, dot, euler321_from_flu, flu_to_frd, norm, vee
+from .frames import FRDViews, cross, dot, norm, vee
 from .steps import (INFEASIBLE, REASONS, Omega, aerodynamic_flags, feasible_from, picked_or_nearest,  # noqa: F401
                     required_moment_coefficients_B, steps_5_to_9)
 
@@ -35,7 +35,7 @@ class TrajectoryError(ValueError):
 
 
 @dataclass(frozen=True)
-class IFDResult:
+class IFDResult(FRDViews):
     """Per-sample IFD output; arrays have the samples' leading shape ``(N,)``, vectors ``(N, 3)`` in the
     frame their name ends with (B = FLU body, W = NWU world), SI units, angles in rad.
 
@@ -67,21 +67,6 @@ class IFDResult:
     balance: object = field(repr=False, default=None)
     iterations: int = 0
     omega_method: str = ""
-
-    @property
-    def C_FRD(self) -> np.ndarray:
-        """The required moment coefficients in FRD, shape (N, 3) (``C_m``, ``C_n`` change sign)."""
-        return flu_to_frd(self.C_B)
-
-    @property
-    def omega_FRD(self) -> np.ndarray:
-        """``omega_B`` in FRD [rad/s], shape (N, 3)."""
-        return flu_to_frd(self.omega_B)
-
-    @property
-    def euler_frd(self) -> tuple:
-        """JSBSim's Euler angles ``(phi, theta, psi)`` [rad] of ``R_NED_FRD``, each of shape (N,)."""
-        return euler321_from_flu(self.R_W_B)
 
     @property
     def reasons(self) -> list:

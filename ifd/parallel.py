@@ -38,7 +38,7 @@ from .bank import (CircleGeometry, GeometryError, ParallelInputError, circle_geo
                    circle_kinematics)
 from .dynamics import gravity_W
 from .flow import FlowState, attitude_from_flow, flow_from_force, required_force_W
-from .frames import euler321_from_flu, flu_to_frd
+from .frames import FRDViews, flu_to_frd
 from .jsonsafe import jsonable
 from .polar import LinearParabolicPolar
 from .steps import INFEASIBLE as IFD_INFEASIBLE
@@ -57,7 +57,7 @@ _E3 = np.array([0.0, 0.0, 1.0])
 
 
 @dataclass(frozen=True, eq=False)
-class ParallelSolution:
+class ParallelSolution(FRDViews):
     """The steady tethered circle (Sec. IV); arrays have the broadcast shape of the inputs.
 
     Attitude-related vectors are given at phase ``psi = 0``; :meth:`state_at` gives the state at any
@@ -108,21 +108,6 @@ class ParallelSolution:
     @property
     def shape(self):
         return np.shape(self.v0)
-
-    @property
-    def euler_frd(self) -> tuple:
-        """JSBSim's Euler angles ``(phi, theta, psi)`` [rad] at phase 0 (derived from ``R_W_B``)."""
-        return euler321_from_flu(self.R_W_B)
-
-    @property
-    def C_FRD(self) -> np.ndarray:
-        """The required moment coefficients in FRD, shape (..., 3) (derived from ``C_B``)."""
-        return flu_to_frd(self.C_B)
-
-    @property
-    def omega_FRD(self) -> np.ndarray:
-        """``omega_B`` in FRD [rad/s], shape (..., 3)."""
-        return flu_to_frd(self.omega_B)
 
     @property
     def phi(self):

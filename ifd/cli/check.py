@@ -8,7 +8,6 @@ from __future__ import annotations
 import json
 import math
 import sys
-import tomllib
 from pathlib import Path
 
 from ..aircraft import load_aircraft
@@ -19,6 +18,7 @@ from ..jsbsim.results import SuiteResult, TrimResiduals
 from ..jsbsim.suite import run_suite
 from ..jsonsafe import jsonable
 from ..report.case import CaseError, default_case, parse_case
+from ..tomlfile import read_toml
 from . import CliError
 from .circle_args import add_circle_arguments
 
@@ -52,14 +52,7 @@ def load_tolerances(path: str | None) -> dict:
     if path is None:
         return dict(default_case().tolerances)
     p = Path(path)
-    try:
-        data = tomllib.loads(p.read_text())
-    except FileNotFoundError:
-        raise CliError(f"--tolerances: {p} does not exist") from None
-    except OSError as exc:
-        raise CliError(f"--tolerances: {p}: cannot read ({exc.strerror})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise CliError(f"--tolerances: {p}: not valid TOML ({exc})") from None
+    data = read_toml(p, f"--tolerances: {p}", CliError)
     if isinstance(data.get("tolerances"), dict):
         other = sorted(set(data) - {"tolerances"})
         if other:

@@ -32,10 +32,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-try:  # Python >= 3.11
-    import tomllib
-except ModuleNotFoundError:  # pragma: no cover
-    import tomli as tomllib
+from ..tomlfile import read_toml
 
 #: Leaves that change on every run and are never a regression.
 DEFAULT_IGNORE = ("generated_utc", "git_commit", "timings_s", "timings_s.*", "versions.*", "inputs.case.source",
@@ -93,14 +90,7 @@ def load_tolerances(path: str | Path | None, rtol: float | None = None, atol: fl
     if path is not None:
         p = Path(path)
         where = f"tolerance file {p}"
-        try:
-            data = tomllib.loads(p.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise RegressError(f"{where} does not exist") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise RegressError(f"{where}: cannot read ({getattr(exc, 'strerror', None) or exc})") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise RegressError(f"{where}: not valid TOML ({exc})") from None
+        data = read_toml(p, where, RegressError)
         known = ("rtol", "atol", "ignore", "exact_strings", "keys")
         for k in data:
             if k not in known:
