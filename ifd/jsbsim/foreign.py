@@ -1,0 +1,297 @@
+"""A bridge for UNMODIFIED JSBSim aircraft (issue 12): load, set a state, read the residual by source, trim.
+
+Besides :mod:`ifd.jsbsim.bridge` this is the only module that knows JSBSim property names. The aircraft's
+folder is copied into a temporary root (JSBSim's installed folders are only read); engines and systems are
+read from JSBSim's own folders. The planet is JSBSim's default rotating WGS84 Earth (FGTrim's world).
+
+Facts about JSBSim 1.3.3 this module relies on (each checked in ``tests/test_identify.py``):
+
+* ``run_ic()`` runs the models twice at zero time step (``FGFDMExec::RunIC``: ``Initialize`` runs once, then
+  ``Run``), and ``aero/alphadot-rad_sec`` in the second pass is computed from the first pass's accelerations:
+  a state far from equilibrium feels its own imbalance through the alpha-dot terms. The value read back
+  after ``run_ic()`` is the one the aerodynamics used, so probes can remove it (:mod:`ifd.jsbsim.identify`).
+* engines run only after ``propulsion/set-running`` (which also sets throttle and mixture to 1) and a
+  propeller reaches its steady state for a throttle only through ``FGPropulsion::GetSteadyState``;
+* control actuators with lag are bypassed only while the trim status is on, so every probe runs with it on;
+* ``simulation/do_simple_trim``: 0 longitudinal, 1 full, 5 turn; it raises when FGTrim fails.
+
+Frames: JSBSim body axes are FRD; everything returned is SI in FLU (``D`` flips y and z).
+"""
+from __future__ import annotations
+
+import math
+import shutil
+import tempfile
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..frames import D, euler321_to_rotation
+from .bridge import JSBSimError, _CollectingLogger, _import_jsbsim
+from .units import FT_M, IN_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
+
+#: FGTrim's modes as ``simulation/do_simple_trim`` takes them.
+TRIM_MODES = {"longitudinal": 0, "full": 1, "turn": 5}
+#: FGTrimAxis tolerances (``FGTrimAxis.cpp``): accelerations in ft/s^2, angular accelerations in rad/s^2.
+TRIM_TOL_FT_S2 = 1e-3
+TRIM_TOL_RAD_S2 = 1e-4
+_SOURCES = ("aero", "prop", "gear", "external")
+
+
+class ForeignError(JSBSimError):
+    """An aircraft that cannot be found or loaded (one-line reason)."""
+
+
+def jsbsim_root() -> Path:
+    return Path(_import_jsbsim().get_default_root_dir())
+
+
+def locate(name_or_path: str) -> tuple[str, Path]:
+    """(model name, folder holding ``NAME.xml``): a shipped aircraft name, a folder or an XML file."""
+    p = Path(name_or_path)
+    if p.suffix == ".xml" and p.is_file():
+        return p.stem, p.parent
+    if p.is_dir() and (p / f"{p.name}.xml").is_file():
+        return p.name, p
+    shipped = jsbsim_root() / "aircraft" / str(name_or_path)
+    if "/" not in str(name_or_path) and (shipped / f"{name_or_path}.xml").is_file():
+        return str(name_or_path), shipped
+    raise ForeignError(f"no JSBSim aircraft {name_or_path!r} (neither a shipped aircraft in "
+                       f"{jsbsim_root() / 'aircraft'} nor a folder NAME/NAME.xml nor an XML file)")
+
+
+@dataclass(frozen=True)
+class MassProperties:
+    """What JSBSim's property tree says at t = 0 (fuel and point masses included), SI, FRD inertia."""
+
+    mass_kg: float
+    I_FRD_kgm2: np.ndarray
+    cg_structural_m: np.ndarray  # JSBSim's structural frame (x aft, y right, z up)
+    S_m2: float
+    b_m: float
+    c_m: float
+
+    def to_summary(self) -> dict:
+        return {"mass_kg": self.mass_kg, "I_FRD_kgm2": self.I_FRD_kgm2.tolist(),
+                "cg_structural_m": self.cg_structural_m.tolist(), "S_m2": self.S_m2, "b_m": self.b_m, "c_m": self.c_m}
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One evaluation after ``run_ic()``: forces and moments about the CG by source, SI, FLU."""
+
+    F_B: dict  # source -> (3,) N; sources aero, prop, gear, external, weight
+    M_B: dict  # source -> (3,) N m; sources aero, prop, gear, external
+    v_dot_B: np.ndarray  # FLU, m/s^2 (body derivative of the ECEF-relative velocity, as FGTrim trims it)
+    omega_dot_B: np.ndarray  # FLU, rad/s^2
+    alpha_rad: float
+    beta_rad: float
+    alphadot_radps: float  # the alpha-dot the aerodynamics used in this evaluation
+    betadot_radps: float
+    qbar_Pa: float
+    rho_kgm3: float
+    vt_mps: float
+    R_NED_FRD: np.ndarray
+    omega_FRD: np.ndarray
+    thrust_N: float
+    mass_kg: float
+
+    v_B: np.ndarray  # FLU, m/s (ECEF-relative)
+
+    def g_eff_B(self) -> np.ndarray:
+        """What the body feels besides the applied forces (gravity, centrifugal, Coriolis), FLU, m/s^2.
+
+        ``v_dot_B = F/m + g_eff - omega x v`` in body axes, so ``g_eff = v_dot_B - F/m + omega x v``.
+        """
+        F = sum(self.F_B[s] for s in _SOURCES)
+        return self.v_dot_B - F / self.mass_kg + np.cross(D @ self.omega_FRD, self.v_B)
+
+
+class ForeignAircraft:
+    """One unmodified JSBSim aircraft in its own FGFDMExec (a temporary copy of its folder)."""
+
+    def __init__(self, name_or_path: str, *, flaps_norm: float = 0.0, gear_down: bool | None = None):
+        jsbsim = _import_jsbsim()
+        self.name, src = locate(name_or_path)
+        self.source_dir = src
+        self._tmp = Path(tempfile.mkdtemp(prefix="ifd-foreign-"))
+        try:
+            shutil.copytree(src, self._tmp / "aircraft" / self.name, symlinks=False)
+            root = jsbsim_root()
+            _CollectingLogger.take()
+            fdm = jsbsim.FGFDMExec(str(self._tmp))
+            fdm.set_engine_path(str(root / "engine"))
+            fdm.set_systems_path(str(root / "systems"))
+            fdm.disable_output()
+            if not fdm.load_model(self.name):
+                raise ForeignError(f"JSBSim could not load aircraft {self.name!r}: {_reason()}")
+            fdm.disable_output()  # the model's own <output> elements would write files
+        except JSBSimError:
+            self.close()
+            raise
+        except Exception as exc:  # jsbsim raises its own BaseError subclasses
+            self.close()
+            raise ForeignError(f"JSBSim failed loading {self.name!r}: {' '.join(str(exc).split())}") from None
+        self.fdm = fdm
+        self._pm = fdm.get_property_manager()
+        self.n_engines = fdm.get_propulsion().get_num_engines()
+        self.flaps_norm = float(flaps_norm)
+        self.gear_down = gear_down
+        self.engines_running = False
+
+    # --- plumbing -------------------------------------------------------------------------------
+    def has(self, name: str) -> bool:
+        return self._pm.hasNode(name)
+
+    def get(self, name: str) -> float:
+        if not self._pm.hasNode(name):
+            raise ForeignError(f"JSBSim aircraft {self.name!r} has no property {name!r}")
+        return float(self.fdm[name])
+
+    def set(self, name: str, value: float) -> None:
+        self.fdm[name] = float(value)
+
+    def close(self):
+        if getattr(self, "_tmp", None) is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+            self._tmp = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):  # pragma: no cover - best effort
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    # --- configuration --------------------------------------------------------------------------
+    def configure(self):
+        """Flaps and gear SET (position and command), trim status on (actuator lags bypassed)."""
+        self.set("fcs/flap-cmd-norm", self.flaps_norm)
+        self.set("fcs/flap-pos-norm", self.flaps_norm)
+        if self.gear_down is not None and self.has("gear/gear-cmd-norm"):
+            v = 1.0 if self.gear_down else 0.0
+            self.set("gear/gear-cmd-norm", v)
+            self.set("gear/gear-pos-norm", v)
+        self.fdm.set_trim_status(True)
+
+    def start_engines(self, mixture: float | None = None):
+        """``propulsion/set-running = -1`` (all engines, throttle and mixture set to 1), after one ``run_ic``."""
+        if self.n_engines == 0:
+            return
+        self.set("propulsion/set-running", -1)
+        if mixture is not None:
+            for i in range(self.n_engines):
+                self.set(f"fcs/mixture-cmd-norm[{i}]", mixture)
+                self.set(f"fcs/mixture-pos-norm[{i}]", mixture)
+        self.engines_running = True
+
+    def set_throttle(self, throttle: float):
+        for i in range(self.n_engines):
+            self.set(f"fcs/throttle-cmd-norm[{i}]", throttle)
+
+    def settle_engines(self):
+        """Run the models at the IC, march the engines to their steady thrust, evaluate again."""
+        self._run_ic()
+        if self.n_engines:
+            self.fdm.get_propulsion().get_steady_state()
+            self._run_ic()
+
+    def set_controls(self, aileron=0.0, elevator=0.0, rudder=0.0):
+        """Normalised commands; the trim commands are zeroed."""
+        self.set("fcs/aileron-cmd-norm", aileron)
+        self.set("fcs/elevator-cmd-norm", elevator)
+        self.set("fcs/rudder-cmd-norm", rudder)
+        for k in ("pitch", "roll", "yaw"):
+            self.set(f"fcs/{k}-trim-cmd-norm", 0.0)
+
+    def set_state(self, *, vt_mps, altitude_m, alpha_rad=0.0, beta_rad=0.0, theta_rad=None, phi_rad=0.0,
+                  psi_rad=0.0, omega_FRD=(0.0, 0.0, 0.0)):
+        """IC at lat = lon = 0: body velocity from (V, alpha, beta), attitude, body rates (FRD, ECEF-relative)."""
+        V = vt_mps / FT_M
+        u = V * math.cos(alpha_rad) * math.cos(beta_rad)
+        v = V * math.sin(beta_rad)
+        w = V * math.sin(alpha_rad) * math.cos(beta_rad)
+        s = self.set
+        s("ic/lat-gc-rad", 0.0)
+        s("ic/long-gc-rad", 0.0)
+        s("ic/h-sl-ft", altitude_m / FT_M)
+        s("ic/phi-rad", phi_rad)
+        s("ic/theta-rad", alpha_rad if theta_rad is None else theta_rad)
+        s("ic/psi-true-rad", psi_rad)
+        s("ic/u-fps", u)
+        s("ic/v-fps", v)
+        s("ic/w-fps", w)
+        for k, x in zip("pqr", omega_FRD):
+            s(f"ic/{k}-rad_sec", x)
+
+    def _run_ic(self):
+        try:
+            ok = self.fdm.run_ic()
+        except Exception as exc:
+            raise ForeignError(f"JSBSim run_ic failed on {self.name!r}: {' '.join(str(exc).split())}") from None
+        if ok is False:
+            raise ForeignError(f"JSBSim run_ic failed on {self.name!r}: {_reason()}")
+
+    # --- read-back ------------------------------------------------------------------------------
+    def mass_properties(self) -> MassProperties:
+        """Mass, inertia (JSBSim's J, FRD), CG and reference geometry (valid after a ``run_ic``)."""
+        with warnings.catch_warnings():  # the jsbsim module hands back a numpy.matrix
+            warnings.simplefilter("ignore", PendingDeprecationWarning)
+            J = np.array(self.fdm.get_mass_balance().get_J(), dtype=float)
+        return MassProperties(
+            mass_kg=self.get("inertia/mass-slugs") * SLUG_KG, I_FRD_kgm2=J * SLUGFT2_KGM2,
+            cg_structural_m=np.array([self.get(f"inertia/cg-{c}-in") for c in "xyz"]) * IN_M,
+            S_m2=self.get("metrics/Sw-sqft") * FT_M ** 2, b_m=self.get("metrics/bw-ft") * FT_M,
+            c_m=self.get("metrics/cbarw-ft") * FT_M)
+
+    def _vec(self, fmt: str, comps="xyz") -> np.ndarray:
+        return np.array([float(self.fdm[fmt.format(c)]) for c in comps])
+
+    def read(self) -> Reading:
+        F = {s: D @ self._vec(f"forces/fb{{}}-{s}-lbs") * LBF_N for s in _SOURCES + ("weight",)}
+        M = {s: D @ self._vec(f"moments/{{}}-{s}-lbsft", "lmn") * LBFFT_NM for s in _SOURCES}
+        d = self._vec("accelerations/{}dot-ft_sec2", "uvw") * FT_M
+        w = self._vec("accelerations/{}dot-rad_sec2", "pqr")
+        R = euler321_to_rotation(self.get("attitude/phi-rad"), self.get("attitude/theta-rad"),
+                                 self.get("attitude/psi-rad"))
+        thrust = sum(float(self.fdm[f"propulsion/engine[{i}]/thrust-lbs"]) for i in range(self.n_engines)) * LBF_N
+        return Reading(
+            F_B=F, M_B=M, v_dot_B=D @ d, omega_dot_B=D @ w, alpha_rad=self.get("aero/alpha-rad"),
+            beta_rad=self.get("aero/beta-rad"), alphadot_radps=self.get("aero/alphadot-rad_sec"),
+            betadot_radps=self.get("aero/betadot-rad_sec"), qbar_Pa=self.get("aero/qbar-psf") * LBF_N / FT_M ** 2,
+            rho_kgm3=self.get("atmosphere/rho-slugs_ft3") * SLUGFT3_KGM3, vt_mps=self.get("velocities/vt-fps") * FT_M,
+            R_NED_FRD=np.asarray(R, dtype=float), omega_FRD=self._vec("velocities/{}-rad_sec", "pqr"),
+            thrust_N=thrust, mass_kg=self.get("inertia/mass-slugs") * SLUG_KG,
+            v_B=D @ self._vec("velocities/{}-fps", "uvw") * FT_M)
+
+    def evaluate(self) -> Reading:
+        """``run_ic()`` at the current IC and inputs, then read (engines keep their current state)."""
+        self._run_ic()
+        return self.read()
+
+    # --- FGTrim ---------------------------------------------------------------------------------
+    def trim(self, mode: str) -> tuple[bool, str]:
+        """FGTrim from the current IC (``simulation/do_simple_trim``). (converged, JSBSim's last message)."""
+        _CollectingLogger.take()
+        try:
+            self.set("simulation/do_simple_trim", TRIM_MODES[mode])
+        except Exception as exc:  # TrimFailureError
+            msgs = [t for _, t in _CollectingLogger.take()]
+            why = next((m for m in reversed(msgs) if "trimmable" in m or "Trim" in m), None)
+            return False, " ".join((why or str(exc) or "trim failed").split())[:200]
+        finally:
+            self.fdm.set_trim_status(True)
+        return True, "trim successful"
+
+
+def _reason() -> str:
+    recs = _CollectingLogger.take()
+    errs = [t for lvl, t in recs if lvl >= 4] or [t for _, t in recs]
+    return (errs[-1] if errs else "no message from JSBSim")[:300]

@@ -1,0 +1,232 @@
+"""The IFD against JSBSim's own trim on an unmodified aircraft (issue 12): typed rows with ``to_summary()``.
+
+For one steady flight (straight and level, a steady climb, a level coordinated turn) a row holds:
+
+* the IFD answer with the identified model (:func:`ifd.jsbsim.identify.solve_steady`, Steps 0-9 of seed 000);
+* FGTrim on the unmodified aircraft from its default start (full trim; turn mode for a turn);
+* FGTrim seeded with the IFD's answer (attitude, alpha, throttle for the IFD thrust, deflections);
+* the IFD state put into the unmodified aircraft (throttle solved for the IFD thrust): its six-axis residual
+  split by source -- aerodynamics, propulsion, gravity -- each the JSBSim value minus the identified model's,
+  which measures the model-form error of the identified model at that state;
+* the differences IFD - JSBSim, with FGTrim's tolerances beside them.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..frames import D
+from .foreign import TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, ForeignAircraft
+from .identify import (Condition, Identification, Prober, SteadyIFD, _cmd_for, _deflection_map, _solve_throttle,
+                       identify, solve_steady)
+from .units import FT_M
+
+#: The targets of issue 12 for straight and level flight (IFD - FGTrim full trim).
+LEVEL_TARGETS = {"alpha_deg": 0.02, "theta_deg": 0.02, "elevator_deg": 0.05, "thrust_rel": 0.005, "throttle": 0.005}
+_DEFL = ("fcs/left-aileron-pos-rad", "fcs/elevator-pos-rad", "fcs/rudder-pos-rad")
+
+
+@dataclass(frozen=True)
+class TrimResult:
+    """FGTrim's answer (or its failure) on the unmodified aircraft."""
+
+    start: str  # "default" or "ifd-seeded"
+    mode: str
+    converged: bool
+    reason: str
+    alpha_rad: float
+    beta_rad: float
+    theta_rad: float
+    phi_rad: float
+    throttle: float
+    thrust_N: float
+    u_rad: np.ndarray  # (aileron, elevator, rudder) surface positions
+    pitch_trim_cmd: float
+    v_dot_B: np.ndarray
+    omega_dot_B: np.ndarray
+    psidot_radps: float
+    seconds: float
+
+    def to_summary(self) -> dict:
+        return {"start": self.start, "mode": self.mode, "converged": self.converged, "reason": self.reason,
+                "alpha_deg": math.degrees(self.alpha_rad), "beta_deg": math.degrees(self.beta_rad),
+                "theta_deg": math.degrees(self.theta_rad), "phi_deg": math.degrees(self.phi_rad),
+                "throttle": self.throttle, "thrust_N": self.thrust_N, "aileron_deg": math.degrees(self.u_rad[0]),
+                "elevator_deg": math.degrees(self.u_rad[1]), "rudder_deg": math.degrees(self.u_rad[2]),
+                "pitch_trim_cmd_norm": self.pitch_trim_cmd, "v_dot_B_mps2": self.v_dot_B.tolist(),
+                "omega_dot_B_radps2": self.omega_dot_B.tolist(), "psidot_radps": self.psidot_radps,
+                "seconds": self.seconds,
+                "tolerance": {"accel_mps2": TRIM_TOL_FT_S2 * FT_M, "angular_accel_radps2": TRIM_TOL_RAD_S2}}
+
+
+@dataclass(frozen=True)
+class StateResidual:
+    """The IFD state in the unmodified aircraft: JSBSim's six derivatives and their split by source (FLU, SI)."""
+
+    throttle: float
+    v_dot_B: np.ndarray  # m/s^2
+    omega_dot_B: np.ndarray  # rad/s^2
+    force_N: dict  # source -> JSBSim minus identified model: aero, prop, gravity
+    moment_Nm: dict  # source -> aero, prop
+    Cm_residual: float  # pitching-moment residual in C_m (FRD)
+
+    def to_summary(self) -> dict:
+        return {"throttle": self.throttle, "v_dot_B_mps2": self.v_dot_B.tolist(),
+                "omega_dot_B_radps2": self.omega_dot_B.tolist(),
+                "force_N": {k: v.tolist() for k, v in self.force_N.items()},
+                "moment_Nm": {k: v.tolist() for k, v in self.moment_Nm.items()}, "Cm_residual": self.Cm_residual}
+
+
+@dataclass(frozen=True)
+class ComparisonRow:
+    aircraft: str
+    kind: str  # level, climb, turn
+    speed_mps: float
+    altitude_m: float
+    climb_deg: float
+    bank_deg: float
+    ifd: SteadyIFD
+    ifd_throttle: float
+    fgtrim: TrimResult
+    seeded: TrimResult
+    residual: StateResidual
+    seconds: float
+
+    def differences(self) -> dict:
+        """IFD - FGTrim (default start), degrees and relative thrust."""
+        a, b = self.ifd, self.fgtrim
+        if not b.converged:
+            return {}
+        return {"alpha_deg": math.degrees(a.alpha_rad - b.alpha_rad),
+                "theta_deg": math.degrees(a.theta_rad - b.theta_rad),
+                "phi_deg": math.degrees(a.phi_rad - b.phi_rad),
+                "elevator_deg": math.degrees(a.u_rad[1] - b.u_rad[1]),
+                "aileron_deg": math.degrees(a.u_rad[0] - b.u_rad[0]),
+                "rudder_deg": math.degrees(a.u_rad[2] - b.u_rad[2]),
+                "thrust_rel": (a.thrust_N - b.thrust_N) / b.thrust_N if b.thrust_N else math.nan,
+                "throttle": self.ifd_throttle - b.throttle}
+
+    def within_targets(self) -> dict:
+        """Straight and level only: each issue-12 target met or not (None for other kinds)."""
+        d = self.differences()
+        if self.kind != "level" or not d:
+            return {}
+        return {k: bool(abs(d[k]) <= tol) for k, tol in LEVEL_TARGETS.items()}
+
+    def to_summary(self) -> dict:
+        return {"aircraft": self.aircraft, "kind": self.kind, "speed_mps": self.speed_mps,
+                "altitude_m": self.altitude_m, "climb_deg": self.climb_deg, "bank_deg": self.bank_deg,
+                "ifd": self.ifd.to_summary() | {"throttle": self.ifd_throttle}, "fgtrim": self.fgtrim.to_summary(),
+                "fgtrim_ifd_seeded": self.seeded.to_summary(), "ifd_state_in_jsbsim": self.residual.to_summary(),
+                "difference_ifd_minus_fgtrim": self.differences(), "targets": LEVEL_TARGETS,
+                "within_targets": self.within_targets(), "seconds": self.seconds}
+
+
+def _read_trim(fa: ForeignAircraft, start, mode, ok, why, seconds) -> TrimResult:
+    r = fa.read()
+    thr = fa.get("fcs/throttle-cmd-norm") if fa.n_engines else 0.0
+    return TrimResult(start=start, mode=mode, converged=ok, reason=why, alpha_rad=r.alpha_rad, beta_rad=r.beta_rad,
+                      theta_rad=fa.get("attitude/theta-rad"), phi_rad=fa.get("attitude/phi-rad"), throttle=thr,
+                      thrust_N=float(r.F_B["prop"][0]), u_rad=np.array([fa.get(p) for p in _DEFL]),
+                      pitch_trim_cmd=fa.get("fcs/pitch-trim-cmd-norm"), v_dot_B=r.v_dot_B, omega_dot_B=r.omega_dot_B,
+                      psidot_radps=fa.get("velocities/psidot-rad_sec"), seconds=seconds)
+
+
+def run_fgtrim(fa: ForeignAircraft, cond: Condition, *, gamma_rad=0.0, phi_rad=0.0, seed: SteadyIFD | None = None,
+               seed_throttle: float = 0.0, seed_cmd=(0.0, 0.0, 0.0)) -> TrimResult:
+    """FGTrim (full trim; turn mode when banked) from the default start or seeded with an IFD answer.
+
+    Default start: the IC speed, altitude, flight-path angle and bank with alpha = beta = 0, neutral controls.
+    """
+    mode = "turn" if abs(phi_rad) > 1e-9 else "full"
+    t0 = time.perf_counter()
+    V, h = cond.speed_mps, cond.altitude_m
+    if seed is None:
+        fa.set_state(vt_mps=V, altitude_m=h, alpha_rad=0.0, theta_rad=gamma_rad, phi_rad=phi_rad)
+        fa.set_controls()
+        fa.set_throttle(0.5)
+    else:
+        fa.set_state(vt_mps=V, altitude_m=h, alpha_rad=seed.alpha_rad, beta_rad=seed.beta_rad,
+                     theta_rad=seed.theta_rad, phi_rad=seed.phi_rad)
+        fa.set_controls(*seed_cmd)
+        fa.set_throttle(seed_throttle)
+    fa.set("ic/gamma-rad", gamma_rad)
+    fa.settle_engines()
+    ok, why = fa.trim(mode)
+    return _read_trim(fa, "default" if seed is None else "ifd-seeded", mode, ok, why, time.perf_counter() - t0)
+
+
+def ifd_state_in_jsbsim(fa: ForeignAircraft, P: Prober, ident: Identification, st: SteadyIFD, maps) -> StateResidual:
+    """Put the IFD state into the unmodified aircraft (throttle solved for the IFD thrust); residual by source."""
+    ac, V, h = ident.aircraft, ident.condition.speed_mps, ident.condition.altitude_m
+    cmd = tuple(_cmd_for(*maps[s], st.u_rad[i]) for i, s in enumerate(("aileron", "elevator", "rudder")))
+    omega_FRD = D @ st.omega_B
+    thr = 0.0
+    if fa.n_engines:
+        P.fa.set_controls(*cmd)
+        thr = _solve_throttle(P, ident.propulsion, st.thrust_N, st.alpha_rad, ident.throttle_op)
+    fa.set_controls(*cmd)
+    fa.set_state(vt_mps=V, altitude_m=h, alpha_rad=st.alpha_rad, beta_rad=st.beta_rad, theta_rad=st.theta_rad,
+                 phi_rad=st.phi_rad, omega_FRD=omega_FRD)
+    r = fa.evaluate()
+    r = fa.evaluate()  # a second pass: alpha-dot from a balanced state
+    m = ac.mass_kg
+    R = st.R_W_B
+    g_B = R.T @ ident.g_W
+    a_B = np.cross(st.omega_B, r.v_B)
+    T_B = np.array([st.thrust_N, 0.0, 0.0])
+    F_aero_ifd = m * a_B - T_B - m * g_B
+    tau_prop = ident.propulsion.moment_B(st.thrust_N, st.omega_B) if fa.n_engines else np.zeros(3)
+    M_aero_ifd = np.cross(st.omega_B, ac.I_B @ st.omega_B) - tau_prop
+    force = {"aero": r.F_B["aero"] - F_aero_ifd, "prop": r.F_B["prop"] - T_B, "gravity": m * (r.g_eff_B() - g_B)}
+    moment = {"aero": r.M_B["aero"] - M_aero_ifd, "prop": r.M_B["prop"] - tau_prop}
+    qSc = r.qbar_Pa * ac.S_m2 * ac.c_m
+    return StateResidual(throttle=thr, v_dot_B=r.v_dot_B, omega_dot_B=r.omega_dot_B, force_N=force, moment_Nm=moment,
+                         Cm_residual=float((D @ (ac.I_B @ r.omega_dot_B))[1] / qSc))
+
+
+def compare(ident: Identification, fa: ForeignAircraft, *, climb_deg=0.0, bank_deg=0.0, maps=None) -> ComparisonRow:
+    """One comparison row at the identification's speed and altitude."""
+    t0 = time.perf_counter()
+    cond = ident.condition
+    P = Prober(fa, cond)
+    maps = maps or _maps(fa)
+    gamma, phi = math.radians(climb_deg), math.radians(bank_deg)
+    fg = run_fgtrim(fa, cond, gamma_rad=gamma, phi_rad=phi)
+    # the IFD turn flies FGTrim's turn rate (psi-dot = g tan(phi) / u, FGTrim::setupTurn); without a converged
+    # trim, the same formula with the IFD's own gravity and the speed
+    if abs(phi) > 1e-9:
+        rate = fg.psidot_radps if fg.converged else float(np.linalg.norm(ident.g_W)) * math.tan(phi) / cond.speed_mps
+    else:
+        rate = 0.0
+    prop = ident.propulsion if fa.n_engines else None
+    st = solve_steady(ident.aircraft, prop, ident.rho_kgm3, ident.g_W, cond.speed_mps, gamma_rad=gamma,
+                      turn_rate_radps=rate)
+    res = ifd_state_in_jsbsim(fa, P, ident, st, maps)
+    cmd = tuple(_cmd_for(*maps[s], st.u_rad[i]) for i, s in enumerate(("aileron", "elevator", "rudder")))
+    seeded = run_fgtrim(fa, cond, gamma_rad=gamma, phi_rad=phi, seed=st, seed_throttle=res.throttle, seed_cmd=cmd)
+    kind = "turn" if abs(phi) > 1e-9 else ("climb" if abs(gamma) > 1e-12 else "level")
+    return ComparisonRow(aircraft=ident.jsbsim_name, kind=kind, speed_mps=cond.speed_mps, altitude_m=cond.altitude_m,
+                         climb_deg=climb_deg, bank_deg=bank_deg, ifd=st, ifd_throttle=res.throttle, fgtrim=fg,
+                         seeded=seeded, residual=res, seconds=time.perf_counter() - t0)
+
+
+def _maps(fa: ForeignAircraft) -> dict:
+    return {s: _deflection_map(fa, p, s) for s, p in zip(("aileron", "elevator", "rudder"), _DEFL)}
+
+
+def trim_compare(name_or_path: str, cond: Condition, *, climbs_deg=(0.0,), banks_deg=(0.0,)) -> tuple:
+    """Identify once at ``cond`` and compare every (climb, bank) pair (a turn is level: climb 0)."""
+    with ForeignAircraft(name_or_path, flaps_norm=cond.flaps_norm, gear_down=cond.gear_down) as fa:
+        ident = identify(name_or_path, cond, fa=fa)
+        maps = _maps(fa)
+        rows = []
+        for g in climbs_deg:
+            for b in banks_deg:
+                if g != 0.0 and b != 0.0:
+                    continue
+                rows.append(compare(ident, fa, climb_deg=g, bank_deg=b, maps=maps))
+        return ident, tuple(rows)
