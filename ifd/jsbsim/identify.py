@@ -18,10 +18,12 @@ comes from states written into the IC and read back after ``run_ic()`` through :
 The operating point is a fixed point: identify at a throttle, solve the IFD (Steps 0-9 of seed 000,
 :func:`ifd.inverse.invert`) for straight and level flight, move the throttle to the IFD thrust, repeat.
 
-Alpha-dot: ``run_ic()`` takes alpha-dot (and beta-dot) from its previous pass (see foreign.py), so every probe
-is evaluated at three attitudes that change only gravity's body components (hence udot, wdot, vdot and the
-alpha-dot and beta-dot the aerodynamics uses) and the six aerodynamic components are extrapolated affinely to
-alpha-dot = beta-dot = 0; the size of that removal is reported (``alphadot_removed``).
+Alpha-dot: ``run_ic()`` takes alpha-dot (and beta-dot, and in some aircraft the lift squared of an induced drag,
+``aero/cl-squared``) from its previous pass (see foreign.py). Each probe is therefore repeated until it no longer
+remembers the previous one (the state then feels its own alpha-dot), and every probe
+is evaluated at six attitudes that change only gravity's body components (hence udot, wdot, vdot and the
+alpha-dot and beta-dot the aerodynamics uses) and the six aerodynamic components are fitted and evaluated at
+alpha-dot = beta-dot = 0 (a quadratic fit over six attitudes); the size of that removal is reported (``alphadot_removed``).
 """
 from __future__ import annotations
 
@@ -43,8 +45,11 @@ STEP_ALPHA_RAD = math.radians(0.1)
 STEP_BETA_RAD = math.radians(0.5)
 STEP_CMD = 0.02
 STEP_RATE_HAT = 0.002
-#: Attitude offsets of the three alpha-dot probes (rad): base, pitched, rolled.
-_ADOT_OFFSETS = ((0.0, 0.0), (0.35, 0.0), (0.0, 0.35))
+#: Attitudes (theta - alpha, phi) of the six alpha-dot probes (rad): upright, inverted, pitched by 60 and 120 deg
+#: (gravity's body z component 1, -1, 1/2, -1/2: alpha-dot moves by up to 2 g/V) and both knife edges (gravity along
+#: body y: beta-dot moves by +-g/V). The spread brackets alpha-dot = 0, so the fit interpolates.
+_ADOT_OFFSETS = ((0.0, 0.0), (0.0, math.pi), (math.pi / 3, 0.0), (2 * math.pi / 3, 0.0),
+                 (0.0, 0.5 * math.pi), (0.0, -0.5 * math.pi))
 
 
 class IdentificationError(ValueError):
@@ -73,8 +78,13 @@ class Sample:
     F_prop_B: np.ndarray
     M_prop_B: np.ndarray
     qbar_Pa: float
-    alphadot_removed: float  # |extrapolated - base| / |base| of the pitching moment (or of the lift)
+    F_aero_raw_B: np.ndarray  # the upright probe as JSBSim evaluated it (alpha-dot terms included)
+    M_aero_raw_B: np.ndarray
     base: Reading
+
+    def raw(self) -> "Sample":
+        return Sample(self.F_aero_raw_B, self.M_aero_raw_B, self.F_prop_B, self.M_prop_B, self.qbar_Pa,
+                      self.F_aero_raw_B, self.M_aero_raw_B, self.base)
 
 
 class Prober:
@@ -93,7 +103,12 @@ class Prober:
         self.fa.settle_engines()
 
     def sample(self, alpha, beta=0.0, omega_hat=(0.0, 0.0, 0.0), cmd=(0.0, 0.0, 0.0)) -> Sample:
-        """Evaluate at (alpha, beta, rates, commands) and remove the alpha-dot/beta-dot terms (affine fit)."""
+        """Evaluate at (alpha, beta, rates, commands) and remove the alpha-dot/beta-dot terms.
+
+        Each of the six force/moment components is fitted by ``y0 + y1 a + y2 a^2 + y3 b + y4 b^2`` over the six
+        attitudes (a = alpha-dot, b = beta-dot as the aerodynamics used them) and ``y0`` kept: quadratic because
+        an induced drag ``k C_L^2`` squares the lift's alpha-dot term (J3Cub).
+        """
         fa, V = self.fa, self.cond.speed_mps
         mp_b, mp_c = self._bc
         omega = np.array([omega_hat[0] * 2 * V / mp_b, omega_hat[1] * 2 * V / mp_c, omega_hat[2] * 2 * V / mp_b])
@@ -102,18 +117,32 @@ class Prober:
         for dth, dph in _ADOT_OFFSETS:
             fa.set_state(vt_mps=V, altitude_m=self.cond.altitude_m, alpha_rad=alpha, beta_rad=beta,
                          theta_rad=alpha + dth, phi_rad=dph, omega_FRD=omega)
-            r = fa.evaluate()
-            self.n_evals += 1
+            r = self.settled()
             base = base or r
-            rows.append([1.0, r.alphadot_radps, r.betadot_radps])
+            a_, b_ = r.alphadot_radps, r.betadot_radps
+            rows.append([1.0, a_, a_ * a_, b_, b_ * b_])
             vals.append(np.concatenate([r.F_B["aero"], r.M_B["aero"]]))
         A, Y = np.array(rows), np.array(vals)
         coef, *_ = np.linalg.lstsq(A, Y, rcond=None)
         y0 = coef[0]
-        ref = abs(vals[0][4]) or 1.0
-        removed = abs(y0[4] - vals[0][4]) / ref
         return Sample(F_aero_B=y0[:3], M_aero_B=y0[3:], F_prop_B=base.F_B["prop"], M_prop_B=base.M_B["prop"],
-                      qbar_Pa=base.qbar_Pa, alphadot_removed=float(removed), base=base)
+                      qbar_Pa=base.qbar_Pa, F_aero_raw_B=vals[0][:3], M_aero_raw_B=vals[0][3:], base=base)
+
+    def settled(self, max_runs: int = 8) -> Reading:
+        """``run_ic()`` repeated at the same IC until the evaluation no longer remembers the previous probe.
+
+        Each ``run_ic()`` takes alpha-dot and, in ``aero/cl-squared``, the lift of its previous pass; repeating
+        it converges (factor ~1e-2 per run on c172x) to the state's own alpha-dot and lift.
+        """
+        prev = None
+        for _ in range(max_runs):
+            r = self.fa.evaluate()
+            self.n_evals += 1
+            y = np.concatenate([r.F_B["aero"], r.M_B["aero"], [r.alphadot_radps, r.betadot_radps]])
+            if prev is not None and np.all(np.abs(y - prev) <= 1e-11 * (1.0 + np.abs(y))):
+                break
+            prev = y
+        return r
 
     @property
     def _bc(self):
@@ -173,7 +202,7 @@ class Identification:
     throttle_op: float
     table: dict  # alpha_deg and the six coefficients at the operating throttle
     derivative_checks: dict  # name -> {"central", "secant_or_tangent", "nonlinearity"}
-    alphadot_removed_max: float
+    alphadot_removed_max: float  # the largest |C_m| the alpha-dot/beta-dot removal took out of the polar table
     fixed_point_passes: int
     n_evaluations: int
     seconds: float
@@ -286,17 +315,18 @@ def _cmd_tuple(surface, value, base=(0.0, 0.0, 0.0)):
 
 def _polar_table(P: Prober, alphas, mp, cmd) -> tuple[dict, float]:
     """The six coefficients over alpha (ascending: a stall hysteresis stays on its attached branch)."""
-    rows, worst = [], 0.0
+    rows, raw = [], []
     for a in alphas:
         s = P.sample(a, cmd=cmd)
         rows.append(coefficients(s, a, 0.0, mp.S_m2, mp.b_m, mp.c_m))
-        worst = max(worst, s.alphadot_removed)
+        raw.append(coefficients(s.raw(), a, 0.0, mp.S_m2, mp.b_m, mp.c_m))
     P.sample(alphas[0], cmd=cmd)  # back below any stall hysteresis
-    rows = np.array(rows)
+    rows, raw = np.array(rows), np.array(raw)
     names = ("C_D", "C_Y", "C_L", "C_l", "C_m", "C_n")
     table = {"alpha_deg": np.degrees(alphas)}
     table.update({k: rows[:, i] for i, k in enumerate(names)})
-    return table, worst
+    table.update({k + "_with_alphadot": raw[:, i] for i, k in enumerate(names) if k in ("C_L", "C_m")})
+    return table, float(np.abs(rows[:, 4] - raw[:, 4]).max())
 
 
 def _central(P: Prober, mp, alpha, *, beta=0.0, omega_hat=(0.0, 0.0, 0.0), cmd=(0.0, 0.0, 0.0), which, step):
@@ -394,8 +424,13 @@ def _alpha_grid(lo_deg, hi_deg, step_deg, alpha_op):
     return np.radians(np.sort(np.append(grid, op)))
 
 
-def _derivatives(P: Prober, mp, alpha, cmd_op, de_op, pos0):
-    """The eq. 27 derivatives at the operating point (FRD, per rad, rates as p b/2V, q c/2V, r b/2V)."""
+def _derivatives(P: Prober, mp, alpha, cmd_op, u_op, cmd_zero):
+    """The eq. 27 derivatives at the operating point (FRD, per rad, rates as p b/2V, q c/2V, r b/2V).
+
+    Every derivative is a central difference AT the operating deflections ``u_op`` (differential ailerons and
+    asymmetric gearings have kinks at zero); ``C_l0``, ``C_m0``, ``C_n0`` make the affine model of eq. 27 exact
+    there, and ``C_L_de``, ``C_D_de`` are the secant from neutral controls to ``u_op`` (exact there too).
+    """
     checks = {}
     dA, _ = _central(P, mp, alpha, cmd=cmd_op, which="alpha", step=STEP_ALPHA_RAD)
     dB, _ = _central(P, mp, alpha, cmd=cmd_op, which="beta", step=STEP_BETA_RAD)
@@ -410,16 +445,18 @@ def _derivatives(P: Prober, mp, alpha, cmd_op, de_op, pos0):
         ctl[surf], checks[f"{surf}_nonlinearity"] = _control_derivative(P, mp, alpha, surf, prop, cmd_op)
     s_op = P.sample(alpha, cmd=cmd_op)
     C_op = coefficients(s_op, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m)
-    s_0 = P.sample(alpha)
+    s_0 = P.sample(alpha, cmd=cmd_zero)
     C_0 = coefficients(s_0, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m)
-    dde = de_op - pos0
+    da, de, dr = (float(x) for x in u_op)
+    dde = de - P.fa.get("fcs/elevator-pos-rad")
     secant = (C_op - C_0) / dde if abs(dde) > 1e-9 else ctl["elevator"]
-    Cm_a, Cm_de = dA[4], ctl["elevator"][4]
+    Cm_a = dA[4]
+    Cl_da, Cl_dr, Cn_da, Cn_dr = ctl["aileron"][3], ctl["rudder"][3], ctl["aileron"][5], ctl["rudder"][5]
     d = StabilityDerivatives(
-        Cl0=C_0[3], Cl_beta=dB[3], Cl_p=rate["p"][3], Cl_r=rate["r"][3], Cl_da=ctl["aileron"][3],
-        Cl_dr=ctl["rudder"][3], Cm0=C_op[4] - Cm_a * alpha - Cm_de * de_op, Cm_alpha=Cm_a, Cm_q=rate["q"][4],
-        Cm_de=Cm_de, Cn0=C_0[5], Cn_beta=dB[5], Cn_p=rate["p"][5], Cn_r=rate["r"][5], Cn_da=ctl["aileron"][5],
-        Cn_dr=ctl["rudder"][5], CY_beta=dB[1], CL_de=secant[2], CD_de=secant[0])
+        Cl0=C_op[3] - Cl_da * da - Cl_dr * dr, Cl_beta=dB[3], Cl_p=rate["p"][3], Cl_r=rate["r"][3], Cl_da=Cl_da,
+        Cl_dr=Cl_dr, Cm0=C_op[4] - Cm_a * alpha - ctl["elevator"][4] * de, Cm_alpha=Cm_a, Cm_q=rate["q"][4],
+        Cm_de=ctl["elevator"][4], Cn0=C_op[5] - Cn_da * da - Cn_dr * dr, Cn_beta=dB[5], Cn_p=rate["p"][5],
+        Cn_r=rate["r"][5], Cn_da=Cn_da, Cn_dr=Cn_dr, CY_beta=dB[1], CL_de=secant[2], CD_de=secant[0])
     checks.update({
         "CL_de_central": ctl["elevator"][2], "CL_de_secant": secant[2], "CD_de_central": ctl["elevator"][0],
         "CD_de_secant": secant[0], "CL_q_not_modelled": rate["q"][2], "CL_alpha_at_op": dA[2],
@@ -461,25 +498,38 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
         maps = {s: _deflection_map(fa, p, s) for s, p in zip(_SURFACES, props)}
         umax = np.array([np.abs(maps[s][1]).max() for s in _SURFACES])
         pos0 = float(np.interp(0.0, *maps["elevator"]))
-        alpha_op, de_op, throttle = math.radians(2.0), pos0, (0.5 if fa.n_engines else 0.0)
-        cmd_op = (0.0, 0.0, 0.0)
+        # "neutral controls": every surface at zero position (c172x's elevator sits at 0.11 deg for a zero command)
+        cmd_zero = tuple(_cmd_for(*maps[s], 0.0) for s in _SURFACES)
+        alpha_op, u_op, throttle = math.radians(2.0), np.zeros(3), (0.5 if fa.n_engines else 0.0)
+        cmd_op = cmd_zero
         worst_adot, history = 0.0, []
+        lo, hi = alpha_range_deg
         for n_pass in range(1, max_passes + 1):
             P.set_throttle(throttle, alpha_op)
-            table, w1 = _polar_table(P, _alpha_grid(*alpha_range_deg, alpha_step_deg, alpha_op), mp, (0.0, 0.0, 0.0))
-            d, checks, G, s_op = _derivatives(P, mp, alpha_op, cmd_op, de_op, pos0)
+            d, checks, G, s_op = _derivatives(P, mp, alpha_op, cmd_op, u_op, cmd_zero)
             prop = _propulsion(P, alpha_op, throttle, G)
             g_W, rho = _gravity_W(s_op.base), s_op.base.rho_kgm3
+            # passes probe the polar near the operating alpha only; the last pass sweeps the whole range
+            a_op = math.degrees(alpha_op)
+            window = (max(lo, a_op - 3 * alpha_step_deg), min(hi, a_op + 3 * alpha_step_deg))
+            table, w1 = _polar_table(P, _alpha_grid(*window, alpha_step_deg, alpha_op), mp, cmd_zero)
             worst_adot = max(worst_adot, w1)
             ac = _aircraft(fa.name, mp, table, d, prop, umax, "", ())
             st = solve_steady(ac, prop if fa.n_engines else None, rho, g_W, V)
             new_thr = _solve_throttle(P, prop, st.thrust_N, st.alpha_rad, throttle) if fa.n_engines else 0.0
-            step = max(abs(st.alpha_rad - alpha_op), abs(st.u_rad[1] - de_op), abs(new_thr - throttle))
+            step = max(abs(st.alpha_rad - alpha_op), float(np.abs(st.u_rad - u_op).max()), abs(new_thr - throttle))
             history.append(step)
-            alpha_op, de_op, throttle = st.alpha_rad, float(st.u_rad[1]), new_thr
-            cmd_op = (0.0, _cmd_for(*maps["elevator"], de_op), 0.0)
-            if step <= tol or not st.feasible:
+            if not (math.isfinite(st.alpha_rad) and math.isfinite(st.thrust_N)):
+                raise IdentificationError(f"{fa.name}: the IFD finds no straight and level flight at {V:g} m/s with "
+                                          f"the model of pass {n_pass} ({', '.join(st.reasons) or 'no reason'})")
+            if step <= tol or n_pass == max_passes:
                 break
+            alpha_op, u_op, throttle = st.alpha_rad, st.u_rad.copy(), new_thr
+            cmd_op = tuple(_cmd_for(*maps[s], u_op[i]) for i, s in enumerate(_SURFACES))
+        P.set_throttle(throttle, alpha_op)
+        table, w1 = _polar_table(P, _alpha_grid(lo, hi, alpha_step_deg, alpha_op), mp, cmd_zero)
+        worst_adot = max(worst_adot, w1)
+        de_op = float(u_op[1])
         checks["fixed_point_steps"] = history
         checks["deflection_max_deg"] = np.degrees(umax).tolist()
         checks["elevator_pos_at_zero_cmd_deg"] = math.degrees(pos0)
@@ -507,9 +557,9 @@ def _provenance(fa, cond, mp, arange, astep, n_pass, throttle, alpha_op, de_op) 
         f"with propulsion/set-running = -1, throttle {throttle:.6f} (the operating point, fixed point in {n_pass} "
         "passes).",
         "Mass, inertia (JSBSim's J, FRD), CG and S, b, c: JSBSim's inertia/* and metrics/* at t = 0.",
-        f"Polar: C_L, C_D at beta = 0, zero rates, neutral controls, the operating throttle, alpha {arange[0]:g} to "
+        f"Polar: C_L, C_D at beta = 0, zero rates, every control surface at zero position, the operating throttle, alpha {arange[0]:g} to "
         f"{arange[1]:g} deg every {astep:g} deg plus the operating alpha {math.degrees(alpha_op):.6f} deg; "
-        "alpha-dot/beta-dot removed by an affine fit over three attitudes per probe.",
+        "alpha-dot/beta-dot removed by a quadratic fit over six attitudes per probe, each repeated until run_ic no longer remembers the previous probe.",
         f"Moment model linearised at alpha = {math.degrees(alpha_op):.6f} deg, elevator {math.degrees(de_op):.6f} "
         f"deg: central differences with steps alpha {math.degrees(STEP_ALPHA_RAD):g} deg, beta "
         f"{math.degrees(STEP_BETA_RAD):g} deg, commands {STEP_CMD:g}, rates {STEP_RATE_HAT:g} (nondimensional); "

@@ -171,8 +171,7 @@ def ifd_state_in_jsbsim(fa: ForeignAircraft, P: Prober, ident: Identification, s
     fa.set_controls(*cmd)
     fa.set_state(vt_mps=V, altitude_m=h, alpha_rad=st.alpha_rad, beta_rad=st.beta_rad, theta_rad=st.theta_rad,
                  phi_rad=st.phi_rad, omega_FRD=omega_FRD)
-    r = fa.evaluate()
-    r = fa.evaluate()  # a second pass: alpha-dot from a balanced state
+    r = P.settled()  # repeated until run_ic no longer remembers the previous state
     m = ac.mass_kg
     R = st.R_W_B
     g_B = R.T @ ident.g_W
