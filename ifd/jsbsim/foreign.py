@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..frames import D, euler321_to_rotation
+from ..frames import D
 from .bridge import JSBSimError, _CollectingLogger, _import_jsbsim
 from .units import FT_M, IN_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
 
@@ -38,6 +38,24 @@ TRIM_MODES = {"longitudinal": 0, "full": 1, "turn": 5}
 TRIM_TOL_FT_S2 = 1e-3
 TRIM_TOL_RAD_S2 = 1e-4
 _SOURCES = ("aero", "prop", "gear", "external")
+_AERO_NOW = tuple([f"forces/fb{c}-aero-lbs" for c in "xyz"] + [f"moments/{c}-aero-lbsft" for c in "lmn"]
+                  + ["aero/alphadot-rad_sec", "aero/betadot-rad_sec"])
+_READ_FIXED = tuple(
+    [f"forces/fb{c}-{s}-lbs" for s in _SOURCES + ("weight",) for c in "xyz"]
+    + [f"moments/{c}-{s}-lbsft" for s in _SOURCES for c in "lmn"]
+    + [f"accelerations/{c}dot-ft_sec2" for c in "uvw"] + [f"accelerations/{c}dot-rad_sec2" for c in "pqr"]
+    + ["attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad", "aero/alpha-rad", "aero/beta-rad",
+       "aero/alphadot-rad_sec", "aero/betadot-rad_sec", "aero/qbar-psf", "atmosphere/rho-slugs_ft3",
+       "velocities/vt-fps", "inertia/mass-slugs"]
+    + [f"velocities/{c}-rad_sec" for c in "pqr"] + [f"velocities/{c}-fps" for c in "uvw"])
+
+
+def _euler321(phi: float, theta: float, psi: float) -> np.ndarray:
+    """``R_NED_FRD`` of the 3-2-1 Euler angles (scalar version of :func:`ifd.frames.euler321_to_rotation`)."""
+    cf, sf, ct, st, cp, sp = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi)
+    return np.array([[ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp],
+                     [ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp],
+                     [-st, sf * ct, cf * ct]])
 
 
 class ForeignError(JSBSimError):
@@ -137,6 +155,7 @@ class ForeignAircraft:
         self.fdm = fdm
         self._pm = fdm.get_property_manager()
         self.n_engines = fdm.get_propulsion().get_num_engines()
+        self._node_cache: dict = {}
         self.flaps_norm = float(flaps_norm)
         self.gear_down = gear_down
         self.engines_running = False
@@ -198,10 +217,10 @@ class ForeignAircraft:
 
     def settle_engines(self):
         """Run the models at the IC, march the engines to their steady thrust, evaluate again."""
-        self._run_ic()
+        self.run_ic()
         if self.n_engines:
             self.fdm.get_propulsion().get_steady_state()
-            self._run_ic()
+            self.run_ic()
 
     def set_controls(self, aileron=0.0, elevator=0.0, rudder=0.0):
         """Normalised commands; the trim commands are zeroed."""
@@ -231,7 +250,7 @@ class ForeignAircraft:
         for k, x in zip("pqr", omega_FRD):
             s(f"ic/{k}-rad_sec", x)
 
-    def _run_ic(self):
+    def run_ic(self):
         try:
             ok = self.fdm.run_ic()
         except Exception as exc:
@@ -251,29 +270,50 @@ class ForeignAircraft:
             S_m2=self.get("metrics/Sw-sqft") * FT_M ** 2, b_m=self.get("metrics/bw-ft") * FT_M,
             c_m=self.get("metrics/cbarw-ft") * FT_M)
 
-    def _vec(self, fmt: str, comps="xyz") -> np.ndarray:
-        return np.array([float(self.fdm[fmt.format(c)]) for c in comps])
+    def _nodes_for(self, names: tuple) -> list:
+        nodes = self._node_cache.get(names)
+        if nodes is None:
+            for n in names:
+                if not self._pm.hasNode(n):
+                    raise ForeignError(f"JSBSim aircraft {self.name!r} has no property {n!r}")
+            nodes = [self._pm.get_node(n) for n in names]
+            self._node_cache[names] = nodes
+        return nodes
+
+    def values(self, names: tuple) -> np.ndarray:
+        """The current values of ``names`` (property nodes cached per tuple)."""
+        return np.array([n.get_double_value() for n in self._nodes_for(names)])
+
+    def aero_now(self) -> np.ndarray:
+        """(F_aero FRD lbf, M_aero FRD lbf ft, alpha-dot, beta-dot): the quick read of a repeated probe."""
+        return self.values(_AERO_NOW)
 
     def read(self) -> Reading:
-        F = {s: D @ self._vec(f"forces/fb{{}}-{s}-lbs") * LBF_N for s in _SOURCES + ("weight",)}
-        M = {s: D @ self._vec(f"moments/{{}}-{s}-lbsft", "lmn") * LBFFT_NM for s in _SOURCES}
-        d = self._vec("accelerations/{}dot-ft_sec2", "uvw") * FT_M
-        w = self._vec("accelerations/{}dot-rad_sec2", "pqr")
-        R = euler321_to_rotation(self.get("attitude/phi-rad"), self.get("attitude/theta-rad"),
-                                 self.get("attitude/psi-rad"))
-        thrust = sum(float(self.fdm[f"propulsion/engine[{i}]/thrust-lbs"]) for i in range(self.n_engines)) * LBF_N
+        x = self.values(_READ_FIXED + tuple(f"propulsion/engine[{i}]/thrust-lbs" for i in range(self.n_engines)))
+        k = 0
+
+        def take(n):
+            nonlocal k
+            out = x[k:k + n]
+            k += n
+            return out
+
+        F = {s: D @ take(3) * LBF_N for s in _SOURCES + ("weight",)}
+        M = {s: D @ take(3) * LBFFT_NM for s in _SOURCES}
+        vdot, wdot = take(3) * FT_M, take(3)
+        phi, theta, psi = take(3)
+        alpha, beta, adot, bdot, qbar, rho, vt, mass = take(8)
+        omega, uvw = take(3), take(3)
+        thrust = float(take(self.n_engines).sum()) * LBF_N
         return Reading(
-            F_B=F, M_B=M, v_dot_B=D @ d, omega_dot_B=D @ w, alpha_rad=self.get("aero/alpha-rad"),
-            beta_rad=self.get("aero/beta-rad"), alphadot_radps=self.get("aero/alphadot-rad_sec"),
-            betadot_radps=self.get("aero/betadot-rad_sec"), qbar_Pa=self.get("aero/qbar-psf") * LBF_N / FT_M ** 2,
-            rho_kgm3=self.get("atmosphere/rho-slugs_ft3") * SLUGFT3_KGM3, vt_mps=self.get("velocities/vt-fps") * FT_M,
-            R_NED_FRD=np.asarray(R, dtype=float), omega_FRD=self._vec("velocities/{}-rad_sec", "pqr"),
-            thrust_N=thrust, mass_kg=self.get("inertia/mass-slugs") * SLUG_KG,
-            v_B=D @ self._vec("velocities/{}-fps", "uvw") * FT_M)
+            F_B=F, M_B=M, v_dot_B=D @ vdot, omega_dot_B=D @ wdot, alpha_rad=alpha, beta_rad=beta,
+            alphadot_radps=adot, betadot_radps=bdot, qbar_Pa=qbar * LBF_N / FT_M ** 2, rho_kgm3=rho * SLUGFT3_KGM3,
+            vt_mps=vt * FT_M, R_NED_FRD=_euler321(phi, theta, psi), omega_FRD=omega, thrust_N=thrust,
+            mass_kg=mass * SLUG_KG, v_B=D @ uvw * FT_M)
 
     def evaluate(self) -> Reading:
         """``run_ic()`` at the current IC and inputs, then read (engines keep their current state)."""
-        self._run_ic()
+        self.run_ic()
         return self.read()
 
     # --- FGTrim ---------------------------------------------------------------------------------

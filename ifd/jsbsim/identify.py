@@ -33,158 +33,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import aero
 from ..aircraft import Aircraft, StabilityDerivatives
 from ..frames import D, inertia_frd_to_flu
-from ..inverse import invert
 from ..polar import TabulatedPolar
 from .foreign import ForeignAircraft, Reading
-
-#: Probe steps (rad, normalised command, nondimensional rate).
-STEP_ALPHA_RAD = math.radians(0.1)
-STEP_BETA_RAD = math.radians(0.5)
-STEP_CMD = 0.02
-STEP_RATE_HAT = 0.002
-#: Attitudes (theta - alpha, phi) of the six alpha-dot probes (rad): upright, inverted, pitched by 60 and 120 deg
-#: (gravity's body z component 1, -1, 1/2, -1/2: alpha-dot moves by up to 2 g/V) and both knife edges (gravity along
-#: body y: beta-dot moves by +-g/V). The spread brackets alpha-dot = 0, so the fit interpolates.
-_ADOT_OFFSETS = ((0.0, 0.0), (0.0, math.pi), (math.pi / 3, 0.0), (2 * math.pi / 3, 0.0),
-                 (0.0, 0.5 * math.pi), (0.0, -0.5 * math.pi))
+from .probe import (_SURFACES, STEP_ALPHA_RAD, STEP_BETA_RAD, STEP_CMD, STEP_RATE_HAT, SURFACE_PROPS, Condition, Prober,
+                    _central, _cmd_for, _control_derivative, _deflection_map, coefficients)
+from .steady import PropulsionModel, solve_steady
 
 
 class IdentificationError(ValueError):
     """A condition at which no model can be identified (one-line reason)."""
-
-
-@dataclass(frozen=True)
-class Condition:
-    speed_mps: float
-    altitude_m: float
-    flaps_norm: float = 0.0
-    gear_down: bool | None = None
-    mixture: float | None = None
-
-    def to_summary(self) -> dict:
-        return {"speed_mps": self.speed_mps, "altitude_m": self.altitude_m, "flaps_norm": self.flaps_norm,
-                "gear_down": self.gear_down, "mixture": self.mixture}
-
-
-@dataclass(frozen=True)
-class Sample:
-    """Aerodynamic and propulsive forces/moments at one probe with alpha-dot removed (FLU, SI)."""
-
-    F_aero_B: np.ndarray
-    M_aero_B: np.ndarray
-    F_prop_B: np.ndarray
-    M_prop_B: np.ndarray
-    qbar_Pa: float
-    F_aero_raw_B: np.ndarray  # the upright probe as JSBSim evaluated it (alpha-dot terms included)
-    M_aero_raw_B: np.ndarray
-    base: Reading
-
-    def raw(self) -> "Sample":
-        return Sample(self.F_aero_raw_B, self.M_aero_raw_B, self.F_prop_B, self.M_prop_B, self.qbar_Pa,
-                      self.F_aero_raw_B, self.M_aero_raw_B, self.base)
-
-
-class Prober:
-    """Probes one aircraft at one condition (speed, altitude), engines at a set throttle."""
-
-    def __init__(self, fa: ForeignAircraft, cond: Condition):
-        self.fa, self.cond = fa, cond
-        self.throttle = 0.0
-        self.n_evals = 0
-
-    def set_throttle(self, throttle: float, alpha_rad: float):
-        self.throttle = float(throttle)
-        self.fa.set_state(vt_mps=self.cond.speed_mps, altitude_m=self.cond.altitude_m, alpha_rad=alpha_rad)
-        self.fa.set_controls()
-        self.fa.set_throttle(self.throttle)
-        self.fa.settle_engines()
-
-    def sample(self, alpha, beta=0.0, omega_hat=(0.0, 0.0, 0.0), cmd=(0.0, 0.0, 0.0)) -> Sample:
-        """Evaluate at (alpha, beta, rates, commands) and remove the alpha-dot/beta-dot terms.
-
-        Each of the six force/moment components is fitted by ``y0 + y1 a + y2 a^2 + y3 b + y4 b^2`` over the six
-        attitudes (a = alpha-dot, b = beta-dot as the aerodynamics used them) and ``y0`` kept: quadratic because
-        an induced drag ``k C_L^2`` squares the lift's alpha-dot term (J3Cub).
-        """
-        fa, V = self.fa, self.cond.speed_mps
-        mp_b, mp_c = self._bc
-        omega = np.array([omega_hat[0] * 2 * V / mp_b, omega_hat[1] * 2 * V / mp_c, omega_hat[2] * 2 * V / mp_b])
-        fa.set_controls(*cmd)
-        rows, vals, base = [], [], None
-        for dth, dph in _ADOT_OFFSETS:
-            fa.set_state(vt_mps=V, altitude_m=self.cond.altitude_m, alpha_rad=alpha, beta_rad=beta,
-                         theta_rad=alpha + dth, phi_rad=dph, omega_FRD=omega)
-            r = self.settled()
-            base = base or r
-            a_, b_ = r.alphadot_radps, r.betadot_radps
-            rows.append([1.0, a_, a_ * a_, b_, b_ * b_])
-            vals.append(np.concatenate([r.F_B["aero"], r.M_B["aero"]]))
-        A, Y = np.array(rows), np.array(vals)
-        coef, *_ = np.linalg.lstsq(A, Y, rcond=None)
-        y0 = coef[0]
-        return Sample(F_aero_B=y0[:3], M_aero_B=y0[3:], F_prop_B=base.F_B["prop"], M_prop_B=base.M_B["prop"],
-                      qbar_Pa=base.qbar_Pa, F_aero_raw_B=vals[0][:3], M_aero_raw_B=vals[0][3:], base=base)
-
-    def settled(self, max_runs: int = 8) -> Reading:
-        """``run_ic()`` repeated at the same IC until the evaluation no longer remembers the previous probe.
-
-        Each ``run_ic()`` takes alpha-dot and, in ``aero/cl-squared``, the lift of its previous pass; repeating
-        it converges (factor ~1e-2 per run on c172x) to the state's own alpha-dot and lift.
-        """
-        prev = None
-        for _ in range(max_runs):
-            r = self.fa.evaluate()
-            self.n_evals += 1
-            y = np.concatenate([r.F_B["aero"], r.M_B["aero"], [r.alphadot_radps, r.betadot_radps]])
-            if prev is not None and np.all(np.abs(y - prev) <= 1e-11 * (1.0 + np.abs(y))):
-                break
-            prev = y
-        return r
-
-    @property
-    def _bc(self):
-        mp = self.fa.mass_properties()
-        return mp.b_m, mp.c_m
-
-
-def coefficients(s: Sample, alpha, beta, S, b, c) -> np.ndarray:
-    """(C_D, C_Y, C_L, C_l, C_m, C_n): forces in the eq. 7 directions, moments in FRD about the CG."""
-    e_a_B = D @ np.array([math.cos(alpha) * math.cos(beta), math.sin(beta), math.sin(alpha) * math.cos(beta)])
-    e_D, e_Y, e_L = aero.aero_directions(e_a_B)
-    qS = s.qbar_Pa * S
-    M = D @ s.M_aero_B
-    return np.array([s.F_aero_B @ e_D / qS, s.F_aero_B @ e_Y / qS, s.F_aero_B @ e_L / qS,
-                     M[0] / (qS * b), M[1] / (qS * c), M[2] / (qS * b)])
-
-
-@dataclass(frozen=True)
-class PropulsionModel:
-    """Thrust per throttle and its moment about the CG at the condition (FLU, SI)."""
-
-    throttle: np.ndarray
-    thrust_N: np.ndarray
-    direction_B: np.ndarray  # unit vector of the propulsive force
-    M_op_B: np.ndarray  # moment at the operating thrust, zero rates
-    T_op_N: float
-    dM_dT_B: np.ndarray  # (3,) N m per N
-    G_B: np.ndarray  # (3, 3) N m per rad/s (FLU rates)
-
-    def throttle_for(self, T: float) -> float:
-        """The throttle that gives thrust T (linear interpolation of the measured map; NaN outside)."""
-        if not self.thrust_N.size or T < self.thrust_N.min() or T > self.thrust_N.max():
-            return math.nan
-        return float(np.interp(T, self.thrust_N, self.throttle))
-
-    def moment_B(self, T, omega_B) -> np.ndarray:
-        return self.M_op_B + self.dM_dT_B * (T - self.T_op_N) + self.G_B @ np.asarray(omega_B, dtype=float)
-
-    def to_summary(self) -> dict:
-        return {"throttle": self.throttle.tolist(), "thrust_N": self.thrust_N.tolist(),
-                "direction_B": self.direction_B.tolist(), "M_op_B_Nm": self.M_op_B.tolist(), "T_op_N": self.T_op_N,
-                "dM_dT_B_m": self.dM_dT_B.tolist(), "G_B_Nms": self.G_B.tolist()}
 
 
 @dataclass(frozen=True)
@@ -206,7 +65,7 @@ class Identification:
     fixed_point_passes: int
     n_evaluations: int
     seconds: float
-    deflection_props: tuple = ("fcs/left-aileron-pos-rad", "fcs/elevator-pos-rad", "fcs/rudder-pos-rad")
+    deflection_props: tuple = SURFACE_PROPS
     notes: tuple = field(default=())
 
     def to_summary(self) -> dict:
@@ -224,95 +83,6 @@ class Identification:
         }
 
 
-@dataclass(frozen=True)
-class SteadyIFD:
-    """The IFD answer for a steady flight (straight, climbing or a level coordinated turn)."""
-
-    alpha_rad: float
-    beta_rad: float
-    theta_rad: float
-    phi_rad: float
-    mu_rad: float  # bank of the wings about the flow, right wing down positive (as phi)
-    thrust_N: float
-    u_rad: np.ndarray  # (delta_a, delta_e, delta_r)
-    omega_B: np.ndarray
-    R_W_B: np.ndarray
-    feasible: bool
-    reasons: tuple
-
-    def to_summary(self) -> dict:
-        return {"alpha_deg": math.degrees(self.alpha_rad), "beta_deg": math.degrees(self.beta_rad),
-                "theta_deg": math.degrees(self.theta_rad), "phi_deg": math.degrees(self.phi_rad),
-                "mu_deg": math.degrees(self.mu_rad), "thrust_N": self.thrust_N,
-                "aileron_deg": math.degrees(self.u_rad[0]), "elevator_deg": math.degrees(self.u_rad[1]),
-                "rudder_deg": math.degrees(self.u_rad[2]), "feasible": self.feasible, "reasons": list(self.reasons)}
-
-
-def solve_steady(ac: Aircraft, prop: PropulsionModel | None, rho: float, g_W, V: float, *, gamma_rad: float = 0.0,
-                 turn_rate_radps: float = 0.0, n_iter: int = 6) -> SteadyIFD:
-    """Steps 0-9 of seed 000 (:func:`ifd.inverse.invert`) for one steady sample: speed ``V`` along the path,
-    flight-path angle ``gamma``, heading north and turning at the heading rate ``turn_rate`` (positive to the
-    right, as JSBSim's psi-dot; a helix about -e3 of the NWU frame W, jerk given: analytic omega).
-
-    The propeller's moment about the CG enters as the external moment of eq. 25, ``tau_prop(T, omega)``,
-    iterated to the thrust's fixed point.
-    """
-    Vh, Vz = V * math.cos(gamma_rad), V * math.sin(gamma_rad)
-    w = turn_rate_radps
-    p_W = np.zeros((1, 3))
-    v_W = np.array([[Vh, 0.0, Vz]])
-    a_W = np.array([[0.0, -Vh * w, 0.0]])
-    j_W = np.array([[-Vh * w * w, 0.0, 0.0]])
-    tau = np.zeros((1, 3))
-    res = None
-    for _ in range(n_iter):
-        res = invert(ac, np.zeros(1), p_W, v_W, a_W, j_W=j_W, rho=rho, g=np.asarray(g_W, dtype=float),
-                     tau_ext_B=tau, branches="physical")
-        if prop is None:
-            break
-        new = prop.moment_B(float(res.T[0]), res.omega_B[0])[None, :]
-        if np.abs(new - tau).max() <= 1e-12 * (1.0 + np.abs(new).max()):
-            tau = new
-            break
-        tau = new
-    phi, theta, _ = (float(x[0]) for x in res.euler_frd)
-    R = res.R_W_B[0]
-    e_a_W = res.e_a_W[0]
-    s_W = R[:, 1]
-    horiz = np.cross(np.array([0.0, 0.0, 1.0]), e_a_W)
-    mu = math.atan2(s_W[2], s_W @ (horiz / (np.linalg.norm(horiz) or 1.0)))  # right wing down positive, as phi
-    return SteadyIFD(alpha_rad=float(res.alpha[0]), beta_rad=float(res.beta[0]), theta_rad=theta, phi_rad=phi,
-                     mu_rad=mu, thrust_N=float(res.T[0]), u_rad=res.u[0].copy(), omega_B=res.omega_B[0].copy(),
-                     R_W_B=R.copy(), feasible=bool(res.feasible[0]), reasons=tuple(res.reasons[0]))
-
-
-# --- the probes -------------------------------------------------------------------------------------
-
-_SURFACES = ("aileron", "elevator", "rudder")
-
-
-def _deflection_map(fa: ForeignAircraft, prop: str, surface: str, cmds=np.linspace(-1.0, 1.0, 21)):
-    """Surface position [rad] against its normalised command (trim status on: no actuator lag)."""
-    pos = []
-    for c in cmds:
-        fa.set_controls(**{surface: float(c)})
-        fa.evaluate()
-        pos.append(fa.get(prop))
-    fa.set_controls()
-    return np.asarray(cmds), np.asarray(pos)
-
-
-def _cmd_for(cmds, pos, target):
-    order = np.argsort(pos)
-    return float(np.interp(target, pos[order], cmds[order]))
-
-
-def _cmd_tuple(surface, value, base=(0.0, 0.0, 0.0)):
-    out = list(base)
-    out[_SURFACES.index(surface)] = value
-    return tuple(out)
-
-
 def _polar_table(P: Prober, alphas, mp, cmd) -> tuple[dict, float]:
     """The six coefficients over alpha (ascending: a stall hysteresis stays on its attached branch)."""
     rows, raw = [], []
@@ -327,50 +97,6 @@ def _polar_table(P: Prober, alphas, mp, cmd) -> tuple[dict, float]:
     table.update({k: rows[:, i] for i, k in enumerate(names)})
     table.update({k + "_with_alphadot": raw[:, i] for i, k in enumerate(names) if k in ("C_L", "C_m")})
     return table, float(np.abs(rows[:, 4] - raw[:, 4]).max())
-
-
-def _central(P: Prober, mp, alpha, *, beta=0.0, omega_hat=(0.0, 0.0, 0.0), cmd=(0.0, 0.0, 0.0), which, step):
-    """Central difference of the coefficients (and of the propeller moment) in one probe variable."""
-    out = []
-    for sgn in (1.0, -1.0):
-        kw = dict(beta=beta, omega_hat=tuple(omega_hat), cmd=tuple(cmd))
-        a = alpha
-        if which == "alpha":
-            a = alpha + sgn * step
-        elif which == "beta":
-            kw["beta"] = beta + sgn * step
-        elif which in ("p", "q", "r"):
-            om = list(omega_hat)
-            om["pqr".index(which)] += sgn * step
-            kw["omega_hat"] = tuple(om)
-        s = P.sample(a, **kw)
-        out.append((coefficients(s, a, kw["beta"], mp.S_m2, mp.b_m, mp.c_m), s.M_prop_B))
-    return (out[0][0] - out[1][0]) / (2 * step), (out[0][1] - out[1][1]) / (2 * step)
-
-
-def _control_derivative(P: Prober, mp, alpha, surface, prop, cmd0):
-    """dC/d(position) by central differences of the command, and the nonlinearity over the full range."""
-    fa = P.fa
-    res = []
-    for dc in (STEP_CMD, -STEP_CMD):
-        cmd = _cmd_tuple(surface, cmd0[_SURFACES.index(surface)] + dc, cmd0)
-        s = P.sample(alpha, cmd=cmd)
-        res.append((coefficients(s, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.get(prop)))
-    dpos = res[0][1] - res[1][1]
-    if abs(dpos) < 1e-12:
-        return np.zeros(6), math.nan
-    dC = (res[0][0] - res[1][0]) / dpos
-    s0 = P.sample(alpha, cmd=cmd0)
-    C0, p0 = coefficients(s0, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.get(prop)
-    axis = {"aileron": 3, "elevator": 4, "rudder": 5}[surface]
-    worst = 0.0
-    for c in (-1.0, -0.5, 0.5, 1.0):
-        s = P.sample(alpha, cmd=_cmd_tuple(surface, c, cmd0))
-        C, p = coefficients(s, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.get(prop)
-        lin = dC[axis] * (p - p0)
-        if abs(lin) > 0:
-            worst = max(worst, abs(C[axis] - C0[axis] - lin) / abs(lin))
-    return dC, worst
 
 
 def _propulsion(P: Prober, alpha, throttle_op, G_B) -> PropulsionModel:
@@ -441,7 +167,7 @@ def _derivatives(P: Prober, mp, alpha, cmd_op, u_op, cmd_zero):
         # d(M_prop)/d(omega) in FLU: omega_FLU = D omega_FRD
         gyro[:, ax] = dM / (2 * P.cond.speed_mps / ref) * D[ax, ax]
     ctl = {}
-    for surf, prop in zip(_SURFACES, ("fcs/left-aileron-pos-rad", "fcs/elevator-pos-rad", "fcs/rudder-pos-rad")):
+    for surf, prop in zip(_SURFACES, SURFACE_PROPS):
         ctl[surf], checks[f"{surf}_nonlinearity"] = _control_derivative(P, mp, alpha, surf, prop, cmd_op)
     s_op = P.sample(alpha, cmd=cmd_op)
     C_op = coefficients(s_op, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m)
@@ -494,8 +220,7 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
         mp = fa.mass_properties()
         fa.start_engines(cond.mixture)
         P = Prober(fa, cond)
-        props = ("fcs/left-aileron-pos-rad", "fcs/elevator-pos-rad", "fcs/rudder-pos-rad")
-        maps = {s: _deflection_map(fa, p, s) for s, p in zip(_SURFACES, props)}
+        maps = {s: _deflection_map(fa, p, s) for s, p in zip(_SURFACES, SURFACE_PROPS)}
         umax = np.array([np.abs(maps[s][1]).max() for s in _SURFACES])
         pos0 = float(np.interp(0.0, *maps["elevator"]))
         # "neutral controls": every surface at zero position (c172x's elevator sits at 0.11 deg for a zero command)

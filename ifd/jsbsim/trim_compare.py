@@ -20,13 +20,14 @@ import numpy as np
 
 from ..frames import D
 from .foreign import TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, ForeignAircraft
-from .identify import (Condition, Identification, Prober, SteadyIFD, _cmd_for, _deflection_map, _solve_throttle,
-                       identify, solve_steady)
+from .identify import Identification, _solve_throttle, identify
+from .probe import SURFACE_PROPS, Condition, Prober, _cmd_for, _deflection_map
+from .steady import SteadyIFD, solve_steady
 from .units import FT_M
 
 #: The targets of issue 12 for straight and level flight (IFD - FGTrim full trim).
 LEVEL_TARGETS = {"alpha_deg": 0.02, "theta_deg": 0.02, "elevator_deg": 0.05, "thrust_rel": 0.005, "throttle": 0.005}
-_DEFL = ("fcs/left-aileron-pos-rad", "fcs/elevator-pos-rad", "fcs/rudder-pos-rad")
+_DEFL = SURFACE_PROPS
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,157 @@
+"""The identified parameter file of a JSBSim aircraft (issue 12): an ifd aircraft TOML with a tabulated polar.
+
+``write_parameter_file`` writes ``OUT/NAME/NAME.toml``, ``NAME-polar.csv`` (alpha_deg, C_L, C_D: the polar every
+command reads) and ``NAME-probes.csv`` (all six probed coefficients, with and without the alpha-dot terms). The
+TOML holds only the sections and keys the aircraft loader knows; ``[meta] sources`` says where every number came
+from and ``[nominal]`` (documentation the loader does not read) keeps the condition, the operating point, the
+propeller model, the effective gravity and the measured nonlinearities.
+
+``load_jsbsim_aircraft("jsbsim:NAME[@SPEED_MPS,ALTITUDE_M]")`` is the hook for ``aircraft = "jsbsim:NAME"``: it
+identifies the aircraft, writes the file into a private temporary folder, loads it with
+:func:`ifd.aircraft.load_aircraft` (the same loader as every other aircraft) and removes the folder.
+"""
+from __future__ import annotations
+
+import math
+import shutil
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..aircraft import Aircraft, load_aircraft
+from ..atomic import atomic_write_text
+from .identify import Identification, identify
+from .probe import Condition
+
+#: The first line of every TOML this module writes; a file without it is never overwritten.
+HEADER = "# Written by `ifd aircraft import-jsbsim` (ifd/jsbsim/identified_file.py); identified from JSBSim itself."
+#: A sensible condition per shipped aircraft (true airspeed m/s, altitude m) for ``jsbsim:NAME`` without ``@V,H``.
+DEFAULT_CONDITIONS = {"c172x": (50.0, 1000.0), "J3Cub": (35.0, 500.0), "737": (180.0, 9000.0),
+                      "DHC6": (70.0, 2000.0), "c310": (150 * 1852.0 / 3600.0, 6000 * 0.3048), "SGS": (25.0, 1000.0)}
+PREFIX = "jsbsim:"
+
+
+class IdentifiedFileError(ValueError):
+    """A parameter file that cannot be written or a ``jsbsim:`` name that cannot be read (one line)."""
+
+
+def _value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float, np.floating, np.integer)):
+        x = float(v)
+        return "nan" if math.isnan(x) else ("inf" if x == math.inf else ("-inf" if x == -math.inf else repr(x)))
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, np.ndarray):
+        v = v.tolist()
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_value(x) for x in v) + "]"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+def toml_text(sections: dict) -> str:
+    """TOML for ``{section: {key: value | {subkey: value}}}`` (sub-dicts become ``[section.key]`` tables)."""
+    out = [HEADER]
+    for name, table in sections.items():
+        plain = {k: v for k, v in table.items() if not isinstance(v, dict)}
+        out.append(f"\n[{name}]")
+        out += [f"{k} = {_value(v)}" for k, v in plain.items()]
+        for k, v in table.items():
+            if isinstance(v, dict):
+                out.append(f"\n[{name}.{k}]")
+                out += [f"{kk} = {_value(vv)}" for kk, vv in v.items() if vv is not None]
+    return "\n".join(out) + "\n"
+
+
+def _csv(columns: dict) -> str:
+    keys = list(columns)
+    n = len(columns[keys[0]])
+    rows = [",".join(keys)] + [",".join(repr(float(columns[k][i])) for k in keys) for i in range(n)]
+    return "\n".join(rows) + "\n"
+
+
+def parameter_sections(ident: Identification, polar_csv: str) -> dict:
+    ac, d = ident.aircraft, ident.aircraft.derivatives
+    I = ac.I_FRD
+    prop = ident.propulsion
+    return {
+        "meta": {"name": ac.name, "description": ac.description, "sources": list(ac.sources)},
+        "mass": {"mass_kg": ac.mass_kg, "Ixx_kgm2": I[0, 0], "Iyy_kgm2": I[1, 1], "Izz_kgm2": I[2, 2],
+                 "Ixy_frd_kgm2": -I[0, 1], "Ixz_frd_kgm2": -I[0, 2], "Iyz_frd_kgm2": -I[1, 2]},
+        "geometry": {"S_m2": ac.S_m2, "b_m": ac.b_m, "c_m": ac.c_m},
+        "polar": {"kind": "tabulated", "csv": polar_csv},
+        "derivatives": {k: float(getattr(d, k)) for k in d.__dataclass_fields__},
+        "propulsion": {"T_max_N": ac.T_max_N},
+        "controls": {f"{k}_max_deg": math.degrees(float(x)) for k, x in zip(("aileron", "elevator", "rudder"),
+                                                                              ac.deflection_max_rad)},
+        "nominal": {
+            "jsbsim_aircraft": ident.jsbsim_name, "speed_mps": ident.condition.speed_mps,
+            "altitude_m": ident.condition.altitude_m, "flaps_norm": ident.condition.flaps_norm,
+            "rho_kgm3": ident.rho_kgm3, "g_W_mps2": ident.g_W, "alpha_op_deg": math.degrees(ident.alpha_op_rad),
+            "elevator_op_deg": math.degrees(ident.elevator_op_rad), "throttle_op": ident.throttle_op,
+            "alphadot_removed_max_Cm": ident.alphadot_removed_max, "fixed_point_passes": ident.fixed_point_passes,
+            "seconds": ident.seconds,
+            "propeller": {"throttle": prop.throttle, "thrust_N": prop.thrust_N, "direction_B": prop.direction_B,
+                          "M_op_B_Nm": prop.M_op_B, "T_op_N": prop.T_op_N, "dM_dT_B_m": prop.dM_dT_B,
+                          "G_B_row0_Nms": prop.G_B[0], "G_B_row1_Nms": prop.G_B[1], "G_B_row2_Nms": prop.G_B[2]},
+            "checks": {k: v for k, v in ident.derivative_checks.items()},
+        },
+    }
+
+
+def write_parameter_file(ident: Identification, out_dir: str | Path) -> list[Path]:
+    """Write ``out_dir/NAME/{NAME.toml, NAME-polar.csv, NAME-probes.csv}``; never over a TOML ifd did not write."""
+    name = ident.aircraft.name
+    folder = Path(out_dir) / name
+    toml_path = folder / f"{name}.toml"
+    if toml_path.exists() and not toml_path.read_text(errors="replace").startswith(HEADER):
+        raise IdentifiedFileError(f"{toml_path} exists and was not written by ifd aircraft import-jsbsim; "
+                                  "not overwritten (choose another --out)")
+    if folder.exists() and not folder.is_dir():
+        raise IdentifiedFileError(f"{folder} exists and is not a folder")
+    t = ident.table
+    texts = {
+        f"{name}-polar.csv": _csv({"alpha_deg": t["alpha_deg"], "C_L": t["C_L"], "C_D": t["C_D"]}),
+        f"{name}-probes.csv": _csv(t),
+        f"{name}.toml": toml_text(parameter_sections(ident, f"{name}-polar.csv")),
+    }
+    folder.mkdir(parents=True, exist_ok=True)
+    return [atomic_write_text(folder / fname, text) for fname, text in texts.items()]
+
+
+def parse_spec(spec: str) -> tuple[str, Condition]:
+    """``jsbsim:NAME`` or ``jsbsim:NAME@SPEED_MPS,ALTITUDE_M`` -> (NAME, Condition)."""
+    if not spec.startswith(PREFIX):
+        raise IdentifiedFileError(f"{spec!r} is not a jsbsim:NAME aircraft")
+    body = spec[len(PREFIX):]
+    name, _, cond = body.partition("@")
+    if not name:
+        raise IdentifiedFileError(f"{spec!r}: give the JSBSim aircraft name after 'jsbsim:'")
+    if cond:
+        try:
+            V, h = (float(x) for x in cond.split(","))
+        except ValueError:
+            raise IdentifiedFileError(f"{spec!r}: the condition must be @SPEED_MPS,ALTITUDE_M") from None
+    elif name in DEFAULT_CONDITIONS:
+        V, h = DEFAULT_CONDITIONS[name]
+    else:
+        raise IdentifiedFileError(f"{spec!r}: no default condition for {name!r}; write jsbsim:{name}@SPEED_MPS,"
+                                  "ALTITUDE_M")
+    if not (math.isfinite(V) and V > 0 and math.isfinite(h)):
+        raise IdentifiedFileError(f"{spec!r}: the speed must be > 0 and the altitude finite")
+    return name, Condition(V, h)
+
+
+def load_jsbsim_aircraft(spec: str) -> Aircraft:
+    """The ``aircraft = "jsbsim:NAME"`` hook: identify, write to a private temp folder, load, clean up."""
+    name, cond = parse_spec(spec)
+    ident = identify(name, cond)
+    tmp = Path(tempfile.mkdtemp(prefix="ifd-jsbsim-import-"))
+    try:
+        paths = write_parameter_file(ident, tmp)
+        ac = load_aircraft(paths[-1])
+        return Aircraft(**{**{f: getattr(ac, f) for f in ac.__dataclass_fields__}, "path": None})
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
