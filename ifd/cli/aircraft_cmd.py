@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from . import CliError
+from .import_jsbsim import register_action as _register_import_jsbsim
 
 
 def register(subparsers) -> None:
@@ -12,6 +13,7 @@ def register(subparsers) -> None:
     b.add_argument("--all", action="store_true", help="every aircraft/NAME/NAME.toml in the repository")
     b.add_argument("--out", help="output folder (default: beside the TOML file)")
     b.set_defaults(func=_build)
+    _register_import_jsbsim(sub)  # ifd aircraft import-jsbsim (issue 12)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
 

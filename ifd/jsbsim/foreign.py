@@ -38,6 +38,10 @@ TRIM_MODES = {"longitudinal": 0, "full": 1, "turn": 5}
 TRIM_TOL_FT_S2 = 1e-3
 TRIM_TOL_RAD_S2 = 1e-4
 _SOURCES = ("aero", "prop", "gear", "external")
+#: Where each surface's position [rad] may live, in order of preference (the IFD deflections delta_a, delta_e,
+#: delta_r); the first that exists and moves with its command is used (``ifd/*-rad``: ifd's own generated models).
+SURFACE_CANDIDATES = (("fcs/left-aileron-pos-rad", "fcs/aileron-pos-rad", "ifd/da-rad"),
+                      ("fcs/elevator-pos-rad", "ifd/de-rad"), ("fcs/rudder-pos-rad", "ifd/dr-rad"))
 _AERO_NOW = tuple([f"forces/fb{c}-aero-lbs" for c in "xyz"] + [f"moments/{c}-aero-lbsft" for c in "lmn"]
                   + ["aero/alphadot-rad_sec", "aero/betadot-rad_sec"])
 _READ_FIXED = tuple(
@@ -159,6 +163,7 @@ class ForeignAircraft:
         self.flaps_norm = float(flaps_norm)
         self.gear_down = gear_down
         self.engines_running = False
+        self.surface_props = tuple(c[0] for c in SURFACE_CANDIDATES)
 
     # --- plumbing -------------------------------------------------------------------------------
     def has(self, name: str) -> bool:
@@ -199,6 +204,40 @@ class ForeignAircraft:
             self.set("gear/gear-cmd-norm", v)
             self.set("gear/gear-pos-norm", v)
         self.fdm.set_trim_status(True)
+
+    def choose_surfaces(self) -> tuple:
+        """Pick the position property of each surface (see ``SURFACE_CANDIDATES``); call after a ``run_ic``."""
+        chosen = []
+        for i, cands in enumerate(SURFACE_CANDIDATES):
+            have = [c for c in cands if self.has(c)]
+            pick = have[0] if have else None
+            for c in have:
+                vals = []
+                for cmd in (0.5, -0.5):
+                    self.set_controls(**{("aileron", "elevator", "rudder")[i]: cmd})
+                    self.run_ic()
+                    vals.append(self.get(c))
+                if abs(vals[0] - vals[1]) > 1e-9:
+                    pick = c
+                    break
+            chosen.append(pick)
+        self.set_controls()
+        self.surface_props = tuple(chosen)
+        return self.surface_props
+
+    def surface_positions(self) -> np.ndarray:
+        """(delta_a, delta_e, delta_r) [rad] as the aircraft's FCS set them (0 for a surface it does not have)."""
+        return np.array([self.get(p) if p else 0.0 for p in self.surface_props])
+
+    def trim_outputs(self) -> dict:
+        """What FGTrim leaves besides the state: throttle, attitude, the pitch-trim command, the turn rate."""
+        return {"throttle": self.get("fcs/throttle-cmd-norm") if self.n_engines else 0.0,
+                "theta_rad": self.get("attitude/theta-rad"), "phi_rad": self.get("attitude/phi-rad"),
+                "pitch_trim_cmd": self.get("fcs/pitch-trim-cmd-norm"),
+                "psidot_radps": self.get("velocities/psidot-rad_sec")}
+
+    def set_flight_path(self, gamma_rad: float):
+        self.set("ic/gamma-rad", gamma_rad)
 
     def start_engines(self, mixture: float | None = None):
         """``propulsion/set-running = -1`` (all engines, throttle and mixture set to 1), after one ``run_ic``."""

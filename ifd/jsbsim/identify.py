@@ -37,7 +37,7 @@ from ..aircraft import Aircraft, StabilityDerivatives
 from ..frames import D, inertia_frd_to_flu
 from ..polar import TabulatedPolar
 from .foreign import ForeignAircraft, Reading
-from .probe import (_SURFACES, STEP_ALPHA_RAD, STEP_BETA_RAD, STEP_CMD, STEP_RATE_HAT, SURFACE_PROPS, Condition, Prober,
+from .probe import (_SURFACES, STEP_ALPHA_RAD, STEP_BETA_RAD, STEP_CMD, STEP_RATE_HAT, Condition, Prober,
                     _central, _cmd_for, _control_derivative, _deflection_map, coefficients)
 from .steady import PropulsionModel, solve_steady
 
@@ -65,7 +65,6 @@ class Identification:
     fixed_point_passes: int
     n_evaluations: int
     seconds: float
-    deflection_props: tuple = SURFACE_PROPS
     notes: tuple = field(default=())
 
     def to_summary(self) -> dict:
@@ -167,14 +166,14 @@ def _derivatives(P: Prober, mp, alpha, cmd_op, u_op, cmd_zero):
         # d(M_prop)/d(omega) in FLU: omega_FLU = D omega_FRD
         gyro[:, ax] = dM / (2 * P.cond.speed_mps / ref) * D[ax, ax]
     ctl = {}
-    for surf, prop in zip(_SURFACES, SURFACE_PROPS):
-        ctl[surf], checks[f"{surf}_nonlinearity"] = _control_derivative(P, mp, alpha, surf, prop, cmd_op)
+    for surf in _SURFACES:
+        ctl[surf], checks[f"{surf}_nonlinearity"] = _control_derivative(P, mp, alpha, surf, cmd_op)
     s_op = P.sample(alpha, cmd=cmd_op)
     C_op = coefficients(s_op, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m)
     s_0 = P.sample(alpha, cmd=cmd_zero)
     C_0 = coefficients(s_0, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m)
     da, de, dr = (float(x) for x in u_op)
-    dde = de - P.fa.get("fcs/elevator-pos-rad")
+    dde = de - P.fa.surface_positions()[1]
     secant = (C_op - C_0) / dde if abs(dde) > 1e-9 else ctl["elevator"]
     Cm_a = dA[4]
     Cl_da, Cl_dr, Cn_da, Cn_dr = ctl["aileron"][3], ctl["rudder"][3], ctl["aileron"][5], ctl["rudder"][5]
@@ -220,7 +219,8 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
         mp = fa.mass_properties()
         fa.start_engines(cond.mixture)
         P = Prober(fa, cond)
-        maps = {s: _deflection_map(fa, p, s) for s, p in zip(_SURFACES, SURFACE_PROPS)}
+        fa.choose_surfaces()
+        maps = {s: _deflection_map(fa, s) for s in _SURFACES}
         umax = np.array([np.abs(maps[s][1]).max() for s in _SURFACES])
         pos0 = float(np.interp(0.0, *maps["elevator"]))
         # "neutral controls": every surface at zero position (c172x's elevator sits at 0.11 deg for a zero command)
@@ -289,8 +289,8 @@ def _provenance(fa, cond, mp, arange, astep, n_pass, throttle, alpha_op, de_op) 
         f"deg: central differences with steps alpha {math.degrees(STEP_ALPHA_RAD):g} deg, beta "
         f"{math.degrees(STEP_BETA_RAD):g} deg, commands {STEP_CMD:g}, rates {STEP_RATE_HAT:g} (nondimensional); "
         "CL_de, CD_de as the secant from 0 to the operating elevator.",
-        "Deflections: fcs/left-aileron-pos-rad, fcs/elevator-pos-rad, fcs/rudder-pos-rad; limits = the largest "
-        "position at a command of +-1.",
+        f"Deflections (aileron, elevator, rudder): {', '.join(str(p) for p in fa.surface_props)} [rad]; limits = the "
+        "largest position at a command of +-1.",
         "Not representable in the IFD model and left out: alpha-dot terms, C_L_q, C_Y_p, C_Y_r, C_Y_dr, the "
         "propeller moment (JSBSim's thrust acts off the CG; ifd trim-compare passes it as tau_ext).",
     ]

@@ -30,7 +30,6 @@ _ADOT_OFFSETS = ((0.0, 0.0), (0.0, math.pi), (math.pi / 3, 0.0), (2 * math.pi / 
                  (0.0, 0.5 * math.pi), (0.0, -0.5 * math.pi))
 #: The control surfaces in the order of the IFD deflections (delta_a, delta_e, delta_r) and their positions.
 _SURFACES = ("aileron", "elevator", "rudder")
-SURFACE_PROPS = ("fcs/left-aileron-pos-rad", "fcs/elevator-pos-rad", "fcs/rudder-pos-rad")
 
 
 @dataclass(frozen=True)
@@ -131,22 +130,28 @@ class Prober:
 
 
 def coefficients(s: Sample, alpha, beta, S, b, c) -> np.ndarray:
-    """(C_D, C_Y, C_L, C_l, C_m, C_n): forces in the eq. 7 directions, moments in FRD about the CG."""
-    e_a_B = D @ np.array([math.cos(alpha) * math.cos(beta), math.sin(beta), math.sin(alpha) * math.cos(beta)])
-    e_D, e_Y, e_L = aero.aero_directions(e_a_B)
+    """(C_D, C_Y, C_L, C_l, C_m, C_n): C_D, C_L along the eq. 7 directions, moments in FRD about the CG.
+
+    C_Y is taken along JSBSim's wind-axis side direction (``FGAerodynamics``: body x-z lift axis), as
+    :mod:`ifd.jsbsim.model` writes ``CY_beta``; it equals eq. 7's ``e_Y`` at beta = 0, where the IFD uses it.
+    """
+    ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+    e_a_B = D @ np.array([ca * cb, sb, sa * cb])
+    e_D, _, e_L = aero.aero_directions(e_a_B)
+    y_w = D @ np.array([-ca * sb, cb, -sa * sb])
     qS = s.qbar_Pa * S
     M = D @ s.M_aero_B
-    return np.array([s.F_aero_B @ e_D / qS, s.F_aero_B @ e_Y / qS, s.F_aero_B @ e_L / qS,
+    return np.array([s.F_aero_B @ e_D / qS, s.F_aero_B @ y_w / qS, s.F_aero_B @ e_L / qS,
                      M[0] / (qS * b), M[1] / (qS * c), M[2] / (qS * b)])
 
 
-def _deflection_map(fa: ForeignAircraft, prop: str, surface: str, cmds=np.linspace(-1.0, 1.0, 21)):
+def _deflection_map(fa: ForeignAircraft, surface: str, cmds=np.linspace(-1.0, 1.0, 21)):
     """Surface position [rad] against its normalised command (trim status on: no actuator lag)."""
     pos = []
     for c in cmds:
         fa.set_controls(**{surface: float(c)})
         fa.evaluate()
-        pos.append(fa.get(prop))
+        pos.append(fa.surface_positions()[_SURFACES.index(surface)])
     fa.set_controls()
     return np.asarray(cmds), np.asarray(pos)
 
@@ -181,25 +186,26 @@ def _central(P: Prober, mp, alpha, *, beta=0.0, omega_hat=(0.0, 0.0, 0.0), cmd=(
     return (out[0][0] - out[1][0]) / (2 * step), (out[0][1] - out[1][1]) / (2 * step)
 
 
-def _control_derivative(P: Prober, mp, alpha, surface, prop, cmd0):
+def _control_derivative(P: Prober, mp, alpha, surface, cmd0):
     """dC/d(position) by central differences of the command, and the nonlinearity over the full range."""
     fa = P.fa
+    i = _SURFACES.index(surface)
     res = []
     for dc in (STEP_CMD, -STEP_CMD):
         cmd = _cmd_tuple(surface, cmd0[_SURFACES.index(surface)] + dc, cmd0)
         s = P.sample(alpha, cmd=cmd)
-        res.append((coefficients(s, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.get(prop)))
+        res.append((coefficients(s, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.surface_positions()[i]))
     dpos = res[0][1] - res[1][1]
     if abs(dpos) < 1e-12:
         return np.zeros(6), math.nan
     dC = (res[0][0] - res[1][0]) / dpos
     s0 = P.sample(alpha, cmd=cmd0)
-    C0, p0 = coefficients(s0, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.get(prop)
+    C0, p0 = coefficients(s0, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.surface_positions()[i]
     axis = {"aileron": 3, "elevator": 4, "rudder": 5}[surface]
     worst = 0.0
     for c in (-1.0, -0.5, 0.5, 1.0):
         s = P.sample(alpha, cmd=_cmd_tuple(surface, c, cmd0))
-        C, p = coefficients(s, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.get(prop)
+        C, p = coefficients(s, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.surface_positions()[i]
         lin = dC[axis] * (p - p0)
         if abs(lin) > 0:
             worst = max(worst, abs(C[axis] - C0[axis] - lin) / abs(lin))

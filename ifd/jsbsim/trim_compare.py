@@ -21,13 +21,12 @@ import numpy as np
 from ..frames import D
 from .foreign import TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, ForeignAircraft
 from .identify import Identification, _solve_throttle, identify
-from .probe import SURFACE_PROPS, Condition, Prober, _cmd_for, _deflection_map
+from .probe import Condition, Prober, _cmd_for, _deflection_map
 from .steady import SteadyIFD, solve_steady
 from .units import FT_M
 
 #: The targets of issue 12 for straight and level flight (IFD - FGTrim full trim).
 LEVEL_TARGETS = {"alpha_deg": 0.02, "theta_deg": 0.02, "elevator_deg": 0.05, "thrust_rel": 0.005, "throttle": 0.005}
-_DEFL = SURFACE_PROPS
 
 
 @dataclass(frozen=True)
@@ -127,13 +126,12 @@ class ComparisonRow:
 
 
 def _read_trim(fa: ForeignAircraft, start, mode, ok, why, seconds) -> TrimResult:
-    r = fa.read()
-    thr = fa.get("fcs/throttle-cmd-norm") if fa.n_engines else 0.0
+    r, o = fa.read(), fa.trim_outputs()
     return TrimResult(start=start, mode=mode, converged=ok, reason=why, alpha_rad=r.alpha_rad, beta_rad=r.beta_rad,
-                      theta_rad=fa.get("attitude/theta-rad"), phi_rad=fa.get("attitude/phi-rad"), throttle=thr,
-                      thrust_N=float(r.F_B["prop"][0]), u_rad=np.array([fa.get(p) for p in _DEFL]),
-                      pitch_trim_cmd=fa.get("fcs/pitch-trim-cmd-norm"), v_dot_B=r.v_dot_B, omega_dot_B=r.omega_dot_B,
-                      psidot_radps=fa.get("velocities/psidot-rad_sec"), seconds=seconds)
+                      theta_rad=o["theta_rad"], phi_rad=o["phi_rad"], throttle=o["throttle"],
+                      thrust_N=float(r.F_B["prop"][0]), u_rad=fa.surface_positions(),
+                      pitch_trim_cmd=o["pitch_trim_cmd"], v_dot_B=r.v_dot_B, omega_dot_B=r.omega_dot_B,
+                      psidot_radps=o["psidot_radps"], seconds=seconds)
 
 
 def run_fgtrim(fa: ForeignAircraft, cond: Condition, *, gamma_rad=0.0, phi_rad=0.0, seed: SteadyIFD | None = None,
@@ -154,7 +152,7 @@ def run_fgtrim(fa: ForeignAircraft, cond: Condition, *, gamma_rad=0.0, phi_rad=0
                      theta_rad=seed.theta_rad, phi_rad=seed.phi_rad)
         fa.set_controls(*seed_cmd)
         fa.set_throttle(seed_throttle)
-    fa.set("ic/gamma-rad", gamma_rad)
+    fa.set_flight_path(gamma_rad)
     fa.settle_engines()
     ok, why = fa.trim(mode)
     return _read_trim(fa, "default" if seed is None else "ifd-seeded", mode, ok, why, time.perf_counter() - t0)
@@ -215,7 +213,7 @@ def compare(ident: Identification, fa: ForeignAircraft, *, climb_deg=0.0, bank_d
 
 
 def _maps(fa: ForeignAircraft) -> dict:
-    return {s: _deflection_map(fa, p, s) for s, p in zip(("aileron", "elevator", "rudder"), _DEFL)}
+    return {s: _deflection_map(fa, s) for s in ("aileron", "elevator", "rudder")}
 
 
 def trim_compare(name_or_path: str, cond: Condition, *, climbs_deg=(0.0,), banks_deg=(0.0,)) -> tuple:

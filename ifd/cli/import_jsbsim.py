@@ -1,0 +1,53 @@
+"""``ifd aircraft import-jsbsim NAME_OR_PATH --speed-mps V --altitude-m H``: identify an ifd parameter file by
+probing an unmodified JSBSim aircraft (issue 12); registered as an action of ``ifd aircraft``."""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from ..jsbsim.foreign import locate
+from ..jsonsafe import jsonable
+from . import CliError
+from .jsbsim_args import add_condition_arguments, condition_from_args
+
+
+def register_action(aircraft_subparsers) -> None:
+    p = aircraft_subparsers.add_parser(
+        "import-jsbsim", help="identify an ifd parameter file from a JSBSim aircraft by probing JSBSim itself")
+    p.add_argument("source", metavar="NAME_OR_PATH",
+                   help="a shipped JSBSim aircraft (c172x, 737, ...), a folder NAME/NAME.xml or an aircraft XML file")
+    add_condition_arguments(p)
+    p.add_argument("--out", default="aircraft", metavar="DIR",
+                   help="folder that receives NAME/NAME.toml and its CSV files (default ./aircraft; created)")
+    p.add_argument("--json", action="store_true", help="print the identification as one JSON object")
+    p.set_defaults(func=_run)
+
+
+def _run(args) -> int:
+    from ..jsbsim.identified_file import HEADER, write_parameter_file
+    from ..jsbsim.identify import identify
+
+    cond = condition_from_args(args)
+    locate(args.source)  # an unknown aircraft is refused before any work or progress output
+    out = Path(args.out)
+    if str(args.out) == "" or (out.exists() and not out.is_dir()):
+        raise CliError(f"--out {args.out}: not a folder")
+    print(f"ifd aircraft import-jsbsim: probing {args.source} at {cond.speed_mps:g} m/s, {cond.altitude_m:g} m ...",
+          file=sys.stderr)
+    ident = identify(args.source, cond)
+    target = out / ident.aircraft.name / f"{ident.aircraft.name}.toml"
+    if target.exists() and not target.read_text(errors="replace").startswith(HEADER):
+        raise CliError(f"--out {args.out}: {target} exists and was not written by ifd aircraft import-jsbsim")
+    paths = write_parameter_file(ident, out)
+    if args.json:
+        json.dump(jsonable(ident.to_summary() | {"files": [str(p) for p in paths]}), sys.stdout, allow_nan=False)
+        sys.stdout.write("\n")
+        return 0
+    s = ident.to_summary()
+    print(f"{ident.jsbsim_name}: alpha_op {s['alpha_op_deg']:.6f} deg, elevator {s['elevator_op_deg']:.6f} deg, "
+          f"throttle {s['throttle_op']:.6f}, {s['fixed_point_passes']} passes, {s['n_evaluations']} JSBSim "
+          f"evaluations, {s['seconds']:.2f} s")
+    for p in paths:
+        print(p)
+    return 0

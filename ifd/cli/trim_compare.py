@@ -1,0 +1,68 @@
+"""``ifd trim-compare --jsbsim-aircraft NAME --speed-mps V --altitude-m H``: the IFD with a model identified from
+an unmodified JSBSim aircraft against JSBSim's own FGTrim (issue 12)."""
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+from ..jsbsim.foreign import locate
+from ..jsonsafe import jsonable
+from . import CliError
+from .jsbsim_args import add_condition_arguments, condition_from_args
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("trim-compare", help="the IFD against FGTrim on an unmodified JSBSim aircraft")
+    p.add_argument("--jsbsim-aircraft", required=True, metavar="NAME_OR_PATH",
+                   help="a shipped JSBSim aircraft, a folder NAME/NAME.xml or an aircraft XML file")
+    add_condition_arguments(p)
+    p.add_argument("--bank-deg", type=float, nargs="+", default=[0.0], metavar="B",
+                   help="bank angles of level coordinated turns [deg] (default 0: straight and level)")
+    p.add_argument("--climb-deg", type=float, nargs="+", default=[0.0], metavar="G",
+                   help="flight-path angles of straight steady climbs [deg] (default 0)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=_run)
+
+
+def _check_angles(values, name, limit):
+    for v in values:
+        if not (math.isfinite(v) and abs(v) < limit):
+            raise CliError(f"{name} must be between -{limit:g} and {limit:g} deg, got {v:g}")
+
+
+def _run(args) -> int:
+    from ..jsbsim.trim_compare import trim_compare
+
+    cond = condition_from_args(args)
+    locate(args.jsbsim_aircraft)  # an unknown aircraft is refused before any work or progress output
+    _check_angles(args.bank_deg, "--bank-deg", 75.0)
+    _check_angles(args.climb_deg, "--climb-deg", 30.0)
+    print(f"ifd trim-compare: identifying {args.jsbsim_aircraft} and trimming ...", file=sys.stderr)
+    ident, rows = trim_compare(args.jsbsim_aircraft, cond, climbs_deg=tuple(args.climb_deg),
+                               banks_deg=tuple(args.bank_deg))
+    if args.json:
+        json.dump(jsonable({"identification": ident.to_summary(), "rows": [r.to_summary() for r in rows]}),
+                  sys.stdout, allow_nan=False)
+        sys.stdout.write("\n")
+        return 0
+    print(f"{ident.jsbsim_name} at {cond.speed_mps:g} m/s, {cond.altitude_m:g} m (identified in {ident.seconds:.2f} s)")
+    print(f"{'flight':>14} {'who':>8} {'alpha':>10} {'theta':>10} {'phi':>9} {'thrust N':>11} {'throttle':>9} "
+          f"{'elevator':>10} {'conv':>5}")
+    for r in rows:
+        label = r.kind + (f" {r.bank_deg:g}" if r.kind == "turn" else (f" {r.climb_deg:g}" if r.kind == "climb" else ""))
+        for who, x, thr, conv in (("IFD", r.ifd, r.ifd_throttle, r.ifd.feasible), ("FGTrim", r.fgtrim,
+                                  r.fgtrim.throttle, r.fgtrim.converged)):
+            print(f"{label:>14} {who:>8} {math.degrees(x.alpha_rad):10.5f} {math.degrees(x.theta_rad):10.5f} "
+                  f"{math.degrees(x.phi_rad):9.4f} {x.thrust_N:11.3f} {thr:9.5f} {math.degrees(x.u_rad[1]):10.5f} "
+                  f"{'yes' if conv else 'no':>5}")
+        d = r.differences()
+        if d:
+            print(f"{'':>14} {'IFD-FGT':>8} {d['alpha_deg']:10.2e} {d['theta_deg']:10.2e} {d['phi_deg']:9.2e} "
+                  f"{d['thrust_rel']:10.2e}r {d['throttle']:9.2e} {d['elevator_deg']:10.2e}")
+        else:
+            print(f"{'':>14} FGTrim: {r.fgtrim.reason}")
+        print(f"{'':>14} IFD-seeded FGTrim {'converged' if r.seeded.converged else 'failed: ' + r.seeded.reason}; "
+              f"IFD state in JSBSim |udot|,|wdot| = {abs(r.residual.v_dot_B[0]):.2e}, {abs(r.residual.v_dot_B[2]):.2e} "
+              f"m/s^2, C_m residual {r.residual.Cm_residual:.2e}")
+    return 0
