@@ -12,6 +12,7 @@ identifies the aircraft, writes the file into a private temporary folder, loads 
 """
 from __future__ import annotations
 
+import json
 import math
 import shutil
 import tempfile
@@ -43,7 +44,8 @@ def _value(v) -> str:
         x = float(v)
         return "nan" if math.isnan(x) else ("inf" if x == math.inf else ("-inf" if x == -math.inf else repr(x)))
     if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        # JSON's escapes are TOML's basic-string escapes; TOML also refuses a raw DEL
+        return json.dumps(v, ensure_ascii=False).replace("\x7f", "\\u007f")
     if isinstance(v, np.ndarray):
         v = v.tolist()
     if isinstance(v, (list, tuple)):
