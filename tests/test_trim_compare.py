@@ -1,0 +1,92 @@
+"""The IFD with an identified model against JSBSim's FGTrim on unmodified aircraft (issue 12), and the CLI."""
+import json
+import math
+
+import pytest
+
+from ifd.cli import main
+from ifd.jsbsim.foreign import TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2
+from ifd.jsbsim.probe import Condition
+from ifd.jsbsim.trim_compare import LEVEL_TARGETS, trim_compare
+from ifd.jsbsim.units import FT_M
+
+pytestmark = pytest.mark.jsbsim
+
+
+@pytest.fixture(scope="module")
+def c172x_level():
+    ident, rows = trim_compare("c172x", Condition(50.0, 1000.0))
+    return ident, rows[0]
+
+
+def _within_fgtrim_tolerance(res):
+    return (max(abs(x) for x in res.v_dot_B) < TRIM_TOL_FT_S2 * FT_M
+            and max(abs(x) for x in res.omega_dot_B) < TRIM_TOL_RAD_S2)
+
+
+def test_c172x_straight_and_level_meets_the_issue_targets(c172x_level):
+    ident, row = c172x_level
+    assert row.kind == "level" and row.fgtrim.converged and row.seeded.converged
+    d = row.differences()
+    for k, tol in LEVEL_TARGETS.items():
+        assert abs(d[k]) <= tol, (k, d[k])
+    assert all(row.within_targets().values())
+    # the IFD state in the unmodified aircraft: longitudinal residual inside FGTrim's own tolerance; the side force
+    # at beta = 0 (c172x's CG sits 0.11 m right of its centre line, the IFD has no side force at beta = 0) is the
+    # model-form error left, which FGTrim absorbs with phi = -0.15 deg
+    res = row.residual
+    assert abs(res.v_dot_B[0]) < TRIM_TOL_FT_S2 * FT_M and abs(res.v_dot_B[2]) < TRIM_TOL_FT_S2 * FT_M
+    assert abs(res.Cm_residual) < 1e-6
+    assert abs(res.force_N["aero"][1]) > 1.0 and abs(math.degrees(row.fgtrim.phi_rad)) > 0.1
+    assert row.seconds < 5.0
+
+
+def test_row_summary_is_strict_json(c172x_level):
+    _, row = c172x_level
+    s = row.to_summary()
+    text = json.dumps(s, allow_nan=False, default=float)
+    back = json.loads(text)
+    assert set(back) >= {"ifd", "fgtrim", "fgtrim_ifd_seeded", "ifd_state_in_jsbsim", "difference_ifd_minus_fgtrim"}
+    assert back["fgtrim"]["tolerance"]["accel_mps2"] == pytest.approx(TRIM_TOL_FT_S2 * FT_M)
+
+
+def test_paper_2kg_ifd_agrees_with_fgtrim_within_its_tolerance():
+    """The project's own generated aircraft, loaded as a foreign one: the IFD state IS an FGTrim trim (its six
+    accelerations are inside FGTrim's tolerances) and FGTrim's answer differs from it by what that tolerance allows."""
+    ident, rows = trim_compare("aircraft/paper-2kg", Condition(12.0, 100.0))
+    row = rows[0]
+    assert row.fgtrim.converged and _within_fgtrim_tolerance(row.residual)
+    assert max(abs(x) for x in row.residual.v_dot_B) < 1e-9  # the identified model is the generated one
+    d = row.differences()
+    assert abs(d["alpha_deg"]) < 1e-3 and abs(d["thrust_rel"]) < 1e-4 and abs(d["elevator_deg"]) < 1e-3
+
+
+# --- CLI ------------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("argv, needle", [
+    (["trim-compare", "--jsbsim-aircraft", "nosuch", "--speed-mps", "50", "--altitude-m", "1000"], "nosuch"),
+    (["trim-compare", "--jsbsim-aircraft", "c172x", "--speed-mps", "nan", "--altitude-m", "1000"], "--speed-mps"),
+    (["trim-compare", "--jsbsim-aircraft", "c172x", "--speed-mps", "50", "--altitude-m", "1e6"], "--altitude-m"),
+    (["trim-compare", "--jsbsim-aircraft", "c172x", "--speed-mps", "50", "--altitude-m", "0", "--bank-deg", "90"],
+     "--bank-deg"),
+    (["aircraft", "import-jsbsim", "c172x", "--speed-ms", "50", "--altitude-m", "0", "--flaps", "2"], "--flaps"),
+    (["aircraft", "import-jsbsim", "nosuch", "--speed-mps", "50", "--altitude-m", "0"], "nosuch"),
+])
+def test_cli_user_errors_are_one_line_and_write_nothing(argv, needle, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and needle in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_import_writes_a_loadable_file_and_prints_json(capsys, tmp_path):
+    out = tmp_path / "ac"
+    assert main(["aircraft", "import-jsbsim", "aircraft/paper-2kg", "--speed-mps", "12", "--altitude-m", "100",
+                 "--out", str(out), "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["jsbsim_aircraft"] == "paper-2kg" and len(s["files"]) == 3
+    from ifd.aircraft import load_aircraft
+
+    ac = load_aircraft(out / "paper-2kg" / "paper-2kg.toml")
+    assert ac.derivatives.Cm_alpha == pytest.approx(-0.38, rel=1e-9)
