@@ -240,14 +240,21 @@ class ForeignAircraft:
         self.set("ic/gamma-rad", gamma_rad)
 
     def start_engines(self, mixture: float | None = None):
-        """``propulsion/set-running = -1`` (all engines, throttle and mixture set to 1), after one ``run_ic``."""
+        """``propulsion/set-running = -1`` (all engines; JSBSim sets throttle and mixture to 1), the mixture if
+        given, the propeller levers forward (``fcs/advance-*-norm = 1``); call after one ``run_ic``."""
         if self.n_engines == 0:
             return
         self.set("propulsion/set-running", -1)
-        if mixture is not None:
-            for i in range(self.n_engines):
+        for i in range(self.n_engines):
+            if mixture is not None:
                 self.set(f"fcs/mixture-cmd-norm[{i}]", mixture)
                 self.set(f"fcs/mixture-pos-norm[{i}]", mixture)
+            # propeller levers forward: a constant-speed propeller governs to its lowest rpm at advance = 0
+            # (c310 at 150 kt: 1577 rpm, 33 N of thrust at throttle 0.6, and FGTrim's "udot doesn't appear to be
+            # trimmable")
+            for k in (f"fcs/advance-cmd-norm[{i}]", f"fcs/advance-pos-norm[{i}]"):
+                if self.has(k):
+                    self.set(k, 1.0)
         self.engines_running = True
 
     def set_throttle(self, throttle: float):
@@ -312,16 +319,14 @@ class ForeignAircraft:
     def _nodes_for(self, names: tuple) -> list:
         nodes = self._node_cache.get(names)
         if nodes is None:
-            for n in names:
-                if not self._pm.hasNode(n):
-                    raise ForeignError(f"JSBSim aircraft {self.name!r} has no property {n!r}")
-            nodes = [self._pm.get_node(n) for n in names]
+            nodes = [self._pm.get_node(n) if self._pm.hasNode(n) else None for n in names]
             self._node_cache[names] = nodes
         return nodes
 
     def values(self, names: tuple) -> np.ndarray:
-        """The current values of ``names`` (property nodes cached per tuple)."""
-        return np.array([n.get_double_value() for n in self._nodes_for(names)])
+        """The current values of ``names`` (nodes cached per tuple; 0 for a property the aircraft lacks, e.g. the
+        propulsion forces of a glider)."""
+        return np.array([n.get_double_value() if n is not None else 0.0 for n in self._nodes_for(names)])
 
     def aero_now(self) -> np.ndarray:
         """(F_aero FRD lbf, M_aero FRD lbf ft, alpha-dot, beta-dot): the quick read of a repeated probe."""

@@ -39,7 +39,7 @@ from ..polar import TabulatedPolar
 from .foreign import ForeignAircraft, Reading
 from .probe import (_SURFACES, STEP_ALPHA_RAD, STEP_BETA_RAD, STEP_CMD, STEP_RATE_HAT, Condition, Prober,
                     _central, _cmd_for, _control_derivative, _deflection_map, coefficients)
-from .steady import PropulsionModel, solve_steady
+from .steady import PropulsionModel, solve_glide, solve_steady
 
 
 class IdentificationError(ValueError):
@@ -57,6 +57,7 @@ class Identification:
     g_W: np.ndarray  # effective gravity JSBSim applies, NWU at the aircraft (heading north)
     propulsion: PropulsionModel
     alpha_op_rad: float
+    gamma_op_rad: float  # 0 with engines (straight and level); a glider's zero-thrust glide angle
     elevator_op_rad: float
     throttle_op: float
     table: dict  # alpha_deg and the six coefficients at the operating throttle
@@ -73,6 +74,7 @@ class Identification:
             "g_W_mps2": self.g_W.tolist(), "g_eff_mps2": float(np.linalg.norm(self.g_W)),
             "mass_kg": self.aircraft.mass_kg, "S_m2": self.aircraft.S_m2, "b_m": self.aircraft.b_m,
             "c_m": self.aircraft.c_m, "alpha_op_deg": math.degrees(self.alpha_op_rad),
+            "gamma_op_deg": math.degrees(self.gamma_op_rad),
             "elevator_op_deg": math.degrees(self.elevator_op_rad), "throttle_op": self.throttle_op,
             "derivatives": {k: getattr(self.aircraft.derivatives, k)
                             for k in StabilityDerivatives.__dataclass_fields__},
@@ -226,6 +228,7 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
         # "neutral controls": every surface at zero position (c172x's elevator sits at 0.11 deg for a zero command)
         cmd_zero = tuple(_cmd_for(*maps[s], 0.0) for s in _SURFACES)
         alpha_op, u_op, throttle = math.radians(2.0), np.zeros(3), (0.5 if fa.n_engines else 0.0)
+        gamma_op = 0.0
         cmd_op = cmd_zero
         worst_adot, history = 0.0, []
         lo, hi = alpha_range_deg
@@ -234,13 +237,13 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
             d, checks, G, s_op = _derivatives(P, mp, alpha_op, cmd_op, u_op, cmd_zero)
             prop = _propulsion(P, alpha_op, throttle, G)
             g_W, rho = _gravity_W(s_op.base), s_op.base.rho_kgm3
-            # passes probe the polar near the operating alpha only; the last pass sweeps the whole range
-            a_op = math.degrees(alpha_op)
-            window = (max(lo, a_op - 3 * alpha_step_deg), min(hi, a_op + 3 * alpha_step_deg))
-            table, w1 = _polar_table(P, _alpha_grid(*window, alpha_step_deg, alpha_op), mp, cmd_zero)
+            table, w1 = _polar_table(P, _alpha_grid(lo, hi, alpha_step_deg, alpha_op), mp, cmd_zero)
             worst_adot = max(worst_adot, w1)
             ac = _aircraft(fa.name, mp, table, d, prop, umax, "", ())
-            st = solve_steady(ac, prop if fa.n_engines else None, rho, g_W, V)
+            if fa.n_engines:
+                st = solve_steady(ac, prop, rho, g_W, V)
+            else:  # a glider: the steady state is the glide at which the IFD's thrust is zero
+                gamma_op, st = solve_glide(ac, rho, g_W, V)
             new_thr = _solve_throttle(P, prop, st.thrust_N, st.alpha_rad, throttle) if fa.n_engines else 0.0
             step = max(abs(st.alpha_rad - alpha_op), float(np.abs(st.u_rad - u_op).max()), abs(new_thr - throttle))
             history.append(step)
@@ -251,9 +254,6 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
                 break
             alpha_op, u_op, throttle = st.alpha_rad, st.u_rad.copy(), new_thr
             cmd_op = tuple(_cmd_for(*maps[s], u_op[i]) for i, s in enumerate(_SURFACES))
-        P.set_throttle(throttle, alpha_op)
-        table, w1 = _polar_table(P, _alpha_grid(lo, hi, alpha_step_deg, alpha_op), mp, cmd_zero)
-        worst_adot = max(worst_adot, w1)
         de_op = float(u_op[1])
         checks["fixed_point_steps"] = history
         checks["deflection_max_deg"] = np.degrees(umax).tolist()
@@ -263,7 +263,7 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
                        f"Identified from JSBSim's {fa.name} at {V:g} m/s, {h:g} m (ifd aircraft import-jsbsim)", sources)
         return Identification(
             aircraft=ac, jsbsim_name=fa.name, condition=cond, rho_kgm3=rho, g_W=g_W, propulsion=prop,
-            alpha_op_rad=alpha_op, elevator_op_rad=de_op, throttle_op=throttle,
+            alpha_op_rad=alpha_op, gamma_op_rad=gamma_op, elevator_op_rad=de_op, throttle_op=throttle,
             table={k: np.asarray(v) for k, v in table.items()}, derivative_checks=checks,
             alphadot_removed_max=worst_adot, fixed_point_passes=n_pass, n_evaluations=P.n_evals,
             seconds=time.perf_counter() - t_start)

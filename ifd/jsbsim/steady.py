@@ -101,3 +101,21 @@ def solve_steady(ac: Aircraft, prop: PropulsionModel | None, rho: float, g_W, V:
     return SteadyIFD(alpha_rad=float(res.alpha[0]), beta_rad=float(res.beta[0]), theta_rad=theta, phi_rad=phi,
                      mu_rad=mu, thrust_N=float(res.T[0]), u_rad=res.u[0].copy(), omega_B=res.omega_B[0].copy(),
                      R_W_B=R.copy(), feasible=bool(res.feasible[0]), reasons=tuple(res.reasons[0]))
+
+
+def solve_glide(ac: Aircraft, rho: float, g_W, V: float, *, gamma0_rad: float = -0.05) -> tuple[float, SteadyIFD]:
+    """The flight-path angle at which the IFD's thrust is zero (a glider's steady state) and the IFD answer there.
+
+    The secant runs on ``T(gamma)`` of :func:`solve_steady` (eq. 23 gives T for every gamma).
+    """
+    g0, g1 = gamma0_rad, gamma0_rad - 0.01
+    t0 = solve_steady(ac, None, rho, g_W, V, gamma_rad=g0).thrust_N
+    st = solve_steady(ac, None, rho, g_W, V, gamma_rad=g1)
+    t1 = st.thrust_N
+    for _ in range(30):
+        if abs(t1) <= 1e-10 * ac.mass_kg * 9.80665 or t1 == t0:
+            break
+        g0, g1, t0 = g1, min(max(g1 - t1 * (g1 - g0) / (t1 - t0), -0.8), 0.8), t1  # |gamma| < 46 deg
+        st = solve_steady(ac, None, rho, g_W, V, gamma_rad=g1)
+        t1 = st.thrust_N
+    return g1, st

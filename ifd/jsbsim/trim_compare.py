@@ -83,7 +83,7 @@ class StateResidual:
 @dataclass(frozen=True)
 class ComparisonRow:
     aircraft: str
-    kind: str  # level, climb, turn
+    kind: str  # level, climb, turn, glide (an aircraft without engines)
     speed_mps: float
     altitude_m: float
     climb_deg: float
@@ -95,9 +95,17 @@ class ComparisonRow:
     residual: StateResidual
     seconds: float
 
+    @property
+    def reference(self) -> TrimResult:
+        """The FGTrim answer compared with: the default start's, or for a glide (which FGTrim's default start
+        cannot trim: no thrust for its udot axis) the one started at the IFD's glide angle."""
+        if not self.fgtrim.converged and self.kind == "glide" and self.seeded.converged:
+            return self.seeded
+        return self.fgtrim
+
     def differences(self) -> dict:
-        """IFD - FGTrim (default start), degrees and relative thrust."""
-        a, b = self.ifd, self.fgtrim
+        """IFD - FGTrim (:attr:`reference`), degrees and relative thrust."""
+        a, b = self.ifd, self.reference
         if not b.converged:
             return {}
         return {"alpha_deg": math.degrees(a.alpha_rad - b.alpha_rad),
@@ -121,7 +129,8 @@ class ComparisonRow:
                 "altitude_m": self.altitude_m, "climb_deg": self.climb_deg, "bank_deg": self.bank_deg,
                 "ifd": self.ifd.to_summary() | {"throttle": self.ifd_throttle}, "fgtrim": self.fgtrim.to_summary(),
                 "fgtrim_ifd_seeded": self.seeded.to_summary(), "ifd_state_in_jsbsim": self.residual.to_summary(),
-                "difference_ifd_minus_fgtrim": self.differences(), "targets": LEVEL_TARGETS,
+                "difference_ifd_minus_fgtrim": self.differences(), "difference_reference": self.reference.start,
+                "targets": LEVEL_TARGETS,
                 "within_targets": self.within_targets(), "seconds": self.seconds}
 
 
@@ -192,8 +201,11 @@ def compare(ident: Identification, fa: ForeignAircraft, *, climb_deg=0.0, bank_d
     cond = ident.condition
     P = Prober(fa, cond)
     maps = maps or _maps(fa)
+    glider = fa.n_engines == 0
+    if glider:  # no thrust: the IFD's steady state is its zero-thrust glide
+        climb_deg = math.degrees(ident.gamma_op_rad)
     gamma, phi = math.radians(climb_deg), math.radians(bank_deg)
-    fg = run_fgtrim(fa, cond, gamma_rad=gamma, phi_rad=phi)
+    fg = run_fgtrim(fa, cond, gamma_rad=0.0 if glider else gamma, phi_rad=phi)
     # the IFD turn flies FGTrim's turn rate (psi-dot = g tan(phi) / u, FGTrim::setupTurn); without a converged
     # trim, the same formula with the IFD's own gravity and the speed
     if abs(phi) > 1e-9:
@@ -206,7 +218,7 @@ def compare(ident: Identification, fa: ForeignAircraft, *, climb_deg=0.0, bank_d
     res = ifd_state_in_jsbsim(fa, P, ident, st, maps)
     cmd = tuple(_cmd_for(*maps[s], st.u_rad[i]) for i, s in enumerate(("aileron", "elevator", "rudder")))
     seeded = run_fgtrim(fa, cond, gamma_rad=gamma, phi_rad=phi, seed=st, seed_throttle=res.throttle, seed_cmd=cmd)
-    kind = "turn" if abs(phi) > 1e-9 else ("climb" if abs(gamma) > 1e-12 else "level")
+    kind = "turn" if abs(phi) > 1e-9 else ("glide" if glider else ("climb" if abs(gamma) > 1e-12 else "level"))
     return ComparisonRow(aircraft=ident.jsbsim_name, kind=kind, speed_mps=cond.speed_mps, altitude_m=cond.altitude_m,
                          climb_deg=climb_deg, bank_deg=bank_deg, ifd=st, ifd_throttle=res.throttle, fgtrim=fg,
                          seeded=seeded, residual=res, seconds=time.perf_counter() - t0)
@@ -222,8 +234,9 @@ def trim_compare(name_or_path: str, cond: Condition, *, climbs_deg=(0.0,), banks
         ident = identify(name_or_path, cond, fa=fa)
         maps = _maps(fa)
         rows = []
-        for g in climbs_deg:
-            for b in banks_deg:
+        # a glider flies its straight zero-thrust glide only (FGTrim's turn mode needs thrust for its udot axis)
+        for g in (climbs_deg if fa.n_engines else (0.0,)):
+            for b in (banks_deg if fa.n_engines else (0.0,)):
                 if g != 0.0 and b != 0.0:
                     continue
                 rows.append(compare(ident, fa, climb_deg=g, bank_deg=b, maps=maps))
