@@ -257,6 +257,38 @@ class ForeignAircraft:
                     self.set(k, 1.0)
         self.engines_running = True
 
+    def governed_engines(self) -> list[int]:
+        return [i for i in range(self.n_engines) if self.has(f"propulsion/engine[{i}]/constant-speed-mode")
+                and self.has(f"propulsion/engine[{i}]/blade-angle")]
+
+    def freeze_governors(self, seconds: float = 20.0) -> list[float]:
+        """Hold each constant-speed propeller at the blade angle its governor reaches at the current IC and throttle.
+
+        FGPropeller's governor (``Pitch -= dRPM * dt``) diverges under ``GetSteadyState``'s 0.5 s step, which FGTrim
+        also uses, so the blade angle bangs between its limits. Here JSBSim marches ``seconds`` at its own time step
+        with ``forces/hold-down`` (velocity and attitude held), then the propeller is put in manual pitch
+        (``constant-speed-mode = 0``) at the angle reached. Returns the blade angles [deg].
+        """
+        engines = self.governed_engines()
+        if not engines:
+            return []
+        for i in engines:
+            self.set(f"propulsion/engine[{i}]/constant-speed-mode", 1)
+        self.fdm.set_trim_status(False)
+        self.run_ic()
+        self.set("forces/hold-down", 1)
+        try:
+            for _ in range(int(seconds / self.fdm.get_delta_t())):
+                self.fdm.run()
+        finally:
+            self.set("forces/hold-down", 0)
+            self.fdm.set_trim_status(True)
+        angles = [self.get(f"propulsion/engine[{i}]/blade-angle") for i in engines]
+        for i, a in zip(engines, angles):
+            self.set(f"propulsion/engine[{i}]/constant-speed-mode", 0)
+            self.set(f"propulsion/engine[{i}]/blade-angle", a)
+        return angles
+
     def set_throttle(self, throttle: float):
         for i in range(self.n_engines):
             self.set(f"fcs/throttle-cmd-norm[{i}]", throttle)

@@ -232,8 +232,12 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
         cmd_op = cmd_zero
         worst_adot, history = 0.0, []
         lo, hi = alpha_range_deg
+        governed_at = math.nan
         for n_pass in range(1, max_passes + 1):
-            P.set_throttle(throttle, alpha_op)
+            # constant-speed propellers are re-frozen while the throttle still moves (their pitch follows it)
+            govern = not abs(throttle - governed_at) <= 1e-4
+            P.set_throttle(throttle, alpha_op, govern=govern)
+            governed_at = throttle if govern else governed_at
             d, checks, G, s_op = _derivatives(P, mp, alpha_op, cmd_op, u_op, cmd_zero)
             prop = _propulsion(P, alpha_op, throttle, G)
             g_W, rho = _gravity_W(s_op.base), s_op.base.rho_kgm3
@@ -256,6 +260,7 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
             cmd_op = tuple(_cmd_for(*maps[s], u_op[i]) for i, s in enumerate(_SURFACES))
         de_op = float(u_op[1])
         checks["fixed_point_steps"] = history
+        checks["blade_angles_frozen_deg"] = list(P.blade_angles_deg)
         checks["deflection_max_deg"] = np.degrees(umax).tolist()
         checks["elevator_pos_at_zero_cmd_deg"] = math.degrees(pos0)
         sources = _provenance(fa, cond, mp, alpha_range_deg, alpha_step_deg, n_pass, throttle, alpha_op, de_op)

@@ -70,13 +70,19 @@ class Prober:
         self.fa, self.cond = fa, cond
         self.throttle = 0.0
         self.n_evals = 0
+        self.blade_angles_deg: list = []
         self._ref = None
 
-    def set_throttle(self, throttle: float, alpha_rad: float):
+    def set_throttle(self, throttle: float, alpha_rad: float, *, govern: bool = False):
+        """Throttle and steady engines at the condition; ``govern``: first freeze any constant-speed propeller at the
+        blade angle its governor holds at this throttle (:meth:`ForeignAircraft.freeze_governors`)."""
         self.throttle = float(throttle)
         self.fa.set_state(vt_mps=self.cond.speed_mps, altitude_m=self.cond.altitude_m, alpha_rad=alpha_rad)
         self.fa.set_controls()
         self.fa.set_throttle(self.throttle)
+        if govern:
+            self.blade_angles_deg = self.fa.freeze_governors()
+            self.fa.set_state(vt_mps=self.cond.speed_mps, altitude_m=self.cond.altitude_m, alpha_rad=alpha_rad)
         self.fa.settle_engines()
 
     def sample(self, alpha, beta=0.0, omega_hat=(0.0, 0.0, 0.0), cmd=(0.0, 0.0, 0.0)) -> Sample:
