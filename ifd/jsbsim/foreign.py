@@ -160,6 +160,7 @@ class ForeignAircraft:
         self._pm = fdm.get_property_manager()
         self.n_engines = fdm.get_propulsion().get_num_engines()
         self._node_cache: dict = {}
+        self._governed = None
         self.flaps_norm = float(flaps_norm)
         self.gear_down = gear_down
         self.engines_running = False
@@ -258,8 +259,13 @@ class ForeignAircraft:
         self.engines_running = True
 
     def governed_engines(self) -> list[int]:
-        return [i for i in range(self.n_engines) if self.has(f"propulsion/engine[{i}]/constant-speed-mode")
-                and self.has(f"propulsion/engine[{i}]/blade-angle")]
+        """Engines whose propeller the aircraft defines as constant-speed (read once, before any freezing)."""
+        if self._governed is None:
+            self._governed = [i for i in range(self.n_engines)
+                              if self.has(f"propulsion/engine[{i}]/constant-speed-mode")
+                              and self.has(f"propulsion/engine[{i}]/blade-angle")
+                              and self.get(f"propulsion/engine[{i}]/constant-speed-mode") == 1.0]
+        return self._governed
 
     def freeze_governors(self, seconds: float = 20.0) -> list[float]:
         """Hold each constant-speed propeller at the blade angle its governor reaches at the current IC and throttle.
