@@ -280,6 +280,8 @@ class ForeignAircraft:
             return []
         for i in engines:
             self.set(f"propulsion/engine[{i}]/constant-speed-mode", 1)
+        tanks = [f"propulsion/tank[{i}]/contents-lbs" for i in range(64) if self.has(f"propulsion/tank[{i}]/contents-lbs")]
+        fuel = [self.get(t) for t in tanks]
         self.fdm.set_trim_status(False)
         self.run_ic()
         self.set("forces/hold-down", 1)
@@ -289,6 +291,8 @@ class ForeignAircraft:
         finally:
             self.set("forces/hold-down", 0)
             self.fdm.set_trim_status(True)
+            for t, f in zip(tanks, fuel):  # the march burnt fuel: mass and CG back to t = 0
+                self.set(t, f)
         angles = [self.get(f"propulsion/engine[{i}]/blade-angle") for i in engines]
         for i, a in zip(engines, angles):
             self.set(f"propulsion/engine[{i}]/constant-speed-mode", 0)

@@ -188,7 +188,10 @@ def ifd_state_in_jsbsim(fa: ForeignAircraft, P: Prober, ident: Identification, s
     F_aero_ifd = m * a_B - T_B - m * g_B
     tau_prop = ident.propulsion.moment_B(st.thrust_N, st.omega_B) if fa.n_engines else np.zeros(3)
     M_aero_ifd = np.cross(st.omega_B, ac.I_B @ st.omega_B) - tau_prop
-    force = {"aero": r.F_B["aero"] - F_aero_ifd, "prop": r.F_B["prop"] - T_B, "gravity": m * (r.g_eff_B() - g_B)}
+    force = {"aero": r.F_B["aero"] - F_aero_ifd, "prop": r.F_B["prop"] - T_B, "gravity": m * (r.g_eff_B() - g_B),
+             "gear_and_external": r.F_B["gear"] + r.F_B["external"]}
+    # what is left of m v_dot: the IFD's kinematics (omega x v) against JSBSim's, and its mass against JSBSim's
+    force["remainder"] = r.mass_kg * r.v_dot_B - sum(force.values())
     moment = {"aero": r.M_B["aero"] - M_aero_ifd, "prop": r.M_B["prop"] - tau_prop}
     qSc = r.qbar_Pa * ac.S_m2 * ac.c_m
     return StateResidual(throttle=thr, v_dot_B=r.v_dot_B, omega_dot_B=r.omega_dot_B, force_N=force, moment_Nm=moment,
