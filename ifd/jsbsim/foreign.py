@@ -161,6 +161,7 @@ class ForeignAircraft:
         self.n_engines = fdm.get_propulsion().get_num_engines()
         self._node_cache: dict = {}
         self._governed = None
+        self.blade_angles_deg: list | None = None  # set by freeze_governors
         self.flaps_norm = float(flaps_norm)
         self.gear_down = gear_down
         self.engines_running = False
@@ -268,7 +269,8 @@ class ForeignAircraft:
         return self._governed
 
     def freeze_governors(self, seconds: float = 20.0) -> list[float]:
-        """Hold each constant-speed propeller at the blade angle its governor reaches at the current IC and throttle.
+        """Hold each constant-speed propeller at the blade angle its governor reaches at the current IC and throttle
+        (ifd's identification calls it once, at full throttle).
 
         FGPropeller's governor (``Pitch -= dRPM * dt``) diverges under ``GetSteadyState``'s 0.5 s step, which FGTrim
         also uses, so the blade angle bangs between its limits. Here JSBSim marches ``seconds`` at its own time step
@@ -277,6 +279,7 @@ class ForeignAircraft:
         """
         engines = self.governed_engines()
         if not engines:
+            self.blade_angles_deg = []
             return []
         for i in engines:
             self.set(f"propulsion/engine[{i}]/constant-speed-mode", 1)
@@ -294,6 +297,7 @@ class ForeignAircraft:
             for t, f in zip(tanks, fuel):  # the march burnt fuel: mass and CG back to t = 0
                 self.set(t, f)
         angles = [self.get(f"propulsion/engine[{i}]/blade-angle") for i in engines]
+        self.blade_angles_deg = angles
         for i, a in zip(engines, angles):
             self.set(f"propulsion/engine[{i}]/constant-speed-mode", 0)
             self.set(f"propulsion/engine[{i}]/blade-angle", a)

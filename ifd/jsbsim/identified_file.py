@@ -1,7 +1,8 @@
 """The identified parameter file of a JSBSim aircraft (issue 12): an ifd aircraft TOML with a tabulated polar.
 
 ``write_parameter_file`` writes ``OUT/NAME/NAME.toml``, ``NAME-polar.csv`` (alpha_deg, C_L, C_D: the polar every
-command reads) and ``NAME-probes.csv`` (all six probed coefficients, with and without the alpha-dot terms). The
+command reads, the probed table plus the operating point's constant offset) and ``NAME-probes.csv`` (all six probed
+coefficients, with and without the alpha-dot terms). The
 TOML holds only the sections and keys the aircraft loader knows; ``[meta] sources`` says where every number came
 from and ``[nominal]`` (documentation the loader does not read) keeps the condition, the operating point, the
 propeller model, the effective gravity and the measured nonlinearities.
@@ -113,9 +114,9 @@ def write_parameter_file(ident: Identification, out_dir: str | Path) -> list[Pat
                                   "not overwritten (choose another --out)")
     if folder.exists() and not folder.is_dir():
         raise IdentifiedFileError(f"{folder} exists and is not a folder")
-    t = ident.table
+    t, pol = ident.table, ident.aircraft.polar  # the polar = the probed table + the operating point's offset
     texts = {
-        f"{name}-polar.csv": _csv({"alpha_deg": t["alpha_deg"], "C_L": t["C_L"], "C_D": t["C_D"]}),
+        f"{name}-polar.csv": _csv({"alpha_deg": pol.alpha_deg, "C_L": pol.C_L, "C_D": pol.C_D}),
         f"{name}-probes.csv": _csv(t),
         f"{name}.toml": toml_text(parameter_sections(ident, f"{name}-polar.csv")),
     }

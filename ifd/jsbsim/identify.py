@@ -9,8 +9,9 @@ comes from states written into the IC and read back after ``run_ic()`` through :
   C_Y, C_l, C_m, C_n recorded beside them;
 * the linear moment model of eq. 27 linearised at the operating point (alpha_op, delta_e_op): C_m0, C_m_alpha,
   control effectiveness by central differences, with the nonlinearity over the deflection range measured;
-  rate damping (eq. 12) by central differences of the rates; the lift and drag of the elevator as the secant
-  from 0 to delta_e_op (exact at the operating point);
+  rate damping (eq. 12) by central differences of the rates; C_L_de, C_D_de by central differences, and what
+  the model misses of lift and drag at the operating point (C_L_q in a turn, lateral deflections, elevator
+  nonlinearity) as a constant added to the polar (exact at the operating point);
 * thrust: its body direction, the thrust per throttle at the condition, and its moment about the CG as
   ``tau_prop = M_op + dM/dT (T - T_op) + G omega`` (G: the propeller's gyroscopic and rate terms);
 * the effective gravity JSBSim applies (gravity, centrifugal and Coriolis of the rotating Earth).
@@ -57,11 +58,12 @@ class Identification:
     g_W: np.ndarray  # effective gravity JSBSim applies, NWU at the aircraft (heading north)
     propulsion: PropulsionModel
     alpha_op_rad: float
-    gamma_op_rad: float  # 0 with engines (straight and level); a glider's zero-thrust glide angle
+    gamma_op_rad: float  # the flight-path angle of the operating point (a glider's: its zero-thrust glide)
+    turn_rate_radps: float  # the heading rate of the operating point (0: straight)
     elevator_op_rad: float
     throttle_op: float
     table: dict  # alpha_deg and the six coefficients at the operating throttle
-    derivative_checks: dict  # name -> {"central", "secant_or_tangent", "nonlinearity"}
+    derivative_checks: dict  # nonlinearities, terms the IFD model lacks, the polar offset, fixed-point steps
     alphadot_removed_max: float  # the largest |C_m| the alpha-dot/beta-dot removal took out of the polar table
     fixed_point_passes: int
     n_evaluations: int
@@ -74,7 +76,7 @@ class Identification:
             "g_W_mps2": self.g_W.tolist(), "g_eff_mps2": float(np.linalg.norm(self.g_W)),
             "mass_kg": self.aircraft.mass_kg, "S_m2": self.aircraft.S_m2, "b_m": self.aircraft.b_m,
             "c_m": self.aircraft.c_m, "alpha_op_deg": math.degrees(self.alpha_op_rad),
-            "gamma_op_deg": math.degrees(self.gamma_op_rad),
+            "gamma_op_deg": math.degrees(self.gamma_op_rad), "turn_rate_radps": self.turn_rate_radps,
             "elevator_op_deg": math.degrees(self.elevator_op_rad), "throttle_op": self.throttle_op,
             "derivatives": {k: getattr(self.aircraft.derivatives, k)
                             for k in StabilityDerivatives.__dataclass_fields__},
@@ -127,21 +129,35 @@ def _propulsion(P: Prober, alpha, throttle_op, G_B) -> PropulsionModel:
 
 
 def _solve_throttle(P: Prober, prop: PropulsionModel, T_target: float, alpha: float, guess: float) -> float:
-    """The throttle whose steady thrust (body x) is ``T_target`` at the condition (secant on the settled engine)."""
-    def thrust(t):
+    """The throttle whose steady thrust (body x) is ``T_target`` at the condition: a secant on the settled engine,
+    kept inside a bracket of [0, 1] (Illinois steps), since thrust grows with throttle. 1 (0) when even full (zero)
+    throttle gives less (more) thrust."""
+    def f(t):
         P.set_throttle(t, alpha)
-        return P.fa.read().F_B["prop"][0]
+        return P.fa.read().F_B["prop"][0] - T_target
 
-    t0 = min(max(guess, 0.0), 1.0)
-    t1 = prop.throttle_for(T_target)
-    t1 = t0 + 0.01 if not math.isfinite(t1) or abs(t1 - t0) < 1e-6 else t1
-    f0, f1 = thrust(t0) - T_target, thrust(t1) - T_target
-    for _ in range(20):
-        if abs(f1) <= 1e-9 * max(1.0, abs(T_target)) or f1 == f0:
-            break
-        t0, t1, f0 = t1, min(max(t1 - f1 * (t1 - t0) / (f1 - f0), 0.0), 1.0), f1
-        f1 = thrust(t1) - T_target
-    return t1
+    lo, hi = 0.0, 1.0
+    f_lo, f_hi = f(lo), f(hi)
+    if f_hi <= 0.0:
+        return 1.0
+    if f_lo >= 0.0:
+        return 0.0
+    t = min(max(prop.throttle_for(T_target), 0.0), 1.0) if math.isfinite(prop.throttle_for(T_target)) else guess
+    side = 0
+    for _ in range(60):
+        ft = f(t)
+        if abs(ft) <= 1e-9 * max(1.0, abs(T_target)) or hi - lo < 1e-13:
+            return t
+        if ft < 0.0:
+            lo, f_lo = t, ft
+            f_hi = f_hi / 2 if side == -1 else f_hi
+            side = -1
+        else:
+            hi, f_hi = t, ft
+            f_lo = f_lo / 2 if side == 1 else f_lo
+            side = 1
+        t = lo - f_lo * (hi - lo) / (f_hi - f_lo)
+    return t
 
 
 def _alpha_grid(lo_deg, hi_deg, step_deg, alpha_op):
@@ -151,44 +167,54 @@ def _alpha_grid(lo_deg, hi_deg, step_deg, alpha_op):
     return np.radians(np.sort(np.append(grid, op)))
 
 
-def _derivatives(P: Prober, mp, alpha, cmd_op, u_op, cmd_zero):
+def _derivatives(P: Prober, mp, alpha, cmd_op, u_op, cmd_zero, w_op=(0.0, 0.0, 0.0)):
     """The eq. 27 derivatives at the operating point (FRD, per rad, rates as p b/2V, q c/2V, r b/2V).
 
-    Every derivative is a central difference AT the operating deflections ``u_op`` (differential ailerons and
-    asymmetric gearings have kinks at zero); ``C_l0``, ``C_m0``, ``C_n0`` make the affine model of eq. 27 exact
-    there, and ``C_L_de``, ``C_D_de`` are the secant from neutral controls to ``u_op`` (exact there too).
+    Every derivative is a central difference AT the operating deflections ``u_op`` and nondimensional rates ``w_op``
+    (differential ailerons and asymmetric gearings have kinks at zero); ``C_l0``, ``C_m0``, ``C_n0`` make the affine
+    model of eq. 27 exact there, and ``C_L_de``, ``C_D_de`` are central differences too. What the model misses of
+    lift and drag there (``C_L_q q c/2V`` in a turn, the lateral deflections, the elevator's nonlinearity) is returned as ``checks["polar_offset"]`` = (dC_D, dC_L), a constant
+    added to the polar: exact at the operating point.
     """
     checks = {}
-    dA, _ = _central(P, mp, alpha, cmd=cmd_op, which="alpha", step=STEP_ALPHA_RAD)
-    dB, _ = _central(P, mp, alpha, cmd=cmd_op, which="beta", step=STEP_BETA_RAD)
+    kw = dict(cmd=cmd_op, omega_hat=tuple(w_op))
+    dA, _ = _central(P, mp, alpha, which="alpha", step=STEP_ALPHA_RAD, **kw)
+    dB, _ = _central(P, mp, alpha, which="beta", step=STEP_BETA_RAD, **kw)
     rate, gyro = {}, np.zeros((3, 3))
     for k, ax in zip("pqr", range(3)):
-        rate[k], dM = _central(P, mp, alpha, cmd=cmd_op, which=k, step=STEP_RATE_HAT)
+        rate[k], dM = _central(P, mp, alpha, which=k, step=STEP_RATE_HAT, **kw)
         ref = (mp.b_m, mp.c_m, mp.b_m)[ax]
         # d(M_prop)/d(omega) in FLU: omega_FLU = D omega_FRD
         gyro[:, ax] = dM / (2 * P.cond.speed_mps / ref) * D[ax, ax]
     ctl = {}
     for surf in _SURFACES:
-        ctl[surf], checks[f"{surf}_nonlinearity"] = _control_derivative(P, mp, alpha, surf, cmd_op)
-    s_op = P.sample(alpha, cmd=cmd_op)
+        ctl[surf], checks[f"{surf}_nonlinearity"] = _control_derivative(P, mp, alpha, surf, cmd_op, tuple(w_op))
+    s_op = P.sample(alpha, **kw)
     C_op = coefficients(s_op, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m)
     s_0 = P.sample(alpha, cmd=cmd_zero)
     C_0 = coefficients(s_0, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m)
     da, de, dr = (float(x) for x in u_op)
+    p_h, q_h, r_h = (float(x) for x in w_op)
+    # lift and drag at the operating point that the IFD's C_L(alpha) + C_L_de de does not carry (the pitch rate's
+    # C_L_q, lateral deflections, the elevator's nonlinearity): a constant added to the polar, exact at the point
     dde = de - P.fa.surface_positions()[1]
-    secant = (C_op - C_0) / dde if abs(dde) > 1e-9 else ctl["elevator"]
+    offset = C_op - C_0 - ctl["elevator"] * dde
     Cm_a = dA[4]
     Cl_da, Cl_dr, Cn_da, Cn_dr = ctl["aileron"][3], ctl["rudder"][3], ctl["aileron"][5], ctl["rudder"][5]
+    Cl_p, Cl_r, Cn_p, Cn_r = rate["p"][3], rate["r"][3], rate["p"][5], rate["r"][5]
     d = StabilityDerivatives(
-        Cl0=C_op[3] - Cl_da * da - Cl_dr * dr, Cl_beta=dB[3], Cl_p=rate["p"][3], Cl_r=rate["r"][3], Cl_da=Cl_da,
-        Cl_dr=Cl_dr, Cm0=C_op[4] - Cm_a * alpha - ctl["elevator"][4] * de, Cm_alpha=Cm_a, Cm_q=rate["q"][4],
-        Cm_de=ctl["elevator"][4], Cn0=C_op[5] - Cn_da * da - Cn_dr * dr, Cn_beta=dB[5], Cn_p=rate["p"][5],
-        Cn_r=rate["r"][5], Cn_da=Cn_da, Cn_dr=Cn_dr, CY_beta=dB[1], CL_de=secant[2], CD_de=secant[0])
+        Cl0=C_op[3] - Cl_da * da - Cl_dr * dr - Cl_p * p_h - Cl_r * r_h, Cl_beta=dB[3], Cl_p=Cl_p, Cl_r=Cl_r,
+        Cl_da=Cl_da, Cl_dr=Cl_dr,
+        Cm0=C_op[4] - Cm_a * alpha - ctl["elevator"][4] * de - rate["q"][4] * q_h, Cm_alpha=Cm_a, Cm_q=rate["q"][4],
+        Cm_de=ctl["elevator"][4], Cn0=C_op[5] - Cn_da * da - Cn_dr * dr - Cn_p * p_h - Cn_r * r_h, Cn_beta=dB[5],
+        Cn_p=Cn_p, Cn_r=Cn_r, Cn_da=Cn_da, Cn_dr=Cn_dr, CY_beta=dB[1], CL_de=ctl["elevator"][2],
+        CD_de=ctl["elevator"][0])
     checks.update({
-        "CL_de_central": ctl["elevator"][2], "CL_de_secant": secant[2], "CD_de_central": ctl["elevator"][0],
-        "CD_de_secant": secant[0], "CL_q_not_modelled": rate["q"][2], "CL_alpha_at_op": dA[2],
+        "CL_de_central": ctl["elevator"][2], "CD_de_central": ctl["elevator"][0], "polar_offset_CL": offset[2],
+        "polar_offset_CD": offset[0], "CL_q_not_modelled": rate["q"][2], "CL_alpha_at_op": dA[2],
         "CY_p_not_modelled": rate["p"][1], "CY_r_not_modelled": rate["r"][1], "CY_dr_not_modelled": ctl["rudder"][1],
     })
+    checks["polar_offset"] = (float(offset[0]), float(offset[2]))
     return d, checks, gyro, s_op
 
 
@@ -197,9 +223,10 @@ def _gravity_W(r: Reading) -> np.ndarray:
     return D @ (r.R_NED_FRD @ (D @ r.g_eff_B()))
 
 
-def _aircraft(name, mp, table, d, prop, umax, description, sources) -> Aircraft:
-    polar = TabulatedPolar(table["alpha_deg"], table["C_L"], table["C_D"], name=f"{name}-polar",
-                           source="probed in JSBSim")
+def _aircraft(name, mp, table, d, prop, umax, description, sources, offset=(0.0, 0.0)) -> Aircraft:
+    """The IFD aircraft; ``offset`` (dC_D, dC_L) is added to the probed polar (see :func:`_derivatives`)."""
+    polar = TabulatedPolar(table["alpha_deg"], table["C_L"] + offset[1], table["C_D"] + offset[0],
+                           name=f"{name}-polar", source="probed in JSBSim")
     T_max = float(prop.thrust_N.max()) if prop.thrust_N.size and prop.thrust_N.max() > 0 else math.inf
     return Aircraft(name=name, mass_kg=mp.mass_kg, I_B=inertia_frd_to_flu(mp.I_FRD_kgm2), S_m2=mp.S_m2, b_m=mp.b_m,
                     c_m=mp.c_m, polar=polar, derivatives=d, T_max_N=T_max,
@@ -208,8 +235,11 @@ def _aircraft(name, mp, table, d, prop, umax, description, sources) -> Aircraft:
 
 
 def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0), alpha_step_deg: float = 0.5,
-             max_passes: int = 8, tol: float = 1e-8, fa: ForeignAircraft | None = None) -> Identification:
-    """Probe ``name_or_path`` at ``cond`` and return the IFD model at its straight-and-level operating point."""
+             max_passes: int = 8, tol: float = 1e-8, fa: ForeignAircraft | None = None, gamma_rad: float = 0.0,
+             turn_rate_radps: float = 0.0) -> Identification:
+    """Probe ``name_or_path`` at ``cond`` and return the IFD model at its operating point: straight and level by
+    default, a steady climb at ``gamma_rad`` or a level turn at the heading rate ``turn_rate_radps`` (the rates,
+    thrust and deflections of that flight), a glide for an aircraft without engines."""
     t_start = time.perf_counter()
     own = fa is None
     fa = fa or ForeignAircraft(name_or_path, flaps_norm=cond.flaps_norm, gear_down=cond.gear_down)
@@ -228,28 +258,28 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
         # "neutral controls": every surface at zero position (c172x's elevator sits at 0.11 deg for a zero command)
         cmd_zero = tuple(_cmd_for(*maps[s], 0.0) for s in _SURFACES)
         alpha_op, u_op, throttle = math.radians(2.0), np.zeros(3), (0.5 if fa.n_engines else 0.0)
-        gamma_op = 0.0
+        gamma_op, w_op = gamma_rad, np.zeros(3)
         cmd_op = cmd_zero
         worst_adot, history = 0.0, []
         lo, hi = alpha_range_deg
-        governed_at = math.nan
+        if fa.blade_angles_deg is None:  # constant-speed propellers: frozen once, at full throttle (see foreign.py)
+            P.set_throttle(1.0, alpha_op, govern=True)
         for n_pass in range(1, max_passes + 1):
-            # constant-speed propellers are re-frozen while the throttle still moves (their pitch follows it)
-            govern = not abs(throttle - governed_at) <= 1e-4
-            P.set_throttle(throttle, alpha_op, govern=govern)
-            governed_at = throttle if govern else governed_at
-            d, checks, G, s_op = _derivatives(P, mp, alpha_op, cmd_op, u_op, cmd_zero)
+            P.set_throttle(throttle, alpha_op)
+            d, checks, G, s_op = _derivatives(P, mp, alpha_op, cmd_op, u_op, cmd_zero, w_op)
             prop = _propulsion(P, alpha_op, throttle, G)
             g_W, rho = _gravity_W(s_op.base), s_op.base.rho_kgm3
             table, w1 = _polar_table(P, _alpha_grid(lo, hi, alpha_step_deg, alpha_op), mp, cmd_zero)
             worst_adot = max(worst_adot, w1)
-            ac = _aircraft(fa.name, mp, table, d, prop, umax, "", ())
+            ac = _aircraft(fa.name, mp, table, d, prop, umax, "", (), checks["polar_offset"])
             if fa.n_engines:
-                st = solve_steady(ac, prop, rho, g_W, V)
+                st = solve_steady(ac, prop, rho, g_W, V, gamma_rad=gamma_rad, turn_rate_radps=turn_rate_radps)
             else:  # a glider: the steady state is the glide at which the IFD's thrust is zero
                 gamma_op, st = solve_glide(ac, rho, g_W, V)
             new_thr = _solve_throttle(P, prop, st.thrust_N, st.alpha_rad, throttle) if fa.n_engines else 0.0
-            step = max(abs(st.alpha_rad - alpha_op), float(np.abs(st.u_rad - u_op).max()), abs(new_thr - throttle))
+            w_new = (D @ st.omega_B) * np.array([mp.b_m, mp.c_m, mp.b_m]) / (2 * V)
+            step = max(abs(st.alpha_rad - alpha_op), float(np.abs(st.u_rad - u_op).max()), abs(new_thr - throttle),
+                       float(np.abs(w_new - w_op).max()))
             history.append(step)
             if not (math.isfinite(st.alpha_rad) and math.isfinite(st.thrust_N)):
                 raise IdentificationError(f"{fa.name}: the IFD finds no straight and level flight at {V:g} m/s with "
@@ -257,18 +287,21 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
             if step <= tol or n_pass == max_passes:
                 break
             alpha_op, u_op, throttle = st.alpha_rad, st.u_rad.copy(), new_thr
+            w_op = w_new
             cmd_op = tuple(_cmd_for(*maps[s], u_op[i]) for i, s in enumerate(_SURFACES))
         de_op = float(u_op[1])
         checks["fixed_point_steps"] = history
-        checks["blade_angles_frozen_deg"] = list(P.blade_angles_deg)
+        checks["blade_angles_frozen_deg"] = list(fa.blade_angles_deg or [])
         checks["deflection_max_deg"] = np.degrees(umax).tolist()
         checks["elevator_pos_at_zero_cmd_deg"] = math.degrees(pos0)
-        sources = _provenance(fa, cond, mp, alpha_range_deg, alpha_step_deg, n_pass, throttle, alpha_op, de_op)
+        sources = _provenance(fa, cond, mp, alpha_range_deg, alpha_step_deg, n_pass, throttle, alpha_op, de_op,
+                              checks["polar_offset"])
         ac = _aircraft(fa.name, mp, table, d, prop, umax,
-                       f"Identified from JSBSim's {fa.name} at {V:g} m/s, {h:g} m (ifd aircraft import-jsbsim)", sources)
+                       f"Identified from JSBSim's {fa.name} at {V:g} m/s, {h:g} m (ifd aircraft import-jsbsim)", sources,
+                       checks["polar_offset"])
         return Identification(
             aircraft=ac, jsbsim_name=fa.name, condition=cond, rho_kgm3=rho, g_W=g_W, propulsion=prop,
-            alpha_op_rad=alpha_op, gamma_op_rad=gamma_op, elevator_op_rad=de_op, throttle_op=throttle,
+            alpha_op_rad=alpha_op, gamma_op_rad=gamma_op, turn_rate_radps=turn_rate_radps, elevator_op_rad=de_op, throttle_op=throttle,
             table={k: np.asarray(v) for k, v in table.items()}, derivative_checks=checks,
             alphadot_removed_max=worst_adot, fixed_point_passes=n_pass, n_evaluations=P.n_evals,
             seconds=time.perf_counter() - t_start)
@@ -277,7 +310,7 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
             fa.close()
 
 
-def _provenance(fa, cond, mp, arange, astep, n_pass, throttle, alpha_op, de_op) -> list[str]:
+def _provenance(fa, cond, mp, arange, astep, n_pass, throttle, alpha_op, de_op, checks_offset) -> list[str]:
     V, h = cond.speed_mps, cond.altitude_m
     return [
         f"JSBSim {fa.name} ({fa.source_dir}), unmodified, probed through ifd.jsbsim.foreign on JSBSim's rotating "
@@ -293,7 +326,9 @@ def _provenance(fa, cond, mp, arange, astep, n_pass, throttle, alpha_op, de_op) 
         f"Moment model linearised at alpha = {math.degrees(alpha_op):.6f} deg, elevator {math.degrees(de_op):.6f} "
         f"deg: central differences with steps alpha {math.degrees(STEP_ALPHA_RAD):g} deg, beta "
         f"{math.degrees(STEP_BETA_RAD):g} deg, commands {STEP_CMD:g}, rates {STEP_RATE_HAT:g} (nondimensional); "
-        "CL_de, CD_de as the secant from 0 to the operating elevator.",
+        "CL_de, CD_de by central differences; the lift and drag the model misses at the operating point (pitch rate, "
+        "lateral deflections, elevator nonlinearity) added to the polar CSV as a constant: "
+        f"dC_D = {checks_offset[0]:.3e}, dC_L = {checks_offset[1]:.3e} (the probes CSV keeps the probed values).",
         f"Deflections (aileron, elevator, rudder): {', '.join(str(p) for p in fa.surface_props)} [rad]; limits = the "
         "largest position at a command of +-1.",
         "Not representable in the IFD model and left out: alpha-dot terms, C_L_q, C_Y_p, C_Y_r, C_Y_dr, the "

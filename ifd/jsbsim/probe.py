@@ -70,7 +70,6 @@ class Prober:
         self.fa, self.cond = fa, cond
         self.throttle = 0.0
         self.n_evals = 0
-        self.blade_angles_deg: list = []
         self._ref = None
 
     def set_throttle(self, throttle: float, alpha_rad: float, *, govern: bool = False):
@@ -81,7 +80,7 @@ class Prober:
         self.fa.set_controls()
         self.fa.set_throttle(self.throttle)
         if govern:
-            self.blade_angles_deg = self.fa.freeze_governors()
+            self.fa.freeze_governors()
             self.fa.set_state(vt_mps=self.cond.speed_mps, altitude_m=self.cond.altitude_m, alpha_rad=alpha_rad)
         self.fa.settle_engines()
 
@@ -192,25 +191,25 @@ def _central(P: Prober, mp, alpha, *, beta=0.0, omega_hat=(0.0, 0.0, 0.0), cmd=(
     return (out[0][0] - out[1][0]) / (2 * step), (out[0][1] - out[1][1]) / (2 * step)
 
 
-def _control_derivative(P: Prober, mp, alpha, surface, cmd0):
+def _control_derivative(P: Prober, mp, alpha, surface, cmd0, omega_hat=(0.0, 0.0, 0.0)):
     """dC/d(position) by central differences of the command, and the nonlinearity over the full range."""
     fa = P.fa
     i = _SURFACES.index(surface)
     res = []
     for dc in (STEP_CMD, -STEP_CMD):
         cmd = _cmd_tuple(surface, cmd0[_SURFACES.index(surface)] + dc, cmd0)
-        s = P.sample(alpha, cmd=cmd)
+        s = P.sample(alpha, cmd=cmd, omega_hat=omega_hat)
         res.append((coefficients(s, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.surface_positions()[i]))
     dpos = res[0][1] - res[1][1]
     if abs(dpos) < 1e-12:
         return np.zeros(6), math.nan
     dC = (res[0][0] - res[1][0]) / dpos
-    s0 = P.sample(alpha, cmd=cmd0)
+    s0 = P.sample(alpha, cmd=cmd0, omega_hat=omega_hat)
     C0, p0 = coefficients(s0, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.surface_positions()[i]
     axis = {"aileron": 3, "elevator": 4, "rudder": 5}[surface]
     worst = 0.0
     for c in (-1.0, -0.5, 0.5, 1.0):
-        s = P.sample(alpha, cmd=_cmd_tuple(surface, c, cmd0))
+        s = P.sample(alpha, cmd=_cmd_tuple(surface, c, cmd0), omega_hat=omega_hat)
         C, p = coefficients(s, alpha, 0.0, mp.S_m2, mp.b_m, mp.c_m), fa.surface_positions()[i]
         lin = dC[axis] * (p - p0)
         if abs(lin) > 0:

@@ -93,7 +93,8 @@ class ComparisonRow:
     fgtrim: TrimResult
     seeded: TrimResult
     residual: StateResidual
-    seconds: float
+    seconds: float  # the row without its own identification
+    identification_seconds: float = 0.0  # the row's own identification (climbs and turns), 0 when it has none
 
     @property
     def reference(self) -> TrimResult:
@@ -131,7 +132,8 @@ class ComparisonRow:
                 "fgtrim_ifd_seeded": self.seeded.to_summary(), "ifd_state_in_jsbsim": self.residual.to_summary(),
                 "difference_ifd_minus_fgtrim": self.differences(), "difference_reference": self.reference.start,
                 "targets": LEVEL_TARGETS,
-                "within_targets": self.within_targets(), "seconds": self.seconds}
+                "within_targets": self.within_targets(), "seconds": self.seconds,
+                "identification_seconds": self.identification_seconds}
 
 
 def _read_trim(fa: ForeignAircraft, start, mode, ok, why, seconds) -> TrimResult:
@@ -198,9 +200,13 @@ def ifd_state_in_jsbsim(fa: ForeignAircraft, P: Prober, ident: Identification, s
                          Cm_residual=float((D @ (ac.I_B @ r.omega_dot_B))[1] / qSc))
 
 
-def compare(ident: Identification, fa: ForeignAircraft, *, climb_deg=0.0, bank_deg=0.0, maps=None) -> ComparisonRow:
-    """One comparison row at the identification's speed and altitude."""
-    t0 = time.perf_counter()
+def compare(ident: Identification, fa: ForeignAircraft, *, climb_deg=0.0, bank_deg=0.0, maps=None,
+            reidentify: bool = True) -> ComparisonRow:
+    """One comparison row at the identification's speed and altitude.
+
+    ``reidentify``: a climb or a turn is a condition of its own (thrust and propwash, pitch and yaw rates), so the
+    model is identified again at that flight's operating point; ``False`` flies it with the level-flight model.
+    """
     cond = ident.condition
     P = Prober(fa, cond)
     maps = maps or _maps(fa)
@@ -215,16 +221,21 @@ def compare(ident: Identification, fa: ForeignAircraft, *, climb_deg=0.0, bank_d
         rate = fg.psidot_radps if fg.converged else float(np.linalg.norm(ident.g_W)) * math.tan(phi) / cond.speed_mps
     else:
         rate = 0.0
-    prop = ident.propulsion if fa.n_engines else None
-    st = solve_steady(ident.aircraft, prop, ident.rho_kgm3, ident.g_W, cond.speed_mps, gamma_rad=gamma,
+    row_ident = ident
+    if reidentify and not glider and (gamma != 0.0 or rate != 0.0):
+        row_ident = identify(fa.name, cond, fa=fa, gamma_rad=gamma, turn_rate_radps=rate)
+    t0 = time.perf_counter()
+    prop = row_ident.propulsion if fa.n_engines else None
+    st = solve_steady(row_ident.aircraft, prop, row_ident.rho_kgm3, row_ident.g_W, cond.speed_mps, gamma_rad=gamma,
                       turn_rate_radps=rate)
-    res = ifd_state_in_jsbsim(fa, P, ident, st, maps)
+    res = ifd_state_in_jsbsim(fa, P, row_ident, st, maps)
     cmd = tuple(_cmd_for(*maps[s], st.u_rad[i]) for i, s in enumerate(("aileron", "elevator", "rudder")))
     seeded = run_fgtrim(fa, cond, gamma_rad=gamma, phi_rad=phi, seed=st, seed_throttle=res.throttle, seed_cmd=cmd)
     kind = "turn" if abs(phi) > 1e-9 else ("glide" if glider else ("climb" if abs(gamma) > 1e-12 else "level"))
     return ComparisonRow(aircraft=ident.jsbsim_name, kind=kind, speed_mps=cond.speed_mps, altitude_m=cond.altitude_m,
                          climb_deg=climb_deg, bank_deg=bank_deg, ifd=st, ifd_throttle=res.throttle, fgtrim=fg,
-                         seeded=seeded, residual=res, seconds=time.perf_counter() - t0)
+                         seeded=seeded, residual=res, seconds=time.perf_counter() - t0 + fg.seconds,
+                         identification_seconds=row_ident.seconds if row_ident is not ident else 0.0)
 
 
 def _maps(fa: ForeignAircraft) -> dict:
