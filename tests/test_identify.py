@@ -30,9 +30,14 @@ def c172x():
     return identify("c172x", C172)
 
 
+def paper_dir():
+    """The folder of the project's own generated paper-2kg.xml (beside its TOML, wherever the package keeps it)."""
+    return str(load_aircraft("paper-2kg").path.parent)
+
+
 @pytest.fixture(scope="module")
 def paper_import():
-    return identify("aircraft/paper-2kg", Condition(12.0, 100.0), alpha_range_deg=(-10.0, 12.0))
+    return identify(paper_dir(), Condition(12.0, 100.0), alpha_range_deg=(-10.0, 12.0))
 
 
 def _started(name="c172x", throttle=0.7, alpha=math.radians(3.0), **kw):
@@ -221,7 +226,7 @@ def test_jsbsim_name_hook():
     for bad in ("jsbsim:", "jsbsim:foo", "jsbsim:c172x@x", "jsbsim:c172x@-1,0", "c172x"):
         with pytest.raises(IdentifiedFileError):
             parse_spec(bad)
-    ac = load_jsbsim_aircraft("jsbsim:paper-2kg@12,100".replace("paper-2kg", "aircraft/paper-2kg"))
+    ac = load_jsbsim_aircraft(f"jsbsim:{paper_dir()}@12,100")
     assert ac.name == "paper-2kg" and ac.path is None
 
 

@@ -19,6 +19,13 @@ def c172x_level():
     return ident, rows[0]
 
 
+def _paper_dir():
+    """The folder of the project's own generated paper-2kg.xml (beside its TOML, wherever the package keeps it)."""
+    from ifd.aircraft import load_aircraft
+
+    return str(load_aircraft("paper-2kg").path.parent)
+
+
 def _within_fgtrim_tolerance(res):
     return (max(abs(x) for x in res.v_dot_B) < TRIM_TOL_FT_S2 * FT_M
             and max(abs(x) for x in res.omega_dot_B) < TRIM_TOL_RAD_S2)
@@ -53,7 +60,7 @@ def test_row_summary_is_strict_json(c172x_level):
 def test_paper_2kg_ifd_agrees_with_fgtrim_within_its_tolerance():
     """The project's own generated aircraft, loaded as a foreign one: the IFD state IS an FGTrim trim (its six
     accelerations are inside FGTrim's tolerances) and FGTrim's answer differs from it by what that tolerance allows."""
-    ident, rows = trim_compare("aircraft/paper-2kg", Condition(12.0, 100.0))
+    ident, rows = trim_compare(_paper_dir(), Condition(12.0, 100.0))
     row = rows[0]
     assert row.fgtrim.converged and _within_fgtrim_tolerance(row.residual)
     assert max(abs(x) for x in row.residual.v_dot_B) < 1e-9  # the identified model is the generated one
@@ -82,7 +89,7 @@ def test_cli_user_errors_are_one_line_and_write_nothing(argv, needle, capsys, tm
 
 def test_cli_import_writes_a_loadable_file_and_prints_json(capsys, tmp_path):
     out = tmp_path / "ac"
-    assert main(["aircraft", "import-jsbsim", "aircraft/paper-2kg", "--speed-mps", "12", "--altitude-m", "100",
+    assert main(["aircraft", "import-jsbsim", _paper_dir(), "--speed-mps", "12", "--altitude-m", "100",
                  "--out", str(out), "--json"]) == 0
     s = json.loads(capsys.readouterr().out)
     assert s["jsbsim_aircraft"] == "paper-2kg" and len(s["files"]) == 3
