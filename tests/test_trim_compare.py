@@ -97,3 +97,20 @@ def test_cli_import_writes_a_loadable_file_and_prints_json(capsys, tmp_path):
 
     ac = load_aircraft(out / "paper-2kg" / "paper-2kg.toml")
     assert ac.derivatives.Cm_alpha == pytest.approx(-0.38, rel=1e-9)
+
+
+def test_c172x_30_deg_turn_meets_the_issue_targets():
+    """alpha within 0.02 deg and elevator within 0.1 deg of FGTrim's turn trim; theta differs by FGTrim's sideslip
+    (theta ~ alpha cos(phi) + beta sin(phi) in a level turn); the IFD turn state in JSBSim: |udot|, |wdot| below
+    0.01 ft/s^2 and the pitching-moment residual below 1e-4 in C_m."""
+    _, rows = trim_compare("c172x", Condition(50.0, 1000.0), banks_deg=(30.0,))
+    row = rows[0]
+    assert row.kind == "turn" and row.fgtrim.converged and row.seeded.converged
+    d = row.differences()
+    assert abs(d["alpha_deg"]) < 0.02 and abs(d["elevator_deg"]) < 0.1
+    fg = row.fgtrim
+    beta_share = math.degrees(-fg.beta_rad * math.sin(fg.phi_rad))
+    assert abs(d["theta_deg"] - beta_share) < 0.2 * abs(beta_share)  # the sideslip explains the theta difference
+    res = row.residual
+    assert abs(res.v_dot_B[0]) < 0.01 * FT_M and abs(res.v_dot_B[2]) < 0.01 * FT_M
+    assert abs(res.Cm_residual) < 1e-4
