@@ -35,7 +35,7 @@ AIRCRAFT = {
     "c172x": (Condition(50.0, 1000.0), 3.0, "single piston, fixed gear: cruise-climb speed"),
     "J3Cub": (Condition(35.0, 500.0), 3.0, "light, low speed; propwash on lift, pitch and elevator"),
     "737": (Condition(180.0, 9000.0, gear_down=False), 1.0, "jet transport, gear up, near cruise"),
-    "DHC6": (Condition(70.0, 2000.0), 3.0, "twin turboprop, fixed gear"),
+    "DHC6": (Condition(70.0, 2000.0), 1.5, "twin turboprop, fixed gear (3 deg of climb needs more than full throttle)"),
     "c310": (Condition(150 * KT, 6000 * 0.3048, gear_down=False), 2.0,
              "piston twin at 150 kt, 6000 ft, gear up; constant-speed propellers frozen at their governed pitch"),
     "SGS": (Condition(25.0, 1000.0), 0.0, "glider: no engine, the steady state is the zero-thrust glide"),
@@ -93,6 +93,17 @@ def markdown(results: list[dict]) -> str:
                 f"{_fmt(d.get('thrust_rel'), '.2e')} | {_fmt(d.get('throttle'), '.2e')} | "
                 f"{'yes' if row['fgtrim_ifd_seeded']['converged'] else 'no'} | "
                 f"{res['v_dot_B_mps2'][0]:.1e}, {res['v_dot_B_mps2'][2]:.1e}, {res['Cm_residual']:.1e} | {tgt} |")
+        turns = [row for row in r["rows"] if row["kind"] == "turn" and row["difference_ifd_minus_fgtrim"]]
+        for row in turns:
+            fg, d = row["fgtrim"], row["difference_ifd_minus_fgtrim"]
+            share = -fg["beta_deg"] * math.sin(math.radians(fg["phi_deg"]))
+            lines += ["", f"Turn {row['bank_deg']:g} deg: FGTrim flies it with beta = {fg['beta_deg']:.3f} deg (the IFD "
+                      f"at beta = 0); in a level turn theta ~ alpha cos(phi) + beta sin(phi), so the sideslip accounts "
+                      f"for {share:.3f} deg of the theta difference {d['theta_deg']:.3f} deg, and its drag for the "
+                      f"thrust difference {d['thrust_rel']:.2%}. The IFD turn state put into JSBSim is the check: "
+                      f"|udot|, |wdot| and the C_m residual in the table (targets 0.01 ft/s^2 = 3.0e-03 m/s^2, 1e-4)."]
+            if row.get("note"):
+                lines.append(f"Note: {row['note']}.")
         if "grid" in r:
             g = r["grid"]
             lines += ["", f"Convergence grid ({g['n_points']} points, {g['n_with_trim']} with a trim): FGTrim from its "
@@ -111,8 +122,12 @@ def main(argv=None) -> int:
     ap.add_argument("--aircraft", nargs="+", default=list(AIRCRAFT), choices=list(AIRCRAFT))
     ap.add_argument("--no-grid", action="store_true", help="skip the speeds x banks convergence grid")
     ap.add_argument("--out", default=str(REPO / "reports" / "jsbsim-aircraft"))
+    ap.add_argument("--render-only", action="store_true", help="rewrite README.md from OUT/summary.json")
     args = ap.parse_args(argv)
     out = Path(args.out)
+    if args.render_only:
+        atomic_write_text(out / "README.md", markdown(json.loads((out / "summary.json").read_text())["aircraft"]))
+        return 0
     out.mkdir(parents=True, exist_ok=True)
     results = []
     for name in args.aircraft:

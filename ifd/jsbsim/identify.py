@@ -281,9 +281,12 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
             step = max(abs(st.alpha_rad - alpha_op), float(np.abs(st.u_rad - u_op).max()), abs(new_thr - throttle),
                        float(np.abs(w_new - w_op).max()))
             history.append(step)
-            if not (math.isfinite(st.alpha_rad) and math.isfinite(st.thrust_N)):
-                raise IdentificationError(f"{fa.name}: the IFD finds no straight and level flight at {V:g} m/s with "
-                                          f"the model of pass {n_pass} ({', '.join(st.reasons) or 'no reason'})")
+            if not (math.isfinite(st.alpha_rad) and math.isfinite(st.thrust_N)
+                    and lo <= math.degrees(st.alpha_rad) <= hi):
+                raise IdentificationError(
+                    f"{fa.name}: the IFD finds no steady flight at {V:g} m/s inside the probed alpha range {lo:g} to "
+                    f"{hi:g} deg with the model of pass {n_pass} (alpha {math.degrees(st.alpha_rad):.4g} deg; "
+                    f"{', '.join(st.reasons) or 'no reason'})")
             if step <= tol or n_pass == max_passes:
                 break
             alpha_op, u_op, throttle = st.alpha_rad, st.u_rad.copy(), new_thr

@@ -28,6 +28,10 @@ STEP_RATE_HAT = 0.002
 #: body y: beta-dot moves by +-g/V). The spread brackets alpha-dot = 0, so the fit interpolates.
 _ADOT_OFFSETS = ((0.0, 0.0), (0.0, math.pi), (math.pi / 3, 0.0), (2 * math.pi / 3, 0.0),
                  (0.0, 0.5 * math.pi), (0.0, -0.5 * math.pi))
+class ProbeError(ValueError):
+    """A probe JSBSim cannot evaluate (one-line reason)."""
+
+
 #: The control surfaces in the order of the IFD deflections (delta_a, delta_e, delta_r) and their positions.
 _SURFACES = ("aileron", "elevator", "rudder")
 
@@ -105,6 +109,9 @@ class Prober:
             rows.append([1.0, a_, a_ * a_, b_, b_ * b_])
             vals.append(np.concatenate([r.F_B["aero"], r.M_B["aero"]]))
         A, Y = np.array(rows), np.array(vals)
+        if not (np.isfinite(A).all() and np.isfinite(Y).all()):
+            raise ProbeError(f"JSBSim's {fa.name} returned non-finite forces at alpha {math.degrees(alpha):.4g} deg, "
+                             f"beta {math.degrees(beta):.4g} deg")
         coef, *_ = np.linalg.lstsq(A, Y, rcond=None)
         y0 = coef[0]
         return Sample(F_aero_B=y0[:3], M_aero_B=y0[3:], F_prop_B=base.F_B["prop"], M_prop_B=base.M_B["prop"],

@@ -20,8 +20,8 @@ import numpy as np
 
 from ..frames import D
 from .foreign import TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, ForeignAircraft
-from .identify import Identification, _solve_throttle, identify
-from .probe import Condition, Prober, _cmd_for, _deflection_map
+from .identify import Identification, IdentificationError, _solve_throttle, identify
+from .probe import Condition, Prober, ProbeError, _cmd_for, _deflection_map
 from .steady import SteadyIFD, solve_steady
 from .units import FT_M
 
@@ -95,6 +95,7 @@ class ComparisonRow:
     residual: StateResidual
     seconds: float  # the row without its own identification
     identification_seconds: float = 0.0  # the row's own identification (climbs and turns), 0 when it has none
+    note: str = ""  # why the row was flown with the level-flight model, if it was
 
     @property
     def reference(self) -> TrimResult:
@@ -133,7 +134,7 @@ class ComparisonRow:
                 "difference_ifd_minus_fgtrim": self.differences(), "difference_reference": self.reference.start,
                 "targets": LEVEL_TARGETS,
                 "within_targets": self.within_targets(), "seconds": self.seconds,
-                "identification_seconds": self.identification_seconds}
+                "identification_seconds": self.identification_seconds, "note": self.note}
 
 
 def _read_trim(fa: ForeignAircraft, start, mode, ok, why, seconds) -> TrimResult:
@@ -221,9 +222,12 @@ def compare(ident: Identification, fa: ForeignAircraft, *, climb_deg=0.0, bank_d
         rate = fg.psidot_radps if fg.converged else float(np.linalg.norm(ident.g_W)) * math.tan(phi) / cond.speed_mps
     else:
         rate = 0.0
-    row_ident = ident
+    row_ident, note = ident, ""
     if reidentify and not glider and (gamma != 0.0 or rate != 0.0):
-        row_ident = identify(fa.name, cond, fa=fa, gamma_rad=gamma, turn_rate_radps=rate)
+        try:
+            row_ident = identify(fa.name, cond, fa=fa, gamma_rad=gamma, turn_rate_radps=rate)
+        except (IdentificationError, ProbeError) as exc:
+            note = f"flown with the level-flight model: {exc}"
     t0 = time.perf_counter()
     prop = row_ident.propulsion if fa.n_engines else None
     st = solve_steady(row_ident.aircraft, prop, row_ident.rho_kgm3, row_ident.g_W, cond.speed_mps, gamma_rad=gamma,
@@ -235,7 +239,7 @@ def compare(ident: Identification, fa: ForeignAircraft, *, climb_deg=0.0, bank_d
     return ComparisonRow(aircraft=ident.jsbsim_name, kind=kind, speed_mps=cond.speed_mps, altitude_m=cond.altitude_m,
                          climb_deg=climb_deg, bank_deg=bank_deg, ifd=st, ifd_throttle=res.throttle, fgtrim=fg,
                          seeded=seeded, residual=res, seconds=time.perf_counter() - t0 + fg.seconds,
-                         identification_seconds=row_ident.seconds if row_ident is not ident else 0.0)
+                         identification_seconds=row_ident.seconds if row_ident is not ident else 0.0, note=note)
 
 
 def _maps(fa: ForeignAircraft) -> dict:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from .foreign import TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, ForeignAircraft
 from .identify import IdentificationError, identify
-from .probe import Condition
+from .probe import Condition, ProbeError
 from .trim_compare import ComparisonRow, _maps, compare
 from .units import FT_M
 
@@ -68,7 +68,7 @@ def _point(row: ComparisonRow) -> GridPoint:
     return GridPoint(speed_mps=row.speed_mps, bank_deg=row.bank_deg, default_converged=row.fgtrim.converged,
                      seeded_converged=row.seeded.converged, ifd_is_trim=_is_trim(row),
                      alpha_diff_deg=d.get("alpha_deg", math.nan),
-                     note="" if row.fgtrim.converged else row.fgtrim.reason)
+                     note="; ".join(x for x in (row.note, "" if row.fgtrim.converged else row.fgtrim.reason) if x))
 
 
 def convergence_grid(name_or_path: str, base: Condition, speeds_mps, banks_deg) -> ConvergenceGrid:
@@ -79,7 +79,7 @@ def convergence_grid(name_or_path: str, base: Condition, speeds_mps, banks_deg) 
         with ForeignAircraft(name_or_path, flaps_norm=cond.flaps_norm, gear_down=cond.gear_down) as fa:
             try:
                 ident = identify(name_or_path, cond, fa=fa)
-            except IdentificationError as exc:
+            except (IdentificationError, ProbeError) as exc:
                 points += [GridPoint(float(V), float(b), False, False, False, math.nan, str(exc)) for b in banks_deg]
                 continue
             maps = _maps(fa)
