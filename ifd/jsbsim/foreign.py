@@ -135,12 +135,23 @@ class ForeignAircraft:
     """One unmodified JSBSim aircraft in its own FGFDMExec (a temporary copy of its folder)."""
 
     def __init__(self, name_or_path: str, *, flaps_norm: float = 0.0, gear_down: bool | None = None):
-        jsbsim = _import_jsbsim()
         self.name, src = locate(name_or_path)
         self.source_dir = src
         self._tmp = Path(tempfile.mkdtemp(prefix="ifd-foreign-"))
         try:
             shutil.copytree(src, self._tmp / "aircraft" / self.name, symlinks=False)
+        except OSError as exc:
+            self.close()
+            raise ForeignError(f"cannot copy {src} to a temporary folder: {exc.strerror}") from None
+        self.flaps_norm = float(flaps_norm)
+        self.gear_down = gear_down
+        self.reloads = 0
+        self._load()
+
+    def _load(self):
+        """A fresh FGFDMExec on the temporary copy (the installed folders are only read)."""
+        jsbsim = _import_jsbsim()
+        try:
             root = jsbsim_root()
             _CollectingLogger.take()
             fdm = jsbsim.FGFDMExec(str(self._tmp))
@@ -162,10 +173,31 @@ class ForeignAircraft:
         self._node_cache: dict = {}
         self._governed = None
         self.blade_angles_deg: list | None = None  # set by freeze_governors
-        self.flaps_norm = float(flaps_norm)
-        self.gear_down = gear_down
         self.engines_running = False
+        self._mixture = None
         self.surface_props = tuple(c[0] for c in SURFACE_CANDIDATES)
+
+    def engines_finite(self) -> bool:
+        return all(math.isfinite(self.get(f"propulsion/engine[{i}]/thrust-lbs")) for i in range(self.n_engines))
+
+    def reload(self):
+        """Start over after JSBSim's engine state became NaN (FGTrim can leave it so): a new FGFDMExec configured
+        as before (flaps, gear, engines, frozen blade angles, surface properties)."""
+        surfaces, angles, governed = self.surface_props, self.blade_angles_deg, self._governed
+        running, mixture = self.engines_running, self._mixture
+        self._load()
+        self.configure()
+        self.set_state(vt_mps=50.0, altitude_m=1000.0, alpha_rad=0.05)
+        self.run_ic()
+        self.surface_props = surfaces
+        if running:
+            self.start_engines(mixture)
+        if angles:
+            for i, a in zip(governed, angles):
+                self.set(f"propulsion/engine[{i}]/constant-speed-mode", 0)
+                self.set(f"propulsion/engine[{i}]/blade-angle", a)
+        self._governed, self.blade_angles_deg = governed, angles
+        self.reloads += 1
 
     # --- plumbing -------------------------------------------------------------------------------
     def has(self, name: str) -> bool:
@@ -247,6 +279,7 @@ class ForeignAircraft:
         if self.n_engines == 0:
             return
         self.set("propulsion/set-running", -1)
+        self._mixture = mixture
         for i in range(self.n_engines):
             if mixture is not None:
                 self.set(f"fcs/mixture-cmd-norm[{i}]", mixture)
@@ -415,9 +448,14 @@ class ForeignAircraft:
         except Exception as exc:  # TrimFailureError
             msgs = [t for _, t in _CollectingLogger.take()]
             why = next((m for m in reversed(msgs) if "trimmable" in m or "Trim" in m), None)
-            return False, " ".join((why or str(exc) or "trim failed").split())[:200]
+            why = " ".join((why or str(exc) or "trim failed").split())[:200]
+            if not self.engines_finite():
+                why += " (FGTrim left the engine state NaN; the aircraft was reloaded)"
+            return False, why
         finally:
             self.fdm.set_trim_status(True)
+            if not self.engines_finite():
+                self.reload()
         return True, "trim successful"
 
 
