@@ -237,3 +237,19 @@ def test_jsbsim_name_hook():
 def test_toml_writer_round_trips(table):
     back = tomllib.loads(toml_text({"s": table}))["s"]
     assert back == table
+
+
+def test_actuator_lag_is_bypassed_only_with_the_trim_status_on():
+    """c172x's elevator actuator: one run_ic after a command step moves the surface only part of the way unless the
+    trim status is on (ForeignAircraft.configure turns it on for every probe)."""
+    with ForeignAircraft("c172x") as fa:
+        fa.set_state(vt_mps=50.0, altitude_m=1000.0, alpha_rad=0.05)
+        pos = []
+        for status in (False, True):
+            fa.fdm.set_trim_status(status)
+            fa.set_controls(elevator=0.0)
+            fa.run_ic()
+            fa.set_controls(elevator=0.5)
+            fa.run_ic()
+            pos.append(fa.get("fcs/elevator-pos-rad"))
+        assert pos[0] < 0.6 * pos[1]
