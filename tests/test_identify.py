@@ -12,7 +12,8 @@ from hypothesis import strategies as st
 
 from ifd.aircraft import load_aircraft
 from ifd.frames import euler321_to_rotation
-from ifd.jsbsim.foreign import ForeignAircraft, ForeignError, _euler321, locate
+from ifd.jsbsim.foreign import ForeignAircraft, ForeignError, locate
+from ifd.jsbsim.foreign_types import euler321
 from ifd.jsbsim.identified_file import (HEADER, IdentifiedFileError, load_jsbsim_aircraft, parse_spec, toml_text,
                                         write_parameter_file)
 from ifd.jsbsim.identify import identify
@@ -164,7 +165,7 @@ def test_simple_trim_modes_and_fgtrim_moves_the_pitch_trim():
 
 def test_euler_matrix_matches_frames():
     for ang in [(0.1, -0.2, 0.3), (1.0, 0.5, -2.0), (-0.3, 1.2, 3.0)]:
-        assert np.allclose(_euler321(*ang), euler321_to_rotation(*ang), atol=1e-15)
+        assert np.allclose(euler321(*ang), euler321_to_rotation(*ang), atol=1e-15)
 
 
 def test_unknown_aircraft_is_one_line():

@@ -23,13 +23,13 @@ import math
 import shutil
 import tempfile
 import warnings
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..frames import D
 from .bridge import JSBSimError, _CollectingLogger, _import_jsbsim
+from .foreign_types import SOURCES, MassProperties, Reading, euler321
 from .units import FT_M, IN_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
 
 #: FGTrim's modes as ``simulation/do_simple_trim`` takes them.
@@ -37,7 +37,7 @@ TRIM_MODES = {"longitudinal": 0, "full": 1, "turn": 5}
 #: FGTrimAxis tolerances (``FGTrimAxis.cpp``): accelerations in ft/s^2, angular accelerations in rad/s^2.
 TRIM_TOL_FT_S2 = 1e-3
 TRIM_TOL_RAD_S2 = 1e-4
-_SOURCES = ("aero", "prop", "gear", "external")
+_SOURCES = SOURCES
 #: Where each surface's position [rad] may live, in order of preference (the IFD deflections delta_a, delta_e,
 #: delta_r); the first that exists and moves with its command is used (``ifd/*-rad``: ifd's own generated models).
 SURFACE_CANDIDATES = (("fcs/left-aileron-pos-rad", "fcs/aileron-pos-rad", "ifd/da-rad"),
@@ -53,13 +53,6 @@ _READ_FIXED = tuple(
        "velocities/vt-fps", "inertia/mass-slugs"]
     + [f"velocities/{c}-rad_sec" for c in "pqr"] + [f"velocities/{c}-fps" for c in "uvw"])
 
-
-def _euler321(phi: float, theta: float, psi: float) -> np.ndarray:
-    """``R_NED_FRD`` of the 3-2-1 Euler angles (scalar version of :func:`ifd.frames.euler321_to_rotation`)."""
-    cf, sf, ct, st, cp, sp = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi)
-    return np.array([[ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp],
-                     [ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp],
-                     [-st, sf * ct, cf * ct]])
 
 
 class ForeignError(JSBSimError):
@@ -83,52 +76,6 @@ def locate(name_or_path: str) -> tuple[str, Path]:
     raise ForeignError(f"no JSBSim aircraft {name_or_path!r} (neither a shipped aircraft in "
                        f"{jsbsim_root() / 'aircraft'} nor a folder NAME/NAME.xml nor an XML file)")
 
-
-@dataclass(frozen=True)
-class MassProperties:
-    """What JSBSim's property tree says at t = 0 (fuel and point masses included), SI, FRD inertia."""
-
-    mass_kg: float
-    I_FRD_kgm2: np.ndarray
-    cg_structural_m: np.ndarray  # JSBSim's structural frame (x aft, y right, z up)
-    S_m2: float
-    b_m: float
-    c_m: float
-
-    def to_summary(self) -> dict:
-        return {"mass_kg": self.mass_kg, "I_FRD_kgm2": self.I_FRD_kgm2.tolist(),
-                "cg_structural_m": self.cg_structural_m.tolist(), "S_m2": self.S_m2, "b_m": self.b_m, "c_m": self.c_m}
-
-
-@dataclass(frozen=True)
-class Reading:
-    """One evaluation after ``run_ic()``: forces and moments about the CG by source, SI, FLU."""
-
-    F_B: dict  # source -> (3,) N; sources aero, prop, gear, external, weight
-    M_B: dict  # source -> (3,) N m; sources aero, prop, gear, external
-    v_dot_B: np.ndarray  # FLU, m/s^2 (body derivative of the ECEF-relative velocity, as FGTrim trims it)
-    omega_dot_B: np.ndarray  # FLU, rad/s^2
-    alpha_rad: float
-    beta_rad: float
-    alphadot_radps: float  # the alpha-dot the aerodynamics used in this evaluation
-    betadot_radps: float
-    qbar_Pa: float
-    rho_kgm3: float
-    vt_mps: float
-    R_NED_FRD: np.ndarray
-    omega_FRD: np.ndarray
-    thrust_N: float
-    mass_kg: float
-
-    v_B: np.ndarray  # FLU, m/s (ECEF-relative)
-
-    def g_eff_B(self) -> np.ndarray:
-        """What the body feels besides the applied forces (gravity, centrifugal, Coriolis), FLU, m/s^2.
-
-        ``v_dot_B = F/m + g_eff - omega x v`` in body axes, so ``g_eff = v_dot_B - F/m + omega x v``.
-        """
-        F = sum(self.F_B[s] for s in _SOURCES)
-        return self.v_dot_B - F / self.mass_kg + np.cross(D @ self.omega_FRD, self.v_B)
 
 
 class ForeignAircraft:
@@ -431,7 +378,7 @@ class ForeignAircraft:
         return Reading(
             F_B=F, M_B=M, v_dot_B=D @ vdot, omega_dot_B=D @ wdot, alpha_rad=alpha, beta_rad=beta,
             alphadot_radps=adot, betadot_radps=bdot, qbar_Pa=qbar * LBF_N / FT_M ** 2, rho_kgm3=rho * SLUGFT3_KGM3,
-            vt_mps=vt * FT_M, R_NED_FRD=_euler321(phi, theta, psi), omega_FRD=omega, thrust_N=thrust,
+            vt_mps=vt * FT_M, R_NED_FRD=euler321(phi, theta, psi), omega_FRD=omega, thrust_N=thrust,
             mass_kg=mass * SLUG_KG, v_B=D @ uvw * FT_M)
 
     def evaluate(self) -> Reading:
