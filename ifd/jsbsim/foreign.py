@@ -13,7 +13,13 @@ Facts about JSBSim 1.3.3 this module relies on (each checked in ``tests/test_ide
 * engines run only after ``propulsion/set-running`` (which also sets throttle and mixture to 1) and a
   propeller reaches its steady state for a throttle only through ``FGPropulsion::GetSteadyState``;
 * control actuators with lag are bypassed only while the trim status is on, so every probe runs with it on;
-* ``simulation/do_simple_trim``: 0 longitudinal, 1 full, 5 turn; it raises when FGTrim fails.
+* ``simulation/do_simple_trim``: 0 longitudinal, 1 full, 5 turn; it raises when FGTrim fails; FGTrim moves
+  ``fcs/pitch-trim-cmd-norm``, not the elevator command;
+* some aerodynamics also take ``aero/cl-squared`` (an induced drag, J3Cub) from the previous pass;
+* a constant-speed propeller's governor (``Pitch -= dRPM * dt``) diverges under ``GetSteadyState``'s 0.5 s step,
+  which FGTrim uses too (c310: the blade angle bangs between its limits and FGTrim reports that udot "doesn't
+  appear to be trimmable"): :meth:`ForeignAircraft.freeze_governors`;
+* a failed FGTrim can leave a piston engine's state NaN (c172x turning at 65 m/s): the aircraft is reloaded.
 
 Frames: JSBSim body axes are FRD; everything returned is SI in FLU (``D`` flips y and z).
 """
