@@ -223,6 +223,15 @@ class ForeignAircraft:
                 "pitch_trim_cmd": self.get("fcs/pitch-trim-cmd-norm"),
                 "psidot_radps": self.get("velocities/psidot-rad_sec")}
 
+    def alpha_bracket(self) -> tuple[float, float]:
+        """FGTrim's alpha axis searches ``[aero/alpha-min-rad, aero/alpha-max-rad]`` from its midpoint
+        (``FGTrimAxis``; -5..20 deg when the aircraft leaves them unset)."""
+        return self.get("aero/alpha-min-rad"), self.get("aero/alpha-max-rad")
+
+    def set_alpha_bracket(self, lo_rad: float, hi_rad: float):
+        self.set("aero/alpha-min-rad", lo_rad)
+        self.set("aero/alpha-max-rad", hi_rad)
+
     def set_flight_path(self, gamma_rad: float):
         self.set("ic/gamma-rad", gamma_rad)
 

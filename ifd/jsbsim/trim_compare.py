@@ -25,6 +25,8 @@ from .probe import Condition, Prober, ProbeError, _cmd_for, _deflection_map
 from .steady import SteadyIFD, solve_steady
 from .units import FT_M
 
+#: Half-width of FGTrim's alpha bracket around the IFD's alpha in the seeded trim.
+SEED_BRACKET_RAD = math.radians(2.0)
 #: The targets of issue 12 for straight and level flight (IFD - FGTrim full trim).
 LEVEL_TARGETS = {"alpha_deg": 0.02, "theta_deg": 0.02, "elevator_deg": 0.05, "thrust_rel": 0.005, "throttle": 0.005}
 
@@ -150,7 +152,10 @@ def run_fgtrim(fa: ForeignAircraft, cond: Condition, *, gamma_rad=0.0, phi_rad=0
                seed_throttle: float = 0.0, seed_cmd=(0.0, 0.0, 0.0)) -> TrimResult:
     """FGTrim (full trim; turn mode when banked) from the default start or seeded with an IFD answer.
 
-    Default start: the IC speed, altitude, flight-path angle and bank with alpha = beta = 0, neutral controls.
+    Default start: the IC speed, altitude, flight-path angle and bank with alpha = beta = 0, neutral controls,
+    throttle 0.5. Seeded: the IFD's attitude, alpha, throttle and deflections in the IC, and FGTrim's alpha bracket
+    centred on the IFD's alpha (+-2 deg), the one seed FGTrim does not reset (it starts every control at the middle
+    of its range). The bank stays the requested one (in a turn it is FGTrim's definition of the turn).
     """
     mode = "turn" if abs(phi_rad) > 1e-9 else "full"
     t0 = time.perf_counter()
@@ -161,12 +166,22 @@ def run_fgtrim(fa: ForeignAircraft, cond: Condition, *, gamma_rad=0.0, phi_rad=0
         fa.set_throttle(0.5)
     else:
         fa.set_state(vt_mps=V, altitude_m=h, alpha_rad=seed.alpha_rad, beta_rad=seed.beta_rad,
-                     theta_rad=seed.theta_rad, phi_rad=seed.phi_rad)
+                     theta_rad=seed.theta_rad, phi_rad=phi_rad if abs(phi_rad) > 1e-9 else seed.phi_rad)
         fa.set_controls(*seed_cmd)
         fa.set_throttle(seed_throttle)
     fa.set_flight_path(gamma_rad)
     fa.settle_engines()
-    ok, why = fa.trim(mode)
+    if seed is None:
+        ok, why = fa.trim(mode)
+    else:
+        # FGTrim starts every control at the middle of its range, so the IC alone seeds little; its alpha axis
+        # starts at the middle of [alpha-min, alpha-max]: centre that bracket on the IFD's alpha
+        saved = fa.alpha_bracket()
+        fa.set_alpha_bracket(seed.alpha_rad - SEED_BRACKET_RAD, seed.alpha_rad + SEED_BRACKET_RAD)
+        try:
+            ok, why = fa.trim(mode)
+        finally:
+            fa.set_alpha_bracket(*saved)
     return _read_trim(fa, "default" if seed is None else "ifd-seeded", mode, ok, why, time.perf_counter() - t0)
 
 

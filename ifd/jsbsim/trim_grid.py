@@ -3,8 +3,8 @@
 At every speed the aircraft is identified again (the model belongs to its condition: propwash, Reynolds and Mach
 effects, the operating throttle); at every (speed, bank) the row of :func:`ifd.jsbsim.trim_compare.compare`
 gives FGTrim from its default start, FGTrim seeded with the IFD's answer, and the IFD state's residual in JSBSim.
-A grid point "has a trim" when either FGTrim start converges or the IFD state's residual is inside FGTrim's
-tolerances (the IFD found a trim that FGTrim did not).
+A grid point "has a trim" when either FGTrim start converges or the IFD state is a trim by FGTrim's tolerances
+(:func:`_is_trim`: the IFD found a trim that FGTrim did not).
 """
 from __future__ import annotations
 
@@ -58,9 +58,14 @@ class ConvergenceGrid:
 
 
 def _is_trim(row: ComparisonRow) -> bool:
+    """The IFD state is a trim: feasible (no saturation, thrust within range) and, in JSBSim, |udot|, |wdot| and the
+    angular accelerations inside FGTrim's tolerances. vdot is left out: the IFD flies at beta = 0 with no side-force
+    channel, and the side force JSBSim has there (c172x: its CG sits 0.11 m off the centre line) is what FGTrim
+    absorbs with a small bank -- a model-form error, not a missing trim."""
     r = row.residual
-    return bool(max(abs(x) for x in r.v_dot_B) < TRIM_TOL_FT_S2 * FT_M and max(abs(x) for x in r.omega_dot_B)
-                < TRIM_TOL_RAD_S2)
+    tol = TRIM_TOL_FT_S2 * FT_M
+    return bool(row.ifd.feasible and abs(r.v_dot_B[0]) < tol and abs(r.v_dot_B[2]) < tol
+                and max(abs(x) for x in r.omega_dot_B) < TRIM_TOL_RAD_S2)
 
 
 def _point(row: ComparisonRow) -> GridPoint:
