@@ -40,7 +40,7 @@ AIRCRAFT = {
              "piston twin at 150 kt, 6000 ft, gear up; constant-speed propellers frozen at their governed pitch"),
     "SGS": (Condition(25.0, 1000.0), 0.0, "glider: no engine, the steady state is the zero-thrust glide"),
 }
-GRID_SPEED_FACTORS = (0.9, 1.0, 1.15, 1.3)
+GRID_SPEED_FACTORS = (0.85, 0.95, 1.05, 1.15)
 GRID_BANKS_DEG = (0.0, 10.0, 20.0, 30.0, 40.0)
 
 

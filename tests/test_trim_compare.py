@@ -114,3 +114,17 @@ def test_c172x_30_deg_turn_meets_the_issue_targets():
     res = row.residual
     assert abs(res.v_dot_B[0]) < 0.01 * FT_M and abs(res.v_dot_B[2]) < 0.01 * FT_M
     assert abs(res.Cm_residual) < 1e-4
+
+
+def test_sgs_glider_glides_at_the_ifds_zero_thrust_angle():
+    """No engine: the IFD's steady state is the glide at which its thrust is zero; FGTrim cannot trim level flight
+    (no thrust for its udot axis) but converges, from its own alpha bracket, at the IFD's glide angle."""
+    ident, rows = trim_compare("SGS", Condition(25.0, 1000.0))
+    (row,) = rows
+    assert row.kind == "glide" and -6.0 < row.climb_deg < -1.0
+    assert abs(row.ifd.thrust_N) < 1e-6 * ident.aircraft.mass_kg
+    assert "udot doesn't appear to be trimmable" in row.note
+    assert row.fgtrim.converged and row.seeded.converged
+    d = row.differences()
+    assert abs(d["alpha_deg"]) < 1e-3 and abs(d["elevator_deg"]) < 1e-3
+    assert max(abs(x) for x in row.residual.v_dot_B) < 1e-6

@@ -54,13 +54,13 @@ def _run(args) -> int:
                           (f" {r.climb_deg:.3g}" if r.kind in ("climb", "glide") else ""))
         ref = r.reference
         for who, x, thr, conv in (("IFD", r.ifd, r.ifd_throttle, r.ifd.feasible),
-                                  ("FGTrim" if ref is r.fgtrim else "FGT-seed", ref, ref.throttle, ref.converged)):
+                                  ("FGTrim", ref, ref.throttle, ref.converged)):
             print(f"{label:>14} {who:>8} {math.degrees(x.alpha_rad):10.5f} {math.degrees(x.theta_rad):10.5f} "
                   f"{math.degrees(x.phi_rad):9.4f} {x.thrust_N:11.3f} {thr:9.5f} {math.degrees(x.u_rad[1]):10.5f} "
                   f"{'yes' if conv else 'no':>5}")
         d = r.differences()
-        if ref is not r.fgtrim:
-            print(f"{'':>14} FGTrim from its default start: {r.fgtrim.reason}")
+        if r.note:
+            print(f"{'':>14} {r.note}")
         if d:
             print(f"{'':>14} {'IFD-FGT':>8} {d['alpha_deg']:10.2e} {d['theta_deg']:10.2e} {d['phi_deg']:9.2e} "
                   f"{d['thrust_rel']:10.2e}r {d['throttle']:9.2e} {d['elevator_deg']:10.2e}")

@@ -218,6 +218,20 @@ def _derivatives(P: Prober, mp, alpha, cmd_op, u_op, cmd_zero, w_op=(0.0, 0.0, 0
     return d, checks, gyro, s_op
 
 
+def _first_alpha(P: Prober, mp, lo_deg, hi_deg, cmd_zero, V) -> float:
+    """The first pass's operating alpha: where the lift of a coarse sweep (every 1 deg) carries the weight."""
+    alphas = np.radians(np.arange(lo_deg, hi_deg + 1e-9, 1.0))
+    table, _ = _polar_table(P, alphas, mp, cmd_zero)
+    r = P.fa.read()
+    CL_w = r.mass_kg * float(np.linalg.norm(r.g_eff_B())) / (r.qbar_Pa * mp.S_m2)
+    CL = table["C_L"]
+    k = np.flatnonzero((CL[:-1] - CL_w) * (CL[1:] - CL_w) <= 0.0)
+    if not k.size:
+        return math.radians(2.0)
+    i = int(k[0])
+    return float(alphas[i] + (CL_w - CL[i]) * (alphas[i + 1] - alphas[i]) / (CL[i + 1] - CL[i]))
+
+
 def _gravity_W(r: Reading) -> np.ndarray:
     """Effective gravity in W (NWU at the aircraft): body FLU -> FRD -> NED -> NWU."""
     return D @ (r.R_NED_FRD @ (D @ r.g_eff_B()))
@@ -260,10 +274,12 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
         alpha_op, u_op, throttle = math.radians(2.0), np.zeros(3), (0.5 if fa.n_engines else 0.0)
         gamma_op, w_op = gamma_rad, np.zeros(3)
         cmd_op = cmd_zero
-        worst_adot, history = 0.0, []
         lo, hi = alpha_range_deg
+        worst_adot, history = 0.0, []
         if fa.blade_angles_deg is None:  # constant-speed propellers: frozen once, at full throttle (see foreign.py)
             P.set_throttle(1.0, alpha_op, govern=True)
+        P.set_throttle(throttle, alpha_op)
+        alpha_op = _first_alpha(P, mp, lo, hi, cmd_zero, V)
         for n_pass in range(1, max_passes + 1):
             P.set_throttle(throttle, alpha_op)
             d, checks, G, s_op = _derivatives(P, mp, alpha_op, cmd_op, u_op, cmd_zero, w_op)

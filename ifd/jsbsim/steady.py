@@ -103,19 +103,43 @@ def solve_steady(ac: Aircraft, prop: PropulsionModel | None, rho: float, g_W, V:
                      R_W_B=R.copy(), feasible=bool(res.feasible[0]), reasons=tuple(res.reasons[0]))
 
 
-def solve_glide(ac: Aircraft, rho: float, g_W, V: float, *, gamma0_rad: float = -0.05) -> tuple[float, SteadyIFD]:
+def solve_glide(ac: Aircraft, rho: float, g_W, V: float, *, step_rad: float = 0.035,
+                gamma_min_rad: float = -0.8) -> tuple[float, SteadyIFD]:
     """The flight-path angle at which the IFD's thrust is zero (a glider's steady state) and the IFD answer there.
 
-    The secant runs on ``T(gamma)`` of :func:`solve_steady` (eq. 23 gives T for every gamma).
+    ``T(gamma)`` of :func:`solve_steady` (eq. 23 gives T for every gamma) falls as the glide steepens: it is
+    bracketed by stepping down from level flight, then solved by Illinois steps. NaN when no glide down to
+    ``gamma_min_rad`` has zero thrust.
     """
-    g0, g1 = gamma0_rad, gamma0_rad - 0.01
-    t0 = solve_steady(ac, None, rho, g_W, V, gamma_rad=g0).thrust_N
-    st = solve_steady(ac, None, rho, g_W, V, gamma_rad=g1)
-    t1 = st.thrust_N
-    for _ in range(30):
-        if abs(t1) <= 1e-10 * ac.mass_kg * 9.80665 or t1 == t0:
+    def T(g):
+        st = solve_steady(ac, None, rho, g_W, V, gamma_rad=g)
+        if not ac.polar.in_validity(st.alpha_rad):
+            # once the physical root needs T < 0 the balance picks a positive-thrust root beyond the polar's range
+            # (a spline's extrapolation): on the physical branch the thrust is negative there
+            return -ac.mass_kg * 9.80665, st
+        return st.thrust_N, st
+
+    hi = 0.0
+    t_hi, st = T(hi)
+    lo, t_lo = hi, t_hi
+    while t_lo > 0.0 and lo > gamma_min_rad:
+        hi, t_hi = lo, t_lo
+        lo = max(lo - step_rad, gamma_min_rad)
+        t_lo, st = T(lo)
+    if not (t_lo <= 0.0 < t_hi) or not (math.isfinite(t_lo) and math.isfinite(t_hi)):
+        return math.nan, st
+    side, g = 0, lo
+    for _ in range(80):
+        g = hi - t_hi * (hi - lo) / (t_hi - t_lo)
+        t_g, st = T(g)
+        if abs(t_g) <= 1e-10 * ac.mass_kg * 9.80665 or hi - lo < 1e-14:
             break
-        g0, g1, t0 = g1, min(max(g1 - t1 * (g1 - g0) / (t1 - t0), -0.8), 0.8), t1  # |gamma| < 46 deg
-        st = solve_steady(ac, None, rho, g_W, V, gamma_rad=g1)
-        t1 = st.thrust_N
-    return g1, st
+        if t_g > 0.0:
+            hi, t_hi = g, t_g
+            t_lo = t_lo / 2 if side == 1 else t_lo
+            side = 1
+        else:
+            lo, t_lo = g, t_g
+            t_hi = t_hi / 2 if side == -1 else t_hi
+            side = -1
+    return g, st

@@ -97,14 +97,12 @@ class ComparisonRow:
     residual: StateResidual
     seconds: float  # the row without its own identification
     identification_seconds: float = 0.0  # the row's own identification (climbs and turns), 0 when it has none
-    note: str = ""  # why the row was flown with the level-flight model, if it was
+    note: str = ""  # a glide's level-flight FGTrim; why a row was flown with the level-flight model
 
     @property
     def reference(self) -> TrimResult:
-        """The FGTrim answer compared with: the default start's, or for a glide (which FGTrim's default start
-        cannot trim: no thrust for its udot axis) the one started at the IFD's glide angle."""
-        if not self.fgtrim.converged and self.kind == "glide" and self.seeded.converged:
-            return self.seeded
+        """The FGTrim answer compared with: the default start's (for a glide: at the IFD's glide angle, since
+        level flight, FGTrim's default, has no thrust for its udot axis; the note says how that went)."""
         return self.fgtrim
 
     def differences(self) -> dict:
@@ -230,14 +228,19 @@ def compare(ident: Identification, fa: ForeignAircraft, *, climb_deg=0.0, bank_d
     if glider:  # no thrust: the IFD's steady state is its zero-thrust glide
         climb_deg = math.degrees(ident.gamma_op_rad)
     gamma, phi = math.radians(climb_deg), math.radians(bank_deg)
-    fg = run_fgtrim(fa, cond, gamma_rad=0.0 if glider else gamma, phi_rad=phi)
+    note = ""
+    if glider:  # FGTrim's default start is level flight, which a glider cannot trim (no thrust for udot)
+        level = run_fgtrim(fa, cond, gamma_rad=0.0, phi_rad=phi)
+        note = f"FGTrim from level flight: {'converged' if level.converged else level.reason}; compared at the IFD's glide angle"
+    # default start (a glider: at the IFD's glide angle, FGTrim's own alpha bracket, so alpha stays independent)
+    fg = run_fgtrim(fa, cond, gamma_rad=gamma, phi_rad=phi)
     # the IFD turn flies FGTrim's turn rate (psi-dot = g tan(phi) / u, FGTrim::setupTurn); without a converged
     # trim, the same formula with the IFD's own gravity and the speed
     if abs(phi) > 1e-9:
         rate = fg.psidot_radps if fg.converged else float(np.linalg.norm(ident.g_W)) * math.tan(phi) / cond.speed_mps
     else:
         rate = 0.0
-    row_ident, note = ident, ""
+    row_ident = ident
     if reidentify and not glider and (gamma != 0.0 or rate != 0.0):
         try:
             row_ident = identify(fa.name, cond, fa=fa, gamma_rad=gamma, turn_rate_radps=rate)
