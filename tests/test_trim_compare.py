@@ -95,8 +95,18 @@ def test_cli_import_writes_a_loadable_file_and_prints_json(capsys, tmp_path):
     assert s["jsbsim_aircraft"] == "paper-2kg" and len(s["files"]) == 3
     from ifd.aircraft import load_aircraft
 
-    ac = load_aircraft(out / "paper-2kg" / "paper-2kg.toml")
+    toml = out / "paper-2kg" / "paper-2kg.toml"
+    ac = load_aircraft(toml)
     assert ac.derivatives.Cm_alpha == pytest.approx(-0.38, rel=1e-9)
+    # loadable by the existing commands: the tethered circle of ifd parallel with the identified aircraft equals
+    # the one with the original parameter file (the imported polar is the cubic spline of the same parabola)
+    got = []
+    for aircraft in (str(toml), "paper-2kg"):
+        assert main(["parallel", "--aircraft", aircraft, "--tether-length", "20", "--speed", "11.7",
+                     "--colatitude-deg", "60", "--tension", "5", "--json"]) == 0
+        got.append(json.loads(capsys.readouterr().out))
+    assert got[0]["alpha_deg"] == pytest.approx(got[1]["alpha_deg"], rel=1e-8)
+    assert got[0]["thrust_N"] == pytest.approx(got[1]["thrust_N"], rel=1e-8)
 
 
 def test_c172x_30_deg_turn_meets_the_issue_targets():
