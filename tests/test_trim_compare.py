@@ -87,6 +87,25 @@ def test_cli_user_errors_are_one_line_and_write_nothing(argv, needle, capsys, tm
     assert list(tmp_path.iterdir()) == []
 
 
+def test_cli_import_refuses_an_out_that_is_a_file(capsys, tmp_path):
+    f = tmp_path / "taken"
+    f.write_text("mine")
+    assert main(["aircraft", "import-jsbsim", "c172x", "--speed-mps", "50", "--altitude-m", "0", "--out", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--out" in err and f.read_text() == "mine"
+
+
+def test_cli_trim_compare_json_is_strict(capsys):
+    assert main(["trim-compare", "--jsbsim-aircraft", _paper_dir(), "--speed-mps", "12", "--altitude-m", "100",
+                 "--json"]) == 0
+
+    def no_nan(x):
+        raise AssertionError(f"non-strict JSON constant {x}")
+
+    out = json.loads(capsys.readouterr().out, parse_constant=no_nan)
+    assert out["rows"][0]["fgtrim"]["converged"] is True and out["identification"]["jsbsim_aircraft"] == "paper-2kg"
+
+
 def test_cli_import_writes_a_loadable_file_and_prints_json(capsys, tmp_path):
     out = tmp_path / "ac"
     assert main(["aircraft", "import-jsbsim", _paper_dir(), "--speed-mps", "12", "--altitude-m", "100",

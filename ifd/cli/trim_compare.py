@@ -62,8 +62,9 @@ def _run(args) -> int:
         if r.note:
             print(f"{'':>14} {r.note}")
         if d:
+            rel = f"{d['thrust_rel']:10.2e}r" if math.isfinite(d["thrust_rel"]) else f"{'n/a':>11}"
             print(f"{'':>14} {'IFD-FGT':>8} {d['alpha_deg']:10.2e} {d['theta_deg']:10.2e} {d['phi_deg']:9.2e} "
-                  f"{d['thrust_rel']:10.2e}r {d['throttle']:9.2e} {d['elevator_deg']:10.2e}")
+                  f"{rel} {d['throttle']:9.2e} {d['elevator_deg']:10.2e}")
         else:
             print(f"{'':>14} FGTrim: {r.fgtrim.reason}")
         print(f"{'':>14} IFD-seeded FGTrim {'converged' if r.seeded.converged else 'failed: ' + r.seeded.reason}; "
