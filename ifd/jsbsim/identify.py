@@ -7,24 +7,22 @@ comes from states written into the IC and read back after ``run_ic()`` through :
 * at the condition's density and speed, with the engines at the OPERATING throttle (propwash included) and
   beta = 0, zero rates, neutral controls: C_L, C_D over alpha (the tabulated polar, seed 000 eq. 10) with
   C_Y, C_l, C_m, C_n recorded beside them;
-* the linear moment model of eq. 27 linearised at the operating point (alpha_op, delta_e_op): C_m0, C_m_alpha,
-  control effectiveness by central differences, with the nonlinearity over the deflection range measured;
-  rate damping (eq. 12) by central differences of the rates; C_L_de, C_D_de by central differences, and what
-  the model misses of lift and drag at the operating point (C_L_q in a turn, lateral deflections, elevator
-  nonlinearity) as a constant added to the polar (exact at the operating point);
+* the linear moment model of eq. 27 linearised at the operating point (alpha, deflections and body rates of the
+  flight): C_m0, C_m_alpha, control effectiveness by central differences there, with the nonlinearity over the
+  deflection range measured; rate damping (eq. 12) by central differences of the rates; C_L_de, C_D_de by central
+  differences, and what the model misses of lift and drag at the operating point (C_L_q in a turn, lateral
+  deflections, elevator nonlinearity) as a constant added to the polar (exact at the operating point);
 * thrust: its body direction, the thrust per throttle at the condition, and its moment about the CG as
   ``tau_prop = M_op + dM/dT (T - T_op) + G omega`` (G: the propeller's gyroscopic and rate terms);
 * the effective gravity JSBSim applies (gravity, centrifugal and Coriolis of the rotating Earth).
 
 The operating point is a fixed point: identify at a throttle, solve the IFD (Steps 0-9 of seed 000,
-:func:`ifd.inverse.invert`) for straight and level flight, move the throttle to the IFD thrust, repeat.
+:func:`ifd.inverse.invert`) for the flight (straight and level by default; a climb or a level turn; a glider's
+zero-thrust glide), move the throttle to the IFD thrust and the linearisation to the IFD state, repeat.
 
-Alpha-dot: ``run_ic()`` takes alpha-dot (and beta-dot, and in some aircraft the lift squared of an induced drag,
-``aero/cl-squared``) from its previous pass (see foreign.py). Each probe is therefore repeated until it no longer
-remembers the previous one (the state then feels its own alpha-dot), and every probe
-is evaluated at six attitudes that change only gravity's body components (hence udot, wdot, vdot and the
-alpha-dot and beta-dot the aerodynamics uses) and the six aerodynamic components are fitted and evaluated at
-alpha-dot = beta-dot = 0 (a quadratic fit over six attitudes); the size of that removal is reported (``alphadot_removed``).
+Alpha-dot: the probes of :mod:`ifd.jsbsim.probe` remove it (and beta-dot, and the previous pass's lift squared of
+an induced drag) by a quadratic fit over six attitudes; the largest C_m that removal took out of the polar table is
+reported (``alphadot_removed_max``).
 """
 from __future__ import annotations
 
