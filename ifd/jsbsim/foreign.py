@@ -130,6 +130,15 @@ class ForeignAircraft:
         self._mixture = None
         self.surface_props = tuple(c[0] for c in SURFACE_CANDIDATES)
 
+    def origin(self) -> str:
+        """Where the definition came from: "shipped with JSBSim" or the folder given."""
+        try:
+            if self.source_dir.resolve() == (jsbsim_root() / "aircraft" / self.name).resolve():
+                return "shipped with JSBSim"
+        except OSError:
+            pass
+        return str(self.source_dir)
+
     def engines_finite(self) -> bool:
         return all(math.isfinite(self.get(f"propulsion/engine[{i}]/thrust-lbs")) for i in range(self.n_engines))
 

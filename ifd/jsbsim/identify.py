@@ -35,6 +35,7 @@ import numpy as np
 from ..aircraft import Aircraft, StabilityDerivatives
 from ..frames import D, inertia_frd_to_flu
 from ..polar import TabulatedPolar
+from .bridge import jsbsim_version
 from .foreign import ForeignAircraft, Reading
 from .probe import (_SURFACES, STEP_ALPHA_RAD, STEP_BETA_RAD, STEP_CMD, STEP_RATE_HAT, Condition, Prober,
                     _central, _cmd_for, _control_derivative, _deflection_map, coefficients)
@@ -330,7 +331,8 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
 def _provenance(fa, cond, mp, arange, astep, n_pass, throttle, alpha_op, de_op, checks_offset) -> list[str]:
     V, h = cond.speed_mps, cond.altitude_m
     return [
-        f"JSBSim {fa.name} ({fa.source_dir}), unmodified, probed through ifd.jsbsim.foreign on JSBSim's rotating "
+        f"JSBSim {jsbsim_version()} aircraft {fa.name} ({fa.origin()}), unmodified, probed through ifd.jsbsim.foreign "
+        "on JSBSim's rotating "
         "WGS84 Earth at lat = lon = 0, heading north.",
         f"Condition: true airspeed {V:g} m/s, altitude {h:g} m, flaps {cond.flaps_norm:g} (norm), gear "
         f"{'as loaded' if cond.gear_down is None else ('down' if cond.gear_down else 'up')}, engines started "
