@@ -7,7 +7,8 @@ alpha-dot removed, nonlinearities), the IFD against FGTrim in straight and level
 4 speeds x 5 bank angles from its default start and seeded with the IFD (``--no-grid`` skips it).
 
 Files: ``summary.json`` (everything), ``README.md`` (a table per aircraft), one ``NAME.json`` per aircraft.
-Run: ``.venv/bin/python scripts/jsbsim_aircraft.py [--aircraft c172x 737] [--no-grid] [--out DIR]``.
+Run: ``.venv/bin/python scripts/jsbsim_aircraft.py [--aircraft c172x 737] [--no-grid] [--out DIR]``;
+``--all-shipped`` tries every aircraft shipped with JSBSim in straight and level flight (``shipped.md``).
 """
 from __future__ import annotations
 
@@ -58,6 +59,60 @@ def run_aircraft(name: str, grid: bool) -> dict:
         speeds = [cond.speed_mps * f for f in GRID_SPEED_FACTORS]
         out["grid"] = convergence_grid(name, cond, speeds, GRID_BANKS_DEG).to_summary()
     return out
+
+
+#: The conditions every other shipped aircraft is tried at (--all-shipped): a light aircraft's and a jet's.
+SHIPPED_CONDITIONS = (Condition(60.0, 1000.0), Condition(150.0, 5000.0, gear_down=False))
+
+
+def shipped_sweep() -> list[dict]:
+    """Straight and level IFD vs FGTrim for every aircraft shipped with JSBSim, at both SHIPPED_CONDITIONS; every
+    failure is the one-line reason the library gives (an aircraft that needs FlightGear's properties, no steady
+    flight at that speed inside the probed alpha range, FGTrim's own message)."""
+    from ifd.jsbsim.foreign import jsbsim_root
+
+    root = jsbsim_root() / "aircraft"
+    names = sorted(p.name for p in root.iterdir() if (p / f"{p.name}.xml").is_file())
+    out = []
+    for name in names:
+        for cond in SHIPPED_CONDITIONS:
+            t0 = time.perf_counter()
+            entry = {"aircraft": name, "speed_mps": cond.speed_mps, "altitude_m": cond.altitude_m}
+            try:
+                ident, (row, *_) = trim_compare(name, cond)
+                d = row.differences()
+                entry.update(status="compared", fgtrim_converged=row.fgtrim.converged, reason=row.fgtrim.reason,
+                             alpha_diff_deg=d.get("alpha_deg"), thrust_rel=d.get("thrust_rel"),
+                             elevator_diff_deg=d.get("elevator_deg"), within_targets=row.within_targets(),
+                             identification_seconds=ident.seconds)
+            except ValueError as exc:  # every library error is a ValueError with a one-line reason
+                entry.update(status="refused", reason=f"{type(exc).__name__}: {exc}")
+            entry["seconds"] = time.perf_counter() - t0
+            print(f"jsbsim_aircraft: {name} {cond.speed_mps:g} m/s: {entry['status']}", file=sys.stderr)
+            out.append(entry)
+    return out
+
+
+def shipped_markdown(entries: list[dict]) -> str:
+    lines = ["# Every aircraft shipped with JSBSim, straight and level (issue 12)", "",
+             f"JSBSim {jsbsim_version()}; `scripts/jsbsim_aircraft.py --all-shipped`. Each aircraft at "
+             + " and ".join(f"{c.speed_mps:g} m/s, {c.altitude_m:g} m" for c in SHIPPED_CONDITIONS)
+             + " (gear up at the second). 'refused' is the one-line reason the library gives.", "",
+             "| aircraft | condition | status | FGTrim | d alpha [deg] | d elevator [deg] | d thrust | targets | reason |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for e in entries:
+        ok = e.get("within_targets") or {}
+        tgt = "all met" if ok and all(ok.values()) else (", ".join(k for k, v in ok.items() if not v) if ok else "")
+        fg = "" if e["status"] != "compared" else ("yes" if e["fgtrim_converged"] else "no")
+        reason = "" if e.get("fgtrim_converged") else e.get("reason", "").replace("|", "/")[:160]
+        lines.append(f"| {e['aircraft']} | {e['speed_mps']:g} m/s, {e['altitude_m']:g} m | {e['status']} | {fg} | "
+                     f"{_fmt(e.get('alpha_diff_deg'), '.2e')} | {_fmt(e.get('elevator_diff_deg'), '.2e')} | "
+                     f"{_fmt(e.get('thrust_rel'), '.2e')} | {tgt} | {reason} |")
+    n_cmp = sum(e["status"] == "compared" and e["fgtrim_converged"] for e in entries)
+    n_met = sum(bool(e.get("within_targets")) and all(e["within_targets"].values()) for e in entries)
+    lines += ["", f"{n_cmp} of {len(entries)} (aircraft, condition) pairs trimmed by FGTrim; {n_met} of them meet "
+              "every straight-and-level target."]
+    return "\n".join(lines) + "\n"
 
 
 def markdown(results: list[dict]) -> str:
@@ -123,8 +178,17 @@ def main(argv=None) -> int:
     ap.add_argument("--no-grid", action="store_true", help="skip the speeds x banks convergence grid")
     ap.add_argument("--out", default=str(REPO / "reports" / "jsbsim-aircraft"))
     ap.add_argument("--render-only", action="store_true", help="rewrite README.md from OUT/summary.json")
+    ap.add_argument("--all-shipped", action="store_true",
+                    help="instead: every aircraft shipped with JSBSim, straight and level (OUT/shipped.md, shipped.json)")
     args = ap.parse_args(argv)
     out = Path(args.out)
+    if args.all_shipped:
+        out.mkdir(parents=True, exist_ok=True)
+        entries = shipped_sweep()
+        atomic_write_text(out / "shipped.json", json.dumps(jsonable(entries), indent=1, allow_nan=False) + "\n")
+        atomic_write_text(out / "shipped.md", shipped_markdown(entries))
+        print(out / "shipped.md")
+        return 0
     if args.render_only:
         atomic_write_text(out / "README.md", markdown(json.loads((out / "summary.json").read_text())["aircraft"]))
         return 0

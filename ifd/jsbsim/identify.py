@@ -262,6 +262,9 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
         fa.set_state(vt_mps=V, altitude_m=h, alpha_rad=0.05)
         fa.evaluate()
         mp = fa.mass_properties()
+        if not (mp.mass_kg > 0 and mp.S_m2 > 0 and mp.b_m > 0 and mp.c_m > 0):
+            raise IdentificationError(f"{fa.name}: no fixed-wing reference geometry to identify (mass "
+                                      f"{mp.mass_kg:g} kg, S {mp.S_m2:g} m^2, b {mp.b_m:g} m, c {mp.c_m:g} m)")
         fa.start_engines(cond.mixture)
         P = Prober(fa, cond)
         fa.choose_surfaces()
@@ -291,6 +294,9 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
                 st = solve_steady(ac, prop, rho, g_W, V, gamma_rad=gamma_rad, turn_rate_radps=turn_rate_radps)
             else:  # a glider: the steady state is the glide at which the IFD's thrust is zero
                 gamma_op, st = solve_glide(ac, rho, g_W, V)
+                if not math.isfinite(gamma_op):
+                    raise IdentificationError(f"{fa.name}: no engine and no zero-thrust glide at {V:g} m/s down to "
+                                              "46 deg with the probed polar")
             new_thr = _solve_throttle(P, prop, st.thrust_N, st.alpha_rad, throttle) if fa.n_engines else 0.0
             w_new = (D @ st.omega_B) * np.array([mp.b_m, mp.c_m, mp.b_m]) / (2 * V)
             step = max(abs(st.alpha_rad - alpha_op), float(np.abs(st.u_rad - u_op).max()), abs(new_thr - throttle),
