@@ -1,13 +1,22 @@
-"""Aircraft parameter sets, loaded from ``aircraft/NAME/NAME.toml`` (the single source of truth).
+"""Aircraft parameter sets, loaded from ``NAME/NAME.toml`` files (the single source of truth).
 
 The TOML file keeps the aeronautical conventions its sources use (stability derivatives and
 products of inertia in FRD body axes, angles in degrees, names carrying units); this module turns
-them into the SI/FLU quantities the IFD works with. See ``aircraft/README.md`` for the format.
+them into the SI/FLU quantities the IFD works with.
+
+The format: sections ``[meta]`` (``name``, ``description``, ``sources``), ``[mass]``, ``[geometry]``, ``[polar]``
+(by ``kind``), ``[derivatives]``, ``[propulsion]``, ``[controls]``, and ``[nominal]`` (free documentation, not
+read); the keys of each are listed in :data:`_SECTIONS` and :data:`_POLAR_KEYS`. An unknown section or key is
+refused with the nearest known name (``T_max`` -> ``T_max_N``): a typo must never fall back to a default.
+``[meta] name`` names the JSBSim model's files, so it may hold only letters, digits, ``.``, ``_`` and ``-``.
+The shipped files are package data (:func:`ifd.resources.aircraft_dir`).
 """
 from __future__ import annotations
 
+import difflib
 import math
 import os
+import re
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
@@ -15,14 +24,12 @@ import numpy as np
 
 from .frames import inertia_frd_to_flu
 from .polar import LinearParabolicPolar, Polar, PolarError, TabulatedPolar
+from .resources import aircraft_dir
 
 try:  # Python >= 3.11
     import tomllib
 except ModuleNotFoundError:  # pragma: no cover - Python 3.10
     import tomli as tomllib
-
-#: The repository's aircraft folder (when running from a checkout / editable install).
-REPO_AIRCRAFT_DIR = Path(__file__).resolve().parents[1] / "aircraft"
 
 
 class AircraftError(ValueError):
@@ -95,10 +102,10 @@ class Aircraft:
 
 
 def resolve_aircraft_path(name_or_path: str | os.PathLike) -> Path:
-    """A path to an existing file, or a NAME looked up as ``aircraft/NAME/NAME.toml``.
+    """A path to an existing file, or a NAME looked up as ``NAME/NAME.toml`` in the aircraft folders.
 
     Search order for a name: ``$IFD_AIRCRAFT_PATH`` (colon-separated folders), ``./aircraft``,
-    the repository's ``aircraft/``.
+    the aircraft shipped with the package (:func:`ifd.resources.aircraft_dir`).
     """
     p = Path(name_or_path)
     if p.suffix == ".toml" or p.exists():
@@ -107,7 +114,7 @@ def resolve_aircraft_path(name_or_path: str | os.PathLike) -> Path:
         return p
     name = str(name_or_path)
     dirs = [Path(d) for d in os.environ.get("IFD_AIRCRAFT_PATH", "").split(os.pathsep) if d]
-    dirs += [Path.cwd() / "aircraft", REPO_AIRCRAFT_DIR]
+    dirs += [Path.cwd() / "aircraft", aircraft_dir()]
     dirs = list(dict.fromkeys(d.resolve() for d in dirs))
     for d in dirs:
         cand = d / name / f"{name}.toml"
@@ -116,6 +123,60 @@ def resolve_aircraft_path(name_or_path: str | os.PathLike) -> Path:
     raise AircraftError(
         f"no aircraft named {name!r} (looked for {name}/{name}.toml in " + ", ".join(str(d) for d in dirs) + ")"
     )
+
+
+#: Known keys of every section an aircraft file may have (``[polar]`` is checked per kind; ``[nominal]`` is
+#: free documentation that ifd does not read).
+_SECTIONS = {
+    "meta": ("name", "description", "sources"),
+    "mass": ("mass_kg", "Ixx_kgm2", "Iyy_kgm2", "Izz_kgm2", "Ixy_frd_kgm2", "Ixz_frd_kgm2", "Iyz_frd_kgm2"),
+    "geometry": ("S_m2", "b_m", "AR", "c_m"),
+    "polar": None,
+    "derivatives": tuple(f.name for f in fields(StabilityDerivatives)),
+    "propulsion": ("T_max_N",),
+    "controls": ("aileron_max_deg", "elevator_max_deg", "rudder_max_deg"),
+    "nominal": None,
+}
+_POLAR_KEYS = {
+    "linear-parabolic": ("kind", "alpha_min_deg", "alpha_max_deg", "CD0", "CL0", "CL_alpha_per_rad",
+                         "k_alpha_per_rad2", "AR", "oswald_e", "a0_per_rad"),
+    "tabulated": ("kind", "csv"),
+}
+#: An aircraft name becomes a folder and file name (JSBSim model): letters, digits, '.', '_', '-' only.
+_NAME_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]{0,63}")
+
+
+def _unknown(names, known, what: str, where: str) -> None:
+    """Refuse the first name not in ``known``, naming the nearest known one (a typo must not mean a default)."""
+    for k in names:
+        if k not in known:
+            near = difflib.get_close_matches(k, list(known), n=1, cutoff=0.5)
+            hint = f"did you mean {near[0]}?" if near else "known: " + ", ".join(known)
+            raise AircraftError(f"{where}: unknown {what} {k!r} ({hint})")
+
+
+def _check_layout(data: dict, where: str) -> None:
+    """Every section a table, no unknown section or key."""
+    _unknown([f"[{k}]" for k in data], [f"[{k}]" for k in _SECTIONS], "section", where)
+    for sec, keys in _SECTIONS.items():
+        if sec in data and not isinstance(data[sec], dict):
+            raise AircraftError(f"{where}: {sec} must be a [{sec}] table, got {data[sec]!r}")
+        if keys is not None and sec in data:
+            _unknown(data[sec], keys, "key", f"{where} [{sec}]")
+
+
+def _meta(meta: dict, default_name: str, where: str) -> tuple[str, str, tuple[str, ...]]:
+    name = meta.get("name", default_name)
+    if not isinstance(name, str) or not _NAME_RE.fullmatch(name):
+        raise AircraftError(f"{where} [meta]: name must be letters, digits, '.', '_' or '-' (it names the JSBSim "
+                            f"model's files), got {name!r}")
+    desc = meta.get("description", "")
+    if not isinstance(desc, str):
+        raise AircraftError(f"{where} [meta]: description must be a string, got {desc!r}")
+    src = meta.get("sources", [])
+    if not isinstance(src, list) or not all(isinstance(x, str) for x in src):
+        raise AircraftError(f"{where} [meta]: sources must be a list of strings, got {src!r}")
+    return name, desc, tuple(src)
 
 
 def _num(table: dict, key: str, where: str, default=None, positive=False) -> float:
@@ -137,6 +198,10 @@ def _num(table: dict, key: str, where: str, default=None, positive=False) -> flo
 def polar_from_table(tab: dict, base_dir: Path, where: str) -> Polar:
     """Build the polar described by an aircraft file's ``[polar]`` table."""
     kind = tab.get("kind", "linear-parabolic")
+    if not isinstance(kind, str):
+        raise AircraftError(f"{where}: kind must be a string, got {kind!r}")
+    if kind in _POLAR_KEYS:
+        _unknown(tab, _POLAR_KEYS[kind], "key", where)
     try:
         if kind == "linear-parabolic":
             lo = math.radians(_num(tab, "alpha_min_deg", where, -12.0))
@@ -160,7 +225,10 @@ def polar_from_table(tab: dict, base_dir: Path, where: str) -> Polar:
             csv_path = tab.get("csv")
             if not isinstance(csv_path, str):
                 raise AircraftError(f"{where}: a tabulated polar needs csv = \"file.csv\"")
-            return TabulatedPolar.from_csv(base_dir / csv_path)
+            try:
+                return TabulatedPolar.from_csv(base_dir / csv_path)
+            except UnicodeDecodeError:
+                raise AircraftError(f"{where}: polar file {csv_path} is not a text CSV (not UTF-8)") from None
         from . import polar360  # the 360-degree polars of seed 001
 
         return polar360.build_polar(kind, {k: v for k, v in tab.items() if k != "kind"})
@@ -171,7 +239,7 @@ def polar_from_table(tab: dict, base_dir: Path, where: str) -> Polar:
 
 
 def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
-    """Load and check an aircraft parameter file (see ``aircraft/README.md``)."""
+    """Load and check an aircraft parameter file (the format is in this module's docstring)."""
     path = resolve_aircraft_path(name_or_path)
     where = str(path)
     try:
@@ -180,8 +248,11 @@ def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
         raise AircraftError(f"{where}: not valid TOML ({exc})") from None
     except OSError as exc:
         raise AircraftError(f"{where}: cannot read ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise AircraftError(f"{where}: not a text file (not UTF-8)") from None
+    _check_layout(data, where)
     for section in ("mass", "geometry", "polar"):
-        if not isinstance(data.get(section), dict):
+        if section not in data:
             raise AircraftError(f"{where}: missing section [{section}]")
     m, g, pol = data["mass"], data["geometry"], data["polar"]
 
@@ -210,10 +281,6 @@ def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
     polar = polar_from_table(pol, path.parent, where + " [polar]")
 
     dtab = data.get("derivatives", {})
-    known = {f.name for f in fields(StabilityDerivatives)}
-    unknown = set(dtab) - known
-    if unknown:
-        raise AircraftError(f"{where} [derivatives]: unknown keys {sorted(unknown)}; known: {sorted(known)}")
     derivs = StabilityDerivatives(**{k: _num(dtab, k, where + " [derivatives]") for k in dtab})
 
     prop = data.get("propulsion", {})
@@ -222,9 +289,10 @@ def load_aircraft(name_or_path: str | os.PathLike) -> Aircraft:
     dmax = np.radians([_num(ctl, f"{k}_max_deg", where + " [controls]", 25.0, positive=True)
                        for k in ("aileron", "elevator", "rudder")])
 
-    meta = data.get("meta", {})
+    stem = re.sub(r"[^A-Za-z0-9._-]", "_", path.stem).lstrip("._-") or "aircraft"
+    name, description, sources = _meta(data.get("meta", {}), stem, where)
     return Aircraft(
-        name=str(meta.get("name", path.stem)), mass_kg=mass, I_B=inertia_frd_to_flu(I_FRD), S_m2=S,
+        name=name, mass_kg=mass, I_B=inertia_frd_to_flu(I_FRD), S_m2=S,
         b_m=b, c_m=c, polar=polar, derivatives=derivs, T_max_N=T_max, deflection_max_rad=dmax,
-        description=str(meta.get("description", "")), sources=tuple(meta.get("sources", ())), path=path, raw=data,
+        description=description, sources=sources, path=path, raw=data,
     )
