@@ -36,7 +36,10 @@ import numpy as np
 from ..frames import D
 from .bridge import JSBSimError, _CollectingLogger, _import_jsbsim
 from .foreign_types import SOURCES, MassProperties, Reading, euler321
-from .units import FT_M, IN_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
+from .units import FT_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
+
+#: 1 inch in m (JSBSim's structural frame is in inches).
+IN_M = FT_M / 12.0
 
 #: FGTrim's modes as ``simulation/do_simple_trim`` takes them.
 TRIM_MODES = {"longitudinal": 0, "full": 1, "turn": 5}
