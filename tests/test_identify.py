@@ -219,6 +219,12 @@ def test_parameter_file_round_trip(c172x, tmp_path):
     with pytest.raises(IdentifiedFileError, match="not written by ifd"):
         write_parameter_file(c172x, tmp_path)
     assert toml.read_text() == "# mine\n"
+    other = tmp_path / "x"
+    (other / "c172x").mkdir(parents=True)
+    (other / "c172x" / "c172x-polar.csv").write_text("mine")  # a user's CSV without ifd's TOML beside it
+    with pytest.raises(IdentifiedFileError, match="c172x-polar.csv exists"):
+        write_parameter_file(c172x, other)
+    assert sorted(p.name for p in (other / "c172x").iterdir()) == ["c172x-polar.csv"]
 
 
 def test_jsbsim_name_hook():

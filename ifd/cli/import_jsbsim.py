@@ -25,21 +25,25 @@ def register_action(aircraft_subparsers) -> None:
 
 
 def _run(args) -> int:
-    from ..jsbsim.identified_file import HEADER, write_parameter_file
+    from ..jsbsim.identified_file import IdentifiedFileError, check_target, write_parameter_file
     from ..jsbsim.identify import identify
 
     cond = condition_from_args(args)
-    locate(args.source)  # an unknown aircraft is refused before any work or progress output
+    name, _ = locate(args.source)  # an unknown aircraft is refused before any work or progress output
     out = Path(args.out)
     if str(args.out) == "" or (out.exists() and not out.is_dir()):
         raise CliError(f"--out {args.out}: not a folder")
+    try:
+        check_target(out, name)  # before any work: files ifd did not write are never replaced
+    except IdentifiedFileError as exc:
+        raise CliError(f"--out {args.out}: {exc}") from None
     print(f"ifd aircraft import-jsbsim: probing {args.source} at {cond.speed_mps:g} m/s, {cond.altitude_m:g} m ...",
           file=sys.stderr)
     ident = identify(args.source, cond)
-    target = out / ident.aircraft.name / f"{ident.aircraft.name}.toml"
-    if target.exists() and not target.read_text(errors="replace").startswith(HEADER):
-        raise CliError(f"--out {args.out}: {target} exists and was not written by ifd aircraft import-jsbsim")
-    paths = write_parameter_file(ident, out)
+    try:
+        paths = write_parameter_file(ident, out)
+    except IdentifiedFileError as exc:
+        raise CliError(f"--out {args.out}: {exc}") from None
     if args.json:
         json.dump(jsonable(ident.to_summary() | {"files": [str(p) for p in paths]}), sys.stdout, allow_nan=False)
         sys.stdout.write("\n")

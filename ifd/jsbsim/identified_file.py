@@ -104,16 +104,24 @@ def parameter_sections(ident: Identification, polar_csv: str) -> dict:
     }
 
 
-def write_parameter_file(ident: Identification, out_dir: str | Path) -> list[Path]:
-    """Write ``out_dir/NAME/{NAME.toml, NAME-polar.csv, NAME-probes.csv}``; never over a TOML ifd did not write."""
-    name = ident.aircraft.name
+def check_target(out_dir: str | Path, name: str) -> Path:
+    """The folder ``out_dir/NAME`` if the three files may be written there (refused: one line)."""
     folder = Path(out_dir) / name
     toml_path = folder / f"{name}.toml"
-    if toml_path.exists() and not toml_path.read_text(errors="replace").startswith(HEADER):
-        raise IdentifiedFileError(f"{toml_path} exists and was not written by ifd aircraft import-jsbsim; "
-                                  "not overwritten (choose another --out)")
     if folder.exists() and not folder.is_dir():
         raise IdentifiedFileError(f"{folder} exists and is not a folder")
+    ours = toml_path.is_file() and toml_path.read_text(errors="replace").startswith(HEADER)
+    for f in (toml_path, folder / f"{name}-polar.csv", folder / f"{name}-probes.csv"):
+        if f.exists() and not ours:  # a set is ifd's only when its TOML carries the header
+            raise IdentifiedFileError(f"{f} exists and was not written by ifd aircraft import-jsbsim; not "
+                                      "overwritten (choose another --out)")
+    return folder
+
+
+def write_parameter_file(ident: Identification, out_dir: str | Path) -> list[Path]:
+    """Write ``out_dir/NAME/{NAME.toml, NAME-polar.csv, NAME-probes.csv}``; never over files ifd did not write."""
+    name = ident.aircraft.name
+    folder = check_target(out_dir, name)
     t, pol = ident.table, ident.aircraft.polar  # the polar = the probed table + the operating point's offset
     texts = {
         f"{name}-polar.csv": _csv({"alpha_deg": pol.alpha_deg, "C_L": pol.C_L, "C_D": pol.C_D}),
