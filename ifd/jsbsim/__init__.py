@@ -10,5 +10,10 @@
   :mod:`ifd.jsbsim.turn_trim` (check 3), :mod:`ifd.jsbsim.signs` (check 4);
 * :mod:`ifd.jsbsim.suite` -- :func:`~ifd.jsbsim.suite.run_suite`, every check part by part;
   :mod:`ifd.jsbsim.verdict` -- the suite against tolerances (``ifd check``'s exit code);
-* :mod:`ifd.jsbsim.results` -- the frozen result types, each with ``to_summary()`` (the JSON).
+* :mod:`ifd.jsbsim.results` -- the frozen result types, each with ``to_summary()`` (the JSON);
+* unmodified JSBSim aircraft (issue 12): :mod:`ifd.jsbsim.foreign` (their bridge, the other module with property
+  names), :mod:`ifd.jsbsim.probe` and :mod:`ifd.jsbsim.identify` (an IFD model identified by probing),
+  :mod:`ifd.jsbsim.steady` (the IFD answer for a steady flight), :mod:`ifd.jsbsim.identified_file` (the
+  parameter file, the ``jsbsim:NAME`` hook), :mod:`ifd.jsbsim.trim_compare` and :mod:`ifd.jsbsim.trim_grid`
+  (against FGTrim).
 """
