@@ -260,3 +260,11 @@ def test_actuator_lag_is_bypassed_only_with_the_trim_status_on():
             fa.run_ic()
             pos.append(fa.get("fcs/elevator-pos-rad"))
         assert pos[0] < 0.6 * pos[1]
+
+
+def test_load_any_aircraft_passes_plain_names_through(paper):
+    from ifd.jsbsim.identified_file import load_any_aircraft
+
+    assert load_any_aircraft("paper-2kg").derivatives == paper.derivatives
+    with pytest.raises(IdentifiedFileError, match="no default condition"):
+        load_any_aircraft("jsbsim:nosuch")

@@ -166,3 +166,12 @@ def load_jsbsim_aircraft(spec: str) -> Aircraft:
         return Aircraft(**{**{f: getattr(ac, f) for f in ac.__dataclass_fields__}, "path": None})
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def load_any_aircraft(spec: str | Path) -> Aircraft:
+    """``jsbsim:NAME[@V,H]`` through :func:`load_jsbsim_aircraft`, anything else through
+    :func:`ifd.aircraft.load_aircraft`: the one call for the case-file loader and the CLI's ``--aircraft`` (the
+    foundations' ``load_aircraft`` may not import this cross-check layer; its callers above it may)."""
+    if isinstance(spec, str) and spec.startswith(PREFIX):
+        return load_jsbsim_aircraft(spec)
+    return load_aircraft(spec)
