@@ -143,6 +143,7 @@ def test_c172x_30_deg_turn_meets_the_issue_targets():
     res = row.residual
     assert abs(res.v_dot_B[0]) < 0.01 * FT_M and abs(res.v_dot_B[2]) < 0.01 * FT_M
     assert abs(res.Cm_residual) < 1e-4
+    assert row.within_targets() and all(row.within_targets().values())
 
 
 def test_sgs_glider_glides_at_the_ifds_zero_thrust_angle():

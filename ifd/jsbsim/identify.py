@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -67,7 +67,6 @@ class Identification:
     fixed_point_passes: int
     n_evaluations: int
     seconds: float
-    notes: tuple = field(default=())
 
     def to_summary(self) -> dict:
         return {
@@ -81,7 +80,7 @@ class Identification:
                             for k in StabilityDerivatives.__dataclass_fields__},
             "derivative_checks": self.derivative_checks, "propulsion": self.propulsion.to_summary(),
             "alphadot_removed_max": self.alphadot_removed_max, "fixed_point_passes": self.fixed_point_passes,
-            "n_evaluations": self.n_evaluations, "seconds": self.seconds, "notes": list(self.notes),
+            "n_evaluations": self.n_evaluations, "seconds": self.seconds,
         }
 
 

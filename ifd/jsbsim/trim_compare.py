@@ -29,6 +29,9 @@ from .units import FT_M
 SEED_BRACKET_RAD = math.radians(2.0)
 #: The targets of issue 12 for straight and level flight (IFD - FGTrim full trim).
 LEVEL_TARGETS = {"alpha_deg": 0.02, "theta_deg": 0.02, "elevator_deg": 0.05, "thrust_rel": 0.005, "throttle": 0.005}
+#: ... for level coordinated turns: alpha and elevator against FGTrim's turn trim, the IFD state in JSBSim.
+TURN_TARGETS = {"alpha_deg": 0.02, "elevator_deg": 0.1, "udot_mps2": 0.01 * FT_M, "wdot_mps2": 0.01 * FT_M,
+                "Cm_residual": 1e-4}
 
 
 @dataclass(frozen=True)
@@ -120,11 +123,18 @@ class ComparisonRow:
                 "throttle": self.ifd_throttle - b.throttle}
 
     def within_targets(self) -> dict:
-        """Straight and level only: each issue-12 target met or not (None for other kinds)."""
+        """Each issue-12 target of the row's kind met or not: straight and level (:data:`LEVEL_TARGETS`) and
+        turns (:data:`TURN_TARGETS`: alpha and elevator against FGTrim's turn trim; the IFD turn state in JSBSim);
+        empty for other kinds or without a converged FGTrim."""
         d = self.differences()
-        if self.kind != "level" or not d:
+        if not d or self.kind not in ("level", "turn"):
             return {}
-        return {k: bool(abs(d[k]) <= tol) for k, tol in LEVEL_TARGETS.items()}
+        if self.kind == "level":
+            return {k: bool(abs(d[k]) <= tol) for k, tol in LEVEL_TARGETS.items()}
+        r = self.residual
+        got = {"alpha_deg": d["alpha_deg"], "elevator_deg": d["elevator_deg"], "udot_mps2": r.v_dot_B[0],
+               "wdot_mps2": r.v_dot_B[2], "Cm_residual": r.Cm_residual}
+        return {k: bool(abs(got[k]) <= tol) for k, tol in TURN_TARGETS.items()}
 
     def to_summary(self) -> dict:
         return {"aircraft": self.aircraft, "kind": self.kind, "speed_mps": self.speed_mps,
@@ -132,7 +142,7 @@ class ComparisonRow:
                 "ifd": self.ifd.to_summary() | {"throttle": self.ifd_throttle}, "fgtrim": self.fgtrim.to_summary(),
                 "fgtrim_ifd_seeded": self.seeded.to_summary(), "ifd_state_in_jsbsim": self.residual.to_summary(),
                 "difference_ifd_minus_fgtrim": self.differences(), "difference_reference": self.reference.start,
-                "targets": LEVEL_TARGETS,
+                "targets": TURN_TARGETS if self.kind == "turn" else LEVEL_TARGETS,
                 "within_targets": self.within_targets(), "seconds": self.seconds,
                 "identification_seconds": self.identification_seconds, "note": self.note}
 
