@@ -126,12 +126,13 @@ def _propulsion(P: Prober, alpha, throttle_op, G_B) -> PropulsionModel:
                            dM_dT_B=dM_dT, G_B=G_B)
 
 
-def _solve_throttle(P: Prober, prop: PropulsionModel, T_target: float, alpha: float, guess: float) -> float:
+def _solve_throttle(P: Prober, prop: PropulsionModel, T_target: float, alpha: float, guess: float,
+                    omega_FRD=(0.0, 0.0, 0.0)) -> float:
     """The throttle whose steady thrust (body x) is ``T_target`` at the condition: a secant on the settled engine,
     kept inside a bracket of [0, 1] (Illinois steps), since thrust grows with throttle. 1 (0) when even full (zero)
     throttle gives less (more) thrust."""
     def f(t):
-        P.set_throttle(t, alpha)
+        P.set_throttle(t, alpha, omega_FRD=omega_FRD)
         return P.fa.read().F_B["prop"][0] - T_target
 
     lo, hi = 0.0, 1.0
@@ -296,7 +297,8 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
                 if not math.isfinite(gamma_op):
                     raise IdentificationError(f"{fa.name}: no engine and no zero-thrust glide at {V:g} m/s down to "
                                               "46 deg with the probed polar")
-            new_thr = _solve_throttle(P, prop, st.thrust_N, st.alpha_rad, throttle) if fa.n_engines else 0.0
+            new_thr = (_solve_throttle(P, prop, st.thrust_N, st.alpha_rad, throttle, D @ st.omega_B)
+                       if fa.n_engines else 0.0)
             w_new = (D @ st.omega_B) * np.array([mp.b_m, mp.c_m, mp.b_m]) / (2 * V)
             step = max(abs(st.alpha_rad - alpha_op), float(np.abs(st.u_rad - u_op).max()), abs(new_thr - throttle),
                        float(np.abs(w_new - w_op).max()))

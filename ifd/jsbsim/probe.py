@@ -76,11 +76,13 @@ class Prober:
         self.n_evals = 0
         self._ref = None
 
-    def set_throttle(self, throttle: float, alpha_rad: float, *, govern: bool = False):
-        """Throttle and steady engines at the condition; ``govern``: first freeze any constant-speed propeller at the
-        blade angle its governor holds at this throttle (:meth:`ForeignAircraft.freeze_governors`)."""
+    def set_throttle(self, throttle: float, alpha_rad: float, *, govern: bool = False, omega_FRD=(0.0, 0.0, 0.0)):
+        """Throttle and steady engines at the condition (and body rates: a yawing twin's propellers see different
+        inflows); ``govern``: first freeze any constant-speed propeller at the blade angle its governor holds at this
+        throttle (:meth:`ForeignAircraft.freeze_governors`)."""
         self.throttle = float(throttle)
-        self.fa.set_state(vt_mps=self.cond.speed_mps, altitude_m=self.cond.altitude_m, alpha_rad=alpha_rad)
+        self.fa.set_state(vt_mps=self.cond.speed_mps, altitude_m=self.cond.altitude_m, alpha_rad=alpha_rad,
+                          omega_FRD=omega_FRD)
         self.fa.set_controls()
         self.fa.set_throttle(self.throttle)
         if govern:

@@ -201,7 +201,7 @@ def ifd_state_in_jsbsim(fa: ForeignAircraft, P: Prober, ident: Identification, s
     thr = 0.0
     if fa.n_engines:
         P.fa.set_controls(*cmd)
-        thr = _solve_throttle(P, ident.propulsion, st.thrust_N, st.alpha_rad, ident.throttle_op)
+        thr = _solve_throttle(P, ident.propulsion, st.thrust_N, st.alpha_rad, ident.throttle_op, omega_FRD)
     fa.set_controls(*cmd)
     fa.set_state(vt_mps=V, altitude_m=h, alpha_rad=st.alpha_rad, beta_rad=st.beta_rad, theta_rad=st.theta_rad,
                  phi_rad=st.phi_rad, omega_FRD=omega_FRD)
