@@ -100,30 +100,33 @@ def _polar_table(P: Prober, alphas, mp, cmd) -> tuple[dict, float]:
     return table, float(np.abs(rows[:, 4] - raw[:, 4]).max())
 
 
-def _propulsion(P: Prober, alpha, throttle_op, G_B) -> PropulsionModel:
+def _propulsion(P: Prober, alpha, throttle_op, G_B, w_op=(0.0, 0.0, 0.0), omega_FRD=(0.0, 0.0, 0.0)) -> PropulsionModel:
+    """Thrust per throttle, and the propeller moment at the operating point: engines settled at the flight's rates
+    ``omega_FRD`` (``w_op`` nondimensional), so that ``M_op`` is JSBSim's there (a turning twin's propellers each
+    settle to their own inflow)."""
     fa = P.fa
     if fa.n_engines == 0:
         z = np.zeros(3)
         return PropulsionModel(np.zeros(0), np.zeros(0), np.array([1.0, 0, 0]), z, 0.0, z, np.zeros((3, 3)))
     thr, T = [], []
     for t in np.linspace(0.0, 1.0, 11):
-        P.set_throttle(t, alpha)
+        P.set_throttle(t, alpha, omega_FRD=omega_FRD)
         thr.append(t)
         T.append(fa.read().F_B["prop"][0])
     mom = []
     for t in (throttle_op + 0.01, throttle_op - 0.01):
-        P.set_throttle(min(max(t, 0.0), 1.0), alpha)
+        P.set_throttle(min(max(t, 0.0), 1.0), alpha, omega_FRD=omega_FRD)
         r = fa.read()
         mom.append((r.F_B["prop"][0], r.M_B["prop"]))
-    P.set_throttle(throttle_op, alpha)
-    r = P.sample(alpha)
+    P.set_throttle(throttle_op, alpha, omega_FRD=omega_FRD)
+    r = P.sample(alpha, omega_hat=tuple(w_op))
     dT = mom[0][0] - mom[1][0]
     dM_dT = (mom[0][1] - mom[1][1]) / dT if abs(dT) > 1e-9 else np.zeros(3)
     F = r.F_prop_B
     order = np.argsort(T)
     return PropulsionModel(throttle=np.asarray(thr)[order], thrust_N=np.asarray(T)[order],
                            direction_B=F / (np.linalg.norm(F) or 1.0), M_op_B=r.M_prop_B, T_op_N=float(F[0]),
-                           dM_dT_B=dM_dT, G_B=G_B)
+                           dM_dT_B=dM_dT, G_B=G_B, omega_op_B=D @ np.asarray(omega_FRD, dtype=float))
 
 
 def _solve_throttle(P: Prober, prop: PropulsionModel, T_target: float, alpha: float, guess: float,
@@ -282,10 +285,11 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
             P.set_throttle(1.0, alpha_op, govern=True)
         P.set_throttle(throttle, alpha_op)
         alpha_op = _first_alpha(P, mp, lo, hi, cmd_zero, V)
+        ref = np.array([mp.b_m, mp.c_m, mp.b_m]) / (2 * V)
         for n_pass in range(1, max_passes + 1):
-            P.set_throttle(throttle, alpha_op)
+            P.set_throttle(throttle, alpha_op, omega_FRD=w_op / ref)  # engines settled at the flight's rates
             d, checks, G, s_op = _derivatives(P, mp, alpha_op, cmd_op, u_op, cmd_zero, w_op)
-            prop = _propulsion(P, alpha_op, throttle, G)
+            prop = _propulsion(P, alpha_op, throttle, G, w_op, w_op / ref)
             g_W, rho = _gravity_W(s_op.base), s_op.base.rho_kgm3
             table, w1 = _polar_table(P, _alpha_grid(lo, hi, alpha_step_deg, alpha_op), mp, cmd_zero)
             worst_adot = max(worst_adot, w1)

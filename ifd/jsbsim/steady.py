@@ -6,7 +6,7 @@ Steps 0-9 of seed 000 (:func:`ifd.inverse.invert`) for one steady sample; the pr
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -25,6 +25,7 @@ class PropulsionModel:
     T_op_N: float
     dM_dT_B: np.ndarray  # (3,) N m per N
     G_B: np.ndarray  # (3, 3) N m per rad/s (FLU rates)
+    omega_op_B: np.ndarray = field(default_factory=lambda: np.zeros(3))  # rates at which M_op was measured (FLU)
 
     def throttle_for(self, T: float) -> float:
         """The throttle that gives thrust T (linear interpolation of the measured map; NaN outside)."""
@@ -33,12 +34,14 @@ class PropulsionModel:
         return float(np.interp(T, self.thrust_N, self.throttle))
 
     def moment_B(self, T, omega_B) -> np.ndarray:
-        return self.M_op_B + self.dM_dT_B * (T - self.T_op_N) + self.G_B @ np.asarray(omega_B, dtype=float)
+        w = np.asarray(omega_B, dtype=float) - self.omega_op_B
+        return self.M_op_B + self.dM_dT_B * (T - self.T_op_N) + self.G_B @ w
 
     def to_summary(self) -> dict:
         return {"throttle": self.throttle.tolist(), "thrust_N": self.thrust_N.tolist(),
                 "direction_B": self.direction_B.tolist(), "M_op_B_Nm": self.M_op_B.tolist(), "T_op_N": self.T_op_N,
-                "dM_dT_B_m": self.dM_dT_B.tolist(), "G_B_Nms": self.G_B.tolist()}
+                "dM_dT_B_m": self.dM_dT_B.tolist(), "G_B_Nms": self.G_B.tolist(),
+                "omega_op_B_radps": self.omega_op_B.tolist()}
 
 
 @dataclass(frozen=True)
