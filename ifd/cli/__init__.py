@@ -26,7 +26,8 @@ from .. import __version__
 from ..atomic import sweep_stale_temp_dirs
 
 #: Sub-command modules, in the order ``ifd --help`` lists them. A module that is not there yet is skipped.
-SUBCOMMANDS = ("trajectory", "parallel", "check", "aircraft_cmd", "existence", "conventions", "report", "regress")
+SUBCOMMANDS = ("trajectory", "parallel", "check", "aircraft_cmd", "existence", "conventions", "report", "regress",
+               "trim_compare")
 
 
 class CliError(Exception):

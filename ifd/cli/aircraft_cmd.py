@@ -13,6 +13,7 @@ from ..aircraft import load_aircraft
 from ..atomic import atomic_write_text, check_writable_file
 from ..jsbsim import model
 from . import CliError
+from .import_jsbsim import register_action as _register_import_jsbsim
 
 
 def register(subparsers) -> None:
@@ -23,11 +24,12 @@ def register(subparsers) -> None:
     b.add_argument("--all", action="store_true", help="every shipped aircraft")
     b.add_argument("--out", help="output folder, which must exist (default: beside the TOML file)")
     b.set_defaults(func=_build)
+    _register_import_jsbsim(sub)  # ifd aircraft import-jsbsim (issue 12)
     p.set_defaults(func=_no_action)
 
 
 def _no_action(args) -> int:
-    raise CliError("give an action: ifd aircraft build NAME|--all")
+    raise CliError("give an action: ifd aircraft build NAME|--all, or ifd aircraft import-jsbsim NAME_OR_PATH")
 
 
 def _build(args) -> int:

@@ -1,0 +1,439 @@
+"""A bridge for UNMODIFIED JSBSim aircraft (issue 12): load, set a state, read the residual by source, trim.
+
+Besides :mod:`ifd.jsbsim.bridge` this is the only module that knows JSBSim property names. The aircraft's
+folder is copied into a temporary root (JSBSim's installed folders are only read); engines and systems are
+read from JSBSim's own folders. The planet is JSBSim's default rotating WGS84 Earth (FGTrim's world).
+
+Facts about JSBSim 1.3.3 this module relies on (each checked in ``tests/test_identify.py``):
+
+* ``run_ic()`` runs the models twice at zero time step (``FGFDMExec::RunIC``: ``Initialize`` runs once, then
+  ``Run``), and ``aero/alphadot-rad_sec`` in the second pass is computed from the first pass's accelerations:
+  a state far from equilibrium feels its own imbalance through the alpha-dot terms. The value read back
+  after ``run_ic()`` is the one the aerodynamics used, so probes can remove it (:mod:`ifd.jsbsim.identify`).
+* engines run only after ``propulsion/set-running`` (which also sets throttle and mixture to 1) and a
+  propeller reaches its steady state for a throttle only through ``FGPropulsion::GetSteadyState``;
+* control actuators with lag are bypassed only while the trim status is on, so every probe runs with it on;
+* ``simulation/do_simple_trim``: 0 longitudinal, 1 full, 5 turn; it raises when FGTrim fails; FGTrim moves
+  ``fcs/pitch-trim-cmd-norm``, not the elevator command;
+* some aerodynamics also take ``aero/cl-squared`` (an induced drag, J3Cub) from the previous pass;
+* a constant-speed propeller's governor (``Pitch -= dRPM * dt``) diverges under ``GetSteadyState``'s 0.5 s step,
+  which FGTrim uses too (c310: the blade angle bangs between its limits and FGTrim reports that udot "doesn't
+  appear to be trimmable"): :meth:`ForeignAircraft.freeze_governors`;
+* a failed FGTrim can leave a piston engine's state NaN (c172x turning at 65 m/s): the aircraft is reloaded.
+
+Frames: JSBSim body axes are FRD; everything returned is SI in FLU (``D`` flips y and z).
+"""
+from __future__ import annotations
+
+import math
+import shutil
+import tempfile
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from ..frames import D
+from .bridge import JSBSimError, _CollectingLogger, _import_jsbsim
+from .foreign_types import SOURCES, MassProperties, Reading, euler321
+from .units import FT_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
+
+#: 1 inch in m (JSBSim's structural frame is in inches).
+IN_M = FT_M / 12.0
+
+#: FGTrim's modes as ``simulation/do_simple_trim`` takes them.
+TRIM_MODES = {"longitudinal": 0, "full": 1, "turn": 5}
+#: FGTrimAxis tolerances (``FGTrimAxis.cpp``): accelerations in ft/s^2, angular accelerations in rad/s^2.
+TRIM_TOL_FT_S2 = 1e-3
+TRIM_TOL_RAD_S2 = 1e-4
+_SOURCES = SOURCES
+#: Where each surface's position [rad] may live, in order of preference (the IFD deflections delta_a, delta_e,
+#: delta_r); the first that exists and moves with its command is used (``ifd/*-rad``: ifd's own generated models).
+SURFACE_CANDIDATES = (("fcs/left-aileron-pos-rad", "fcs/aileron-pos-rad", "ifd/da-rad"),
+                      ("fcs/elevator-pos-rad", "ifd/de-rad"), ("fcs/rudder-pos-rad", "ifd/dr-rad"))
+_AERO_NOW = tuple([f"forces/fb{c}-aero-lbs" for c in "xyz"] + [f"moments/{c}-aero-lbsft" for c in "lmn"]
+                  + ["aero/alphadot-rad_sec", "aero/betadot-rad_sec"])
+_READ_FIXED = tuple(
+    [f"forces/fb{c}-{s}-lbs" for s in _SOURCES + ("weight",) for c in "xyz"]
+    + [f"moments/{c}-{s}-lbsft" for s in _SOURCES for c in "lmn"]
+    + [f"accelerations/{c}dot-ft_sec2" for c in "uvw"] + [f"accelerations/{c}dot-rad_sec2" for c in "pqr"]
+    + ["attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad", "aero/alpha-rad", "aero/beta-rad",
+       "aero/alphadot-rad_sec", "aero/betadot-rad_sec", "aero/qbar-psf", "atmosphere/rho-slugs_ft3",
+       "velocities/vt-fps", "inertia/mass-slugs"]
+    + [f"velocities/{c}-rad_sec" for c in "pqr"] + [f"velocities/{c}-fps" for c in "uvw"])
+
+
+
+class ForeignError(JSBSimError):
+    """An aircraft that cannot be found or loaded (one-line reason)."""
+
+
+def jsbsim_root() -> Path:
+    return Path(_import_jsbsim().get_default_root_dir())
+
+
+def locate(name_or_path: str) -> tuple[str, Path]:
+    """(model name, folder holding ``NAME.xml``): a shipped aircraft name, a folder or an XML file."""
+    p = Path(name_or_path)
+    if p.suffix == ".xml" and p.is_file():
+        return p.stem, p.parent
+    if p.is_dir() and (p / f"{p.name}.xml").is_file():
+        return p.name, p
+    shipped = jsbsim_root() / "aircraft" / str(name_or_path)
+    if "/" not in str(name_or_path) and (shipped / f"{name_or_path}.xml").is_file():
+        return str(name_or_path), shipped
+    raise ForeignError(f"no JSBSim aircraft {name_or_path!r} (neither a shipped aircraft in "
+                       f"{jsbsim_root() / 'aircraft'} nor a folder NAME/NAME.xml nor an XML file)")
+
+
+
+class ForeignAircraft:
+    """One unmodified JSBSim aircraft in its own FGFDMExec (a temporary copy of its folder)."""
+
+    def __init__(self, name_or_path: str, *, flaps_norm: float = 0.0, gear_down: bool | None = None):
+        self.name, src = locate(name_or_path)
+        self.source_dir = src
+        self._tmp = Path(tempfile.mkdtemp(prefix="ifd-foreign-"))
+        try:
+            shutil.copytree(src, self._tmp / "aircraft" / self.name, symlinks=False)
+        except OSError as exc:
+            self.close()
+            raise ForeignError(f"cannot copy {src} to a temporary folder: {exc.strerror}") from None
+        self.flaps_norm = float(flaps_norm)
+        self.gear_down = gear_down
+        self.reloads = 0
+        self._load()
+
+    def _load(self):
+        """A fresh FGFDMExec on the temporary copy (the installed folders are only read)."""
+        jsbsim = _import_jsbsim()
+        try:
+            root = jsbsim_root()
+            _CollectingLogger.take()
+            fdm = jsbsim.FGFDMExec(str(self._tmp))
+            fdm.set_engine_path(str(root / "engine"))
+            fdm.set_systems_path(str(root / "systems"))
+            fdm.disable_output()
+            if not fdm.load_model(self.name):
+                raise ForeignError(f"JSBSim could not load aircraft {self.name!r}: {_reason()}")
+            fdm.disable_output()  # the model's own <output> elements would write files
+        except JSBSimError:
+            self.close()
+            raise
+        except Exception as exc:  # jsbsim raises its own BaseError subclasses
+            self.close()
+            raise ForeignError(f"JSBSim failed loading {self.name!r}: {' '.join(str(exc).split())}") from None
+        self.fdm = fdm
+        self._pm = fdm.get_property_manager()
+        self.n_engines = fdm.get_propulsion().get_num_engines()
+        self._node_cache: dict = {}
+        self._governed = None
+        self.blade_angles_deg: list | None = None  # set by freeze_governors
+        self.engines_running = False
+        self._mixture = None
+        self.surface_props = tuple(c[0] for c in SURFACE_CANDIDATES)
+
+    def origin(self) -> str:
+        """Where the definition came from: "shipped with JSBSim" or the folder given."""
+        try:
+            if self.source_dir.resolve() == (jsbsim_root() / "aircraft" / self.name).resolve():
+                return "shipped with JSBSim"
+        except OSError:
+            pass
+        return str(self.source_dir)
+
+    def engines_finite(self) -> bool:
+        return all(math.isfinite(self.get(f"propulsion/engine[{i}]/thrust-lbs")) for i in range(self.n_engines))
+
+    def reload(self):
+        """Start over after JSBSim's engine state became NaN (FGTrim can leave it so): a new FGFDMExec configured
+        as before (flaps, gear, engines, frozen blade angles, surface properties)."""
+        surfaces, angles, governed = self.surface_props, self.blade_angles_deg, self._governed
+        running, mixture = self.engines_running, self._mixture
+        self._load()
+        self.configure()
+        self.set_state(vt_mps=50.0, altitude_m=1000.0, alpha_rad=0.05)
+        self.run_ic()
+        self.surface_props = surfaces
+        if running:
+            self.start_engines(mixture)
+        if angles:
+            for i, a in zip(governed, angles):
+                self.set(f"propulsion/engine[{i}]/constant-speed-mode", 0)
+                self.set(f"propulsion/engine[{i}]/blade-angle", a)
+        self._governed, self.blade_angles_deg = governed, angles
+        self.reloads += 1
+
+    # --- plumbing -------------------------------------------------------------------------------
+    def has(self, name: str) -> bool:
+        return self._pm.hasNode(name)
+
+    def get(self, name: str) -> float:
+        if not self._pm.hasNode(name):
+            raise ForeignError(f"JSBSim aircraft {self.name!r} has no property {name!r}")
+        return float(self.fdm[name])
+
+    def set(self, name: str, value: float) -> None:
+        self.fdm[name] = float(value)
+
+    def close(self):
+        if getattr(self, "_tmp", None) is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+            self._tmp = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):  # pragma: no cover - best effort
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    # --- configuration --------------------------------------------------------------------------
+    def configure(self):
+        """Flaps and gear SET (position and command), trim status on (actuator lags bypassed)."""
+        self.set("fcs/flap-cmd-norm", self.flaps_norm)
+        self.set("fcs/flap-pos-norm", self.flaps_norm)
+        if self.gear_down is not None and self.has("gear/gear-cmd-norm"):
+            v = 1.0 if self.gear_down else 0.0
+            self.set("gear/gear-cmd-norm", v)
+            self.set("gear/gear-pos-norm", v)
+        self.fdm.set_trim_status(True)
+
+    def choose_surfaces(self) -> tuple:
+        """Pick the position property of each surface (see ``SURFACE_CANDIDATES``); call after a ``run_ic``."""
+        chosen = []
+        for i, cands in enumerate(SURFACE_CANDIDATES):
+            have = [c for c in cands if self.has(c)]
+            pick = have[0] if have else None
+            for c in have:
+                vals = []
+                for cmd in (0.5, -0.5):
+                    self.set_controls(**{("aileron", "elevator", "rudder")[i]: cmd})
+                    self.run_ic()
+                    vals.append(self.get(c))
+                if abs(vals[0] - vals[1]) > 1e-9:
+                    pick = c
+                    break
+            chosen.append(pick)
+        self.set_controls()
+        self.surface_props = tuple(chosen)
+        return self.surface_props
+
+    def surface_positions(self) -> np.ndarray:
+        """(delta_a, delta_e, delta_r) [rad] as the aircraft's FCS set them (0 for a surface it does not have)."""
+        return np.array([self.get(p) if p else 0.0 for p in self.surface_props])
+
+    def trim_outputs(self) -> dict:
+        """What FGTrim leaves besides the state: throttle, attitude, the pitch-trim command, the turn rate."""
+        return {"throttle": self.get("fcs/throttle-cmd-norm") if self.n_engines else 0.0,
+                "theta_rad": self.get("attitude/theta-rad"), "phi_rad": self.get("attitude/phi-rad"),
+                "pitch_trim_cmd": self.get("fcs/pitch-trim-cmd-norm"),
+                "psidot_radps": self.get("velocities/psidot-rad_sec")}
+
+    def alpha_bracket(self) -> tuple[float, float]:
+        """FGTrim's alpha axis searches ``[aero/alpha-min-rad, aero/alpha-max-rad]`` from its midpoint
+        (``FGTrimAxis``; -5..20 deg when the aircraft leaves them unset)."""
+        return self.get("aero/alpha-min-rad"), self.get("aero/alpha-max-rad")
+
+    def set_alpha_bracket(self, lo_rad: float, hi_rad: float):
+        self.set("aero/alpha-min-rad", lo_rad)
+        self.set("aero/alpha-max-rad", hi_rad)
+
+    def set_flight_path(self, gamma_rad: float):
+        self.set("ic/gamma-rad", gamma_rad)
+
+    def start_engines(self, mixture: float | None = None):
+        """``propulsion/set-running = -1`` (all engines; JSBSim sets throttle and mixture to 1), the mixture if
+        given, the propeller levers forward (``fcs/advance-*-norm = 1``); call after one ``run_ic``."""
+        if self.n_engines == 0:
+            return
+        self.set("propulsion/set-running", -1)
+        self._mixture = mixture
+        for i in range(self.n_engines):
+            if mixture is not None:
+                self.set(f"fcs/mixture-cmd-norm[{i}]", mixture)
+                self.set(f"fcs/mixture-pos-norm[{i}]", mixture)
+            # propeller levers forward: a constant-speed propeller governs to its lowest rpm at advance = 0
+            # (c310 at 150 kt: 1577 rpm, 33 N of thrust at throttle 0.6, and FGTrim's "udot doesn't appear to be
+            # trimmable")
+            for k in (f"fcs/advance-cmd-norm[{i}]", f"fcs/advance-pos-norm[{i}]"):
+                if self.has(k):
+                    self.set(k, 1.0)
+        self.engines_running = True
+
+    def governed_engines(self) -> list[int]:
+        """Engines whose propeller the aircraft defines as constant-speed (read once, before any freezing)."""
+        if self._governed is None:
+            self._governed = [i for i in range(self.n_engines)
+                              if self.has(f"propulsion/engine[{i}]/constant-speed-mode")
+                              and self.has(f"propulsion/engine[{i}]/blade-angle")
+                              and self.get(f"propulsion/engine[{i}]/constant-speed-mode") == 1.0]
+        return self._governed
+
+    def freeze_governors(self, seconds: float = 20.0) -> list[float]:
+        """Hold each constant-speed propeller at the blade angle its governor reaches at the current IC and throttle
+        (ifd's identification calls it once, at full throttle).
+
+        FGPropeller's governor (``Pitch -= dRPM * dt``) diverges under ``GetSteadyState``'s 0.5 s step, which FGTrim
+        also uses, so the blade angle bangs between its limits. Here JSBSim marches ``seconds`` at its own time step
+        with ``forces/hold-down`` (velocity and attitude held), then the propeller is put in manual pitch
+        (``constant-speed-mode = 0``) at the angle reached. Returns the blade angles [deg].
+        """
+        engines = self.governed_engines()
+        if not engines:
+            self.blade_angles_deg = []
+            return []
+        for i in engines:
+            self.set(f"propulsion/engine[{i}]/constant-speed-mode", 1)
+        tanks = [f"propulsion/tank[{i}]/contents-lbs" for i in range(64) if self.has(f"propulsion/tank[{i}]/contents-lbs")]
+        fuel = [self.get(t) for t in tanks]
+        self.fdm.set_trim_status(False)
+        self.run_ic()
+        self.set("forces/hold-down", 1)
+        try:
+            for _ in range(int(seconds / self.fdm.get_delta_t())):
+                self.fdm.run()
+        finally:
+            self.set("forces/hold-down", 0)
+            self.fdm.set_trim_status(True)
+            for t, f in zip(tanks, fuel):  # the march burnt fuel: mass and CG back to t = 0
+                self.set(t, f)
+        angles = [self.get(f"propulsion/engine[{i}]/blade-angle") for i in engines]
+        self.blade_angles_deg = angles
+        for i, a in zip(engines, angles):
+            self.set(f"propulsion/engine[{i}]/constant-speed-mode", 0)
+            self.set(f"propulsion/engine[{i}]/blade-angle", a)
+        return angles
+
+    def set_throttle(self, throttle: float):
+        for i in range(self.n_engines):
+            self.set(f"fcs/throttle-cmd-norm[{i}]", throttle)
+
+    def settle_engines(self):
+        """Run the models at the IC, march the engines to their steady thrust, evaluate again."""
+        self.run_ic()
+        if self.n_engines:
+            self.fdm.get_propulsion().get_steady_state()
+            self.run_ic()
+
+    def set_controls(self, aileron=0.0, elevator=0.0, rudder=0.0):
+        """Normalised commands; the trim commands are zeroed."""
+        self.set("fcs/aileron-cmd-norm", aileron)
+        self.set("fcs/elevator-cmd-norm", elevator)
+        self.set("fcs/rudder-cmd-norm", rudder)
+        for k in ("pitch", "roll", "yaw"):
+            self.set(f"fcs/{k}-trim-cmd-norm", 0.0)
+
+    def set_state(self, *, vt_mps, altitude_m, alpha_rad=0.0, beta_rad=0.0, theta_rad=None, phi_rad=0.0,
+                  psi_rad=0.0, omega_FRD=(0.0, 0.0, 0.0)):
+        """IC at lat = lon = 0: body velocity from (V, alpha, beta), attitude, body rates (FRD, ECEF-relative)."""
+        V = vt_mps / FT_M
+        u = V * math.cos(alpha_rad) * math.cos(beta_rad)
+        v = V * math.sin(beta_rad)
+        w = V * math.sin(alpha_rad) * math.cos(beta_rad)
+        s = self.set
+        s("ic/lat-gc-rad", 0.0)
+        s("ic/long-gc-rad", 0.0)
+        s("ic/h-sl-ft", altitude_m / FT_M)
+        s("ic/phi-rad", phi_rad)
+        s("ic/theta-rad", alpha_rad if theta_rad is None else theta_rad)
+        s("ic/psi-true-rad", psi_rad)
+        s("ic/u-fps", u)
+        s("ic/v-fps", v)
+        s("ic/w-fps", w)
+        for k, x in zip("pqr", omega_FRD):
+            s(f"ic/{k}-rad_sec", x)
+
+    def run_ic(self):
+        try:
+            ok = self.fdm.run_ic()
+        except Exception as exc:
+            raise ForeignError(f"JSBSim run_ic failed on {self.name!r}: {' '.join(str(exc).split())}") from None
+        if ok is False:
+            raise ForeignError(f"JSBSim run_ic failed on {self.name!r}: {_reason()}")
+
+    # --- read-back ------------------------------------------------------------------------------
+    def mass_properties(self) -> MassProperties:
+        """Mass, inertia (JSBSim's J, FRD), CG and reference geometry (valid after a ``run_ic``)."""
+        with warnings.catch_warnings():  # the jsbsim module hands back a numpy.matrix
+            warnings.simplefilter("ignore", PendingDeprecationWarning)
+            J = np.array(self.fdm.get_mass_balance().get_J(), dtype=float)
+        return MassProperties(
+            mass_kg=self.get("inertia/mass-slugs") * SLUG_KG, I_FRD_kgm2=J * SLUGFT2_KGM2,
+            cg_structural_m=np.array([self.get(f"inertia/cg-{c}-in") for c in "xyz"]) * IN_M,
+            S_m2=self.get("metrics/Sw-sqft") * FT_M ** 2, b_m=self.get("metrics/bw-ft") * FT_M,
+            c_m=self.get("metrics/cbarw-ft") * FT_M)
+
+    def _nodes_for(self, names: tuple) -> list:
+        nodes = self._node_cache.get(names)
+        if nodes is None:
+            nodes = [self._pm.get_node(n) if self._pm.hasNode(n) else None for n in names]
+            self._node_cache[names] = nodes
+        return nodes
+
+    def values(self, names: tuple) -> np.ndarray:
+        """The current values of ``names`` (nodes cached per tuple; 0 for a property the aircraft lacks, e.g. the
+        propulsion forces of a glider)."""
+        return np.array([n.get_double_value() if n is not None else 0.0 for n in self._nodes_for(names)])
+
+    def aero_now(self) -> np.ndarray:
+        """(F_aero FRD lbf, M_aero FRD lbf ft, alpha-dot, beta-dot): the quick read of a repeated probe."""
+        return self.values(_AERO_NOW)
+
+    def read(self) -> Reading:
+        x = self.values(_READ_FIXED + tuple(f"propulsion/engine[{i}]/thrust-lbs" for i in range(self.n_engines)))
+        k = 0
+
+        def take(n):
+            nonlocal k
+            out = x[k:k + n]
+            k += n
+            return out
+
+        F = {s: D @ take(3) * LBF_N for s in _SOURCES + ("weight",)}
+        M = {s: D @ take(3) * LBFFT_NM for s in _SOURCES}
+        vdot, wdot = take(3) * FT_M, take(3)
+        phi, theta, psi = take(3)
+        alpha, beta, adot, bdot, qbar, rho, vt, mass = take(8)
+        omega, uvw = take(3), take(3)
+        thrust = float(take(self.n_engines).sum()) * LBF_N
+        return Reading(
+            F_B=F, M_B=M, v_dot_B=D @ vdot, omega_dot_B=D @ wdot, alpha_rad=alpha, beta_rad=beta,
+            alphadot_radps=adot, betadot_radps=bdot, qbar_Pa=qbar * LBF_N / FT_M ** 2, rho_kgm3=rho * SLUGFT3_KGM3,
+            vt_mps=vt * FT_M, R_NED_FRD=euler321(phi, theta, psi), omega_FRD=omega, thrust_N=thrust,
+            mass_kg=mass * SLUG_KG, v_B=D @ uvw * FT_M)
+
+    def evaluate(self) -> Reading:
+        """``run_ic()`` at the current IC and inputs, then read (engines keep their current state)."""
+        self.run_ic()
+        return self.read()
+
+    # --- FGTrim ---------------------------------------------------------------------------------
+    def trim(self, mode: str) -> tuple[bool, str]:
+        """FGTrim from the current IC (``simulation/do_simple_trim``). (converged, JSBSim's last message)."""
+        _CollectingLogger.take()
+        try:
+            self.set("simulation/do_simple_trim", TRIM_MODES[mode])
+        except Exception as exc:  # TrimFailureError
+            msgs = [t for _, t in _CollectingLogger.take()]
+            why = next((m for m in reversed(msgs) if "trimmable" in m or "Trim" in m), None)
+            why = " ".join((why or str(exc) or "trim failed").split())[:200]
+            if not self.engines_finite():
+                why += " (FGTrim left the engine state NaN; the aircraft was reloaded)"
+            return False, why
+        finally:
+            self.fdm.set_trim_status(True)
+            if not self.engines_finite():
+                self.reload()
+        return True, "trim successful"
+
+
+def _reason() -> str:
+    recs = _CollectingLogger.take()
+    errs = [t for lvl, t in recs if lvl >= 4] or [t for _, t in recs]
+    return (errs[-1] if errs else "no message from JSBSim")[:300]
