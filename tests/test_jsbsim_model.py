@@ -17,7 +17,7 @@ from ifd.resources import aircraft_dir
 from ifd.frames import inertia_frd_to_flu
 from ifd.jsbsim import functions as F
 from ifd.jsbsim import model, units
-from ifd.jsbsim.bridge import Bridge, JSBSimError, _import_jsbsim
+from ifd.jsbsim.bridge import Bridge, JSBSimError, import_jsbsim
 from ifd.jsbsim.planet import PlanetError, SpherePlanet
 
 pytestmark = pytest.mark.jsbsim
@@ -45,7 +45,7 @@ def test_committed_xml_is_in_sync_with_toml(name, tmp_path):
 @pytest.mark.parametrize("name", NAMES)
 def test_committed_xml_loads_in_plain_jsbsim_from_a_clean_folder(name, tmp_path):
     """JSBSim's own FGFDMExec (no ifd code) loads the committed files copied into an empty root."""
-    jsbsim = _import_jsbsim()
+    jsbsim = import_jsbsim()
     dst = tmp_path / "aircraft" / name
     dst.mkdir(parents=True)
     for f in (aircraft_dir() / name).glob("*.xml"):

@@ -10,7 +10,7 @@ import math
 import sys
 from pathlib import Path
 
-from ..aircraft import load_aircraft
+from ..jsbsim.identified_file import load_any_aircraft
 from ..jsbsim import verdict as _verdict
 from ..jsbsim.circle import Circle
 from ..jsbsim.planet import SpherePlanet
@@ -86,7 +86,7 @@ def _run(args) -> int:
     if args.tether_stiffness < 0:
         raise CliError("--tether-stiffness must be >= 0")
     tol = load_tolerances(args.tolerances)
-    ac = load_aircraft(args.aircraft)
+    ac = load_any_aircraft(args.aircraft)
     circle = _circle(args)
     planets = (None, None) if args.earth else (SpherePlanet(args.planet_radius), SpherePlanet(args.flight_planet_radius))
     suite = run_suite(ac, circle, points=args.points, revolutions=args.revolutions, earth=args.earth,

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..atomic import atomic_write_text, check_writable_file
 from ..jsonsafe import jsonable
+from ..jsbsim.identified_file import load_any_aircraft
 from ..parallel import solve_parallel
 from ..views import parallel_table
 from . import CliError, finite_float
@@ -156,7 +157,7 @@ def run(args) -> int:
             raise CliError(f"{opt} is required")
     if all(kw[g_] is None for g_ in _GEOMETRY):
         raise CliError("give the circle by --colatitude-deg, --radius or --height")
-    sol = solve_parallel(args.aircraft, kw.pop("L"), kw.pop("v0"), kw.pop("F_ext"), clockwise=args.clockwise,
+    sol = solve_parallel(load_any_aircraft(args.aircraft), kw.pop("L"), kw.pop("v0"), kw.pop("F_ext"), clockwise=args.clockwise,
                          allow_push=args.allow_push, branches=args.branches, **kw)
     if sweep is None:
         d = sol.to_summary()

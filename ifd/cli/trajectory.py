@@ -24,7 +24,7 @@ import os
 import numpy as np
 import pandas as pd
 
-from ..aircraft import load_aircraft
+from ..jsbsim.identified_file import load_any_aircraft
 from ..atomic import atomic_write_text, check_writable_file
 from ..inverse import invert
 from ..views import trajectory_frame
@@ -161,7 +161,7 @@ def run(args: argparse.Namespace) -> int:
     check_writable_file(args.output, "--output")
     if os.path.exists(args.output) and os.path.exists(args.input) and os.path.samefile(args.output, args.input):
         raise CliError(f"--output {args.output} is the input file; choose another output")
-    ac = load_aircraft(args.aircraft)
+    ac = load_any_aircraft(args.aircraft)
     cols = read_trajectory_csv(args.input, args.allow_extra_columns)
     n = cols["t"].size
     if "j_W" not in cols and n < 3:

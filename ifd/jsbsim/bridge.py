@@ -35,18 +35,18 @@ class JSBSimError(ValueError):
     """JSBSim refused a model, a state or a trim (one-line reason)."""
 
 
-def _import_jsbsim():
+def import_jsbsim():
     global _jsbsim
     if _jsbsim is None:
         import jsbsim  # optional heavy dependency, imported on first use
 
         jsbsim.FGJSBBase().debug_lvl = 0  # before any FGFDMExec: silences the banner
-        jsbsim.set_logger(_CollectingLogger.instance(jsbsim))
+        jsbsim.set_logger(CollectingLogger.instance(jsbsim))
         _jsbsim = jsbsim
     return _jsbsim
 
 
-class _CollectingLogger:
+class CollectingLogger:
     """A JSBSim logger that prints nothing and keeps the WARN/ERROR/FATAL records (for error messages)."""
 
     _inst = None
@@ -95,7 +95,7 @@ class _CollectingLogger:
 
 
 def jsbsim_version() -> str:
-    return _import_jsbsim().__version__
+    return import_jsbsim().__version__
 
 
 _INTEGRATORS = {0: "none", 1: "rectangular Euler", 2: "trapezoidal", 3: "Adams-Bashforth 2", 4: "Adams-Bashforth 3",
@@ -120,7 +120,7 @@ class Bridge:
 
     def __init__(self, aircraft: Aircraft, *, planet: SpherePlanet | None = None, earth: bool = False,
                  anchor_height_m: float = 0.0, model_dir: str | Path | None = None):
-        jsbsim = _import_jsbsim()
+        jsbsim = import_jsbsim()
         self.aircraft = aircraft
         self.earth = bool(earth)
         self.planet = None if earth else (planet or SpherePlanet())
@@ -133,7 +133,7 @@ class Bridge:
                 ac_dir.mkdir(parents=True)
                 for f in Path(model_dir).glob("*.xml"):
                     shutil.copy2(f, ac_dir / f.name)
-            _CollectingLogger.take()
+            CollectingLogger.take()
             fdm = jsbsim.FGFDMExec(str(self._tmp))
             fdm.disable_output()
             if not fdm.load_model(aircraft.name):
@@ -159,14 +159,14 @@ class Bridge:
     # --- plumbing ---------------------------------------------------------------------------
     @staticmethod
     def _reason() -> str:
-        recs = _CollectingLogger.take()
+        recs = CollectingLogger.take()
         errs = [t for lvl, t in recs if lvl >= 4] or [t for _, t in recs]
         return (errs[-1] if errs else "no message from JSBSim")[:300]
 
     @staticmethod
     def _last_message() -> str:
         """JSBSim's last WARN/ERROR message since the previous call (or a placeholder)."""
-        recs = _CollectingLogger.take()
+        recs = CollectingLogger.take()
         return recs[-1][1] if recs else "no message from JSBSim"
 
     def node(self, name: str):
@@ -315,7 +315,7 @@ class Bridge:
         """FGTrim mode 5 (turn) at speed ``speed_mps`` [m/s] and Euler roll ``phi_rad`` [rad], ``height_m`` [m]
         above the anchor, heading North, no tether; JSBSim's own roll/yaw pairing needs the lateral mixing
         (see :func:`ifd.jsbsim.model.lateral_mixing_matrix`), switched off again afterwards."""
-        jsbsim = _import_jsbsim()
+        jsbsim = import_jsbsim()
         self.set_tether_system(False)
         self.set_inputs()
         V_fps = speed_mps / FT_M

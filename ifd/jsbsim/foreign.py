@@ -27,14 +27,14 @@ from __future__ import annotations
 
 import math
 import shutil
-import tempfile
 import warnings
 from pathlib import Path
 
 import numpy as np
 
+from ..atomic import private_temp_dir
 from ..frames import D
-from .bridge import JSBSimError, _CollectingLogger, _import_jsbsim
+from .bridge import JSBSimError, CollectingLogger, import_jsbsim
 from .foreign_types import SOURCES, MassProperties, Reading, euler321
 from .units import FT_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
 
@@ -69,7 +69,7 @@ class ForeignError(JSBSimError):
 
 
 def jsbsim_root() -> Path:
-    return Path(_import_jsbsim().get_default_root_dir())
+    return Path(import_jsbsim().get_default_root_dir())
 
 
 def locate(name_or_path: str) -> tuple[str, Path]:
@@ -93,7 +93,7 @@ class ForeignAircraft:
     def __init__(self, name_or_path: str, *, flaps_norm: float = 0.0, gear_down: bool | None = None):
         self.name, src = locate(name_or_path)
         self.source_dir = src
-        self._tmp = Path(tempfile.mkdtemp(prefix="ifd-foreign-"))
+        self._tmp = private_temp_dir("foreign")
         try:
             shutil.copytree(src, self._tmp / "aircraft" / self.name, symlinks=False)
         except OSError as exc:
@@ -106,10 +106,10 @@ class ForeignAircraft:
 
     def _load(self):
         """A fresh FGFDMExec on the temporary copy (the installed folders are only read)."""
-        jsbsim = _import_jsbsim()
+        jsbsim = import_jsbsim()
         try:
             root = jsbsim_root()
-            _CollectingLogger.take()
+            CollectingLogger.take()
             fdm = jsbsim.FGFDMExec(str(self._tmp))
             fdm.set_engine_path(str(root / "engine"))
             fdm.set_systems_path(str(root / "systems"))
@@ -416,11 +416,11 @@ class ForeignAircraft:
     # --- FGTrim ---------------------------------------------------------------------------------
     def trim(self, mode: str) -> tuple[bool, str]:
         """FGTrim from the current IC (``simulation/do_simple_trim``). (converged, JSBSim's last message)."""
-        _CollectingLogger.take()
+        CollectingLogger.take()
         try:
             self.set("simulation/do_simple_trim", TRIM_MODES[mode])
         except Exception as exc:  # TrimFailureError
-            msgs = [t for _, t in _CollectingLogger.take()]
+            msgs = [t for _, t in CollectingLogger.take()]
             why = next((m for m in reversed(msgs) if "trimmable" in m or "Trim" in m), None)
             why = " ".join((why or str(exc) or "trim failed").split())[:200]
             if not self.engines_finite():
@@ -434,6 +434,6 @@ class ForeignAircraft:
 
 
 def _reason() -> str:
-    recs = _CollectingLogger.take()
+    recs = CollectingLogger.take()
     errs = [t for lvl, t in recs if lvl >= 4] or [t for _, t in recs]
     return (errs[-1] if errs else "no message from JSBSim")[:300]

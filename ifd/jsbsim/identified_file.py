@@ -15,14 +15,12 @@ from __future__ import annotations
 
 import json
 import math
-import shutil
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from ..aircraft import Aircraft, load_aircraft
-from ..atomic import atomic_write_text
+from ..atomic import atomic_write_text, private_temp_folder
 from .identify import Identification, identify
 from .probe import Condition
 
@@ -159,13 +157,10 @@ def load_jsbsim_aircraft(spec: str) -> Aircraft:
     """The ``aircraft = "jsbsim:NAME"`` hook: identify, write to a private temp folder, load, clean up."""
     name, cond = parse_spec(spec)
     ident = identify(name, cond)
-    tmp = Path(tempfile.mkdtemp(prefix="ifd-jsbsim-import-"))
-    try:
+    with private_temp_folder("import") as tmp:
         paths = write_parameter_file(ident, tmp)
         ac = load_aircraft(paths[-1])
         return Aircraft(**{**{f: getattr(ac, f) for f in ac.__dataclass_fields__}, "path": None})
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def load_any_aircraft(spec: str | Path) -> Aircraft:

@@ -14,7 +14,7 @@ from importlib import metadata
 from pathlib import Path
 
 from .. import __version__
-from ..aircraft import load_aircraft
+from ..jsbsim.identified_file import load_any_aircraft
 from . import figures
 from .case import Case
 from .model import Section, verdict
@@ -80,7 +80,7 @@ def write_report(case: Case, out: str | Path, progress=None) -> dict:
     progress = progress or (lambda msg: None)
     out = Path(out)
     t_start = time.perf_counter()
-    load_aircraft(case.aircraft)  # a missing or malformed aircraft file is bad input: refused before writing
+    load_any_aircraft(case.aircraft)  # a missing or malformed aircraft file is bad input: refused before writing
     with atomic_dir(out) as tmp:
         (tmp / "data").mkdir()
         (tmp / "figures").mkdir()

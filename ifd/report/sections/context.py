@@ -10,7 +10,8 @@ import contextlib
 import time
 from pathlib import Path
 
-from ...aircraft import Aircraft, load_aircraft
+from ...aircraft import Aircraft
+from ...jsbsim.identified_file import load_any_aircraft
 from ...compare.conventions_live import LiveConventions, live_conventions
 from ...compare.existence_at_circle import ExistenceAtCircle, existence_at_circle
 from ...compare.forward import ForwardSweep, forward_sweep
@@ -86,7 +87,7 @@ class Context:
 
     @_Result("load aircraft")
     def aircraft(self) -> Aircraft:
-        return load_aircraft(self.case.aircraft)
+        return load_any_aircraft(self.case.aircraft)
 
     @_Result("IFD sweep (ifd.parallel)")
     def sweep(self) -> TensionSweep:
