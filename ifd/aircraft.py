@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import polar360
 from .frames import inertia_frd_to_flu
 from .polar import LinearParabolicPolar, Polar, PolarError, TabulatedPolar
 from .resources import aircraft_dir
@@ -225,12 +226,10 @@ def polar_from_table(tab: dict, base_dir: Path, where: str) -> Polar:
                 return TabulatedPolar.from_csv(base_dir / csv_path)
             except UnicodeDecodeError:
                 raise AircraftError(f"{where}: polar file {csv_path} is not a text CSV (not UTF-8)") from None
-        from . import polar360  # the 360-degree polars of seed 001
-
         return polar360.build_polar(kind, {k: v for k, v in tab.items() if k != "kind"})
     except PolarError as exc:
         raise AircraftError(f"{where}: {exc}") from None
-    except (ImportError, KeyError) as exc:
+    except KeyError as exc:
         raise AircraftError(f"{where}: unknown polar kind {kind!r} ({exc})") from None
 
 

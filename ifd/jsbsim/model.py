@@ -31,12 +31,12 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from ..aircraft import Aircraft, load_aircraft
+from ..atomic import atomic_write_text
 from ..polar import LinearParabolicPolar
 from ..polar360 import ExprPolar
 from .functions import polar_expression_xml
@@ -320,19 +320,6 @@ def _xml_escape(s: str) -> str:
     return s.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def model_files(ac: Aircraft, planet: SpherePlanet | None = None) -> dict[str, str]:
     """File name -> text of everything JSBSim needs for ``ac`` (aircraft XML and planet)."""
     planet = planet or SpherePlanet()
@@ -345,7 +332,8 @@ def write_model(ac: Aircraft, out_dir: str | os.PathLike, planet: SpherePlanet |
     out = []
     for name, text in files.items():
         p = Path(out_dir) / name
-        _write_atomic(p, text)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(p, text)
         out.append(p)
     return out
 
