@@ -1,0 +1,141 @@
+"""Where the sweep's tasks run, behind one interface: in this process, or on Dask.
+
+:class:`Engine` runs ``fn(*args)`` for a stream of keyed tasks and yields ``(key, result)`` as each completes.
+:class:`SerialEngine` runs them here, one after the other. :class:`DaskEngine` submits them to
+``dask.distributed``: by default a local cluster of worker processes (one per core, one thread each), or an
+existing cluster at ``--scheduler tcp://HOST:PORT`` started with Dask's own commands::
+
+    dask scheduler --host 127.0.0.1 --port 8786
+    dask worker tcp://127.0.0.1:8786 --nworkers 2 --nthreads 1
+
+A worker that dies loses nothing: the scheduler recomputes the tasks it held on the remaining workers (Dask's
+own recovery); the sweep only writes what came back. At most ``window`` tasks are in flight, so that a sweep of
+any size streams without holding every task's result at once.
+"""
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterable, Iterator
+
+
+class EngineError(ValueError):
+    """The engine cannot start (e.g. no scheduler at the address): one line."""
+
+
+class Engine:
+    """Run keyed tasks, yield ``(key, result)`` in completion order."""
+
+    name = "engine"
+
+    def run(self, fn: Callable, tasks: Iterable[tuple]) -> Iterator[tuple]:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    @property
+    def n_workers(self) -> int:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def describe(self) -> dict:
+        return {"engine": self.name, "workers": self.n_workers}
+
+    def close(self) -> None:
+        pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+class SerialEngine(Engine):
+    """Every task in this process, in order."""
+
+    name = "in-process"
+
+    def run(self, fn, tasks):
+        for key, args in tasks:
+            yield key, fn(*args)
+
+    @property
+    def n_workers(self) -> int:
+        return 1
+
+
+class DaskEngine(Engine):
+    """``dask.distributed``: a new local cluster of ``workers`` processes, or the cluster at ``address``."""
+
+    name = "dask"
+
+    def __init__(self, workers: int | None = None, address: str | None = None, window: int | None = None):
+        # dask is imported here, not at module top: it is heavy and only the Dask engine needs it
+        from dask.distributed import Client, LocalCluster
+
+        self.address = address
+        self._cluster = None
+        try:
+            if address:
+                self.client = Client(address, timeout="10s")
+            else:
+                n = workers or os.cpu_count() or 1
+                self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                             dashboard_address=None)
+                self.client = Client(self._cluster)
+        except (OSError, TimeoutError) as exc:
+            self.close()
+            raise EngineError(f"--scheduler {address}: cannot reach a Dask scheduler "
+                              f"({' '.join(str(exc).split())[:200]})") from None
+        self.window = window or 4 * max(self.n_workers, 1)
+
+    @property
+    def n_workers(self) -> int:
+        return len(self.client.scheduler_info(n_workers=-1)["workers"]) if self.client else 0
+
+    def describe(self) -> dict:
+        return {"engine": "dask (existing cluster)" if self.address else "dask (local cluster)",
+                "scheduler": self.client.scheduler.address, "workers": self.n_workers}
+
+    def run(self, fn, tasks):
+        from dask.distributed import as_completed  # see __init__
+
+        it = iter(tasks)
+        pending = as_completed()
+        in_flight = 0
+
+        def submit_next() -> bool:
+            try:
+                key, args = next(it)
+            except StopIteration:
+                return False
+            fut = self.client.submit(fn, *args, key=f"ifd-sweep-{key}-{os.getpid()}", pure=False)
+            fut.ifd_key = key
+            pending.add(fut)
+            return True
+
+        while in_flight < self.window and submit_next():
+            in_flight += 1
+        for fut in pending:
+            result = fut.result()
+            key = fut.ifd_key
+            fut.release()
+            in_flight -= 1
+            if submit_next():
+                in_flight += 1
+            yield key, result
+
+    def close(self) -> None:
+        client = getattr(self, "client", None)
+        if client is not None:
+            client.close()
+            self.client = None
+        if self._cluster is not None:
+            self._cluster.close()
+            self._cluster = None
+
+
+def make_engine(workers: int | None = None, scheduler: str | None = None) -> Engine:
+    """``workers == 0``: in this process; ``scheduler``: the Dask cluster there; else a local Dask cluster."""
+    if scheduler:
+        return DaskEngine(address=scheduler)
+    if workers == 0:
+        return SerialEngine()
+    return DaskEngine(workers=workers)

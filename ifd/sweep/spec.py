@@ -1,0 +1,126 @@
+"""What a sweep computes: the grid, the case values of the parameters not swept, the JSBSim phases, the chunking.
+
+A :class:`SweepSpec` is everything that decides the result rows; :meth:`SweepSpec.identity` is its JSON form,
+recorded in the output folder so that a restarted sweep can prove it continues the same computation. The
+inputs of any slice of points (every parameter as a column, SI apart from ``colatitude_deg``) come from
+:meth:`SweepSpec.inputs`; the whole grid is validated once, up front (:func:`validate`), so that no point
+fails in the middle of a long run on an input a user could have fixed.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..aircraft import load_aircraft
+from .grid import GEOMETRY, Grid, GridError, value_range, with_case_defaults
+
+#: Default chunk sizes (points per chunk): IFD only, and with JSBSim residuals (one engine task per chunk; with
+#: 8 phases a chunk of 512 points is ~0.5 s of JSBSim work, against a few ms of scheduling and ~15 ms for the
+#: chunk's fresh JSBSim instance).
+CHUNK_IFD = 50_000
+CHUNK_JSBSIM = 512
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """``grid`` (with the case's tensions added when the tension is not swept); ``base`` the case's value of every
+    numeric parameter not swept (one geometry key); ``aircraft`` the case's aircraft; ``jsbsim_points`` the phases
+    per point (0: no JSBSim); ``tolerances`` the JSBSim verdict's bounds (relative to m g and q S b)."""
+
+    grid: Grid
+    base: tuple  # ((name, value), ...)
+    aircraft: str
+    clockwise: bool
+    jsbsim_points: int
+    chunk_size: int
+    force_tol_rel: float
+    moment_tol_rel: float
+    case_name: str = ""
+
+    @property
+    def n_points(self) -> int:
+        return self.grid.n_points
+
+    @property
+    def n_chunks(self) -> int:
+        return -(-self.n_points // self.chunk_size)
+
+    def chunk_range(self, k: int) -> tuple[int, int]:
+        return k * self.chunk_size, min((k + 1) * self.chunk_size, self.n_points)
+
+    @property
+    def geometry_key(self) -> str:
+        swept = [n for n in self.grid.names if n in GEOMETRY]
+        return swept[0] if swept else next(n for n, _ in self.base if n in GEOMETRY)
+
+    def inputs(self, start: int, stop: int) -> dict:
+        """Every input of points ``start <= i < stop``: ``point_id``, ``aircraft`` and the numeric parameters."""
+        pts = self.grid.points(start, stop)
+        n = stop - start
+        out = {"point_id": pts["point_id"],
+               "aircraft": pts["aircraft"] if "aircraft" in pts else np.full(n, self.aircraft, dtype=object)}
+        for name, value in self.base:
+            out[name] = np.full(n, float(value))
+        for name in self.grid.names:
+            if name != "aircraft":
+                out[name] = np.asarray(pts[name], dtype=float)
+        return out
+
+    def identity(self) -> dict:
+        """JSON form of everything that decides the rows (a resumed sweep must have the same)."""
+        return {"grid": self.grid.describe(), "base": dict(self.base), "aircraft": self.aircraft,
+                "clockwise": self.clockwise, "jsbsim_points": self.jsbsim_points, "chunk_size": self.chunk_size,
+                "force_tol_rel": self.force_tol_rel, "moment_tol_rel": self.moment_tol_rel}
+
+
+def make_spec(grid: Grid, case, *, jsbsim_points: int = 0, chunk_size: int | None = None) -> SweepSpec:
+    """The sweep of ``grid`` over ``case`` (a :class:`ifd.report.case.Case`); validated (:class:`GridError`)."""
+    grid = with_case_defaults(grid, case.tensions_N)
+    geo_key = next(iter(case.geometry))
+    base = {"tether_length_m": case.tether_length_m, "speed_mps": case.speed_ms, "rho_kgm3": case.rho_kgm3,
+            "g_mps2": case.g_ms2}
+    if not any(n in GEOMETRY for n in grid.names):
+        base[geo_key] = float(case.geometry[geo_key])
+    base = tuple((k, float(v)) for k, v in base.items() if k not in grid.names)
+    if jsbsim_points < 0:
+        raise GridError(f"--jsbsim-points must be >= 0, got {jsbsim_points}")
+    size = chunk_size or (CHUNK_JSBSIM if jsbsim_points else CHUNK_IFD)
+    if size < 1:
+        raise GridError(f"--chunk-size must be >= 1, got {size}")
+    spec = SweepSpec(grid=grid, base=base, aircraft=case.aircraft, clockwise=case.clockwise,
+                     jsbsim_points=int(jsbsim_points), chunk_size=int(size),
+                     force_tol_rel=float(case.tolerances["jsbsim_force_residual_rel"]),
+                     moment_tol_rel=float(case.tolerances["jsbsim_moment_residual_rel"]), case_name=case.name)
+    validate(spec)
+    return spec
+
+
+def _range(spec: SweepSpec, name: str):
+    r = value_range(spec.grid, name)
+    if r is not None:
+        return r
+    v = dict(spec.base).get(name)
+    return None if v is None else (v, v)
+
+
+def validate(spec: SweepSpec) -> None:
+    """Refuse, before any work, a grid with a point the IFD cannot take (one line naming the parameter)."""
+    for name in ("tether_length_m", "speed_mps", "rho_kgm3", "g_mps2", "radius_m"):
+        r = _range(spec, name)
+        if r is not None and r[0] <= 0:
+            raise GridError(f"--grid {name}: every value must be > 0, got {r[0]:g}")
+    L_lo = _range(spec, "tether_length_m")[0]
+    checks = {"colatitude_deg": (lambda lo, hi: 0 < lo and hi <= 90, "in (0, 90]"),
+              "radius_m": (lambda lo, hi: hi <= L_lo, f"<= the shortest tether length ({L_lo:g} m)"),
+              "height_m": (lambda lo, hi: lo >= 0 and hi < L_lo, f"in [0, shortest tether length {L_lo:g} m)")}
+    for name, (ok, text) in checks.items():
+        r = _range(spec, name)
+        if r is not None and not ok(*r):
+            raise GridError(f"--grid {name}: every value must be {text}, got {r[0]:g}..{r[1]:g}")
+    names = [d for d in spec.grid.dims if d.name == "aircraft"]
+    for name in (names[0].values if names else (spec.aircraft,)):
+        try:
+            load_aircraft(name)
+        except (ValueError, OSError) as exc:
+            raise GridError(f"--grid aircraft: {exc}") from None
