@@ -32,6 +32,7 @@ class Progress:
         self.label, self.enabled = label, enabled
         self.t0 = time.perf_counter()
         self._last = -1e9
+        self._shown = None
 
     @property
     def rate(self) -> float:
@@ -51,6 +52,7 @@ class Progress:
         if not self.enabled or (not force and now - self._last < self.interval):
             return
         self._last = now
+        self._shown = done
         if self.tty:
             self.stream.write("\r" + self.line() + "\x1b[K")
         else:
@@ -58,7 +60,8 @@ class Progress:
         self.stream.flush()
 
     def finish(self) -> None:
-        self.update(self.done, force=True)
+        if self._shown != self.done:
+            self.update(self.done, force=True)
         if self.enabled and self.tty:
             self.stream.write("\n")
             self.stream.flush()

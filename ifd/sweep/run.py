@@ -109,7 +109,7 @@ def _statistics(store: SweepStore) -> SweepStats:
             bounds[str(b)] = bounds.get(str(b), 0) + int(c)
         bits = t["ifd_reason_bits"].to_numpy()
         reasons += np.array([int(((bits >> k) & 1).sum()) for k in range(len(REASON_CODES))])
-        jok = t["jsbsim_ok"].to_numpy(zero_copy_only=False)
+        jok = t["jsbsim_ok"].to_pylist()
         has = np.array([x is not None for x in jok], dtype=bool)
         good = np.array([x is True for x in jok], dtype=bool)
         checked += int(has.sum())
@@ -169,7 +169,7 @@ def run_sweep(spec: SweepSpec, store: SweepStore, engine: Engine | None = None, 
             inputs, ifd = pending.pop(k)
             finish(k, assemble(inputs, ifd, jsb))
         engine_desc = engine.describe()
-    prog.update(n_done, force=True)
+    prog.finish()
     stats = _statistics(store)
     return SweepResult(out=str(store.out), spec=spec, stats=stats, chunks_total=spec.n_chunks, chunks_resumed=resumed,
                        wall_s=time.perf_counter() - t0, ifd_s=ifd_s, engine=engine_desc)

@@ -4,7 +4,7 @@ Layout of ``--out DIR``::
 
     DIR/.ifd-sweep          marker: the identity of the sweep (JSON of :meth:`SweepSpec.identity`)
     DIR/points/chunk-000042.parquet   the rows of chunk 42 (points 42*chunk_size ...), one file per chunk
-    DIR/summary.json, DIR/index.html, DIR/fig-*.png   written at the end
+    DIR/summary.json, DIR/index.html, DIR/figures/   written at the end
 
 A chunk file appears only complete (temp file beside it, then rename; temp names start with a dot, which
 Parquet readers skip). A chunk's file name is its identity, so a restarted sweep computes exactly the chunks
@@ -29,8 +29,9 @@ from ..jsonsafe import jsonable
 MARKER = ".ifd-sweep"
 POINTS = "points"
 _CHUNK_RE = re.compile(r"^chunk-(\d{6,})\.parquet$")
-#: Files the sweep writes at the end (a resumed sweep may replace them).
-OUTPUTS = ("summary.json", "index.html")
+FIGURES = "figures"
+#: Files and folders the sweep writes at the end (a resumed sweep may replace them).
+OUTPUTS = ("summary.json", "index.html", FIGURES)
 
 
 class StoreError(ValueError):
@@ -53,8 +54,7 @@ def _write_bytes_atomic(path: Path, data: bytes) -> None:
 
 
 def _is_ours(name: str) -> bool:
-    return name in (MARKER, POINTS) or name in OUTPUTS or (name.startswith("fig-") and name.endswith(".png")) \
-        or name.startswith(".")
+    return name in (MARKER, POINTS) or name in OUTPUTS or name.startswith(".")
 
 
 class SweepStore:

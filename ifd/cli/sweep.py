@@ -1,0 +1,105 @@
+"""``ifd sweep``: the feasibility envelope over a grid or a Latin hypercube, with JSBSim residuals per point.
+
+``ifd sweep --grid "speed_mps=8:20:25, tension_N=0:30:31, colatitude_deg=20:80:13" --out DIR
+[--case FILE.toml] [--method lhs --samples N] [--jsbsim-points K] [--workers N | --scheduler tcp://HOST:PORT]``
+
+The IFD of every point runs here (vectorised); the JSBSim residuals (``--jsbsim-points K > 0``) run as tasks on
+a local Dask cluster (``--workers N``, default one per core; ``--workers 0``: in this process) or on an existing
+one (``--scheduler``). Results: ``DIR/points/*.parquet`` (one row per point), ``DIR/summary.json``, the
+envelope figures and ``DIR/index.html``. Killed and started again with the same arguments, it computes only
+the chunks still missing. See :mod:`ifd.sweep`.
+"""
+from __future__ import annotations
+
+import json
+import re
+import sys
+
+from ..report.case import load_case
+from ..sweep.engine import make_engine
+from ..sweep.grid import parse_grid
+from ..sweep.output import write_outputs
+from ..sweep.progress import Progress
+from ..sweep.run import run_sweep
+from ..sweep.spec import make_spec
+from ..sweep.store import SweepStore
+from . import CliError
+
+_ADDRESS = re.compile(r"^(tcp|tls|inproc|ucx)://[^\s/]+(:\d+)?$")
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "sweep", help="feasibility envelope over a grid/Latin hypercube, JSBSim residuals per point (Dask)",
+        description="Sweep any numeric case parameter and the aircraft: the IFD of every point (vectorised), the "
+                    "JSBSim residuals at K phases per point as tasks on a Dask cluster, Parquet rows written per "
+                    "chunk (resumable), summary.json, envelope figures and an HTML page.")
+    p.add_argument("--case", metavar="FILE", help="case file (TOML); default: the embedded default case")
+    p.add_argument("--grid", required=True, metavar="SPEC",
+                   help='e.g. "speed_mps=8:20:25, tension_N=0:30:31, colatitude_deg=20:80:13" (START:STOP:N, a '
+                        "number, or a|b|c; aircraft=NAME|NAME); parameters: aircraft, tether_length_m, "
+                        "colatitude_deg | radius_m | height_m, speed_mps, tension_N, rho_kgm3, g_mps2")
+    p.add_argument("--method", choices=("grid", "lhs"), default="grid",
+                   help="full product grid (default) or Latin hypercube (needs --samples)")
+    p.add_argument("--samples", type=int, metavar="N", help="with --method lhs: number of points")
+    p.add_argument("--seed", type=int, default=0, help="with --method lhs: random seed (default 0)")
+    p.add_argument("--jsbsim-points", type=int, default=0, metavar="K",
+                   help="JSBSim residuals at K phases per point (default 0: IFD only)")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (new, empty, or a sweep to resume)")
+    eng = p.add_mutually_exclusive_group()
+    eng.add_argument("--workers", type=int, metavar="N",
+                     help="local Dask cluster of N worker processes (default: one per core; 0: in this process)")
+    eng.add_argument("--scheduler", metavar="ADDRESS",
+                     help="an existing Dask cluster, e.g. tcp://127.0.0.1:8786 (started with `dask scheduler` and "
+                          "`dask worker ADDRESS`)")
+    p.add_argument("--chunk-size", type=int, metavar="N",
+                   help="points per chunk (default 50000 for the IFD only, 512 with JSBSim)")
+    p.add_argument("--no-figures", action="store_true", help="skip the envelope figures and the HTML page")
+    p.add_argument("--json", action="store_true", help="print summary.json's content on stdout")
+    p.set_defaults(func=run)
+
+
+def _check_args(args) -> None:
+    if args.workers is not None and args.workers < 0:
+        raise CliError(f"--workers must be >= 0, got {args.workers}")
+    if args.scheduler is not None and not _ADDRESS.match(args.scheduler):
+        raise CliError(f"--scheduler must be an address like tcp://HOST:PORT, got {args.scheduler!r}")
+    if args.chunk_size is not None and args.chunk_size < 1:
+        raise CliError(f"--chunk-size must be >= 1, got {args.chunk_size}")
+
+
+def text_summary(summary: dict) -> str:
+    r, run = summary["results"], summary["run"]
+    lines = [f"sweep of {r['n_points']} points: {r['n_ifd_feasible']} feasible by the IFD"]
+    if r["bound_counts"]:
+        lines.append("  bounded by: " + ", ".join(f"{k} {v}" for k, v in r["bound_counts"].items()))
+    if r["n_jsbsim_checked"]:
+        lines.append(f"  JSBSim: {r['n_jsbsim_checked']} checked, {r['n_jsbsim_ok']} within the tolerances, "
+                     f"{r['n_both_feasible']} feasible and within; largest residuals "
+                     f"{r['max_force_residual_rel']:.3g} (force / m g), {r['max_moment_residual_rel']:.3g} "
+                     "(moment / q S b)")
+    lines.append(f"  {run['chunks_total']} chunks ({run['chunks_resumed']} already done), {run['wall_s']:.3g} s, "
+                 f"engine: {run['engine']}, {run['workers']} worker(s)")
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    _check_args(args)
+    grid = parse_grid(args.grid, method=args.method, samples=args.samples, seed=args.seed)
+    case = load_case(args.case)
+    spec = make_spec(grid, case, jsbsim_points=args.jsbsim_points, chunk_size=args.chunk_size)
+    store = SweepStore(args.out, spec.identity())
+    store.check()
+    done = sum(spec.chunk_range(k)[1] - spec.chunk_range(k)[0] for k in store.done_chunks() if k < spec.n_chunks)
+    prog = Progress(spec.n_points, start=done)
+    engine = make_engine(args.workers, args.scheduler) if spec.jsbsim_points else None
+    try:
+        result = run_sweep(spec, store, engine, progress=prog)
+    finally:
+        if engine is not None:
+            engine.close()
+    summary = write_outputs(result, store, figures=not args.no_figures)
+    print(json.dumps(summary, indent=2) if args.json else text_summary(summary))
+    if not args.json:
+        print(f"wrote {args.out}", file=sys.stderr)
+    return 0

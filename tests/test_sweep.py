@@ -1,0 +1,298 @@
+"""ifd sweep: grid parsing, the vectorised IFD against one-point solves, Parquet chunks, resumability (in process and
+after kill -9), JSBSim residuals per point, a scheduler and two workers on 127.0.0.1 against the local run, a
+worker killed in the middle of a sweep."""
+import json
+import math
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from ifd.cli import main
+from ifd.parallel import solve_parallel
+from ifd.report.case import default_case
+from ifd.sweep.engine import DaskEngine, SerialEngine
+from ifd.sweep.grid import GridError, parse_grid
+from ifd.sweep.ifd_bulk import solve_chunk
+from ifd.sweep.run import run_sweep
+from ifd.sweep.spec import make_spec
+from ifd.sweep.store import SweepStore, StoreError
+
+SMALL = "speed_mps=9:17:3, tension_N=0:24:3, colatitude_deg=30:70:2"  # 18 points
+
+
+def _spec(grid=SMALL, **kw):
+    return make_spec(parse_grid(grid), default_case(), **kw)
+
+
+def _rows(out):
+    return SweepStore(out, {}).read()
+
+
+def _same(a, b) -> bool:
+    """Same schema and the same values bit for bit, NaN equal to NaN (pyarrow's equals has NaN != NaN)."""
+    return a.schema == b.schema and a.to_pandas().equals(b.to_pandas())
+
+
+# --- grid parsing ---------------------------------------------------------------------------------------------
+
+def test_grid_values_lists_and_points():
+    g = parse_grid("speed_mps=8:20:25, tension_N=0|5|12.5, colatitude_deg=40, aircraft=paper-2kg|class-a")
+    assert g.names == ("speed_mps", "tension_N", "colatitude_deg", "aircraft")
+    d = {x.name: x.values for x in g.dims}
+    assert d["speed_mps"][:3] == (8.0, 8.5, 9.0) and d["speed_mps"][-1] == 20.0 and len(d["speed_mps"]) == 25
+    assert d["tension_N"] == (0.0, 5.0, 12.5) and d["colatitude_deg"] == (40.0,)
+    assert g.n_points == 25 * 3 * 1 * 2
+    whole = g.points(0, g.n_points)
+    parts = [g.points(a, min(a + 7, g.n_points)) for a in range(0, g.n_points, 7)]
+    for k in whole:
+        assert np.array_equal(np.concatenate([p[k] for p in parts]), whole[k])
+    combos = set(zip(whole["speed_mps"], whole["tension_N"], whole["aircraft"]))
+    assert len(combos) == g.n_points  # a product grid: every combination once
+
+
+@pytest.mark.parametrize("text, words", [
+    ("speed=8:20:3", "unknown parameter 'speed'"),
+    ("speed_ms=8:20:3", "spelled 'speed_mps'"),
+    ("speed_mps=8:20", "START:STOP:N"),
+    ("speed_mps=8:20:x", "whole number"),
+    ("speed_mps=8:20:1", "N >= 2"),
+    ("speed_mps=8:nan:3", "finite"),
+    ("speed_mps=1:2:2, speed_mps=3", "given twice"),
+    ("radius_m=5:10:2, colatitude_deg=30", "at most one of"),
+    ("aircraft=a||b", "distinct names"),
+    ("speed_mps", "NAME=VALUES"),
+])
+def test_grid_errors_name_the_parameter(text, words):
+    with pytest.raises(GridError, match=words):
+        parse_grid(text)
+
+
+def test_method_options():
+    with pytest.raises(GridError, match="needs --samples"):
+        parse_grid("speed_mps=8:20", method="lhs")
+    with pytest.raises(GridError, match="needs --method lhs"):
+        parse_grid("speed_mps=8:20:3", samples=4)
+
+
+@given(n=st.integers(1, 200), lo=st.floats(-50, 50), width=st.floats(0.01, 100), seed=st.integers(0, 2 ** 31))
+def test_latin_hypercube_puts_one_sample_in_every_stratum(n, lo, width, seed):
+    g = parse_grid(f"speed_mps={lo!r}:{lo + width!r}, tension_N=0:1", method="lhs", samples=n, seed=seed)
+    pts = g.points(0, n)
+    for name, (a, b) in (("speed_mps", (lo, lo + width)), ("tension_N", (0.0, 1.0))):
+        u = (pts[name] - a) / (b - a)
+        strata = np.clip(np.floor(u * n).astype(int), 0, n - 1)
+        assert sorted(strata) == list(range(n))
+    again = parse_grid(f"speed_mps={lo!r}:{lo + width!r}, tension_N=0:1", method="lhs", samples=n, seed=seed)
+    assert np.array_equal(again.points(0, n)["speed_mps"], pts["speed_mps"])  # seeded: resumable
+
+
+def test_spec_validation_refuses_points_the_ifd_cannot_take():
+    case = default_case()
+    for grid, words in (("speed_mps=0:10:3", "speed_mps: every value must be > 0"),
+                        ("colatitude_deg=10:95:3", r"in \(0, 90\]"),
+                        ("radius_m=5:25:3", "shortest tether length"),
+                        ("aircraft=no-such-aircraft", "aircraft")):
+        with pytest.raises(GridError, match=words):
+            make_spec(parse_grid(grid), case)
+
+
+# --- the vectorised IFD ---------------------------------------------------------------------------------------
+
+def test_bulk_ifd_equals_one_point_solves():
+    spec = _spec("speed_mps=8:20:4, tension_N=0:30:3, radius_m=12|18.544")
+    inputs = spec.inputs(0, spec.n_points)
+    cols = solve_chunk(inputs, clockwise=False)
+    for i in range(spec.n_points):
+        one = solve_parallel("paper-2kg", 20.0, inputs["speed_mps"][i], inputs["tension_N"][i],
+                             radius=inputs["radius_m"][i])
+        assert cols["ifd_feasible"][i] == bool(one.feasible)
+        assert cols["ifd_reasons"][i] == ";".join(one.reasons)
+        for key, ref in (("alpha_deg", math.degrees(float(one.alpha))), ("thrust_N", float(one.T)),
+                         ("bank_deg", math.degrees(float(one.mu))), ("delta_e_rad", float(one.u[..., 1]))):
+            assert cols[key][i] == pytest.approx(ref, rel=1e-12, abs=1e-12)
+
+
+# --- chunks, resumability -------------------------------------------------------------------------------------
+
+def test_resumed_sweep_equals_uninterrupted(tmp_path):
+    spec = _spec(chunk_size=4)
+    ref = run_sweep(spec, SweepStore(tmp_path / "ref", spec.identity()))
+    assert ref.stats.n_points == 18 and ref.chunks_total == 5
+
+    class Stop(Exception):
+        pass
+
+    def stop_after_two(k, seen=[]):
+        seen.append(k)
+        if len(seen) == 2:
+            raise Stop
+
+    with pytest.raises(Stop):
+        run_sweep(spec, SweepStore(tmp_path / "cut", spec.identity()), on_chunk=stop_after_two)
+    assert len(list((tmp_path / "cut" / "points").glob("chunk-*.parquet"))) == 2
+    done = []
+    res = run_sweep(spec, SweepStore(tmp_path / "cut", spec.identity()), on_chunk=done.append)
+    assert sorted(done) == [2, 3, 4] and res.chunks_resumed == 2
+    assert _same(_rows(tmp_path / "cut"), _rows(tmp_path / "ref"))
+    assert res.stats == ref.stats
+
+
+def test_store_refuses_other_folders_and_other_sweeps(tmp_path):
+    spec = _spec()
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("mine")
+    with pytest.raises(StoreError, match="holds no ifd sweep"):
+        SweepStore(foreign, spec.identity()).check()
+    run_sweep(spec, SweepStore(tmp_path / "s", spec.identity()))
+    other = _spec("speed_mps=9:17:4, tension_N=0:24:3, colatitude_deg=30:70:2")
+    with pytest.raises(StoreError, match="holds a different sweep"):
+        SweepStore(tmp_path / "s", other.identity()).check()
+    assert SweepStore(tmp_path / "s", spec.identity()).check() is True
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "ifd", "sweep", *args], capture_output=True, text=True)
+
+
+def test_cli_user_errors_are_one_line_and_write_nothing(tmp_path, capsys):
+    out = tmp_path / "o"
+    for args, words in ((["--grid", "speed=1:2:2"], "unknown parameter"),
+                        (["--grid", SMALL, "--scheduler", "localhost"], "--scheduler must be an address"),
+                        (["--grid", SMALL, "--workers", "-1"], "--workers must be >= 0"),
+                        (["--grid", SMALL, "--jsbsim-points", "-2"], "--jsbsim-points must be >= 0"),
+                        (["--grid", SMALL, "--case", str(tmp_path / "none.toml")], "does not exist")):
+        assert main(["sweep", *args, "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert len(err.strip().splitlines()) == 1 and words in err, err
+        assert not out.exists()
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "keep.txt").write_text("x")
+    assert main(["sweep", "--grid", SMALL, "--out", str(tmp_path / "mine")]) == 2
+    assert "holds no ifd sweep" in capsys.readouterr().err
+    assert os.listdir(tmp_path / "mine") == ["keep.txt"]
+
+
+def test_cli_killed_and_restarted_finishes_only_the_rest(tmp_path):
+    grid = "speed_mps=8:20:40, tension_N=0:30:25, colatitude_deg=20:80:20"  # 20000 points, 20 chunks
+    args = ["--grid", grid, "--chunk-size", "1000", "--no-figures"]
+    p = subprocess.Popen([sys.executable, "-m", "ifd", "sweep", *args, "--out", str(tmp_path / "cut")],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    parts = tmp_path / "cut" / "points"
+    t0 = time.monotonic()
+    while not list(parts.glob("chunk-*.parquet")) and time.monotonic() - t0 < 60 and p.poll() is None:
+        time.sleep(0.005)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    before = len(list(parts.glob("chunk-*.parquet")))
+    assert 1 <= before < 20, "the sweep was not interrupted in the middle"
+    r = _cli(*args, "--out", str(tmp_path / "cut"), "--json")
+    assert r.returncode == 0, r.stderr
+    summary = json.loads(r.stdout)
+    assert summary["run"]["chunks_resumed"] == before and summary["results"]["n_points"] == 20000
+    spec = make_spec(parse_grid(grid), default_case(), chunk_size=1000)
+    run_sweep(spec, SweepStore(tmp_path / "ref", spec.identity()))
+    cut, ref = _rows(tmp_path / "cut"), _rows(tmp_path / "ref")
+    assert cut.num_rows == 20000 and np.array_equal(cut["point_id"].to_numpy(), np.arange(20000))
+    assert _same(cut, ref)
+
+
+# --- JSBSim residuals and the Dask engine -----------------------------------------------------------------------
+
+@pytest.mark.jsbsim
+def test_jsbsim_residuals_per_point_within_the_case_tolerances(tmp_path):
+    spec = _spec(jsbsim_points=4, chunk_size=6)
+    res = run_sweep(spec, SweepStore(tmp_path / "j", spec.identity()), SerialEngine())
+    t = _rows(tmp_path / "j").to_pandas()
+    assert (t["jsbsim_status"] == "ok").all(), t["jsbsim_status"].value_counts()
+    assert t["jsbsim_force_residual_rel"].max() < 1e-9 and t["jsbsim_moment_residual_rel"].max() < 1e-9
+    assert (t["jsbsim_rho_kgm3"] < 1.225).all()  # JSBSim's atmosphere above the anchor, not the case's rho
+    assert res.stats.n_jsbsim_ok == 18 and res.stats.n_both_feasible == int(t["ifd_feasible"].sum())
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture
+def cluster(tmp_path):
+    """``dask scheduler`` and two ``dask worker`` processes (no nanny: a killed worker stays dead) on 127.0.0.1,
+    on free ports; yields (address, {worker address: pid})."""
+    dask = str(Path(sys.executable).with_name("dask"))
+    port = _free_port()
+    addr = f"tcp://127.0.0.1:{port}"
+    log = tmp_path / "dask-logs"
+    log.mkdir()
+    env = dict(os.environ)
+    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                              stdout=subprocess.DEVNULL, stderr=open(log / "scheduler.log", "w"), env=env)]
+    for i in range(2):
+        procs.append(subprocess.Popen([dask, "worker", addr, "--nthreads", "1", "--no-nanny", "--no-dashboard",
+                                       "--host", "127.0.0.1", "--name", f"w{i}"], stdout=subprocess.DEVNULL,
+                                      stderr=open(log / f"worker{i}.log", "w"), env=env))
+    from dask.distributed import Client
+
+    client = Client(addr, timeout="30s")
+    client.wait_for_workers(2, timeout=60)
+    pids = client.run(os.getpid)
+    client.close()
+    yield addr, pids
+    for p in procs[1:]:
+        p.kill()  # workers without a nanny have no children
+    procs[0].terminate()
+    for p in procs:
+        try:
+            p.wait(10)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
+
+
+GRID_J = "speed_mps=9:17:4, tension_N=0:24:4, colatitude_deg=30:70:2"  # 32 points
+
+
+@pytest.mark.jsbsim
+def test_scheduler_and_two_workers_give_the_rows_of_the_local_run(tmp_path, cluster):
+    addr, _ = cluster
+    r = _cli("--grid", GRID_J, "--jsbsim-points", "4", "--chunk-size", "4", "--no-figures", "--scheduler", addr,
+             "--out", str(tmp_path / "remote"), "--json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["run"]["workers"] == 2
+    spec = _spec(GRID_J, jsbsim_points=4, chunk_size=4)
+    with DaskEngine(workers=2) as local:  # the default engine: a local cluster
+        assert local.n_workers == 2
+        run_sweep(spec, SweepStore(tmp_path / "local", spec.identity()), local)
+    run_sweep(spec, SweepStore(tmp_path / "here", spec.identity()), SerialEngine())
+    remote = _rows(tmp_path / "remote")
+    assert remote.num_rows == 32
+    assert _same(remote, _rows(tmp_path / "local")) and _same(remote, _rows(tmp_path / "here"))
+
+
+@pytest.mark.jsbsim
+def test_a_killed_worker_loses_no_points(tmp_path, cluster):
+    addr, pids = cluster
+    spec = _spec(GRID_J, jsbsim_points=4, chunk_size=2)  # 16 tasks, all in flight at once
+    here = run_sweep(spec, SweepStore(tmp_path / "here", spec.identity()), SerialEngine())
+    victim = sorted(pids.values())[0]
+    killed = []
+
+    def kill_once(k):
+        if not killed:
+            os.kill(victim, signal.SIGKILL)
+            killed.append(k)
+
+    with DaskEngine(address=addr) as eng:
+        res = run_sweep(spec, SweepStore(tmp_path / "dask", spec.identity()), eng, on_chunk=kill_once)
+    assert killed and res.stats == here.stats
+    assert _same(_rows(tmp_path / "dask"), _rows(tmp_path / "here"))
