@@ -111,7 +111,7 @@ def envelope_figures(store: SweepStore, spec: SweepSpec, folder: Path) -> list[d
         if key == "bound" and len(axes) == 2:
             for k, name in enumerate(names):
                 ax.scatter([], [], color=cmap(k), marker="s", label=name)
-            ax.legend(loc="best")
+            ax.legend(loc="best", frameon=True)
         ax.set_title(title)
         ax.set_xlabel(_LABELS.get(axes[0], axes[0]))
         if len(axes) == 2:

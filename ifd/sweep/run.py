@@ -40,9 +40,12 @@ def assemble(inputs: dict, ifd: dict, jsb: dict) -> dict:
     return cols
 
 
-def jsbsim_task(inputs: dict, clockwise: bool, K: int, force_tol: float, moment_tol: float) -> dict:
-    """The engine task of one chunk (a module-level function, so that Dask can pickle it by reference)."""
-    return residual_chunk(inputs, clockwise, K, force_tol, moment_tol)
+def jsbsim_task(inputs: dict, clockwise: bool, K: int, force_tol: float, moment_tol: float) -> tuple[dict, float]:
+    """The engine task of one chunk (a module-level function, so that Dask can pickle it by reference):
+    its JSBSim columns and the seconds it computed (for the scheduling overhead)."""
+    t0 = time.perf_counter()
+    cols = residual_chunk(inputs, clockwise, K, force_tol, moment_tol)
+    return cols, time.perf_counter() - t0
 
 
 @dataclass(frozen=True)
@@ -78,7 +81,8 @@ class SweepResult:
     chunks_total: int
     chunks_resumed: int
     wall_s: float
-    ifd_s: float
+    ifd_s: float  # in this process, the vectorised IFD
+    task_s: float  # summed over the engine's tasks, the JSBSim work
     engine: dict
 
     @property
@@ -86,11 +90,19 @@ class SweepResult:
         done = self.stats.n_points * (1 - self.chunks_resumed / max(self.chunks_total, 1))
         return done / self.wall_s if self.wall_s > 0 else float("nan")
 
+    @property
+    def overhead(self) -> float | None:
+        """Share of the workers' wall time not spent in a task: ``1 - task_s / (workers wall_s)`` (scheduling,
+        transfers, the IFD and the writing in this process, idle workers at the end); None without tasks."""
+        if not self.task_s or not self.wall_s:
+            return None
+        return 1.0 - self.task_s / (self.engine.get("workers", 1) * self.wall_s)
+
     def to_summary(self) -> dict:
         return {"sweep": self.spec.identity(), "case": self.spec.case_name, "results": self.stats.to_summary(),
                 "run": {"chunks_total": self.chunks_total, "chunks_resumed": self.chunks_resumed,
-                        "wall_s": self.wall_s, "ifd_s": self.ifd_s, "points_per_s": self.points_per_s,
-                        **self.engine}}
+                        "wall_s": self.wall_s, "ifd_s": self.ifd_s, "task_s": self.task_s,
+                        "overhead": self.overhead, "points_per_s": self.points_per_s, **self.engine}}
 
 
 def _statistics(store: SweepStore) -> SweepStats:
@@ -137,7 +149,7 @@ def run_sweep(spec: SweepSpec, store: SweepStore, engine: Engine | None = None, 
     engine = engine or SerialEngine()
     n_done = sum(spec.chunk_range(k)[1] - spec.chunk_range(k)[0] for k in done if k < spec.n_chunks)
     prog = progress or Progress(spec.n_points, start=n_done, enabled=False)
-    ifd_s = 0.0
+    ifd_s = task_s = 0.0
     pending: dict = {}
 
     def finish(k: int, cols: dict) -> None:
@@ -165,11 +177,12 @@ def run_sweep(spec: SweepSpec, store: SweepStore, engine: Engine | None = None, 
             pass
         engine_desc = {"engine": "in-process (IFD only)", "workers": 1}
     else:
-        for k, jsb in engine.run(jsbsim_task, tasks()):
+        for k, (jsb, seconds) in engine.run(jsbsim_task, tasks()):
+            task_s += seconds
             inputs, ifd = pending.pop(k)
             finish(k, assemble(inputs, ifd, jsb))
         engine_desc = engine.describe()
     prog.finish()
     stats = _statistics(store)
     return SweepResult(out=str(store.out), spec=spec, stats=stats, chunks_total=spec.n_chunks, chunks_resumed=resumed,
-                       wall_s=time.perf_counter() - t0, ifd_s=ifd_s, engine=engine_desc)
+                       wall_s=time.perf_counter() - t0, ifd_s=ifd_s, task_s=task_s, engine=engine_desc)

@@ -20,6 +20,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
@@ -135,8 +136,13 @@ def to_table(columns: dict) -> pa.Table:
     arrays = {}
     for k, v in columns.items():
         v = np.asarray(v)
-        if v.dtype == object:
-            arrays[k] = pa.array(v.tolist(), type=pa.bool_() if k in NULLABLE_BOOL else pa.string())
+        if v.dtype == object and k in NULLABLE_BOOL:
+            arrays[k] = pa.array(v.tolist(), type=pa.bool_())
+        elif v.dtype == object:  # few distinct strings: encoded by pandas' hashing, decoded by arrow (fast)
+            cat = pd.Categorical(v)
+            codes = pa.array(cat.codes.astype(np.int32))
+            arrays[k] = pa.DictionaryArray.from_arrays(codes, pa.array(cat.categories.astype(str), type=pa.string())
+                                                       ).cast(pa.string())
         else:
             arrays[k] = pa.array(v)
     return pa.table(arrays)

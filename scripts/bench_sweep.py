@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""Sweeps at scale (issue 14): the IFD over 1e6 points in process (time, peak memory), 1e4 JSBSim-checked circles
+(8 phases) on 2 workers, the bridge's residual rate against bare JSBSim, 1 -> 2 worker scaling with the per-point
+cost and the scheduling overhead, and how the cost grows (1e3..1e5 IFD points, 1e2..1e4 JSBSim-checked points,
+with the fitted log-log slope). Run: ``python scripts/bench.py sweep`` (a few minutes on 2 cores).
+
+Every sweep runs through :func:`ifd.sweep.run.run_sweep` into a temporary folder, so the times include the
+Parquet writing; the IFD-only sweeps run in a fresh process each, so that the peak memory (``ru_maxrss``) is
+that sweep's own.
+"""
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+if str(HERE) not in sys.path:
+    sys.path.insert(0, str(HERE))
+
+_CHILD = """
+import json, resource, sys, time
+from ifd.report.case import default_case
+from ifd.sweep.grid import parse_grid
+from ifd.sweep.run import run_sweep
+from ifd.sweep.spec import make_spec
+from ifd.sweep.store import SweepStore
+spec = make_spec(parse_grid(sys.argv[1]), default_case())
+t0 = time.perf_counter()
+res = run_sweep(spec, SweepStore(sys.argv[2], spec.identity()))
+wall = time.perf_counter() - t0
+print(json.dumps({"wall_s": wall, "ifd_s": res.ifd_s, "n": res.stats.n_points,
+                  "peak_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+"""
+
+
+def _grid(n: int) -> str:
+    """A speed x tension x colatitude grid of ``n`` points (n a power of 10, >= 100)."""
+    e = int(round(math.log10(n)))
+    a, b = (e + 2) // 3, (e + 1) // 3
+    c = e - a - b
+    return (f"speed_mps=8:20:{10 ** a}, tension_N=0:30:{10 ** b}, colatitude_deg=20:80:{10 ** c}" if c else
+            f"speed_mps=8:20:{10 ** a}, tension_N=0:30:{10 ** b}, colatitude_deg=50")
+
+
+def ifd_sweep(n: int) -> dict:
+    with tempfile.TemporaryDirectory() as tmp:
+        out = subprocess.run([sys.executable, "-c", _CHILD, _grid(n), str(Path(tmp) / "s")], capture_output=True,
+                             text=True, check=True)
+    return json.loads(out.stdout)
+
+
+def jsbsim_sweep(n: int, engine, K: int = 8, chunk_size: int | None = None):
+    from ifd.report.case import default_case
+    from ifd.sweep.grid import parse_grid
+    from ifd.sweep.run import run_sweep
+    from ifd.sweep.spec import make_spec
+    from ifd.sweep.store import SweepStore
+
+    spec = make_spec(parse_grid(f"speed_mps=9:17:{n // 10}, tension_N=0:24:10, colatitude_deg=50"), default_case(),
+                     jsbsim_points=K, chunk_size=chunk_size)
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        res = run_sweep(spec, SweepStore(Path(tmp) / "s", spec.identity()), engine)
+        wall = time.perf_counter() - t0
+    assert res.stats.n_jsbsim_checked == n, res.stats
+    return wall, res
+
+
+def _slope(ns, ts) -> float:
+    return float(np.polyfit(np.log10(ns), np.log10(ts), 1)[0])
+
+
+def bench() -> list[dict]:
+    from ifd.sweep.engine import DaskEngine, SerialEngine
+
+    rows = []
+    big = ifd_sweep(1_000_000)
+    print(f"# 1e6 IFD sweep: {big}", file=sys.stderr)
+    rows += [dict(name="sweep: IFD over 1e6 points in process, incl. Parquet (s)", value=big["wall_s"], unit="s"),
+             dict(name="sweep: the same, points per second (target: 1e6 in <= 10 s)", value=big["n"] / big["wall_s"],
+                  unit="points/s", target=1e5),
+             dict(name="sweep: the same, peak memory (target <= 2048 MB)", value=big["peak_MB"], unit="MB"),
+             dict(name="sweep: the same, time in the vectorised IFD only", value=big["ifd_s"], unit="s")]
+    ns = [1_000, 10_000, 100_000]
+    ts = [ifd_sweep(n)["wall_s"] for n in ns]
+    rows += [dict(name=f"sweep: IFD cost growth, {n:.0e} points", value=t, unit="s") for n, t in zip(ns, ts)]
+    rows.append(dict(name="sweep: IFD cost growth, fitted slope d log t / d log n", value=_slope(ns, ts), unit="-"))
+
+    # JSBSim-checked points: per-point cost in process, then Dask with 1 and 2 workers (cluster start excluded)
+    n_scale = 4000  # 16 chunks of 250 points
+    serial, _ = jsbsim_sweep(n_scale, SerialEngine(), chunk_size=250)
+    with DaskEngine(workers=1) as e1:
+        t1, r1 = jsbsim_sweep(n_scale, e1, chunk_size=250)
+    with DaskEngine(workers=2) as e2:
+        t2, r2 = jsbsim_sweep(n_scale, e2, chunk_size=250)
+        growth = [jsbsim_sweep(n, e2)[0] for n in (100, 1000)]
+        t_1e4, r4 = jsbsim_sweep(10_000, e2)
+    print(f"# JSBSim sweeps of {n_scale} points: in process {serial:.3g} s, 1 worker {t1:.3g} s, 2 workers {t2:.3g} s",
+          file=sys.stderr)
+    rows += [dict(name="sweep: JSBSim-checked point (8 phases), cost in process", value=1e3 * serial / n_scale,
+                  unit="ms/point"),
+             dict(name="sweep: JSBSim-checked point, cost in a Dask task", value=1e3 * r1.task_s / n_scale,
+                  unit="ms/point"),
+             dict(name="sweep: overhead 1 - task time / (workers wall), 1 worker (target < 5 %)",
+                  value=100 * r1.overhead, unit="%"),
+             dict(name="sweep: the same, 2 workers", value=100 * r2.overhead, unit="%"),
+             dict(name="sweep: the same, 1e4 points on 2 workers", value=100 * r4.overhead, unit="%"),
+             dict(name="sweep: scaling efficiency 1 -> 2 workers, t1 / (2 t2) (target >= 80 %)",
+                  value=100 * t1 / (2 * t2), unit="%", target=80.0),
+             dict(name="sweep: 1e4 JSBSim-checked circles (8 phases) on 2 workers (target <= 60 s)", value=t_1e4,
+                  unit="s")]
+    jn = [100, 1000, 10_000]
+    jt = growth + [t_1e4]
+    rows += [dict(name=f"sweep: JSBSim cost growth on 2 workers, {n:.0e} points", value=t, unit="s")
+             for n, t in zip(jn, jt)]
+    rows.append(dict(name="sweep: JSBSim cost growth, fitted slope d log t / d log n", value=_slope(jn, jt), unit="-"))
+
+    import bench_jsbsim  # the bridge and bare-JSBSim loops of issue 4, measured the same way
+
+    r = {row["name"]: row["value"] for row in bench_jsbsim.bench()}
+    bridge = next(v for k, v in r.items() if "through the bridge" in k)
+    bare = next(v for k, v in r.items() if "bare JSBSim" in k)
+    rows.append(dict(name="sweep: bridge residual rate / bare JSBSim rate (target >= 70 %)", value=100 * bridge / bare,
+                     unit="%", target=70.0))
+    return rows
+
+
+if __name__ == "__main__":
+    for row in bench():
+        print(row)
