@@ -78,7 +78,7 @@ class DaskEngine(Engine):
             else:
                 n = workers or os.cpu_count() or 1
                 self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                             dashboard_address=None)
+                                             dashboard_address=":0")  # a free port, never a clash
                 self.client = Client(self._cluster)
         except (OSError, TimeoutError) as exc:
             self.close()
