@@ -296,3 +296,22 @@ def test_a_killed_worker_loses_no_points(tmp_path, cluster):
         res = run_sweep(spec, SweepStore(tmp_path / "dask", spec.identity()), eng, on_chunk=kill_once)
     assert killed and res.stats == here.stats
     assert _same(_rows(tmp_path / "dask"), _rows(tmp_path / "here"))
+
+
+def test_outputs_summary_page_and_envelope(tmp_path):
+    from ifd.sweep.output import write_outputs
+
+    spec = _spec()
+    store = SweepStore(tmp_path / "o", spec.identity())
+    summary = write_outputs(run_sweep(spec, store), store)
+    on_disk = json.loads((tmp_path / "o" / "summary.json").read_text())  # strict JSON (NaN refused when written)
+    assert on_disk == summary and summary["results"]["n_points"] == 18
+    assert summary["results"]["n_jsbsim_checked"] == 0 and summary["results"]["max_force_residual_rel"] is None
+    t = _rows(tmp_path / "o").to_pandas()
+    assert summary["results"]["n_ifd_feasible"] == int(t["ifd_feasible"].sum())
+    assert summary["results"]["bound_counts"] == t.loc[~t["ifd_feasible"], "ifd_bound"].value_counts().to_dict()
+    (fig,) = summary["figures"]
+    assert fig["axes"] == ["speed_mps", "tension_N"] and fig["slice"] == {"colatitude_deg": 70.0}
+    assert (tmp_path / "o" / fig["png"]).stat().st_size > 10_000
+    page = (tmp_path / "o" / "index.html").read_text()
+    assert fig["png"] in page and "feasible by the IFD" in page

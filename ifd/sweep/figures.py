@@ -32,10 +32,9 @@ def slice_axes(spec: SweepSpec) -> tuple[list, list]:
     dims = [d for d in spec.grid.dims if d.numeric and len(d.values) > 1]
     axes = [d.name for d in dims[:2]]
     fixed = []
-    if spec.grid.method == "grid":
-        for d in spec.grid.dims:
-            if d.name not in axes and len(d.values) > 1:
-                fixed.append((d.name, d.values[len(d.values) // 2] if d.numeric else d.values[0]))
+    for d in spec.grid.dims:
+        if d.name not in axes and len(d.values) > 1 and (spec.grid.method == "grid" or not d.numeric):
+            fixed.append((d.name, d.values[len(d.values) // 2] if d.numeric else d.values[0]))
     return axes, fixed
 
 
