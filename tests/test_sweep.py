@@ -282,7 +282,7 @@ def test_scheduler_and_two_workers_give_the_rows_of_the_local_run(tmp_path, clus
 @pytest.mark.jsbsim
 def test_a_killed_worker_loses_no_points(tmp_path, cluster):
     addr, pids = cluster
-    spec = _spec(GRID_J, jsbsim_points=4, chunk_size=2)  # 16 tasks, all in flight at once
+    spec = _spec(GRID_J, jsbsim_points=8, chunk_size=4)  # 8 tasks of ~0.05 s, all in flight at once
     here = run_sweep(spec, SweepStore(tmp_path / "here", spec.identity()), SerialEngine())
     victim = sorted(pids.values())[0]
     killed = []
@@ -294,7 +294,13 @@ def test_a_killed_worker_loses_no_points(tmp_path, cluster):
 
     with DaskEngine(address=addr) as eng:
         res = run_sweep(spec, SweepStore(tmp_path / "dask", spec.identity()), eng, on_chunk=kill_once)
-    assert killed and res.stats == here.stats
+        story = eng.client.story(*(f"ifd-sweep-{k}-{os.getpid()}" for k in range(spec.n_chunks)))
+    started = {}  # the scheduler's transitions (source, key, start, finish, ...): how often each task was started
+    for source, key, _, finish, *_ in story:
+        if source == "scheduler":
+            started[key] = started.get(key, 0) + (finish == "processing")
+    assert killed and max(started.values()) >= 2, started  # a task of the dead worker ran again elsewhere
+    assert res.stats == here.stats
     assert _same(_rows(tmp_path / "dask"), _rows(tmp_path / "here"))
 
 
