@@ -77,7 +77,8 @@ def _slope(ns, ts) -> float:
     return float(np.polyfit(np.log10(ns), np.log10(ts), 1)[0])
 
 
-def bench() -> list[dict]:
+def bench(growth_out: dict | None = None) -> list[dict]:
+    """The rows for ``scripts/bench.py``; ``growth_out`` (a dict) receives the cost-growth series for the figure."""
     from ifd.sweep.engine import DaskEngine, SerialEngine
 
     rows = []
@@ -121,6 +122,8 @@ def bench() -> list[dict]:
     rows += [dict(name=f"sweep: JSBSim cost growth on 2 workers, {n:.0e} points", value=t, unit="s")
              for n, t in zip(jn, jt)]
     rows.append(dict(name="sweep: JSBSim cost growth, fitted slope d log t / d log n", value=_slope(jn, jt), unit="-"))
+    if growth_out is not None:
+        growth_out.update(ifd=(ns + [big["n"]], ts + [big["wall_s"]]), jsbsim=(jn, jt))
 
     import bench_jsbsim  # the bridge and bare-JSBSim loops of issue 4, measured the same way
 
@@ -132,6 +135,27 @@ def bench() -> list[dict]:
     return rows
 
 
+def growth_figure(growth: dict, path: Path) -> None:
+    """Wall time against points, log-log, with the fitted slopes (the report's figure style)."""
+    from ifd.report.figures import _plt as report_pyplot  # the report's matplotlib set-up and style
+
+    plt = report_pyplot()
+    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    for key, label in (("ifd", "IFD in process"), ("jsbsim", "JSBSim-checked (8 phases), 2 workers")):
+        n, t = growth[key]
+        ax.loglog(n, t, marker="o", label=f"{label}: slope {_slope(n, t):.2f}")
+    ax.set_xlabel("points")
+    ax.set_ylabel("wall time [s]")
+    ax.set_title("ifd sweep: cost growth")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, metadata={"Software": None})
+
+
 if __name__ == "__main__":
-    for row in bench():
+    growth: dict = {}
+    for row in bench(growth):
         print(row)
+    if len(sys.argv) > 2 and sys.argv[1] == "--figure":
+        growth_figure(growth, Path(sys.argv[2]))
+        print(f"wrote {sys.argv[2]}")
