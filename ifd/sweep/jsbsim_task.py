@@ -46,16 +46,24 @@ def not_checked(n: int, status: str) -> dict:
 def _environment(br: Bridge, inputs: dict, sel) -> tuple[np.ndarray, np.ndarray, dict]:
     """JSBSim's rho and gravity vector ``g_W`` at phase 0 of each circle of rows ``sel`` (the circle is a parallel
     of the planet too: rho and |g| are the same at every phase), and ``{j: error}`` where JSBSim could not be
-    placed there (those rows are not checked)."""
+    placed there (those rows are not checked). JSBSim is asked once per distinct phase-0 position (a sweep over
+    speed and tension has few), in the order of first appearance, so that a chunk's values depend on the chunk
+    only."""
     geo = circle_geometry(inputs["tether_length_m"][sel], **geometry_kwargs(inputs, sel))
     r, z0 = np.broadcast_to(geo.r, np.shape(sel)), np.broadcast_to(geo.z0, np.shape(sel))
     rho, g_W = np.full(len(sel), np.nan), np.full((len(sel), 3), np.nan)
-    errors = {}
+    errors, seen = {}, {}
     for i in range(len(sel)):
-        try:
-            rho[i], g_W[i] = br.environment(np.array([r[i], 0.0, z0[i]]))
-        except JSBSimError as exc:
-            errors[i] = "jsbsim_error: " + str(exc)[:200]
+        key = (float(r[i]), float(z0[i]))
+        if key not in seen:
+            try:
+                seen[key] = br.environment(np.array([key[0], 0.0, key[1]]))
+            except JSBSimError as exc:
+                seen[key] = "jsbsim_error: " + str(exc)[:200]
+        if isinstance(seen[key], str):
+            errors[i] = seen[key]
+        else:
+            rho[i], g_W[i] = seen[key]
     return rho, g_W, errors
 
 
