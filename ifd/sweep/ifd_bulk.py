@@ -109,12 +109,4 @@ def solve_chunk(inputs: dict, clockwise: bool) -> dict:
     return {k: out[k] for k in IFD_COLUMNS}
 
 
-def has_state(cols: dict) -> np.ndarray:
-    """Rows whose IFD gives a state to transfer to JSBSim (finite alpha, thrust, deflections)."""
-    ok = np.isfinite(cols["alpha_deg"]) & np.isfinite(cols["thrust_N"])
-    for k in ("delta_a_rad", "delta_e_rad", "delta_r_rad"):
-        ok &= np.isfinite(cols[k])
-    return ok
-
-
 assert len(REASON_CODES) < 63  # the bit field must fit in an int64
