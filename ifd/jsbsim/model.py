@@ -17,7 +17,7 @@ stability/control model of eq. 27), so that residuals between the two can reach 
   ``dr = rudder_max (rudder-cmd-norm + yaw-trim-cmd-norm)`` (the stated deflection scale
   ``Aircraft.deflection_max_rad``), so that FGTrim's controls move them;
 * thrust from an electric engine with an inline ``direct`` thruster at the CG along body x:
-  ``T = throttle * T_max`` (notes Sec. 5), ``T_max`` from the parameter file;
+  ``T = throttle * T_max``, ``T_max`` from the parameter file;
 * mass, inertia and geometry in JSBSim's internal units (LBS, SLUG*FT2, FT, FT2) computed with the
   exact factors, products of inertia in JSBSim's ``negated_crossproduct_inertia`` convention;
 * the tether as two ``external_reactions`` forces at the CG: ``tether`` (LOCAL frame, magnitude and
@@ -36,8 +36,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..aircraft import REPO_AIRCRAFT_DIR, Aircraft, load_aircraft
+from ..aircraft import Aircraft, load_aircraft
 from ..polar import LinearParabolicPolar
+from ..polar360 import ExprPolar
+from .functions import polar_expression_xml
+from ..resources import aircraft_dir, aircraft_names, is_source_checkout
 from .planet import SpherePlanet
 from .units import FT2_M2, FT_M, JSBSIM_HPTOFTLBSSEC, JSBSIM_HPTOWATTS, JSBSIM_SLUGTOLB, LBF_N, SLUG_KG, SLUGFT2_KGM2
 
@@ -123,7 +126,7 @@ def lateral_mixing_matrix(ac: Aircraft) -> np.ndarray:
 
 def aerodynamics_xml(ac: Aircraft) -> str:
     pol = ac.polar
-    expr_polar = hasattr(pol, "jsbsim_expression_xml")  # ifd.polar360.ExprPolar: the same formula as XML
+    expr_polar = isinstance(pol, ExprPolar)  # the same formula as XML (ifd.jsbsim.functions)
     if not isinstance(pol, LinearParabolicPolar) and not expr_polar:
         raise ModelError(
             f"aircraft {ac.name!r}: the JSBSim model supports the linear-parabolic polar and the formula "
@@ -164,9 +167,9 @@ def aerodynamics_xml(ac: Aircraft) -> str:
     out.append(lat_defl("ifd/dr-rad", dr_max, "fcs/rudder-cmd-norm", "fcs/yaw-trim-cmd-norm", 1, "rudder"))
     if expr_polar:
         text = _xml_escape(getattr(pol, "formula", "") or getattr(pol, "name", "polar"))
-        out.append(_sum_function("ifd/CL", [pol.jsbsim_expression_xml("CL", "aero/alpha-rad"), _prod(_val(d.CL_de), de)],
+        out.append(_sum_function("ifd/CL", [polar_expression_xml(pol, "CL"), _prod(_val(d.CL_de), de)],
                                  f"lift coefficient of the 360-degree polar {text} + CL_de de"))
-        out.append(_sum_function("ifd/CD", [pol.jsbsim_expression_xml("CD", "aero/alpha-rad"), _prod(_val(d.CD_de), de)],
+        out.append(_sum_function("ifd/CD", [polar_expression_xml(pol, "CD"), _prod(_val(d.CD_de), de)],
                                  f"drag coefficient of the 360-degree polar {text} + CD_de de"))
     else:
         out.append(_sum_function("ifd/CL", [_val(pol.CL0), _prod(_val(pol.CL_alpha), alpha), _prod(_val(d.CL_de), de)],
@@ -206,8 +209,8 @@ def _tether_system_xml() -> str:
     """The ``ifd-tether`` system: direction and tension computed inside JSBSim's step.
 
     Systems run after Propagate and before External in each ``run()`` (``FGFDMExec.h``, ``eModels``), so
-    the force uses the position of the same step (a direction set from Python would lag one step,
-    notes Sec. 4). The anchor is given in ECEF; it is rotated into ECI by the Earth position angle
+    the force uses the position of the same step (a direction set from Python would lag one step).
+    The anchor is given in ECEF; it is rotated into ECI by the Earth position angle
     ``position/epa-rad`` (zero at all times on the non-rotating planet), and the force acts in the
     INERTIAL frame. Tension ``enable * max(0, T0 + k (length - L0))`` (a constant pull with k = 0).
     """
@@ -347,12 +350,28 @@ def write_model(ac: Aircraft, out_dir: str | os.PathLike, planet: SpherePlanet |
     return out
 
 
+def output_folder(ac: Aircraft, out_dir: str | os.PathLike | None = None) -> Path:
+    """Where ``ifd aircraft build`` writes ``ac``'s files: ``out_dir``, else beside its TOML.
+
+    Beside a shipped aircraft's TOML only in a source checkout (there the package data is the source
+    tree, and this regenerates the committed XML); an installed package is never written into, so an
+    installed shipped aircraft needs an explicit ``out_dir``.
+    """
+    if out_dir is not None:
+        return Path(out_dir)
+    folder = Path(ac.path).resolve().parent
+    if folder.parent == aircraft_dir().resolve() and not is_source_checkout():
+        raise ModelError(f"aircraft {ac.name!r} is shipped inside the installed package ({folder}); "
+                         "give an output folder (--out DIR)")
+    return folder
+
+
 def build(name_or_path: str, out_dir: str | os.PathLike | None = None) -> list[Path]:
-    """``ifd aircraft build NAME``: load the TOML, write ``NAME.xml`` and ``planet.xml`` beside it."""
+    """``ifd aircraft build NAME``: load the TOML, write ``NAME.xml`` and ``planet.xml`` (see :func:`output_folder`)."""
     ac = load_aircraft(name_or_path)
-    return write_model(ac, out_dir if out_dir is not None else Path(ac.path).parent)
+    return write_model(ac, output_folder(ac, out_dir))
 
 
-def all_aircraft_names(base: Path = REPO_AIRCRAFT_DIR) -> list[str]:
-    """Every ``aircraft/NAME/NAME.toml`` in the repository."""
-    return sorted(p.name for p in base.iterdir() if p.is_dir() and (p / f"{p.name}.toml").is_file())
+def all_aircraft_names() -> list[str]:
+    """Every aircraft shipped with the package (``NAME/NAME.toml`` under :func:`ifd.resources.aircraft_dir`)."""
+    return aircraft_names()
