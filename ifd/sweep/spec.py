@@ -78,8 +78,8 @@ def make_spec(grid: Grid, case, *, jsbsim_points: int = 0, chunk_size: int | Non
     """The sweep of ``grid`` over ``case`` (a :class:`ifd.report.case.Case`); validated (:class:`GridError`)."""
     grid = with_case_defaults(grid, case.tensions_N)
     geo_key = next(iter(case.geometry))
-    base = {"tether_length_m": case.tether_length_m, "speed_mps": case.speed_ms, "rho_kgm3": case.rho_kgm3,
-            "g_mps2": case.g_ms2}
+    base = {"tether_length_m": case.tether_length_m, "speed_mps": case.speed_mps, "rho_kgm3": case.rho_kgm3,
+            "g_mps2": case.g_mps2}
     if not any(n in GEOMETRY for n in grid.names):
         base[geo_key] = float(case.geometry[geo_key])
     base = tuple((k, float(v)) for k, v in base.items() if k not in grid.names)
