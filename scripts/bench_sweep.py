@@ -73,6 +73,18 @@ def jsbsim_sweep(n: int, engine, K: int = 8, chunk_size: int | None = None):
     return wall, res
 
 
+_SPIN = "import time\nt = time.perf_counter()\nx = 0\nfor i in range(5_000_000):\n    x += i\nprint(time.perf_counter() - t)"
+
+
+def machine_parallel_efficiency() -> float:
+    """The ceiling for any 1 -> 2 worker scaling right now: one CPU-bound process alone against two at once
+    (1.0 on an idle 2-core machine; less when other work holds a core)."""
+    alone = float(subprocess.run([sys.executable, "-c", _SPIN], capture_output=True, text=True).stdout)
+    procs = [subprocess.Popen([sys.executable, "-c", _SPIN], stdout=subprocess.PIPE, text=True) for _ in range(2)]
+    both = max(float(p.communicate()[0]) for p in procs)
+    return alone / both
+
+
 def _slope(ns, ts) -> float:
     return float(np.polyfit(np.log10(ns), np.log10(ts), 1)[0])
 
@@ -95,6 +107,7 @@ def bench(growth_out: dict | None = None) -> list[dict]:
     rows.append(dict(name="sweep: IFD cost growth, fitted slope d log t / d log n", value=_slope(ns, ts), unit="-"))
 
     # JSBSim-checked points: per-point cost in process, then Dask with 1 and 2 workers (cluster start excluded)
+    ceiling = machine_parallel_efficiency()
     n_scale = 4000  # 16 chunks of 250 points
     serial, _ = jsbsim_sweep(n_scale, SerialEngine(), chunk_size=250)
     with DaskEngine(workers=1) as e1:
@@ -115,6 +128,8 @@ def bench(growth_out: dict | None = None) -> list[dict]:
              dict(name="sweep: the same, 1e4 points on 2 workers", value=100 * r4.overhead, unit="%"),
              dict(name="sweep: scaling efficiency 1 -> 2 workers, t1 / (2 t2) (target >= 80 %)",
                   value=100 * t1 / (2 * t2), unit="%", target=80.0),
+             dict(name="sweep: the machine's own ceiling now (2 CPU-bound processes against 1)", value=100 * ceiling,
+                  unit="%"),
              dict(name="sweep: 1e4 JSBSim-checked circles (8 phases) on 2 workers (target <= 60 s)", value=t_1e4,
                   unit="s")]
     jn = [100, 1000, 10_000]

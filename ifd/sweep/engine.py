@@ -85,6 +85,7 @@ class DaskEngine(Engine):
             raise EngineError(f"--scheduler {address}: cannot reach a Dask scheduler "
                               f"({' '.join(str(exc).split())[:200]})") from None
         self.window = window or 4 * max(self.n_workers, 1)
+        self.client.run(preload)  # every worker imports ifd and JSBSim now, not inside its first task
 
     @property
     def n_workers(self) -> int:
@@ -130,6 +131,15 @@ class DaskEngine(Engine):
         if self._cluster is not None:
             self._cluster.close()
             self._cluster = None
+
+
+def preload() -> None:
+    """Run on each worker when the engine starts: import the sweep's task module and JSBSim (seconds on a busy
+    machine), so that the first task's time is its own and the workers start together."""
+    import importlib
+
+    importlib.import_module("ifd.sweep.run")
+    importlib.import_module("jsbsim")
 
 
 def make_engine(workers: int | None = None, scheduler: str | None = None) -> Engine:
