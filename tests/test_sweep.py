@@ -225,38 +225,58 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-@pytest.fixture
-def cluster(tmp_path):
-    """``dask scheduler`` and two ``dask worker`` processes (no nanny: a killed worker stays dead) on 127.0.0.1,
-    on free ports; yields (address, {worker address: pid})."""
-    dask = str(Path(sys.executable).with_name("dask"))
-    port = _free_port()
-    addr = f"tcp://127.0.0.1:{port}"
-    log = tmp_path / "dask-logs"
-    log.mkdir()
-    env = dict(os.environ)
-    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-                              stdout=subprocess.DEVNULL, stderr=open(log / "scheduler.log", "w"), env=env)]
-    for i in range(2):
-        procs.append(subprocess.Popen([dask, "worker", addr, "--nthreads", "1", "--no-nanny", "--no-dashboard",
-                                       "--host", "127.0.0.1", "--name", f"w{i}"], stdout=subprocess.DEVNULL,
-                                      stderr=open(log / f"worker{i}.log", "w"), env=env))
-    from dask.distributed import Client
+class Cluster:
+    """``dask scheduler`` and ``dask worker`` processes (no nanny: a killed worker stays dead) on 127.0.0.1, on a
+    free port, shared by the tests of this module; :meth:`ensure` brings it back to two live workers."""
 
-    client = Client(addr, timeout="30s")
-    client.wait_for_workers(2, timeout=60)
-    pids = client.run(os.getpid)
-    client.close()
-    yield addr, pids
-    for p in procs[1:]:
-        p.kill()  # workers without a nanny have no children
-    procs[0].terminate()
-    for p in procs:
-        try:
-            p.wait(10)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            p.wait()
+    def __init__(self, log: Path):
+        self.dask = str(Path(sys.executable).with_name("dask"))
+        self.log = log
+        port = _free_port()
+        self.addr = f"tcp://127.0.0.1:{port}"
+        self.procs = [self._spawn([self.dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                                   "--no-dashboard"], "scheduler")]
+        self.n_spawned = 0
+
+    def _spawn(self, argv, name):
+        return subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=open(self.log / f"{name}.log", "w"))
+
+    def ensure(self, n: int = 2) -> dict:
+        """Start workers until ``n`` are live; returns {worker address: pid}."""
+        from dask.distributed import Client
+
+        with Client(self.addr, timeout="30s") as client:
+            missing = n - len(client.scheduler_info(n_workers=-1)["workers"])
+            for _ in range(missing):
+                self.n_spawned += 1
+                self.procs.append(self._spawn([self.dask, "worker", self.addr, "--nthreads", "1", "--no-nanny",
+                                               "--no-dashboard", "--host", "127.0.0.1"], f"worker{self.n_spawned}"))
+            client.wait_for_workers(n, timeout=60)
+            return client.run(os.getpid)
+
+    def close(self):
+        for p in self.procs[1:]:
+            p.kill()  # workers without a nanny have no children
+        self.procs[0].terminate()
+        for p in self.procs:
+            try:
+                p.wait(10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+
+
+@pytest.fixture(scope="module")
+def dask_cluster(tmp_path_factory):
+    c = Cluster(tmp_path_factory.mktemp("dask-logs"))
+    yield c
+    c.close()
+
+
+@pytest.fixture
+def cluster(dask_cluster):
+    """(address, {worker address: pid}) of the shared cluster with two live workers."""
+    return dask_cluster.addr, dask_cluster.ensure(2)
 
 
 GRID_J = "speed_mps=9:17:4, tension_N=0:24:4, colatitude_deg=30:70:2"  # 32 points
