@@ -81,6 +81,10 @@ def test_method_options():
         parse_grid("speed_mps=8:20", method="lhs")
     with pytest.raises(GridError, match="needs --method lhs"):
         parse_grid("speed_mps=8:20:3", samples=4)
+    with pytest.raises(GridError, match="drawn whole"):
+        parse_grid("speed_mps=8:20", method="lhs", samples=10 ** 8)
+    with pytest.raises(GridError, match="more than 1e"):
+        parse_grid("speed_mps=1:2:1000, tension_N=0:1:1000, colatitude_deg=10:80:1000")
 
 
 @given(n=st.integers(1, 200), lo=st.floats(-50, 50), width=st.floats(0.01, 100), seed=st.integers(0, 2 ** 31))

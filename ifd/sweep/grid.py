@@ -25,6 +25,8 @@ GEOMETRY = ("colatitude_deg", "radius_m", "height_m")
 #: Old spellings a user may type; refused with the new name (the unit spelling settled by the trust issue).
 _RETIRED = {"speed_ms": "speed_mps", "speed_m_s": "speed_mps", "g_ms2": "g_mps2", "g_m_s2": "g_mps2"}
 MAX_POINTS = 100_000_000
+#: A Latin hypercube is drawn whole (8 bytes per sample and dimension), so it has a lower ceiling.
+MAX_LHS_SAMPLES = 10_000_000
 
 
 class GridError(ValueError):
@@ -169,6 +171,8 @@ def parse_grid(text: str, *, method: str = "grid", samples: int | None = None, s
         raise GridError("--method lhs needs --samples N (N >= 1)")
     if method == "grid" and samples is not None:
         raise GridError("--samples needs --method lhs")
+    if method == "lhs" and samples > MAX_LHS_SAMPLES:
+        raise GridError(f"--samples {samples} is more than {MAX_LHS_SAMPLES:.0e} (a Latin hypercube is drawn whole)")
     dims, seen = [], set()
     for item in (s for s in text.split(",") if s.strip()) if text else ():
         if "=" not in item:
