@@ -345,3 +345,20 @@ def test_outputs_summary_page_and_envelope(tmp_path):
     assert (tmp_path / "o" / fig["png"]).stat().st_size > 10_000
     page = (tmp_path / "o" / "index.html").read_text()
     assert fig["png"] in page and "feasible by the IFD" in page
+
+
+def test_progress_line_has_rate_and_time_left():
+    import io
+
+    from ifd.sweep.progress import Progress
+
+    out = io.StringIO()
+    p = Progress(1000, start=200, stream=out, interval=0.0)
+    time.sleep(0.01)
+    p.update(600)
+    p.finish()  # the count shown already: not printed twice
+    p.update(1000)
+    p.finish()
+    first, last = out.getvalue().splitlines()
+    assert first.startswith("sweep: 600/1000 points (60%), ") and "points/s" in first and first.endswith(" left")
+    assert last.startswith("sweep: 1000/1000 points (100%), ") and last.endswith("0 s left") and p.rate > 0
