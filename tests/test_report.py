@@ -1,15 +1,23 @@
 """ifd report: case files, the atomic writer, sections from producers (and without them), the outputs."""
 from __future__ import annotations
 
+import ast
+import dataclasses
 import json
 import math
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from ifd.report import case as case_mod
+from ifd.aircraft import load_aircraft
+from ifd.compare.existence_at_circle import NoWholeCirclePolar
+from ifd.compare.forward import forward_residual
+from ifd.compare.sweep import classical_turn, tension_sweep
+from ifd.jsbsim import results as jr
+from ifd.report import build, figures
 from ifd.report import sections as sec_mod
 from ifd.report.build import write_report
 from ifd.report.case import CaseError, default_case, load_case, parse_case
@@ -97,7 +105,7 @@ def test_atomic_dir_replaces_on_success_and_keeps_old_on_failure(tmp_path):
 
 def _only(monkeypatch, *ids):
     """Run only these sections (framework tests do not need the slow ones)."""
-    monkeypatch.setattr(sec_mod, "SECTIONS", [s for s in sec_mod.SECTIONS if s[0] in ids])
+    monkeypatch.setattr(sec_mod, "SECTIONS", [s for s in sec_mod.SECTIONS if s.id in ids])
 
 
 def test_failed_report_leaves_previous_report_untouched(tmp_path, monkeypatch):
@@ -105,7 +113,6 @@ def test_failed_report_leaves_previous_report_untouched(tmp_path, monkeypatch):
     out = tmp_path / "latest"
     write_report(parse_case(FAST), out)
     before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
-    from ifd.report import build
 
     def broken(*a, **k):
         raise RuntimeError("renderer exploded")
@@ -198,34 +205,94 @@ def test_progress_is_reported(fast_report):
     assert any("IFD sweep" in m for m in msgs)
 
 
-def test_missing_producer_is_not_available_and_not_run(tmp_path, monkeypatch):
-    real = sec_mod.need
+def _replace(monkeypatch, sid, render, keep):
+    """Run only the sections ``keep``, with section ``sid`` rendered by ``render``."""
+    specs = [dataclasses.replace(s, render=render) if s.id == sid else s for s in sec_mod.SECTIONS if s.id in keep]
+    monkeypatch.setattr(sec_mod, "SECTIONS", specs)
 
-    def fake_need(modname, *attrs):
-        if modname == "ifd.parallel":
-            raise sec_mod.Unavailable("module ifd.parallel is not in this checkout yet")
-        return real(modname, *attrs)
 
-    monkeypatch.setattr(sec_mod, "need", fake_need)
-    _only(monkeypatch, "inputs", "ifd", "frd")
+def test_absent_input_is_not_available_and_not_run(tmp_path, monkeypatch):
+    def absent(ctx):
+        raise sec_mod.NotAvailable("the sweep is not there")
+
+    _replace(monkeypatch, "ifd", absent, ("inputs", "ifd", "frd"))
     s = write_report(parse_case(FAST), tmp_path / "r")
     ifd = s["sections"]["ifd"]
-    assert ifd["status"] == "not_available" and "ifd.parallel" in ifd["reason"]
+    assert ifd["status"] == "not_available" and "sweep is not there" in ifd["reason"]
     assert s["checks"]["ifd.zero_bank_mu"]["status"] == "not_run"
     assert s["verdict"]["overall"] == "INCOMPLETE"
-    assert "Not available: module ifd.parallel" in (tmp_path / "r" / "index.html").read_text()
+    assert "Not available: the sweep is not there" in (tmp_path / "r" / "index.html").read_text()
 
 
 def test_producer_exception_fails_its_checks(tmp_path, monkeypatch):
     def boom(ctx):
         raise ZeroDivisionError("bad producer")
 
-    monkeypatch.setattr(sec_mod, "SECTIONS", [(i, t, boom if i == "frd" else f, d)
-                                              for i, t, f, d in sec_mod.SECTIONS if i in ("inputs", "frd")])
+    _replace(monkeypatch, "ifd", boom, ("inputs", "ifd", "frd"))
     s = write_report(parse_case(FAST), tmp_path / "r")
-    assert s["sections"]["frd"]["status"] == "error"
-    assert s["checks"]["frd.frd_moment_signs"]["status"] == "fail"
+    assert s["sections"]["ifd"]["status"] == "error" and "bad producer" in s["sections"]["ifd"]["reason"]
+    assert s["checks"]["ifd.inverse_forward"]["status"] == "fail"
+    assert s["sections"]["frd"]["status"] == "ok"  # the same result, read by another section, still renders
     assert s["verdict"]["overall"] == "FAIL"
+
+
+def test_frd_section_shows_the_derived_frame_and_checks_nothing(fast_report):
+    _, s, _ = fast_report
+    frd = s["sections"]["frd"]
+    assert frd["checks"] == [] and not any(k.startswith("frd.") for k in s["checks"])
+    r = frd["results"]
+    # information: the FRD rates are the FLU rates with q and r negated (the one stored frame is FLU)
+    assert r["omega_frd"] == pytest.approx([r["omega_B_flu"][0], -r["omega_B_flu"][1], -r["omega_B_flu"][2]])
+
+
+def test_each_figure_and_the_page_are_drawn_once(tmp_path, monkeypatch):
+    saved, pages = [], []
+    real_save, real_html = figures.save, build.render_html
+
+    def counting_save(fig, stem, *a, **k):
+        saved.append(stem.name)
+        return real_save(fig, stem, *a, **k)
+
+    def counting_html(*a, **k):
+        pages.append(1)
+        return real_html(*a, **k)
+
+    monkeypatch.setattr(figures, "save", counting_save)
+    monkeypatch.setattr(build, "render_html", counting_html)
+    _only(monkeypatch, "inputs", "ifd", "frd", "eta0")
+    s = write_report(parse_case(FAST), tmp_path / "r")
+    assert saved == ["ifd_sweep"] and pages == [1]
+    assert "of which: saving 1 figure as PNG + SVG" in s["timings_s"]
+    assert [f for sec in s["sections"].values() for f in sec["figures"]] == ["ifd_sweep"]
+
+
+def test_context_computes_each_result_once(tmp_path, monkeypatch):
+    calls = []
+    real = sec_mod.context.tension_sweep
+
+    def counting(ac, case):
+        calls.append(1)
+        return real(ac, case)
+
+    monkeypatch.setattr(sec_mod.context, "tension_sweep", counting)
+    ctx = sec_mod.Context(parse_case(FAST), tmp_path)
+    assert ctx.sweep is ctx.sweep and ctx.forward is ctx.forward  # the forward model reads the same sweep
+    assert calls == [1]
+
+
+def test_context_keeps_a_failure_for_every_reader(tmp_path, monkeypatch):
+    calls = []
+
+    def failing(ac, case):
+        calls.append(1)
+        raise RuntimeError("no circle")
+
+    monkeypatch.setattr(sec_mod.context, "tension_sweep", failing)
+    ctx = sec_mod.Context(parse_case(FAST), tmp_path)
+    for _ in range(2):
+        with pytest.raises(RuntimeError, match="no circle"):
+            ctx.sweep
+    assert calls == [1]
 
 
 def test_cli_report_writes_and_strict_exit(tmp_path):
@@ -288,64 +355,150 @@ def test_html_is_well_formed(fast_report):
     assert p.errors == [] and p.stack == []
 
 
-def _fake_jsbsim(F, force_rel=1e-11):
-    """A JSBSim result dict of the shape ifd.jsbsim.checks.run_checks returns (numbers made up for the test)."""
-    res = [{"phase_deg": float(p), "udot": 0.0, "vdot": 0.0, "wdot": 0.0, "pdot": 0.0, "qdot": 0.0, "rdot": 0.0,
-            "force_N": [force_rel * 19.6, 0.0, 0.0], "moment_Nm": [0.0, 0.0, 0.0]} for p in range(0, 360, 90)]
-    ok_row = {"speed_mps": 12.0, "phi_cmd_deg": 0.0, "radius_m": math.inf, "phi_deg_jsbsim": 0.0,
-              "beta_deg_jsbsim": 0.0, "alpha_deg_jsbsim": 5.0, "thrust_N_jsbsim": 2.0, "mu_deg_ifd": 0.0,
-              "phi_deg_ifd": 0.0, "alpha_deg_ifd": 5.0 + 1e-5, "thrust_N_ifd": 2.0, "mu_classical_deg": 0.0,
-              "d_alpha_deg": -1e-5, "d_thrust_N": 0.0, "tol_alpha_deg": 1e-4, "tol_thrust_N": 1e-3}
-    return {"jsbsim_version": "test", "tension_N": F, "errors": {}, "max_force_residual_rel": force_rel,
-            "max_moment_residual_rel": 1e-15, "residuals": res,
-            "trim": {"force_scale_N": 19.6, "moment_scale_Nm": 24.8, "rho_kgm3": 1.225, "g_mps2": 9.8},
-            "flight": [{"dt_s": 1 / 120, "steps": 10, "max_radius_error_m": 2e-3},
-                       {"dt_s": 1 / 480, "steps": 40, "max_radius_error_m": 1e-4}],
-            "flight_verdict": {"kind": "integration error", "reason": "shrinks with dt"},
-            "turn_trim": [ok_row, {"speed_mps": 11.0, "phi_cmd_deg": 30.0, "trim_ok": False,
-                                   "trim_failure": "wdot doesn't appear to be trimmable"}],
-            "sign_checks": [{"name": "positive FLU C_m -> JSBSim FRD qdot sign", "expected": -1, "observed": -1,
-                             "ok": True}]}
+def _fake_jsbsim(F, force_rel=1e-11, errors=None):
+    """A JSBSim suite result (ifd.jsbsim.results types) with made-up numbers: what the sections render from."""
+    zero = np.zeros(3)
+    res = tuple(jr.PhaseResidual(float(p), np.array([force_rel * 19.6, 0.0, 0.0]), zero, zero, zero)
+                for p in range(0, 360, 90))
+    exact = jr.ResidualSeries(force_rel * 19.6, 0.0, force_rel, 1e-15, res, "exact")
+    closed = jr.ResidualSeries(1e-8 * 19.6, 0.0, 1e-8, 1e-15, res, "closed form")
+    trim = jr.TrimResiduals(None, 1.225, 9.8, 19.6, 24.8, closed, exact, 1e-9, 1e-9, (), None, 1e-9)
+    series = jr.FlightSeries(*[(0.0, 1.0)] * len(jr.FlightSeries.KEYS))
+
+    def run(dt, steps, radius_err):
+        return jr.FlightRun(3.0, dt, steps, 0.1, 19.6, 1e-9, (0.0,) * 6, radius_err, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                            series)
+
+    verdict = jr.FlightVerdict("integration error", "shrinks with dt", observed_order=2.0)
+    flight = jr.Flight(7.0, "system", 0.0, (run(1 / 120, 10, 2e-3), run(1 / 480, 40, 1e-4)), None, {}, 1e8, verdict)
+    ok_row = jr.TurnTrimRow(12.0, 0.0, radius_m=math.inf, psidot_rad_s=0.0, phi_deg_jsbsim=0.0, beta_deg_jsbsim=0.0,
+                            alpha_deg_jsbsim=5.0, theta_deg_jsbsim=5.0, thrust_N_jsbsim=2.0, mu_deg_ifd=0.0,
+                            phi_deg_ifd=0.0, alpha_deg_ifd=5.0 + 1e-5, thrust_N_ifd=2.0, mu_classical_deg=0.0,
+                            d_alpha_deg=-1e-5, d_thrust_N=0.0, tol_alpha_deg=1e-4, tol_thrust_N=1e-3)
+    bad_row = jr.TurnTrimRow(11.0, 30.0, trim_failure="wdot doesn't appear to be trimmable")
+    signs = (jr.SignCheck("positive FLU C_m -> JSBSim FRD qdot sign", -1, -1, True),)
+    return jr.SuiteResult("test", "paper-2kg", jr.PlanetDesc(1e9, 9.8), 0.0, trim, flight, None,
+                          jr.TurnTrim((ok_row, bad_row), 1e-3, 1e-4), signs, 1.0, dict(errors or {}), tension_N=F,
+                          extended=True)
 
 
 def _ctx_with(tmp_path, js, text=""):
     ctx = sec_mod.Context(parse_case(text), tmp_path)
     (tmp_path / "figures").mkdir(exist_ok=True)
-    F = ctx.sweep["highlight_N"]
-    ctx._cache["JSBSim checks (ifd.jsbsim)"] = (True, js(F))
+    ctx.preset("jsbsim", js(ctx.sweep.highlight_N))
     return ctx
 
 
-def test_jsbsim_sections_render_from_a_dict(tmp_path):
+def test_jsbsim_sections_render_from_the_typed_suite(tmp_path):
     ctx = _ctx_with(tmp_path, _fake_jsbsim)
-    res = sec_mod.jsbsim_residuals(ctx)
+    res = sec_mod.jsbsim_residuals.render(ctx)
     assert {c.id: c.status for c in res.checks}["jsbsim_force_residual"] == "pass"
     assert (tmp_path / "figures" / "jsbsim_residuals.svg").is_file()
-    fl = sec_mod.jsbsim_flight(ctx)
+    fl = sec_mod.jsbsim_flight.render(ctx)
     assert {c.id: c.status for c in fl.checks}["flight_radius"] == "pass"
-    eta = sec_mod.eta0(ctx)
+    eta = sec_mod.eta0.render(ctx)
     st = {c.id: c.status for c in eta.checks}
     assert st["turn_trim_alpha"] == "pass" and st["classical_turn"] == "pass"
     # the trim that did not converge is reported, not compared
     assert st["turn_trim_failed_11_30"] == "info"
-    conv = sec_mod.conventions(ctx)
+    conv = sec_mod.conventions.render(ctx)
     assert any(r[0] == "C_m (pitch)" for r in conv.tables[-1].rows)  # the JSBSim experiment sits on its row
 
 
 def test_jsbsim_residual_beyond_tolerance_fails(tmp_path):
     ctx = _ctx_with(tmp_path, lambda F: _fake_jsbsim(F, force_rel=1e-6))
-    res = sec_mod.jsbsim_residuals(ctx)
+    res = sec_mod.jsbsim_residuals.render(ctx)
     c = {c.id: c for c in res.checks}["jsbsim_force_residual"]
     assert c.status == "fail" and c.value == pytest.approx(1e-6)
 
 
 def test_jsbsim_part_error_fails_only_its_section(tmp_path):
-    def broken(F):
-        js = _fake_jsbsim(F)
-        js["errors"] = {"flight_along_parallel": "TrimError: boom"}
-        return js
-
-    ctx = _ctx_with(tmp_path, broken)
-    sec = sec_mod.produce(ctx, "jsbsim_flight", "flight", sec_mod.jsbsim_flight, sec_mod.FLIGHT_CHECKS)
+    ctx = _ctx_with(tmp_path, lambda F: _fake_jsbsim(F, errors={"flight_along_parallel": "TrimError: boom"}))
+    sec = sec_mod.produce(ctx, sec_mod.jsbsim_flight.SPEC)
     assert sec.status == "error" and "boom" in sec.reason and sec.checks[0].status == "fail"
-    assert {c.status for c in sec_mod.jsbsim_residuals(ctx).checks} >= {"pass"}
+    assert {c.status for c in sec_mod.jsbsim_residuals.render(ctx).checks} >= {"pass"}
+
+
+# ----- layering ---------------------------------------------------------------------------------
+
+def _imports(path: Path, package: str):
+    """(module imported, inside a function?) for every import of a source file (relative imports resolved)."""
+    tree = ast.parse(path.read_text())
+    funcs = [n for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))]
+    local = {id(m) for f in funcs for m in ast.walk(f) if isinstance(m, (ast.Import, ast.ImportFrom))}
+    guarded = {id(m) for n in ast.walk(tree) if isinstance(n, ast.If) and "TYPE_CHECKING" in ast.unparse(n.test)
+               for m in ast.walk(n) if isinstance(m, (ast.Import, ast.ImportFrom))}
+    for node in ast.walk(tree):
+        if id(node) in guarded:
+            continue
+        if isinstance(node, ast.Import):
+            yield from ((a.name, id(node) in local) for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = package.split(".")[: len(package.split(".")) - node.level + 1] if node.level else []
+            mod = ".".join(base + ([node.module] if node.module else []))
+            yield from ((f"{mod}.{a.name}" if not node.module else mod, id(node) in local) for a in node.names)
+
+
+COMPUTING = ("ifd.parallel", "ifd.inverse", "ifd.dynamics", "ifd.existence", "ifd.bank", "ifd.jsbsim.bridge",
+             "ifd.jsbsim.suite", "ifd.conventions", "ifd.compare.paper.reproduce")
+
+
+def test_sections_render_only_and_imports_are_at_the_top():
+    pkg = REPO / "ifd" / "report" / "sections"
+    for f in sorted(pkg.glob("*.py")):
+        for mod, local in _imports(f, "ifd.report.sections"):
+            assert not local, f"{f.name}: function-local import of {mod}"
+            if f.name != "context.py":  # the context computes each result (with ifd.compare), sections render
+                assert not mod.startswith(COMPUTING), f"{f.name} imports {mod}"
+
+
+def test_compare_layer_does_not_import_the_report():
+    for f in sorted((REPO / "ifd" / "compare").glob("*.py")):
+        for mod, local in _imports(f, "ifd.compare"):
+            assert not local and not mod.startswith("ifd.report"), f"{f.name}: {mod}"
+
+
+def test_classical_turn_against_hand_values():
+    # v0 = 10 m/s, g = 10 m/s^2, r = 10 m: tan(mu) = 1, mu = 45 deg
+    same = classical_turn({"radius_m": 10.0, "bank_deg": 45.0}, 10.0, 10.0)
+    assert same.mu_classical_deg == pytest.approx(45.0, abs=1e-12) and same.tan_rel < 1e-15
+    # a bank of 60 deg instead: |tan 60 - 1| / 1 = sqrt(3) - 1
+    off = classical_turn({"radius_m": 10.0, "bank_deg": 60.0}, 10.0, 10.0)
+    assert off.tan_rel == pytest.approx(math.sqrt(3.0) - 1.0, rel=1e-12)
+
+
+def test_forward_residual_is_small_for_the_ifd_state_and_fails_for_a_wrong_one():
+    """The forward model (eq. 1, eq. 2, eq. 3) is an independent computation: at the IFD's state it balances, at a
+    10 % denser air than the IFD solved for it does not (the check can fail)."""
+    c = default_case()
+    ac = load_aircraft(c.aircraft)
+    sw = tension_sweep(ac, c)
+    sol, F = sw.solutions[0], sw.tensions_N[0]
+    good = forward_residual(ac, sol, F, c.rho_kgm3, c.g_ms2, c.speed_ms)
+    assert good.force_rel < 1e-12 and good.moment_rel < 1e-12
+    bad = forward_residual(ac, sol, F, 1.1 * c.rho_kgm3, c.g_ms2, c.speed_ms)
+    assert bad.force_rel > 1e-2
+
+
+def test_a_polar_that_cannot_cover_the_circle_makes_the_existence_section_not_available(tmp_path, monkeypatch):
+    def refuse(ac, summary, F, speed, rho):
+        raise NoWholeCirclePolar("the aircraft's polar (tabulated) is neither ...")
+
+    monkeypatch.setattr(sec_mod.context, "existence_at_circle", refuse)
+    ctx = sec_mod.Context(parse_case(FAST), tmp_path)
+    sec = sec_mod.produce(ctx, sec_mod.existence.SPEC)
+    assert sec.status == "not_available" and "tabulated" in sec.reason
+    assert [c.status for c in sec.checks] == ["not_run"]
+
+
+def test_the_reports_paper_folder_is_what_the_entry_point_writes(tmp_path, monkeypatch):
+    """One writer for the seed reproduction: the report's paper/ has the same data and write-up as the committed
+    reports/paper/ that scripts/reproduce_paper.py writes."""
+    _only(monkeypatch, "inputs", "paper")
+    s = write_report(parse_case("[checks]\njsbsim = false\nexistence = false\n"), tmp_path / "r")
+    assert s["sections"]["paper"]["status"] == "ok"
+    for name in ("paper.md", "results.json", "table1_signs.csv", "table4_derived.csv", "sec5_both_readings.csv",
+                 "fig1c_bank_heatmap.csv"):
+        assert (tmp_path / "r" / "paper" / name).read_text() == (REPO / "reports" / "paper" / name).read_text(), name
+    for f in s["sections"]["paper"]["results"]["figures"].values():
+        assert (tmp_path / "r" / f).stat().st_size > 1000

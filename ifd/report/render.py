@@ -8,6 +8,8 @@ from __future__ import annotations
 import html
 import math
 
+import numpy as np
+
 from .model import FAIL, INFO, NOT_RUN, PASS, Section
 
 _STATUS_WORD = {PASS: "pass", FAIL: "FAIL", NOT_RUN: "not run", INFO: "info"}
@@ -35,13 +37,8 @@ def fmt(v) -> str:
         return ", ".join(fmt(x) for x in v)
     if isinstance(v, dict):
         return ", ".join(f"{k}={fmt(x)}" for k, x in v.items())
-    try:
-        import numpy as np
-
-        if isinstance(v, np.generic):
-            return fmt(v.item())
-    except ImportError:  # pragma: no cover
-        pass
+    if isinstance(v, np.generic):
+        return fmt(v.item())
     return str(v)
 
 
@@ -196,7 +193,7 @@ def render_html(summary: dict, sections: list[Section]) -> str:
                f'<div class="counts"><span>passed: <b>{v["passed"]}</b></span><span>failed: <b>{v["failed"]}</b></span>'
                f'<span>not run: <b>{v["not_run"]}</b></span><span>information: <b>{v["info"]}</b></span></div>')
     out.append('<p class="note">PASS: every check within its tolerance. FAIL: at least one is not. INCOMPLETE: none '
-               'failed, but some could not run (their producer is missing); nothing is filled in by hand.</p>')
+               'failed, but some could not run (switched off, or their input is absent); nothing is filled in by hand.</p>')
     out.append(_section_counts_html(sections))
     bad = [(s, c) for s in sections for c in s.checks if c.status in (FAIL, NOT_RUN)]
     good = [(s, c) for s in sections for c in s.checks if c.status == PASS]
