@@ -27,7 +27,7 @@ from ..atomic import sweep_stale_temp_dirs
 
 #: Sub-command modules, in the order ``ifd --help`` lists them. A module that is not there yet is skipped.
 SUBCOMMANDS = ("trajectory", "parallel", "check", "aircraft_cmd", "existence", "conventions", "report", "regress",
-               "trim_compare")
+               "trim_compare", "sweep")
 
 
 class CliError(Exception):
