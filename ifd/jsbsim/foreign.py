@@ -69,7 +69,19 @@ class ForeignError(JSBSimError):
 
 
 def jsbsim_root() -> Path:
-    return Path(import_jsbsim().get_default_root_dir())
+    """JSBSim's own data folder (``aircraft/``, ``engine/``, ``systems/``) of the installed ``jsbsim`` package.
+
+    ``jsbsim.get_default_root_dir()`` looks for it under the interpreter's own prefix, so it fails (``OSError``)
+    when the package is importable from another environment's site-packages; the package folder itself holds
+    the same data, so that is where we look next."""
+    js = import_jsbsim()
+    try:
+        return Path(js.get_default_root_dir())
+    except OSError:
+        here = Path(js.__file__).resolve().parent
+        if (here / "aircraft").is_dir():
+            return here
+        raise ForeignError(f"JSBSim's aircraft folder cannot be found (not beside {here})") from None
 
 
 def locate(name_or_path: str) -> tuple[str, Path]:
