@@ -1,0 +1,280 @@
+"""Fly a path closed loop in JSBSim with the IFD as feed-forward (:mod:`ifd.control`), in wind.
+
+Set-up (stated, not tuned per case):
+
+* JSBSim steps at ``dt_s`` (default 1/120 s) and the controller runs at every step (120 Hz). JSBSim's
+  ``run()`` first propagates the state with the derivatives of the previous step and then evaluates the
+  models, so the command computed from the state at ``t_k`` enters the forces at ``t_(k+1)``: the
+  input delay is one step, ``dt_s``. It is accounted for by prediction: the state at ``t_(k+1)`` is
+  predicted from the measured state and JSBSim's current derivatives (:func:`ifd.control.predict`; they
+  are the ones the next propagation uses), and the controller compares it with the reference and the
+  feed-forward at ``t_(k+1)``.
+* Actuators (:mod:`ifd.jsbsim.actuators`) with the aircraft's deflection limits and stated rate limits are
+  in the JSBSim model; saturation is read from JSBSim (``fcs/ifd-*/saturated``) at every step.
+* The tether is the generated model's ``ifd-tether`` system (direction and tension inside JSBSim's step).
+* Wind: written every step into ``atmosphere/wind-{north,east,down}-fps`` at the aircraft's position
+  (the shear's height dependence thus lags one step of vertical motion); optional JSBSim turbulence
+  (Tustin, MIL-F-8785C severity table, ``atmosphere/turb-type`` = 4) for robustness runs.
+* The JSBSim aircraft may differ from the IFD's (``mismatch``: mass, CL_alpha, Cm0 by relative amounts).
+* The planet is a sphere of radius 1e8 m (JSBSim integrates the ECEF position in ft: on a larger planet
+  one ulp of the radius swallows slow height changes); rho and |g| for the IFD are JSBSim's at the path's
+  mean height.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import shutil
+import tempfile
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from ..aircraft import Aircraft
+from ..control import Controller, Reference, gains_from_rule, predict
+from ..feedforward import feedforward
+from ..frames import D
+from ..wind import Wind
+from .actuators import ACTUATORS, ActuatorLimits, command_property, model_files_with_actuators, saturated_property, \
+    set_rate_limits
+from .bridge import Bridge, JSBSimError
+from .fly_results import ErrorStats, FlightResult, FlightSeries
+from .model import thrust_scale_N
+from .planet import SpherePlanet
+from .units import FT_M, SLUGFT3_KGM3
+
+FLY_PLANET_RADIUS_M = 1e8
+MODES = ("closed-loop", "feedback-only", "open-loop")
+MISMATCH_KEYS = ("mass", "CL_alpha", "Cm0")
+#: --turbulence LEVEL -> (wind speed at 20 ft [kt], MIL-F-8785C probability-of-exceedance severity index).
+TURBULENCE = {"light": (15.0, 3), "moderate": (30.0, 4), "severe": (45.0, 6)}
+KT_FPS = 1852.0 / 3600.0 / FT_M
+
+
+class FlyError(ValueError):
+    """A flight that cannot be set up (one-line reason)."""
+
+
+def mismatched(ac: Aircraft, mismatch: dict | None) -> Aircraft:
+    """The aircraft JSBSim flies: ``mass``, ``CL_alpha`` and ``Cm0`` scaled by ``1 + x``; unknown keys refused."""
+    mismatch = dict(mismatch or {})
+    bad = sorted(set(mismatch) - set(MISMATCH_KEYS))
+    if bad:
+        raise FlyError(f"unknown mismatch key {bad[0]!r} (known: {', '.join(MISMATCH_KEYS)})")
+    if not mismatch:
+        return ac
+    out = ac
+    if "mass" in mismatch:
+        out = dataclasses.replace(out, mass_kg=ac.mass_kg * (1.0 + mismatch["mass"]))
+    if "CL_alpha" in mismatch:
+        if not hasattr(ac.polar, "CL_alpha"):
+            raise FlyError(f"mismatch CL_alpha needs a linear-parabolic polar ({ac.name!r} has another)")
+        out = dataclasses.replace(out, polar=dataclasses.replace(ac.polar, CL_alpha=ac.polar.CL_alpha * (1 + mismatch["CL_alpha"])))
+    if "Cm0" in mismatch:
+        d = ac.derivatives
+        out = dataclasses.replace(out, derivatives=dataclasses.replace(d, Cm0=d.Cm0 * (1.0 + mismatch["Cm0"])))
+    return out
+
+
+class _Lean:
+    """The few JSBSim reads and writes of one control step, through cached property nodes."""
+
+    def __init__(self, bridge: Bridge):
+        self.b = bridge
+        n = bridge.node
+        self.r = [n(f"position/ecef-{c}-ft") for c in "xyz"]
+        self.uvw = [n(f"velocities/{c}-fps") for c in "uvw"]
+        self.pqr = [n(f"velocities/{c}-rad_sec") for c in "pqr"]
+        self.ab = [n("aero/alpha-rad"), n("aero/beta-rad"), n("atmosphere/rho-slugs_ft3")]
+        self.deriv = [n(f"accelerations/{c}dot-ft_sec2") for c in "uvw"] + [n(f"accelerations/{c}dot-rad_sec2")
+                                                                             for c in "pqr"]
+        self.cmd = [n(command_property(a[0])) for a in ACTUATORS]
+        self.out = [n(a[1]) for a in ACTUATORS]
+        self.sat = [n(saturated_property(a[0])) for a in ACTUATORS]
+        self.wind = [n(f"atmosphere/wind-{c}-fps") for c in ("north", "east", "down")]
+        self.R_W_ECEF = bridge.R_ECEF_W.T
+        self.r0 = bridge.r_anchor_ecef_ft
+        self.prop = bridge.fdm.get_propagate()
+
+    def state(self):
+        r = np.array([x.get_double_value() for x in self.r])
+        with warnings.catch_warnings():  # the jsbsim module hands back a numpy.matrix
+            warnings.simplefilter("ignore", PendingDeprecationWarning)
+            Tec2b = np.array(self.prop.get_Tec2b(), dtype=float)
+        R = self.R_W_ECEF @ Tec2b.T @ D
+        uvw = np.array([x.get_double_value() for x in self.uvw]) * FT_M
+        p = self.R_W_ECEF @ ((r - self.r0) * FT_M)
+        v = R @ (uvw * np.array([1.0, -1.0, -1.0]))
+        om = np.array([x.get_double_value() for x in self.pqr]) * np.array([1.0, -1.0, -1.0])
+        a, b, rho = (x.get_double_value() for x in self.ab)
+        d = np.array([x.get_double_value() for x in self.deriv]) * np.array([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])
+        v_B = R.T @ v
+        a_W = R @ (d[:3] * FT_M + np.cross(om, v_B))  # body derivative of v_B plus the transport term
+        return p, v, R, om, a, b, rho * SLUGFT3_KGM3, a_W, d[3:]
+
+    def set_wind(self, w_W):  # NWU -> NED (the aircraft's NED differs from the anchor's by |p|/R_planet ~ 1e-6)
+        self.wind[0].set_double_value(w_W[0] / FT_M)
+        self.wind[1].set_double_value(-w_W[1] / FT_M)
+        self.wind[2].set_double_value(-w_W[2] / FT_M)
+
+    def set_commands(self, c4):
+        for node, x in zip(self.cmd, c4):
+            node.set_double_value(x)
+
+
+def _attitude_error_deg(R_d, R):
+    c = (np.trace(R_d.T @ R) - 1.0) * 0.5
+    return math.degrees(math.acos(max(-1.0, min(1.0, c))))
+
+
+def _normalised(T, u, T_scale, u_max):
+    c = np.empty(4)
+    c[:3] = np.asarray(u) / u_max
+    c[3] = T / T_scale
+    return c
+
+
+def _setup_bridge(ac_true, limits, planet, anchor_height_m, tmp: Path) -> Bridge:
+    for name, text in model_files_with_actuators(ac_true, limits, planet).items():
+        (tmp / name).write_text(text)
+    return Bridge(ac_true, planet=planet, model_dir=tmp, anchor_height_m=anchor_height_m)
+
+
+def _set_turbulence(bridge, level):
+    if level is None:
+        return
+    if level not in TURBULENCE:
+        raise FlyError(f"unknown turbulence level {level!r} (known: {', '.join(TURBULENCE)})")
+    w20, sev = TURBULENCE[level]
+    bridge.set("atmosphere/turb-type", 4)
+    bridge.set("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps", w20 * KT_FPS)
+    bridge.set("atmosphere/turbulence/milspec/severity", sev)
+
+
+def fly(ac: Aircraft, path, *, wind: Wind | None = None, laps: float = 1.0, mode: str = "closed-loop",
+        mismatch: dict | None = None, turbulence: str | None = None, dt_s: float = 1 / 120,
+        limits: ActuatorLimits = ActuatorLimits(), anchor_height_m: float = 0.0,
+        planet_radius_m: float = FLY_PLANET_RADIUS_M, max_error_m: float | None = None, progress=None) -> FlightResult:
+    """Fly ``laps`` laps of ``path`` in JSBSim (module docstring). ``progress(fraction)`` is called now and then."""
+    if mode not in MODES:
+        raise FlyError(f"unknown flight mode {mode!r} (known: {', '.join(MODES)})")
+    if not (math.isfinite(laps) and laps > 0):
+        raise FlyError(f"laps must be > 0, got {laps!r}")
+    if turbulence is not None and turbulence not in TURBULENCE:
+        raise FlyError(f"unknown turbulence level {turbulence!r} (known: {', '.join(TURBULENCE)})")
+    wind = wind or Wind(z_ground_m=-anchor_height_m)
+    ac_true = mismatched(ac, mismatch)
+    tmp = Path(tempfile.mkdtemp(prefix="ifd-fly-"))
+    try:
+        bridge = _setup_bridge(ac_true, limits, SpherePlanet(planet_radius_m), anchor_height_m, tmp)
+        try:
+            return _fly(bridge, ac, ac_true, path, wind, laps, mode, dict(mismatch or {}), turbulence, dt_s, limits,
+                        max_error_m, progress)
+        finally:
+            bridge.close()
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, limits, max_error_m, progress):
+    t_pre = time.perf_counter()
+    bridge.fdm.set_dt(dt)
+    n = int(round(laps * path.lap_s / dt))
+    t_grid = np.arange(n + 2) * dt
+    p_mid = path.sample(t_grid[:: max(1, n // 50)]).p_W.mean(axis=0)
+    rho, g_W = bridge.environment(p_mid)
+    ff = feedforward(ac, path, t_grid, wind, rho=rho, g=float(np.linalg.norm(g_W)))
+    s, i = ff.sample, ff.ifd
+    ref = Reference.from_feedforward(ff, feedforward=mode == "closed-loop")
+    gains = gains_from_rule(ac, float(np.median(i.q)), 1.0 / dt)
+    tether = path.tether if path.tethered else None
+    ctl = Controller(ac, ref, gains, g_W=g_W, tether=tether, L_m=path.L_m)
+    T_scale, u_max = thrust_scale_N(ac_true), np.asarray(ac_true.deflection_max_rad, float)
+    lean = _Lean(bridge)
+    # initial state: the reference at t = 0 with the IFD's inputs (actuators put there without a ramp)
+    bridge.set_state(s.p_W[0], s.v_W[0], i.R_W_B[0], i.omega_B[0], thrust_N=float(i.T[0]), u=i.u[0])
+    if tether is not None:
+        bridge.set_tether_system(True, T0_N=tether.T0_N, k_N_m=tether.k_N_m,
+                                 L0_m=tether.L0_m if tether.L0_m is not None else path.L_m)
+    lean.set_wind(wind.velocity_W(s.p_W[0]))
+    _set_turbulence(bridge, turbulence)
+    lean.set_commands(np.clip(_normalised(float(i.T[0]), i.u[0], T_scale, u_max), [-1, -1, -1, 0], 1))
+    set_rate_limits(bridge, {a[0]: 1e9 for a in ACTUATORS})
+    bridge.run_ic()
+    set_rate_limits(bridge, limits.normalised_rates(ac_true))
+    precompute = time.perf_counter() - t_pre
+
+    P = np.full((n, 3), np.nan)
+    e_p, e_att, e_v = (np.full(n, np.nan) for _ in range(3))
+    act, cmd_asked = np.zeros((n, 4)), np.zeros((n, 4))
+    sat, rate = np.zeros((n, 4), bool), np.zeros((n, 4), bool)
+    limit = max_error_m if max_error_m is not None else (0.5 * path.L_m if path.L_m else 50.0)
+    lo = np.array([-1.0, -1.0, -1.0, 0.0])
+    stop, done = "completed", n
+    every = max(1, n // 50)
+    t0 = time.perf_counter()
+    for k in range(n):
+        p, v, R, om, al, be, rho_m, a_W, omd = lean.state()
+        P[k] = p
+        e_p[k] = math.sqrt(float((p - ref.p_W[k]) @ (p - ref.p_W[k])))
+        e_att[k] = _attitude_error_deg(i.R_W_B[k], R)
+        e_v[k] = math.sqrt(v @ v) - math.sqrt(ref.v_W[k] @ ref.v_W[k])
+        if not (e_p[k] <= limit):
+            stop, done = f"position error {e_p[k]:.3g} m above {limit:.3g} m at t = {k * dt:.3g} s", k
+            break
+        w = wind.velocity_W(p)
+        if mode == "open-loop":
+            c = _normalised(float(ref.T_N[k + 1]), ref.u_rad[k + 1], T_scale, u_max)
+        else:
+            p1, v1, R1, om1 = predict(p, v, R, om, a_W, omd, dt)
+            w1 = wind.velocity_W(p1)
+            e_a = R1.T @ (v1 - w1)
+            al1 = math.atan2(-e_a[2], e_a[0])
+            be1 = math.asin(max(-1.0, min(1.0, -e_a[1] / math.sqrt(e_a @ e_a))))
+            cm = ctl.command(k + 1, p1, v1, R1, om1, rho_m, w1, al1, be1)
+            c = _normalised(cm.T_asked_N, cm.u_asked_rad, T_scale, u_max)
+        cmd_asked[k] = c
+        c = np.clip(c, lo, 1.0)
+        lean.set_commands(c)
+        lean.set_wind(w)
+        try:
+            bridge.run()
+        except JSBSimError as exc:
+            stop, done = f"JSBSim stopped at t = {k * dt:.3g} s: {exc}", k
+            break
+        out = np.array([x.get_double_value() for x in lean.out])
+        act[k] = out
+        sat[k] = [x.get_double_value() > 0.5 for x in lean.sat]
+        rate[k] = np.abs(out - c) > 1e-9
+        if progress is not None and k % every == 0:
+            progress(k / n)
+    wall = time.perf_counter() - t0
+    if progress is not None:
+        progress(1.0)
+    return _result(path, ac, mode, dt, laps, ff, gains, limits, wind, mismatch, turbulence, stop, done, wall, precompute,
+                   ref, P, e_p, e_att, e_v, act, cmd_asked, sat, rate)
+
+
+def _result(path, ac, mode, dt, laps, ff, gains, limits, wind, mismatch, turbulence, stop, done, wall, precompute,
+            ref, P, e_p, e_att, e_v, act, cmd_asked, sat, rate):
+    m = slice(0, done)
+    total = ErrorStats.of(dt, e_p[m], e_att[m], sat[m], rate[m])
+    per_lap = []
+    steps_per_lap = path.lap_s / dt
+    n_laps = int(math.ceil(done / steps_per_lap - 1e-9))
+    for j in range(n_laps):
+        a, b = int(round(j * steps_per_lap)), min(done, int(round((j + 1) * steps_per_lap)))
+        if b > a:
+            per_lap.append(ErrorStats.of(dt, e_p[a:b], e_att[a:b], sat[a:b], rate[a:b]))
+    series = FlightSeries(t_s=ref.t[:done], p_W=P[m], p_ref_W=ref.p_W[:done], position_error_m=e_p[m],
+                          attitude_error_deg=e_att[m], speed_error_mps=e_v[m], actuator_norm=act[m],
+                          command_norm=cmd_asked[m], saturated=sat[m], rate_limited=rate[m])
+    return FlightResult(path=path.to_summary(), aircraft=ac.name, mode=mode, feedforward=mode == "closed-loop",
+                        dt_s=dt, control_rate_hz=1.0 / dt, input_delay_s=dt, laps=laps, total=total,
+                        per_lap=tuple(per_lap), feasible_fraction=ff.feasible_fraction,
+                        feedforward_summary=ff.to_summary(), gains=gains.to_summary(), actuator_limits=limits.to_summary(),
+                        wind=wind.to_summary(), mismatch=mismatch, turbulence=turbulence,
+                        diverged=stop != "completed", stop_reason=stop, wall_s=wall, precompute_s=precompute,
+                        series=series)
