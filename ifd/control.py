@@ -3,8 +3,11 @@
 Per control step, from the measured state ``(p, v, R_W_B, omega_B)``, the air density and the wind at
 the aircraft:
 
-1. Force: ``F_cmd = m (a_ff - k_p e_p - k_v e_v) - m g_W - f_ext(p)`` with ``e_p = p - p_d``,
-   ``e_v = v - v_d`` (eq. 14 with the commanded acceleration); ``a_ff = a_d`` with feed-forward, 0 without.
+1. Force: ``F_cmd = m (a_ff - k_p e_p - k_v e_v - k_i int e_p) - m g_W - f_ext(p)`` with ``e_p = p - p_d``,
+   ``e_v = v - v_d`` (eq. 14 with the commanded acceleration); ``a_ff = a_d`` with feed-forward, 0 without;
+   the integral (against model errors: mass, lift slope) is taken in the reference body frame,
+   ``int R_d^T e_p dt`` mapped back by ``R_d`` (a model error gives a bias fixed to the path, which turns in W),
+   and clamped at ``|k_i int e_p| <= I_CLAMP_MPS2``.
 2. Attitude and thrust from the force, exactly the IFD's Steps 1-6: flow direction at the measured
    air-relative velocity (eq. 4), the split of eq. 15, the lift direction of eqs. 16-17, the coordinated
    pair ``(T, alpha)`` of eq. 23 (Newton from the previous step's alpha) and ``R_c`` of eq. 19.
@@ -23,7 +26,8 @@ Gains (:func:`gains_from_rule`): the attitude loop's natural frequency is the la
 ``E_REF_RAD`` attitude error asks at most ``HEADROOM`` of the smallest per-axis angular acceleration the
 control surfaces can give at the design dynamic pressure, ``qS l_i |B_ii| delta_max,i / I_ii``; it is
 capped at ``2 pi f_c / 20`` for the control rate ``f_c``; ``k_R = w_a^2``, ``k_w = 2 zeta_a w_a``. The
-position loop is ``SEPARATION`` times slower: ``k_p = w_p^2``, ``k_v = 2 zeta_p w_p``.
+position loop is ``SEPARATION`` times slower: ``k_p = w_p^2``, ``k_v = 2 zeta_p w_p``, ``k_i = w_p^3 / 4``
+(Routh: stable since ``k_v k_p > k_i``).
 """
 from __future__ import annotations
 
@@ -35,12 +39,14 @@ import numpy as np
 from . import moments
 from .aircraft import Aircraft
 from .feedforward import FeedForward
+from .polar import LinearParabolicPolar
 
 HEADROOM = 0.5
 E_REF_RAD = 0.2
 ZETA_ATT = 0.8
 ZETA_POS = 1.0
 SEPARATION = 5.0
+I_CLAMP_MPS2 = 5.0
 
 
 @dataclass(frozen=True)
@@ -53,13 +59,14 @@ class Gains:
     k_w: float
     k_p: float
     k_v: float
+    k_i: float
     authority_radps2: tuple  # per axis (roll, pitch, yaw): qS l |B_ii| delta_max / I_ii
     q_design_Pa: float
     rule: str
 
     def to_summary(self) -> dict:
         return dict(omega_att_radps=self.omega_att_radps, omega_pos_radps=self.omega_pos_radps, k_R=self.k_R,
-                    k_w=self.k_w, k_p=self.k_p, k_v=self.k_v, authority_radps2=list(self.authority_radps2),
+                    k_w=self.k_w, k_p=self.k_p, k_v=self.k_v, k_i=self.k_i, authority_radps2=list(self.authority_radps2),
                     q_design_Pa=self.q_design_Pa, rule=self.rule)
 
 
@@ -73,8 +80,8 @@ def gains_from_rule(ac: Aircraft, q_design_Pa: float, control_rate_hz: float) ->
     w_a = min(math.sqrt(HEADROOM * float(np.min(auth)) / E_REF_RAD), 2 * math.pi * control_rate_hz / 20.0)
     w_p = w_a / SEPARATION
     rule = (f"w_att = min(sqrt({HEADROOM} min_i(qS l_i |B_ii| d_max,i / I_ii) / {E_REF_RAD} rad), 2 pi f_c / 20), "
-            f"zeta_att = {ZETA_ATT}; w_pos = w_att / {SEPARATION}, zeta_pos = {ZETA_POS}")
-    return Gains(w_a, w_p, w_a * w_a, 2 * ZETA_ATT * w_a, w_p * w_p, 2 * ZETA_POS * w_p,
+            f"zeta_att = {ZETA_ATT}; w_pos = w_att / {SEPARATION}, zeta_pos = {ZETA_POS}, k_i = w_pos^3 / 4")
+    return Gains(w_a, w_p, w_a * w_a, 2 * ZETA_ATT * w_a, w_p * w_p, 2 * ZETA_POS * w_p, w_p ** 3 / 4,
                  tuple(float(x) for x in auth), float(q_design_Pa), rule)
 
 
@@ -115,17 +122,26 @@ class Command:
     alpha_c: float
 
 
+def _fast_polar(pol):
+    """``alpha -> (C_L, C_D, dC_L, dC_D)`` in plain floats (closed form for the linear-parabolic polar)."""
+    if type(pol) is LinearParabolicPolar:
+        CL0, a1, CD0, k = pol.CL0, pol.CL_alpha, pol.CD0, pol.k_alpha
+        return lambda a: (CL0 + a1 * a, CD0 + k * a * a, a1, 2.0 * k * a)
+    return lambda a: (float(pol.CL(a)), float(pol.CD(a)), float(pol.dCL(a)), float(pol.dCD(a)))
+
+
 def predict(p, v, R, omega_B, a_W, omega_dot_B, h):
     """The state ``h`` later from the current derivatives (the input-delay compensation of the loop):
     ``p + v h + a h^2/2``, ``v + a h``, ``R exp([omega h + omega_dot h^2/2]x)`` (Rodrigues), ``omega + omega_dot h``."""
-    th = omega_B * h + 0.5 * h * h * omega_dot_B
-    ang = math.sqrt(th @ th)
-    K = np.array([[0.0, -th[2], th[1]], [th[2], 0.0, -th[0]], [-th[1], th[0], 0.0]])
-    if ang > 1e-12:
-        E = np.eye(3) + (math.sin(ang) / ang) * K + ((1.0 - math.cos(ang)) / (ang * ang)) * (K @ K)
-    else:
-        E = np.eye(3) + K
-    return p + v * h + 0.5 * h * h * a_W, v + a_W * h, R @ E, omega_B + omega_dot_B * h
+    x, y, z = (float(c) for c in omega_B * h + (0.5 * h * h) * omega_dot_B)
+    ang2 = x * x + y * y + z * z
+    ang = math.sqrt(ang2)
+    A = math.sin(ang) / ang if ang > 1e-12 else 1.0
+    B = (1.0 - math.cos(ang)) / ang2 if ang > 1e-12 else 0.5
+    E = np.array([[1.0 - B * (y * y + z * z), -A * z + B * x * y, A * y + B * x * z],
+                  [A * z + B * x * y, 1.0 - B * (x * x + z * z), -A * x + B * y * z],
+                  [-A * y + B * x * z, A * x + B * y * z, 1.0 - B * (x * x + y * y)]])
+    return p + v * h + (0.5 * h * h) * a_W, v + a_W * h, R @ E, omega_B + omega_dot_B * h
 
 
 def _vee(M):
@@ -150,9 +166,12 @@ class Controller:
         self.D_unit = moments.damping_matrix_B(d, 1.0, 1.0, ac.S_m2, ac.b_m, ac.c_m)  # times rho V
         self.lever = ac.S_m2 * np.array([ac.b_m, ac.c_m, ac.b_m])
         self.I = ac.I_B
+        self._polar = _fast_polar(ac.polar)
         self.u_max = np.asarray(ac.deflection_max_rad, dtype=float)
         self.T_max = ac.T_max_N
         self._alpha_prev = None
+        self._int_e_p = np.zeros(3)
+        self._t_last = None
 
     def tether_force_W(self, p):
         """The tether model at the measured position: ``-T (p/|p|)`` (spring: ``T0 + k (|p| - L0)``)."""
@@ -178,10 +197,10 @@ class Controller:
             n_c = up - (up @ e_a) * e_a
             n_c /= math.sqrt(n_c @ n_c)
         Q = 0.5 * rho * V * V * ac.S_m2
-        pol = ac.polar
+        pol = self._polar
         a = self._alpha_prev if self._alpha_prev is not None else float(self.ref_alpha0)
         for _ in range(4):  # Newton on eq. 23 with T eliminated: (f_par + Q C_D) sin a + (Q C_L - f_perp) cos a = 0
-            CL, CD, dCL, dCD = (float(x) for x in (pol.CL(a), pol.CD(a), pol.dCL(a), pol.dCD(a)))
+            CL, CD, dCL, dCD = pol(a)
             sa, ca = math.sin(a), math.cos(a)
             g = (f_par + Q * CD) * sa + (Q * CL - f_perp) * ca
             dg = Q * dCD * sa + (f_par + Q * CD) * ca + Q * dCL * ca - (Q * CL - f_perp) * sa
@@ -190,7 +209,7 @@ class Controller:
             if abs(step) < 1e-13:
                 break
         self._alpha_prev = a
-        CD = float(pol.CD(a))
+        CD = pol(a)[1]
         T = (f_par + Q * CD) / math.cos(a)
         sa, ca = math.sin(a), math.cos(a)
         c = ca * e_a + sa * n_c
@@ -209,7 +228,15 @@ class Controller:
         ref, gn, ac = self.ref, self.gains, self.ac
         e_p = p - ref.p_W[k]
         e_v = v - ref.v_W[k]
-        a_cmd = -gn.k_p * e_p - gn.k_v * e_v
+        t = float(ref.t[k])
+        R_d = ref.R_W_B[k]
+        if self._t_last is not None and gn.k_i:  # integrated in the reference body frame (biases turn with the path)
+            self._int_e_p = self._int_e_p + (R_d.T @ e_p) * (t - self._t_last)
+            m = gn.k_i * math.sqrt(self._int_e_p @ self._int_e_p)
+            if m > I_CLAMP_MPS2:
+                self._int_e_p *= I_CLAMP_MPS2 / m
+        self._t_last = t
+        a_cmd = -gn.k_p * e_p - gn.k_v * e_v - gn.k_i * (R_d @ self._int_e_p)
         if ref.feedforward:
             a_cmd = a_cmd + ref.a_W[k]
         F = ac.mass_kg * (a_cmd - self.g_W) - self.tether_force_W(p)
@@ -230,7 +257,8 @@ class Controller:
         q = 0.5 * rho * V * V
         zeta = tau - (rho * V) * (self.D_unit @ omega_B)
         C_req = zeta / (q * self.lever)
-        C_pass = moments.passive_coefficients_B(ac.derivatives, alpha_m, beta_m)
+        d = ac.derivatives  # C_passive of eq. 27 in FLU (C_m, C_n sign-flipped from FRD)
+        C_pass = np.array([d.Cl0 + d.Cl_beta * beta_m, -(d.Cm0 + d.Cm_alpha * alpha_m), -(d.Cn0 + d.Cn_beta * beta_m)])
         u_asked = self.B_pinv @ (C_req - C_pass)
         u = np.clip(u_asked, -self.u_max, self.u_max)
         T = min(max(T_asked, 0.0), self.T_max)

@@ -70,6 +70,13 @@ class Wind:
         p_W = np.asarray(p_W, dtype=float)
         return self.speed_at(p_W[..., 2])[..., None] * self.e_w_W
 
+    def velocity_at(self, p_W) -> np.ndarray:
+        """``w_W`` at one point (plain floats; the per-step call of the closed loop)."""
+        if not self.exponent:
+            return self.speed_ref_mps * self.e_w_W
+        h = float(p_W[2]) - self.z_ground_m
+        return (self.speed_ref_mps * (max(h, 1e-9) / self.z_ref_m) ** self.exponent) * self.e_w_W
+
     def along(self, p: Jet) -> Jet:
         """The wind met along the position jet ``p`` (the same order)."""
         z = p[..., 2]

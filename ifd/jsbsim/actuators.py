@@ -59,10 +59,14 @@ def rate_property(name: str) -> str:
     return f"ifd/act/{name}-rate"
 
 
-def set_rate_limits(bridge, rates: dict) -> None:
-    """Write the normalised rate limits (per actuator name) into a bridge's model."""
+def set_rate_limits(bridge, rates: dict, dt_scale: float = 1.0) -> None:
+    """Write the normalised rate limits (per actuator name) into a bridge's model.
+
+    JSBSim's FCS components keep the time step the model was loaded with; when the flight runs at another
+    step, ``dt_scale = dt_flight / dt_loaded`` scales the limits so that ``rate dt_loaded`` per step is the
+    stated ``rate dt_flight`` (a test checks the step in JSBSim)."""
     for name, r in rates.items():
-        bridge.set(rate_property(name), r)
+        bridge.set(rate_property(name), r * dt_scale)
 
 
 def actuator_system_xml(ac: Aircraft, limits: ActuatorLimits) -> str:

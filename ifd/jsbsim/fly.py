@@ -27,19 +27,18 @@ import math
 import shutil
 import tempfile
 import time
-import warnings
 from pathlib import Path
 
 import numpy as np
 
 from ..aircraft import Aircraft
-from ..control import Controller, Reference, gains_from_rule, predict
+from ..control import Controller, Reference, _cross, gains_from_rule, predict
 from ..feedforward import feedforward
 from ..frames import D
 from ..wind import Wind
 from .actuators import ACTUATORS, ActuatorLimits, command_property, model_files_with_actuators, saturated_property, \
     set_rate_limits
-from .bridge import Bridge, JSBSimError
+from .bridge import Bridge, JSBSimError, T_ec2l
 from .fly_results import ErrorStats, FlightResult, FlightSeries
 from .model import thrust_scale_N
 from .planet import SpherePlanet
@@ -48,7 +47,8 @@ from .units import FT_M, SLUGFT3_KGM3
 FLY_PLANET_RADIUS_M = 1e8
 MODES = ("closed-loop", "feedback-only", "open-loop")
 MISMATCH_KEYS = ("mass", "CL_alpha", "Cm0")
-#: --turbulence LEVEL -> (wind speed at 20 ft [kt], MIL-F-8785C probability-of-exceedance severity index).
+#: --turbulence LEVEL -> (wind speed at 20 ft [kt], MIL-F-8785C probability-of-exceedance severity index); a number
+#: is W20 in m/s with severity 3.
 TURBULENCE = {"light": (15.0, 3), "moderate": (30.0, 4), "severe": (45.0, 6)}
 KT_FPS = 1852.0 / 3600.0 / FT_M
 
@@ -94,16 +94,25 @@ class _Lean:
         self.out = [n(a[1]) for a in ACTUATORS]
         self.sat = [n(saturated_property(a[0])) for a in ACTUATORS]
         self.wind = [n(f"atmosphere/wind-{c}-fps") for c in ("north", "east", "down")]
+        self.euler = [n(f"attitude/{c}-rad") for c in ("phi", "theta", "psi")]
+        self.latlon = [n("position/lat-geod-rad"), n("position/long-gc-rad")]
         self.R_W_ECEF = bridge.R_ECEF_W.T
         self.r0 = bridge.r_anchor_ecef_ft
-        self.prop = bridge.fdm.get_propagate()
+
+    def attitude_W_B(self):
+        """``R_W_B = R_W_ECEF T_ec2l^T R_NED_FRD D`` from JSBSim's Euler angles at the aircraft's NED frame
+        (:func:`ifd.frames.euler321_to_rotation` written out in floats: this runs every step)."""
+        ph, th, ps = (x.get_double_value() for x in self.euler)
+        sf, cf, st, ct, sp, cp = math.sin(ph), math.cos(ph), math.sin(th), math.cos(th), math.sin(ps), math.cos(ps)
+        R_ned_frd = np.array([[ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp],
+                              [ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp],
+                              [-st, sf * ct, cf * ct]])
+        lat, lon = (x.get_double_value() for x in self.latlon)
+        return (self.R_W_ECEF @ T_ec2l(lat, lon).T @ R_ned_frd) * _FLIP
 
     def state(self):
         r = np.array([x.get_double_value() for x in self.r])
-        with warnings.catch_warnings():  # the jsbsim module hands back a numpy.matrix
-            warnings.simplefilter("ignore", PendingDeprecationWarning)
-            Tec2b = np.array(self.prop.get_Tec2b(), dtype=float)
-        R = self.R_W_ECEF @ Tec2b.T @ D
+        R = self.attitude_W_B()
         uvw = np.array([x.get_double_value() for x in self.uvw]) * FT_M
         p = self.R_W_ECEF @ ((r - self.r0) * FT_M)
         v = R @ (uvw * np.array([1.0, -1.0, -1.0]))
@@ -111,7 +120,7 @@ class _Lean:
         a, b, rho = (x.get_double_value() for x in self.ab)
         d = np.array([x.get_double_value() for x in self.deriv]) * np.array([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])
         v_B = R.T @ v
-        a_W = R @ (d[:3] * FT_M + np.cross(om, v_B))  # body derivative of v_B plus the transport term
+        a_W = R @ (d[:3] * FT_M + _cross(om, v_B))  # body derivative of v_B plus the transport term
         return p, v, R, om, a, b, rho * SLUGFT3_KGM3, a_W, d[3:]
 
     def set_wind(self, w_W):  # NWU -> NED (the aircraft's NED differs from the anchor's by |p|/R_planet ~ 1e-6)
@@ -124,8 +133,11 @@ class _Lean:
             node.set_double_value(x)
 
 
+_FLIP = np.array([1.0, -1.0, -1.0])  # right-multiplying by D flips columns 2 and 3
+
+
 def _attitude_error_deg(R_d, R):
-    c = (np.trace(R_d.T @ R) - 1.0) * 0.5
+    c = (float(np.einsum("ij,ij->", R_d, R)) - 1.0) * 0.5  # cos of the angle of R_d^T R
     return math.degrees(math.acos(max(-1.0, min(1.0, c))))
 
 
@@ -142,14 +154,29 @@ def _setup_bridge(ac_true, limits, planet, anchor_height_m, tmp: Path) -> Bridge
     return Bridge(ac_true, planet=planet, model_dir=tmp, anchor_height_m=anchor_height_m)
 
 
-def _set_turbulence(bridge, level):
+def turbulence_setting(level) -> tuple[float, int] | None:
+    """``(wind speed at 20 ft [m/s], severity index)`` of a level name or of a number (W20 in m/s, severity 3)."""
     if level is None:
+        return None
+    if level in TURBULENCE:
+        w20, sev = TURBULENCE[level]
+        return w20 * KT_FPS * FT_M, sev
+    try:
+        w = float(level)
+    except (TypeError, ValueError):
+        raise FlyError(f"unknown turbulence level {level!r} (known: {', '.join(TURBULENCE)}, or W20 in m/s)") from None
+    if not (math.isfinite(w) and w >= 0):
+        raise FlyError(f"turbulence wind speed must be a finite number >= 0 m/s, got {level!r}")
+    return w, 3
+
+
+def _set_turbulence(bridge, level):
+    setting = turbulence_setting(level)
+    if setting is None:
         return
-    if level not in TURBULENCE:
-        raise FlyError(f"unknown turbulence level {level!r} (known: {', '.join(TURBULENCE)})")
-    w20, sev = TURBULENCE[level]
+    w20, sev = setting
     bridge.set("atmosphere/turb-type", 4)
-    bridge.set("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps", w20 * KT_FPS)
+    bridge.set("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps", w20 / FT_M)
     bridge.set("atmosphere/turbulence/milspec/severity", sev)
 
 
@@ -162,8 +189,7 @@ def fly(ac: Aircraft, path, *, wind: Wind | None = None, laps: float = 1.0, mode
         raise FlyError(f"unknown flight mode {mode!r} (known: {', '.join(MODES)})")
     if not (math.isfinite(laps) and laps > 0):
         raise FlyError(f"laps must be > 0, got {laps!r}")
-    if turbulence is not None and turbulence not in TURBULENCE:
-        raise FlyError(f"unknown turbulence level {turbulence!r} (known: {', '.join(TURBULENCE)})")
+    turbulence_setting(turbulence)  # refused before any work
     wind = wind or Wind(z_ground_m=-anchor_height_m)
     ac_true = mismatched(ac, mismatch)
     tmp = Path(tempfile.mkdtemp(prefix="ifd-fly-"))
@@ -180,6 +206,7 @@ def fly(ac: Aircraft, path, *, wind: Wind | None = None, laps: float = 1.0, mode
 
 def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, limits, max_error_m, progress):
     t_pre = time.perf_counter()
+    dt_scale = dt / bridge.fdm.get_delta_t()  # the FCS keeps the step it was loaded with (set_rate_limits)
     bridge.fdm.set_dt(dt)
     n = int(round(laps * path.lap_s / dt))
     t_grid = np.arange(n + 2) * dt
@@ -199,18 +226,18 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
         bridge.set_tether_system(True, T0_N=tether.T0_N, k_N_m=tether.k_N_m,
                                  L0_m=tether.L0_m if tether.L0_m is not None else path.L_m)
     lean.set_wind(wind.velocity_W(s.p_W[0]))
-    _set_turbulence(bridge, turbulence)
     lean.set_commands(np.clip(_normalised(float(i.T[0]), i.u[0], T_scale, u_max), [-1, -1, -1, 0], 1))
     set_rate_limits(bridge, {a[0]: 1e9 for a in ACTUATORS})
     bridge.run_ic()
-    set_rate_limits(bridge, limits.normalised_rates(ac_true))
+    set_rate_limits(bridge, limits.normalised_rates(ac_true), dt_scale)
+    _set_turbulence(bridge, turbulence)  # after run_ic: JSBSim's turbulence filters divide by the step (0 there)
     precompute = time.perf_counter() - t_pre
 
     P = np.full((n, 3), np.nan)
     e_p, e_att, e_v = (np.full(n, np.nan) for _ in range(3))
     act, cmd_asked = np.zeros((n, 4)), np.zeros((n, 4))
     sat, rate = np.zeros((n, 4), bool), np.zeros((n, 4), bool)
-    limit = max_error_m if max_error_m is not None else (0.5 * path.L_m if path.L_m else 50.0)
+    limit = max_error_m if max_error_m is not None else (path.L_m if path.L_m else 50.0)
     lo = np.array([-1.0, -1.0, -1.0, 0.0])
     stop, done = "completed", n
     every = max(1, n // 50)
@@ -224,12 +251,12 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
         if not (e_p[k] <= limit):
             stop, done = f"position error {e_p[k]:.3g} m above {limit:.3g} m at t = {k * dt:.3g} s", k
             break
-        w = wind.velocity_W(p)
+        w = wind.velocity_at(p)
         if mode == "open-loop":
             c = _normalised(float(ref.T_N[k + 1]), ref.u_rad[k + 1], T_scale, u_max)
         else:
             p1, v1, R1, om1 = predict(p, v, R, om, a_W, omd, dt)
-            w1 = wind.velocity_W(p1)
+            w1 = wind.velocity_at(p1)
             e_a = R1.T @ (v1 - w1)
             al1 = math.atan2(-e_a[2], e_a[0])
             be1 = math.asin(max(-1.0, min(1.0, -e_a[1] / math.sqrt(e_a @ e_a))))
