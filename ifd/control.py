@@ -108,6 +108,12 @@ class Reference:
                    omega_W=np.einsum("nij,nj->ni", R, i.omega_B), omega_dot_W=np.einsum("nij,nj->ni", R, i.omega_dot_B),
                    T_N=i.T, u_rad=i.u, feedforward=bool(feedforward))
 
+    def take(self, idx, t) -> "Reference":
+        """The samples ``idx`` at the times ``t`` (a periodic path: one lap's IFD for every lap)."""
+        arrays = {f: getattr(self, f)[idx] for f in ("p_W", "v_W", "a_W", "R_W_B", "omega_W", "omega_dot_W", "T_N",
+                                                      "u_rad")}
+        return Reference(t=np.asarray(t, dtype=float), feedforward=self.feedforward, **arrays)
+
 
 @dataclass(frozen=True)
 class Command:

@@ -104,6 +104,7 @@ class _Path:
 
     name = "path"
     tethered = True
+    periodic = True  # the path, its tether force and the wind met along it repeat every lap
 
     @property
     def L_m(self) -> float | None:  # pragma: no cover - overridden
@@ -305,6 +306,7 @@ class Helix(_Path):
     z0_m: float = 50.0
     name = "helix"
     tethered = False
+    periodic = False
 
     def __post_init__(self):
         _positive("radius", self.radius_m)

@@ -40,7 +40,9 @@ def test_summary_has_the_issue_keys(circle_flights):
     assert s["feedforward"] is True and circle_flights["feedback-only"].to_summary()["feedforward"] is False
     assert set(s["saturation_fraction"]) == {"aileron", "elevator", "rudder", "throttle"}
     assert s["per_lap"] and ISSUE_KEYS & set(s["per_lap"][0]) >= {"max_position_error_m", "rms_position_error_m"}
-    assert s["dt_s"] == pytest.approx(1 / 120) and s["input_delay_s"] == pytest.approx(1 / 120)
+    # an integer number of steps per lap (the IFD of one lap serves every lap): dt within 1/lap of 1/120 s
+    assert s["dt_s"] == pytest.approx(1 / 120, rel=1e-3) and s["input_delay_s"] == s["dt_s"]
+    assert CIRCLE.lap_s / s["dt_s"] == pytest.approx(round(CIRCLE.lap_s * 120), abs=1e-9)
     assert s["duration_s"] == pytest.approx(0.5 * CIRCLE.lap_s, abs=1 / 120)
     series = circle_flights["closed-loop"].series
     assert series.p_W.shape == (series.t_s.size, 3)

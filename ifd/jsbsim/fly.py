@@ -205,33 +205,39 @@ def fly(ac: Aircraft, path, *, wind: Wind | None = None, laps: float = 1.0, mode
 
 
 def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, limits, max_error_m, progress):
-    t_pre = time.perf_counter()
+    t_pre, c_pre = time.perf_counter(), time.process_time()
+    per_lap = None
+    if path.periodic:  # an integer number of steps per lap: the IFD of one lap serves every lap
+        per_lap = max(1, int(round(path.lap_s / dt)))
+        dt = path.lap_s / per_lap
     dt_scale = dt / bridge.fdm.get_delta_t()  # the FCS keeps the step it was loaded with (set_rate_limits)
     bridge.fdm.set_dt(dt)
     n = int(round(laps * path.lap_s / dt))
-    t_grid = np.arange(n + 2) * dt
-    p_mid = path.sample(t_grid[:: max(1, n // 50)]).p_W.mean(axis=0)
+    m = per_lap if per_lap is not None else n + 2
+    t_ff = np.arange(m) * dt
+    p_mid = path.sample(t_ff[:: max(1, m // 50)]).p_W.mean(axis=0)
     rho, g_W = bridge.environment(p_mid)
-    ff = feedforward(ac, path, t_grid, wind, rho=rho, g=float(np.linalg.norm(g_W)))
-    s, i = ff.sample, ff.ifd
-    ref = Reference.from_feedforward(ff, feedforward=mode == "closed-loop")
-    gains = gains_from_rule(ac, float(np.median(i.q)), 1.0 / dt)
+    ff = feedforward(ac, path, t_ff, wind, rho=rho, g=float(np.linalg.norm(g_W)))
+    ref = Reference.from_feedforward(ff, feedforward=mode == "closed-loop").take(np.arange(n + 2) % m,
+                                                                                  np.arange(n + 2) * dt)
+    gains = gains_from_rule(ac, float(np.median(ff.ifd.q)), 1.0 / dt)
     tether = path.tether if path.tethered else None
     ctl = Controller(ac, ref, gains, g_W=g_W, tether=tether, L_m=path.L_m)
     T_scale, u_max = thrust_scale_N(ac_true), np.asarray(ac_true.deflection_max_rad, float)
     lean = _Lean(bridge)
     # initial state: the reference at t = 0 with the IFD's inputs (actuators put there without a ramp)
-    bridge.set_state(s.p_W[0], s.v_W[0], i.R_W_B[0], i.omega_B[0], thrust_N=float(i.T[0]), u=i.u[0])
+    R0 = ref.R_W_B[0]
+    bridge.set_state(ref.p_W[0], ref.v_W[0], R0, R0.T @ ref.omega_W[0], thrust_N=float(ref.T_N[0]), u=ref.u_rad[0])
     if tether is not None:
         bridge.set_tether_system(True, T0_N=tether.T0_N, k_N_m=tether.k_N_m,
                                  L0_m=tether.L0_m if tether.L0_m is not None else path.L_m)
-    lean.set_wind(wind.velocity_W(s.p_W[0]))
-    lean.set_commands(np.clip(_normalised(float(i.T[0]), i.u[0], T_scale, u_max), [-1, -1, -1, 0], 1))
+    lean.set_wind(wind.velocity_W(ref.p_W[0]))
+    lean.set_commands(np.clip(_normalised(float(ref.T_N[0]), ref.u_rad[0], T_scale, u_max), [-1, -1, -1, 0], 1))
     set_rate_limits(bridge, {a[0]: 1e9 for a in ACTUATORS})
     bridge.run_ic()
     set_rate_limits(bridge, limits.normalised_rates(ac_true), dt_scale)
     _set_turbulence(bridge, turbulence)  # after run_ic: JSBSim's turbulence filters divide by the step (0 there)
-    precompute = time.perf_counter() - t_pre
+    precompute = (time.perf_counter() - t_pre, time.process_time() - c_pre)
 
     P = np.full((n, 3), np.nan)
     e_p, e_att, e_v = (np.full(n, np.nan) for _ in range(3))
@@ -241,12 +247,12 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
     lo = np.array([-1.0, -1.0, -1.0, 0.0])
     stop, done = "completed", n
     every = max(1, n // 50)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for k in range(n):
         p, v, R, om, al, be, rho_m, a_W, omd = lean.state()
         P[k] = p
         e_p[k] = math.sqrt(float((p - ref.p_W[k]) @ (p - ref.p_W[k])))
-        e_att[k] = _attitude_error_deg(i.R_W_B[k], R)
+        e_att[k] = _attitude_error_deg(ref.R_W_B[k], R)
         e_v[k] = math.sqrt(v @ v) - math.sqrt(ref.v_W[k] @ ref.v_W[k])
         if not (e_p[k] <= limit):
             stop, done = f"position error {e_p[k]:.3g} m above {limit:.3g} m at t = {k * dt:.3g} s", k
@@ -277,7 +283,7 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
         rate[k] = np.abs(out - c) > 1e-9
         if progress is not None and k % every == 0:
             progress(k / n)
-    wall = time.perf_counter() - t0
+    wall = (time.perf_counter() - t0, time.process_time() - c0)
     if progress is not None:
         progress(1.0)
     return _result(path, ac, mode, dt, laps, ff, gains, limits, wind, mismatch, turbulence, stop, done, wall, precompute,
@@ -303,5 +309,6 @@ def _result(path, ac, mode, dt, laps, ff, gains, limits, wind, mismatch, turbule
                         per_lap=tuple(per_lap), feasible_fraction=ff.feasible_fraction,
                         feedforward_summary=ff.to_summary(), gains=gains.to_summary(), actuator_limits=limits.to_summary(),
                         wind=wind.to_summary(), mismatch=mismatch, turbulence=turbulence,
-                        diverged=stop != "completed", stop_reason=stop, wall_s=wall, precompute_s=precompute,
+                        diverged=stop != "completed", stop_reason=stop, wall_s=wall[0], cpu_s=wall[1],
+                        precompute_s=precompute[0], precompute_cpu_s=precompute[1],
                         series=series)

@@ -78,18 +78,24 @@ class FlightResult:
     turbulence: str | None
     diverged: bool
     stop_reason: str
-    wall_s: float
-    precompute_s: float
+    wall_s: float  # the closed loop (JSBSim steps and controller), elapsed
+    cpu_s: float  # the same, CPU time of this process (one core; independent of other load on the machine)
+    precompute_s: float  # the IFD along the path, the model and the JSBSim set-up, elapsed
+    precompute_cpu_s: float
     series: FlightSeries = field(repr=False)
+
+    def _factor(self, seconds: float) -> float:
+        return self.total.duration_s / seconds if seconds > 0 else float("inf")
 
     @property
     def realtime_factor(self) -> float:
-        return self.total.duration_s / self.wall_s if self.wall_s > 0 else float("inf")
+        """Flown time over the CPU time of the loop and its precomputation (one core)."""
+        return self._factor(self.cpu_s + self.precompute_cpu_s)
 
     @property
-    def realtime_factor_with_precompute(self) -> float:
-        w = self.wall_s + self.precompute_s
-        return self.total.duration_s / w if w > 0 else float("inf")
+    def realtime_factor_wall(self) -> float:
+        """Flown time over the elapsed time of the loop and its precomputation (depends on the machine's load)."""
+        return self._factor(self.wall_s + self.precompute_s)
 
     def to_summary(self) -> dict:
         t = self.total
@@ -102,6 +108,6 @@ class FlightResult:
                     per_lap=[lap.to_summary() for lap in self.per_lap], feasible_fraction=self.feasible_fraction,
                     ifd=self.feedforward_summary, gains=self.gains, actuator_limits=self.actuator_limits,
                     wind=self.wind, mismatch=dict(self.mismatch), turbulence=self.turbulence, diverged=self.diverged,
-                    stop_reason=self.stop_reason, wall_s=self.wall_s, precompute_s=self.precompute_s,
-                    realtime_factor=self.realtime_factor,
-                    realtime_factor_with_precompute=self.realtime_factor_with_precompute)
+                    stop_reason=self.stop_reason, wall_s=self.wall_s, cpu_s=self.cpu_s, precompute_s=self.precompute_s,
+                    precompute_cpu_s=self.precompute_cpu_s, realtime_factor=self.realtime_factor,
+                    realtime_factor_wall=self.realtime_factor_wall)

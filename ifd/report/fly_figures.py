@@ -1,0 +1,75 @@
+"""Figures of a closed-loop flight (``ifd fly --out``): the path in 3-D with the flown track, the errors over
+time, and the actuators against their limits. Each takes ``[(label, FlightResult), ...]`` and a path stem."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .figures import _plt, save
+from ..jsbsim.fly_results import ACTUATOR_NAMES
+
+
+def path_figure(stem: Path, runs: list, reference_W: np.ndarray) -> dict:
+    """The reference path (one lap, ``reference_W``) and every flown track, in W (NWU) about the anchor."""
+    plt = _plt()
+    fig = plt.figure(figsize=(6.5, 5.5))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(*reference_W.T, color="k", lw=1.2, ls="--", label="reference (IFD path)")
+    for label, r in runs:
+        p = r.series.p_W
+        ax.plot(*p.T, lw=0.8, label=f"{label}: flown")
+    ax.scatter([0], [0], [0], color="k", marker="^", label="anchor")
+    ax.set_xlabel("x north [m]")
+    ax.set_ylabel("y west [m]")
+    ax.set_zlabel("z up [m]")
+    ax.legend(loc="upper left")
+    ax.set_title(f"{runs[0][1].path['path']} with {runs[0][1].aircraft}")
+    fig.tight_layout()
+    return save(fig, stem)
+
+
+def error_figure(stem: Path, runs: list) -> dict:
+    """Position, attitude and speed errors over time; for a circle also the radius and height errors."""
+    plt = _plt()
+    circle = runs[0][1].path.get("path") == "circle"
+    n = 5 if circle else 3
+    fig, axes = plt.subplots(n, 1, figsize=(8.0, 1.9 * n), sharex=True, squeeze=False)
+    axes = axes[:, 0]
+    for label, r in runs:
+        s = r.series
+        axes[0].semilogy(s.t_s, np.maximum(s.position_error_m, 1e-7), lw=0.8, label=label)
+        axes[1].semilogy(s.t_s, np.maximum(s.attitude_error_deg, 1e-7), lw=0.8, label=label)
+        axes[2].plot(s.t_s, s.speed_error_mps, lw=0.8, label=label)
+        if circle:
+            axes[3].plot(s.t_s, np.hypot(s.p_W[:, 0], s.p_W[:, 1]) - np.hypot(s.p_ref_W[:, 0], s.p_ref_W[:, 1]), lw=0.8,
+                         label=label)
+            axes[4].plot(s.t_s, s.p_W[:, 2] - s.p_ref_W[:, 2], lw=0.8, label=label)
+    titles = ["|p - p_d| [m]", "attitude error angle of R_d^T R [deg]", "speed error [m/s]",
+              "radius error [m]", "height error [m]"]
+    for ax, t in zip(axes, titles):
+        ax.set_ylabel(t, fontsize=8)
+    axes[0].legend()
+    axes[-1].set_xlabel("time [s]")
+    fig.tight_layout()
+    return save(fig, stem)
+
+
+def actuator_figure(stem: Path, label: str, r) -> dict:
+    """The four JSBSim actuator outputs (normalised: 1 = limit) against their limits, and what was asked."""
+    plt = _plt()
+    s = r.series
+    fig, axes = plt.subplots(4, 1, figsize=(8.0, 7.0), sharex=True)
+    for k, (ax, name) in enumerate(zip(axes, ACTUATOR_NAMES)):
+        ax.plot(s.t_s, s.command_norm[:, k], lw=0.6, color="0.6", label="asked")
+        ax.plot(s.t_s, s.actuator_norm[:, k], lw=0.9, label="actuator (JSBSim)")
+        lo = 0.0 if name == "throttle" else -1.0
+        for y in (lo, 1.0):
+            ax.axhline(y, color="r", lw=0.8, ls=":")
+        frac = r.total.saturation_fraction[name]
+        ax.set_ylabel(f"{name}\n(sat. {100 * frac:.1f} %)", fontsize=8)
+    axes[0].legend(loc="upper right")
+    axes[0].set_title(f"{label}: actuators, normalised to their limits")
+    axes[-1].set_xlabel("time [s]")
+    fig.tight_layout()
+    return save(fig, stem)
