@@ -17,7 +17,7 @@ the aircraft:
    ``omega_dot_c^W = R_d omega_dot_d`` from the IFD (eq. 24 and its snap jet), without them 0.
 4. Allocation: eq. 26's coefficients of ``tau`` net of the rate damping at the measured rates, and
    eq. 28 ``u = B_eff^-1 (C_req - C_passive(alpha, beta))`` at the measured alpha, beta, clipped to the
-   deflection limits; thrust clipped to ``[0, T_max]``.
+   deflection limits; thrust clipped to ``[T_min, T_max]`` (``T_min = 0`` unless the propeller may brake).
 
 At the reference state the controller's ``(R_c, T, u)`` are the IFD's ``(R_d, T_d, u_d)`` (a test checks
 it), so the IFD's attitude, thrust and deflections are the feed-forward and the feedback acts on top.
@@ -162,7 +162,7 @@ class Controller:
     """The tracking controller of the module docstring for one aircraft model (the IFD's, not JSBSim's)."""
 
     def __init__(self, ac: Aircraft, ref: Reference, gains: Gains, g_W=(0.0, 0.0, -9.80665), tether=None,
-                 L_m: float | None = None):
+                 L_m: float | None = None, T_min_N: float = 0.0):
         self.ac, self.ref, self.gains = ac, ref, gains
         self.g_W = np.asarray(g_W, dtype=float)
         self.tether = tether
@@ -175,6 +175,7 @@ class Controller:
         self._polar = _fast_polar(ac.polar)
         self.u_max = np.asarray(ac.deflection_max_rad, dtype=float)
         self.T_max = ac.T_max_N
+        self.T_min = float(T_min_N)  # < 0: braking thrust (a windmilling propeller)
         self._alpha_prev = None
         self._int_e_p = np.zeros(3)
         self._t_last = None
@@ -267,5 +268,5 @@ class Controller:
         C_pass = np.array([d.Cl0 + d.Cl_beta * beta_m, -(d.Cm0 + d.Cm_alpha * alpha_m), -(d.Cn0 + d.Cn_beta * beta_m)])
         u_asked = self.B_pinv @ (C_req - C_pass)
         u = np.clip(u_asked, -self.u_max, self.u_max)
-        T = min(max(T_asked, 0.0), self.T_max)
+        T = min(max(T_asked, self.T_min), self.T_max)
         return Command(T_N=T, u_rad=u, u_asked_rad=u_asked, T_asked_N=T_asked, R_c=R_c, e_R=e_R, alpha_c=alpha_c)

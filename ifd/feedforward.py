@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .aircraft import Aircraft
-from .inverse import IFDResult, invert
+from .inverse import INFEASIBLE, IFDResult, invert
 from .paths import PathSample
 from .wind import Wind
 
@@ -38,6 +38,14 @@ class FeedForward:
     @property
     def feasible_fraction(self) -> float:
         return float(np.mean(self.feasible))
+
+    def feasible_fraction_with_braking(self, T_min_N: float) -> float:
+        """The feasible fraction when thrust down to ``T_min_N`` < 0 is available (the ``negative_thrust`` flag
+        then only counts below it)."""
+        i = self.ifd
+        others = [v for k, v in i.flags.items() if k in INFEASIBLE and k != "negative_thrust"]
+        bad = np.logical_or.reduce(others) | (i.T < T_min_N) | ~np.isfinite(i.T) | self.slack
+        return float(np.mean(~bad))
 
     def reason_counts(self) -> dict:
         out = {k: int(np.count_nonzero(v)) for k, v in self.ifd.flags.items() if np.any(v)}

@@ -20,6 +20,7 @@ on a path on the sphere ``|p| = L``, so the tension is constant there; ``<= 0`` 
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -190,9 +191,21 @@ def _unit_lemniscate(s: Jet, shape: str) -> tuple[Jet, Jet]:
     raise PathError(f"figure-eight shape must be 'bernoulli' or 'gerono', got {shape!r}")
 
 
+#: Harmonics of the time law ``s(t)`` of a figure-eight flown with ``speed_law="energy"``.
+TIME_LAW_HARMONICS = 24
+
+
 @dataclass(frozen=True)
 class FigureEight(_Path):
-    """A lemniscate on the sphere about (``azimuth_deg``, ``elevation_deg``), ``width_deg`` x ``height_deg``."""
+    """A lemniscate on the sphere about (``azimuth_deg``, ``elevation_deg``), ``width_deg`` x ``height_deg``.
+
+    ``speed_law="uniform"``: the curve parameter runs at a constant rate (mean speed ``speed_mps``).
+    ``speed_law="energy"``: the ground speed follows ``V^2 = V0^2 + 2 g0 (z_c - z)`` (``V0 = speed_mps`` at the
+    centre's height ``z_c``; g0 = 9.80665), the speed a glider trades with height, so that the thrust only
+    makes up the drag. The time law ``s(t) = w t + sum_k (a_k cos k w t + b_k sin k w t)`` is fitted once
+    (:data:`TIME_LAW_HARMONICS` harmonics) and then IS the path: its derivatives are exact, the speed
+    follows the law to the fit's accuracy.
+    """
 
     L: float = 50.0
     speed_mps: float = 15.0
@@ -201,6 +214,7 @@ class FigureEight(_Path):
     width_deg: float = 60.0
     height_deg: float = 20.0
     shape: str = "bernoulli"
+    speed_law: str = "uniform"
     name = "figure-eight"
 
     def __post_init__(self):
@@ -209,12 +223,19 @@ class FigureEight(_Path):
         _positive("width", self.width_deg)
         _positive("height", self.height_deg)
         _unit_lemniscate(Jet.variable(0.0, 0), self.shape)
+        if self.speed_law not in ("uniform", "energy"):
+            raise PathError(f"figure-eight speed law must be 'uniform' or 'energy', got {self.speed_law!r}")
         top = self.elevation_deg + self.height_deg / 2
         bottom = self.elevation_deg - self.height_deg / 2
         if not (0.0 < bottom and top < 90.0):
             raise PathError(f"the figure-eight spans elevations {bottom:g}..{top:g} deg: keep it within (0, 90) deg")
         if self.width_deg / 2 / math.cos(math.radians(self.elevation_deg)) >= 90.0:
             raise PathError("the figure-eight is wider than the hemisphere in azimuth")
+        if self.speed_law == "energy":
+            z = self._on_parameter(Jet.variable(np.linspace(0, 2 * math.pi, 512), 0)).c[0][:, 2]
+            zc = self.L * math.sin(math.radians(self.elevation_deg))
+            if self.speed_mps ** 2 + 2 * 9.80665 * (zc - z.max()) <= 0.25 * self.speed_mps ** 2:
+                raise PathError("the energy speed law leaves less than half the speed at the top: raise the speed")
 
     @property
     def L_m(self):
@@ -234,21 +255,48 @@ class FigureEight(_Path):
         dp = self._on_parameter(Jet.variable(s, 1)).derivative(1)
         return float(np.linalg.norm(dp, axis=-1).mean() * 2 * math.pi)
 
-    @property
-    def rate_radps(self) -> float:
-        return 2 * math.pi * self.speed_mps / self.perimeter_m
+    @functools.cached_property
+    def _time_law(self) -> tuple:
+        """``(lap_s, a_k, b_k)`` of the time law (uniform: no harmonics)."""
+        if self.speed_law == "uniform":
+            return self.perimeter_m / self.speed_mps, np.zeros(0), np.zeros(0)
+        n = 4096
+        s = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
+        pj = self._on_parameter(Jet.variable(s, 1))
+        ds_len = np.linalg.norm(pj.derivative(1), axis=-1)
+        zc = self.L * math.sin(math.radians(self.elevation_deg))
+        V = np.sqrt(self.speed_mps ** 2 + 2 * 9.80665 * (zc - pj.c[0][:, 2]))
+        dtds = ds_len / V
+        lap = float(dtds.mean() * 2 * math.pi)
+        t = np.concatenate([[0.0], np.cumsum(0.5 * (dtds[1:] + dtds[:-1]) * (s[1] - s[0]))])
+        phase = 2 * math.pi * t / lap  # the phase w t at which the curve is at s
+        theta = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
+        delta = np.interp(theta, phase, s - phase, period=2 * math.pi)
+        F = np.fft.rfft(delta) / n
+        K = TIME_LAW_HARMONICS
+        a = 2 * F[1:K + 1].real
+        b = -2 * F[1:K + 1].imag
+        return lap, np.concatenate([[F[0].real], a]), b
 
     @property
     def lap_s(self):
-        return self.perimeter_m / self.speed_mps
+        return self._time_law[0]
 
     def position(self, tj):
-        return self._on_parameter(tj * self.rate_radps)
+        lap, a, b = self._time_law
+        th = tj * (2 * math.pi / lap)
+        s = th
+        if a.size:
+            s = s + a[0]
+            for k in range(1, a.size):
+                sk, ck = J.sincos(th * float(k))
+                s = s + ck * float(a[k]) + sk * float(b[k - 1])
+        return self._on_parameter(s)
 
     def to_summary(self):
         return dict(self.base_summary(), speed_mps=self.speed_mps, elevation_deg=self.elevation_deg,
                     azimuth_deg=self.azimuth_deg, width_deg=self.width_deg, height_deg=self.height_deg,
-                    shape=self.shape, perimeter_m=self.perimeter_m)
+                    shape=self.shape, speed_law=self.speed_law, perimeter_m=self.perimeter_m)
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,8 @@ import sys
 from .. import __version__
 
 #: Sub-command modules, in the order ``ifd --help`` lists them. A module that is not there yet is skipped.
-SUBCOMMANDS = ("trajectory", "parallel", "check", "aircraft_cmd", "existence", "conventions", "report", "regress")
+SUBCOMMANDS = ("trajectory", "parallel", "check", "aircraft_cmd", "existence", "conventions", "report", "regress",
+               "fly")
 
 
 class CliError(Exception):

@@ -21,8 +21,9 @@ from dataclasses import dataclass
 from ..aircraft import Aircraft
 from . import model as _model
 from .planet import SpherePlanet
+from .units import LBF_N
 
-#: Actuator names, their output property and clip range.
+#: Actuator names, their output property and default lower clip (:meth:`ActuatorLimits.lower`).
 ACTUATORS = (("aileron", "fcs/aileron-cmd-norm", -1.0), ("elevator", "fcs/elevator-cmd-norm", -1.0),
              ("rudder", "fcs/rudder-cmd-norm", -1.0), ("throttle", "fcs/throttle-pos-norm", 0.0))
 
@@ -34,6 +35,13 @@ class ActuatorLimits:
 
     surface_rate_degps: float = 300.0
     throttle_rate_per_s: float = 2.0
+    #: Braking thrust available, as a fraction of T_max (0: a plain propeller; > 0: a windmilling propeller
+    #: that harvests power, drag-mode airborne wind energy). The throttle actuator then clips at -this.
+    regeneration: float = 0.0
+
+    def lower(self, name: str) -> float:
+        """The lower clip of an actuator (normalised)."""
+        return -self.regeneration if name == "throttle" else -1.0
 
     def normalised_rates(self, ac: Aircraft) -> dict:
         """Rate limit per actuator in normalised units per second."""
@@ -44,7 +52,8 @@ class ActuatorLimits:
         return out
 
     def to_summary(self) -> dict:
-        return dict(surface_rate_degps=self.surface_rate_degps, throttle_rate_per_s=self.throttle_rate_per_s)
+        return dict(surface_rate_degps=self.surface_rate_degps, throttle_rate_per_s=self.throttle_rate_per_s,
+                    regeneration=self.regeneration)
 
 
 def command_property(name: str) -> str:
@@ -76,7 +85,8 @@ def actuator_system_xml(ac: Aircraft, limits: ActuatorLimits) -> str:
         out.append(f'    <property value="0.0">{command_property(name)}</property>\n')
         out.append(f'    <property value="{_model._f(rates[name])}">{rate_property(name)}</property>\n')
     out.append('    <channel name="actuators">\n')
-    for name, target, lo in ACTUATORS:
+    for name, target, _ in ACTUATORS:
+        lo = limits.lower(name)
         out.append(f'      <actuator name="ifd-{name}">\n'
                    f"        <input>{command_property(name)}</input>\n"
                    f"        <rate_limit>{rate_property(name)}</rate_limit>\n"
@@ -87,13 +97,32 @@ def actuator_system_xml(ac: Aircraft, limits: ActuatorLimits) -> str:
     return "".join(out)
 
 
+def regeneration_force_xml(ac: Aircraft) -> str:
+    """A BODY-frame force along -x at the CG, ``T_max max(0, -throttle)`` [lbf]: the braking thrust of a
+    windmilling propeller (JSBSim's engine gives no negative thrust), so ``T = T_max throttle`` holds on [-r, 1]."""
+    T_lbf = _model.thrust_scale_N(ac) / LBF_N
+    thr = "<property>fcs/throttle-pos-norm</property>"
+    return ('    <force name="ifd_regeneration" frame="BODY">\n'
+            f"      <function><product><value>{_model._f(T_lbf)}</value><max><value>0.0</value><product>"
+            f"<value>-1.0</value>{thr}</product></max></product></function>\n"
+            '      <location unit="IN"> <x>0.0</x> <y>0.0</y> <z>0.0</z> </location>\n'
+            "      <direction> <x>-1.0</x> <y>0.0</y> <z>0.0</z> </direction>\n"
+            "    </force>\n")
+
+
+def _insert(text: str, marker: str, extra: str) -> str:
+    if text.count(marker) != 1:
+        raise _model.ModelError(f"the generated model has no unique {marker.strip()!r} to insert before")
+    return text.replace(marker, extra + marker)
+
+
 def model_files_with_actuators(ac: Aircraft, limits: ActuatorLimits, planet: SpherePlanet | None = None) -> dict:
-    """File name -> text: the generated model with :func:`actuator_system_xml` before ``<aerodynamics>``."""
+    """File name -> text: the generated model with :func:`actuator_system_xml` before ``<aerodynamics>`` (and
+    :func:`regeneration_force_xml` among the external reactions when ``limits.regeneration > 0``)."""
     files = _model.model_files(ac, planet)
     name = f"{ac.name}.xml"
-    text = files[name]
-    marker = "  <aerodynamics>\n"
-    if text.count(marker) != 1:
-        raise _model.ModelError("the generated model has no unique <aerodynamics> section to put actuators before")
-    files[name] = text.replace(marker, actuator_system_xml(ac, limits) + marker)
+    text = _insert(files[name], "  <aerodynamics>\n", actuator_system_xml(ac, limits))
+    if limits.regeneration > 0:
+        text = _insert(text, "  </external_reactions>\n", regeneration_force_xml(ac))
+    files[name] = text
     return files

@@ -222,8 +222,9 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
                                                                                   np.arange(n + 2) * dt)
     gains = gains_from_rule(ac, float(np.median(ff.ifd.q)), 1.0 / dt)
     tether = path.tether if path.tethered else None
-    ctl = Controller(ac, ref, gains, g_W=g_W, tether=tether, L_m=path.L_m)
     T_scale, u_max = thrust_scale_N(ac_true), np.asarray(ac_true.deflection_max_rad, float)
+    T_min = -limits.regeneration * thrust_scale_N(ac)
+    ctl = Controller(ac, ref, gains, g_W=g_W, tether=tether, L_m=path.L_m, T_min_N=T_min)
     lean = _Lean(bridge)
     # initial state: the reference at t = 0 with the IFD's inputs (actuators put there without a ramp)
     R0 = ref.R_W_B[0]
@@ -232,7 +233,8 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
         bridge.set_tether_system(True, T0_N=tether.T0_N, k_N_m=tether.k_N_m,
                                  L0_m=tether.L0_m if tether.L0_m is not None else path.L_m)
     lean.set_wind(wind.velocity_W(ref.p_W[0]))
-    lean.set_commands(np.clip(_normalised(float(ref.T_N[0]), ref.u_rad[0], T_scale, u_max), [-1, -1, -1, 0], 1))
+    lo = np.array([-1.0, -1.0, -1.0, -limits.regeneration])
+    lean.set_commands(np.clip(_normalised(float(ref.T_N[0]), ref.u_rad[0], T_scale, u_max), lo, 1.0))
     set_rate_limits(bridge, {a[0]: 1e9 for a in ACTUATORS})
     bridge.run_ic()
     set_rate_limits(bridge, limits.normalised_rates(ac_true), dt_scale)
@@ -244,7 +246,6 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
     act, cmd_asked = np.zeros((n, 4)), np.zeros((n, 4))
     sat, rate = np.zeros((n, 4), bool), np.zeros((n, 4), bool)
     limit = max_error_m if max_error_m is not None else (path.L_m if path.L_m else 50.0)
-    lo = np.array([-1.0, -1.0, -1.0, 0.0])
     stop, done = "completed", n
     every = max(1, n // 50)
     t0, c0 = time.perf_counter(), time.process_time()
@@ -307,6 +308,9 @@ def _result(path, ac, mode, dt, laps, ff, gains, limits, wind, mismatch, turbule
     return FlightResult(path=path.to_summary(), aircraft=ac.name, mode=mode, feedforward=mode == "closed-loop",
                         dt_s=dt, control_rate_hz=1.0 / dt, input_delay_s=dt, laps=laps, total=total,
                         per_lap=tuple(per_lap), feasible_fraction=ff.feasible_fraction,
+                        feasible_fraction_with_braking=(ff.feasible_fraction_with_braking(-limits.regeneration
+                                                                                          * thrust_scale_N(ac))
+                                                        if limits.regeneration > 0 else None),
                         feedforward_summary=ff.to_summary(), gains=gains.to_summary(), actuator_limits=limits.to_summary(),
                         wind=wind.to_summary(), mismatch=mismatch, turbulence=turbulence,
                         diverged=stop != "completed", stop_reason=stop, wall_s=wall[0], cpu_s=wall[1],

@@ -70,6 +70,7 @@ class FlightResult:
     total: ErrorStats
     per_lap: tuple
     feasible_fraction: float
+    feasible_fraction_with_braking: float | None  # with a braking propeller (ActuatorLimits.regeneration > 0)
     feedforward_summary: dict
     gains: dict
     actuator_limits: dict
@@ -106,7 +107,7 @@ class FlightResult:
                     max_attitude_error_deg=t.max_attitude_error_deg, saturation_fraction=dict(t.saturation_fraction),
                     rate_limited_fraction=dict(t.rate_limited_fraction),
                     per_lap=[lap.to_summary() for lap in self.per_lap], feasible_fraction=self.feasible_fraction,
-                    ifd=self.feedforward_summary, gains=self.gains, actuator_limits=self.actuator_limits,
+                    feasible_fraction_with_braking=self.feasible_fraction_with_braking, ifd=self.feedforward_summary, gains=self.gains, actuator_limits=self.actuator_limits,
                     wind=self.wind, mismatch=dict(self.mismatch), turbulence=self.turbulence, diverged=self.diverged,
                     stop_reason=self.stop_reason, wall_s=self.wall_s, cpu_s=self.cpu_s, precompute_s=self.precompute_s,
                     precompute_cpu_s=self.precompute_cpu_s, realtime_factor=self.realtime_factor,

@@ -1,0 +1,221 @@
+"""``ifd fly``: fly a tethered path closed loop in JSBSim with the IFD as feed-forward (issue 13).
+
+``ifd fly --aircraft NAME --path circle|figure-eight|loop|helix [geometry, tension, wind options]
+[--revolutions N] [--no-feedforward | --open-loop] [--mismatch mass=0.1,...] [--turbulence LEVEL] [--json]
+[--out DIR]``. Progress goes to stderr; ``--json`` prints one strict JSON object; ``--out DIR`` writes
+``summary.json``, ``series.csv`` and the figures (3-D path with the flown track, errors over time, actuators
+against their limits) into DIR, built in a temporary folder beside it and renamed into place.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..jsonsafe import jsonable
+from . import CliError
+
+PATHS = ("circle", "figure-eight", "loop", "helix")
+#: Marker file of an ``ifd fly --out`` folder: only such a folder (or an empty one) is replaced.
+MARKER = ".ifd-fly"
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("fly", help="fly a path closed loop in JSBSim with the IFD as feed-forward")
+    p.add_argument("--aircraft", default="paper-2kg", help="aircraft name or TOML path (default paper-2kg)")
+    p.add_argument("--path", default="circle", help=f"one of {', '.join(PATHS)} (default circle)")
+    g = p.add_argument_group("geometry")
+    g.add_argument("--tether-length", type=float, metavar="M", help="tether length L [m] (circle 20, others 50)")
+    g.add_argument("--radius", type=float, default=18.544, metavar="M", help="circle or helix radius [m] (18.544)")
+    g.add_argument("--speed", type=float, metavar="MS", help="ground speed (figure-eight: mean) [m/s] (circle 11.7)")
+    g.add_argument("--clockwise", action="store_true", help="circle: clockwise seen from above")
+    g.add_argument("--elevation-deg", type=float, default=30.0, metavar="D", help="centre elevation [deg] (30)")
+    g.add_argument("--azimuth-deg", type=float, default=0.0, metavar="D", help="centre azimuth from +x to +y [deg]")
+    g.add_argument("--width-deg", type=float, default=50.0, metavar="D", help="figure-eight width [deg] (50)")
+    g.add_argument("--height-deg", type=float, default=16.0, metavar="D", help="figure-eight height [deg] (16)")
+    g.add_argument("--shape", default="bernoulli", help="figure-eight: bernoulli or gerono")
+    g.add_argument("--loop-radius-deg", type=float, default=12.0, metavar="D", help="loop angular radius [deg]")
+    g.add_argument("--direction", default="down", help="loop: down or up (on its larger-azimuth side)")
+    g.add_argument("--climb", type=float, default=1.0, metavar="MS", help="helix climb rate [m/s]")
+    g.add_argument("--start-height", type=float, default=50.0, metavar="M", help="helix start height [m]")
+    t = p.add_argument_group("tether and wind")
+    t.add_argument("--tension", type=float, metavar="N", help="tether tension [N] (circle: the zero-bank tension)")
+    t.add_argument("--tether-stiffness", type=float, default=0.0, metavar="N/M", help="spring tether k [N/m]")
+    t.add_argument("--wind", type=float, default=0.0, metavar="MS", help="wind speed at the reference height [m/s]")
+    t.add_argument("--wind-direction-deg", type=float, default=0.0, metavar="D", help="azimuth the wind blows to")
+    t.add_argument("--shear-exponent", type=float, default=0.0, metavar="P", help="power-law shear exponent (0)")
+    t.add_argument("--wind-ref-height", type=float, default=10.0, metavar="M", help="shear reference height [m]")
+    t.add_argument("--anchor-height", type=float, default=0.0, metavar="M", help="anchor height above the ground [m]")
+    f = p.add_argument_group("flight")
+    f.add_argument("--revolutions", type=float, default=1.0, metavar="N", help="laps flown (default 1)")
+    f.add_argument("--no-feedforward", action="store_true", help="the same controller and gains, feedback only")
+    f.add_argument("--open-loop", action="store_true", help="the IFD's inputs only, no feedback")
+    f.add_argument("--mismatch", default="", metavar="K=X,...", help="JSBSim aircraft off the IFD's: mass, CL_alpha, Cm0")
+    f.add_argument("--turbulence", metavar="LEVEL", help="light, moderate, severe, or W20 in m/s")
+    f.add_argument("--dt", type=float, default=1 / 120, metavar="S", help="JSBSim and control step [s] (1/120)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--out", metavar="DIR", help="write summary.json, series.csv and figures into DIR")
+    p.set_defaults(func=_run)
+
+
+def parse_mismatch(text: str) -> dict:
+    """``mass=0.1,CL_alpha=-0.1`` -> dict; every key once, every value a finite number."""
+    from ..jsbsim.fly import MISMATCH_KEYS
+
+    out = {}
+    for item in filter(None, (x.strip() for x in text.split(","))):
+        key, sep, val = item.partition("=")
+        if not sep:
+            raise CliError(f"--mismatch: expected KEY=VALUE, got {item!r}")
+        if key not in MISMATCH_KEYS:
+            raise CliError(f"--mismatch: unknown key {key!r} (known: {', '.join(MISMATCH_KEYS)})")
+        if key in out:
+            raise CliError(f"--mismatch: {key} given twice")
+        try:
+            x = float(val)
+        except ValueError:
+            raise CliError(f"--mismatch: {key} expects a number, got {val!r}") from None
+        if not math.isfinite(x) or x <= -1.0:
+            raise CliError(f"--mismatch: {key} must be a finite relative change > -1, got {val!r}")
+        out[key] = x
+    return out
+
+
+def build_path(args, ac):
+    """The path of the options (:mod:`ifd.paths`)."""
+    from ..bank import zero_bank_tension
+    from ..paths import FigureEight, Helix, Loop, Parallel, Tether
+
+    if args.path not in PATHS:
+        if args.path.endswith(".csv"):
+            raise CliError(f"--path {args.path}: trajectory CSV files are not flown yet (use one of {', '.join(PATHS)})")
+        raise CliError(f"--path: unknown path {args.path!r} (known: {', '.join(PATHS)})")
+    for name in ("tether_length", "speed", "tension", "dt", "revolutions"):
+        v = getattr(args, name)
+        if v is not None and not math.isfinite(v):
+            raise CliError(f"--{name.replace('_', '-')}: expected a finite number, got {v!r}")
+    L = args.tether_length if args.tether_length is not None else (20.0 if args.path == "circle" else 50.0)
+    speed = args.speed if args.speed is not None else (11.7 if args.path == "circle" else 16.0)
+    tension = args.tension
+    if tension is None:
+        tension = float(zero_bank_tension(ac.mass_kg, speed, L, args.radius)) if args.path == "circle" else 25.0
+    tether = Tether(tension, k_N_m=args.tether_stiffness)
+    if args.path == "circle":
+        return Parallel(L=L, radius_m=args.radius, speed_mps=speed, clockwise=args.clockwise, tether=tether)
+    if args.path == "figure-eight":
+        return FigureEight(L=L, speed_mps=speed, elevation_deg=args.elevation_deg, azimuth_deg=args.azimuth_deg,
+                           width_deg=args.width_deg, height_deg=args.height_deg, shape=args.shape, tether=tether)
+    if args.path == "loop":
+        return Loop(L=L, speed_mps=speed, elevation_deg=args.elevation_deg, azimuth_deg=args.azimuth_deg,
+                    radius_deg=args.loop_radius_deg, direction=args.direction, tether=tether)
+    return Helix(radius_m=args.radius, speed_mps=speed, climb_mps=args.climb, z0_m=args.start_height)
+
+
+def _progress(frac: float) -> None:
+    sys.stderr.write(f"\rifd fly: {100 * frac:5.1f} %")
+    if frac >= 1.0:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
+
+
+def _check_out(out: str) -> Path:
+    """Refuse, before any work, an --out folder that holds anything ``ifd fly`` did not write."""
+    d = Path(out)
+    if d.exists():
+        if not d.is_dir():
+            raise CliError(f"--out {out}: exists and is not a folder")
+        names = [x.name for x in d.iterdir()]
+        if names and MARKER not in names:
+            raise CliError(f"--out {out}: the folder is not empty and was not written by ifd fly (nothing replaced)")
+    parent = d.resolve().parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK):
+        raise CliError(f"--out {out}: cannot write into {parent}")
+    return d
+
+
+def _run(args) -> int:
+    from ..aircraft import load_aircraft
+    from ..jsbsim.fly import fly
+    from ..wind import Wind
+
+    if args.no_feedforward and args.open_loop:
+        raise CliError("--no-feedforward and --open-loop exclude each other")
+    mismatch = parse_mismatch(args.mismatch)
+    if not (math.isfinite(args.dt) and 0 < args.dt <= 0.05):
+        raise CliError(f"--dt: must be in (0, 0.05] s, got {args.dt!r}")
+    if not (math.isfinite(args.revolutions) and args.revolutions > 0):
+        raise CliError(f"--revolutions: must be > 0, got {args.revolutions!r}")
+    out = _check_out(args.out) if args.out else None
+    ac = load_aircraft(args.aircraft)
+    path = build_path(args, ac)
+    wind = Wind(args.wind, args.wind_direction_deg, args.shear_exponent, args.wind_ref_height, -args.anchor_height)
+    mode = "open-loop" if args.open_loop else ("feedback-only" if args.no_feedforward else "closed-loop")
+    res = fly(ac, path, wind=wind, laps=args.revolutions, mode=mode, mismatch=mismatch, turbulence=args.turbulence,
+              dt_s=args.dt, anchor_height_m=args.anchor_height, progress=_progress)
+    summary = jsonable(res.to_summary())
+    if out is not None:
+        _write_out(out, res, summary, path)
+    if args.json:
+        json.dump(summary, sys.stdout, allow_nan=False)
+        sys.stdout.write("\n")
+    else:
+        _print(summary)
+    return 1 if res.diverged else 0
+
+
+def _print(s: dict) -> None:
+    print(f"{s['aircraft']} on {s['path']['path']} ({s['mode']}), {s['duration_s']:.4g} s at dt = {s['dt_s']:.4g} s: "
+          f"position error max {s['max_position_error_m']:.3g} m, rms {s['rms_position_error_m']:.3g} m; "
+          f"attitude error max {s['max_attitude_error_deg']:.3g} deg")
+    sat = ", ".join(f"{k} {100 * v:.1f} %" for k, v in s["saturation_fraction"].items())
+    print(f"saturation: {sat}; IFD feasible at {100 * s['feasible_fraction']:.1f} % of the samples "
+          f"{s['ifd']['reasons'] or ''}")
+    print(f"realtime factor {s['realtime_factor']:.3g} (CPU, one core), {s['realtime_factor_wall']:.3g} (elapsed); "
+          f"{s['stop_reason']}")
+
+
+def _series_csv(res) -> str:
+    import pandas as pd
+
+    s = res.series
+    cols = {"t_s": s.t_s, "position_error_m": s.position_error_m, "attitude_error_deg": s.attitude_error_deg,
+            "speed_error_mps": s.speed_error_mps}
+    for k, c in enumerate("xyz"):
+        cols[f"p_W_{c}_m"] = s.p_W[:, k]
+        cols[f"p_ref_W_{c}_m"] = s.p_ref_W[:, k]
+    for k, name in enumerate(("aileron", "elevator", "rudder", "throttle")):
+        cols[f"{name}_norm"] = s.actuator_norm[:, k]
+        cols[f"{name}_asked_norm"] = s.command_norm[:, k]
+        cols[f"{name}_saturated"] = s.saturated[:, k]
+    return pd.DataFrame(cols).to_csv(index=False)
+
+
+def _write_out(out: Path, res, summary: dict, path) -> None:
+    from ..report.fly_figures import actuator_figure, error_figure, path_figure
+
+    parent = out.resolve().parent
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
+    try:
+        (tmp / MARKER).write_text("written by ifd fly\n")
+        (tmp / "summary.json").write_text(json.dumps(summary, indent=1, allow_nan=False) + "\n")
+        (tmp / "series.csv").write_text(_series_csv(res))
+        ref = path.sample(np.linspace(0.0, path.lap_s, 400)).p_W
+        path_figure(tmp / "figures" / "path", [(res.mode, res)], ref)
+        error_figure(tmp / "figures" / "errors", [(res.mode, res)])
+        actuator_figure(tmp / "figures" / "actuators", res.mode, res)
+        if out.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
+            os.replace(out, old / out.name)
+            os.replace(tmp, out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
