@@ -1,7 +1,8 @@
 """``ifd fly``: fly a tethered path closed loop in JSBSim with the IFD as feed-forward (issue 13).
 
 ``ifd fly --aircraft NAME --path circle|figure-eight|loop|helix [geometry, tension, wind options]
-[--revolutions N] [--no-feedforward | --open-loop] [--mismatch mass=0.1,...] [--turbulence LEVEL] [--json]
+[--revolutions N] [--no-feedforward | --open-loop] [--mismatch mass=0.1,...] [--turbulence LEVEL]
+[--regeneration X] [--json]
 [--out DIR]``. Progress goes to stderr; ``--json`` prints one strict JSON object; ``--out DIR`` writes
 ``summary.json``, ``series.csv`` and the figures (3-D path with the flown track, errors over time, actuators
 against their limits) into DIR, built in a temporary folder beside it and renamed into place.
@@ -18,7 +19,14 @@ from pathlib import Path
 
 import numpy as np
 
+from ..aircraft import load_aircraft
+from ..bank import zero_bank_tension
+from ..jsbsim.actuators import ActuatorLimits
+from ..jsbsim.fly import MISMATCH_KEYS, fly
 from ..jsonsafe import jsonable
+from ..paths import FigureEight, Helix, Loop, Parallel, Tether
+from ..report.fly_figures import actuator_figure, error_figure, path_figure
+from ..wind import Wind
 from . import CliError
 
 PATHS = ("circle", "figure-eight", "loop", "helix")
@@ -40,6 +48,7 @@ def register(subparsers) -> None:
     g.add_argument("--width-deg", type=float, default=50.0, metavar="D", help="figure-eight width [deg] (50)")
     g.add_argument("--height-deg", type=float, default=16.0, metavar="D", help="figure-eight height [deg] (16)")
     g.add_argument("--shape", default="bernoulli", help="figure-eight: bernoulli or gerono")
+    g.add_argument("--speed-law", default="energy", help="figure-eight: energy (V^2 = V0^2 + 2 g dz) or uniform")
     g.add_argument("--loop-radius-deg", type=float, default=12.0, metavar="D", help="loop angular radius [deg]")
     g.add_argument("--direction", default="down", help="loop: down or up (on its larger-azimuth side)")
     g.add_argument("--climb", type=float, default=1.0, metavar="MS", help="helix climb rate [m/s]")
@@ -58,6 +67,8 @@ def register(subparsers) -> None:
     f.add_argument("--open-loop", action="store_true", help="the IFD's inputs only, no feedback")
     f.add_argument("--mismatch", default="", metavar="K=X,...", help="JSBSim aircraft off the IFD's: mass, CL_alpha, Cm0")
     f.add_argument("--turbulence", metavar="LEVEL", help="light, moderate, severe, or W20 in m/s")
+    f.add_argument("--regeneration", type=float, default=0.0, metavar="X",
+                   help="braking thrust available, fraction of T_max (a windmilling propeller; default 0)")
     f.add_argument("--dt", type=float, default=1 / 120, metavar="S", help="JSBSim and control step [s] (1/120)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--out", metavar="DIR", help="write summary.json, series.csv and figures into DIR")
@@ -66,8 +77,6 @@ def register(subparsers) -> None:
 
 def parse_mismatch(text: str) -> dict:
     """``mass=0.1,CL_alpha=-0.1`` -> dict; every key once, every value a finite number."""
-    from ..jsbsim.fly import MISMATCH_KEYS
-
     out = {}
     for item in filter(None, (x.strip() for x in text.split(","))):
         key, sep, val = item.partition("=")
@@ -89,9 +98,6 @@ def parse_mismatch(text: str) -> dict:
 
 def build_path(args, ac):
     """The path of the options (:mod:`ifd.paths`)."""
-    from ..bank import zero_bank_tension
-    from ..paths import FigureEight, Helix, Loop, Parallel, Tether
-
     if args.path not in PATHS:
         if args.path.endswith(".csv"):
             raise CliError(f"--path {args.path}: trajectory CSV files are not flown yet (use one of {', '.join(PATHS)})")
@@ -110,18 +116,28 @@ def build_path(args, ac):
         return Parallel(L=L, radius_m=args.radius, speed_mps=speed, clockwise=args.clockwise, tether=tether)
     if args.path == "figure-eight":
         return FigureEight(L=L, speed_mps=speed, elevation_deg=args.elevation_deg, azimuth_deg=args.azimuth_deg,
-                           width_deg=args.width_deg, height_deg=args.height_deg, shape=args.shape, tether=tether)
+                           width_deg=args.width_deg, height_deg=args.height_deg, shape=args.shape,
+                           speed_law=args.speed_law, tether=tether)
     if args.path == "loop":
         return Loop(L=L, speed_mps=speed, elevation_deg=args.elevation_deg, azimuth_deg=args.azimuth_deg,
                     radius_deg=args.loop_radius_deg, direction=args.direction, tether=tether)
     return Helix(radius_m=args.radius, speed_mps=speed, climb_mps=args.climb, z0_m=args.start_height)
 
 
-def _progress(frac: float) -> None:
-    sys.stderr.write(f"\rifd fly: {100 * frac:5.1f} %")
-    if frac >= 1.0:
-        sys.stderr.write("\n")
-    sys.stderr.flush()
+class _Progress:
+    """Progress on stderr: a rewritten line on a terminal, a line per 10 % otherwise."""
+
+    def __init__(self):
+        self.tty = sys.stderr.isatty()
+        self.next = 0.0
+
+    def __call__(self, frac: float) -> None:
+        if self.tty:
+            sys.stderr.write(f"\rifd fly: {100 * frac:5.1f} %" + ("\n" if frac >= 1.0 else ""))
+        elif frac >= self.next:
+            sys.stderr.write(f"ifd fly: {100 * frac:3.0f} %\n")
+            self.next = math.floor(frac * 10 + 1) / 10
+        sys.stderr.flush()
 
 
 def _check_out(out: str) -> Path:
@@ -140,10 +156,6 @@ def _check_out(out: str) -> Path:
 
 
 def _run(args) -> int:
-    from ..aircraft import load_aircraft
-    from ..jsbsim.fly import fly
-    from ..wind import Wind
-
     if args.no_feedforward and args.open_loop:
         raise CliError("--no-feedforward and --open-loop exclude each other")
     mismatch = parse_mismatch(args.mismatch)
@@ -151,13 +163,16 @@ def _run(args) -> int:
         raise CliError(f"--dt: must be in (0, 0.05] s, got {args.dt!r}")
     if not (math.isfinite(args.revolutions) and args.revolutions > 0):
         raise CliError(f"--revolutions: must be > 0, got {args.revolutions!r}")
+    if not (math.isfinite(args.regeneration) and 0.0 <= args.regeneration <= 1.0):
+        raise CliError(f"--regeneration: must be in [0, 1], got {args.regeneration!r}")
     out = _check_out(args.out) if args.out else None
     ac = load_aircraft(args.aircraft)
     path = build_path(args, ac)
     wind = Wind(args.wind, args.wind_direction_deg, args.shear_exponent, args.wind_ref_height, -args.anchor_height)
     mode = "open-loop" if args.open_loop else ("feedback-only" if args.no_feedforward else "closed-loop")
     res = fly(ac, path, wind=wind, laps=args.revolutions, mode=mode, mismatch=mismatch, turbulence=args.turbulence,
-              dt_s=args.dt, anchor_height_m=args.anchor_height, progress=_progress)
+              dt_s=args.dt, limits=ActuatorLimits(regeneration=args.regeneration), anchor_height_m=args.anchor_height,
+              progress=_Progress())
     summary = jsonable(res.to_summary())
     if out is not None:
         _write_out(out, res, summary, path)
@@ -181,7 +196,7 @@ def _print(s: dict) -> None:
 
 
 def _series_csv(res) -> str:
-    import pandas as pd
+    import pandas as pd  # noqa: PLC0415 - heavy, only for --out
 
     s = res.series
     cols = {"t_s": s.t_s, "position_error_m": s.position_error_m, "attitude_error_deg": s.attitude_error_deg,
@@ -197,10 +212,11 @@ def _series_csv(res) -> str:
 
 
 def _write_out(out: Path, res, summary: dict, path) -> None:
-    from ..report.fly_figures import actuator_figure, error_figure, path_figure
-
     parent = out.resolve().parent
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o777 & ~umask)
     try:
         (tmp / MARKER).write_text("written by ifd fly\n")
         (tmp / "summary.json").write_text(json.dumps(summary, indent=1, allow_nan=False) + "\n")

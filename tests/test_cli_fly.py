@@ -1,0 +1,63 @@
+"""``ifd fly`` command line: one error line and exit 2 on user errors, strict JSON, the --out folder."""
+import json
+
+import pytest
+
+from ifd.cli import main
+
+SHORT = ["fly", "--revolutions", "0.2"]
+
+
+def _run(capsys, argv):
+    code = main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--mismatch", "inertia=0.1"], "--mismatch: unknown key 'inertia'"),
+    (["--mismatch", "mass"], "--mismatch: expected KEY=VALUE"),
+    (["--mismatch", "mass=0.1,mass=0.2"], "--mismatch: mass given twice"),
+    (["--mismatch", "mass=-2"], "--mismatch: mass must be a finite relative change > -1"),
+    (["--path", "spiral"], "--path: unknown path 'spiral'"),
+    (["--path", "flight.csv"], "--path flight.csv: trajectory CSV files are not flown yet"),
+    (["--no-feedforward", "--open-loop"], "--no-feedforward and --open-loop exclude each other"),
+    (["--turbulence", "hurricane"], "unknown turbulence level 'hurricane'"),
+    (["--regeneration", "2"], "--regeneration: must be in [0, 1]"),
+    (["--revolutions", "0"], "--revolutions: must be > 0"),
+    (["--path", "figure-eight", "--elevation-deg", "5"], "keep it within (0, 90) deg"),
+    (["--path", "figure-eight", "--speed-law", "fast"], "speed law must be 'uniform' or 'energy'"),
+])
+def test_user_errors_are_one_line_and_exit_2(capsys, tmp_path, argv, needle):
+    out_dir = tmp_path / "out"
+    code, out, err = _run(capsys, SHORT + argv + ["--out", str(out_dir)])
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and needle in err and err.startswith("ifd fly: error: ")
+    assert not out_dir.exists()
+
+
+@pytest.mark.jsbsim
+def test_json_and_out_folder(capsys, tmp_path):
+    out_dir = tmp_path / "fly"
+    code, out, err = _run(capsys, SHORT + ["--json", "--out", str(out_dir)])
+    assert code == 0
+    d = json.loads(out)
+    assert {"path", "duration_s", "dt_s", "max_position_error_m", "rms_position_error_m", "max_attitude_error_deg",
+            "saturation_fraction", "per_lap", "feedforward", "feasible_fraction"} <= set(d)
+    assert d["feedforward"] is True and d["path"]["path"] == "circle" and d["rms_position_error_m"] < 0.01
+    assert "ifd fly:" in err and "100 %" in err  # progress on stderr
+    names = {p.relative_to(out_dir).as_posix() for p in out_dir.rglob("*")}
+    assert {"summary.json", "series.csv", "figures/path.png", "figures/errors.png", "figures/actuators.png"} <= names
+    assert json.loads((out_dir / "summary.json").read_text())["duration_s"] == d["duration_s"]
+    # a second run replaces its own folder
+    code, _, _ = _run(capsys, SHORT + ["--no-feedforward", "--out", str(out_dir)])
+    assert code == 0 and json.loads((out_dir / "summary.json").read_text())["feedforward"] is False
+
+
+def test_a_foreign_out_folder_is_refused_untouched(capsys, tmp_path):
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("keep me")
+    code, out, err = _run(capsys, SHORT + ["--out", str(foreign)])
+    assert code == 2 and "not written by ifd fly" in err and err.count("\n") == 1
+    assert (foreign / "notes.txt").read_text() == "keep me" and len(list(foreign.iterdir())) == 1
