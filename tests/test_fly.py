@@ -9,8 +9,10 @@ import pytest
 from ifd.aircraft import load_aircraft
 from ifd.jsbsim.actuators import ActuatorLimits, set_rate_limits
 from ifd.jsbsim.fly import FlyError, _Lean, _setup_bridge, fly, mismatched
+from ifd.jsbsim.path_residuals import path_residuals
 from ifd.jsbsim.planet import SpherePlanet
-from ifd.paths import Parallel, Tether
+from ifd.paths import FigureEight, Loop, Parallel, Tether
+from ifd.wind import Wind
 
 pytestmark = pytest.mark.jsbsim
 
@@ -97,3 +99,15 @@ def test_robust_to_mismatch_and_turbulence_with_bounded_error():
     assert s["mismatch"] == {"mass": 0.1, "CL_alpha": -0.1, "Cm0": 0.1} and s["turbulence"] == "1"
     calm = fly(AC, CIRCLE, laps=0.5)
     assert r.total.rms_position_error_m > 10 * calm.total.rms_position_error_m  # the mismatch is really flown
+
+
+def test_the_ifd_along_paths_in_shear_is_an_equilibrium_of_jsbsim_at_every_sample():
+    """Issue 13 part 1: every sample's IFD state (with the path's acceleration) put into JSBSim, <= 1e-9."""
+    cases = [(CIRCLE, Wind(4.0, 30.0, 0.14)),
+             (FigureEight(L=50.0, speed_mps=16.0, width_deg=90.0, height_deg=24.0, speed_law="energy",
+                          tether=Tether(10.0)), Wind(6.0, 0.0, 0.14)),
+             (Loop(tether=Tether(20.0)), Wind(3.0))]
+    for path, wind in cases:
+        s = path_residuals(AC, path, wind, n=12).to_summary()
+        assert s["transferred"] >= 4, path.name
+        assert s["max_force_residual_rel"] <= 1e-9 and s["max_moment_residual_rel"] <= 1e-9, (path.name, s)

@@ -12,8 +12,8 @@ Set-up (stated, not tuned per case):
 * Actuators (:mod:`ifd.jsbsim.actuators`) with the aircraft's deflection limits and stated rate limits are
   in the JSBSim model; saturation is read from JSBSim (``fcs/ifd-*/saturated``) at every step.
 * The tether is the generated model's ``ifd-tether`` system (direction and tension inside JSBSim's step).
-* Wind: written every step into ``atmosphere/wind-{north,east,down}-fps`` at the aircraft's position
-  (the shear's height dependence thus lags one step of vertical motion); optional JSBSim turbulence
+* Wind: written every step into ``atmosphere/wind-{north,east,down}-fps`` at the predicted position of the
+  next force evaluation (the shear's height dependence); optional JSBSim turbulence
   (Tustin, MIL-F-8785C severity table, ``atmosphere/turb-type`` = 4) for robustness runs.
 * The JSBSim aircraft may differ from the IFD's (``mismatch``: mass, CL_alpha, Cm0 by relative amounts).
 * The planet is a sphere of radius 1e8 m (JSBSim integrates the ECEF position in ft: on a larger planet
@@ -232,11 +232,15 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
     if tether is not None:
         bridge.set_tether_system(True, T0_N=tether.T0_N, k_N_m=tether.k_N_m,
                                  L0_m=tether.L0_m if tether.L0_m is not None else path.L_m)
-    lean.set_wind(wind.velocity_W(ref.p_W[0]))
     lo = np.array([-1.0, -1.0, -1.0, -limits.regeneration])
     lean.set_commands(np.clip(_normalised(float(ref.T_N[0]), ref.u_rad[0], T_scale, u_max), lo, 1.0))
     set_rate_limits(bridge, {a[0]: 1e9 for a in ACTUATORS})
     bridge.run_ic()
+    lean.set_wind(wind.velocity_at(ref.p_W[0]))  # run_ic resets the wind: set it, evaluate again without moving time
+    bridge.fdm.suspend_integration()
+    for _ in range(2):
+        bridge.fdm.run()
+    bridge.fdm.resume_integration()
     set_rate_limits(bridge, limits.normalised_rates(ac_true), dt_scale)
     _set_turbulence(bridge, turbulence)  # after run_ic: JSBSim's turbulence filters divide by the step (0 there)
     precompute = (time.perf_counter() - t_pre, time.process_time() - c_pre)
@@ -258,12 +262,11 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
         if not (e_p[k] <= limit):
             stop, done = f"position error {e_p[k]:.3g} m above {limit:.3g} m at t = {k * dt:.3g} s", k
             break
-        w = wind.velocity_at(p)
+        p1, v1, R1, om1 = predict(p, v, R, om, a_W, omd, dt)
+        w1 = wind.velocity_at(p1)  # the wind where the next evaluation of the forces will be
         if mode == "open-loop":
             c = _normalised(float(ref.T_N[k + 1]), ref.u_rad[k + 1], T_scale, u_max)
         else:
-            p1, v1, R1, om1 = predict(p, v, R, om, a_W, omd, dt)
-            w1 = wind.velocity_at(p1)
             e_a = R1.T @ (v1 - w1)
             al1 = math.atan2(-e_a[2], e_a[0])
             be1 = math.asin(max(-1.0, min(1.0, -e_a[1] / math.sqrt(e_a @ e_a))))
@@ -272,7 +275,7 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
         cmd_asked[k] = c
         c = np.clip(c, lo, 1.0)
         lean.set_commands(c)
-        lean.set_wind(w)
+        lean.set_wind(w1)
         try:
             bridge.run()
         except JSBSimError as exc:
