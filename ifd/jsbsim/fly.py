@@ -190,6 +190,8 @@ def fly(ac: Aircraft, path, *, wind: Wind | None = None, laps: float = 1.0, mode
     if not (math.isfinite(laps) and laps > 0):
         raise FlyError(f"laps must be > 0, got {laps!r}")
     turbulence_setting(turbulence)  # refused before any work
+    if path.tethered and path.tether is not None and path.tether.c_Ns_m:
+        raise FlyError("the JSBSim tether (ifd-tether system) has no damper: fly with tether damping 0")
     wind = wind or Wind(z_ground_m=-anchor_height_m)
     ac_true = mismatched(ac, mismatch)
     tmp = Path(tempfile.mkdtemp(prefix="ifd-fly-"))

@@ -6,8 +6,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .figures import _plt, save
 from ..jsbsim.fly_results import ACTUATOR_NAMES
+from .figures import _plt, save
+
+#: At most this many points per line (long flights are decimated for drawing; the CSV keeps every step).
+MAX_POINTS = 4000
+
+
+def _every(n: int) -> slice:
+    return slice(None, None, max(1, n // MAX_POINTS))
 
 
 def path_figure(stem: Path, runs: list, reference_W: np.ndarray) -> dict:
@@ -17,7 +24,7 @@ def path_figure(stem: Path, runs: list, reference_W: np.ndarray) -> dict:
     ax = fig.add_subplot(projection="3d")
     ax.plot(*reference_W.T, color="k", lw=1.2, ls="--", label="reference (IFD path)")
     for label, r in runs:
-        p = r.series.p_W
+        p = r.series.p_W[_every(r.series.p_W.shape[0])]
         ax.plot(*p.T, lw=0.8, label=f"{label}: flown")
     ax.scatter([0], [0], [0], color="k", marker="^", label="anchor")
     ax.set_xlabel("x north [m]")
@@ -38,13 +45,15 @@ def error_figure(stem: Path, runs: list) -> dict:
     axes = axes[:, 0]
     for label, r in runs:
         s = r.series
-        axes[0].semilogy(s.t_s, np.maximum(s.position_error_m, 1e-7), lw=0.8, label=label)
-        axes[1].semilogy(s.t_s, np.maximum(s.attitude_error_deg, 1e-7), lw=0.8, label=label)
-        axes[2].plot(s.t_s, s.speed_error_mps, lw=0.8, label=label)
+        k = _every(s.t_s.size)
+        t = s.t_s[k]
+        axes[0].semilogy(t, np.maximum(s.position_error_m[k], 1e-7), lw=0.8, label=label)
+        axes[1].semilogy(t, np.maximum(s.attitude_error_deg[k], 1e-7), lw=0.8, label=label)
+        axes[2].plot(t, s.speed_error_mps[k], lw=0.8, label=label)
         if circle:
-            axes[3].plot(s.t_s, np.hypot(s.p_W[:, 0], s.p_W[:, 1]) - np.hypot(s.p_ref_W[:, 0], s.p_ref_W[:, 1]), lw=0.8,
-                         label=label)
-            axes[4].plot(s.t_s, s.p_W[:, 2] - s.p_ref_W[:, 2], lw=0.8, label=label)
+            p, q = s.p_W[k], s.p_ref_W[k]
+            axes[3].plot(t, np.hypot(p[:, 0], p[:, 1]) - np.hypot(q[:, 0], q[:, 1]), lw=0.8, label=label)
+            axes[4].plot(t, p[:, 2] - q[:, 2], lw=0.8, label=label)
     titles = ["|p - p_d| [m]", "attitude error angle of R_d^T R [deg]", "speed error [m/s]",
               "radius error [m]", "height error [m]"]
     for ax, t in zip(axes, titles):
@@ -59,11 +68,13 @@ def actuator_figure(stem: Path, label: str, r) -> dict:
     """The four JSBSim actuator outputs (normalised: 1 = limit) against their limits, and what was asked."""
     plt = _plt()
     s = r.series
+    e = _every(s.t_s.size)
+    lower = {"throttle": -r.actuator_limits.get("regeneration", 0.0)}
     fig, axes = plt.subplots(4, 1, figsize=(8.0, 7.0), sharex=True)
     for k, (ax, name) in enumerate(zip(axes, ACTUATOR_NAMES)):
-        ax.plot(s.t_s, s.command_norm[:, k], lw=0.6, color="0.6", label="asked")
-        ax.plot(s.t_s, s.actuator_norm[:, k], lw=0.9, label="actuator (JSBSim)")
-        lo = 0.0 if name == "throttle" else -1.0
+        ax.plot(s.t_s[e], s.command_norm[e, k], lw=0.6, color="0.6", label="asked")
+        ax.plot(s.t_s[e], s.actuator_norm[e, k], lw=0.9, label="actuator (JSBSim)")
+        lo = lower.get(name, -1.0)
         for y in (lo, 1.0):
             ax.axhline(y, color="r", lw=0.8, ls=":")
         frac = r.total.saturation_fraction[name]
