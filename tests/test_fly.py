@@ -111,3 +111,17 @@ def test_the_ifd_along_paths_in_shear_is_an_equilibrium_of_jsbsim_at_every_sampl
         s = path_residuals(AC, path, wind, n=12).to_summary()
         assert s["transferred"] >= 4, path.name
         assert s["max_force_residual_rel"] <= 1e-9 and s["max_moment_residual_rel"] <= 1e-9, (path.name, s)
+
+
+def test_bank_error_by_hand():
+    """A roll of the wing about the flow by 3 deg reads as a 3 deg bank error; yaw about the lift does not."""
+    from scipy.spatial.transform import Rotation
+
+    from ifd.jsbsim.fly import bank_error_deg
+
+    v = np.array([[10.0, 0.0, 0.0]])
+    R_d = np.eye(3)[None]
+    R = Rotation.from_rotvec([math.radians(3.0), 0.0, 0.0]).as_matrix()[None]
+    assert bank_error_deg(R, v, R_d, v)[0] == pytest.approx(3.0, rel=1e-12)
+    R2 = Rotation.from_rotvec([0.0, 0.0, 0.1]).as_matrix()[None]
+    assert abs(bank_error_deg(R2, v, R_d, v)[0]) < 1e-12

@@ -200,7 +200,7 @@ def _series_csv(res) -> str:
 
     s = res.series
     cols = {"t_s": s.t_s, "position_error_m": s.position_error_m, "attitude_error_deg": s.attitude_error_deg,
-            "speed_error_mps": s.speed_error_mps}
+            "speed_error_mps": s.speed_error_mps, "bank_error_deg": s.bank_error_deg}
     for k, c in enumerate("xyz"):
         cols[f"p_W_{c}_m"] = s.p_W[:, k]
         cols[f"p_ref_W_{c}_m"] = s.p_ref_W[:, k]

@@ -141,6 +141,22 @@ def _attitude_error_deg(R_d, R):
     return math.degrees(math.acos(max(-1.0, min(1.0, c))))
 
 
+def bank_error_deg(R_W_B, v_a_W, R_d, v_a_d):
+    """Wind-axis bank error: the angle about the flow from the reference's lift direction to the flown one
+    (eq. 7's ``e_L``, the wing normal with its flow component removed), per sample, in degrees."""
+    def lift_dir(R, va):
+        e = va / np.linalg.norm(va, axis=-1, keepdims=True)
+        nb = R[..., :, 2]
+        eL = nb - np.einsum("...i,...i->...", nb, e)[..., None] * e
+        return eL / np.linalg.norm(eL, axis=-1, keepdims=True), e
+
+    with np.errstate(invalid="ignore"):
+        a, e = lift_dir(R_W_B, v_a_W)
+        b, _ = lift_dir(R_d, v_a_d)
+        s = np.einsum("...i,...i->...", np.cross(b, a), e)
+        return np.degrees(np.arctan2(s, np.einsum("...i,...i->...", a, b)))
+
+
 def _normalised(T, u, T_scale, u_max):
     c = np.empty(4)
     c[:3] = np.asarray(u) / u_max
@@ -248,6 +264,8 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
     precompute = (time.perf_counter() - t_pre, time.process_time() - c_pre)
 
     P = np.full((n, 3), np.nan)
+    V = np.full((n, 3), np.nan)
+    Rs = np.full((n, 3, 3), np.nan)
     e_p, e_att, e_v = (np.full(n, np.nan) for _ in range(3))
     act, cmd_asked = np.zeros((n, 4)), np.zeros((n, 4))
     sat, rate = np.zeros((n, 4), bool), np.zeros((n, 4), bool)
@@ -257,7 +275,7 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
     t0, c0 = time.perf_counter(), time.process_time()
     for k in range(n):
         p, v, R, om, al, be, rho_m, a_W, omd = lean.state()
-        P[k] = p
+        P[k], V[k], Rs[k] = p, v, R
         e_p[k] = math.sqrt(float((p - ref.p_W[k]) @ (p - ref.p_W[k])))
         e_att[k] = _attitude_error_deg(ref.R_W_B[k], R)
         e_v[k] = math.sqrt(v @ v) - math.sqrt(ref.v_W[k] @ ref.v_W[k])
@@ -293,11 +311,12 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
     if progress is not None:
         progress(1.0)
     return _result(path, ac, mode, dt, laps, ff, gains, limits, wind, mismatch, turbulence, stop, done, wall, precompute,
-                   ref, P, e_p, e_att, e_v, act, cmd_asked, sat, rate)
+                   ref, P, e_p, e_att, e_v, act, cmd_asked, sat, rate,
+                   bank_error_deg(Rs, V - wind.velocity_W(P), ref.R_W_B[:n], ref.v_W[:n] - wind.velocity_W(ref.p_W[:n])))
 
 
 def _result(path, ac, mode, dt, laps, ff, gains, limits, wind, mismatch, turbulence, stop, done, wall, precompute,
-            ref, P, e_p, e_att, e_v, act, cmd_asked, sat, rate):
+            ref, P, e_p, e_att, e_v, act, cmd_asked, sat, rate, e_bank):
     m = slice(0, done)
     total = ErrorStats.of(dt, e_p[m], e_att[m], sat[m], rate[m])
     per_lap = []
@@ -308,7 +327,7 @@ def _result(path, ac, mode, dt, laps, ff, gains, limits, wind, mismatch, turbule
         if b > a:
             per_lap.append(ErrorStats.of(dt, e_p[a:b], e_att[a:b], sat[a:b], rate[a:b]))
     series = FlightSeries(t_s=ref.t[:done], p_W=P[m], p_ref_W=ref.p_W[:done], position_error_m=e_p[m],
-                          attitude_error_deg=e_att[m], speed_error_mps=e_v[m], actuator_norm=act[m],
+                          attitude_error_deg=e_att[m], speed_error_mps=e_v[m], bank_error_deg=e_bank[m], actuator_norm=act[m],
                           command_norm=cmd_asked[m], saturated=sat[m], rate_limited=rate[m])
     return FlightResult(path=path.to_summary(), aircraft=ac.name, mode=mode, feedforward=mode == "closed-loop",
                         dt_s=dt, control_rate_hz=1.0 / dt, input_delay_s=dt, laps=laps, total=total,

@@ -49,6 +49,7 @@ class FlightSeries:
     position_error_m: np.ndarray
     attitude_error_deg: np.ndarray
     speed_error_mps: np.ndarray
+    bank_error_deg: np.ndarray  # wind-axis bank, flown minus reference (ifd.jsbsim.fly.bank_error_deg)
     actuator_norm: np.ndarray  # (N, 4) outputs of the JSBSim actuators, 1 = limit
     command_norm: np.ndarray  # (N, 4) what the controller asked (before the limits)
     saturated: np.ndarray  # (N, 4) bool, JSBSim's fcs/ifd-*/saturated

@@ -37,10 +37,10 @@ def path_figure(stem: Path, runs: list, reference_W: np.ndarray) -> dict:
 
 
 def error_figure(stem: Path, runs: list) -> dict:
-    """Position, attitude and speed errors over time; for a circle also the radius and height errors."""
+    """Position, attitude, speed and (wind-axis) bank errors over time; for a circle also radius and height."""
     plt = _plt()
     circle = runs[0][1].path.get("path") == "circle"
-    n = 5 if circle else 3
+    n = 6 if circle else 4
     fig, axes = plt.subplots(n, 1, figsize=(8.0, 1.9 * n), sharex=True, squeeze=False)
     axes = axes[:, 0]
     for label, r in runs:
@@ -50,11 +50,12 @@ def error_figure(stem: Path, runs: list) -> dict:
         axes[0].semilogy(t, np.maximum(s.position_error_m[k], 1e-7), lw=0.8, label=label)
         axes[1].semilogy(t, np.maximum(s.attitude_error_deg[k], 1e-7), lw=0.8, label=label)
         axes[2].plot(t, s.speed_error_mps[k], lw=0.8, label=label)
+        axes[3].plot(t, s.bank_error_deg[k], lw=0.8, label=label)
         if circle:
             p, q = s.p_W[k], s.p_ref_W[k]
-            axes[3].plot(t, np.hypot(p[:, 0], p[:, 1]) - np.hypot(q[:, 0], q[:, 1]), lw=0.8, label=label)
-            axes[4].plot(t, p[:, 2] - q[:, 2], lw=0.8, label=label)
-    titles = ["|p - p_d| [m]", "attitude error angle of R_d^T R [deg]", "speed error [m/s]",
+            axes[4].plot(t, np.hypot(p[:, 0], p[:, 1]) - np.hypot(q[:, 0], q[:, 1]), lw=0.8, label=label)
+            axes[5].plot(t, p[:, 2] - q[:, 2], lw=0.8, label=label)
+    titles = ["|p - p_d| [m]", "attitude error angle of R_d^T R [deg]", "speed error [m/s]", "bank error [deg]",
               "radius error [m]", "height error [m]"]
     for ax, t in zip(axes, titles):
         ax.set_ylabel(t, fontsize=8)
