@@ -25,6 +25,7 @@ def _run(capsys, argv):
     (["--turbulence", "hurricane"], "unknown turbulence level 'hurricane'"),
     (["--regeneration", "2"], "--regeneration: must be in [0, 1]"),
     (["--revolutions", "0"], "--revolutions: must be > 0"),
+    (["--residuals", "-1"], "--residuals: must be >= 0"),
     (["--path", "figure-eight", "--elevation-deg", "5"], "keep it within (0, 90) deg"),
     (["--path", "figure-eight", "--speed-law", "fast"], "speed law must be 'uniform' or 'energy'"),
 ])
@@ -39,9 +40,11 @@ def test_user_errors_are_one_line_and_exit_2(capsys, tmp_path, argv, needle):
 @pytest.mark.jsbsim
 def test_json_and_out_folder(capsys, tmp_path):
     out_dir = tmp_path / "fly"
-    code, out, err = _run(capsys, SHORT + ["--json", "--out", str(out_dir)])
+    code, out, err = _run(capsys, SHORT + ["--json", "--out", str(out_dir), "--residuals", "6"])
     assert code == 0
     d = json.loads(out)
+    r = d["static_residuals"]
+    assert r["transferred"] == 6 and r["max_force_residual_rel"] < 1e-9 and r["max_moment_residual_rel"] < 1e-9
     assert {"path", "duration_s", "dt_s", "max_position_error_m", "rms_position_error_m", "max_attitude_error_deg",
             "saturation_fraction", "per_lap", "feedforward", "feasible_fraction"} <= set(d)
     assert d["feedforward"] is True and d["path"]["path"] == "circle" and d["rms_position_error_m"] < 0.01

@@ -23,6 +23,7 @@ from ..aircraft import load_aircraft
 from ..bank import zero_bank_tension
 from ..jsbsim.actuators import ActuatorLimits
 from ..jsbsim.fly import MISMATCH_KEYS, fly
+from ..jsbsim.path_residuals import path_residuals
 from ..jsonsafe import jsonable
 from ..paths import FigureEight, Helix, Loop, Parallel, Tether
 from ..report.fly_figures import actuator_figure, error_figure, path_figure
@@ -56,6 +57,8 @@ def register(subparsers) -> None:
     t = p.add_argument_group("tether and wind")
     t.add_argument("--tension", type=float, metavar="N", help="tether tension [N] (circle: the zero-bank tension)")
     t.add_argument("--tether-stiffness", type=float, default=0.0, metavar="N/M", help="spring tether k [N/m]")
+    t.add_argument("--tether-rest-length", type=float, metavar="M",
+                   help="spring rest length L0 [m]: tension = tension + k (|p| - L0) (default L)")
     t.add_argument("--wind", type=float, default=0.0, metavar="MS", help="wind speed at the reference height [m/s]")
     t.add_argument("--wind-direction-deg", type=float, default=0.0, metavar="D", help="azimuth the wind blows to")
     t.add_argument("--shear-exponent", type=float, default=0.0, metavar="P", help="power-law shear exponent (0)")
@@ -70,6 +73,8 @@ def register(subparsers) -> None:
     f.add_argument("--regeneration", type=float, default=0.0, metavar="X",
                    help="braking thrust available, fraction of T_max (a windmilling propeller; default 0)")
     f.add_argument("--dt", type=float, default=1 / 120, metavar="S", help="JSBSim and control step [s] (1/120)")
+    p.add_argument("--residuals", type=int, default=0, metavar="N",
+                   help="also put the IFD at N samples of one lap into JSBSim (static residuals; default 0: skip)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--out", metavar="DIR", help="write summary.json, series.csv and figures into DIR")
     p.set_defaults(func=_run)
@@ -111,7 +116,7 @@ def build_path(args, ac):
     tension = args.tension
     if tension is None:
         tension = float(zero_bank_tension(ac.mass_kg, speed, L, args.radius)) if args.path == "circle" else 25.0
-    tether = Tether(tension, k_N_m=args.tether_stiffness)
+    tether = Tether(tension, k_N_m=args.tether_stiffness, L0_m=args.tether_rest_length)
     if args.path == "circle":
         return Parallel(L=L, radius_m=args.radius, speed_mps=speed, clockwise=args.clockwise, tether=tether)
     if args.path == "figure-eight":
@@ -163,6 +168,8 @@ def _run(args) -> int:
         raise CliError(f"--dt: must be in (0, 0.05] s, got {args.dt!r}")
     if not (math.isfinite(args.revolutions) and args.revolutions > 0):
         raise CliError(f"--revolutions: must be > 0, got {args.revolutions!r}")
+    if args.residuals < 0:
+        raise CliError(f"--residuals: must be >= 0, got {args.residuals}")
     if not (math.isfinite(args.regeneration) and 0.0 <= args.regeneration <= 1.0):
         raise CliError(f"--regeneration: must be in [0, 1], got {args.regeneration!r}")
     out = _check_out(args.out) if args.out else None
@@ -173,7 +180,11 @@ def _run(args) -> int:
     res = fly(ac, path, wind=wind, laps=args.revolutions, mode=mode, mismatch=mismatch, turbulence=args.turbulence,
               dt_s=args.dt, limits=ActuatorLimits(regeneration=args.regeneration), anchor_height_m=args.anchor_height,
               progress=_Progress())
-    summary = jsonable(res.to_summary())
+    summary = res.to_summary()
+    if args.residuals:
+        summary["static_residuals"] = path_residuals(ac, path, wind, n=args.residuals,
+                                                     anchor_height_m=args.anchor_height).to_summary()
+    summary = jsonable(summary)
     if out is not None:
         _write_out(out, res, summary, path)
     if args.json:
@@ -193,6 +204,10 @@ def _print(s: dict) -> None:
           f"{s['ifd']['reasons'] or ''}")
     print(f"realtime factor {s['realtime_factor']:.3g} (CPU, one core), {s['realtime_factor_wall']:.3g} (elapsed); "
           f"{s['stop_reason']}")
+    r = s.get("static_residuals")
+    if r:
+        print(f"static residuals of the IFD in JSBSim at {r['transferred']} of {r['samples']} samples: force "
+              f"{r['max_force_residual_rel']:.3g} m g, moment {r['max_moment_residual_rel']:.3g} q S b")
 
 
 def _series_csv(res) -> str:
