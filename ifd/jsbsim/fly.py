@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from dataclasses import dataclass
 import shutil
 import tempfile
 import time
@@ -222,14 +223,28 @@ def fly(ac: Aircraft, path, *, wind: Wind | None = None, laps: float = 1.0, mode
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, limits, max_error_m, progress):
-    t_pre, c_pre = time.perf_counter(), time.process_time()
+@dataclass(frozen=True)
+class _Setup:
+    """What the loop needs: the reference at every step, the controller and the scales (internal)."""
+
+    dt: float
+    n: int
+    ff: object
+    ref: Reference
+    gains: object
+    ctl: Controller
+    T_scale: float
+    u_max: np.ndarray
+    lower: np.ndarray  # the actuators' lower clips (normalised)
+
+
+def _prepare(bridge, ac, ac_true, path, wind, laps, mode, dt, limits) -> _Setup:
+    """The IFD along the path (one lap for a periodic path: dt is adjusted to an integer number of steps
+    per lap), the reference at every control step, the gains and the controller."""
     per_lap = None
-    if path.periodic:  # an integer number of steps per lap: the IFD of one lap serves every lap
+    if path.periodic:
         per_lap = max(1, int(round(path.lap_s / dt)))
         dt = path.lap_s / per_lap
-    dt_scale = dt / bridge.fdm.get_delta_t()  # the FCS keeps the step it was loaded with (set_rate_limits)
-    bridge.fdm.set_dt(dt)
     n = int(round(laps * path.lap_s / dt))
     m = per_lap if per_lap is not None else n + 2
     t_ff = np.arange(m) * dt
@@ -240,18 +255,25 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
                                                                                   np.arange(n + 2) * dt)
     gains = gains_from_rule(ac, float(np.median(ff.ifd.q)), 1.0 / dt)
     tether = path.tether if path.tethered else None
-    T_scale, u_max = thrust_scale_N(ac_true), np.asarray(ac_true.deflection_max_rad, float)
-    T_min = -limits.regeneration * thrust_scale_N(ac)
-    ctl = Controller(ac, ref, gains, g_W=g_W, tether=tether, L_m=path.L_m, T_min_N=T_min)
-    lean = _Lean(bridge)
-    # initial state: the reference at t = 0 with the IFD's inputs (actuators put there without a ramp)
+    ctl = Controller(ac, ref, gains, g_W=g_W, tether=tether, L_m=path.L_m,
+                     T_min_N=-limits.regeneration * thrust_scale_N(ac))
+    return _Setup(dt=dt, n=n, ff=ff, ref=ref, gains=gains, ctl=ctl, T_scale=thrust_scale_N(ac_true),
+                  u_max=np.asarray(ac_true.deflection_max_rad, float),
+                  lower=np.array([-1.0, -1.0, -1.0, -limits.regeneration]))
+
+
+def _start(bridge, lean, su: _Setup, path, wind, limits, ac_true, turbulence) -> None:
+    """The reference state at t = 0 with the IFD's inputs; actuators there without a ramp; wind; turbulence."""
+    ref = su.ref
+    dt_scale = su.dt / bridge.fdm.get_delta_t()  # the FCS keeps the step it was loaded with (set_rate_limits)
+    bridge.fdm.set_dt(su.dt)
     R0 = ref.R_W_B[0]
     bridge.set_state(ref.p_W[0], ref.v_W[0], R0, R0.T @ ref.omega_W[0], thrust_N=float(ref.T_N[0]), u=ref.u_rad[0])
+    tether = path.tether if path.tethered else None
     if tether is not None:
         bridge.set_tether_system(True, T0_N=tether.T0_N, k_N_m=tether.k_N_m,
                                  L0_m=tether.L0_m if tether.L0_m is not None else path.L_m)
-    lo = np.array([-1.0, -1.0, -1.0, -limits.regeneration])
-    lean.set_commands(np.clip(_normalised(float(ref.T_N[0]), ref.u_rad[0], T_scale, u_max), lo, 1.0))
+    lean.set_commands(np.clip(_normalised(float(ref.T_N[0]), ref.u_rad[0], su.T_scale, su.u_max), su.lower, 1.0))
     set_rate_limits(bridge, {a[0]: 1e9 for a in ACTUATORS})
     bridge.run_ic()
     lean.set_wind(wind.velocity_at(ref.p_W[0]))  # run_ic resets the wind: set it, evaluate again without moving time
@@ -261,82 +283,92 @@ def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, 
     bridge.fdm.resume_integration()
     set_rate_limits(bridge, limits.normalised_rates(ac_true), dt_scale)
     _set_turbulence(bridge, turbulence)  # after run_ic: JSBSim's turbulence filters divide by the step (0 there)
-    precompute = (time.perf_counter() - t_pre, time.process_time() - c_pre)
 
-    P = np.full((n, 3), np.nan)
-    V = np.full((n, 3), np.nan)
-    Rs = np.full((n, 3, 3), np.nan)
-    e_p, e_att, e_v = (np.full(n, np.nan) for _ in range(3))
-    act, cmd_asked = np.zeros((n, 4)), np.zeros((n, 4))
-    sat, rate = np.zeros((n, 4), bool), np.zeros((n, 4), bool)
+
+def _fly(bridge, ac, ac_true, path, wind, laps, mode, mismatch, turbulence, dt, limits, max_error_m, progress):
+    t_pre, c_pre = time.perf_counter(), time.process_time()
+    su = _prepare(bridge, ac, ac_true, path, wind, laps, mode, dt, limits)
+    lean = _Lean(bridge)
+    _start(bridge, lean, su, path, wind, limits, ac_true, turbulence)
+    precompute = (time.perf_counter() - t_pre, time.process_time() - c_pre)
     limit = max_error_m if max_error_m is not None else (path.L_m if path.L_m else 50.0)
+    t0, c0 = time.perf_counter(), time.process_time()
+    rec, stop, done = _loop(bridge, lean, su, wind, mode, limit, progress)
+    wall = (time.perf_counter() - t0, time.process_time() - c0)
+    if progress is not None:
+        progress(1.0)
+    return _result(path, ac, mode, su, laps, limits, wind, mismatch, turbulence, stop, done, wall, precompute, rec)
+
+
+def _loop(bridge, lean, su: _Setup, wind, mode, limit, progress):
+    """The closed loop: measure, predict one step (the input delay), command, step JSBSim, record."""
+    ref, ctl, dt, n = su.ref, su.ctl, su.dt, su.n
+    rec = dict(P=np.full((n, 3), np.nan), V=np.full((n, 3), np.nan), R=np.full((n, 3, 3), np.nan),
+               e_p=np.full(n, np.nan), e_att=np.full(n, np.nan), e_v=np.full(n, np.nan), act=np.zeros((n, 4)),
+               asked=np.zeros((n, 4)), sat=np.zeros((n, 4), bool), rate=np.zeros((n, 4), bool))
     stop, done = "completed", n
     every = max(1, n // 50)
-    t0, c0 = time.perf_counter(), time.process_time()
     for k in range(n):
         p, v, R, om, al, be, rho_m, a_W, omd = lean.state()
-        P[k], V[k], Rs[k] = p, v, R
-        e_p[k] = math.sqrt(float((p - ref.p_W[k]) @ (p - ref.p_W[k])))
-        e_att[k] = _attitude_error_deg(ref.R_W_B[k], R)
-        e_v[k] = math.sqrt(v @ v) - math.sqrt(ref.v_W[k] @ ref.v_W[k])
-        if not (e_p[k] <= limit):
-            stop, done = f"position error {e_p[k]:.3g} m above {limit:.3g} m at t = {k * dt:.3g} s", k
-            break
+        rec["P"][k], rec["V"][k], rec["R"][k] = p, v, R
+        e = p - ref.p_W[k]
+        rec["e_p"][k] = e_p = math.sqrt(float(e @ e))
+        rec["e_att"][k] = _attitude_error_deg(ref.R_W_B[k], R)
+        rec["e_v"][k] = math.sqrt(v @ v) - math.sqrt(ref.v_W[k] @ ref.v_W[k])
+        if not (e_p <= limit):
+            return rec, f"position error {e_p:.3g} m above {limit:.3g} m at t = {k * dt:.3g} s", k
         p1, v1, R1, om1 = predict(p, v, R, om, a_W, omd, dt)
         w1 = wind.velocity_at(p1)  # the wind where the next evaluation of the forces will be
         if mode == "open-loop":
-            c = _normalised(float(ref.T_N[k + 1]), ref.u_rad[k + 1], T_scale, u_max)
+            c = _normalised(float(ref.T_N[k + 1]), ref.u_rad[k + 1], su.T_scale, su.u_max)
         else:
             e_a = R1.T @ (v1 - w1)
             al1 = math.atan2(-e_a[2], e_a[0])
             be1 = math.asin(max(-1.0, min(1.0, -e_a[1] / math.sqrt(e_a @ e_a))))
             cm = ctl.command(k + 1, p1, v1, R1, om1, rho_m, w1, al1, be1)
-            c = _normalised(cm.T_asked_N, cm.u_asked_rad, T_scale, u_max)
-        cmd_asked[k] = c
-        c = np.clip(c, lo, 1.0)
+            c = _normalised(cm.T_asked_N, cm.u_asked_rad, su.T_scale, su.u_max)
+        rec["asked"][k] = c
+        c = np.clip(c, su.lower, 1.0)
         lean.set_commands(c)
         lean.set_wind(w1)
         try:
             bridge.run()
         except JSBSimError as exc:
-            stop, done = f"JSBSim stopped at t = {k * dt:.3g} s: {exc}", k
-            break
+            return rec, f"JSBSim stopped at t = {k * dt:.3g} s: {exc}", k
         out = np.array([x.get_double_value() for x in lean.out])
-        act[k] = out
-        sat[k] = [x.get_double_value() > 0.5 for x in lean.sat]
-        rate[k] = np.abs(out - c) > 1e-9
+        rec["act"][k] = out
+        rec["sat"][k] = [x.get_double_value() > 0.5 for x in lean.sat]
+        rec["rate"][k] = np.abs(out - c) > 1e-9
         if progress is not None and k % every == 0:
             progress(k / n)
-    wall = (time.perf_counter() - t0, time.process_time() - c0)
-    if progress is not None:
-        progress(1.0)
-    return _result(path, ac, mode, dt, laps, ff, gains, limits, wind, mismatch, turbulence, stop, done, wall, precompute,
-                   ref, P, e_p, e_att, e_v, act, cmd_asked, sat, rate,
-                   bank_error_deg(Rs, V - wind.velocity_W(P), ref.R_W_B[:n], ref.v_W[:n] - wind.velocity_W(ref.p_W[:n])))
+    return rec, stop, done
 
 
-def _result(path, ac, mode, dt, laps, ff, gains, limits, wind, mismatch, turbulence, stop, done, wall, precompute,
-            ref, P, e_p, e_att, e_v, act, cmd_asked, sat, rate, e_bank):
+def _result(path, ac, mode, su: _Setup, laps, limits, wind, mismatch, turbulence, stop, done, wall, precompute, rec):
+    dt, ref, ff = su.dt, su.ref, su.ff
     m = slice(0, done)
+    e_p, e_att, sat, rate = rec["e_p"], rec["e_att"], rec["sat"], rec["rate"]
     total = ErrorStats.of(dt, e_p[m], e_att[m], sat[m], rate[m])
     per_lap = []
     steps_per_lap = path.lap_s / dt
-    n_laps = int(math.ceil(done / steps_per_lap - 1e-9))
-    for j in range(n_laps):
+    for j in range(int(math.ceil(done / steps_per_lap - 1e-9))):
         a, b = int(round(j * steps_per_lap)), min(done, int(round((j + 1) * steps_per_lap)))
         if b > a:
             per_lap.append(ErrorStats.of(dt, e_p[a:b], e_att[a:b], sat[a:b], rate[a:b]))
-    series = FlightSeries(t_s=ref.t[:done], p_W=P[m], p_ref_W=ref.p_W[:done], position_error_m=e_p[m],
-                          attitude_error_deg=e_att[m], speed_error_mps=e_v[m], bank_error_deg=e_bank[m], actuator_norm=act[m],
-                          command_norm=cmd_asked[m], saturated=sat[m], rate_limited=rate[m])
+    P, V = rec["P"][m], rec["V"][m]
+    bank = bank_error_deg(rec["R"][m], V - wind.velocity_W(P), ref.R_W_B[:done],
+                          ref.v_W[:done] - wind.velocity_W(ref.p_W[:done]))
+    series = FlightSeries(t_s=ref.t[:done], p_W=P, p_ref_W=ref.p_W[:done], position_error_m=e_p[m],
+                          attitude_error_deg=e_att[m], speed_error_mps=rec["e_v"][m], bank_error_deg=bank,
+                          actuator_norm=rec["act"][m], command_norm=rec["asked"][m], saturated=sat[m],
+                          rate_limited=rate[m])
+    T_min = -limits.regeneration * thrust_scale_N(ac)
     return FlightResult(path=path.to_summary(), aircraft=ac.name, mode=mode, feedforward=mode == "closed-loop",
                         dt_s=dt, control_rate_hz=1.0 / dt, input_delay_s=dt, laps=laps, total=total,
                         per_lap=tuple(per_lap), feasible_fraction=ff.feasible_fraction,
-                        feasible_fraction_with_braking=(ff.feasible_fraction_with_braking(-limits.regeneration
-                                                                                          * thrust_scale_N(ac))
+                        feasible_fraction_with_braking=(ff.feasible_fraction_with_braking(T_min)
                                                         if limits.regeneration > 0 else None),
-                        feedforward_summary=ff.to_summary(), gains=gains.to_summary(), actuator_limits=limits.to_summary(),
-                        wind=wind.to_summary(), mismatch=mismatch, turbulence=turbulence,
-                        diverged=stop != "completed", stop_reason=stop, wall_s=wall[0], cpu_s=wall[1],
-                        precompute_s=precompute[0], precompute_cpu_s=precompute[1],
-                        series=series)
+                        feedforward_summary=ff.to_summary(), gains=su.gains.to_summary(),
+                        actuator_limits=limits.to_summary(), wind=wind.to_summary(), mismatch=mismatch,
+                        turbulence=turbulence, diverged=stop != "completed", stop_reason=stop, wall_s=wall[0],
+                        cpu_s=wall[1], precompute_s=precompute[0], precompute_cpu_s=precompute[1], series=series)
