@@ -317,6 +317,8 @@ def _loop(bridge, lean, su: _Setup, wind, mode, limit, progress):
         rec["e_v"][k] = math.sqrt(v @ v) - math.sqrt(ref.v_W[k] @ ref.v_W[k])
         if not (e_p <= limit):
             return rec, f"position error {e_p:.3g} m above {limit:.3g} m at t = {k * dt:.3g} s", k
+        if p[2] <= wind.z_ground_m:
+            return rec, f"hit the ground at t = {k * dt:.3g} s", k
         p1, v1, R1, om1 = predict(p, v, R, om, a_W, omd, dt)
         w1 = wind.velocity_at(p1)  # the wind where the next evaluation of the forces will be
         if mode == "open-loop":
