@@ -72,7 +72,7 @@ def figure_eight(out: Path) -> list:
     cases = (("paper-2kg", FigureEight(L=50.0, speed_mps=16.0, elevation_deg=30.0, width_deg=90.0, height_deg=24.0,
                                        speed_law="energy", tether=Tether(10.0))),
              ("class-b", FigureEight(L=50.0, speed_mps=21.0, elevation_deg=30.0, width_deg=140.0, height_deg=36.0,
-                                     shape="gerono", speed_law="energy", tether=Tether(200.0))))
+                                     speed_law="energy", tether=Tether(200.0))))
     for name, path in cases:
         ac = load_aircraft(name)
         lim = ActuatorLimits(regeneration=1.0)
