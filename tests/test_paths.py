@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from ifd import jet as J
@@ -167,3 +167,27 @@ def test_ifd_along_a_figure_eight_in_shear_reports_feasibility_per_sample():
     assert (not np.all(ff.feasible)) == bool(summ["reasons"])
     slack = feedforward(ac, Parallel(tether=Tether(-1.0)), np.linspace(0, 1, 5))
     assert slack.slack.all() and slack.reason_counts()["slack_tether"] == 5
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.floats(20.0, 100.0), st.floats(8.0, 30.0), st.floats(15.0, 45.0), st.floats(-60.0, 60.0),
+       st.floats(10.0, 80.0), st.floats(4.0, 20.0), st.sampled_from(["bernoulli", "gerono"]),
+       st.sampled_from(["uniform", "energy"]), st.floats(0.0, 1.0))
+def test_any_figure_eight_is_on_the_sphere_with_consistent_derivatives(L, v, el, az, w, h, shape, law, phase):
+    """For any figure-eight: |p| = L, v . p = 0 (tangent to the sphere), and each derivative is the
+    time derivative of the one before (fourth-order central differences)."""
+    try:
+        path = FigureEight(L=L, speed_mps=v, elevation_deg=el, azimuth_deg=az, width_deg=w, height_deg=h,
+                           shape=shape, speed_law=law, tether=Tether(10.0))
+    except PathError:
+        assume(False)
+    hs = 1e-3 * path.lap_s
+    t0 = phase * path.lap_s
+    s = path.sample(t0 + hs * np.array([0.0, -2.0, -1.0, 1.0, 2.0]))
+    assert np.allclose(np.linalg.norm(s.p_W, axis=1), L, rtol=1e-12)
+    assert abs(float(s.p_W[0] @ s.v_W[0])) < 1e-9 * L * v
+    for lo, hi in (("p_W", "v_W"), ("v_W", "a_W"), ("a_W", "j_W"), ("j_W", "s_W")):
+        x = getattr(s, lo)
+        num = (x[1] - 8 * x[2] + 8 * x[3] - x[4]) / (12 * hs)
+        exact = getattr(s, hi)[0]
+        assert np.abs(num - exact).max() <= 1e-4 * np.abs(getattr(s, hi)).max() + 1e-9, (lo, hi)
