@@ -6,8 +6,8 @@
 2. figure-eight: L = 50 m in a 6 m/s wind with shear (p = 0.14, z_ref = 10 m), paper-2kg and class-b, 10 loops,
    closed loop and feedback only; energy speed law; a braking propeller (regeneration 1.0: in crosswind the
    wind feeds power that a fixed-length tether cannot take, the IFD asks for negative thrust there).
-3. robustness: the circle at 10 N, 6 revolutions, with the JSBSim aircraft's mass, CL_alpha and Cm0 10 % off
-   (both signs) and with JSBSim turbulence.
+3. robustness: the circle at 10 N (6 revolutions) and the paper-2kg figure-eight (4 loops) with the JSBSim
+   aircraft's mass, CL_alpha and Cm0 10 % off (both signs, mixed) and with JSBSim turbulence.
 
 Usage: ``python scripts/fly_experiments.py [OUT_DIR]`` (default reports/fly). Prints the table it writes.
 """
@@ -90,7 +90,13 @@ def robustness(out: Path) -> list:
              ("turbulence W20 = 1 m/s", dict(turbulence="1")),
              ("turbulence light (MIL-F-8785C)", dict(turbulence="light")))
     runs = [(label, fly(ac, path, laps=6.0, **kw)) for label, kw in cases]
-    return _save(out, "robustness-circle", runs, path, "circle at 10 N, 6 revolutions, closed loop")
+    rows = _save(out, "robustness-circle", runs, path, "circle at 10 N, 6 revolutions, closed loop")
+    eight = FigureEight(L=50.0, speed_mps=16.0, elevation_deg=30.0, width_deg=90.0, height_deg=24.0,
+                        speed_law="energy", tether=Tether(10.0))
+    wind, lim = Wind(6.0, 0.0, 0.14, 10.0, 0.0), ActuatorLimits(regeneration=1.0)
+    runs = [(label, fly(ac, eight, wind=wind, laps=4.0, limits=lim, **kw)) for label, kw in cases[:4]]
+    return rows + _save(out, "robustness-figure-eight", runs, eight,
+                        "paper-2kg figure-eight in shear wind, 4 loops, closed loop")
 
 
 def main(argv) -> int:
