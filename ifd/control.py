@@ -10,7 +10,8 @@ the aircraft:
    and clamped at ``|k_i int e_p| <= I_CLAMP_MPS2``.
 2. Attitude and thrust from the force, exactly the IFD's Steps 1-6: flow direction at the measured
    air-relative velocity (eq. 4), the split of eq. 15, the lift direction of eqs. 16-17, the coordinated
-   pair ``(T, alpha)`` of eq. 23 (Newton from the previous step's alpha) and ``R_c`` of eq. 19.
+   pair ``(T, alpha)`` of eq. 23 (Newton from the previous step's alpha) and ``R_c`` of eq. 19. The controls'
+   effect on lift and drag (``CL_de``, ``CD_de``; zero for the aircraft of the seed) is left to the feedback.
 3. Moments: ``e_R = 1/2 vee(R_c^T R - R^T R_c)``, ``e_w = omega - R^T omega_c^W``,
    ``tau = I (R^T omega_dot_c^W - [omega]x R^T omega_c^W - k_R e_R - k_w e_w) + omega x I omega``
    (the geometric attitude controller); with feed-forward ``omega_c^W = R_d omega_d`` and
