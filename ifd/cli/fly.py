@@ -5,7 +5,9 @@
 [--regeneration X] [--json]
 [--out DIR]``. Progress goes to stderr; ``--json`` prints one strict JSON object; ``--out DIR`` writes
 ``summary.json``, ``series.csv`` and the figures (3-D path with the flown track, errors over time, actuators
-against their limits) into DIR, built in a temporary folder beside it and renamed into place.
+against their limits) into DIR, built in a temporary folder beside it and renamed into place. Exit code 0 when
+the flight was flown to the end, 1 when it stopped early (position error above the bound, the ground, JSBSim),
+2 on a user error (one line on stderr, nothing written).
 """
 from __future__ import annotations
 
