@@ -1,6 +1,7 @@
 """``ifd fly`` command line: one error line and exit 2 on user errors, strict JSON, the --out folder."""
 import json
 
+import numpy as np
 import pytest
 
 from ifd.cli import main
@@ -20,7 +21,7 @@ def _run(capsys, argv):
     (["--mismatch", "mass=0.1,mass=0.2"], "--mismatch: mass given twice"),
     (["--mismatch", "mass=-2"], "--mismatch: mass must be a finite relative change > -1"),
     (["--path", "spiral"], "--path: unknown path 'spiral'"),
-    (["--path", "flight.csv"], "--path flight.csv: trajectory CSV files are not flown yet"),
+    (["--path", "no-such-flight.csv"], "no-such-flight.csv does not exist"),
     (["--no-feedforward", "--open-loop"], "--no-feedforward and --open-loop exclude each other"),
     (["--turbulence", "hurricane"], "unknown turbulence level 'hurricane'"),
     (["--regeneration", "2"], "--regeneration: must be in [0, 1]"),
@@ -64,3 +65,38 @@ def test_a_foreign_out_folder_is_refused_untouched(capsys, tmp_path):
     code, out, err = _run(capsys, SHORT + ["--out", str(foreign)])
     assert code == 2 and "not written by ifd fly" in err and err.count("\n") == 1
     assert (foreign / "notes.txt").read_text() == "keep me" and len(list(foreign.iterdir())) == 1
+
+
+def _helix_csv(path, extra=None):
+    import pandas as pd
+
+    from ifd.paths import Helix
+
+    h = Helix(radius_m=30.0, speed_mps=13.0, climb_mps=1.0, z0_m=30.0)
+    t = np.arange(0.0, 3.0001, 0.05)
+    s = h.sample(t)
+    cols = {"t": t + 100.0}
+    for q in ("p_W", "v_W", "a_W"):
+        for k, ax in enumerate("xyz"):
+            cols[f"{q}_{ax}"] = getattr(s, q)[:, k]
+    cols.update(extra or {})
+    pd.DataFrame(cols).to_csv(path, index=False)
+
+
+@pytest.mark.jsbsim
+def test_a_trajectory_csv_is_flown_untethered(capsys, tmp_path):
+    f = tmp_path / "helix.csv"
+    _helix_csv(f)
+    code, out, err = _run(capsys, ["fly", "--path", str(f), "--json"])
+    assert code == 0
+    d = json.loads(out)
+    assert d["path"]["path"] == "table" and d["path"]["samples"] == 61 and d["rms_position_error_m"] < 0.01
+    code, _, err = _run(capsys, ["fly", "--path", str(f), "--revolutions", "2"])
+    assert code == 2 and "flown once" in err
+
+
+def test_a_trajectory_csv_with_unused_columns_is_refused(capsys, tmp_path):
+    f = tmp_path / "helix.csv"
+    _helix_csv(f, {"w_W_x": 0.0, "w_W_y": 0.0, "w_W_z": 0.0})
+    code, out, err = _run(capsys, ["fly", "--path", str(f)])
+    assert code == 2 and "column 'w_W_x' is not used by ifd fly" in err and err.count("\n") == 1

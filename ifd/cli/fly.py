@@ -27,10 +27,13 @@ from ..jsbsim.actuators import ActuatorLimits
 from ..jsbsim.fly import MISMATCH_KEYS, fly
 from ..jsbsim.path_residuals import path_residuals
 from ..jsonsafe import jsonable
+from ..path_table import TablePath
 from ..paths import FigureEight, Helix, Loop, Parallel, Tether
 from ..report.fly_figures import actuator_figure, error_figure, path_figure
 from ..wind import Wind
 from . import CliError
+from .trajectory import REQUIRED as TRAJECTORY_REQUIRED
+from .trajectory import read_trajectory_csv
 
 PATHS = ("circle", "figure-eight", "loop", "helix")
 #: Marker file of an ``ifd fly --out`` folder: only such a folder (or an empty one) is replaced.
@@ -40,7 +43,8 @@ MARKER = ".ifd-fly"
 def register(subparsers) -> None:
     p = subparsers.add_parser("fly", help="fly a path closed loop in JSBSim with the IFD as feed-forward")
     p.add_argument("--aircraft", default="paper-2kg", help="aircraft name or TOML path (default paper-2kg)")
-    p.add_argument("--path", default="circle", help=f"one of {', '.join(PATHS)} (default circle)")
+    p.add_argument("--path", default="circle",
+                   help=f"one of {', '.join(PATHS)} (default circle), or a trajectory CSV (t, p_W_*, v_W_*, a_W_*; untethered)")
     g = p.add_argument_group("geometry")
     g.add_argument("--tether-length", type=float, metavar="M", help="tether length L [m] (circle 20, others 50)")
     g.add_argument("--radius", type=float, default=18.544, metavar="M", help="circle or helix radius [m] (18.544)")
@@ -104,12 +108,25 @@ def parse_mismatch(text: str) -> dict:
     return out
 
 
+def read_path_csv(path: str) -> TablePath:
+    """An untethered trajectory CSV with exactly the columns ``t, p_W_*, v_W_*, a_W_*`` (others refused)."""
+    cols = read_trajectory_csv(path)
+    allowed = set(TRAJECTORY_REQUIRED)
+    import pandas as pd  # noqa: PLC0415 - heavy, only for a CSV path
+
+    extra = [c for c in pd.read_csv(path, nrows=0).columns if c not in allowed]
+    if extra:
+        raise CliError(f"{path}: column {extra[0]!r} is not used by ifd fly (it reads t, p_W_*, v_W_*, a_W_*: the "
+                       "jerk and snap come from the quintic through the samples)")
+    return TablePath(cols["t"], cols["p_W"], cols["v_W"], cols["a_W"], source=path)
+
+
 def build_path(args, ac):
     """The path of the options (:mod:`ifd.paths`)."""
     if args.path not in PATHS:
         if args.path.endswith(".csv"):
-            raise CliError(f"--path {args.path}: trajectory CSV files are not flown yet (use one of {', '.join(PATHS)})")
-        raise CliError(f"--path: unknown path {args.path!r} (known: {', '.join(PATHS)})")
+            return read_path_csv(args.path)
+        raise CliError(f"--path: unknown path {args.path!r} (known: {', '.join(PATHS)}, or a trajectory .csv)")
     for name in ("tether_length", "speed", "tension", "dt", "revolutions"):
         v = getattr(args, name)
         if v is not None and not math.isfinite(v):

@@ -207,6 +207,8 @@ def fly(ac: Aircraft, path, *, wind: Wind | None = None, laps: float = 1.0, mode
     if not (math.isfinite(laps) and laps > 0):
         raise FlyError(f"laps must be > 0, got {laps!r}")
     turbulence_setting(turbulence)  # refused before any work
+    if getattr(path, "bounded", False) and laps > 1.0:
+        raise FlyError(f"a sampled trajectory is flown once (laps <= 1), got {laps:g}")
     if path.tethered and path.tether is not None and path.tether.c_Ns_m:
         raise FlyError("the JSBSim tether (ifd-tether system) has no damper: fly with tether damping 0")
     wind = wind or Wind(z_ground_m=-anchor_height_m)
@@ -246,6 +248,8 @@ def _prepare(bridge, ac, ac_true, path, wind, laps, mode, dt, limits) -> _Setup:
         per_lap = max(1, int(round(path.lap_s / dt)))
         dt = path.lap_s / per_lap
     n = int(round(laps * path.lap_s / dt))
+    if getattr(path, "bounded", False):  # a table ends: the feed-forward needs two steps beyond the last one
+        n = min(n, int(math.floor(path.lap_s / dt + 1e-9)) - 1)
     m = per_lap if per_lap is not None else n + 2
     t_ff = np.arange(m) * dt
     p_mid = path.sample(t_ff[:: max(1, m // 50)]).p_W.mean(axis=0)
