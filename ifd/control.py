@@ -67,7 +67,8 @@ class Gains:
 
     def to_summary(self) -> dict:
         return dict(omega_att_radps=self.omega_att_radps, omega_pos_radps=self.omega_pos_radps, k_R=self.k_R,
-                    k_w=self.k_w, k_p=self.k_p, k_v=self.k_v, k_i=self.k_i, authority_radps2=list(self.authority_radps2),
+                    k_w=self.k_w, k_p=self.k_p, k_v=self.k_v, k_i=self.k_i,
+                    authority_radps2=list(self.authority_radps2),
                     q_design_Pa=self.q_design_Pa, rule=self.rule)
 
 

@@ -44,11 +44,13 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("fly", help="fly a path closed loop in JSBSim with the IFD as feed-forward")
     p.add_argument("--aircraft", default="paper-2kg", help="aircraft name or TOML path (default paper-2kg)")
     p.add_argument("--path", default="circle",
-                   help=f"one of {', '.join(PATHS)} (default circle), or a trajectory CSV (t, p_W_*, v_W_*, a_W_*; untethered)")
+                   help=f"one of {', '.join(PATHS)} (default circle), or a trajectory CSV "
+                        "(t, p_W_*, v_W_*, a_W_*; untethered)")
     g = p.add_argument_group("geometry")
     g.add_argument("--tether-length", type=float, metavar="M", help="tether length L [m] (circle 20, others 50)")
     g.add_argument("--radius", type=float, default=18.544, metavar="M", help="circle or helix radius [m] (18.544)")
-    g.add_argument("--speed", type=float, metavar="MS", help="ground speed [m/s]; figure-eight: at the centre's height (energy law) or the mean "
+    g.add_argument("--speed", type=float, metavar="MS",
+                   help="ground speed [m/s]; figure-eight: at the centre's height (energy law) or the mean "
                    "(uniform) (circle 11.7, others 16)")
     g.add_argument("--clockwise", action="store_true", help="circle: clockwise seen from above")
     g.add_argument("--elevation-deg", type=float, default=30.0, metavar="D", help="centre elevation [deg] (30)")
@@ -56,13 +58,15 @@ def register(subparsers) -> None:
     g.add_argument("--width-deg", type=float, default=50.0, metavar="D", help="figure-eight width [deg] (50)")
     g.add_argument("--height-deg", type=float, default=16.0, metavar="D", help="figure-eight height [deg] (16)")
     g.add_argument("--shape", default="bernoulli", help="figure-eight: bernoulli or gerono")
-    g.add_argument("--speed-law", default="energy", help="figure-eight: energy (V^2 = V0^2 + 2 g (z_c - z), default) or uniform")
+    g.add_argument("--speed-law", default="energy",
+                   help="figure-eight: energy (V^2 = V0^2 + 2 g (z_c - z), default) or uniform")
     g.add_argument("--loop-radius-deg", type=float, default=12.0, metavar="D", help="loop angular radius [deg]")
     g.add_argument("--direction", default="down", help="loop: down or up (on its larger-azimuth side)")
     g.add_argument("--climb", type=float, default=1.0, metavar="MS", help="helix climb rate [m/s]")
     g.add_argument("--start-height", type=float, default=50.0, metavar="M", help="helix start height [m]")
     t = p.add_argument_group("tether and wind")
-    t.add_argument("--tension", type=float, metavar="N", help="tether tension [N] (circle: the zero-bank tension, others 25)")
+    t.add_argument("--tension", type=float, metavar="N",
+                   help="tether tension [N] (circle: the zero-bank tension, others 25)")
     t.add_argument("--tether-stiffness", type=float, default=0.0, metavar="N/M", help="spring tether k [N/m]")
     t.add_argument("--tether-rest-length", type=float, metavar="M",
                    help="spring rest length L0 [m]: tension = tension + k (|p| - L0) (default L)")
@@ -75,7 +79,8 @@ def register(subparsers) -> None:
     f.add_argument("--revolutions", type=float, default=1.0, metavar="N", help="laps flown (default 1)")
     f.add_argument("--no-feedforward", action="store_true", help="the same controller and gains, feedback only")
     f.add_argument("--open-loop", action="store_true", help="the IFD's inputs only, no feedback")
-    f.add_argument("--mismatch", default="", metavar="K=X,...", help="JSBSim aircraft off the IFD's: mass, CL_alpha, Cm0")
+    f.add_argument("--mismatch", default="", metavar="K=X,...",
+                   help="JSBSim aircraft off the IFD's: mass, CL_alpha, Cm0")
     f.add_argument("--turbulence", metavar="LEVEL", help="light, moderate, severe, or W20 in m/s")
     f.add_argument("--regeneration", type=float, default=0.0, metavar="X",
                    help="braking thrust available, fraction of T_max (a windmilling propeller; default 0)")

@@ -72,7 +72,8 @@ def mismatched(ac: Aircraft, mismatch: dict | None) -> Aircraft:
     if "CL_alpha" in mismatch:
         if not hasattr(ac.polar, "CL_alpha"):
             raise FlyError(f"mismatch CL_alpha needs a linear-parabolic polar ({ac.name!r} has another)")
-        out = dataclasses.replace(out, polar=dataclasses.replace(ac.polar, CL_alpha=ac.polar.CL_alpha * (1 + mismatch["CL_alpha"])))
+        polar = dataclasses.replace(ac.polar, CL_alpha=ac.polar.CL_alpha * (1.0 + mismatch["CL_alpha"]))
+        out = dataclasses.replace(out, polar=polar)
     if "Cm0" in mismatch:
         d = ac.derivatives
         out = dataclasses.replace(out, derivatives=dataclasses.replace(d, Cm0=d.Cm0 * (1.0 + mismatch["Cm0"])))
