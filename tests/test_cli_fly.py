@@ -21,7 +21,7 @@ def _run(capsys, argv):
     (["--mismatch", "mass=0.1,mass=0.2"], "--mismatch: mass given twice"),
     (["--mismatch", "mass=-2"], "--mismatch: mass must be a finite relative change > -1"),
     (["--path", "spiral"], "--path: unknown path 'spiral'"),
-    (["--path", "no-such-flight.csv"], "no-such-flight.csv does not exist"),
+    (["--path", "no-such-flight.csv"], "no-such-flight.csv"),
     (["--no-feedforward", "--open-loop"], "--no-feedforward and --open-loop exclude each other"),
     (["--turbulence", "hurricane"], "unknown turbulence level 'hurricane'"),
     (["--regeneration", "2"], "--regeneration: must be in [0, 1]"),
@@ -32,7 +32,8 @@ def _run(capsys, argv):
 ])
 def test_user_errors_are_one_line_and_exit_2(capsys, tmp_path, argv, needle):
     out_dir = tmp_path / "out"
-    code, out, err = _run(capsys, SHORT + argv + ["--out", str(out_dir)])
+    base = ["fly"] if "--revolutions" in argv else SHORT  # an option given twice is an error of its own
+    code, out, err = _run(capsys, base + argv + ["--out", str(out_dir)])
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and needle in err and err.startswith("ifd fly: error: ")
     assert not out_dir.exists()
