@@ -1,4 +1,4 @@
-"""Frames and the FLU/NWU <-> FRD/NED map of CONVENTIONS.md.
+"""Frames and the FLU/NWU <-> FRD/NED map (docs/conventions.md).
 
 World ``W`` is North-West-Up, body ``B`` is Forward-Left-Up (seed 000, Sec. II). The aeronautical
 frames ``NED`` and ``FRD`` appear only at the JSBSim boundary. One constant matrix
@@ -10,11 +10,19 @@ matrix argument ``(..., 3, 3)``.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 #: The NWU->NED and FLU->FRD map (it is its own inverse).
 D = np.diag([1.0, -1.0, -1.0])
 _D_DIAG = np.array([1.0, -1.0, -1.0])
+
+
+def wrap_angle(a):
+    """Angles [rad] wrapped into (-pi, pi] (the one angle wrapping of the package); shape preserved."""
+    a = np.asarray(a, dtype=float)
+    return math.pi - np.mod(math.pi - a, 2.0 * math.pi)
 
 
 def skew(x: np.ndarray) -> np.ndarray:
@@ -39,6 +47,16 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
+def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Dot product over the last axis, shapes (..., 3) -> (...)."""
+    return np.einsum("...i,...i->...", a, b)
+
+
+def unit(x: np.ndarray) -> np.ndarray:
+    """``x / |x|`` over the last axis, shape (..., 3)."""
+    return x / norm(x, keepdims=True)
 
 
 def norm(x: np.ndarray, keepdims: bool = False) -> np.ndarray:

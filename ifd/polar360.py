@@ -3,7 +3,7 @@
 Each polar here is an :class:`ExprPolar`: its ``C_L`` and ``C_D`` are small expression trees built from
 ``alpha``, constants, ``+ - * /``, ``sin``, ``cos``, ``abs`` and ``if alpha' < c then ... else ...``. The same
 tree is evaluated by numpy (with its exact derivative, forward mode) and printed as a JSBSim
-``<function>`` (:meth:`ExprPolar.jsbsim_function_xml`), so that a JSBSim model uses literally the same
+``<function>`` by :mod:`ifd.jsbsim.functions`, so that a JSBSim model uses literally the same
 function as ``ifd`` (for the post-stall cross-check of issue 6). ``alpha`` is wrapped into (-pi, pi]
 first, which is the range of JSBSim's ``aero/alpha-rad`` (``atan2(w, u)``).
 
@@ -11,7 +11,7 @@ Built-in polars (all ``periodic = True``: defined and C1 over the whole circle; 
 circle for ``lemma1`` and ``flat-plate`` and the attached-flow range ``|alpha| <= alpha_stall`` for
 ``stall-symmetric``, so that the IFD's pick rule and stall check treat post-stall roots as out of range):
 
-* ``lemma1`` -- seed 001 eq. 20, the counterexample of Lemma 1: ``c_L = sin a``, ``c_D = c0 + 1 - cos a``.
+* ``lemma1`` -- (P) eq. 20, the counterexample of Lemma 1: ``c_L = sin a``, ``c_D = c0 + 1 - cos a``.
 * ``flat-plate`` -- a bisymmetric body (Property 2): normal force ``C_N = CD_max sin a`` and chordwise
   friction ``C_T = c_f cos a`` give ``c_L = (CD_max - c_f) sin a cos a``, ``c_D = CD_max sin^2 a + c_f cos^2 a``.
 * ``stall-symmetric`` -- a symmetric airfoil (Property 1, not bisymmetric): attached flow
@@ -19,7 +19,7 @@ circle for ``lemma1`` and ``flat-plate`` and the attached-flow range ``|alpha| <
   ``transition``; beyond, a flat-plate normal force plus chordwise drag (Viterna-type post-stall):
   ``C_N = CD_max sin b``, ``C_T = CD_pi cos b + dCT sin^2 b``, ``c_L = C_N cos b - C_T sin b``,
   ``c_D = C_N sin b + C_T cos b``; ``c_L`` odd, ``c_D`` even in alpha. So ``c_D(0) = CD0``, ``c_D(pi) = CD_pi``;
-  the extra separated-flow chordwise drag ``dCT`` makes Theorem 2's condition (16) hold in stall.
+  the extra separated-flow chordwise drag ``dCT`` makes the condition of Theorem 2 (P), (P) eq. 16, hold in stall.
 
 :func:`build_polar` makes one from a kind name and a parameter dict (the aircraft loader's
 ``[polar] kind = "..."``).
@@ -35,7 +35,7 @@ import numpy as np
 from .polar import Polar, PolarError
 
 # ----------------------------------------------------------------------------------------------
-# a tiny expression language: numpy value + derivative, and JSBSim XML
+# a tiny expression language: numpy value + derivative (JSBSim XML: ifd.jsbsim.functions)
 # ----------------------------------------------------------------------------------------------
 
 
@@ -52,9 +52,6 @@ class Expr:
         return r
 
     def _ev(self, a, m):  # pragma: no cover - interface
-        raise NotImplementedError
-
-    def xml(self, var: str) -> str:  # pragma: no cover - interface
         raise NotImplementedError
 
     def text(self) -> str:  # pragma: no cover - interface
@@ -97,9 +94,6 @@ class Const(Expr):
     def _ev(self, a, m):
         return np.full_like(a, self.v), np.zeros_like(a)
 
-    def xml(self, var):
-        return f"<value>{_fmt(self.v)}</value>"
-
     def text(self):
         return _fmt(self.v)
 
@@ -110,9 +104,6 @@ class Alpha(Expr):
 
     def _ev(self, a, m):
         return a, np.ones_like(a)
-
-    def xml(self, var):
-        return f"<property>{var}</property>"
 
     def text(self):
         return "alpha"
@@ -127,9 +118,6 @@ class Sum(Expr):
         (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
         return u + v, du + dv
 
-    def xml(self, var):
-        return f"<sum>{self.x.xml(var)}{self.y.xml(var)}</sum>"
-
     def text(self):
         return f"({self.x.text()} + {self.y.text()})"
 
@@ -142,9 +130,6 @@ class Diff(Expr):
     def _ev(self, a, m):
         (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
         return u - v, du - dv
-
-    def xml(self, var):
-        return f"<difference>{self.x.xml(var)}{self.y.xml(var)}</difference>"
 
     def text(self):
         return f"({self.x.text()} - {self.y.text()})"
@@ -159,9 +144,6 @@ class Prod(Expr):
         (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
         return u * v, du * v + u * dv
 
-    def xml(self, var):
-        return f"<product>{self.x.xml(var)}{self.y.xml(var)}</product>"
-
     def text(self):
         return f"{self.x.text()}*{self.y.text()}"
 
@@ -173,9 +155,6 @@ class Sin(Expr):
     def _ev(self, a, m):
         u, du = self.x.ev(a, m)
         return np.sin(u), np.cos(u) * du
-
-    def xml(self, var):
-        return f"<sin>{self.x.xml(var)}</sin>"
 
     def text(self):
         return f"sin({self.x.text()})"
@@ -189,9 +168,6 @@ class Cos(Expr):
         u, du = self.x.ev(a, m)
         return np.cos(u), -np.sin(u) * du
 
-    def xml(self, var):
-        return f"<cos>{self.x.xml(var)}</cos>"
-
     def text(self):
         return f"cos({self.x.text()})"
 
@@ -203,9 +179,6 @@ class Abs(Expr):
     def _ev(self, a, m):
         u, du = self.x.ev(a, m)
         return np.abs(u), np.where(u < 0, -du, du)
-
-    def xml(self, var):
-        return f"<abs>{self.x.xml(var)}</abs>"
 
     def text(self):
         return f"abs({self.x.text()})"
@@ -225,10 +198,6 @@ class IfLt(Expr):
         (t, dt), (o, do) = self.then.ev(a, m), self.other.ev(a, m)
         m = u < self.c
         return np.where(m, t, o), np.where(m, dt, do)
-
-    def xml(self, var):
-        return (f"<ifthen><lt>{self.x.xml(var)}<value>{_fmt(self.c)}</value></lt>"
-                f"{self.then.xml(var)}{self.other.xml(var)}</ifthen>")
 
     def text(self):
         return f"({self.then.text()} if {self.x.text()} < {_fmt(self.c)} else {self.other.text()})"
@@ -284,37 +253,6 @@ class ExprPolar(Polar):
         (cl, dcl), (cd, dcd) = self.CL_expr.ev(a, m), self.CD_expr.ev(a, m)
         return cl, cd, dcl, dcd
 
-    def jsbsim_expression_xml(self, which: str, alpha_property: str = "aero/alpha-rad") -> str:
-        """The bare JSBSim math element (``<product>...``) for ``C_L`` (``which="CL"``) or ``C_D``, to embed in
-        a larger function (e.g. ``<sum>`` with a control term)."""
-        expr = {"CL": self.CL_expr, "CD": self.CD_expr}.get(which)
-        if expr is None:
-            raise KeyError(f"which must be 'CL' or 'CD', got {which!r}")
-        return expr.xml(alpha_property)
-
-    def jsbsim_function_xml(self, which: str, name: str | None = None, alpha_property: str = "aero/alpha-rad") -> str:
-        """The JSBSim ``<function>`` computing ``C_L`` (``which="CL"``) or ``C_D`` of this polar from
-        ``alpha_property`` (rad, in (-pi, pi]); ``name`` becomes the function's property name."""
-        body = self.jsbsim_expression_xml(which, alpha_property)
-        head = f'<function name="{name}">' if name else "<function>"
-        return f"{head}{body}</function>"
-
-    def jsbsim_terms(self, prefix: str = "ifd/", alpha_property: str = "aero/alpha-rad") -> dict:
-        """Everything a JSBSim model needs to use this polar: the two ``<function>`` elements (named
-        ``{prefix}CL`` and ``{prefix}CD``, to be placed in ``<aerodynamics>`` before the axes), the formula
-        as text and its parameters."""
-        return {
-            "CL": self.jsbsim_function_xml("CL", prefix + "CL", alpha_property),
-            "CD": self.jsbsim_function_xml("CD", prefix + "CD", alpha_property),
-            "CL_expression": self.jsbsim_expression_xml("CL", alpha_property),
-            "CD_expression": self.jsbsim_expression_xml("CD", alpha_property),
-            "alpha_property": alpha_property,
-            "formula": self.formula,
-            "CL_text": self.CL_expr.text(),
-            "CD_text": self.CD_expr.text(),
-            "params": dict(self.params),
-        }
-
     def describe(self) -> dict:
         d = super().describe()
         d.update(kind=self.name, params=dict(self.params), formula=self.formula, periodic=True)
@@ -327,12 +265,12 @@ class ExprPolar(Polar):
 
 
 def lemma1(c0: float = 0.1) -> ExprPolar:
-    """Seed 001 eq. 20: ``c_L = sin(alpha)``, ``c_D = c0 + 1 - cos(alpha)`` (c0 > 0)."""
+    """(P) eq. 20: ``c_L = sin(alpha)``, ``c_D = c0 + 1 - cos(alpha)`` (c0 > 0)."""
     if not c0 > 0:
         raise PolarError(f"lemma1 needs c0 > 0, got {c0}")
     a = Alpha()
     return ExprPolar(Sin(a), Const(c0 + 1.0) - Cos(a), "lemma1", {"c0": c0},
-                     "c_L = sin(alpha); c_D = c0 + 1 - cos(alpha)  (seed 001 eq. 20)")
+                     "c_L = sin(alpha); c_D = c0 + 1 - cos(alpha)  ((P) eq. 20)")
 
 
 def flat_plate(CD_max: float = 1.8, c_f: float = 0.02) -> ExprPolar:
@@ -355,7 +293,7 @@ STALL_DEFAULTS = {
     "alpha_stall_deg": 14.0,  # end of the attached model
     "transition_deg": 8.0,  # width of the C1 Hermite blend
     "CD_max": 1.8,  # flat-plate normal-force coefficient at 90 deg
-    "CD_pi": 0.04,  # c_D(pi): flow from the trailing edge (> CD0, a premise of Theorem 2)
+    "CD_pi": 0.04,  # c_D(pi): flow from the trailing edge (> CD0, a premise of Theorem 2 (P))
     "dCT": 0.1,  # separated-flow chordwise drag, dCT sin^2(alpha)
 }
 

@@ -12,7 +12,15 @@ import json
 import math
 from pathlib import Path
 
-from . import CliError
+from ..atomic import check_writable_file
+from ..existence import LongitudinalProblem, analyse
+from ..polar import TabulatedPolar
+from ..report.fig_existence import ft_figure, write_figure
+from ..polar360 import KINDS, build_polar
+from . import CliError, finite_float
+
+#: Image types ``--plot`` writes (by the file's suffix).
+PLOT_TYPES = (".png", ".svg", ".pdf")
 
 
 def register(subparsers) -> None:
@@ -22,18 +30,18 @@ def register(subparsers) -> None:
                     "premises, Theorems 1-2 and the Lemma 1 counterexample.")
     p.add_argument("--polar", required=True, metavar="NAME_OR_CSV",
                    help="lemma1, stall-symmetric, flat-plate, or a CSV file alpha_deg,C_L,C_D spanning 360 deg")
-    p.add_argument("--delta-deg", type=float, metavar="D", help="angle from the zero-lift line to the thrust [deg] (default 0)")
-    p.add_argument("--speed", type=float, metavar="V", help="air speed of the reference velocity [m/s] (default 12)")
-    p.add_argument("--flight-path-deg", type=float, metavar="G", help="flight-path angle relative to the air, climb > 0 [deg] (default 0)")
-    p.add_argument("--accel", type=float, nargs=2, metavar=("A_H", "A_UP"),
+    p.add_argument("--delta-deg", type=finite_float, metavar="D", help="angle from the zero-lift line to the thrust [deg] (default 0)")
+    p.add_argument("--speed", type=finite_float, metavar="V", help="air speed of the reference velocity [m/s] (default 12)")
+    p.add_argument("--flight-path-deg", type=finite_float, metavar="G", help="flight-path angle relative to the air, climb > 0 [deg] (default 0)")
+    p.add_argument("--accel", type=finite_float, nargs=2, metavar=("A_H", "A_UP"),
                    help="reference acceleration, horizontal-forward and up components [m/s^2] (default 0 0)")
-    p.add_argument("--wind", type=float, nargs=2, metavar=("W_H", "W_UP"),
+    p.add_argument("--wind", type=finite_float, nargs=2, metavar=("W_H", "W_UP"),
                    help="wind, horizontal-forward and up components [m/s] (default 0 0)")
-    p.add_argument("--mass", type=float, metavar="KG", help="mass [kg] (default 2)")
-    p.add_argument("--rho", type=float, metavar="KGM3", help="air density [kg/m^3] (default 1.225)")
-    p.add_argument("--area", type=float, metavar="M2", help="reference area Sigma [m^2] (default 0.25)")
-    p.add_argument("--g", type=float, metavar="MS2", help="gravity [m/s^2] (default 9.80665)")
-    p.add_argument("--c0", type=float, metavar="C0", help="lemma1 only: c0 > 0 of c_D = c0 + 1 - cos(alpha) (default 0.1)")
+    p.add_argument("--mass", type=finite_float, metavar="KG", help="mass [kg] (default 2)")
+    p.add_argument("--rho", type=finite_float, metavar="KGM3", help="air density [kg/m^3] (default 1.225)")
+    p.add_argument("--area", type=finite_float, metavar="M2", help="reference area Sigma [m^2] (default 0.25)")
+    p.add_argument("--g", type=finite_float, metavar="MS2", help="gravity [m/s^2] (default 9.80665)")
+    p.add_argument("--c0", type=finite_float, metavar="C0", help="lemma1 only: c0 > 0 of c_D = c0 + 1 - cos(alpha) (default 0.1)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="draw f_t over the circle with its zeros marked (png/svg/pdf)")
     p.set_defaults(func=run)
@@ -41,9 +49,6 @@ def register(subparsers) -> None:
 
 def load_polar(name: str, c0: float | None = None):
     """A built-in 360-degree polar by name, or a tabulated CSV (must span the full circle)."""
-    from ..polar import TabulatedPolar
-    from ..polar360 import KINDS, build_polar
-
     if name in KINDS:
         params = {}
         if c0 is not None:
@@ -54,7 +59,10 @@ def load_polar(name: str, c0: float | None = None):
     path = Path(name)
     if not path.is_file():
         raise CliError(f"--polar {name!r}: not a built-in polar ({', '.join(KINDS)}) and no such file")
-    pol = TabulatedPolar.from_csv(path)
+    try:
+        pol = TabulatedPolar.from_csv(path)
+    except UnicodeDecodeError:
+        raise CliError(f"--polar {name}: not a text CSV file (not UTF-8)") from None
     if not pol.periodic:
         raise CliError(f"--polar {name}: the table spans {pol.alpha_deg[-1] - pol.alpha_deg[0]:g} deg; the existence "
                        "analysis needs the full circle (last alpha = first + 360, repeating the first row)")
@@ -62,8 +70,6 @@ def load_polar(name: str, c0: float | None = None):
 
 
 def run(args) -> int:
-    from ..existence import LongitudinalProblem, analyse, plot_ft
-
     for key in ("delta_deg", "speed", "flight_path_deg", "mass", "rho", "area", "g", "c0"):
         v = getattr(args, key)
         if v is not None and not math.isfinite(v):
@@ -73,9 +79,9 @@ def run(args) -> int:
         if v is not None and not all(math.isfinite(x) for x in v):
             raise CliError(f"--{key} must be finite numbers, got {v}")
     if args.plot:
-        folder = Path(args.plot).parent
-        if str(folder) and not folder.is_dir():
-            raise CliError(f"--plot: folder {folder} does not exist")
+        check_writable_file(args.plot, "--plot")
+        if Path(args.plot).suffix.lower() not in PLOT_TYPES:
+            raise CliError(f"--plot {args.plot}: the name must end in {', '.join(PLOT_TYPES)} (the image type)")
     polar = load_polar(args.polar, args.c0)
     if args.polar == "lemma1":
         ref = LongitudinalProblem.lemma1_reference(polar, m=args.mass or 1.0, g=args.g or 9.80665)
@@ -87,31 +93,39 @@ def run(args) -> int:
         d = dict(delta_deg=0.0, speed=12.0, flight_path_deg=0.0, accel=(0.0, 0.0), wind=(0.0, 0.0),
                  mass=2.0, rho=1.225, area=0.25, g=9.80665)
     val = {k: (getattr(args, k) if getattr(args, k) is not None else v) for k, v in d.items()}
-    if val["mass"] <= 0 or val["rho"] < 0 or val["area"] < 0 or val["speed"] < 0:
-        raise CliError("--mass must be > 0 and --rho, --area, --speed >= 0")
+    if val["mass"] <= 0 or val["rho"] < 0 or val["area"] < 0 or val["speed"] < 0 or val["g"] <= 0:
+        raise CliError("--mass and --g must be > 0 and --rho, --area, --speed >= 0")
     problem = LongitudinalProblem.from_flight(
         polar, speed=val["speed"], flight_path=math.radians(val["flight_path_deg"]),
         accel_h=val["accel"][0], accel_up=val["accel"][1], wind_h=val["wind"][0], wind_up=val["wind"][1],
         delta=math.radians(val["delta_deg"]), mass=val["mass"], rho=val["rho"], area=val["area"], g=val["g"])
     result = analyse(problem)
     if args.plot:
-        plot_ft(result, args.plot)
+        write_figure(ft_figure(result), args.plot)
     if args.json:
-        print(json.dumps(result.as_dict(), indent=2))
+        print(json.dumps(result.to_summary(), indent=2))
         return 0
-    out = result.as_dict()
+    out = result.to_summary()
     c = out["conditions"]
     print(f"polar {getattr(polar, 'name', args.polar)}: delta = {c['delta_deg']:.6g} deg, gamma(P) = {c['gamma_deg']:.6g} deg, "
           f"k_a = {c['k_a']:.6g} kg/m, m = {c['m']:.6g} kg")
-    print(f"symmetric (Property 1): {out['symmetric']} (worst violation {out['symmetry_check']['worst_violation']:.3g}); "
-          f"bisymmetric (Property 2): {out['bisymmetric']} (worst {out['bisymmetry_check']['worst_violation']:.3g})")
-    print(f"Theorem 1 i) applies: {out['theorem1']['i']['applies']}; ii) applies: {out['theorem1']['ii']['applies']}; "
-          f"Theorem 2 applies: {out['theorem2']['applies']}"
+    print(f"symmetric (Property 1): {_yn(out['symmetric'])} (worst violation {_g(out['symmetry_check']['worst_violation'])}); "
+          f"bisymmetric (Property 2): {_yn(out['bisymmetric'])} (worst {_g(out['bisymmetry_check']['worst_violation'])})")
+    print(f"Theorem 1 i) applies: {_yn(out['theorem1']['i']['applies'])}; ii) applies: {_yn(out['theorem1']['ii']['applies'])}; "
+          f"Theorem 2 applies: {_yn(out['theorem2']['applies'])}"
           + (f" (alpha_s = {out['alpha_s_deg']:.6g} deg)" if out["alpha_s_deg"] is not None else ""))
     print(f"f_t over the circle: min {out['ft_min']:.6g} N, max {out['ft_max']:.6g} N")
     if result.equilibria:
         print(f"{'theta_deg':>12s} {'alpha_deg':>12s} {'thrust_N':>12s}  positive")
         for e in out["equilibria"]:
-            print(f"{e['theta_deg']:12.6f} {e['alpha_deg']:12.6f} {e['thrust_N']:12.6g}  {e['positive_thrust']}")
+            print(f"{e['theta_deg']:12.6f} {e['alpha_deg']:12.6f} {e['thrust_N']:12.6g}  {_yn(e['positive_thrust'])}")
     print(f"verdict: {out['verdict']}")
     return 0
+
+
+def _yn(flag) -> str:
+    return "yes" if flag else "no"
+
+
+def _g(x) -> str:
+    return "n/a" if x is None or not math.isfinite(x) else f"{x:.3g}"

@@ -1,32 +1,31 @@
-"""The JSBSim bridge: load an aircraft, transfer an IFD state (SI, FLU/NWU) in, read derivatives out.
+"""The JSBSim bridge: load an aircraft, transfer an IFD state (SI, FLU/NWU) in, read derivatives out. The only
+place in ``ifd`` with JSBSim property names, IC writes, JSBSim units and JSBSim's logger.
 
-State transfer (CONVENTIONS.md): the IFD's world frame ``W`` (NWU) has its origin at the anchor,
-the sphere's centre of seed 000 Sec. IV. In JSBSim the anchor sits at latitude = longitude = 0 at
-height ``anchor_height_m`` above the planet's surface; its NED frame is ``D W``. A point ``p_W`` is put
-at ``r_ECEF = r_anchor + R_ECEF_W p_W`` with ``R_ECEF_W = T_l2ec(anchor) D``. The attitude goes
-``R_W_B -> R_NED_FRD = T_ec2l(aircraft) R_ECEF_W R_W_B D`` (the NED frame AT THE AIRCRAFT, which on a
-sphere differs from the anchor's by about r/R_planet) ``-> Euler 3-2-1``; velocity and rates go to
-body FRD with ``D`` (``uvw = D R_W_B^T v_W``, ``pqr = D omega_B``); thrust to throttle
-(``T / T_max``); deflections to ``fcs/*-cmd-norm`` (``u / u_max``); the tether tension and the unit
-vector from the aircraft to the anchor to the LOCAL-frame force ``tether``.
-
-After ``run_ic()`` (which evaluates every model at the IC without moving time, notes Sec. 4) the six
-state derivatives and the force/moment breakdown are read and converted back to SI and FLU.
+State transfer (docs/conventions.md): W (NWU) has its origin at the anchor, which JSBSim places at lat = lon = 0,
+``anchor_height_m`` above the planet's surface, with NED frame ``D W``. ``r_ECEF = r_anchor + R_ECEF_W p_W``
+(``R_ECEF_W = T_l2ec(anchor) D``); attitude ``R_NED_FRD = T_ec2l(aircraft) R_ECEF_W R_W_B D`` at the NED frame OF
+THE AIRCRAFT (on a sphere it turns by ~r/R_planet) -> Euler 3-2-1; ``uvw = D R_W_B^T v_W``, ``pqr = D omega_B``;
+thrust -> throttle ``T / T_max``; deflections -> ``fcs/*-cmd-norm`` (``u / u_max``); the tether -> the LOCAL-frame
+force ``tether``. After ``run_ic()`` (every model evaluated at the IC, no time step) the derivatives and forces are
+read back in SI and FLU; the attitude comes from JSBSim's own body-from-ECEF matrix (Tec2b).
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import shutil
-import tempfile
-from dataclasses import dataclass
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from ..aircraft import Aircraft
-from ..frames import D, rotation_to_euler321, euler321_to_rotation
+from ..atomic import private_temp_dir
+from ..frames import D, euler321_to_rotation, rotation_to_euler321
 from . import model as _model
+from .geodesy import WGS84_A_FT, WGS84_B_FT, T_ec2l, geodetic_latitude, sea_level_radius
 from .planet import SpherePlanet
+from .state import JSBSimState, TurnTrimState
 from .units import FT_M, LBF_N, LBFFT_NM, SLUG_KG, SLUGFT2_KGM2, SLUGFT3_KGM3
 
 _jsbsim = None
@@ -36,16 +35,12 @@ class JSBSimError(ValueError):
     """JSBSim refused a model, a state or a trim (one-line reason)."""
 
 
-class TrimError(JSBSimError):
-    """FGTrim did not converge."""
-
-
 def _import_jsbsim():
     global _jsbsim
     if _jsbsim is None:
-        import jsbsim
+        import jsbsim  # optional heavy dependency, imported on first use
 
-        jsbsim.FGJSBBase().debug_lvl = 0  # before any FGFDMExec: silences the banner (notes Sec. 6)
+        jsbsim.FGJSBBase().debug_lvl = 0  # before any FGFDMExec: silences the banner
         jsbsim.set_logger(_CollectingLogger.instance(jsbsim))
         _jsbsim = jsbsim
     return _jsbsim
@@ -103,73 +98,14 @@ def jsbsim_version() -> str:
     return _import_jsbsim().__version__
 
 
-# --- geometry of the anchor frame ------------------------------------------------------------
+_INTEGRATORS = {0: "none", 1: "rectangular Euler", 2: "trapezoidal", 3: "Adams-Bashforth 2", 4: "Adams-Bashforth 3",
+                5: "Adams-Bashforth 4", 6: "Buss 1", 7: "Buss 2", 8: "local linearization", 9: "Adams-Bashforth 5"}
 
-def T_ec2l(lat, lon) -> np.ndarray:
-    """ECEF -> local NED at (geodetic) latitude/longitude (``FGLocation.cpp``, Stevens & Lewis 1.4-13)."""
-    sa, ca, so, co = math.sin(lat), math.cos(lat), math.sin(lon), math.cos(lon)
-    return np.array([[-co * sa, -so * sa, ca], [-so, co, 0.0], [-co * ca, -so * ca, -sa]])
-
-
-#: JSBSim's default WGS84 ellipsoid (``src/models/FGInertial.cpp``), ft.
-WGS84_A_FT = 20925646.32546
-WGS84_B_FT = 20855486.5951
-
-
-def geodetic_latitude(r_ecef, a: float, b: float) -> float:
-    """Geodetic latitude of an ECEF point on the ellipsoid (a, b) (fixed-point iteration to rounding).
-
-    JSBSim's local NED frame uses the geodetic latitude (``FGLocation::ComputeDerivedUnconditional``);
-    on a sphere it equals the geocentric one.
-    """
-    x, y, z = (float(v) for v in r_ecef)
-    p = math.hypot(x, y)
-    if a == b:
-        return math.atan2(z, p)
-    e2 = 1.0 - (b / a) ** 2
-    lat = math.atan2(z, p * (1.0 - e2))
-    for _ in range(20):
-        sl = math.sin(lat)
-        N = a / math.sqrt(1.0 - e2 * sl * sl)
-        h = p / math.cos(lat) - N
-        new = math.atan2(z, p * (1.0 - e2 * N / (N + h)))
-        if new == lat:
-            break
-        lat = new
-    return lat
-
-
-@dataclass(frozen=True)
-class JSBSimState:
-    """What JSBSim reports after ``run_ic()``/``run()``, in SI and FLU (body ``B``) / NWU (``W``)."""
-
-    v_dot_B: np.ndarray  # body-frame derivative of the body velocity, FLU (m/s^2): D (udot, vdot, wdot)
-    omega_dot_B: np.ndarray  # FLU (rad/s^2): D (pdot, qdot, rdot)
-    F_total_B: np.ndarray  # all non-gravity forces, FLU (N)
-    F_aero_B: np.ndarray
-    F_prop_B: np.ndarray
-    F_ext_B: np.ndarray
-    weight_B: np.ndarray  # m g in body axes (N)
-    tau_total_B: np.ndarray  # (N m) about the CG
-    tau_aero_B: np.ndarray
-    tau_ext_B: np.ndarray
-    alpha: float
-    beta: float
-    rho: float  # kg/m^3
-    g: float  # |gravitational acceleration| at the vehicle (m/s^2)
-    g_W: np.ndarray  # gravity vector in W (m/s^2), from JSBSim's weight vector
-    mass: float  # kg
-    qbar: float  # Pa
-    vt: float  # m/s
-    p_W: np.ndarray
-    v_W: np.ndarray
-    R_W_B: np.ndarray
-    omega_B: np.ndarray
-    euler_frd: tuple  # (phi, theta, psi) at the local NED frame of the aircraft
-    throttle: float
-    thrust: float  # N
-
-
+_IC_STATE = ("ic/lat-gc-rad", "ic/long-gc-rad", "ic/h-sl-ft", "ic/phi-rad", "ic/theta-rad", "ic/psi-true-rad",
+             "ic/u-fps", "ic/v-fps", "ic/w-fps", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec")
+_INPUTS = ("fcs/aileron-cmd-norm", "fcs/elevator-cmd-norm", "fcs/rudder-cmd-norm", "fcs/roll-trim-cmd-norm",
+           "fcs/pitch-trim-cmd-norm", "fcs/yaw-trim-cmd-norm", "ifd/Cl-extra", "ifd/Cm-extra", "ifd/Cn-extra")
+_TETHER_DIR = ("external_reactions/tether/x", "external_reactions/tether/y", "external_reactions/tether/z")
 _DERIV = ["accelerations/udot-ft_sec2", "accelerations/vdot-ft_sec2", "accelerations/wdot-ft_sec2",
           "accelerations/pdot-rad_sec2", "accelerations/qdot-rad_sec2", "accelerations/rdot-rad_sec2"]
 
@@ -188,7 +124,7 @@ class Bridge:
         self.aircraft = aircraft
         self.earth = bool(earth)
         self.planet = None if earth else (planet or SpherePlanet())
-        self._tmp = Path(tempfile.mkdtemp(prefix="ifd-jsbsim-"))
+        self._tmp = private_temp_dir("jsbsim")
         try:
             ac_dir = self._tmp / "aircraft" / aircraft.name
             if model_dir is None:
@@ -227,6 +163,12 @@ class Bridge:
         errs = [t for lvl, t in recs if lvl >= 4] or [t for _, t in recs]
         return (errs[-1] if errs else "no message from JSBSim")[:300]
 
+    @staticmethod
+    def _last_message() -> str:
+        """JSBSim's last WARN/ERROR message since the previous call (or a placeholder)."""
+        recs = _CollectingLogger.take()
+        return recs[-1][1] if recs else "no message from JSBSim"
+
     def node(self, name: str):
         """A cached property node; raises :class:`JSBSimError` for a property JSBSim does not have."""
         n = self._nodes.get(name)
@@ -249,10 +191,8 @@ class Bridge:
             self._tmp = None
 
     def __del__(self):  # pragma: no cover - best effort
-        try:
+        with contextlib.suppress(Exception):
             self.close()
-        except Exception:
-            pass
 
     def __enter__(self):
         return self
@@ -279,9 +219,6 @@ class Bridge:
     def ecef_ft(self, p_W) -> np.ndarray:
         return self.r_anchor_ecef_ft + (self.R_ECEF_W @ np.asarray(p_W, dtype=float)) / FT_M
 
-    def W_from_ecef_ft(self, r_ecef_ft) -> np.ndarray:
-        return self.R_ECEF_W.T @ ((np.asarray(r_ecef_ft, dtype=float) - self.r_anchor_ecef_ft) * FT_M)
-
     def local_frame(self, p_W):
         """(lat_gc, lon, height above sea level [ft], T_ec2l) of the point ``p_W``.
 
@@ -289,14 +226,11 @@ class Bridge:
         one; on the WGS84 Earth the two differ by ~2 f lat, 1.8e-8 rad at 20 m from the equator).
         """
         r = self.ecef_ft(p_W)
-        rxy = math.hypot(r[0], r[1])
-        lat, lon = math.atan2(r[2], rxy), math.atan2(r[1], r[0])
+        lat, lon = math.atan2(r[2], math.hypot(r[0], r[1])), math.atan2(r[1], r[0])
         radius = float(np.linalg.norm(r))
         if self.earth:
-            a, b = WGS84_A_FT, WGS84_B_FT
-            e2 = 1.0 - (b / a) ** 2
-            slr = b / math.sqrt(1.0 - e2 * math.cos(lat) ** 2)  # FGLocation::GetSeaLevelRadius
-            lat_geod = geodetic_latitude(r, a, b)
+            slr = sea_level_radius(lat, WGS84_A_FT, WGS84_B_FT)
+            lat_geod = geodetic_latitude(r, WGS84_A_FT, WGS84_B_FT)
         else:
             slr, lat_geod = self.sea_level_radius_ft, lat
         return lat, lon, radius - slr, T_ec2l(lat_geod, lon)
@@ -316,56 +250,34 @@ class Bridge:
         phi, theta, psi = (float(x) for x in rotation_to_euler321(R_NED_FRD))
         uvw = D @ (R_W_B.T @ np.asarray(v_W, dtype=float)) / FT_M
         pqr = D @ np.asarray(omega_B, dtype=float)
-        s = self.set
-        s("ic/lat-gc-rad", lat)
-        s("ic/long-gc-rad", lon)
-        s("ic/h-sl-ft", h_ft)
-        s("ic/phi-rad", phi)
-        s("ic/theta-rad", theta)
-        s("ic/psi-true-rad", psi)
-        s("ic/u-fps", uvw[0])
-        s("ic/v-fps", uvw[1])
-        s("ic/w-fps", uvw[2])
-        s("ic/p-rad_sec", pqr[0])
-        s("ic/q-rad_sec", pqr[1])
-        s("ic/r-rad_sec", pqr[2])
+        for k, v in zip(_IC_STATE, (lat, lon, h_ft, phi, theta, psi, *uvw.tolist(), *pqr.tolist())):
+            self.set(k, v)
         self.set_inputs(thrust_N=thrust_N, u=u, C_extra_B=C_extra_B)
         if tether_dir_W is None:
             d = -p_W
             n = np.linalg.norm(d)
             tether_dir_W = d / n if n > 0 else np.zeros(3)
         d_ned = Tl @ self.R_ECEF_W @ np.asarray(tether_dir_W, dtype=float)
-        s("external_reactions/tether/magnitude", tether_N / LBF_N)
-        s("external_reactions/tether/x", d_ned[0])
-        s("external_reactions/tether/y", d_ned[1])
-        s("external_reactions/tether/z", d_ned[2])
+        self.set("external_reactions/tether/magnitude", tether_N / LBF_N)
+        self._set_tether_ned(d_ned)
+
+    def _set_tether_ned(self, d_ned) -> None:
+        for k, v in zip(_TETHER_DIR, d_ned):
+            self.set(k, v)
 
     def set_inputs(self, *, thrust_N=0.0, u=(0.0, 0.0, 0.0), C_extra_B=(0.0, 0.0, 0.0)):
         """Throttle, control commands and extra moment coefficients (FLU in, FRD written)."""
-        s = self.set
-        s("fcs/throttle-cmd-norm", thrust_N / self.T_scale_N)
         cmd = np.asarray(u, dtype=float) / self.u_max
-        s("fcs/aileron-cmd-norm", cmd[0])
-        s("fcs/elevator-cmd-norm", cmd[1])
-        s("fcs/rudder-cmd-norm", cmd[2])
-        for k in ("roll", "pitch", "yaw"):
-            s(f"fcs/{k}-trim-cmd-norm", 0.0)
         C = D @ np.asarray(C_extra_B, dtype=float)
-        s("ifd/Cl-extra", C[0])
-        s("ifd/Cm-extra", C[1])
-        s("ifd/Cn-extra", C[2])
+        self.set("fcs/throttle-cmd-norm", thrust_N / self.T_scale_N)
+        for k, v in zip(_INPUTS, (*cmd.tolist(), 0.0, 0.0, 0.0, *C.tolist())):
+            self.set(k, v)
 
     def set_tether_direction_from_state(self):
         """Point the LOCAL-frame tether at the anchor from JSBSim's CURRENT position (Python side; JSBSim
         uses it in the next ``run()``, i.e. one step late)."""
-        r = self._vec("position/ecef-{}-ft")
-        d = self.r_anchor_ecef_ft - r
-        d /= np.linalg.norm(d)
-        lat, lon = self.get("position/lat-geod-rad"), self.get("position/long-gc-rad")
-        d_ned = T_ec2l(lat, lon) @ d
-        self.set("external_reactions/tether/x", d_ned[0])
-        self.set("external_reactions/tether/y", d_ned[1])
-        self.set("external_reactions/tether/z", d_ned[2])
+        d = self.r_anchor_ecef_ft - self._vec("position/ecef-{}-ft")
+        self._set_tether_ned(self._T_ec2l_here() @ (d / np.linalg.norm(d)))
 
     def set_tether_system(self, enable: bool, T0_N: float = 0.0, k_N_m: float = 0.0, L0_m: float = 0.0):
         """The XML tether (direction and spring tension computed inside JSBSim's step)."""
@@ -390,10 +302,76 @@ class Bridge:
         if not self.fdm.run():
             raise JSBSimError("JSBSim run() stopped: " + self._reason())
 
+    def set_dt(self, dt_s: float) -> None:
+        """JSBSim's integration time step [s]."""
+        self.fdm.set_dt(dt_s)
+
+    def integrators(self) -> dict:
+        """The names of JSBSim's four integrators (``simulation/integrator/...``)."""
+        return {k: _INTEGRATORS.get(int(self.get(f"simulation/integrator/{k}")), "?")
+                for k in ("rate/rotational", "rate/translational", "position/rotational", "position/translational")}
+
+    def trim_turn(self, speed_mps: float, phi_rad: float, height_m: float) -> TurnTrimState:
+        """FGTrim mode 5 (turn) at speed ``speed_mps`` [m/s] and Euler roll ``phi_rad`` [rad], ``height_m`` [m]
+        above the anchor, heading North, no tether; JSBSim's own roll/yaw pairing needs the lateral mixing
+        (see :func:`ifd.jsbsim.model.lateral_mixing_matrix`), switched off again afterwards."""
+        jsbsim = _import_jsbsim()
+        self.set_tether_system(False)
+        self.set_inputs()
+        V_fps = speed_mps / FT_M
+        ic = {"lat-gc-rad": 0.0, "long-gc-rad": 0.0, "h-sl-ft": height_m / FT_M + self.anchor_height_m / FT_M,
+              "psi-true-rad": 0.0, "theta-rad": 0.0, "phi-rad": phi_rad,
+              "u-fps": V_fps, "v-fps": 0.0, "w-fps": 0.0,  # a clean velocity before vt/alpha/gamma
+              "p-rad_sec": 0.0, "q-rad_sec": 0.0, "r-rad_sec": 0.0,
+              "vt-fps": V_fps, "alpha-rad": 0.05, "beta-rad": 0.0, "gamma-rad": 0.0}
+        self.set("external_reactions/tether/magnitude", 0.0)
+        for k, v in ic.items():
+            self.set(f"ic/{k}", v)
+        self.set("fcs/throttle-cmd-norm", 0.2)
+        self.set("ifd/lateral-mixing", 1.0)
+        self.run_ic()
+        try:
+            ok = jsbsim.FGTrim(self.fdm, jsbsim.TrimMode.TURN).do_trim()
+            why = "" if ok else self._last_message()
+        except Exception as exc:  # TrimFailureError
+            ok, why = False, " ".join(str(exc).split())
+        state = self.read()
+        deriv = self.derivatives_raw()
+        defl = (self.get("ifd/da-rad"), self.get("ifd/de-rad"), self.get("ifd/dr-rad"))
+        self.set("ifd/lateral-mixing", 0.0)
+        return TurnTrimState(bool(ok), why, state, deriv, defl)
+
+    # --- places and scales -----------------------------------------------------------------
+    def ecef_m(self, p_W) -> np.ndarray:
+        """ECEF position [m] (from the planet's centre) of the point ``p_W``."""
+        return self.ecef_ft(p_W) * FT_M
+
+    @property
+    def sea_level_radius_m(self) -> float:
+        return self.sea_level_radius_ft * FT_M
+
+    @property
+    def planet_radius_m(self) -> float | None:
+        """The sphere's radius [m] (None on JSBSim's rotating Earth)."""
+        return None if self.earth else self.planet.radius_m
+
+    def position_quantum_x_m(self) -> float:
+        """One ulp [m] of the anchor's ECEF x coordinate (JSBSim stores positions in ft)."""
+        return float(np.spacing(self.r_anchor_ecef_ft[0]) * FT_M)
+
+    def position_quantum_radius_m(self) -> float:
+        """One ulp [m] of the anchor's ECEF radius."""
+        return float(np.spacing(np.linalg.norm(self.r_anchor_ecef_ft)) * FT_M)
+
     # --- read-back -------------------------------------------------------------------------
     def derivatives_raw(self) -> np.ndarray:
         """(udot, vdot, wdot [ft/s^2], pdot, qdot, rdot [rad/s^2]) as JSBSim reports them (FRD)."""
         return np.array([n.get_double_value() for n in self._deriv_nodes])
+
+    def derivatives_SI(self) -> np.ndarray:
+        """The six derivatives in SI and FLU: ``(v_dot_B [m/s^2], omega_dot_B [rad/s^2])``."""
+        d = self.derivatives_raw()
+        return np.concatenate([D @ d[:3] * FT_M, D @ d[3:]])
 
     def residual_SI(self) -> np.ndarray:
         """The six derivatives as forces and moments in FLU: ``m v_dot_B`` (N), ``I_B omega_dot_B`` (N m)."""
@@ -405,27 +383,46 @@ class Bridge:
     def _vec(self, fmt: str, comps="xyz") -> np.ndarray:
         return np.array([self.get(fmt.format(c)) for c in comps])
 
+    @staticmethod
+    def _matrix(getter) -> np.ndarray:
+        """``getter()`` as an array: the jsbsim module hands back a numpy.matrix (a PendingDeprecationWarning)."""
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", PendingDeprecationWarning)
+            return np.array(getter(), dtype=float)
+
     def attitude_W_B(self) -> np.ndarray:
-        """``R_W_B`` from JSBSim's Euler angles at the aircraft's position."""
-        r = self._vec("position/ecef-{}-ft")
-        lat, lon = self.get("position/lat-geod-rad"), self.get("position/long-gc-rad")
-        R_NED_FRD = euler321_to_rotation(self.get("attitude/phi-rad"), self.get("attitude/theta-rad"),
-                                         self.get("attitude/psi-rad"))
-        return self.R_ECEF_W.T @ T_ec2l(lat, lon).T @ R_NED_FRD @ D, r
+        """``R_W_B`` from JSBSim's own body-from-ECEF matrix (``FGPropagate::GetTec2b``, FRD body axes):
+        ``R_W_B = R_ECEF_W^T Tec2b^T D``."""
+        return self.R_ECEF_W.T @ self._matrix(self.fdm.get_propagate().get_Tec2b).T @ D
+
+    def attitude_W_B_from_euler(self) -> np.ndarray:
+        """``R_W_B`` rebuilt from JSBSim's Euler angles 3-2-1 at the aircraft's local NED frame (the convention
+        check beside :meth:`attitude_W_B`)."""
+        R_NED_FRD = euler321_to_rotation(*(self.get(f"attitude/{a}-rad") for a in ("phi", "theta", "psi")))
+        return self.R_ECEF_W.T @ self._T_ec2l_here().T @ R_NED_FRD @ D
+
+    def _T_ec2l_here(self) -> np.ndarray:
+        """ECEF -> the local NED frame at JSBSim's current position."""
+        return T_ec2l(self.get("position/lat-geod-rad"), self.get("position/long-gc-rad"))
+
+    def W_from_local_ned(self, p_W) -> np.ndarray:
+        """``R_W_NED``: the local NED frame JSBSim uses at ``p_W`` (geodetic latitude) expressed in W."""
+        return (self.local_frame(p_W)[3] @ self.R_ECEF_W).T
 
     def read(self) -> JSBSimState:
+        """JSBSim's current state, derivatives and forces in SI and FLU/NWU (the attitude from Tec2b)."""
         d = self.derivatives_raw()
-        R_W_B, r_ecef = self.attitude_W_B()
-        lbf = LBF_N
-        F_total = D @ self._vec("forces/fb{}-total-lbs") * lbf
-        weight = D @ self._vec("forces/fb{}-weight-lbs") * lbf
+        R_W_B = self.attitude_W_B()
+        r_ecef = self._vec("position/ecef-{}-ft")
+        F_total = D @ self._vec("forces/fb{}-total-lbs") * LBF_N
+        weight = D @ self._vec("forces/fb{}-weight-lbs") * LBF_N
         mass = self.get("inertia/mass-slugs") * SLUG_KG
         uvw = self._vec("velocities/{}-fps", "uvw") * FT_M
         return JSBSimState(
             v_dot_B=D @ d[:3] * FT_M, omega_dot_B=D @ d[3:],
-            F_total_B=F_total, F_aero_B=D @ self._vec("forces/fb{}-aero-lbs") * lbf,
-            F_prop_B=D @ self._vec("forces/fb{}-prop-lbs") * lbf,
-            F_ext_B=D @ self._vec("forces/fb{}-external-lbs") * lbf, weight_B=weight,
+            F_total_B=F_total, F_aero_B=D @ self._vec("forces/fb{}-aero-lbs") * LBF_N,
+            F_prop_B=D @ self._vec("forces/fb{}-prop-lbs") * LBF_N,
+            F_ext_B=D @ self._vec("forces/fb{}-external-lbs") * LBF_N, weight_B=weight,
             tau_total_B=D @ self._vec("moments/{}-total-lbsft", "lmn") * LBFFT_NM,
             tau_aero_B=D @ self._vec("moments/{}-aero-lbsft", "lmn") * LBFFT_NM,
             tau_ext_B=D @ self._vec("moments/{}-external-lbsft", "lmn") * LBFFT_NM,
@@ -434,16 +431,15 @@ class Bridge:
             g=self.get("accelerations/gravity-ft_sec2") * FT_M,
             g_W=R_W_B @ weight / mass, mass=mass,
             qbar=self.get("aero/qbar-psf") * LBF_N / FT_M ** 2, vt=self.get("velocities/vt-fps") * FT_M,
-            p_W=self.W_from_ecef_ft(r_ecef), v_W=R_W_B @ (D @ uvw), R_W_B=R_W_B,
+            p_W=self.R_ECEF_W.T @ ((r_ecef - self.r_anchor_ecef_ft) * FT_M), v_W=R_W_B @ (D @ uvw), R_W_B=R_W_B,
             omega_B=D @ self._vec("velocities/{}-rad_sec", "pqr"),
             euler_frd=(self.get("attitude/phi-rad"), self.get("attitude/theta-rad"), self.get("attitude/psi-rad")),
-            throttle=self.get("fcs/throttle-pos-norm"), thrust=self.get("propulsion/engine/thrust-lbs") * lbf,
+            throttle=self.get("fcs/throttle-pos-norm"), thrust=self.get("propulsion/engine/thrust-lbs") * LBF_N,
         )
 
     def environment(self, p_W) -> tuple[float, np.ndarray]:
         """(rho, g_W) that JSBSim uses at ``p_W`` (read after a ``run_ic()`` at rest there, level attitude)."""
-        lat, lon, h_ft, Tl = self.local_frame(p_W)
-        R_level = (Tl @ self.R_ECEF_W).T @ D  # body axes = local NED turned to FLU
+        R_level = self.W_from_local_ned(p_W) @ D  # body axes = local NED turned to FLU
         self.set_state(p_W, np.zeros(3), R_level, np.zeros(3))
         self.run_ic()
         st = self.read()
@@ -451,9 +447,4 @@ class Bridge:
 
     def inertia_FRD_read(self) -> np.ndarray:
         """JSBSim's inertia tensor J (FRD, kg m^2) (valid after a run_ic)."""
-        import warnings
-
-        with warnings.catch_warnings():  # the jsbsim module hands back a numpy.matrix
-            warnings.simplefilter("ignore", PendingDeprecationWarning)
-            J = np.array(self.fdm.get_mass_balance().get_J(), dtype=float)
-        return J * SLUGFT2_KGM2
+        return self._matrix(self.fdm.get_mass_balance().get_J) * SLUGFT2_KGM2
