@@ -9,7 +9,7 @@ the aircraft:
    ``int R_d^T e_p dt`` mapped back by ``R_d`` (a model error gives a bias fixed to the path, which turns in W),
    and clamped at ``|k_i int e_p| <= I_CLAMP_MPS2``.
 2. Attitude and thrust from the force, exactly the IFD's Steps 1-6: flow direction at the measured
-   air-relative velocity (eq. 4), the split of eq. 15, the lift direction of eqs. 16-17, the coordinated
+   air-relative velocity (eq. 4), the split of eq. 15, the lift direction of eq. 16 and eq. 17, the coordinated
    pair ``(T, alpha)`` of eq. 23 (Newton from the previous step's alpha) and ``R_c`` of eq. 19. The controls'
    effect on lift and drag (``CL_de``, ``CD_de``; zero for the aircraft of the seed) is left to the feedback.
 3. Moments: ``e_R = 1/2 vee(R_c^T R - R^T R_c)``, ``e_w = omega - R^T omega_c^W``,

@@ -64,7 +64,7 @@ def test_a_foreign_out_folder_is_refused_untouched(capsys, tmp_path):
     foreign.mkdir()
     (foreign / "notes.txt").write_text("keep me")
     code, out, err = _run(capsys, SHORT + ["--out", str(foreign)])
-    assert code == 2 and "not written by ifd fly" in err and err.count("\n") == 1
+    assert code == 2 and "not empty" in err and "untouched" in err and err.count("\n") == 1
     assert (foreign / "notes.txt").read_text() == "keep me" and len(list(foreign.iterdir())) == 1
 
 

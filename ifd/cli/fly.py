@@ -5,7 +5,8 @@
 [--regeneration X] [--json]
 [--out DIR]``. Progress goes to stderr; ``--json`` prints one strict JSON object; ``--out DIR`` writes
 ``summary.json``, ``series.csv`` and the figures (3-D path with the flown track, errors over time, actuators
-against their limits) into DIR, built in a temporary folder beside it and renamed into place. Exit code 0 when
+against their limits) into DIR, built in a temporary folder beside it and renamed into place
+(:func:`ifd.atomic.atomic_dir`: only an empty folder or one ifd wrote is replaced). Exit code 0 when
 the flight was flown to the end, 1 when it stopped early (position error above the bound, the ground, JSBSim),
 2 on a user error (one line on stderr, nothing written).
 """
@@ -13,15 +14,13 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import shutil
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from ..aircraft import load_aircraft
+from ..atomic import OutputError, atomic_dir, check_replaceable_dir
 from ..bank import zero_bank_tension
 from ..jsbsim.actuators import ActuatorLimits
 from ..jsbsim.fly import MISMATCH_KEYS, fly
@@ -31,13 +30,11 @@ from ..path_table import TablePath
 from ..paths import FigureEight, Helix, Loop, Parallel, Tether
 from ..report.fly_figures import actuator_figure, error_figure, path_figure
 from ..wind import Wind
-from . import CliError
+from . import CliError, finite_float
 from .trajectory import REQUIRED as TRAJECTORY_REQUIRED
 from .trajectory import read_trajectory_csv
 
 PATHS = ("circle", "figure-eight", "loop", "helix")
-#: Marker file of an ``ifd fly --out`` folder: only such a folder (or an empty one) is replaced.
-MARKER = ".ifd-fly"
 
 
 def register(subparsers) -> None:
@@ -47,44 +44,44 @@ def register(subparsers) -> None:
                    help=f"one of {', '.join(PATHS)} (default circle), or a trajectory CSV "
                         "(t, p_W_*, v_W_*, a_W_*; untethered)")
     g = p.add_argument_group("geometry")
-    g.add_argument("--tether-length", type=float, metavar="M", help="tether length L [m] (circle 20, others 50)")
-    g.add_argument("--radius", type=float, default=18.544, metavar="M", help="circle or helix radius [m] (18.544)")
-    g.add_argument("--speed", type=float, metavar="MS",
+    g.add_argument("--tether-length", type=finite_float, metavar="M", help="tether length L [m] (circle 20, others 50)")
+    g.add_argument("--radius", type=finite_float, default=18.544, metavar="M", help="circle or helix radius [m] (18.544)")
+    g.add_argument("--speed", type=finite_float, metavar="MS",
                    help="ground speed [m/s]; figure-eight: at the centre's height (energy law) or the mean "
                    "(uniform) (circle 11.7, others 16)")
     g.add_argument("--clockwise", action="store_true", help="circle: clockwise seen from above")
-    g.add_argument("--elevation-deg", type=float, default=30.0, metavar="D", help="centre elevation [deg] (30)")
-    g.add_argument("--azimuth-deg", type=float, default=0.0, metavar="D", help="centre azimuth from +x to +y [deg]")
-    g.add_argument("--width-deg", type=float, default=50.0, metavar="D", help="figure-eight width [deg] (50)")
-    g.add_argument("--height-deg", type=float, default=16.0, metavar="D", help="figure-eight height [deg] (16)")
+    g.add_argument("--elevation-deg", type=finite_float, default=30.0, metavar="D", help="centre elevation [deg] (30)")
+    g.add_argument("--azimuth-deg", type=finite_float, default=0.0, metavar="D", help="centre azimuth from +x to +y [deg]")
+    g.add_argument("--width-deg", type=finite_float, default=50.0, metavar="D", help="figure-eight width [deg] (50)")
+    g.add_argument("--height-deg", type=finite_float, default=16.0, metavar="D", help="figure-eight height [deg] (16)")
     g.add_argument("--shape", default="bernoulli", help="figure-eight: bernoulli or gerono")
     g.add_argument("--speed-law", default="energy",
                    help="figure-eight: energy (V^2 = V0^2 + 2 g (z_c - z), default) or uniform")
-    g.add_argument("--loop-radius-deg", type=float, default=12.0, metavar="D", help="loop angular radius [deg]")
+    g.add_argument("--loop-radius-deg", type=finite_float, default=12.0, metavar="D", help="loop angular radius [deg]")
     g.add_argument("--direction", default="down", help="loop: down or up (on its larger-azimuth side)")
-    g.add_argument("--climb", type=float, default=1.0, metavar="MS", help="helix climb rate [m/s]")
-    g.add_argument("--start-height", type=float, default=50.0, metavar="M", help="helix start height [m]")
+    g.add_argument("--climb", type=finite_float, default=1.0, metavar="MS", help="helix climb rate [m/s]")
+    g.add_argument("--start-height", type=finite_float, default=50.0, metavar="M", help="helix start height [m]")
     t = p.add_argument_group("tether and wind")
-    t.add_argument("--tension", type=float, metavar="N",
+    t.add_argument("--tension", type=finite_float, metavar="N",
                    help="tether tension [N] (circle: the zero-bank tension, others 25)")
-    t.add_argument("--tether-stiffness", type=float, default=0.0, metavar="N/M", help="spring tether k [N/m]")
-    t.add_argument("--tether-rest-length", type=float, metavar="M",
+    t.add_argument("--tether-stiffness", type=finite_float, default=0.0, metavar="N/M", help="spring tether k [N/m]")
+    t.add_argument("--tether-rest-length", type=finite_float, metavar="M",
                    help="spring rest length L0 [m]: tension = tension + k (|p| - L0) (default L)")
-    t.add_argument("--wind", type=float, default=0.0, metavar="MS", help="wind speed at the reference height [m/s]")
-    t.add_argument("--wind-direction-deg", type=float, default=0.0, metavar="D", help="azimuth the wind blows to")
-    t.add_argument("--shear-exponent", type=float, default=0.0, metavar="P", help="power-law shear exponent (0)")
-    t.add_argument("--wind-ref-height", type=float, default=10.0, metavar="M", help="shear reference height [m]")
-    t.add_argument("--anchor-height", type=float, default=0.0, metavar="M", help="anchor height above the ground [m]")
+    t.add_argument("--wind", type=finite_float, default=0.0, metavar="MS", help="wind speed at the reference height [m/s]")
+    t.add_argument("--wind-direction-deg", type=finite_float, default=0.0, metavar="D", help="azimuth the wind blows to")
+    t.add_argument("--shear-exponent", type=finite_float, default=0.0, metavar="P", help="power-law shear exponent (0)")
+    t.add_argument("--wind-ref-height", type=finite_float, default=10.0, metavar="M", help="shear reference height [m]")
+    t.add_argument("--anchor-height", type=finite_float, default=0.0, metavar="M", help="anchor height above the ground [m]")
     f = p.add_argument_group("flight")
-    f.add_argument("--revolutions", type=float, default=1.0, metavar="N", help="laps flown (default 1)")
+    f.add_argument("--revolutions", type=finite_float, default=1.0, metavar="N", help="laps flown (default 1)")
     f.add_argument("--no-feedforward", action="store_true", help="the same controller and gains, feedback only")
     f.add_argument("--open-loop", action="store_true", help="the IFD's inputs only, no feedback")
     f.add_argument("--mismatch", default="", metavar="K=X,...",
                    help="JSBSim aircraft off the IFD's: mass, CL_alpha, Cm0")
     f.add_argument("--turbulence", metavar="LEVEL", help="light, moderate, severe, or W20 in m/s")
-    f.add_argument("--regeneration", type=float, default=0.0, metavar="X",
+    f.add_argument("--regeneration", type=finite_float, default=0.0, metavar="X",
                    help="braking thrust available, fraction of T_max (a windmilling propeller; default 0)")
-    f.add_argument("--dt", type=float, default=1 / 120, metavar="S", help="JSBSim and control step [s] (1/120)")
+    f.add_argument("--dt", type=finite_float, default=1 / 120, metavar="S", help="JSBSim and control step [s] (1/120)")
     p.add_argument("--residuals", type=int, default=0, metavar="N",
                    help="also put the IFD at N samples of one lap into JSBSim (static residuals; default 0: skip)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -115,7 +112,10 @@ def parse_mismatch(text: str) -> dict:
 
 def read_path_csv(path: str) -> TablePath:
     """An untethered trajectory CSV with exactly the columns ``t, p_W_*, v_W_*, a_W_*`` (others refused)."""
-    cols = read_trajectory_csv(path)
+    try:
+        cols = read_trajectory_csv(path)
+    except CliError as exc:  # the trajectory reader names its own option
+        raise CliError(str(exc).replace("--input ", "--path ", 1)) from None
     allowed = set(TRAJECTORY_REQUIRED)
     import pandas as pd  # noqa: PLC0415 - heavy, only for a CSV path
 
@@ -171,18 +171,11 @@ class _Progress:
 
 
 def _check_out(out: str) -> Path:
-    """Refuse, before any work, an --out folder that holds anything ``ifd fly`` did not write."""
-    d = Path(out)
-    if d.exists():
-        if not d.is_dir():
-            raise CliError(f"--out {out}: exists and is not a folder")
-        names = [x.name for x in d.iterdir()]
-        if names and MARKER not in names:
-            raise CliError(f"--out {out}: the folder is not empty and was not written by ifd fly (nothing replaced)")
-    parent = d.resolve().parent
-    if not parent.is_dir() or not os.access(parent, os.W_OK):
-        raise CliError(f"--out {out}: cannot write into {parent}")
-    return d
+    """Refuse, before any work, an --out folder that the writer would not replace (:mod:`ifd.atomic`)."""
+    try:
+        return check_replaceable_dir(out)
+    except OutputError as exc:
+        raise CliError(f"{exc}; {out} is untouched") from None
 
 
 def _run(args) -> int:
@@ -252,26 +245,11 @@ def _series_csv(res) -> str:
 
 
 def _write_out(out: Path, res, summary: dict, path) -> None:
-    parent = out.resolve().parent
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)
-    try:
-        (tmp / MARKER).write_text("written by ifd fly\n")
+    """summary.json, series.csv and figures/ built in a temporary folder that then replaces ``out``."""
+    with atomic_dir(out) as tmp:
         (tmp / "summary.json").write_text(json.dumps(summary, indent=1, allow_nan=False) + "\n")
         (tmp / "series.csv").write_text(_series_csv(res))
         ref = path.sample(np.linspace(0.0, path.lap_s, 400)).p_W
         path_figure(tmp / "figures" / "path", [(res.mode, res)], ref)
         error_figure(tmp / "figures" / "errors", [(res.mode, res)])
         actuator_figure(tmp / "figures" / "actuators", res.mode, res)
-        if out.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
-            os.replace(out, old / out.name)
-            os.replace(tmp, out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise

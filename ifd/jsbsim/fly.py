@@ -16,9 +16,9 @@ Set-up (stated, not tuned per case):
   next force evaluation (the shear's height dependence); optional JSBSim turbulence
   (Tustin, MIL-F-8785C severity table, ``atmosphere/turb-type`` = 4) for robustness runs.
 * The JSBSim aircraft may differ from the IFD's (``mismatch``: mass, CL_alpha, Cm0 by relative amounts).
-* The planet is a sphere of radius 1e8 m (JSBSim integrates the ECEF position in ft: on a larger planet
-  one ulp of the radius swallows slow height changes); rho and |g| for the IFD are JSBSim's at the path's
-  mean height.
+* The planet is a sphere of radius :data:`ifd.jsbsim.flight.FLIGHT_PLANET_RADIUS_M` (JSBSim integrates the
+  ECEF position in ft: on a larger planet one ulp of the radius swallows slow height changes); rho and |g|
+  for the IFD are JSBSim's at the path's mean height.
 """
 from __future__ import annotations
 
@@ -39,13 +39,14 @@ from ..frames import D
 from ..wind import Wind
 from .actuators import ACTUATORS, ActuatorLimits, command_property, model_files_with_actuators, saturated_property, \
     set_rate_limits
-from .bridge import Bridge, JSBSimError, T_ec2l
+from .bridge import Bridge, JSBSimError
+from .geodesy import T_ec2l
+from .flight import FLIGHT_PLANET_RADIUS_M
 from .fly_results import ErrorStats, FlightResult, FlightSeries
 from .model import thrust_scale_N
 from .planet import SpherePlanet
 from .units import FT_M, SLUGFT3_KGM3
 
-FLY_PLANET_RADIUS_M = 1e8
 MODES = ("closed-loop", "feedback-only", "open-loop")
 MISMATCH_KEYS = ("mass", "CL_alpha", "Cm0")
 #: --turbulence LEVEL -> (wind speed at 20 ft [kt], MIL-F-8785C probability-of-exceedance severity index); a number
@@ -201,7 +202,7 @@ def _set_turbulence(bridge, level):
 def fly(ac: Aircraft, path, *, wind: Wind | None = None, laps: float = 1.0, mode: str = "closed-loop",
         mismatch: dict | None = None, turbulence: str | None = None, dt_s: float = 1 / 120,
         limits: ActuatorLimits = ActuatorLimits(), anchor_height_m: float = 0.0,
-        planet_radius_m: float = FLY_PLANET_RADIUS_M, max_error_m: float | None = None, progress=None) -> FlightResult:
+        planet_radius_m: float = FLIGHT_PLANET_RADIUS_M, max_error_m: float | None = None, progress=None) -> FlightResult:
     """Fly ``laps`` laps of ``path`` in JSBSim (module docstring). ``progress(fraction)`` is called now and then."""
     if mode not in MODES:
         raise FlyError(f"unknown flight mode {mode!r} (known: {', '.join(MODES)})")
