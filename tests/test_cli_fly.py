@@ -2,9 +2,11 @@
 import json
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from ifd.cli import main
+from ifd.paths import Helix
 
 SHORT = ["fly", "--revolutions", "0.2"]
 
@@ -69,10 +71,6 @@ def test_a_foreign_out_folder_is_refused_untouched(capsys, tmp_path):
 
 
 def _helix_csv(path, extra=None):
-    import pandas as pd
-
-    from ifd.paths import Helix
-
     h = Helix(radius_m=30.0, speed_mps=13.0, climb_mps=1.0, z0_m=30.0)
     t = np.arange(0.0, 3.0001, 0.05)
     s = h.sample(t)

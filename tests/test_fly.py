@@ -5,10 +5,11 @@ import tempfile
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from ifd.aircraft import load_aircraft
 from ifd.jsbsim.actuators import ActuatorLimits, set_rate_limits
-from ifd.jsbsim.fly import FlyError, _Lean, _setup_bridge, fly, mismatched
+from ifd.jsbsim.fly import FlyError, _Lean, _setup_bridge, bank_error_deg, fly, mismatched
 from ifd.jsbsim.path_residuals import path_residuals
 from ifd.jsbsim.planet import SpherePlanet
 from ifd.paths import FigureEight, Loop, Parallel, Tether
@@ -115,10 +116,6 @@ def test_the_ifd_along_paths_in_shear_is_an_equilibrium_of_jsbsim_at_every_sampl
 
 def test_bank_error_by_hand():
     """A roll of the wing about the flow by 3 deg reads as a 3 deg bank error; yaw about the lift does not."""
-    from scipy.spatial.transform import Rotation
-
-    from ifd.jsbsim.fly import bank_error_deg
-
     v = np.array([[10.0, 0.0, 0.0]])
     R_d = np.eye(3)[None]
     R = Rotation.from_rotvec([math.radians(3.0), 0.0, 0.0]).as_matrix()[None]
