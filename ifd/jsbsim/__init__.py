@@ -10,5 +10,8 @@
   :mod:`ifd.jsbsim.turn_trim` (check 3), :mod:`ifd.jsbsim.signs` (check 4);
 * :mod:`ifd.jsbsim.suite` -- :func:`~ifd.jsbsim.suite.run_suite`, every check part by part;
   :mod:`ifd.jsbsim.verdict` -- the suite against tolerances (``ifd check``'s exit code);
-* :mod:`ifd.jsbsim.results` -- the frozen result types, each with ``to_summary()`` (the JSON).
+* :mod:`ifd.jsbsim.results` -- the frozen result types, each with ``to_summary()`` (the JSON);
+* closed-loop flight (issue 13): :mod:`ifd.jsbsim.fly` with :mod:`ifd.jsbsim.actuators` (rate- and position-limited
+  actuators in the model) and :mod:`ifd.jsbsim.fly_results`; :mod:`ifd.jsbsim.path_residuals` (the IFD along
+  any path in wind, every sample put into JSBSim).
 """
