@@ -16,4 +16,7 @@
   :mod:`ifd.jsbsim.steady` (the IFD answer for a steady flight), :mod:`ifd.jsbsim.identified_file` (the
   parameter file, the ``jsbsim:NAME`` hook), :mod:`ifd.jsbsim.trim_compare` and :mod:`ifd.jsbsim.trim_grid`
   (against FGTrim).
+* closed-loop flight (issue 13): :mod:`ifd.jsbsim.fly` with :mod:`ifd.jsbsim.actuators` (rate- and position-limited
+  actuators in the model) and :mod:`ifd.jsbsim.fly_results`; :mod:`ifd.jsbsim.path_residuals` (the IFD along
+  any path in wind, every sample put into JSBSim).
 """
