@@ -218,8 +218,9 @@ def _print(s: dict) -> None:
           f"position error max {s['max_position_error_m']:.3g} m, rms {s['rms_position_error_m']:.3g} m; "
           f"attitude error max {s['max_attitude_error_deg']:.3g} deg")
     sat = ", ".join(f"{k} {100 * v:.1f} %" for k, v in s["saturation_fraction"].items())
-    print(f"saturation: {sat}; IFD feasible at {100 * s['feasible_fraction']:.1f} % of the samples "
-          f"{s['ifd']['reasons'] or ''}")
+    why = ", ".join(f"{k} at {n} samples" for k, n in (s["ifd"]["reasons"] or {}).items())
+    print(f"saturation: {sat}; IFD feasible at {100 * s['feasible_fraction']:.1f} % of the samples"
+          + (f" (infeasible: {why})" if why else ""))
     print(f"realtime factor {s['realtime_factor']:.3g} (CPU, one core), {s['realtime_factor_wall']:.3g} (elapsed); "
           f"{s['stop_reason']}")
     r = s.get("static_residuals")

@@ -69,7 +69,7 @@ class ForeignError(JSBSimError):
 
 
 def jsbsim_root() -> Path:
-    """JSBSim's own data folder (``aircraft/``, ``engine/``, ``systems/``) of the installed ``jsbsim`` package.
+    """JSBSim's own data folder (its aircraft, engine and systems folders) of the installed ``jsbsim`` package.
 
     ``jsbsim.get_default_root_dir()`` looks for it under the interpreter's own prefix, so it fails (``OSError``)
     when the package is importable from another environment's site-packages; the package folder itself holds
