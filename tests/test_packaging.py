@@ -12,15 +12,14 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import subprocess
 import sys
-import sysconfig
 import zipfile
 from pathlib import Path
 
 import pytest
 
 from ifd.resources import aircraft_names, case_names
+from venvs import pip_install, run, venv_with_runner_packages
 
 REPO = Path(__file__).resolve().parents[1]
 #: Folders of a checkout that are not part of the source distribution.
@@ -37,7 +36,7 @@ pytestmark = pytest.mark.slow
 
 
 def _run(cmd, cwd, env, timeout=300):
-    return subprocess.run([str(c) for c in cmd], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+    return run(cmd, cwd, env, timeout)
 
 
 @pytest.fixture(scope="module")
@@ -51,14 +50,8 @@ def installed(tmp_path_factory):
     assert r.returncode == 0, r.stderr
     (wheel,) = (base / "dist").glob("ifd-*.whl")
     venv = base / "venv"
-    r = _run([sys.executable, "-m", "venv", "--without-pip", venv], base, env)
-    assert r.returncode == 0, r.stderr
-    py = venv / "bin" / "python"
-    purelib = Path(_run([py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"], base, env).stdout.strip())
-    runner = {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}
-    (purelib / "_ifd_test_runner_site.pth").write_text("".join(f"{p}\n" for p in sorted(runner)))
-    r = _run([sys.executable, "-m", "pip", "--python", py, "install", "--no-deps", "--quiet", wheel], base, env)
-    assert r.returncode == 0, r.stderr
+    py = venv_with_runner_packages(venv, base, env)
+    pip_install(py, base, env, wheel)
     work = base / "elsewhere"
     work.mkdir()
     return py, venv / "bin" / "ifd", env, work, wheel

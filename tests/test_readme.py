@@ -19,11 +19,10 @@ import os
 import re
 import shutil
 import subprocess
-import sys
-import sysconfig
 from pathlib import Path
 
 import pytest
+from venvs import pip_install, run, venv_with_runner_packages
 
 REPO = Path(__file__).resolve().parents[1]
 README = REPO / "README.md"
@@ -38,8 +37,7 @@ def shell_blocks(text: str) -> list[str]:
     return re.findall(r"^```sh\n(.*?)^```", text, flags=re.S | re.M)
 
 
-def _run(cmd, cwd, env, timeout=600):
-    return subprocess.run([str(c) for c in cmd], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+_run = run
 
 
 @pytest.fixture(scope="module")
@@ -59,14 +57,8 @@ def clone(tmp_path_factory):
            if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV", "MAKEFLAGS", "MAKELEVEL")}
     env["PATH"] = path
     venv = root / ".venv"
-    r = _run([sys.executable, "-m", "venv", "--without-pip", venv], root, env)
-    assert r.returncode == 0, r.stderr
-    py = venv / "bin" / "python"
-    purelib = Path(_run([py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"], root, env).stdout.strip())
-    runner = {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}
-    (purelib / "_ifd_test_runner_site.pth").write_text("".join(f"{p}\n" for p in sorted(runner)))
-    r = _run([sys.executable, "-m", "pip", "--python", py, "install", "--no-deps", "--quiet", "-e", root], root, env)
-    assert r.returncode == 0, r.stderr
+    py = venv_with_runner_packages(venv, root, env)
+    pip_install(py, root, env, "-e", root)
     (venv / ".ifd-installed").touch()  # the Makefile's stamp: the environment is installed
     r = _run([venv / "bin" / "ifd", "--version"], root, env)
     assert r.returncode == 0, r.stderr
