@@ -161,6 +161,22 @@ def test_summary_has_schema_inputs_versions_commit(fast_report):
     assert s["verdict"] == summary["verdict"]
 
 
+def test_two_verdicts_in_the_summary_and_one_sentence_at_the_top(fast_report):
+    out, s, _ = fast_report
+    fc = s["flight_condition"]
+    # the seed's Sec. V circle stalls at its zero-bank tension: infeasible, while the cross-check is a separate word
+    assert fc["feasible"] is False and fc["reasons"] == ["alpha_beyond_validity"]
+    assert s["verdict"]["overall"] == "INCOMPLETE"
+    page = (out / "index.html").read_text()
+    top = page[:page.index('id="verdict"')]
+    assert "Cross-check INCOMPLETE" in top and "Flight condition: NOT feasible" in top and "stall" in top
+    assert "Flight condition: NOT feasible" in (out / "report.md").read_text().split("## ")[0]
+    # the margins section names the speed that makes it feasible; its JSBSim checks did not run (switched off)
+    m = s["sections"]["margins"]["results"]["margins"]
+    assert [b["parameter"] for b in m["boundaries"]] == ["speed"] and m["nearest_speed_mps"] == 13.8
+    assert s["checks"]["margins.nearest_force_residual"]["status"] == "not_run"
+
+
 def test_switched_off_sections_count_as_not_run(fast_report):
     _, s, _ = fast_report
     assert s["sections"]["jsbsim_residuals"]["status"] == "not_available"
@@ -398,7 +414,7 @@ def test_jsbsim_sections_render_from_the_typed_suite(tmp_path):
     assert {c.id: c.status for c in fl.checks}["flight_radius"] == "pass"
     eta = sec_mod.eta0.render(ctx)
     st = {c.id: c.status for c in eta.checks}
-    assert st["turn_trim_alpha"] == "pass" and st["classical_turn"] == "pass"
+    assert st["turn_trim_alpha"] == "pass" and st["classical_turn"] == "info"
     # the trim that did not converge is reported, not compared
     assert st["turn_trim_failed_11_30"] == "info"
     conv = sec_mod.conventions.render(ctx)

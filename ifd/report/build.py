@@ -49,6 +49,16 @@ def versions() -> dict:
     return out
 
 
+def flight_condition_of(sections: list[Section]) -> dict:
+    """The flight-condition verdict as the margins section recorded it (``feasible`` None when that section did not run)."""
+    sec = next((s for s in sections if s.id == "margins"), None)
+    fc = sec.results.get("flight_condition") if sec is not None else None
+    if fc is None:
+        why = f"not computed ({sec.reason})" if sec is not None and sec.reason else "not computed"
+        return {"feasible": None, "reasons": [], "reason_text": [why]}
+    return fc
+
+
 def build_summary(case: Case, sections: list[Section], timings: dict) -> dict:
     inputs = next((s for s in sections if s.id == "inputs"), None)
     ver = versions()
@@ -65,6 +75,7 @@ def build_summary(case: Case, sections: list[Section], timings: dict) -> dict:
         "inputs": {"case": {"name": case.name, "title": case.title, "source": case.source, **case.data},
                    "aircraft": (inputs.results.get("aircraft") if inputs else None)},
         "verdict": verdict(sections),
+        "flight_condition": flight_condition_of(sections),
         "checks": {f"{s.id}.{c.id}": c.to_summary() for s in sections for c in s.checks},
         "sections": {s.id: s.to_summary() for s in sections},
         "timings_s": timings,

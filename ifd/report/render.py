@@ -73,6 +73,7 @@ p.meta { color: var(--muted); margin: 0 0 14px; font-size: 13px; }
 .verdict.FAIL { background:#fdecea; border-color:#f2b8b5; } .verdict.FAIL .word { color: var(--fail); }
 .verdict.INCOMPLETE { background:#fff6e0; border-color:#f0d48a; } .verdict.INCOMPLETE .word { color: var(--notrun); }
 .counts span { margin-right: 18px; }
+p.headline { font-size: 16px; font-weight: 600; }
 nav.toc { font-size: 13px; margin: 8px 0 0; } nav.toc a { margin-right: 14px; color: #2b5797; }
 .badge { display:inline-block; font-size:12px; font-weight:600; padding:1px 8px; border-radius:10px; color:#fff;
          vertical-align: middle; margin-left: 6px; }
@@ -178,6 +179,26 @@ def _verdict_rows_html(pairs, detail: bool) -> str:
     return "".join(out)
 
 
+_CROSS_CHECK = {"PASS": "the IFD, the forward model and JSBSim agree within the stated tolerances",
+                "FAIL": "at least one comparison of the IFD, the forward model and JSBSim is outside its tolerance",
+                "INCOMPLETE": "no comparison failed, but some did not run"}
+
+
+def headline(summary: dict) -> str:
+    """The two verdicts in one sentence: the cross-check and the flight condition."""
+    v, fc = summary["verdict"], summary.get("flight_condition") or {}
+    cross = f"Cross-check {v['overall']}: {_CROSS_CHECK[v['overall']]}."
+    if fc.get("feasible") is None:
+        flight = "Flight condition: " + "; ".join(fc.get("reason_text") or ["not computed"]) + "."
+    elif fc["feasible"]:
+        flight = f"Flight condition: feasible at F_ext = {fmt(fc['F_ext_N'])} N."
+    else:
+        flight = (f"Flight condition: NOT feasible at F_ext = {fmt(fc['F_ext_N'])} N ("
+                  + "; ".join(fc["reason_text"]) + f"; {fc['n_feasible']} of {fc['n_tensions']} swept tensions "
+                  "feasible).")
+    return f"{cross} {flight}"
+
+
 def render_html(summary: dict, sections: list[Section]) -> str:
     v = summary["verdict"]
     case = summary["inputs"]["case"]
@@ -189,7 +210,10 @@ def render_html(summary: dict, sections: list[Section]) -> str:
            f'<p class="meta">generated {_e(summary.get("generated_utc", ""))} &middot; ifd {_e(ver.get("ifd", "?"))}'
            f' &middot; JSBSim {_e(ver.get("jsbsim") or "not available")} &middot; git {_e(summary.get("git_commit") or "unknown")}'
            f' &middot; case source: {_e(case.get("source", ""))}</p>']
-    out.append(f'<section class="verdict {v["overall"]}" id="verdict"><div class="word">{v["overall"]}</div>'
+    fc = summary.get("flight_condition") or {}
+    fc_cls = {True: "PASS", False: "FAIL"}.get(fc.get("feasible"), "INCOMPLETE")
+    out.append(f'<p class="headline verdict {fc_cls}" id="headline">{_e(headline(summary))}</p>')
+    out.append(f'<section class="verdict {v["overall"]}" id="verdict"><div class="word">cross-check: {v["overall"]}</div>'
                f'<div class="counts"><span>passed: <b>{v["passed"]}</b></span><span>failed: <b>{v["failed"]}</b></span>'
                f'<span>not run: <b>{v["not_run"]}</b></span><span>information: <b>{v["info"]}</b></span></div>')
     out.append('<p class="note">PASS: every check within its tolerance. FAIL: at least one is not. INCOMPLETE: none '
@@ -271,7 +295,8 @@ def render_markdown(summary: dict, sections: list[Section]) -> str:
            f"generated {summary.get('generated_utc', '')} · ifd {ver.get('ifd', '?')} · JSBSim "
            f"{ver.get('jsbsim') or 'not available'} · git {summary.get('git_commit') or 'unknown'} · case source: "
            f"{case.get('source', '')}", "",
-           f"## Verdict: **{v['overall']}**", "",
+           f"**{headline(summary)}**", "",
+           f"## Cross-check verdict: **{v['overall']}**", "",
            f"passed {v['passed']} · failed {v['failed']} · not run {v['not_run']} · information {v['info']}", ""]
     out += _md_table(["section", "status", "passed", "failed", "not run", "information"],
                      [[s.title, s.status.replace("_", " "), *(_counts(s)[k] for k in (PASS, FAIL, NOT_RUN, INFO))]

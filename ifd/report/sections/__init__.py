@@ -13,14 +13,14 @@ from pathlib import Path
 
 from ..model import FAIL, Check, Section
 from . import (conventions, eta0, existence, frd, ifd_solution, inputs, jsbsim_earth, jsbsim_flight,
-               jsbsim_residuals, paper)
+               jsbsim_residuals, margins, paper)
 from .base import NotAvailable, SectionSpec
 from .context import Context
 
 __all__ = ["SECTIONS", "Context", "NotAvailable", "SectionSpec", "produce", "produce_all"]
 
 #: The sections in page order.
-SECTIONS: list[SectionSpec] = [m.SPEC for m in (inputs, ifd_solution, frd, jsbsim_residuals, jsbsim_earth,
+SECTIONS: list[SectionSpec] = [m.SPEC for m in (inputs, ifd_solution, margins, frd, jsbsim_residuals, jsbsim_earth,
                                                 jsbsim_flight, eta0, conventions, existence, paper)]
 
 

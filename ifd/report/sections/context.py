@@ -14,6 +14,7 @@ from ...aircraft import Aircraft, load_aircraft
 from ...compare.conventions_live import LiveConventions, live_conventions
 from ...compare.existence_at_circle import ExistenceAtCircle, existence_at_circle
 from ...compare.forward import ForwardSweep, forward_sweep
+from ...compare.margins import FlightCondition, Margins, flight_condition, margins
 from ...compare.paper import PaperReproduction, reproduce
 from ...compare.sweep import TensionSweep, tension_sweep
 from ...conventions import jsbsim_frame_checks
@@ -21,6 +22,10 @@ from ...jsbsim.circle import Circle
 from ...jsbsim.results import SuiteResult
 from ...jsbsim.suite import run_suite
 from ..case import Case
+
+
+#: Phases of the small JSBSim runs (the untethered circle, the nearest feasible circle): residuals only.
+SMALL_SUITE_POINTS = 8
 
 
 class _Result:
@@ -96,6 +101,38 @@ class Context:
     def forward(self) -> ForwardSweep:
         c, sw = self.case, self.sweep
         return forward_sweep(self.aircraft, sw.solutions, sw.tensions_N, c.rho_kgm3, c.g_ms2, c.speed_ms)
+
+    @_Result("flight condition (ifd.compare.margins)")
+    def flight_condition(self) -> FlightCondition:
+        sw = self.sweep
+        return flight_condition(sw.summaries, sw.tensions_N, sw.focus_index)
+
+    @_Result("feasibility margins (ifd.compare.margins)")
+    def margins(self) -> Margins:
+        c, sw = self.case, self.sweep
+        d = sw.summaries[sw.focus_index]
+        return margins(self.aircraft, c.tether_length_m, c.speed_ms, sw.focus_N, float(d["radius_m"]),
+                       clockwise=c.clockwise, rho=c.rho_kgm3, g=c.g_ms2)
+
+    def _small_suite(self, speed_mps: float, F_ext_N: float) -> SuiteResult:
+        """The JSBSim trim residuals alone (few phases, no flight, no turn trim) of the case's circle at another
+        speed or tension."""
+        c = self.case
+        circle = Circle(L=c.tether_length_m, v0=speed_mps, F_ext=F_ext_N, clockwise=c.clockwise,
+                        **c.geometry_kwargs())
+        return run_suite(self.aircraft, circle, points=SMALL_SUITE_POINTS, revolutions=0.0, turn_speeds=(),
+                         progress=self.progress)
+
+    @_Result("JSBSim: the case's circle untethered (eta = 0)")
+    def jsbsim_eta0(self) -> SuiteResult:
+        return self._small_suite(self.case.speed_ms, 0.0)
+
+    @_Result("JSBSim: the nearest feasible circle")
+    def jsbsim_nearest(self) -> SuiteResult:
+        v = self.margins.nearest_speed_mps
+        if v is None:
+            raise ValueError("no feasible speed at the case's tension and geometry")
+        return self._small_suite(v, self.sweep.focus_N)
 
     @_Result("JSBSim checks (ifd.jsbsim)")
     def jsbsim(self) -> SuiteResult:

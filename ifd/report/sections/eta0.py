@@ -11,8 +11,10 @@ from .base import NotAvailable, SectionSpec, short
 from .context import Context
 
 TITLE = "No tether (eta = 0): IFD, classical turn and JSBSim's turn trim"
-CHECKS = (("classical_turn", "eta = 0: tan(mu) = v0^2/(g r) (eq. 41 at eta = 0)"),
+CHECKS = (("eta0_jsbsim_force", "the case's circle untethered (eta = 0) in JSBSim: trim residual, forces / (m g)"),
+          ("eta0_jsbsim_moment", "the case's circle untethered (eta = 0) in JSBSim: trim residual, moments / (q S b)"),
           ("turn_trim_alpha", "JSBSim turn trim vs IFD: alpha difference within the trim tolerance"))
+CLASSICAL_TITLE = "eta = 0: tan(mu) = v0^2/(g r) (eq. 41 at eta = 0)"
 COLUMNS = ["speed_mps", "phi_cmd_deg", "radius_m", "phi_deg_jsbsim", "beta_deg_jsbsim", "alpha_deg_jsbsim",
            "thrust_N_jsbsim", "mu_deg_ifd", "phi_deg_ifd", "alpha_deg_ifd", "thrust_N_ifd", "mu_classical_deg",
            "d_alpha_deg", "d_thrust_N", "tol_alpha_deg", "tol_thrust_N"]
@@ -29,15 +31,53 @@ def _ifd_part(ctx: Context, sec: Section) -> None:
                              ["Euler roll phi (JSBSim convention)", e["phi"], "", "deg"],
                              ["Euler pitch theta", e["theta"], "", "deg"],
                              ["alpha", d["alpha_deg"], "", "deg"], ["thrust", d["thrust_N"], "", "N"]]))
-    sec.checks.append(Check.within("classical_turn", CHECKS[0][1], turn.tan_rel, tol["classical_turn_rel"], "",
-                                   "relative difference of tan(mu)"))
-    sec.paragraphs.append(
-        "The seed's bank mu is the wind-axis bank; JSBSim's turn trim holds the Euler roll phi and imposes "
-        "psi_dot = g tan(phi)/V. The two agree only at alpha = 0, so the JSBSim trim needs a sideslip to fly the "
-        "IFD's turn rate.")
+    sec.checks.append(Check("classical_turn", CLASSICAL_TITLE, INFO, turn.tan_rel, None, "<=", "",
+                            "an identity, not a check: eq. 41 at eta = 0 is the classical relation itself (relative "
+                            "difference of tan(mu), rounding only); the independent comparison is JSBSim's residual "
+                            "of this circle below"))
+    _jsbsim_eta0(ctx, sec)
     sec.results["ifd"] = {"bank_deg": d["bank_deg"], "mu_classical_deg": turn.mu_classical_deg,
                           "tan_mu_rel": turn.tan_rel,
                           "euler_frd_deg": e, "alpha_deg": d["alpha_deg"], "thrust_N": d["thrust_N"]}
+
+
+def _jsbsim_eta0(ctx: Context, sec: Section) -> None:
+    """The case's circle (same radius and speed) at F_ext = 0 put into JSBSim: its residual is the IFD turn's."""
+    c, tol = ctx.case, ctx.case.tolerances
+    if not c.checks["jsbsim"]:
+        for i, t in CHECKS[:2]:
+            sec.checks.append(Check.not_run(i, t, "switched off in the case file ([checks] jsbsim = false)"))
+        return
+    try:
+        tr = ctx.jsbsim_eta0.trim
+        if tr is None:
+            raise RuntimeError(ctx.jsbsim_eta0.errors.get("trim_residuals") or "no trim residuals")
+    except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: these checks fail, the IFD part stands
+        for i, t in CHECKS[:2]:
+            sec.checks.append(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}"))
+        return
+    where = f"{len(tr.exact.residuals)} phases, F_ext = 0"
+    sec.checks.append(Check.within(CHECKS[0][0], CHECKS[0][1], tr.exact.max_force_residual_rel,
+                                   tol["jsbsim_force_residual_rel"], "", where))
+    sec.checks.append(Check.within(CHECKS[1][0], CHECKS[1][1], tr.exact.max_moment_residual_rel,
+                                   tol["jsbsim_moment_residual_rel"], "", where))
+    sec.results["jsbsim_eta0"] = {"force_residual_rel": tr.exact.max_force_residual_rel,
+                                  "moment_residual_rel": tr.exact.max_moment_residual_rel,
+                                  "points": len(tr.exact.residuals)}
+
+
+def _sideslip_paragraph(tt: list[TurnTrimRow]) -> str:
+    """Why JSBSim's turn trim sideslips, with the numbers of its steepest banked trim."""
+    r = max(tt, key=lambda row: (abs(row.phi_cmd_deg), row.speed_mps))
+    g_psidot = np.degrees(np.arctan(np.tan(np.radians(r.mu_deg_ifd)) / np.cos(np.radians(r.alpha_deg_ifd))))
+    return (f"Why JSBSim's turn trim sideslips (its trim at V = {r.speed_mps:g} m/s, phi = {r.phi_cmd_deg:g} deg): "
+            f"FGTrim's turn mode imposes psi_dot = g tan(phi)/V = {r.psidot_rad_s:.4g} rad/s with phi its Euler "
+            "roll. A coordinated turn at that rate has tan(mu) = V psi_dot/g for the wind-axis bank mu, so the IFD "
+            f"flies mu = {r.mu_deg_ifd:.4g} deg (equal to JSBSim's roll by construction, not a check), and its Euler "
+            f"roll is larger: tan(phi) = tan(mu)/cos(alpha) gives {g_psidot:.4g} deg at alpha = "
+            f"{r.alpha_deg_ifd:.4g} deg (the IFD's own Euler roll: {r.phi_deg_ifd:.4g} deg). Held at the smaller "
+            f"roll {r.phi_deg_jsbsim:.4g} deg, JSBSim's lift is tilted too little to turn at that rate and the trim "
+            f"makes up the side force with a sideslip beta = {r.beta_deg_jsbsim:.4g} deg.")
 
 
 def _turn_trim_rows(ctx: Context, sec: Section) -> list[TurnTrimRow] | None:
@@ -91,10 +131,10 @@ def _turn_trim_checks(sec: Section, tt: list[TurnTrimRow]) -> None:
         sec.checks.append(Check.not_run("turn_trim_alpha", CHECKS[1][1], "no wings-level trim in the grid"))
     if banked:
         worst = max(abs(r.mu_deg_ifd - r.phi_deg_jsbsim) for r in banked)
-        sec.checks.append(Check.within("turn_trim_rate", "banked turns: the IFD's wind-axis bank mu equals JSBSim's "
-                                       "trimmed Euler roll (same turn rate, psi_dot = g tan(phi)/V = g tan(mu)/V)",
-                                       worst, 1e-9, "deg", f"{len(banked)} banked trims; the Euler rolls differ, "
-                                       "see the findings"))
+        sec.checks.append(Check("turn_trim_rate", "banked turns: the IFD's wind-axis bank mu minus JSBSim's "
+                                "trimmed Euler roll", INFO, worst, None, "<=", "deg",
+                                f"an identity, not a check: the IFD circle's radius is derived from JSBSim's roll "
+                                f"(psi_dot = g tan(phi)/V = g tan(mu)/V); {len(banked)} banked trims"))
     for row in banked:
         sec.checks.append(Check(f"turn_trim_{row.speed_mps:g}_{row.phi_cmd_deg:g}",
                                 f"banked turn V = {row.speed_mps:g} m/s, phi = {row.phi_cmd_deg:g} deg", INFO,
@@ -137,6 +177,9 @@ def render(ctx: Context) -> Section:
                             note="tol_* convert FGTrim's own tolerance (udot..wdot 1e-3 ft/s^2, pdot..rdot 1e-4 "
                                  "rad/s^2) into alpha and thrust."))
     _turn_trim_checks(sec, tt)
+    banked = [row for row in tt if abs(row.phi_cmd_deg) > 0.0]
+    if banked:
+        sec.paragraphs.append(_sideslip_paragraph(banked))
     sec.figures.append(_figure(ctx, tt))
     sec.results["turn_trim"] = [dict(zip(COLUMNS, r)) for r in rows]
     return sec

@@ -1,0 +1,94 @@
+"""Section "Flight condition and feasibility margins": is the case's circle flyable, where the feasible region
+ends along tension, speed and radius, and the nearest feasible circle with its own JSBSim residuals."""
+from __future__ import annotations
+
+from ...compare.margins import Margins, reason_words
+from ..model import FAIL, Check, Section, Table
+from .base import SectionSpec
+from .context import Context
+
+TITLE = "Flight condition and feasibility margins"
+CHECKS = (("nearest_force_residual", "nearest feasible circle in JSBSim: trim residual, forces / (m g)"),
+          ("nearest_moment_residual", "nearest feasible circle in JSBSim: trim residual, moments / (q S b)"))
+
+
+def _boundary_table(m: Margins) -> Table:
+    rows = []
+    for par, unit in (("tension", "N"), ("speed", "m/s"), ("radius", "m")):
+        lo, hi = m.ranges[par]
+        bs = m.along(par)
+        if not bs:
+            rows.append([par, unit, f"none in [{lo:.4g}, {hi:.4g}]", "", ""])
+        for b in bs:
+            rows.append([par, unit, b.value, reason_words(b.below), reason_words(b.above)])
+    return Table("margins_boundaries", "Boundaries of the feasible region, one parameter varied at a time",
+                 ["parameter", "unit", "boundary", "verdict below", "verdict above"], rows,
+                 note=f"The others held at the case's values: F_ext = {m.case_F_ext_N:.6g} N, v0 = "
+                      f"{m.case_speed_mps:.6g} m/s, r = {m.case_radius_m:.6g} m. A boundary is where the IFD's own "
+                      "feasibility verdict flips (grid scan, then bisection to 1e-9 relative).")
+
+
+def _nearest(ctx: Context, sec: Section, m: Margins) -> None:
+    c, sw = ctx.case, ctx.sweep
+    v = m.nearest_speed_mps
+    case_d = sw.summaries[sw.focus_index]
+    near = m.nearest
+    keys = (("speed", "speed_mps", "m/s"), ("wind-axis bank mu", "bank_deg", "deg"), ("alpha", "alpha_deg", "deg"),
+            ("thrust", "thrust_N", "N"), ("eta", "eta", ""))
+    rows = [[name, case_d[k], near[k], unit] for name, k, unit in keys]
+    rows.append(["verdict", reason_words(case_d["reasons"] if not case_d["feasible"] else ()),
+                 reason_words(near["reasons"] if not near["feasible"] else ()), ""])
+    sec.tables.append(Table("margins_nearest", "The case's circle beside the nearest feasible circle (same tension "
+                            "and geometry, the nearest feasible speed)", ["quantity", "case", "nearest feasible",
+                                                                          "unit"], rows))
+    tol = c.tolerances
+    if not c.checks["jsbsim"]:
+        for i, t in CHECKS:
+            sec.checks.append(Check.not_run(i, t, "switched off in the case file ([checks] jsbsim = false)"))
+        return
+    try:
+        js = ctx.jsbsim_nearest
+        tr = js.trim
+        if tr is None:
+            raise RuntimeError(js.errors.get("trim_residuals") or js.errors.get("bridge") or "no trim residuals")
+    except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: its checks fail, the margins stand
+        for i, t in CHECKS:
+            sec.checks.append(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}"))
+        return
+    n = len(tr.exact.residuals)
+    where = f"v0 = {v:.4g} m/s, F_ext = {sw.focus_N:.6g} N, {n} phases"
+    sec.checks.append(Check.within(CHECKS[0][0], CHECKS[0][1], tr.exact.max_force_residual_rel,
+                                   tol["jsbsim_force_residual_rel"], "", where))
+    sec.checks.append(Check.within(CHECKS[1][0], CHECKS[1][1], tr.exact.max_moment_residual_rel,
+                                   tol["jsbsim_moment_residual_rel"], "", where))
+    sec.results["nearest"] = {"speed_mps": v, "solution": {k: near[k] for _, k, _ in keys},
+                              "feasible": near["feasible"],
+                              "jsbsim_force_residual_rel": tr.exact.max_force_residual_rel,
+                              "jsbsim_moment_residual_rel": tr.exact.max_moment_residual_rel}
+
+
+def render(ctx: Context) -> Section:
+    fc, m = ctx.flight_condition, ctx.margins
+    sec = Section("margins", TITLE)
+    sec.paragraphs.append(fc.sentence())
+    sec.tables.append(_boundary_table(m))
+    if m.nearest_speed_mps is None or fc.feasible:
+        sec.paragraphs.append("No nearest feasible circle is shown: " + (
+            "the case's circle is feasible." if fc.feasible else
+            "no speed in the scanned range makes it feasible at the case's tension and geometry."))
+        for i, t in CHECKS:
+            sec.checks.append(Check.not_run(i, t, "no nearest feasible circle"))
+    else:
+        sp = m.along("speed")
+        sec.paragraphs.append(
+            f"At the same tension ({fc.F_ext_N:.6g} N) and geometry the circle becomes feasible at v0 = "
+            + ", ".join(f"{b.value:.4g} m/s" for b in sp)
+            + f"; the nearest feasible circle flown here is v0 = {m.nearest_speed_mps:.4g} m/s (1 % inside the "
+              "boundary, rounded outward to 0.1 m/s). Its IFD state is put into JSBSim like the case's circle "
+              "(trim residuals only, no flight).")
+        _nearest(ctx, sec, m)
+    sec.results.update({"flight_condition": fc.to_summary(), "margins": m.to_summary()})
+    return sec
+
+
+SPEC = SectionSpec("margins", TITLE, render, CHECKS, "ifd")
