@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from ifd.aircraft import load_aircraft
 from ifd.cli.check import load_tolerances
 from ifd.conventions import check_all
+import ifd.jsbsim.bridge as bridge_mod
 from ifd.jsbsim import model
 from ifd.jsbsim.bridge import Bridge
 from ifd.jsbsim.circle import Circle, prepare, zero_bank_tension
@@ -328,3 +329,16 @@ def test_tolerance_file_overrides_exactly_the_keys_it_gives(tmp_path_factory, gi
     body = "".join(f"{k} = {v!r}\n" for k, v in given_tol.items())
     f.write_text(("[tolerances]\n" if as_table else "") + body)
     assert load_tolerances(str(f)) == {**default_case().tolerances, **given_tol}
+
+
+def test_a_flipped_bridge_frame_map_fails_the_moment_sign_rows(monkeypatch):
+    """The moment sign experiments read JSBSim's raw pdot/qdot/rdot: a bridge whose frame map is wrong (here the
+    identity instead of D, in and out) cannot hide the error by undoing it on the read-back."""
+    monkeypatch.setattr(bridge_mod, "D", np.eye(3))
+    ac = _ac()
+    with bridge_mod.Bridge(ac) as br:
+        rows = sign_checks(br, ac)
+    bad = {r.name for r in rows if not r.ok}
+    for name in ("C_m", "C_n"):
+        assert any(name in n and "FRD" in n for n in bad), (name, bad)
+        assert any(name in n and "FLU angular acceleration" in n for n in bad), (name, bad)

@@ -22,10 +22,16 @@ def _flow_B(V: float, al: float, be: float) -> np.ndarray:
 
 def _moment_checks(bridge: Bridge, ac: Aircraft, p_W, v_W) -> list[SignCheck]:
     """A positive FLU moment coefficient turns the aircraft the way the conventions say (and JSBSim's FRD
-    pdot/qdot/rdot carry the signs of ``D``); the product of inertia couples roll into yaw."""
+    pdot/qdot/rdot carry the signs of ``D``); the product of inertia couples roll into yaw.
+
+    The responses are JSBSim's raw properties (``accelerations/pdot-rad_sec2`` etc., FRD, via
+    :meth:`Bridge.derivatives_raw`), converted here with :data:`ifd.frames.D`, never the bridge's converted
+    read-back: a sign error in the bridge's frame map would be made once on the way in and could not be undone
+    on the way out."""
     bridge.set_state(p_W, v_W, np.eye(3), np.zeros(3))
     bridge.run_ic()
     base = bridge.read()
+    raw0 = bridge.derivatives_raw()[3:]
     qSb = base.qbar * ac.S_m2 * ac.b_m
     qSc = base.qbar * ac.S_m2 * ac.c_m
     Iinv = np.linalg.inv(ac.I_B)
@@ -35,13 +41,13 @@ def _moment_checks(bridge: Bridge, ac: Aircraft, p_W, v_W) -> list[SignCheck]:
         C[i] = 0.01
         bridge.set_state(p_W, v_W, np.eye(3), np.zeros(3), C_extra_B=C)
         bridge.run_ic()
-        dw = bridge.read().omega_dot_B - base.omega_dot_B
+        frd = bridge.derivatives_raw()[3:] - raw0  # JSBSim's pdot, qdot, rdot [rad/s^2], FRD, as it reports them
+        dw = D @ frd
         pred = Iinv @ (C * np.array([qSb, qSc, qSb]))
         out.append(SignCheck(f"positive FLU {name} -> FLU angular acceleration about body axis {i + 1} > 0 "
                              f"({meaning})", float(np.sign(pred[i])), float(np.sign(dw[i])),
                              bool(np.sign(dw[i]) == np.sign(pred[i]) > 0), row=name,
                              rel_error=float(abs(dw[i] - pred[i]) / abs(pred[i]))))
-        frd = D @ dw
         out.append(SignCheck(f"positive FLU {name} -> JSBSim FRD {'pqr'[i]}dot sign (C_m, C_n flip)",
                              float(np.sign((D @ pred)[i])), float(np.sign(frd[i])),
                              bool(np.sign(frd[i]) == np.sign((D @ pred)[i])), row=name))

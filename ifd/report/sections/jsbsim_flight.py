@@ -3,10 +3,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...compare.richardson import lowest_order, richardson_tolerance
 from ...jsbsim.results import FLIGHT_PYTHON_TETHER_NOTE, Flight, FlightSeries, SuiteResult
 from .. import figures
 from ..model import INFO, Check, Figure, Section, Table
-from .base import NotAvailable, SectionSpec, short
+from .base import NotAvailable, SectionSpec
 from .context import Context
 
 TITLE = "Flight along the parallel in JSBSim"
@@ -38,7 +39,7 @@ def _tables(sec: Section, js: SuiteResult) -> list[dict]:
     if fl.planet_radius_m:
         extra.append(f"planet radius for the flight {fl.planet_radius_m:.3g} m")
     if fl.integrators:
-        extra.append(f"JSBSim integrators {short(fl.integrators)}")
+        extra.append("JSBSim integrators " + ", ".join(f"{k}: {v}" for k, v in fl.integrators.items()))
     if extra:
         sec.paragraphs.append("Set-up: " + "; ".join(extra) + ".")
     return rows
@@ -76,6 +77,23 @@ def _verdict(sec: Section, fl: Flight) -> None:
             sec.checks.append(Check(f"flight_{key}", title, INFO, float(value), None, "", unit))
 
 
+def _radius_check(sec: Section, fl: Flight, tol_fixed_m: float) -> None:
+    """The finest flight's radius deviation against a tolerance derived from the observed integration error
+    (Richardson, :mod:`ifd.compare.richardson`); with one time step only, against the case's fixed tolerance."""
+    runs = sorted(fl.runs, key=lambda r: r.dt_s)
+    finest = runs[0]
+    if len(runs) < 2:
+        sec.checks.append(Check.within("flight_radius", CHECKS[0][1], finest.max_radius_error_m, tol_fixed_m, "m",
+                                       f"dt = {finest.dt_s:.6g} s; one time step only: the case's fixed tolerance"))
+        return
+    coarse = runs[1]
+    rt = richardson_tolerance(coarse.dt_s, coarse.max_radius_error_m, finest.dt_s, finest.max_radius_error_m,
+                              lowest_order(fl.integrators or {}))
+    sec.checks.append(Check.within("flight_radius", CHECKS[0][1], finest.max_radius_error_m, rt.tolerance, "m",
+                                   f"dt = {finest.dt_s:.6g} s; {rt.text('m')}"))
+    sec.results["radius_tolerance"] = rt.to_summary()
+
+
 def render(ctx: Context) -> Section:
     tol = ctx.case.tolerances
     js = ctx.jsbsim
@@ -91,11 +109,9 @@ def render(ctx: Context) -> Section:
         "step is integration error; one that does not is the aircraft's own open-loop instability.")
     rows = _tables(sec, js)
     _series(ctx, sec, js.flight)
-    finest = min(js.flight.runs, key=lambda r: r.dt_s)
-    sec.checks.append(Check.within("flight_radius", CHECKS[0][1], finest.max_radius_error_m,
-                                   tol["flight_radius_error_m"], "m", f"dt = {finest.dt_s:.6g} s"))
+    _radius_check(sec, js.flight, tol["flight_radius_error_m"])
     _verdict(sec, js.flight)
-    sec.results = {"runs": rows, "verdict": js.flight.verdict.to_summary()}
+    sec.results.update({"runs": rows, "verdict": js.flight.verdict.to_summary()})
     return sec
 
 
