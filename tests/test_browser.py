@@ -1,5 +1,7 @@
-"""The report page in a real browser: headless Chromium renders index.html, takes a screenshot, and the test fails
-on a broken image or an empty page. Skipped (with the reason) when Chromium is not installed.
+"""The report page in a real browser: headless Chromium renders the full default report (JSBSim and seed sections
+included) at 1280 px and the test fails on a broken image, an empty page, horizontal overflow of the page or of any
+table, and text that refers to a figure that is not there; full-page screenshots are saved as test artefacts
+(under the pytest tmp dir, or ``IFD_SCREENSHOT_DIR``). Skipped (with the reason) when Chromium is not installed.
 
 Broken images are found by the browser itself: a copy of the page gets a small script that, after load, writes
 ``complete``/``naturalWidth`` of every ``<img>`` into the DOM, which ``--dump-dom`` returns. The report itself
@@ -7,6 +9,7 @@ carries no script.
 """
 from __future__ import annotations
 
+import html
 import json
 import os
 import re
@@ -37,8 +40,25 @@ window.addEventListener('load', function () {
   var imgs = Array.prototype.slice.call(document.images), bad = [];
   imgs.forEach(function (im) { if (!im.complete || im.naturalWidth === 0) bad.push(im.getAttribute('src')); });
   var d = document.createElement('pre'); d.id = 'ifd-probe';
+  var wide = [];
+  Array.prototype.slice.call(document.querySelectorAll('.scroll')).forEach(function (el) {
+    if (el.scrollWidth > el.clientWidth + 1) {
+      var h = el.previousElementSibling, sec = el.closest('section');
+      wide.push((sec ? sec.id : '?') + ': ' + (h && h.tagName === 'H3' ? h.textContent : 'table') + ' ' +
+                el.scrollWidth + '>' + el.clientWidth);
+    }
+  });
+  var orphan = [];
+  Array.prototype.slice.call(document.querySelectorAll('main > section')).forEach(function (sec) {
+    var t = sec.innerText;
+    if (/plotted above|figure above|figure below|see the figure/i.test(t) && sec.querySelectorAll('img').length === 0)
+      orphan.push(sec.id);
+  });
+  var pageW = document.documentElement.scrollWidth;
   d.textContent = 'IMAGES=' + imgs.length + ' BROKEN=' + JSON.stringify(bad) +
-                  ' TEXT=' + document.body.innerText.trim().length + ' HEIGHT=' + document.body.scrollHeight;
+                  ' TEXT=' + document.body.innerText.trim().length + ' HEIGHT=' + document.body.scrollHeight +
+                  ' PAGEW=' + pageW + ' VIEWW=' + window.innerWidth + ' WIDE=' + JSON.stringify(wide) +
+                  ' ORPHAN=' + JSON.stringify(orphan);
   document.body.appendChild(d);
 });
 </script></body>"""
@@ -51,28 +71,40 @@ def _chromium(args, tmp_path, timeout=90):
                           timeout=timeout)
 
 
+WIDTH = 1280  # the page width the report is read at
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
+    """The full default report: every section, JSBSim and the seed reproduction included."""
     out = tmp_path_factory.mktemp("browser") / "latest"
-    write_report(parse_case("[checks]\njsbsim = false\npaper = false\n"), out)
+    write_report(parse_case(""), out)
     return out
 
 
 def _probe(page: Path, tmp_path: Path) -> dict:
     probe = page.parent / "_probe.html"
     probe.write_text(page.read_text().replace("</body>", PROBE, 1))
-    r = _chromium(["--virtual-time-budget=10000", "--dump-dom", probe.as_uri()], tmp_path)
+    r = _chromium([f"--window-size={WIDTH},900", "--virtual-time-budget=10000", "--dump-dom", probe.as_uri()],
+                  tmp_path)
     probe.unlink()
-    m = re.search(r"IMAGES=(\d+) BROKEN=(\[.*?\]) TEXT=(\d+) HEIGHT=(\d+)", r.stdout)
+    m = re.search(r"IMAGES=(\d+) BROKEN=(\[.*?\]) TEXT=(\d+) HEIGHT=(\d+) PAGEW=(\d+) VIEWW=(\d+) "
+                  r"WIDE=(\[.*?\]) ORPHAN=(\[.*?\])", r.stdout)
     assert m, f"the probe did not run in Chromium: {r.stderr[-500:]}"
-    return {"images": int(m.group(1)), "broken": json.loads(m.group(2)), "text": int(m.group(3)),
-            "height": int(m.group(4))}
+    return {"images": int(m.group(1)), "broken": json.loads(html.unescape(m.group(2))), "text": int(m.group(3)),
+            "height": int(m.group(4)), "page_width": int(m.group(5)), "view_width": int(m.group(6)),
+            "wide": json.loads(html.unescape(m.group(7))), "orphan": json.loads(html.unescape(m.group(8)))}
 
 
-def test_report_renders_without_broken_images(report, tmp_path):
-    res = _probe(report / "index.html", tmp_path)
+@pytest.fixture(scope="module")
+def probed(report, tmp_path_factory):
+    return _probe(report / "index.html", tmp_path_factory.mktemp("probe"))
+
+
+def test_report_renders_without_broken_images(report, probed):
+    res = probed
     figures = list((report / "figures").glob("*.png"))
-    assert res["images"] == len(figures) > 0
+    assert res["images"] >= len(figures) > 0  # the seed reproduction's figures live in their own folder
     assert res["broken"] == []
     assert res["text"] > 2000 and res["height"] > 2000
 
@@ -87,14 +119,40 @@ def test_broken_image_is_detected(report, tmp_path):
     assert res["broken"] == [f"figures/{victim.name}"]
 
 
-def test_screenshot_is_not_empty(report, tmp_path):
-    shot = Path(os.environ.get("IFD_SCREENSHOT_DIR", tmp_path)) / "report.png"
-    r = _chromium(["--window-size=1200,2400", f"--screenshot={shot}", (report / "index.html").as_uri()], tmp_path)
-    assert shot.is_file(), r.stderr[-500:]
-    import matplotlib.image as mpimg
+def test_no_horizontal_overflow_of_the_page_or_any_table(probed):
+    assert probed["view_width"] == WIDTH
+    assert probed["page_width"] <= WIDTH, probed
+    assert probed["wide"] == [], "tables wider than the page at 1280 px: " + "; ".join(probed["wide"])
 
+
+def test_no_text_refers_to_a_missing_figure(probed):
+    assert probed["orphan"] == [], f"sections that refer to a figure they do not have: {probed['orphan']}"
+
+
+def test_overflow_and_orphan_references_are_detected(report, tmp_path):
+    # the probe sees a too-wide table and a reference to a missing figure (the checks can fail)
+    bad = tmp_path / "bad"
+    shutil.copytree(report, bad)
+    page = (bad / "index.html").read_text()
+    wide = '<div class="scroll"><table><tr>' + "<td>123456789012345</td>" * 200 + "</tr></table></div>"
+    page = page.replace("</main>", f'<section id="fake"><h3>wide</h3>{wide}<p>plotted above</p></section></main>', 1)
+    (bad / "index.html").write_text(page)
+    res = _probe(bad / "index.html", tmp_path)
+    assert any(w.startswith("fake: wide") for w in res["wide"]) and res["orphan"] == ["fake"]
+
+
+def test_full_page_screenshots_are_not_empty(report, probed, tmp_path):
+    """Full-page screenshots at 1280 px, in slices (Chromium caps one capture's height), saved as artefacts."""
+    import matplotlib.image as mpimg  # noqa: PLC0415 - matplotlib is heavy; only this test reads an image
+
+    out = Path(os.environ.get("IFD_SCREENSHOT_DIR", tmp_path))
+    out.mkdir(parents=True, exist_ok=True)
+    shot = out / "report-full.png"
+    r = _chromium([f"--window-size={WIDTH},{min(probed['height'] + 40, 16000)}", f"--screenshot={shot}",
+                   "--virtual-time-budget=10000", (report / "index.html").as_uri()], tmp_path, timeout=180)
+    assert shot.is_file(), r.stderr[-500:]
     img = mpimg.imread(shot)
-    assert img.shape[0] >= 2000 and img.shape[1] >= 1100
+    assert img.shape[0] >= 2000 and img.shape[1] == WIDTH
     gray = img[..., :3].mean(axis=-1)
     # an empty (white) page has no variation; the report has text, tables and figures in every band
     assert gray.std() > 0.05

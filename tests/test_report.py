@@ -348,7 +348,7 @@ def test_cli_unknown_aircraft_exits_2_before_writing(tmp_path):
 def test_html_is_well_formed(fast_report):
     from html.parser import HTMLParser
 
-    void = {"meta", "img", "br", "link", "hr", "input"}
+    void = {"meta", "img", "br", "wbr", "link", "hr", "input"}
 
     class Nesting(HTMLParser):
         def __init__(self):

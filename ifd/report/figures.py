@@ -75,8 +75,10 @@ def save(fig, stem: Path, dpi: float | None = None) -> dict:
     return {"png": f"{rel}/{stem.name}.png", "svg": f"{rel}/{stem.name}.svg"}
 
 
-def sweep_figure(stem: Path, tension, series: dict, highlight: float | None, xlabel="tether tension F_ext [N]") -> dict:
-    """A 2x2 grid of panels over the swept tension; ``series`` maps panel title -> {label: y array}."""
+def sweep_figure(stem: Path, tension, series: dict, highlight: float | None, xlabel="tether tension F_ext [N]",
+                 limits: dict | None = None) -> dict:
+    """A 2x2 grid of panels over the swept tension; ``series`` maps panel title -> {label: y array}; ``limits``
+    maps a panel title -> [(y, label)]: horizontal limit lines (validity limit, deflection limits) drawn in red."""
     plt = _plt()
     n = len(series)
     cols = 2
@@ -86,11 +88,13 @@ def sweep_figure(stem: Path, tension, series: dict, highlight: float | None, xla
         for label, y in lines.items():
             style = "--" if "Cardano" in label or "classical" in label else "-"
             ax.plot(tension, y, style, marker="o", ms=3.5, label=label)
+        for k, (y, label) in enumerate((limits or {}).get(title, ())):
+            ax.axhline(y, color="crimson", lw=1.0, ls="--", label=label if k == 0 else None)
         if highlight is not None:
             ax.axvline(highlight, color="0.35", lw=0.9, ls=":")
-        ax.set_title(title)
+        ax.set_ylabel(title)
         ax.set_xlabel(xlabel)
-        ax.legend()
+        ax.legend(fontsize=7, loc="best")
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
     if highlight is not None:
@@ -153,37 +157,42 @@ def xy_figure(stem: Path, panels: dict, xlabel: str) -> dict:
 
 # ----- the seed reproduction (seed 000 Fig. 1 and Fig. 2) ------------------------------------------
 
-def paper_fig1a(stem: Path, eta, mu_by_theta: dict, zero_bank_eta: dict, kappa: float) -> dict:
-    """Fig. 1a: bank against eta per colatitude, eq. 43's zero-bank points and the -theta asymptotes."""
+def _bank_lines(stem: Path, x, curves: dict, xlabel: str, title: str, mark=None) -> dict:
+    """Seed 000 Fig. 1a / 1b: bank against ``x`` per curve; ``mark(ax, label, color)`` adds per-curve marks."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.2, 3.6))
-    for td, mu in mu_by_theta.items():
-        line, = ax.plot(eta, mu, label=f"theta = {td:g} deg")
-        ax.axhline(-td, color=line.get_color(), ls=":", lw=0.8)
-        if zero_bank_eta[td] <= eta[-1]:
-            ax.plot([zero_bank_eta[td]], [0.0], "o", color=line.get_color(), ms=4)
+    for label, mu in curves.items():
+        line, = ax.plot(x, mu, label=label)
+        if mark is not None:
+            mark(ax, label, line.get_color())
     ax.axhline(0, color="k", lw=0.6)
-    ax.set_xlabel("normalised tension eta = F_ext/(m g)")
+    ax.set_xlabel(xlabel)
     ax.set_ylabel("bank mu [deg] (+ inward)")
-    ax.set_title(f"Fig. 1a: bank vs tension (kappa = {kappa:.4f}); dots: eq. 43, dotted: -theta")
+    ax.set_title(title)
     ax.legend(fontsize=7)
     fig.tight_layout()
     return save(fig, stem, dpi=120)
+
+
+def paper_fig1a(stem: Path, eta, mu_by_theta: dict, zero_bank_eta: dict, kappa: float) -> dict:
+    """Fig. 1a: bank against eta per colatitude, eq. 43's zero-bank points and the -theta asymptotes."""
+    by_label = {f"theta = {td:g} deg": td for td in mu_by_theta}
+
+    def mark(ax, label, color):
+        td = by_label[label]
+        ax.axhline(-td, color=color, ls=":", lw=0.8)
+        if zero_bank_eta[td] <= eta[-1]:
+            ax.plot([zero_bank_eta[td]], [0.0], "o", color=color, ms=4)
+
+    return _bank_lines(stem, eta, {lab: mu_by_theta[td] for lab, td in by_label.items()},
+                       "normalised tension eta = F_ext/(m g)",
+                       f"Fig. 1a: bank vs tension (kappa = {kappa:.4f}); dots: eq. 43, dotted: -theta", mark)
 
 
 def paper_fig1b(stem: Path, theta_deg, mu_by_eta: dict, kappa: float) -> dict:
     """Fig. 1b: bank against the colatitude per eta."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(5.2, 3.6))
-    for e, mu in mu_by_eta.items():
-        ax.plot(theta_deg, mu, label=f"eta = {e:g}")
-    ax.axhline(0, color="k", lw=0.6)
-    ax.set_xlabel("colatitude theta [deg]")
-    ax.set_ylabel("bank mu [deg] (+ inward)")
-    ax.set_title(f"Fig. 1b: bank vs colatitude (kappa = {kappa:.4f})")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    return save(fig, stem, dpi=120)
+    return _bank_lines(stem, theta_deg, {f"eta = {e:g}": mu for e, mu in mu_by_eta.items()},
+                       "colatitude theta [deg]", f"Fig. 1b: bank vs colatitude (kappa = {kappa:.4f})")
 
 
 def paper_fig1c(stem: Path, E, TH_deg, MU, locus_eta, locus_theta_deg) -> dict:

@@ -85,7 +85,7 @@ nav.toc { font-size: 13px; margin: 8px 0 0; } nav.toc a { margin-right: 14px; co
 .scroll { overflow-x: auto; margin: 6px 0 4px; }
 table { border-collapse: collapse; font-size: 13px; font-variant-numeric: tabular-nums; }
 th, td { border-bottom: 1px solid var(--line); padding: 4px 9px; text-align: left; vertical-align: top; }
-th { background: #f3f5f7; font-weight: 600; white-space: nowrap; }
+th { background: #f3f5f7; font-weight: 600; }
 td.num { text-align: right; white-space: nowrap; font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-size: 12px; }
 tr.hl td { background: var(--hl); font-weight: 600; }
 td.st-pass { color: var(--pass); font-weight: 700; } td.st-fail { color: var(--fail); font-weight: 700; }
@@ -105,13 +105,23 @@ def _e(x) -> str:
     return html.escape(str(x), quote=True)
 
 
-def _table_html(t, data_dir="data") -> str:
+def _header(c) -> str:
+    """A column name that may wrap after its underscores (long unit-suffixed names would widen the table)."""
+    return "_<wbr>".join(_e(part) for part in str(c).split("_"))
+
+
+def plotted(t, figures) -> str:
+    """" (plotted above)" when a figure of the section is drawn from table ``t``, else nothing."""
+    return " (plotted above)" if any(t.id in f.data for f in figures if f.files) else ""
+
+
+def _table_html(t, data_dir="data", figures=()) -> str:
     if not t.render:
         return (f'<h3>{_e(t.title)}</h3><p class="note">{len(t.rows)} rows x {len(t.columns)} columns, in '
-                f'<a href="{data_dir}/{_e(t.id)}.csv">{data_dir}/{_e(t.id)}.csv</a> (plotted above).</p>')
+                f'<a href="{data_dir}/{_e(t.id)}.csv">{data_dir}/{_e(t.id)}.csv</a>{plotted(t, figures)}.</p>')
     cols, rows = _displayed(t)
     out = [f'<h3>{_e(t.title)}</h3><div class="scroll"><table><thead><tr>']
-    out += [f"<th>{_e(c)}</th>" for c in cols]
+    out += [f"<th>{_header(c)}</th>" for c in cols]
     out.append("</tr></thead><tbody>")
     for i, r in enumerate(rows):
         cls = ' class="hl"' if i in t.highlight else ""
@@ -257,10 +267,11 @@ def render_html(summary: dict, sections: list[Section]) -> str:
         if figs:
             out.append("</div>")
         if s.layout == "row":
-            out.append('<div class="tables-row">' + "".join(f"<div>{_table_html(t)}</div>" for t in s.tables) + "</div>")
+            out.append('<div class="tables-row">' + "".join(f"<div>{_table_html(t, figures=s.figures)}</div>"
+                                                             for t in s.tables) + "</div>")
         else:
             for t in s.tables:
-                out.append(_table_html(t))
+                out.append(_table_html(t, figures=s.figures))
         out.append("</section>")
     timings = summary.get("timings_s", {})
     if timings:
@@ -335,8 +346,8 @@ def render_markdown(summary: dict, sections: list[Section]) -> str:
         for t in s.tables:
             out += [f"### {t.title}", ""]
             if not t.render:
-                out += [f"{len(t.rows)} rows x {len(t.columns)} columns in [data/{t.id}.csv](data/{t.id}.csv) "
-                        "(plotted above).", ""]
+                out += [f"{len(t.rows)} rows x {len(t.columns)} columns in [data/{t.id}.csv](data/{t.id}.csv)"
+                        f"{plotted(t, s.figures)}.", ""]
                 continue
             out += _md_table(*_displayed(t), t.highlight)
             out += ["", (f"{t.note} " if t.note else "") + f"Data: [data/{t.id}.csv](data/{t.id}.csv)"

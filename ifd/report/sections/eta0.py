@@ -19,6 +19,9 @@ COLUMNS = ["speed_mps", "phi_cmd_deg", "radius_m", "phi_deg_jsbsim", "beta_deg_j
            "thrust_N_jsbsim", "mu_deg_ifd", "phi_deg_ifd", "alpha_deg_ifd", "thrust_N_ifd", "mu_classical_deg",
            "d_alpha_deg", "d_thrust_N", "tol_alpha_deg", "tol_thrust_N"]
 
+SHOWN = ["speed_mps", "phi_cmd_deg", "radius_m", "phi_deg_jsbsim", "beta_deg_jsbsim", "mu_deg_ifd", "phi_deg_ifd",
+         "d_alpha_deg", "tol_alpha_deg", "d_thrust_N", "tol_thrust_N"]
+
 
 def _ifd_part(ctx: Context, sec: Section) -> None:
     c, tol = ctx.case, ctx.case.tolerances
@@ -83,7 +86,7 @@ def _sideslip_paragraph(tt: list[TurnTrimRow]) -> str:
 def _turn_trim_rows(ctx: Context, sec: Section) -> list[TurnTrimRow] | None:
     """The converged JSBSim turn trims, or None after recording why there are none."""
     c = ctx.case
-    title = CHECKS[1][1]
+    title = CHECKS[2][1]
     try:
         if not (c.checks["jsbsim"] and c.checks["turn_trim"]):
             raise NotAvailable("switched off in the case file ([checks] jsbsim / turn_trim)")
@@ -123,25 +126,26 @@ def _turn_trim_checks(sec: Section, tt: list[TurnTrimRow]) -> None:
     if level:
         worst = max(level, key=lambda row: abs(row.d_alpha_deg) / row.tol_alpha_deg)
         ratio = abs(worst.d_alpha_deg) / worst.tol_alpha_deg
-        sec.checks.append(Check.within("turn_trim_alpha", CHECKS[1][1] + " (wings level, where the models agree)",
+        sec.checks.append(Check.within("turn_trim_alpha", CHECKS[2][1] + " (wings level, where the models agree)",
                                        ratio, 1.0, "x trim tol",
                                        f"|d_alpha| = {abs(worst.d_alpha_deg):.3g} deg against FGTrim's "
                                        f"{worst.tol_alpha_deg:.3g} deg at V = {worst.speed_mps:g} m/s"))
     else:
-        sec.checks.append(Check.not_run("turn_trim_alpha", CHECKS[1][1], "no wings-level trim in the grid"))
+        sec.checks.append(Check.not_run("turn_trim_alpha", CHECKS[2][1], "no wings-level trim in the grid"))
     if banked:
         worst = max(abs(r.mu_deg_ifd - r.phi_deg_jsbsim) for r in banked)
         sec.checks.append(Check("turn_trim_rate", "banked turns: the IFD's wind-axis bank mu minus JSBSim's "
                                 "trimmed Euler roll", INFO, worst, None, "<=", "deg",
                                 f"an identity, not a check: the IFD circle's radius is derived from JSBSim's roll "
                                 f"(psi_dot = g tan(phi)/V = g tan(mu)/V); {len(banked)} banked trims"))
-    for row in banked:
-        sec.checks.append(Check(f"turn_trim_{row.speed_mps:g}_{row.phi_cmd_deg:g}",
-                                f"banked turn V = {row.speed_mps:g} m/s, phi = {row.phi_cmd_deg:g} deg", INFO,
-                                detail=f"JSBSim needs beta = {row.beta_deg_jsbsim:.4g} deg; alpha differs by "
-                                       f"{row.d_alpha_deg:.3g} deg (trim tol {row.tol_alpha_deg:.2g}), thrust "
-                                       f"by {row.d_thrust_N:.3g} N; IFD mu = {row.mu_deg_ifd:.4g} deg vs "
-                                       f"Euler phi {row.phi_deg_ifd:.4g} deg"))
+    if banked:  # one finding for every banked trim (the table of the section has each row)
+        betas = [r.beta_deg_jsbsim for r in banked]
+        d_alpha = max(abs(r.d_alpha_deg) for r in banked)
+        sec.checks.append(Check("turn_trim_banked", f"banked turns ({len(banked)} trims): JSBSim's trim sideslips",
+                                INFO, None, None, "<=", "",
+                                f"beta from {min(betas):.3g} to {max(betas):.3g} deg; alpha differs from the IFD's "
+                                f"by at most {d_alpha:.3g} deg; each trim is a row of the table 'JSBSim turn trim' "
+                                "in the section"))
 
 
 def _figure(ctx: Context, tt: list[TurnTrimRow]) -> Figure:
@@ -173,7 +177,7 @@ def render(ctx: Context) -> Section:
         return sec
     rows = [[getattr(row, k) for k in COLUMNS] for row in tt]
     sec.tables.append(Table("eta0_turn_trim", "JSBSim turn trim (FGTrim mode 5) beside the IFD coordinated turn at "
-                            "the same speed and turn rate", COLUMNS, rows,
+                            "the same speed and turn rate", COLUMNS, rows, display=SHOWN,
                             note="tol_* convert FGTrim's own tolerance (udot..wdot 1e-3 ft/s^2, pdot..rdot 1e-4 "
                                  "rad/s^2) into alpha and thrust."))
     _turn_trim_checks(sec, tt)

@@ -73,15 +73,28 @@ def _figure(ctx: Context, sw) -> Figure:
     phi = np.array([float(d["euler_frd_deg"]["phi"]) for d in ds])
     U = np.degrees(np.array([deflections_rad(d) for d in ds], dtype=float))
     fig = Figure("ifd_sweep", "Attitude, thrust and deflections against the tether tension",
-                 "Compare with seed 000 Fig. 2.", data=["ifd_attitude"])
+                 "Compare with seed 000 Fig. 2. Red dashed: the polar's alpha validity limits and the deflection "
+                 "limits.", data=["ifd_attitude"])
     fig.files = figures.sweep_figure(ctx.out / "figures" / fig.id, np.array(sw.tensions_N), {
         "bank [deg]": {"wind-axis bank mu (seed)": arr("bank_deg"), "Euler roll phi (JSBSim)": phi},
         "angle of attack [deg]": {"exact (eq. 37)": arr("alpha_deg"), "Cardano (eqs. 38-39)": arr("alpha_cardano_deg")},
         "thrust and drag [N]": {"thrust (eq. 37)": arr("thrust_N"), "thrust Cardano (eqs. 38-39)": arr("thrust_cardano_N"),
                                 "drag": arr("drag_N")},
         "control deflections [deg]": {"delta_a": U[:, 0], "delta_e": U[:, 1], "delta_r": U[:, 2]},
-    }, sw.highlight_N)
+    }, sw.highlight_N, limits=_limits(ctx))
     return fig
+
+
+def _limits(ctx: Context) -> dict:
+    """The alpha validity limits of the polar and the deflection limits, drawn on their panels."""
+    ac = ctx.aircraft
+    lo, hi = (math.degrees(a) for a in ac.polar.alpha_valid)
+    dm = np.degrees(np.asarray(ac.deflection_max_rad, dtype=float))
+    dmax = float(dm.max())
+    dlab = (f"deflection limit +-{dmax:g} deg" if np.allclose(dm, dmax) else
+            "largest deflection limit +-{:g} deg (a, e, r: {})".format(dmax, ", ".join(f"{x:g}" for x in dm)))
+    return {"angle of attack [deg]": [(hi, f"polar validity limit {lo:g} .. {hi:g} deg"), (lo, "")],
+            "control deflections [deg]": [(dmax, dlab), (-dmax, "")]}
 
 
 def _checks(ctx: Context, sec: Section, sw) -> None:

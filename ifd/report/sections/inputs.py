@@ -34,7 +34,13 @@ def render(ctx: Context) -> Section:
         if i == j or I[i, j]:
             arows.append([n, float(I[i, j]), "kg m^2"])
     arows.append(["deflection limits (a, e, r)", ", ".join(f"{deg(x):g}" for x in ac.deflection_max_rad), "deg"])
-    sec.tables.append(Table("inputs_aircraft", "Aircraft (from the parameter file)", ["quantity", "value", "unit"], arows))
+    ixz = float(I[0, 2])
+    note = (f"I_B[0,2] = {ixz:.4g} kg m^2 is the entry of the FLU inertia tensor, -int x z_FLU dm; with z_FLU = "
+            f"-z_FRD it equals the parameter file's Ixz_frd_kgm2 = int x z_FRD dm (the product of inertia, same "
+            f"number and sign); JSBSim's FRD tensor D I_B D holds -Ixz = {float(ac.I_FRD[0, 2]):.4g} kg m^2 there."
+            if ixz else "")
+    sec.tables.append(Table("inputs_aircraft", "Aircraft (from the parameter file)", ["quantity", "value", "unit"], arows,
+                            note=note))
     drows = [[k, float(v)] for k, v in vars(ac.derivatives).items() if v]
     sec.tables.append(Table("inputs_derivatives", "Stability and control derivatives (FRD, per rad)",
                             ["derivative", "value"], drows,

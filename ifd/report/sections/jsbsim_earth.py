@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model import INFO, Check, Section, Table
+from .. import figures
+from ..model import INFO, Check, Figure, Section, Table
 from .base import NotAvailable, SectionSpec, short
 from .context import Context
 
@@ -37,6 +38,15 @@ def render(ctx: Context) -> Section:
                             ["phase_deg", "earth_terms_force_rel", "earth_terms_moment_rel",
                              "residual_minus_terms_force_rel", "residual_minus_terms_moment_rel"], trows,
                             render=len(trows) <= 12))
+    ph = np.array([r[0] for r in trows], dtype=float)
+    T = np.array([r[1:] for r in trows], dtype=float)
+    fig = Figure("jsbsim_earth", "Rotating Earth: JSBSim's Earth terms and the residual left after subtracting them",
+                 "Log scale; exact zeros are drawn at 1e-18. Dashed: the residual tolerance.", data=["jsbsim_earth"])
+    fig.files = figures.residual_figure(ctx.out / "figures" / fig.id, ph, {
+        "Earth terms, forces / (m g)": T[:, 0], "Earth terms, moments / (q S b)": T[:, 1],
+        "residual minus terms, forces / (m g)": T[:, 2], "residual minus terms, moments / (q S b)": T[:, 3]},
+        tol["jsbsim_force_residual_rel"])
+    sec.figures.append(fig)
     sec.checks.append(Check("earth_terms", "size of the Earth terms, forces / (m g)", INFO, et.max_terms_force_rel,
                             detail=f"moments / (q S b): {short(et.max_terms_moment_rel)}"))
     sec.checks.append(Check.within("earth_force_minus_terms", CHECKS[0][1], et.max_force_residual_minus_terms_rel,

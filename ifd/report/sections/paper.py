@@ -10,6 +10,8 @@ from ..paper_folder import write_paper_folder
 from .base import SectionSpec
 from .context import Context
 
+#: A table with more columns than this and at most 4 rows is shown transposed (it would not fit at 1280 px).
+WIDE = 9
 TITLE = "Reproduction of the seed's figures and numbers"
 CHECKS = (("paper_table1", "Table I: signs of the sensitivities computed = the seed's printed signs"),)
 FIGURE_TITLES = {"fig1a": "Fig. 1a: bank mu against eta", "fig1b": "Fig. 1b: bank mu against the colatitude",
@@ -53,6 +55,11 @@ def render(ctx: Context) -> Section:
                              ("table4", "Table IV: derived quantities recomputed beside the printed values",
                               res.table4)):
         cols = list(dict.fromkeys(c for r in rows for c in r))
+        if len(cols) > WIDE and len(rows) <= 4:  # a few wide rows: transposed, one column per row
+            head = ["quantity", *(str(r.get(cols[0])) for r in rows)]
+            sec.tables.append(Table(f"paper_{key}", title, head, [[c, *(r.get(c) for r in rows)] for c in cols[1:]],
+                                    note=f"Transposed: one column per {cols[0]}."))
+            continue
         sec.tables.append(Table(f"paper_{key}", title, cols, [[r.get(c) for c in cols] for r in rows]))
     _checks(sec, res)
     sec.results = {"figures": pngs, **res.to_summary()}
