@@ -34,7 +34,7 @@ def short(v) -> str:
     if isinstance(v, bool):
         return str(v)
     if isinstance(v, float):
-        return f"{v:.4g}"
+        return "0" if v == 0.0 else f"{v:.4g}"  # no "-0"
     if isinstance(v, (list, tuple)):
         return "(" + ", ".join(short(x) for x in v) + ")"
     return str(v)
