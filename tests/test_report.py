@@ -21,6 +21,8 @@ from ifd.report import build, figures
 from ifd.report import sections as sec_mod
 from ifd.report.build import write_report
 from ifd.report.case import CaseError, default_case, load_case, parse_case
+from ifd.report.render import fmt
+from ifd.report.sections.base import short
 from ifd.report.writer import atomic_dir
 from ifd.resources import cases_dir
 
@@ -518,3 +520,8 @@ def test_the_reports_paper_folder_is_what_the_entry_point_writes(tmp_path, monke
         assert (tmp_path / "r" / "paper" / name).read_text() == (REPO / "reports" / "paper" / name).read_text(), name
     for f in s["sections"]["paper"]["results"]["figures"].values():
         assert (tmp_path / "r" / f).stat().st_size > 1000
+
+
+def test_numbers_for_people_have_no_minus_zero_and_show_the_double_floor():
+    assert fmt(-0.0) == "0" and short(-0.0) == "0" and short(-1e-15) == "-1e-15"
+    assert fmt(-9.624e-29) == "|x| < 1e-20" and fmt(2.1e-17) == "2.100e-17" and fmt(15.92299) == "15.923"

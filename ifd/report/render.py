@@ -15,8 +15,14 @@ from .model import FAIL, INFO, NOT_RUN, PASS, Section
 _STATUS_WORD = {PASS: "pass", FAIL: "FAIL", NOT_RUN: "not run", INFO: "info"}
 
 
+#: Below this magnitude a number in the report is rounding noise of an exact zero: every quantity is O(1e-3 .. 1e3)
+#: in SI and the smallest meaningful ones are relative residuals of ~1e-17; shown as such, not as digits.
+DOUBLE_FLOOR = 1e-20
+
+
 def fmt(v) -> str:
-    """Numbers for people: 6 significant digits, scientific below 1e-3 (residuals), booleans as yes/no."""
+    """Numbers for people: 6 significant digits, scientific below 1e-3 (residuals), booleans as yes/no, no "-0",
+    magnitudes below :data:`DOUBLE_FLOOR` as ``|x| < 1e-20``."""
     if v is None:
         return ""
     if isinstance(v, bool):
@@ -30,6 +36,8 @@ def fmt(v) -> str:
             return "inf" if v > 0 else "-inf"
         if v == 0.0:
             return "0"
+        if abs(v) < DOUBLE_FLOOR:
+            return f"|x| < {DOUBLE_FLOOR:g}"
         if abs(v) < 1e-3 or abs(v) >= 1e7:
             return f"{v:.3e}"
         return f"{v:.6g}"
