@@ -70,14 +70,14 @@ def _jsbsim_eta0(ctx: Context, sec: Section) -> None:
 
 
 def _sideslip_paragraph(tt: list[TurnTrimRow]) -> str:
-    """Why JSBSim's turn trim sideslips, with the numbers of its steepest banked trim."""
-    r = max(tt, key=lambda row: (abs(row.phi_cmd_deg), row.speed_mps))
-    g_psidot = np.degrees(np.arctan(np.tan(np.radians(r.mu_deg_ifd)) / np.cos(np.radians(r.alpha_deg_ifd))))
+    """Why JSBSim's turn trim sideslips, with the numbers of the banked trim that sideslips most."""
+    r = max(tt, key=lambda row: abs(row.beta_deg_jsbsim))
+    phi_from_mu = np.degrees(np.arctan(np.tan(np.radians(r.mu_deg_ifd)) / np.cos(np.radians(r.alpha_deg_ifd))))
     return (f"Why JSBSim's turn trim sideslips (its trim at V = {r.speed_mps:g} m/s, phi = {r.phi_cmd_deg:g} deg): "
             f"FGTrim's turn mode imposes psi_dot = g tan(phi)/V = {r.psidot_rad_s:.4g} rad/s with phi its Euler "
             "roll. A coordinated turn at that rate has tan(mu) = V psi_dot/g for the wind-axis bank mu, so the IFD "
             f"flies mu = {r.mu_deg_ifd:.4g} deg (equal to JSBSim's roll by construction, not a check), and its Euler "
-            f"roll is larger: tan(phi) = tan(mu)/cos(alpha) gives {g_psidot:.4g} deg at alpha = "
+            f"roll is larger: tan(phi) = tan(mu)/cos(alpha) gives {phi_from_mu:.4g} deg at alpha = "
             f"{r.alpha_deg_ifd:.4g} deg (the IFD's own Euler roll: {r.phi_deg_ifd:.4g} deg). Held at the smaller "
             f"roll {r.phi_deg_jsbsim:.4g} deg, JSBSim's lift is tilted too little to turn at that rate and the trim "
             f"makes up the side force with a sideslip beta = {r.beta_deg_jsbsim:.4g} deg.")
