@@ -139,16 +139,20 @@ def timeseries_figure(stem: Path, panels: dict) -> dict:
     return save(fig, stem)
 
 
-def xy_figure(stem: Path, panels: dict, xlabel: str) -> dict:
-    """Side-by-side panels; ``panels`` maps title -> {label: (x, y)}."""
+def xy_figure(stem: Path, panels: dict, xlabel: str, bands: dict | None = None) -> dict:
+    """Side-by-side panels; ``panels`` maps title -> {label: (x, y)}; ``bands`` maps a title -> (x, half-width,
+    label): a grey tolerance band +-half-width around 0."""
     plt = _plt()
     n = len(panels)
     fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.4), squeeze=False)
     for ax, (title, lines) in zip(axes[0], panels.items()):
+        if bands and title in bands:
+            bx, half, blabel = bands[title]
+            ax.fill_between(bx, -np.asarray(half), np.asarray(half), color="0.85", label=blabel, zorder=0)
         for label, (x, y) in lines.items():
             style = "--" if "classical" in label else "-"
             ax.plot(x, y, style, marker="o", ms=3.5, label=label)
-        ax.set_title(title)
+        ax.set_ylabel(title)
         ax.set_xlabel(xlabel)
         ax.legend()
     fig.tight_layout()

@@ -164,8 +164,14 @@ def _figure(ctx: Context, tt: list[TurnTrimRow]) -> Figure:
     fig = Figure("eta0_turn_trim", "JSBSim turn trim beside the IFD coordinated turn",
                  "JSBSim's turn trim holds the Euler roll phi with psi_dot = g tan(phi)/V; the IFD's coordinated turn "
                  "at that rate has wind-axis bank mu = phi_JSBSim but a larger Euler roll, and JSBSim's trim flies "
-                 "the turn with a sideslip instead.", data=["eta0_turn_trim"])
-    fig.files = figures.xy_figure(ctx.out / "figures" / fig.id, panels, "speed [m/s]")
+                 "the turn with a sideslip instead. Grey: FGTrim's own tolerance converted into alpha.",
+                 data=["eta0_turn_trim"])
+    level = sorted(tt, key=lambda r: r.speed_mps)
+    tol = {}
+    for r in level:  # FGTrim's tolerance in alpha per speed (the same at every bank), the band of the alpha panel
+        tol.setdefault(r.speed_mps, r.tol_alpha_deg)
+    band = {keys[2]: (np.array(list(tol)), np.array(list(tol.values())), "FGTrim's tolerance in alpha")}
+    fig.files = figures.xy_figure(ctx.out / "figures" / fig.id, panels, "speed [m/s]", bands=band)
     return fig
 
 
