@@ -116,7 +116,9 @@ def residual_figure(stem: Path, phase_deg, curves: dict, tolerance: float | None
     ax.set_xlabel("phase psi along the circle [deg]")
     ax.set_ylabel("|residual|")
     ax.set_title("forces / (m g), moments / (q S b)", fontsize=9, loc="left")
-    ax.legend(ncol=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=7.5)
+    # below the axes, off the data, in as many rows as the labels need to fit the figure's width
+    ncol = 7 if max(len(lab) for lab in curves) <= 12 else 3
+    ax.legend(ncol=ncol, loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=7.5)
     fig.tight_layout()
     return save(fig, stem)
 
