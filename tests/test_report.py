@@ -525,3 +525,14 @@ def test_the_reports_paper_folder_is_what_the_entry_point_writes(tmp_path, monke
 def test_numbers_for_people_have_no_minus_zero_and_show_the_double_floor():
     assert fmt(-0.0) == "0" and short(-0.0) == "0" and short(-1e-15) == "-1e-15"
     assert fmt(-9.624e-29) == "|x| < 1e-20" and fmt(2.1e-17) == "2.100e-17" and fmt(15.92299) == "15.923"
+
+
+def test_a_feasible_case_has_no_nearest_circle_and_says_feasible(tmp_path):
+    ctx = sec_mod.Context(parse_case("[flight]\nspeed_mps = 15.0\n[checks]\njsbsim = false\n"), tmp_path)
+    sec = sec_mod.margins.render(ctx)
+    fc = sec.results["flight_condition"]
+    assert fc["feasible"] is True and fc["reasons"] == [] and fc["n_feasible"] >= 1
+    assert sec.paragraphs[0].startswith("Flight condition: feasible")
+    assert "the case's circle is feasible" in sec.paragraphs[1]
+    assert {c.id: c.status for c in sec.checks} == {"nearest_force_residual": "not_run",
+                                                    "nearest_moment_residual": "not_run"}
