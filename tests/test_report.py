@@ -21,6 +21,8 @@ from ifd.report import build, figures
 from ifd.report import sections as sec_mod
 from ifd.report.build import write_report
 from ifd.report.case import CaseError, default_case, load_case, parse_case
+from ifd.report.render import fmt
+from ifd.report.sections.base import short
 from ifd.report.writer import atomic_dir
 from ifd.resources import cases_dir
 
@@ -159,6 +161,22 @@ def test_summary_has_schema_inputs_versions_commit(fast_report):
     assert s["versions"]["numpy"] and "jsbsim" in s["versions"]
     assert "git_commit" in s
     assert s["verdict"] == summary["verdict"]
+
+
+def test_two_verdicts_in_the_summary_and_one_sentence_at_the_top(fast_report):
+    out, s, _ = fast_report
+    fc = s["flight_condition"]
+    # the seed's Sec. V circle stalls at its zero-bank tension: infeasible, while the cross-check is a separate word
+    assert fc["feasible"] is False and fc["reasons"] == ["alpha_beyond_validity"]
+    assert s["verdict"]["overall"] == "INCOMPLETE"
+    page = (out / "index.html").read_text()
+    top = page[:page.index('id="verdict"')]
+    assert "Cross-check INCOMPLETE" in top and "Flight condition: NOT feasible" in top and "stall" in top
+    assert "Flight condition: NOT feasible" in (out / "report.md").read_text().split("## ")[0]
+    # the margins section names the speed that makes it feasible; its JSBSim checks did not run (switched off)
+    m = s["sections"]["margins"]["results"]["margins"]
+    assert [b["parameter"] for b in m["boundaries"]] == ["speed"] and m["nearest_speed_mps"] == 13.8
+    assert s["checks"]["margins.nearest_force_residual"]["status"] == "not_run"
 
 
 def test_switched_off_sections_count_as_not_run(fast_report):
@@ -332,7 +350,7 @@ def test_cli_unknown_aircraft_exits_2_before_writing(tmp_path):
 def test_html_is_well_formed(fast_report):
     from html.parser import HTMLParser
 
-    void = {"meta", "img", "br", "link", "hr", "input"}
+    void = {"meta", "img", "br", "wbr", "link", "hr", "input"}
 
     class Nesting(HTMLParser):
         def __init__(self):
@@ -398,7 +416,7 @@ def test_jsbsim_sections_render_from_the_typed_suite(tmp_path):
     assert {c.id: c.status for c in fl.checks}["flight_radius"] == "pass"
     eta = sec_mod.eta0.render(ctx)
     st = {c.id: c.status for c in eta.checks}
-    assert st["turn_trim_alpha"] == "pass" and st["classical_turn"] == "pass"
+    assert st["turn_trim_alpha"] == "pass" and st["classical_turn"] == "info"
     # the trim that did not converge is reported, not compared
     assert st["turn_trim_failed_11_30"] == "info"
     conv = sec_mod.conventions.render(ctx)
@@ -502,3 +520,19 @@ def test_the_reports_paper_folder_is_what_the_entry_point_writes(tmp_path, monke
         assert (tmp_path / "r" / "paper" / name).read_text() == (REPO / "reports" / "paper" / name).read_text(), name
     for f in s["sections"]["paper"]["results"]["figures"].values():
         assert (tmp_path / "r" / f).stat().st_size > 1000
+
+
+def test_numbers_for_people_have_no_minus_zero_and_show_the_double_floor():
+    assert fmt(-0.0) == "0" and short(-0.0) == "0" and short(-1e-15) == "-1e-15"
+    assert fmt(-9.624e-29) == "|x| < 1e-20" and fmt(2.1e-17) == "2.100e-17" and fmt(15.92299) == "15.923"
+
+
+def test_a_feasible_case_has_no_nearest_circle_and_says_feasible(tmp_path):
+    ctx = sec_mod.Context(parse_case("[flight]\nspeed_mps = 15.0\n[checks]\njsbsim = false\n"), tmp_path)
+    sec = sec_mod.margins.render(ctx)
+    fc = sec.results["flight_condition"]
+    assert fc["feasible"] is True and fc["reasons"] == [] and fc["n_feasible"] >= 1
+    assert sec.paragraphs[0].startswith("Flight condition: feasible")
+    assert "the case's circle is feasible" in sec.paragraphs[1]
+    assert {c.id: c.status for c in sec.checks} == {"nearest_force_residual": "not_run",
+                                                    "nearest_moment_residual": "not_run"}

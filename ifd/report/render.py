@@ -15,8 +15,14 @@ from .model import FAIL, INFO, NOT_RUN, PASS, Section
 _STATUS_WORD = {PASS: "pass", FAIL: "FAIL", NOT_RUN: "not run", INFO: "info"}
 
 
+#: Below this magnitude a number in the report is rounding noise of an exact zero: every quantity is O(1e-3 .. 1e3)
+#: in SI and the smallest meaningful ones are relative residuals of ~1e-17; shown as such, not as digits.
+DOUBLE_FLOOR = 1e-20
+
+
 def fmt(v) -> str:
-    """Numbers for people: 6 significant digits, scientific below 1e-3 (residuals), booleans as yes/no."""
+    """Numbers for people: 6 significant digits, scientific below 1e-3 (residuals), booleans as yes/no, no "-0",
+    magnitudes below :data:`DOUBLE_FLOOR` as ``|x| < 1e-20``."""
     if v is None:
         return ""
     if isinstance(v, bool):
@@ -30,6 +36,8 @@ def fmt(v) -> str:
             return "inf" if v > 0 else "-inf"
         if v == 0.0:
             return "0"
+        if abs(v) < DOUBLE_FLOOR:
+            return f"|x| < {DOUBLE_FLOOR:g}"
         if abs(v) < 1e-3 or abs(v) >= 1e7:
             return f"{v:.3e}"
         return f"{v:.6g}"
@@ -73,6 +81,7 @@ p.meta { color: var(--muted); margin: 0 0 14px; font-size: 13px; }
 .verdict.FAIL { background:#fdecea; border-color:#f2b8b5; } .verdict.FAIL .word { color: var(--fail); }
 .verdict.INCOMPLETE { background:#fff6e0; border-color:#f0d48a; } .verdict.INCOMPLETE .word { color: var(--notrun); }
 .counts span { margin-right: 18px; }
+p.headline { font-size: 16px; font-weight: 600; }
 nav.toc { font-size: 13px; margin: 8px 0 0; } nav.toc a { margin-right: 14px; color: #2b5797; }
 .badge { display:inline-block; font-size:12px; font-weight:600; padding:1px 8px; border-radius:10px; color:#fff;
          vertical-align: middle; margin-left: 6px; }
@@ -84,7 +93,7 @@ nav.toc { font-size: 13px; margin: 8px 0 0; } nav.toc a { margin-right: 14px; co
 .scroll { overflow-x: auto; margin: 6px 0 4px; }
 table { border-collapse: collapse; font-size: 13px; font-variant-numeric: tabular-nums; }
 th, td { border-bottom: 1px solid var(--line); padding: 4px 9px; text-align: left; vertical-align: top; }
-th { background: #f3f5f7; font-weight: 600; white-space: nowrap; }
+th { background: #f3f5f7; font-weight: 600; }
 td.num { text-align: right; white-space: nowrap; font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-size: 12px; }
 tr.hl td { background: var(--hl); font-weight: 600; }
 td.st-pass { color: var(--pass); font-weight: 700; } td.st-fail { color: var(--fail); font-weight: 700; }
@@ -104,13 +113,23 @@ def _e(x) -> str:
     return html.escape(str(x), quote=True)
 
 
-def _table_html(t, data_dir="data") -> str:
+def _header(c) -> str:
+    """A column name that may wrap after its underscores (long unit-suffixed names would widen the table)."""
+    return "_<wbr>".join(_e(part) for part in str(c).split("_"))
+
+
+def plotted(t, figures) -> str:
+    """" (plotted above)" when a figure of the section is drawn from table ``t``, else nothing."""
+    return " (plotted above)" if any(t.id in f.data for f in figures if f.files) else ""
+
+
+def _table_html(t, data_dir="data", figures=()) -> str:
     if not t.render:
         return (f'<h3>{_e(t.title)}</h3><p class="note">{len(t.rows)} rows x {len(t.columns)} columns, in '
-                f'<a href="{data_dir}/{_e(t.id)}.csv">{data_dir}/{_e(t.id)}.csv</a> (plotted above).</p>')
+                f'<a href="{data_dir}/{_e(t.id)}.csv">{data_dir}/{_e(t.id)}.csv</a>{plotted(t, figures)}.</p>')
     cols, rows = _displayed(t)
     out = [f'<h3>{_e(t.title)}</h3><div class="scroll"><table><thead><tr>']
-    out += [f"<th>{_e(c)}</th>" for c in cols]
+    out += [f"<th>{_header(c)}</th>" for c in cols]
     out.append("</tr></thead><tbody>")
     for i, r in enumerate(rows):
         cls = ' class="hl"' if i in t.highlight else ""
@@ -178,6 +197,26 @@ def _verdict_rows_html(pairs, detail: bool) -> str:
     return "".join(out)
 
 
+_CROSS_CHECK = {"PASS": "the IFD, the forward model and JSBSim agree within the stated tolerances",
+                "FAIL": "at least one comparison of the IFD, the forward model and JSBSim is outside its tolerance",
+                "INCOMPLETE": "no comparison failed, but some did not run"}
+
+
+def headline(summary: dict) -> str:
+    """The two verdicts in one sentence: the cross-check and the flight condition."""
+    v, fc = summary["verdict"], summary.get("flight_condition") or {}
+    cross = f"Cross-check {v['overall']}: {_CROSS_CHECK[v['overall']]}."
+    if fc.get("feasible") is None:
+        flight = "Flight condition: " + "; ".join(fc.get("reason_text") or ["not computed"]) + "."
+    elif fc["feasible"]:
+        flight = f"Flight condition: feasible at F_ext = {fmt(fc['F_ext_N'])} N."
+    else:
+        flight = (f"Flight condition: NOT feasible at F_ext = {fmt(fc['F_ext_N'])} N ("
+                  + "; ".join(fc["reason_text"]) + f"; {fc['n_feasible']} of {fc['n_tensions']} swept tensions "
+                  "feasible).")
+    return f"{cross} {flight}"
+
+
 def render_html(summary: dict, sections: list[Section]) -> str:
     v = summary["verdict"]
     case = summary["inputs"]["case"]
@@ -189,7 +228,10 @@ def render_html(summary: dict, sections: list[Section]) -> str:
            f'<p class="meta">generated {_e(summary.get("generated_utc", ""))} &middot; ifd {_e(ver.get("ifd", "?"))}'
            f' &middot; JSBSim {_e(ver.get("jsbsim") or "not available")} &middot; git {_e(summary.get("git_commit") or "unknown")}'
            f' &middot; case source: {_e(case.get("source", ""))}</p>']
-    out.append(f'<section class="verdict {v["overall"]}" id="verdict"><div class="word">{v["overall"]}</div>'
+    fc = summary.get("flight_condition") or {}
+    fc_cls = {True: "PASS", False: "FAIL"}.get(fc.get("feasible"), "INCOMPLETE")
+    out.append(f'<p class="headline verdict {fc_cls}" id="headline">{_e(headline(summary))}</p>')
+    out.append(f'<section class="verdict {v["overall"]}" id="verdict"><div class="word">cross-check: {v["overall"]}</div>'
                f'<div class="counts"><span>passed: <b>{v["passed"]}</b></span><span>failed: <b>{v["failed"]}</b></span>'
                f'<span>not run: <b>{v["not_run"]}</b></span><span>information: <b>{v["info"]}</b></span></div>')
     out.append('<p class="note">PASS: every check within its tolerance. FAIL: at least one is not. INCOMPLETE: none '
@@ -233,10 +275,11 @@ def render_html(summary: dict, sections: list[Section]) -> str:
         if figs:
             out.append("</div>")
         if s.layout == "row":
-            out.append('<div class="tables-row">' + "".join(f"<div>{_table_html(t)}</div>" for t in s.tables) + "</div>")
+            out.append('<div class="tables-row">' + "".join(f"<div>{_table_html(t, figures=s.figures)}</div>"
+                                                             for t in s.tables) + "</div>")
         else:
             for t in s.tables:
-                out.append(_table_html(t))
+                out.append(_table_html(t, figures=s.figures))
         out.append("</section>")
     timings = summary.get("timings_s", {})
     if timings:
@@ -271,7 +314,8 @@ def render_markdown(summary: dict, sections: list[Section]) -> str:
            f"generated {summary.get('generated_utc', '')} · ifd {ver.get('ifd', '?')} · JSBSim "
            f"{ver.get('jsbsim') or 'not available'} · git {summary.get('git_commit') or 'unknown'} · case source: "
            f"{case.get('source', '')}", "",
-           f"## Verdict: **{v['overall']}**", "",
+           f"**{headline(summary)}**", "",
+           f"## Cross-check verdict: **{v['overall']}**", "",
            f"passed {v['passed']} · failed {v['failed']} · not run {v['not_run']} · information {v['info']}", ""]
     out += _md_table(["section", "status", "passed", "failed", "not run", "information"],
                      [[s.title, s.status.replace("_", " "), *(_counts(s)[k] for k in (PASS, FAIL, NOT_RUN, INFO))]
@@ -310,8 +354,8 @@ def render_markdown(summary: dict, sections: list[Section]) -> str:
         for t in s.tables:
             out += [f"### {t.title}", ""]
             if not t.render:
-                out += [f"{len(t.rows)} rows x {len(t.columns)} columns in [data/{t.id}.csv](data/{t.id}.csv) "
-                        "(plotted above).", ""]
+                out += [f"{len(t.rows)} rows x {len(t.columns)} columns in [data/{t.id}.csv](data/{t.id}.csv)"
+                        f"{plotted(t, s.figures)}.", ""]
                 continue
             out += _md_table(*_displayed(t), t.highlight)
             out += ["", (f"{t.note} " if t.note else "") + f"Data: [data/{t.id}.csv](data/{t.id}.csv)"
