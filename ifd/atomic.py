@@ -292,6 +292,20 @@ def sweep_stale_temp_dirs(base: str | os.PathLike | None = None) -> list[str]:
     return removed
 
 
+def remove_own_temp_dirs(base: str | os.PathLike | None = None) -> list[str]:
+    """Remove this process's own ``<tmp>/ifd-<kind>-<pid>-*`` folders: the last step of an interrupted run, so a
+    signal that lands inside a clean-up (and cut it short) leaves no debris either."""
+    base = Path(base or tempfile.gettempdir())
+    removed = []
+    with contextlib.suppress(OSError):
+        for e in os.scandir(base):
+            m = _PRIVATE_RE.match(e.name)
+            if m and int(m.group(1)) == os.getpid() and e.is_dir(follow_symlinks=False):
+                shutil.rmtree(e.path, ignore_errors=True)
+                removed.append(e.name)
+    return removed
+
+
 def private_temp_dir(kind: str) -> Path:
     """A new folder ``<tmp>/ifd-<kind>-<pid>-XXXX`` (the owner removes it; a dead owner's is swept later)."""
     if not re.fullmatch(r"[a-z0-9]+", kind):

@@ -23,7 +23,7 @@ import warnings
 import numpy as np
 
 from .. import __version__
-from ..atomic import sweep_stale_temp_dirs
+from ..atomic import remove_own_temp_dirs, sweep_stale_temp_dirs
 
 #: Sub-command modules, in the order ``ifd --help`` lists them. A module that is not there yet is skipped.
 SUBCOMMANDS = ("trajectory", "parallel", "check", "aircraft_cmd", "existence", "conventions", "report", "regress",
@@ -161,6 +161,13 @@ def _on_term(signum, frame):
     raise Terminated()
 
 
+def _ignore_further_signals() -> None:
+    """While an interrupted run cleans up, a second Ctrl-C or TERM must not cut the clean-up short."""
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+
+
 def _parse(parser: Parser, argv):
     args, extras = parser.parse_known_args(argv)
     sub = _deepest_parser(parser, args)
@@ -189,9 +196,10 @@ def main(argv: list[str] | None = None) -> int:
     if sys.stdout is None:  # started with stdout closed (``ifd ... >&-``): like a closed pipe, nothing to print to
         sys.stdout = open(os.devnull, "w")
     parser = build_parser()
-    old_term = None
+    old_term = old_int = None
     if threading.current_thread() is threading.main_thread():
         old_term = signal.signal(signal.SIGTERM, _on_term)
+        old_int = signal.getsignal(signal.SIGINT)
     name = "ifd"
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
@@ -208,8 +216,10 @@ def main(argv: list[str] | None = None) -> int:
         _say(f"{name}: {'terminated' if term else 'interrupted'}")
         return 143 if term else 130
     finally:
-        if old_term is not None:
+        if old_term is not None:  # an in-process caller (a test, a notebook) gets its own handlers back
             signal.signal(signal.SIGTERM, old_term)
+            if old_int is not None:
+                signal.signal(signal.SIGINT, old_int)
 
 
 def _run(parser: Parser, argv) -> int:
@@ -235,6 +245,8 @@ def _run(parser: Parser, argv) -> int:
         _say(f"{prog}: error: {where}{exc.strerror or exc}")
         return 2
     except KeyboardInterrupt as exc:
+        _ignore_further_signals()
+        remove_own_temp_dirs()
         term = isinstance(exc, Terminated)
         _say(f"{prog}: {'terminated' if term else 'interrupted'}")
         return 143 if term else 130
