@@ -10,6 +10,8 @@ from ..jsbsim.foreign import locate
 from ..jsonsafe import jsonable
 from . import CliError
 from .jsbsim_args import add_condition_arguments, condition_from_args
+from ..jsbsim.identified_file import IdentifiedFileError, check_target, write_parameter_file
+from ..jsbsim.identify import identify
 
 
 def register_action(aircraft_subparsers) -> None:
@@ -25,9 +27,6 @@ def register_action(aircraft_subparsers) -> None:
 
 
 def _run(args) -> int:
-    from ..jsbsim.identified_file import IdentifiedFileError, check_target, write_parameter_file
-    from ..jsbsim.identify import identify
-
     cond = condition_from_args(args)
     name, _ = locate(args.source)  # an unknown aircraft is refused before any work or progress output
     out = Path(args.out)

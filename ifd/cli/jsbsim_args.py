@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 
 from . import CliError
+from ..jsbsim.probe import Condition
 
 
 def add_condition_arguments(p) -> None:
@@ -20,8 +21,6 @@ def add_condition_arguments(p) -> None:
 
 def condition_from_args(args):
     """The checked :class:`ifd.jsbsim.probe.Condition` of the parsed options (one-line CliError otherwise)."""
-    from ..jsbsim.probe import Condition
-
     if not (math.isfinite(args.speed_mps) and 1.0 <= args.speed_mps <= 1000.0):
         raise CliError(f"--speed-mps must be a true airspeed between 1 and 1000 m/s, got {args.speed_mps:g}")
     if not (math.isfinite(args.altitude_m) and -400.0 <= args.altitude_m <= 30000.0):

@@ -10,6 +10,7 @@ from ..jsbsim.foreign import locate
 from ..jsonsafe import jsonable
 from . import CliError
 from .jsbsim_args import add_condition_arguments, condition_from_args
+from ..jsbsim.trim_compare import trim_compare
 
 
 def register(subparsers) -> None:
@@ -32,8 +33,6 @@ def _check_angles(values, name, limit):
 
 
 def _run(args) -> int:
-    from ..jsbsim.trim_compare import trim_compare
-
     cond = condition_from_args(args)
     locate(args.jsbsim_aircraft)  # an unknown aircraft is refused before any work or progress output
     _check_angles(args.bank_deg, "--bank-deg", 75.0)
