@@ -152,7 +152,7 @@ def bench(growth_out: dict | None = None) -> list[dict]:
 
 def growth_figure(growth: dict, path: Path) -> None:
     """Wall time against points, log-log, with the fitted slopes (the report's figure style)."""
-    from ifd.report.figures import _plt as report_pyplot  # the report's matplotlib set-up and style
+    from ifd.report.figures import styled_pyplot as report_pyplot  # the report's matplotlib set-up and style
 
     plt = report_pyplot()
     fig, ax = plt.subplots(figsize=(6.0, 4.0))

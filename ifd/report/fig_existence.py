@@ -1,5 +1,5 @@
 """Figures of seed 001's existence analysis, marked (P): ``f_t(theta)`` with its zeros and the equilibrium
-map over the envelope. Drawn in the report's figure style (:func:`ifd.report.figures._plt`); saved either
+map over the envelope. Drawn in the report's figure style (:func:`ifd.report.figures.styled_pyplot`); saved either
 beside a report page (:func:`ft_figure_files`, PNG + SVG through :func:`ifd.report.figures.save`) or to one
 file whose format is its suffix (:func:`write_figure`, for ``ifd existence --plot``).
 """
@@ -13,12 +13,12 @@ import numpy as np
 
 from ..atomic import atomic_write_bytes
 from ..existence import ExistenceResult
-from .figures import _plt, save
+from .figures import styled_pyplot, save
 
 
 def ft_figure(result: ExistenceResult):
     """``f_t(theta)`` ((P) eq. 17) over the circle with its zeros marked (filled: T >= 0, open: T < 0)."""
-    plt = _plt()
+    plt = styled_pyplot()
     fig, ax = plt.subplots(figsize=(7.0, 3.6))
     ax.plot(np.degrees(result.theta_grid), result.ft_grid, lw=1.4, color="C0", label=r"$f_t(\theta)$ (P eq. 17)")
     ax.axhline(0.0, color="k", lw=0.6)
@@ -42,7 +42,7 @@ def ft_figure(result: ExistenceResult):
 def equilibrium_map_figure(emap: dict, title: str = ""):
     """An :func:`ifd.equilibria.equilibrium_map`: number of equilibria with T >= 0 (colour) and in total
     (numbers) over air speed x flight-path angle."""
-    plt = _plt()
+    plt = styled_pyplot()
     V, G = np.asarray(emap["speeds"]), np.degrees(np.asarray(emap["flight_paths"]))
     cp, ct = np.asarray(emap["count_positive"]), np.asarray(emap["count"])
     fig, ax = plt.subplots(figsize=(7.0, 4.0))
@@ -66,7 +66,7 @@ def ft_figure_files(stem: Path, result: ExistenceResult) -> dict:
 
 def write_figure(fig, path) -> Path:
     """Save ``fig`` to ``path`` in the format of its suffix (PNG without one), atomically, and close it."""
-    plt = _plt()
+    plt = styled_pyplot()
     path = Path(path)
     buf = io.BytesIO()
     try:

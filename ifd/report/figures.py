@@ -36,7 +36,7 @@ def timed():
         _SPENT.reset(token)
 
 
-def _plt():
+def styled_pyplot():
     """pyplot with the Agg backend and the one style (imported on the first figure: matplotlib is heavy and
     most ``ifd`` commands draw nothing)."""
     global _PLT
@@ -58,7 +58,7 @@ def save(fig, stem: Path, dpi: float | None = None) -> dict:
     Every figure fixes its layout with tight_layout before saving: no bbox_inches="tight" (it costs one more full
     draw per file).
     """
-    plt = _plt()
+    plt = styled_pyplot()
     t0 = time.perf_counter()
     stem.parent.mkdir(parents=True, exist_ok=True)
     for ext, meta in ((".png", {"Software": None}), (".svg", {"Date": None, "Creator": None})):
@@ -79,7 +79,7 @@ def sweep_figure(stem: Path, tension, series: dict, highlight: float | None, xla
                  limits: dict | None = None) -> dict:
     """A 2x2 grid of panels over the swept tension; ``series`` maps panel title -> {label: y array}; ``limits``
     maps a panel title -> [(y, label)]: horizontal limit lines (validity limit, deflection limits) drawn in red."""
-    plt = _plt()
+    plt = styled_pyplot()
     n = len(series)
     cols = 2
     rows = (n + 1) // 2
@@ -105,7 +105,7 @@ def sweep_figure(stem: Path, tension, series: dict, highlight: float | None, xla
 
 def residual_figure(stem: Path, phase_deg, curves: dict, tolerance: float | None) -> dict:
     """Log-scale residuals against phase; ``curves`` maps label -> array (relative, >= 0)."""
-    plt = _plt()
+    plt = styled_pyplot()
     fig, ax = plt.subplots(figsize=(9.0, 3.6))
     for label, y in curves.items():
         y = np.abs(np.asarray(y, dtype=float))
@@ -125,7 +125,7 @@ def residual_figure(stem: Path, phase_deg, curves: dict, tolerance: float | None
 
 def timeseries_figure(stem: Path, panels: dict) -> dict:
     """Stacked panels over time; ``panels`` maps title -> {label: (t, y)}."""
-    plt = _plt()
+    plt = styled_pyplot()
     n = len(panels)
     fig, axes = plt.subplots(n, 1, figsize=(9.0, 1.7 * n + 0.8), sharex=True, squeeze=False)
     handles = labels = None
@@ -144,7 +144,7 @@ def timeseries_figure(stem: Path, panels: dict) -> dict:
 def xy_figure(stem: Path, panels: dict, xlabel: str, bands: dict | None = None) -> dict:
     """Side-by-side panels; ``panels`` maps title -> {label: (x, y)}; ``bands`` maps a title -> (x, half-width,
     label): a grey tolerance band +-half-width around 0."""
-    plt = _plt()
+    plt = styled_pyplot()
     n = len(panels)
     fig, axes = plt.subplots(1, n, figsize=(4.6 * n, 3.4), squeeze=False)
     for ax, (title, lines) in zip(axes[0], panels.items()):
@@ -165,7 +165,7 @@ def xy_figure(stem: Path, panels: dict, xlabel: str, bands: dict | None = None) 
 
 def _bank_lines(stem: Path, x, curves: dict, xlabel: str, title: str, mark=None) -> dict:
     """Seed 000 Fig. 1a / 1b: bank against ``x`` per curve; ``mark(ax, label, color)`` adds per-curve marks."""
-    plt = _plt()
+    plt = styled_pyplot()
     fig, ax = plt.subplots(figsize=(5.2, 3.6))
     for label, mu in curves.items():
         line, = ax.plot(x, mu, label=label)
@@ -203,7 +203,7 @@ def paper_fig1b(stem: Path, theta_deg, mu_by_eta: dict, kappa: float) -> dict:
 
 def paper_fig1c(stem: Path, E, TH_deg, MU, locus_eta, locus_theta_deg) -> dict:
     """Fig. 1c: bank over (eta, theta), its mu = 0 contour and eq. 43's locus."""
-    plt = _plt()
+    plt = styled_pyplot()
     fig, ax = plt.subplots(figsize=(5.6, 3.8))
     lim = np.abs(MU).max()
     pc = ax.pcolormesh(E, TH_deg, MU, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto", rasterized=True)
@@ -221,7 +221,7 @@ def paper_fig1c(stem: Path, E, TH_deg, MU, locus_eta, locus_theta_deg) -> dict:
 
 def paper_fig2(stem: Path, f2) -> dict:
     """Fig. 2 for one reading (an :class:`ifd.compare.paper.Fig2`): attitude, and thrust and drag, against tension."""
-    plt = _plt()
+    plt = styled_pyplot()
     F = f2.tensions_N
     fig, axes = plt.subplots(1, 2, figsize=(9.5, 3.6))
     ax = axes[0]

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..jsbsim.fly_results import ACTUATOR_NAMES
-from .figures import _plt, save
+from .figures import styled_pyplot, save
 
 #: At most this many points per line (long flights are decimated for drawing; the CSV keeps every step).
 MAX_POINTS = 4000
@@ -19,7 +19,7 @@ def _every(n: int) -> slice:
 
 def path_figure(stem: Path, runs: list, reference_W: np.ndarray) -> dict:
     """The reference path (one lap, ``reference_W``) and every flown track, in W (NWU) about the anchor."""
-    plt = _plt()
+    plt = styled_pyplot()
     fig = plt.figure(figsize=(6.5, 5.5))
     ax = fig.add_subplot(projection="3d")
     ax.plot(*reference_W.T, color="k", lw=1.2, ls="--", label="reference (IFD path)")
@@ -38,7 +38,7 @@ def path_figure(stem: Path, runs: list, reference_W: np.ndarray) -> dict:
 
 def error_figure(stem: Path, runs: list) -> dict:
     """Position, attitude, speed and (wind-axis) bank errors over time; for a circle also radius and height."""
-    plt = _plt()
+    plt = styled_pyplot()
     circle = runs[0][1].path.get("path") == "circle"
     n = 6 if circle else 4
     fig, axes = plt.subplots(n, 1, figsize=(8.0, 1.9 * n), sharex=True, squeeze=False)
@@ -67,7 +67,7 @@ def error_figure(stem: Path, runs: list) -> dict:
 
 def actuator_figure(stem: Path, label: str, r) -> dict:
     """The four JSBSim actuator outputs (normalised: 1 = limit) against their limits, and what was asked."""
-    plt = _plt()
+    plt = styled_pyplot()
     s = r.series
     e = _every(s.t_s.size)
     lower = {"throttle": -r.actuator_limits.get("regeneration", 0.0)}

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..report.figures import _plt as report_pyplot  # the report's matplotlib set-up and style
+from ..report.figures import styled_pyplot as report_pyplot  # the report's matplotlib set-up and style
 from ..report.figures import save
 from .ifd_bulk import REASON_CODES
 from .spec import SweepSpec
