@@ -18,14 +18,14 @@ def setup():
 
 
 def _solve(c, ac, v, F, r=18.544):
-    return solve_parallel(ac, c.tether_length_m, v, F, clockwise=c.clockwise, rho=c.rho_kgm3, g=c.g_ms2, radius=r)
+    return solve_parallel(ac, c.tether_length_m, v, F, clockwise=c.clockwise, rho=c.rho_kgm3, g=c.g_mps2, radius=r)
 
 
 def test_speed_boundary_is_where_alpha_reaches_the_validity_limit(setup):
     """The seed's Sec. V circle stalls; its speed boundary (found on the feasibility flags) is where the IFD's
     alpha equals the polar's validity limit, an independent quantity of the same solution."""
     c, ac = setup
-    m = margins(ac, c.tether_length_m, c.speed_ms, 15.923, 18.544, clockwise=c.clockwise, rho=c.rho_kgm3, g=c.g_ms2)
+    m = margins(ac, c.tether_length_m, c.speed_mps, 15.923, 18.544, clockwise=c.clockwise, rho=c.rho_kgm3, g=c.g_mps2)
     (b,) = m.along("speed")
     assert b.below == ("alpha_beyond_validity",) and b.above == ()
     alpha = _solve(c, ac, b.value, 15.923).to_summary()["alpha_deg"]

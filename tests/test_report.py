@@ -50,7 +50,7 @@ def fast_report(tmp_path_factory):
 def test_default_case_is_the_seed_setup():
     c = default_case()
     assert c.aircraft == "paper-2kg"
-    assert c.tether_length_m == 20.0 and c.geometry == {"radius_m": 18.544} and c.speed_ms == 11.7
+    assert c.tether_length_m == 20.0 and c.geometry == {"radius_m": 18.544} and c.speed_mps == 11.7
     # 10-16 N in 1.5 N steps, computed from the start/stop/step of the embedded TOML
     assert c.tensions_N == pytest.approx((10.0, 11.5, 13.0, 14.5, 16.0), abs=1e-12)
     assert c.include_zero_bank
@@ -492,9 +492,9 @@ def test_forward_residual_is_small_for_the_ifd_state_and_fails_for_a_wrong_one()
     ac = load_aircraft(c.aircraft)
     sw = tension_sweep(ac, c)
     sol, F = sw.solutions[0], sw.tensions_N[0]
-    good = forward_residual(ac, sol, F, c.rho_kgm3, c.g_ms2, c.speed_ms)
+    good = forward_residual(ac, sol, F, c.rho_kgm3, c.g_mps2, c.speed_mps)
     assert good.force_rel < 1e-12 and good.moment_rel < 1e-12
-    bad = forward_residual(ac, sol, F, 1.1 * c.rho_kgm3, c.g_ms2, c.speed_ms)
+    bad = forward_residual(ac, sol, F, 1.1 * c.rho_kgm3, c.g_mps2, c.speed_mps)
     assert bad.force_rel > 1e-2
 
 

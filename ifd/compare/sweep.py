@@ -47,8 +47,8 @@ def solution_summary(sol: ParallelSolution) -> dict:
 
 def solve_case(ac: Aircraft, case: Case, F_ext_N: float) -> ParallelSolution:
     """The case's circle (tether length, geometry, speed, direction, rho, g) at one tension."""
-    return solve_parallel(ac, case.tether_length_m, case.speed_ms, F_ext_N, clockwise=case.clockwise,
-                          rho=case.rho_kgm3, g=case.g_ms2, **case.geometry_kwargs())
+    return solve_parallel(ac, case.tether_length_m, case.speed_mps, F_ext_N, clockwise=case.clockwise,
+                          rho=case.rho_kgm3, g=case.g_mps2, **case.geometry_kwargs())
 
 
 def tension_sweep(ac: Aircraft, case: Case) -> TensionSweep:

@@ -111,16 +111,6 @@ class Case:
     data: dict = field(default_factory=dict, repr=False)
 
     @property
-    def speed_ms(self) -> float:
-        """Old spelling of :attr:`speed_mps` (kept while callers move to the new name)."""
-        return self.speed_mps
-
-    @property
-    def g_ms2(self) -> float:
-        """Old spelling of :attr:`g_mps2`."""
-        return self.g_mps2
-
-    @property
     def colatitude_rad(self) -> float:
         """The colatitude implied by the one geometry key given (r = L sin(theta), z0 = L cos(theta))."""
         L = self.tether_length_m

@@ -101,7 +101,7 @@ class Context:
     @_Result("forward model (ifd.dynamics)")
     def forward(self) -> ForwardSweep:
         c, sw = self.case, self.sweep
-        return forward_sweep(self.aircraft, sw.solutions, sw.tensions_N, c.rho_kgm3, c.g_ms2, c.speed_ms)
+        return forward_sweep(self.aircraft, sw.solutions, sw.tensions_N, c.rho_kgm3, c.g_mps2, c.speed_mps)
 
     @_Result("flight condition (ifd.compare.margins)")
     def flight_condition(self) -> FlightCondition:
@@ -112,8 +112,8 @@ class Context:
     def margins(self) -> Margins:
         c, sw = self.case, self.sweep
         d = sw.summaries[sw.focus_index]
-        return margins(self.aircraft, c.tether_length_m, c.speed_ms, sw.focus_N, float(d["radius_m"]),
-                       clockwise=c.clockwise, rho=c.rho_kgm3, g=c.g_ms2)
+        return margins(self.aircraft, c.tether_length_m, c.speed_mps, sw.focus_N, float(d["radius_m"]),
+                       clockwise=c.clockwise, rho=c.rho_kgm3, g=c.g_mps2)
 
     def _small_suite(self, speed_mps: float, F_ext_N: float) -> SuiteResult:
         """The JSBSim trim residuals alone (few phases, no flight, no turn trim) of the case's circle at another
@@ -126,7 +126,7 @@ class Context:
 
     @_Result("JSBSim: the case's circle untethered (eta = 0)")
     def jsbsim_eta0(self) -> SuiteResult:
-        return self._small_suite(self.case.speed_ms, 0.0)
+        return self._small_suite(self.case.speed_mps, 0.0)
 
     @_Result("JSBSim: the nearest feasible circle")
     def jsbsim_nearest(self) -> SuiteResult:
@@ -140,7 +140,7 @@ class Context:
         """The JSBSim suite at the focus circle, with the report's parts: the residuals over the whole sweep, every
         branch, the rotating Earth and the frame experiments of :mod:`ifd.conventions` (part by part)."""
         c, sw = self.case, self.sweep
-        circle = Circle(L=c.tether_length_m, v0=c.speed_ms, F_ext=sw.focus_N, clockwise=c.clockwise,
+        circle = Circle(L=c.tether_length_m, v0=c.speed_mps, F_ext=sw.focus_N, clockwise=c.clockwise,
                         **c.geometry_kwargs())
         return run_suite(self.aircraft, circle, points=c.checks["jsbsim_points"],
                          revolutions=c.checks["flight_revolutions"], turn_speeds=None if c.checks["turn_trim"] else (),
@@ -162,7 +162,7 @@ class Context:
     @_Result("existence (ifd.existence)")
     def existence(self) -> ExistenceAtCircle:
         sw, c = self.sweep, self.case
-        return existence_at_circle(self.aircraft, sw.summaries[sw.focus_index], sw.focus_N, c.speed_ms, c.rho_kgm3)
+        return existence_at_circle(self.aircraft, sw.summaries[sw.focus_index], sw.focus_N, c.speed_mps, c.rho_kgm3)
 
     @_Result("seed reproduction (ifd.compare.paper)")
     def paper(self) -> PaperReproduction:

@@ -26,7 +26,7 @@ SHOWN = ["speed_mps", "phi_cmd_deg", "radius_m", "phi_deg_jsbsim", "beta_deg_jsb
 def _ifd_part(ctx: Context, sec: Section) -> None:
     c, tol = ctx.case, ctx.case.tolerances
     d = solution_summary(ctx.sweep.eta0)
-    turn = classical_turn(d, c.speed_ms, c.g_ms2)
+    turn = classical_turn(d, c.speed_mps, c.g_mps2)
     e = d["euler_frd_deg"]
     sec.tables.append(Table("eta0_ifd", "IFD at F_ext = 0 on the case circle beside the classical turn",
                             ["quantity", "IFD", "classical", "unit"],

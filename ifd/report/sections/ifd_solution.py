@@ -129,7 +129,7 @@ def render(ctx: Context) -> Section:
     d0 = sw.summaries[0]
     sec.paragraphs.append(
         f"Circle: L = {c.tether_length_m:g} m, r = {d0['radius_m']:.6g} m, colatitude "
-        f"{d0['colatitude_deg']:.6g} deg, v0 = {c.speed_ms:g} m/s, kappa = v0^2/(g L) = {d0['kappa']:.6g}. "
+        f"{d0['colatitude_deg']:.6g} deg, v0 = {c.speed_mps:g} m/s, kappa = v0^2/(g L) = {d0['kappa']:.6g}. "
         f"Zero-bank tension (eq. 43): {sw.zero_bank_tension_N:.6g} N"
         + (" (highlighted row)." if sw.highlight_N is not None else ".")
         + " Euler angles are JSBSim's 3-2-1 angles of R_NED_FRD at phase 0; mu is the seed's wind-axis bank "

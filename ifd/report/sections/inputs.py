@@ -16,7 +16,7 @@ def render(ctx: Context) -> Section:
         ["case", c.name, ""], ["case source", c.source, ""], ["aircraft", ac.name, str(ac.path or "")],
         ["tether length L", c.tether_length_m, "m"], [f"circle ({geo_key})", geo_val, ""],
         ["direction", "clockwise" if c.clockwise else "counter-clockwise seen from above (seed)", ""],
-        ["speed v0", c.speed_ms, "m/s"], ["air density rho", c.rho_kgm3, "kg/m^3"], ["gravity g", c.g_ms2, "m/s^2"],
+        ["speed v0", c.speed_mps, "m/s"], ["air density rho", c.rho_kgm3, "kg/m^3"], ["gravity g", c.g_mps2, "m/s^2"],
         ["tension sweep", ", ".join(f"{t:g}" for t in c.tensions_N), "N"],
         ["zero-bank tension added", c.include_zero_bank, ""],
     ]
