@@ -203,6 +203,14 @@ class TabulatedPolar(Polar):
     def dCD(self, alpha):
         return self._spl_D(self._wrap(alpha), 1)
 
+    def spline(self, which: str) -> CubicSpline:
+        """The cubic spline of ``C_L`` (``which="CL"``) or ``C_D`` over alpha [rad] (not wrapped), the one
+        the polar evaluates (its pieces are what :mod:`ifd.jsbsim.functions` writes as XML)."""
+        spl = {"CL": self._spl_L, "CD": self._spl_D}.get(which)
+        if spl is None:
+            raise KeyError(f"which must be 'CL' or 'CD', got {which!r}")
+        return spl
+
     def describe(self) -> dict:
         d = super().describe()
         d.update(source=self.source, rows=int(np.asarray(self.alpha_deg).size), periodic=self.periodic)

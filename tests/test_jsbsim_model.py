@@ -140,12 +140,14 @@ def test_cli_builds_and_refuses_bad_input(tmp_path):
     assert not (tmp_path / "x").exists()  # nothing half-written
 
 
-def test_non_linear_polar_is_refused_with_a_reason():
-    from ifd.polar import TabulatedPolar
+def test_unknown_polar_is_refused_with_a_reason():
+    from ifd.polar import Polar
+
+    class Opaque(Polar):  # a polar with neither coefficients, a spline nor an expression tree to write
+        name = "opaque"
 
     ac = load_aircraft("paper-2kg")
-    a = np.linspace(-10, 10, 9)
-    pol = TabulatedPolar(a, 0.1 * a, 0.02 + 0.001 * a * a)
+    pol = Opaque()
     with pytest.raises(model.ModelError, match="linear-parabolic"):
         model.aircraft_xml(dataclasses.replace(ac, polar=pol))
 

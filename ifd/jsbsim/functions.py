@@ -1,9 +1,22 @@
-"""JSBSim ``<function>`` XML of the 360-degree polars (:mod:`ifd.polar360`): the one expression tree that numpy
-evaluates, walked node by node into JSBSim's math elements, so that the JSBSim model uses literally the same
-function as ``ifd`` (the post-stall cross-check of issue 6). ``alpha`` is JSBSim's ``aero/alpha-rad``, in
-(-pi, pi] like the tree's wrapped alpha."""
+"""JSBSim ``<function>`` XML of the polars JSBSim cannot take from a table: the 360-degree polars
+(:mod:`ifd.polar360`), whose one expression tree that numpy evaluates is walked node by node into JSBSim's math
+elements (the post-stall cross-check of issue 6), and the cubic spline of a tabulated polar
+(:class:`ifd.polar.TabulatedPolar`), written piece by piece (issue 12: a JSBSim ``<table>`` would interpolate
+linearly). Either way the JSBSim model uses literally the same function as ``ifd``. ``alpha`` is JSBSim's
+``aero/alpha-rad``, in (-pi, pi] like the tree's wrapped alpha.
+
+The spline is written in its own local basis: on the piece ``[x_k, x_k+1)`` it is
+``((c0 dx + c1) dx + c2) dx + c3`` with ``dx = alpha - x_k`` (scipy's ``PPoly`` coefficients, Horner's scheme),
+the piece chosen by a balanced tree of ``<ifthen><lt>`` on the knots (scipy's rule: ``x_k <= alpha < x_k+1``, the
+first and last pieces extended beyond the table). Unlike a truncated-power basis ``p3(alpha) + sum c_k
+max(alpha - x_k, 0)^3``, whose terms grow with the table's width and cancel, every term here is bounded by the
+piece's own size, so JSBSim's double arithmetic differs from scipy's by a few ulps (``tests/test_spline_xml.py``).
+"""
 from __future__ import annotations
 
+import math
+
+from ..polar import TabulatedPolar
 from ..polar360 import Abs, Alpha, Const, Cos, Diff, Expr, ExprPolar, IfLt, Prod, Sin, Sum
 
 ALPHA_PROPERTY = "aero/alpha-rad"
@@ -69,3 +82,42 @@ def polar_terms(polar: ExprPolar, prefix: str = "ifd/", alpha_property: str = AL
         "CD_text": polar.CD_expr.text(),
         "params": dict(polar.params),
     }
+
+
+
+def _piece_xml(c, x0: float, var: str) -> str:
+    """``((c0 dx + c1) dx + c2) dx + c3``, ``dx = var - x0``, as JSBSim math elements."""
+    dx = f"<difference><property>{var}</property>{_value(x0)}</difference>"
+    acc = _value(c[0])
+    for ck in c[1:]:
+        acc = f"<sum><product>{acc}{dx}</product>{_value(ck)}</sum>"
+    return acc
+
+
+def _tree_xml(x, coef, lo: int, hi: int, var: str) -> str:
+    """Pieces ``lo..hi`` of a spline, chosen by ``<ifthen>`` on the knots (``alpha < x_mid``: the left half)."""
+    if lo == hi:
+        return _piece_xml(coef[:, lo], x[lo], var)
+    mid = (lo + hi + 1) // 2
+    return (f"<ifthen><lt><property>{var}</property>{_value(x[mid])}</lt>"
+            f"{_tree_xml(x, coef, lo, mid - 1, var)}{_tree_xml(x, coef, mid, hi, var)}</ifthen>")
+
+
+def spline_expression_xml(polar: TabulatedPolar, which: str, var: str = ALPHA_PROPERTY) -> str:
+    """The bare JSBSim math element evaluating ``polar``'s spline of ``C_L`` (``which="CL"``) or ``C_D`` at the
+    property ``var`` [rad]; for a periodic polar ``var`` must already be wrapped (:func:`wrapped_alpha_xml`)."""
+    spl = polar.spline(which)
+    x, coef = spl.x, spl.c
+    if coef.shape[0] != 4:
+        raise TypeError(f"expected a cubic spline, got order {coef.shape[0] - 1}")
+    return _tree_xml(x, coef, 0, len(x) - 2, var)
+
+
+def wrapped_alpha_xml(polar: TabulatedPolar, var: str = ALPHA_PROPERTY) -> str:
+    """``var`` moved into the periodic spline's period ``[x_0, x_0 + 2 pi)`` (the polar's own wrap)."""
+    a0 = float(polar.spline("CL").x[0])
+    a = f"<property>{var}</property>"
+    two_pi = 2.0 * math.pi
+    return (f"<ifthen><lt>{a}{_value(a0)}</lt><sum>{a}{_value(two_pi)}</sum>"
+            f"<ifthen><lt>{a}{_value(a0 + two_pi)}</lt>{a}<difference>{a}{_value(two_pi)}</difference></ifthen>"
+            "</ifthen>")

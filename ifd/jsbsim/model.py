@@ -4,7 +4,8 @@ The XML implements the SAME model as the IFD (seed 000 eqs. 10, 12, 13 with the 
 stability/control model of eq. 27), so that residuals between the two can reach rounding level:
 
 * forces in JSBSim's DRAG/SIDE/LIFT wind axes, ``C_L = CL0 + CL_alpha alpha + CL_de de``,
-  ``C_D = CD0 + k_alpha alpha^2 + CD_de de`` (or the formula of an :mod:`ifd.polar360` polar),
+  ``C_D = CD0 + k_alpha alpha^2 + CD_de de`` (or the formula of an :mod:`ifd.polar360` polar, or the cubic
+  spline of a tabulated polar written piece by piece, :func:`ifd.jsbsim.functions.spline_expression_xml`),
   ``C_Y = CY_beta beta`` (``aero/alpha-rad``, ``aero/beta-rad``); at beta = 0 these axes are the seed's
   eq. 7 directions up to the factor ``sign(cos alpha)`` on lift and side force (eq. 7's ``e_L`` keeps the
   side of the wing normal, JSBSim's wind axes rotate with alpha), which the XML applies;
@@ -37,9 +38,9 @@ import numpy as np
 
 from ..aircraft import Aircraft, load_aircraft
 from ..atomic import atomic_write_text
-from ..polar import LinearParabolicPolar
+from ..polar import LinearParabolicPolar, TabulatedPolar
 from ..polar360 import ExprPolar
-from .functions import polar_expression_xml
+from .functions import polar_expression_xml, spline_expression_xml, wrapped_alpha_xml
 from ..resources import aircraft_dir, aircraft_names, is_source_checkout
 from .planet import SpherePlanet
 from .units import FT2_M2, FT_M, JSBSIM_HPTOFTLBSSEC, JSBSIM_HPTOWATTS, JSBSIM_SLUGTOLB, LBF_N, SLUG_KG, SLUGFT2_KGM2
@@ -127,11 +128,11 @@ def lateral_mixing_matrix(ac: Aircraft) -> np.ndarray:
 def aerodynamics_xml(ac: Aircraft) -> str:
     pol = ac.polar
     expr_polar = isinstance(pol, ExprPolar)  # the same formula as XML (ifd.jsbsim.functions)
-    if not isinstance(pol, LinearParabolicPolar) and not expr_polar:
+    spline_polar = isinstance(pol, TabulatedPolar)  # the same spline, piece by piece (ifd.jsbsim.functions)
+    if not isinstance(pol, LinearParabolicPolar) and not expr_polar and not spline_polar:
         raise ModelError(
-            f"aircraft {ac.name!r}: the JSBSim model supports the linear-parabolic polar and the formula "
-            f"polars of ifd.polar360 only (got {getattr(pol, 'name', type(pol).__name__)!r}: a table would be "
-            "interpolated differently by JSBSim)")
+            f"aircraft {ac.name!r}: the JSBSim model supports the linear-parabolic, tabulated (cubic spline) and "
+            f"formula polars of ifd.polar360 only (got {getattr(pol, 'name', type(pol).__name__)!r})")
     d = ac.derivatives
     da_max, de_max, dr_max = (float(x) for x in ac.deflection_max_rad)
     alpha, beta = _prop("aero/alpha-rad"), _prop("aero/beta-rad")
@@ -165,7 +166,9 @@ def aerodynamics_xml(ac: Aircraft) -> str:
     out.append(lat_defl("ifd/da-rad", da_max, "fcs/aileron-cmd-norm", "fcs/roll-trim-cmd-norm", 0, "aileron"))
     out.append(defl("ifd/de-rad", de_max, "fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm", "elevator"))
     out.append(lat_defl("ifd/dr-rad", dr_max, "fcs/rudder-cmd-norm", "fcs/yaw-trim-cmd-norm", 1, "rudder"))
-    if expr_polar:
+    if spline_polar:
+        out += _spline_polar_functions(pol, d, de)
+    elif expr_polar:
         text = _xml_escape(getattr(pol, "formula", "") or getattr(pol, "name", "polar"))
         out.append(_sum_function("ifd/CL", [polar_expression_xml(pol, "CL"), _prod(_val(d.CL_de), de)],
                                  f"lift coefficient of the 360-degree polar {text} + CL_de de"))
@@ -203,6 +206,22 @@ def aerodynamics_xml(ac: Aircraft) -> str:
         out.append(f'    <axis name="{axis}">\n      <function name="{fname}">{_prod(*items)}</function>\n    </axis>\n')
     out.append("  </aerodynamics>\n")
     return "".join(out)
+
+
+def _spline_polar_functions(pol: TabulatedPolar, d, de: str) -> list[str]:
+    """``ifd/CL`` and ``ifd/CD`` of a tabulated polar: its cubic spline piece by piece (+ CL_de de, CD_de de); a
+    periodic polar first wraps alpha into the spline's period (``ifd/alpha-polar-rad``)."""
+    out, var = [], "aero/alpha-rad"
+    if pol.periodic:
+        var = "ifd/alpha-polar-rad"
+        out.append(f'    <function name="{var}">\n      <description>alpha wrapped into the periodic spline\'s '
+                   f"period</description>\n      {wrapped_alpha_xml(pol)}\n    </function>\n")
+    rows = int(np.asarray(pol.alpha_deg).size)
+    for k, what, ctl in (("CL", "lift", d.CL_de), ("CD", "drag", d.CD_de)):
+        out.append(_sum_function(f"ifd/{k}", [spline_expression_xml(pol, k, var), _prod(_val(ctl), de)],
+                                 f"{what} coefficient: the cubic spline of the tabulated polar "
+                                 f"{_xml_escape(pol.name)} ({rows} rows) + {k}_de de"))
+    return out
 
 
 def _tether_system_xml() -> str:
