@@ -10,6 +10,7 @@ their names.
 from __future__ import annotations
 
 from .flight import FORCED, QUANTUM_NOTE, CircleModes, Flight, FlightRun, FlightSeries, FlightVerdict
+from .foreign_check import AeroTerm, AxisSplit, RealPhase, RealTetherCheck, SourceSplit
 from .residuals import (CLOSED_FORM_NOTE, EARTH_TERMS_NOTE, EXACT_NOTE, RESIDUAL_AXES, BranchResidual, BranchResiduals,
                         EarthTerms, EarthTermsRow, PhaseResidual, ResidualSeries, ResidualSweep, TrimResiduals,
                         circle_summary)
@@ -17,7 +18,7 @@ from .signs import Judgement, SignCheck, Verdict
 from .suite import FLIGHT_PYTHON_TETHER_NOTE, PlanetDesc, SuiteResult
 from .turn_trim import TurnTrim, TurnTrimRow
 
-__all__ = ["BranchResidual", "BranchResiduals", "CLOSED_FORM_NOTE", "CircleModes", "EARTH_TERMS_NOTE", "EXACT_NOTE",
+__all__ = ["AeroTerm", "AxisSplit", "RealPhase", "RealTetherCheck", "SourceSplit", "BranchResidual", "BranchResiduals", "CLOSED_FORM_NOTE", "CircleModes", "EARTH_TERMS_NOTE", "EXACT_NOTE",
            "EarthTerms", "EarthTermsRow", "FLIGHT_PYTHON_TETHER_NOTE", "FORCED", "Flight", "FlightRun", "FlightSeries",
            "FlightVerdict", "Judgement", "PhaseResidual", "PlanetDesc", "QUANTUM_NOTE", "RESIDUAL_AXES",
            "ResidualSeries", "ResidualSweep", "SignCheck", "SuiteResult", "TrimResiduals", "TurnTrim", "TurnTrimRow",
