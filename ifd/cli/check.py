@@ -10,11 +10,12 @@ import math
 import sys
 from pathlib import Path
 
-from ..jsbsim.identified_file import load_any_aircraft
+from ..jsbsim.identified_file import PREFIX, load_any_aircraft, parse_spec
 from ..jsbsim import verdict as _verdict
 from ..jsbsim.circle import Circle
 from ..jsbsim.planet import SpherePlanet
-from ..jsbsim.results import SuiteResult, TrimResiduals
+from ..jsbsim.results import RealTetherCheck, SuiteResult, TrimResiduals
+from ..jsbsim.results.foreign_check import KINDS
 from ..jsbsim.suite import run_suite
 from ..jsonsafe import jsonable
 from ..report.case import CaseError, default_case, parse_case
@@ -37,7 +38,10 @@ def register(subparsers) -> None:
                    help="planet radius for the flight runs [m] (default 1e8: finer position quantisation)")
     p.add_argument("--tether-stiffness", type=float, default=0.0, metavar="N/M",
                    help="elastic tether for the flight runs: tension + k (length - L) (default 0: constant tension)")
-    p.add_argument("--anchor-height", type=float, default=0.0, metavar="M", help="anchor height above sea level [m]")
+    p.add_argument("--anchor-height", type=float, default=None, metavar="M",
+                   help="anchor height above sea level [m] (default 0; for a jsbsim:NAME aircraft the identification "
+                        "altitude minus the circle's height, not below 0, so that the circle flies where the model was "
+                        "identified)")
     p.add_argument("--earth", action="store_true", help="JSBSim's default rotating WGS84 Earth instead of the sphere")
     p.add_argument("--tolerances", metavar="FILE.toml",
                    help="tolerances with the keys of a case file's [tolerances] section (default: the default case's)")
@@ -86,12 +90,16 @@ def _run(args) -> int:
     if args.tether_stiffness < 0:
         raise CliError("--tether-stiffness must be >= 0")
     tol = load_tolerances(args.tolerances)
-    ac = load_any_aircraft(args.aircraft)
     circle = _circle(args)
+    real = args.aircraft if args.aircraft.startswith(PREFIX) else None
+    anchor = args.anchor_height
+    if anchor is None:
+        anchor = max(parse_spec(real)[1].altitude_m - float(circle.geometry().z0), 0.0) if real else 0.0
+    ac = load_any_aircraft(args.aircraft)
     planets = (None, None) if args.earth else (SpherePlanet(args.planet_radius), SpherePlanet(args.flight_planet_radius))
     suite = run_suite(ac, circle, points=args.points, revolutions=args.revolutions, earth=args.earth,
-                      planet=planets[0], flight_planet=planets[1], anchor_height_m=args.anchor_height,
-                      tether_stiffness_N_m=args.tether_stiffness)
+                      planet=planets[0], flight_planet=planets[1], anchor_height_m=anchor,
+                      tether_stiffness_N_m=args.tether_stiffness, real_aircraft=real)
     verdict = _verdict.judge(suite, tol)
     if args.json:
         json.dump(jsonable(suite.to_summary(series=not args.no_series)), sys.stdout, allow_nan=False)
@@ -171,6 +179,33 @@ def _print_turn_trim(suite: SuiteResult) -> None:
           "Euler roll at mu_cl, the IFD holds the wind-axis bank: JSBSim's beta is the difference")
 
 
+def _print_real(rc: RealTetherCheck) -> None:
+    s = rc.split
+    print(f"5. the same circle on JSBSim's own {rc.aircraft} (a tethered copy of its definition, non-rotating sphere "
+          f"R = {rc.planet_radius_m:g} m, anchor {rc.anchor_height_m:.6g} m): {rc.note}")
+    print(f"   throttle {rc.throttle:.6g} for the IFD thrust {rc.ifd_thrust_N:.6g} N; largest residual over "
+          f"{len(rc.phases)} phases: force {rc.max_force_residual_rel:.3g} m g, moment {rc.max_moment_residual_rel:.3g} "
+          "q S b")
+    print("   by source at phase 0 (JSBSim - IFD)  force FRD x y z [N] | drag side lift [N] | moment roll pitch yaw [N m]")
+
+    def row(name, f_frd, f_w, m):
+        return (f"   {name:12s} {f_frd[0]:10.4g} {f_frd[1]:10.4g} {f_frd[2]:10.4g} | {f_w[0]:10.4g} {f_w[1]:10.4g} "
+                f"{f_w[2]:10.4g} | {m[0]:10.4g} {m[1]:10.4g} {m[2]:10.4g}")
+
+    zero = (0.0, 0.0, 0.0)
+    for k in s.force_N:
+        m = s.moment_FRD(k) if k in s.moment_Nm else zero
+        print(row(k, s.force_FRD(k), s.force_wind(k), m))
+    print(row("total", s.force_FRD(), s.force_wind(), s.moment_FRD()))
+    print("   aerodynamics by axis at phase 0: JSBSim - identified model, by kind of term")
+    print("   axis   unit  " + "".join(f"{k:>11s}" for k in KINDS) + "      total  largest  (JSBSim's largest term)")
+    for a in rc.axes:
+        d = a.difference
+        big = max(a.terms, key=lambda t: abs(t.value)).name if a.terms else "-"
+        print(f"   {a.axis:6s} {a.unit:4s} " + "".join(f"{d[k]:11.4g}" for k in KINDS)
+              + f" {a.total_difference:10.4g}  {a.largest_kind:8s} ({big})")
+
+
 def _print_summary(suite: SuiteResult) -> None:
     print(f"JSBSim {suite.jsbsim_version}  aircraft {suite.aircraft}  planet: {suite.planet.text()}")
     for part, why in suite.errors.items():
@@ -187,4 +222,7 @@ def _print_summary(suite: SuiteResult) -> None:
             row = f" [conventions row {s.row}]" if s.row else ""
             print(f"   [{'ok' if s.ok else 'FAIL'}] {s.name}{row}: expected {_value(s.expected)}, "
                   f"observed {_value(s.observed)}")
-    print("verdict against the tolerances:")
+    if suite.real_aircraft is not None:
+        _print_real(suite.real_aircraft)
+    print("verdict against the tolerances (the real aircraft's residuals are not judged):"
+          if suite.real_aircraft is not None else "verdict against the tolerances:")

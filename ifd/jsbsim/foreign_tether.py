@@ -177,14 +177,20 @@ class _Tethered:
         xml_path.write_text(self.xml_text)
         (tmp / "planet.xml").write_text(planet.xml())
         self.fa = ForeignAircraft(str(folder), flaps_norm=cond.flaps_norm, gear_down=cond.gear_down)
-        self.cond = cond
-        fa = self.fa
-        if not fa.fdm.load_planet(str(tmp / "planet.xml"), False):
-            raise ForeignTetherError(f"JSBSim could not load the planet for {src_name!r}")
+        self.cond, self.cg_structural_m = cond, cg
+        try:
+            self._configure(tmp / "planet.xml")
+        except BaseException:
+            self.fa.close()
+            raise
+
+    def _configure(self, planet_xml: Path):
+        fa, cond = self.fa, self.cond
+        if not fa.fdm.load_planet(str(planet_xml), False):
+            raise ForeignTetherError(f"JSBSim could not load the planet for {fa.name!r}")
         fa.configure()
         fa.set_state(vt_mps=cond.speed_mps, altitude_m=cond.altitude_m, alpha_rad=0.05)
         fa.run_ic()
-        self.cg_structural_m = cg
         self.aero_rp_m = np.array([fa.get(f"metrics/aero-rp-{c}-in") for c in "xyz"]) * IN_M
         fa.start_engines(cond.mixture)
         fa.choose_surfaces()
@@ -280,11 +286,12 @@ def _source_split(ac: Aircraft, r, ex_state: dict) -> SourceSplit:
     force = {"aero": r.F_B["aero"] - F_aero_ifd, "prop": r.F_B["prop"] - T_B, "gravity": r.F_B["weight"] - m * g_B,
              "tether": r.F_B["external"] - f_B, "gear": r.F_B["gear"],
              "kinematics": -(r.mass_kg * np.cross(w_js, r.v_B) - m * np.cross(w, v))}
-    moment = {"aero": r.M_B["aero"] - np.cross(w, I @ w), "prop": r.M_B["prop"], "tether": r.M_B["external"],
+    M_aero_ifd = np.cross(w, I @ w)  # the IFD's thrust acts through the CG and the tether at it
+    moment = {"aero": r.M_B["aero"] - M_aero_ifd, "prop": r.M_B["prop"], "tether": r.M_B["external"],
               "gear": r.M_B["gear"], "kinematics": -(np.cross(w_js, I @ w_js) - np.cross(w, I @ w))}
     return SourceSplit(force_N=force, moment_Nm=moment, total_force_N=r.mass_kg * r.v_dot_B,
                        total_moment_Nm=I @ r.omega_dot_B, wind_axes_B=_wind_axes_FLU(r.alpha_rad, r.beta_rad),
-                       F_aero_ifd_B=F_aero_ifd)
+                       F_aero_ifd_B=F_aero_ifd, M_aero_ifd_B=M_aero_ifd)
 
 
 def _axis_split(tc: _Tethered, funcs: dict, ac: Aircraft, x: _Inputs, throttle: float, qbar_Pa: float

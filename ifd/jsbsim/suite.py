@@ -14,6 +14,7 @@ from ..aircraft import Aircraft
 from .bridge import Bridge, jsbsim_version
 from .circle import Circle, NoIFDSolution
 from .flight import FLIGHT_PLANET_RADIUS_M, flight_along_parallel
+from .foreign_tether import real_aircraft_check
 from .planet import SpherePlanet
 from .residuals import branch_residuals, residual_sweep, trim_residuals
 from .results import PlanetDesc, SignCheck, SuiteResult
@@ -65,7 +66,7 @@ def run_suite(aircraft: Aircraft, circle: Circle, *, points: int = 36, revolutio
               flight_planet: SpherePlanet | None = None, anchor_height_m: float = 0.0, turn_speeds=None,
               turn_banks_deg=(0.0, 15.0, 30.0), tether_stiffness_N_m: float = 0.0, sweep_tensions_N=None,
               branches: bool = False, earth_residuals: bool = False, frame_checks=None,
-              progress=None) -> SuiteResult:
+              progress=None, real_aircraft: str | None = None) -> SuiteResult:
     """Every JSBSim check of ``circle`` (:class:`ifd.jsbsim.circle.Circle`) for ``aircraft``.
 
     ``points``: phases for the residuals; ``revolutions`` flown at each time step of ``dts`` [s] (0 skips the
@@ -77,11 +78,20 @@ def run_suite(aircraft: Aircraft, circle: Circle, *, points: int = 36, revolutio
     Earth) and ``frame_checks`` (a callable ``bridge -> list[dict]`` of further sign experiments).
     ``progress``: a callable taking one line per part. Each part that raises is None with its reason in
     ``errors``; :class:`~ifd.jsbsim.circle.NoIFDSolution` (the IFD has no steady circle to check) is raised.
+    ``real_aircraft``: the ``jsbsim:NAME[@V,H]`` that ``aircraft`` was identified from; the circle is then also
+    flown on a tethered copy of that real aircraft (:func:`ifd.jsbsim.foreign_tether.real_aircraft_check`, on the
+    static checks' sphere), first, and an aircraft that cannot carry it raises (a ``ValueError``: a user error).
     """
     planet = None if earth else (planet or SpherePlanet())
     if flight_planet is None and not earth:
         flight_planet = SpherePlanet(FLIGHT_PLANET_RADIUS_M)
     parts = _Parts(progress)
+    real = None
+    if real_aircraft is not None:  # first, and not caught: an aircraft that cannot carry the check is a user error
+        if progress is not None:
+            progress("JSBSim: the circle on the real aircraft ...")
+        real = real_aircraft_check(real_aircraft, aircraft, circle, points=points, planet=planet,
+                                   anchor_height_m=anchor_height_m)
 
     def static():
         return Bridge(aircraft, planet=planet, earth=earth, anchor_height_m=anchor_height_m)
@@ -113,7 +123,8 @@ def run_suite(aircraft: Aircraft, circle: Circle, *, points: int = 36, revolutio
     return SuiteResult(jsbsim_version=jsbsim_version(), aircraft=aircraft.name, planet=_planet_desc(earth, planet),
                        anchor_height_m=anchor_height_m, trim=trim, flight=fl, flight_python=fl_py, turn_trim=tt,
                        signs=sc, wall_s=wall, errors=dict(parts.errors), sweep=extra["sweep"],
-                       branches=extra["branches"], earth=extra["earth"], tension_N=circle.F_ext, extended=extended)
+                       branches=extra["branches"], earth=extra["earth"], tension_N=circle.F_ext, extended=extended,
+                       real_aircraft=real)
 
 
 def _need(br: Bridge | None) -> Bridge:

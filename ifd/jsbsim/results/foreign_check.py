@@ -78,7 +78,8 @@ class SourceSplit:
     total_force_N: np.ndarray
     total_moment_Nm: np.ndarray
     wind_axes_B: np.ndarray
-    F_aero_ifd_B: np.ndarray
+    F_aero_ifd_B: np.ndarray  # the aerodynamic force and moment the IFD's balance requires (FLU)
+    M_aero_ifd_B: np.ndarray
 
     @property
     def force_sum_N(self) -> np.ndarray:

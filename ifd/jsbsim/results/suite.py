@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from .flight import Flight
+from .foreign_check import RealTetherCheck
 from .residuals import BranchResiduals, ResidualSweep, TrimResiduals
 from .signs import SignCheck
 from .turn_trim import TurnTrim
@@ -45,7 +46,9 @@ class SuiteResult:
     check 2 with the tether inside JSBSim / written from Python; ``turn_trim``: check 3; ``signs``: check 4
     (the bridge's experiments, then the frame experiments passed in); ``sweep``, ``branches``, ``earth``: the
     report's extra parts (check 1 over the tension sweep, every branch, the rotating Earth), None when not asked;
-    ``tension_N`` [N]: the circle's tension as given (None: the zero-bank tension); ``wall_s`` [s]: total time.
+    ``tension_N`` [N]: the circle's tension as given (None: the zero-bank tension); ``wall_s`` [s]: total time;
+    ``real_aircraft``: the circle on the tethered real JSBSim aircraft the model was identified from (None unless
+    asked).
     """
 
     jsbsim_version: str
@@ -64,6 +67,7 @@ class SuiteResult:
     earth: TrimResiduals | None = None
     tension_N: float | None = None
     extended: bool = False  # the report's parts were asked for: their keys go into the summary
+    real_aircraft: RealTetherCheck | None = None  # the circle on the real JSBSim aircraft (a jsbsim:NAME aircraft)
 
     @property
     def all_signs_ok(self) -> bool:
@@ -105,4 +109,6 @@ class SuiteResult:
                        tension_N=self.tension_N, errors=dict(self.errors))
         elif self.errors:
             out["errors"] = dict(self.errors)
+        if self.real_aircraft is not None:
+            out["real_aircraft"] = self.real_aircraft.to_summary()
         return out
