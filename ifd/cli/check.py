@@ -99,7 +99,10 @@ def _run(args) -> int:
     planets = (None, None) if args.earth else (SpherePlanet(args.planet_radius), SpherePlanet(args.flight_planet_radius))
     suite = run_suite(ac, circle, points=args.points, revolutions=args.revolutions, earth=args.earth,
                       planet=planets[0], flight_planet=planets[1], anchor_height_m=anchor,
-                      tether_stiffness_N_m=args.tether_stiffness, real_aircraft=real)
+                      tether_stiffness_N_m=args.tether_stiffness, real_aircraft=real,
+                      # an identified model holds near its condition: FGTrim's turns at that speed only (the default
+                      # grid's speeds leave the probed alpha range or the thrust probed there)
+                      turn_speeds=(parse_spec(real)[1].speed_mps,) if real else None)
     verdict = _verdict.judge(suite, tol)
     if args.json:
         json.dump(jsonable(suite.to_summary(series=not args.no_series)), sys.stdout, allow_nan=False)
