@@ -113,3 +113,16 @@ def test_an_aircraft_that_cannot_carry_the_circle_is_one_line_exit_2():
     assert out.returncode == 2, out.stderr
     assert out.stdout == "" and len(out.stderr.strip().splitlines()) == 1
     assert "full throttle gives" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_check_json_carries_the_real_aircraft_and_exits_0():
+    """``ifd check --json`` on a jsbsim: aircraft: exit 0 from the identified XML's checks, the real aircraft's
+    residuals under ``real_aircraft`` (reported, not judged), the verdict line on stderr."""
+    out = subprocess.run([sys.executable, "-m", "ifd", "check", "--aircraft", SPEC, "--tether-length", "400",
+                          "--radius", "300", "--speed", "50", "--revolutions", "0", "--points", "2", "--json"],
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout)
+    assert d["max_force_residual_rel"] <= 1e-9 and d["real_aircraft"]["max_moment_residual_rel"] > 1e-6
+    assert d["anchor_height_m"] == pytest.approx(ANCHOR_M)
+    assert out.stderr.strip().startswith("verdict: PASS")
