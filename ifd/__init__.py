@@ -8,8 +8,8 @@ The notebook API (walked through in docs/api.md)::
     sol = ifd.solve_parallel(ac, 20.0, 11.7, 16.0, radius=18.544)   # the tethered circle of Sec. IV
     ifd.views.parallel_table(sol)                            # a pandas table of a batch of circles
 
-and, imported on first use because they load JSBSim or the report machinery, ``ifd.run_suite`` (the JSBSim
-check suite of a circle) and ``ifd.write_report`` (the HTML/Markdown report of a case).
+and ``ifd.run_suite`` (the JSBSim check suite of a circle) and ``ifd.write_report`` (the HTML/Markdown report
+of a case). Every name is imported on first use, so ``import ifd`` itself loads neither scipy nor pandas.
 
 Layers (docs/architecture.md): ``frames``/``polar``/``aircraft`` (foundations); ``aero``, ``moments``,
 ``dynamics``, ``balance`` (with ``force_balance``, ``root_search``, ``small_angle``), ``bank``, and seed 001's
@@ -21,31 +21,38 @@ from __future__ import annotations
 
 import importlib
 
-from . import views  # noqa: F401 (API)
-from .aircraft import Aircraft, load_aircraft  # noqa: F401 (API)
-from .inverse import IFDResult, invert  # noqa: F401 (API)
-from .parallel import ParallelSolution, solve_parallel  # noqa: F401 (API)
-
 __version__ = "0.1.0"
 
-#: Entry points that import JSBSim or the report on first use: name -> (module, attribute).
-_LAZY = {
+#: The public API, name -> (module, attribute or None for the module itself). ``import ifd`` imports none of
+#: them (it stays cheap for every ``ifd`` command); each is imported on first use (PEP 562) and then cached.
+_API = {
+    "Aircraft": ("ifd.aircraft", "Aircraft"),
+    "load_aircraft": ("ifd.aircraft", "load_aircraft"),
+    "IFDResult": ("ifd.inverse", "IFDResult"),
+    "invert": ("ifd.inverse", "invert"),
+    "ParallelSolution": ("ifd.parallel", "ParallelSolution"),
+    "solve_parallel": ("ifd.parallel", "solve_parallel"),
+    "views": ("ifd.views", None),
     "run_suite": ("ifd.jsbsim.suite", "run_suite"),
     "Circle": ("ifd.jsbsim.circle", "Circle"),
     "write_report": ("ifd.report.build", "write_report"),
     "Case": ("ifd.report.case", "Case"),
 }
 
-__all__ = ["Aircraft", "IFDResult", "ParallelSolution", "invert", "load_aircraft", "solve_parallel", "views",
-           *_LAZY]
+__all__ = sorted(_API)
 
 
 def __getattr__(name: str):
-    # The JSBSim suite and the report import JSBSim and matplotlib, heavy optional parts of a notebook
-    # session: they are imported here, on first use, not with ``import ifd``.
-    if name in _LAZY:
-        module, attr = _LAZY[name]
-        value = getattr(importlib.import_module(module), attr)
+    # The API modules pull in scipy, pandas, JSBSim and matplotlib: they are imported here, on first use,
+    # not with ``import ifd`` (one ``importlib`` call, the allowed kind of local import).
+    if name in _API:
+        module, attr = _API[name]
+        value = importlib.import_module(module)
+        value = value if attr is None else getattr(value, attr)
         globals()[name] = value
         return value
     raise AttributeError(f"module 'ifd' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_API))

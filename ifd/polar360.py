@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Callable, ClassVar
 
 import numpy as np
 
@@ -110,78 +110,88 @@ class Alpha(Expr):
 
 
 @dataclass(frozen=True)
-class Sum(Expr):
+class _Binary(Expr):
+    """A node ``x OP y``: the subclass gives the value-and-derivative rule and the text pattern."""
+
     x: Expr
     y: Expr
+    _pattern: ClassVar[str] = ""
+
+    @staticmethod
+    def _rule(u, du, v, dv):  # pragma: no cover - interface
+        raise NotImplementedError
 
     def _ev(self, a, m):
-        (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
+        return self._rule(*self.x.ev(a, m), *self.y.ev(a, m))
+
+    def text(self):
+        return self._pattern.format(self.x.text(), self.y.text())
+
+
+class Sum(_Binary):
+    _pattern = "({} + {})"
+
+    @staticmethod
+    def _rule(u, du, v, dv):
         return u + v, du + dv
 
-    def text(self):
-        return f"({self.x.text()} + {self.y.text()})"
 
+class Diff(_Binary):
+    _pattern = "({} - {})"
 
-@dataclass(frozen=True)
-class Diff(Expr):
-    x: Expr
-    y: Expr
-
-    def _ev(self, a, m):
-        (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
+    @staticmethod
+    def _rule(u, du, v, dv):
         return u - v, du - dv
 
-    def text(self):
-        return f"({self.x.text()} - {self.y.text()})"
 
+class Prod(_Binary):
+    _pattern = "{}*{}"
 
-@dataclass(frozen=True)
-class Prod(Expr):
-    x: Expr
-    y: Expr
-
-    def _ev(self, a, m):
-        (u, du), (v, dv) = self.x.ev(a, m), self.y.ev(a, m)
+    @staticmethod
+    def _rule(u, du, v, dv):
         return u * v, du * v + u * dv
 
-    def text(self):
-        return f"{self.x.text()}*{self.y.text()}"
-
 
 @dataclass(frozen=True)
-class Sin(Expr):
+class _Unary(Expr):
+    """A node ``f(x)``: the subclass gives ``f``, its derivative rule and its name."""
+
     x: Expr
+    _name: ClassVar[str] = ""
+
+    @staticmethod
+    def _rule(u, du):  # pragma: no cover - interface
+        raise NotImplementedError
 
     def _ev(self, a, m):
-        u, du = self.x.ev(a, m)
+        return self._rule(*self.x.ev(a, m))
+
+    def text(self):
+        return f"{self._name}({self.x.text()})"
+
+
+class Sin(_Unary):
+    _name = "sin"
+
+    @staticmethod
+    def _rule(u, du):
         return np.sin(u), np.cos(u) * du
 
-    def text(self):
-        return f"sin({self.x.text()})"
 
+class Cos(_Unary):
+    _name = "cos"
 
-@dataclass(frozen=True)
-class Cos(Expr):
-    x: Expr
-
-    def _ev(self, a, m):
-        u, du = self.x.ev(a, m)
+    @staticmethod
+    def _rule(u, du):
         return np.cos(u), -np.sin(u) * du
 
-    def text(self):
-        return f"cos({self.x.text()})"
 
+class Abs(_Unary):
+    _name = "abs"
 
-@dataclass(frozen=True)
-class Abs(Expr):
-    x: Expr
-
-    def _ev(self, a, m):
-        u, du = self.x.ev(a, m)
+    @staticmethod
+    def _rule(u, du):
         return np.abs(u), np.where(u < 0, -du, du)
-
-    def text(self):
-        return f"abs({self.x.text()})"
 
 
 @dataclass(frozen=True)
