@@ -25,9 +25,23 @@ import numpy as np
 from .. import __version__
 from ..atomic import remove_own_temp_dirs, sweep_stale_temp_dirs
 
-#: Sub-command modules, in the order ``ifd --help`` lists them. A module that is not there yet is skipped.
-SUBCOMMANDS = ("trajectory", "parallel", "check", "aircraft_cmd", "existence", "conventions", "report", "regress",
-               "trim_compare", "sweep", "fly")
+#: The sub-commands in the order ``ifd --help`` lists them: name -> (module of this package, its one-line help).
+#: Only the chosen command's module is imported (its ``register(subparsers)`` adds the full parser); the others
+#: are listed from this table, so no command pays for another's libraries (scipy, pandas, JSBSim, matplotlib,
+#: dask). tests/test_cli_dispatch.py checks each help line against the module's own parser.
+COMMANDS = {
+    "trajectory": ("trajectory", "inverse flight dynamics of a sampled trajectory (CSV in, CSV out)"),
+    "parallel": ("parallel", "tethered flight on a spherical parallel (seed 000 Sec. IV)"),
+    "check": ("check", "prove the IFD solution against JSBSim (residuals, flight, turn trim, signs)"),
+    "aircraft": ("aircraft_cmd", "aircraft definitions: build the JSBSim XML from the TOML"),
+    "existence": ("existence", "existence of flight equilibria (seed 001) for a 360-degree polar"),
+    "conventions": ("conventions", "print the convention table, each row checked live (exit 1 if one fails)"),
+    "report": ("report", "write the validation report (html, markdown, summary.json, CSV, figures)"),
+    "regress": ("regress", "compare a report summary with a baseline (exit 0 same, 1 moved, 2 bad input)"),
+    "trim-compare": ("trim_compare", "the IFD against FGTrim on an unmodified JSBSim aircraft"),
+    "sweep": ("sweep", "feasibility envelope over a grid/Latin hypercube, JSBSim residuals per point (Dask)"),
+    "fly": ("fly", "fly a path closed loop in JSBSim with the IFD as feed-forward"),
+}
 
 
 class CliError(Exception):
@@ -121,22 +135,26 @@ class Parser(argparse.ArgumentParser):
             seen[a] = tok.split("=", 1)[0]
 
 
-def build_parser() -> Parser:
+def build_parser(chosen: str | None = None) -> Parser:
+    """The ``ifd`` parser with the full parser of the ``chosen`` command and a one-line entry for the others."""
     parser = Parser(
         prog="ifd",
         description="Geometric inverse flight dynamics of fixed-wing aircraft on SO(3), checked against JSBSim.",
     )
     parser.add_argument("--version", action="version", version=f"ifd {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in SUBCOMMANDS:
-        try:
-            mod = importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"{__name__}.{name}":
-                continue
-            raise
-        mod.register(sub)
+    for name, (module, help_line) in COMMANDS.items():
+        if name == chosen:
+            # The one import by name: the chosen command's module, with the libraries it needs.
+            importlib.import_module(f"{__name__}.{module}").register(sub)
+        else:
+            sub.add_parser(name, help=help_line, add_help=False)
     return parser
+
+
+def chosen_command(argv: list[str]) -> str | None:
+    """The sub-command named in ``argv`` (its first word that is not an option), or None."""
+    return next((a for a in argv if not a.startswith("-")), None)
 
 
 def _deepest_parser(parser: argparse.ArgumentParser, args) -> Parser:
@@ -195,7 +213,7 @@ def _quiet_stdout() -> None:
 def main(argv: list[str] | None = None) -> int:
     if sys.stdout is None:  # started with stdout closed (``ifd ... >&-``): like a closed pipe, nothing to print to
         sys.stdout = open(os.devnull, "w")
-    parser = build_parser()
+    parser = build_parser(chosen_command(sys.argv[1:] if argv is None else argv))
     old_term = old_int = None
     if threading.current_thread() is threading.main_thread():
         old_term = signal.signal(signal.SIGTERM, _on_term)
