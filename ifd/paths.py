@@ -22,12 +22,13 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
 from . import jet as J
 from .jet import Jet
+from .trajectories import Trajectory
 
 #: Derivatives every path provides (position .. snap).
 ORDER = 4
@@ -70,15 +71,10 @@ class Tether:
 
 
 @dataclass(frozen=True)
-class PathSample:
-    """A path sampled at ``t``: exact derivatives and the tether force with its first two rates."""
+class PathSample(Trajectory):
+    """A path sampled at ``t``: the exact trajectory (position .. snap) and the tether force with its first two
+    rates (zero for an untethered path) and its tension ``tension_N`` [N] (``<= 0``: slack)."""
 
-    t: np.ndarray
-    p_W: np.ndarray
-    v_W: np.ndarray
-    a_W: np.ndarray
-    j_W: np.ndarray
-    s_W: np.ndarray
     f_ext_W: np.ndarray
     f_ext_dot_W: np.ndarray
     f_ext_ddot_W: np.ndarray
@@ -86,8 +82,8 @@ class PathSample:
 
     def invert_kwargs(self) -> dict:
         """Keyword arguments of :func:`ifd.inverse.invert` (analytic omega, omega_dot from the snap)."""
-        return dict(t=self.t, p_W=self.p_W, v_W=self.v_W, a_W=self.a_W, j_W=self.j_W, s_W=self.s_W,
-                    f_ext_W=self.f_ext_W, f_ext_dot_W=self.f_ext_dot_W, f_ext_ddot_W=self.f_ext_ddot_W)
+        return dict(self.kwargs(derivatives=ORDER), f_ext_W=self.f_ext_W, f_ext_dot_W=self.f_ext_dot_W,
+                    f_ext_ddot_W=self.f_ext_ddot_W)
 
 
 def sphere_point(L: float, az: Jet, el: Jet) -> Jet:
@@ -107,9 +103,19 @@ class _Path:
     tethered = True
     periodic = True  # the path, its tether force and the wind met along it repeat every lap
 
+    def __post_init__(self):
+        if self.tethered:
+            _positive("L", self.L)
+        _positive("speed", self.speed_mps)
+        self._check()
+
+    def _check(self) -> None:
+        """The path's own parameter checks (raise :class:`PathError`); L and the speed are checked already."""
+
     @property
-    def L_m(self) -> float | None:  # pragma: no cover - overridden
-        return None
+    def L_m(self) -> float | None:
+        """The tether length [m] (the radius of the sphere the path lies on); None for an untethered path."""
+        return self.L if self.tethered else None
 
     @property
     def lap_s(self) -> float:  # pragma: no cover - overridden
@@ -132,9 +138,16 @@ class _Path:
             tension = np.zeros(t.shape)
         return PathSample(t, d[0], d[1], d[2], d[3], d[4], f0, f1, f2, tension)
 
-    def base_summary(self) -> dict:
+    def _derived_summary(self) -> dict:
+        """Derived quantities a path adds to its summary (beside its parameters)."""
+        return {}
+
+    def to_summary(self) -> dict:
+        """The path's name, lap, tether and every parameter (the field names, with their units), for JSON."""
+        params = {f.name: getattr(self, f.name) for f in fields(self) if f.name not in ("L", "tether")}
         return dict(path=self.name, lap_s=self.lap_s, L_m=self.L_m,
-                    tether=None if self.tether is None else self.tether.to_summary())
+                    tether=None if self.tether is None else self.tether.to_summary(), **params,
+                    **self._derived_summary())
 
 
 def _positive(name, x):
@@ -152,15 +165,9 @@ class Parallel(_Path):
     clockwise: bool = False
     name = "circle"
 
-    def __post_init__(self):
-        _positive("L", self.L)
-        _positive("speed", self.speed_mps)
+    def _check(self):
         if not (0 < self.radius_m < self.L):
             raise PathError(f"circle radius must be in (0, L), got r = {self.radius_m:g} m with L = {self.L:g} m")
-
-    @property
-    def L_m(self):
-        return self.L
 
     @property
     def z0_m(self) -> float:
@@ -170,14 +177,13 @@ class Parallel(_Path):
     def lap_s(self):
         return 2 * math.pi * self.radius_m / self.speed_mps
 
+    def _derived_summary(self):
+        return dict(height_m=self.z0_m)
+
     def position(self, tj):
         w = (-1.0 if self.clockwise else 1.0) * self.speed_mps / self.radius_m
         s, c = J.sincos(tj * w)
         return J.stack([c * self.radius_m, s * self.radius_m, tj * 0.0 + self.z0_m])
-
-    def to_summary(self):
-        return dict(self.base_summary(), radius_m=self.radius_m, height_m=self.z0_m, speed_mps=self.speed_mps,
-                    clockwise=self.clockwise)
 
 
 def _unit_lemniscate(s: Jet, shape: str) -> tuple[Jet, Jet]:
@@ -217,9 +223,7 @@ class FigureEight(_Path):
     speed_law: str = "uniform"
     name = "figure-eight"
 
-    def __post_init__(self):
-        _positive("L", self.L)
-        _positive("speed", self.speed_mps)
+    def _check(self):
         _positive("width", self.width_deg)
         _positive("height", self.height_deg)
         _unit_lemniscate(Jet.variable(0.0, 0), self.shape)
@@ -237,16 +241,15 @@ class FigureEight(_Path):
             if self.speed_mps ** 2 + 2 * 9.80665 * (zc - z.max()) <= 0.25 * self.speed_mps ** 2:
                 raise PathError("the energy speed law leaves less than half the speed at the top: raise the speed")
 
-    @property
-    def L_m(self):
-        return self.L
-
     def _on_parameter(self, s: Jet) -> Jet:
         X, Y = _unit_lemniscate(s, self.shape)
         el_c, az_c = math.radians(self.elevation_deg), math.radians(self.azimuth_deg)
         az = X * (math.radians(self.width_deg) / 2 / math.cos(el_c)) + az_c
         el = Y * (math.radians(self.height_deg) / 2) + el_c
         return sphere_point(self.L, az, el)
+
+    def _derived_summary(self):
+        return dict(perimeter_m=self.perimeter_m)
 
     @property
     def perimeter_m(self) -> float:
@@ -293,11 +296,6 @@ class FigureEight(_Path):
                 s = s + ck * float(a[k]) + sk * float(b[k - 1])
         return self._on_parameter(s)
 
-    def to_summary(self):
-        return dict(self.base_summary(), speed_mps=self.speed_mps, elevation_deg=self.elevation_deg,
-                    azimuth_deg=self.azimuth_deg, width_deg=self.width_deg, height_deg=self.height_deg,
-                    shape=self.shape, speed_law=self.speed_law, perimeter_m=self.perimeter_m)
-
 
 @dataclass(frozen=True)
 class Loop(_Path):
@@ -311,18 +309,12 @@ class Loop(_Path):
     direction: str = "down"
     name = "loop"
 
-    def __post_init__(self):
-        _positive("L", self.L)
-        _positive("speed", self.speed_mps)
+    def _check(self):
         _positive("radius", self.radius_deg)
         if self.direction not in ("down", "up"):
             raise PathError(f"loop direction must be 'down' or 'up', got {self.direction!r}")
         if not (0 < self.elevation_deg - self.radius_deg and self.elevation_deg + self.radius_deg < 90):
             raise PathError("the loop must stay within elevations (0, 90) deg")
-
-    @property
-    def L_m(self):
-        return self.L
 
     @property
     def lap_s(self):
@@ -339,10 +331,6 @@ class Loop(_Path):
                  + self.L * math.cos(rho) * c[i] for i in range(3)]
         return J.stack(comps)
 
-    def to_summary(self):
-        return dict(self.base_summary(), speed_mps=self.speed_mps, elevation_deg=self.elevation_deg,
-                    azimuth_deg=self.azimuth_deg, radius_deg=self.radius_deg, direction=self.direction)
-
 
 @dataclass(frozen=True)
 class Helix(_Path):
@@ -356,9 +344,8 @@ class Helix(_Path):
     tethered = False
     periodic = False
 
-    def __post_init__(self):
+    def _check(self):
         _positive("radius", self.radius_m)
-        _positive("speed", self.speed_mps)
 
     @property
     def lap_s(self):
@@ -368,6 +355,3 @@ class Helix(_Path):
         s, c = J.sincos(tj * (self.speed_mps / self.radius_m))
         return J.stack([c * self.radius_m, s * self.radius_m, tj * self.climb_mps + self.z0_m])
 
-    def to_summary(self):
-        return dict(self.base_summary(), radius_m=self.radius_m, speed_mps=self.speed_mps, climb_mps=self.climb_mps,
-                    z0_m=self.z0_m)

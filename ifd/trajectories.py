@@ -12,6 +12,9 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Trajectory:
+    """Samples at times ``t`` [s], shape (N,), of position ``p_W`` [m] and its four derivatives ``v_W`` [m/s],
+    ``a_W`` [m/s^2], ``j_W`` [m/s^3], ``s_W`` [m/s^4], each shape (N, 3) in W (NWU)."""
+
     t: np.ndarray
     p_W: np.ndarray
     v_W: np.ndarray
