@@ -152,6 +152,11 @@ def build_parser(chosen: str | None = None) -> Parser:
     return parser
 
 
+def command_parser(sub, name: str, description: str) -> Parser:
+    """The parser of sub-command ``name`` in ``sub`` (the ``add_subparsers`` action), its help line from COMMANDS."""
+    return sub.add_parser(name, help=COMMANDS[name][1], description=description)
+
+
 def chosen_command(argv: list[str]) -> str | None:
     """The sub-command named in ``argv`` (its first word that is not an option), or None."""
     return next((a for a in argv if not a.startswith("-")), None)

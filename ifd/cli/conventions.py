@@ -5,14 +5,14 @@ import json
 import textwrap
 
 from .. import conventions as conv
+from . import command_parser
 
 
 def register(sub) -> None:
-    p = sub.add_parser("conventions", help="print the convention table, each row checked live (exit 1 if one fails)",
-                       description="Frames, rotations, Euler angles, rates, inertia products, C_l/C_m/C_n signs, "
-                                   "alpha/beta invariance, wind-axis bank vs Euler roll: each row is checked with "
-                                   "ifd.frames/ifd.aero (pure numpy) and, when the JSBSim bridge is there, by "
-                                   "experiments inside JSBSim.")
+    p = command_parser(sub, "conventions",
+                       "Frames, rotations, Euler angles, rates, inertia products, C_l/C_m/C_n signs, alpha/beta "
+                       "invariance, wind-axis bank vs Euler roll: each row is checked with ifd.frames/ifd.aero (pure"
+                       " numpy) and, when the JSBSim bridge is there, by experiments inside JSBSim.")
     p.add_argument("--json", action="store_true", help="print the rows as JSON")
     p.add_argument("--no-jsbsim", action="store_true", help="skip the JSBSim experiments")
     p.set_defaults(func=run)

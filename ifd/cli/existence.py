@@ -17,17 +17,16 @@ from ..existence import LongitudinalProblem, analyse
 from ..polar import TabulatedPolar
 from ..report.fig_existence import ft_figure, write_figure
 from ..polar360 import KINDS, build_polar
-from . import CliError, finite_float
+from . import CliError, command_parser, finite_float
 
 #: Image types ``--plot`` writes (by the file's suffix).
 PLOT_TYPES = (".png", ".svg", ".pdf")
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser(
-        "existence", help="existence of flight equilibria (seed 001) for a 360-degree polar",
-        description="Zeros of f_t (seed 001 eq. 17) on the circle, with thrust and its sign, the symmetry "
-                    "premises, Theorems 1-2 and the Lemma 1 counterexample.")
+    p = command_parser(subparsers, "existence",
+                       "Zeros of f_t (seed 001 eq. 17) on the circle, with thrust and its sign, the symmetry "
+                       "premises, Theorems 1-2 and the Lemma 1 counterexample.")
     p.add_argument("--polar", required=True, metavar="NAME_OR_CSV",
                    help="lemma1, stall-symmetric, flat-plate, or a CSV file alpha_deg,C_L,C_D spanning 360 deg")
     p.add_argument("--delta-deg", type=finite_float, metavar="D", help="angle from the zero-lift line to the thrust [deg] (default 0)")
@@ -70,14 +69,7 @@ def load_polar(name: str, c0: float | None = None):
 
 
 def run(args) -> int:
-    for key in ("delta_deg", "speed", "flight_path_deg", "mass", "rho", "area", "g", "c0"):
-        v = getattr(args, key)
-        if v is not None and not math.isfinite(v):
-            raise CliError(f"--{key.replace('_', '-')} must be a finite number, got {v}")
-    for key in ("accel", "wind"):
-        v = getattr(args, key)
-        if v is not None and not all(math.isfinite(x) for x in v):
-            raise CliError(f"--{key} must be finite numbers, got {v}")
+    # every number is finite already (finite_float refuses nan and inf with one line naming the option)
     if args.plot:
         check_writable_file(args.plot, "--plot")
         if Path(args.plot).suffix.lower() not in PLOT_TYPES:

@@ -18,7 +18,7 @@ from ..jsonsafe import jsonable
 from ..jsbsim.identified_file import load_any_aircraft
 from ..parallel import solve_parallel
 from ..views import parallel_table
-from . import CliError, finite_float
+from . import CliError, command_parser, finite_float
 from .circle_args import add_circle_arguments
 
 #: Sweepable parameters: CLI name -> (solve_parallel argument, factor to SI, unit shown).
@@ -36,10 +36,9 @@ _GEOMETRY = ("colatitude", "radius", "height")
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser(
-        "parallel", help="tethered flight on a spherical parallel (seed 000 Sec. IV)",
-        description="Steady tethered circle of seed 000 Sec. IV: bank law, trim (all branches), attitude, "
-                    "moments, deflections, specific force, feasibility.")
+    p = command_parser(subparsers, "parallel",
+                       "Steady tethered circle of seed 000 Sec. IV: bank law, trim (all branches), attitude, "
+                       "moments, deflections, specific force, feasibility.")
     add_circle_arguments(p)
     p.add_argument("--allow-push", action="store_true", help="accept F_ext < 0 (a pushing external force, not a tether)")
     p.add_argument("--rho", type=finite_float, default=1.225, help="air density [kg/m^3] (default 1.225)")

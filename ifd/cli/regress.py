@@ -10,15 +10,14 @@ from ..jsonsafe import jsonable
 from ..report import load_case, write_report
 from ..report import regress as rg
 from ..report.writer import write_json
-from . import CliError, finite_float
+from . import CliError, command_parser, finite_float
 
 
 def register(sub) -> None:
-    p = sub.add_parser("regress", help="compare a report summary with a baseline (exit 0 same, 1 moved, 2 bad input)",
-                       description="Compare every numeric leaf of a summary.json with a baseline using "
-                                   "|new - old| <= atol + rtol |old| (per-key tolerances from --tolerances); print "
-                                   "what moved and by how much. Exit 0 when all are within tolerance, 1 otherwise, "
-                                   "2 for unusable input.")
+    p = command_parser(sub, "regress",
+                       "Compare every numeric leaf of a summary.json with a baseline using |new - old| <= atol + "
+                       "rtol |old| (per-key tolerances from --tolerances); print what moved and by how much. Exit 0 "
+                       "when all are within tolerance, 1 otherwise, 2 for unusable input.")
     p.add_argument("--baseline", required=True, metavar="FILE", help="baseline summary.json")
     src = p.add_mutually_exclusive_group()
     src.add_argument("--summary", metavar="FILE", help="summary.json to check (default: reports/latest/summary.json)")

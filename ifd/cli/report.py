@@ -6,17 +6,16 @@ import time
 
 from ..atomic import OutputError, check_replaceable_dir
 from ..report import DEFAULT_CASE_TOML, load_case, write_report
-from . import CliError
+from . import CliError, command_parser
 
 DEFAULT_OUT = "reports/latest"
 
 
 def register(sub) -> None:
-    p = sub.add_parser("report", help="write the validation report (html, markdown, summary.json, CSV, figures)",
-                       description="Run the IFD and every JSBSim check for a case and write a report folder: "
-                                   "index.html, report.md, summary.json, data/*.csv, figures/*.png|svg. The folder is "
-                                   "written aside and moved into place at the end, so a failure leaves the previous "
-                                   "report untouched.")
+    p = command_parser(sub, "report",
+                       "Run the IFD and every JSBSim check for a case and write a report folder: index.html, "
+                       "report.md, summary.json, data/*.csv, figures/*.png|svg. The folder is written aside and "
+                       "moved into place at the end, so a failure leaves the previous report untouched.")
     p.add_argument("--case", metavar="FILE.toml", help="case file (default: the embedded default case, "
                    "paper-2kg on L = 20 m, r = 18.544 m, v0 = 11.7 m/s, tension 10-16 N)")
     p.add_argument("--out", metavar="DIR", default=DEFAULT_OUT, help=f"output folder (default: {DEFAULT_OUT})")
