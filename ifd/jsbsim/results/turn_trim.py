@@ -1,7 +1,7 @@
 """Result types of check 3: FGTrim's turn trim beside the IFD coordinated turn (eta = 0)."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 
 @dataclass(frozen=True)
@@ -44,12 +44,6 @@ class TurnTrimRow:
     ifd_turn_residual_force_rel: float | None = None
     ifd_turn_residual_moment_rel: float | None = None
 
-    _FIELDS = ("radius_m", "psidot_rad_s", "phi_deg_jsbsim", "beta_deg_jsbsim", "alpha_deg_jsbsim",
-               "theta_deg_jsbsim", "thrust_N_jsbsim", "mu_deg_ifd", "phi_deg_ifd", "alpha_deg_ifd", "thrust_N_ifd",
-               "mu_classical_deg", "d_alpha_deg", "d_thrust_N", "deflections_deg_jsbsim", "deflections_deg_ifd",
-               "trim_residual_accel_ft_s2", "trim_residual_angacc_rad_s2", "tol_alpha_deg", "tol_thrust_N",
-               "ifd_turn_residual_force_rel", "ifd_turn_residual_moment_rel")
-
     @property
     def trim_ok(self) -> bool:
         return self.trim_failure is None
@@ -59,9 +53,9 @@ class TurnTrimRow:
         if not self.trim_ok:
             out["trim_failure"] = self.trim_failure
             return out
-        for k in self._FIELDS:
-            v = getattr(self, k)
-            out[k] = list(v) if isinstance(v, tuple) else v
+        for f in fields(self)[3:]:  # every field after the grid point and trim_failure, in declaration order
+            v = getattr(self, f.name)
+            out[f.name] = list(v) if isinstance(v, tuple) else v
         return out
 
 
