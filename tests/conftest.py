@@ -1,8 +1,12 @@
+import contextlib
 import os
+import subprocess
 
 import numpy as np
 import pytest
 from hypothesis import settings
+
+from ifd.cli import main
 
 # Property tests: a fixed, moderate budget so the suite stays fast and reproducible.
 #   "ifd" (local default): the draws are derived from each test's own code (derandomize), so they do not
@@ -25,3 +29,22 @@ def paper():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+@pytest.fixture
+def ifd_cli(capsys):
+    """Run ``ifd ARGS...`` in this process: the same parse, error contract and exit code as the console script,
+    without an interpreter start-up per call. Returns a CompletedProcess (returncode, stdout, stderr). Keep a
+    subprocess where the process itself is under test (signals, pipes, the console script, a fresh import)."""
+    def run(*args, cwd=None):
+        capsys.readouterr()  # what the test printed before is not this command's output
+        argv = [str(a) for a in args]
+        with contextlib.chdir(cwd) if cwd is not None else contextlib.nullcontext():
+            try:
+                code = main(argv)
+            except SystemExit as exc:  # --help and --version end through argparse's exit
+                code = exc.code if isinstance(exc.code, int) else int(exc.code is not None)
+        out, err = capsys.readouterr()
+        return subprocess.CompletedProcess(["ifd", *argv], code, out, err)
+
+    return run

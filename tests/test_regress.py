@@ -3,8 +3,6 @@ from __future__ import annotations
 
 import copy
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -120,11 +118,13 @@ def test_ignored_leaves_do_not_count(summary):
     assert rg.compare(summary, new, rg.Tolerances()).ok
 
 
-def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "ifd", "regress", *args], capture_output=True, text=True, cwd=REPO)
+@pytest.fixture
+def _cli(ifd_cli):
+    """``ifd regress ARGS`` in this process (the exit codes and one-line errors are what is checked here)."""
+    return lambda *args: ifd_cli("regress", *args, cwd=REPO)
 
 
-def test_cli_exit_codes(summary, tmp_path):
+def test_cli_exit_codes(summary, tmp_path, _cli):
     a = tmp_path / "a.json"
     a.write_text(json.dumps(summary))
     r = _cli("--baseline", str(a), "--summary", str(a))
@@ -152,7 +152,7 @@ def test_cli_exit_codes(summary, tmp_path):
     assert r.returncode == 2 and "schema_version" in r.stderr
 
 
-def test_cli_update_writes_the_new_baseline(summary, tmp_path):
+def test_cli_update_writes_the_new_baseline(summary, tmp_path, _cli):
     new = copy.deepcopy(summary)
     path = _numeric_paths(summary)[0]
     _set(new, path, rg.flatten(summary)[path] * 2.0)
