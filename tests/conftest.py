@@ -32,19 +32,19 @@ def rng():
 
 
 @pytest.fixture
-def ifd_cli(capsys):
+def ifd_cli(capfd):
     """Run ``ifd ARGS...`` in this process: the same parse, error contract and exit code as the console script,
     without an interpreter start-up per call. Returns a CompletedProcess (returncode, stdout, stderr). Keep a
     subprocess where the process itself is under test (signals, pipes, the console script, a fresh import)."""
     def run(*args, cwd=None):
-        capsys.readouterr()  # what the test printed before is not this command's output
+        capfd.readouterr()  # what the test printed before is not this command's output
         argv = [str(a) for a in args]
         with contextlib.chdir(cwd) if cwd is not None else contextlib.nullcontext():
             try:
                 code = main(argv)
             except SystemExit as exc:  # --help and --version end through argparse's exit
                 code = exc.code if isinstance(exc.code, int) else int(exc.code is not None)
-        out, err = capsys.readouterr()
+        out, err = capfd.readouterr()  # file-descriptor level: JSBSim's own output too
         return subprocess.CompletedProcess(["ifd", *argv], code, out, err)
 
     return run

@@ -89,9 +89,8 @@ def test_jsbsim_checks_attach_to_rows():
     assert len(extra) == 1 and extra[0].ok
 
 
-def test_cli_json_and_exit_code():
-    r = subprocess.run([sys.executable, "-m", "ifd", "conventions", "--json", "--no-jsbsim"], capture_output=True,
-                       text=True, cwd=REPO)
+def test_cli_json_and_exit_code(ifd_cli):
+    r = ifd_cli("conventions", "--json", "--no-jsbsim", cwd=REPO)
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     assert out["ok"] and len(out["rows"]) >= 14

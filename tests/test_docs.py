@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
-import sys
 from fnmatch import fnmatchcase
 from pathlib import Path
 
@@ -134,10 +132,9 @@ def test_every_jsbsim_experiment_is_documented():
     assert experiments == doc_experiments, (experiments, doc_experiments)
 
 
-def test_the_row_table_of_the_cli_is_the_one_documented():
+def test_the_row_table_of_the_cli_is_the_one_documented(ifd_cli):
     # the command a reader runs, not the library call: its ids as printed by --json
-    r = subprocess.run([sys.executable, "-m", "ifd", "conventions", "--json", "--no-jsbsim"], capture_output=True,
-                       text=True, cwd=REPO)
+    r = ifd_cli("conventions", "--json", "--no-jsbsim", cwd=REPO)
     assert r.returncode == 0, r.stderr
     printed = {row["id"] for row in json.loads(r.stdout)["rows"]}
     assert printed == _doc_rows()[0]

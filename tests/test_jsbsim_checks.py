@@ -4,8 +4,6 @@ from __future__ import annotations
 import functools
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -174,9 +172,8 @@ def test_python_set_tether_direction_lags_one_step():
     assert b.max_radius_error_m > 10 * sb.max_radius_error_m
 
 
-def test_cli_check_json_has_the_agreed_keys():
-    out = subprocess.run([sys.executable, "-m", "ifd", "check", "--points", "4", "--revolutions", "0.2", "--json",
-                          "--no-series"], capture_output=True, text=True)
+def test_cli_check_json_has_the_agreed_keys(ifd_cli):
+    out = ifd_cli("check", "--points", "4", "--revolutions", "0.2", "--json", "--no-series")
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
     for k in ("jsbsim_version", "max_force_residual_rel", "max_moment_residual_rel", "residuals", "flight",
@@ -194,9 +191,8 @@ def test_cli_check_json_has_the_agreed_keys():
 
 @pytest.mark.parametrize("args", [["--aircraft", "no-such-aircraft"], ["--tether-length", "-3"],
                                   ["--planet-radius", "10"]])
-def test_cli_check_refuses_bad_input_in_one_line(args, tmp_path):
-    out = subprocess.run([sys.executable, "-m", "ifd", "check", "--points", "2", "--revolutions", "0"] + args,
-                         capture_output=True, text=True)
+def test_cli_check_refuses_bad_input_in_one_line(args, tmp_path, ifd_cli):
+    out = ifd_cli("check", "--points", "2", "--revolutions", "0", *args)
     assert out.returncode == 2
     assert "Traceback" not in out.stderr and len(out.stderr.strip().splitlines()) == 1
 
@@ -232,12 +228,13 @@ def test_elastic_tether_enters_the_modes():
 
 # --- ifd check: verdict, exit codes, --tolerances (issue 9, section 4) ------------------------------------------
 
-def _check(*args):
-    return subprocess.run([sys.executable, "-m", "ifd", "check", "--points", "4", "--revolutions", "0.2", *args],
-                          capture_output=True, text=True)
+@pytest.fixture
+def _check(ifd_cli):
+    """``ifd check`` on a short run, in this process (``ifd_cli``: exit code, stdout and stderr as the command's)."""
+    return lambda *args: ifd_cli("check", "--points", "4", "--revolutions", "0.2", *args)
 
 
-def test_cli_check_passes_and_ends_with_a_one_line_verdict():
+def test_cli_check_passes_and_ends_with_a_one_line_verdict(_check):
     out = _check()
     assert out.returncode == 0, out.stderr
     lines = out.stdout.strip().splitlines()
@@ -250,7 +247,7 @@ def test_cli_check_passes_and_ends_with_a_one_line_verdict():
     ("flight_radius_error_m = 0.0\n", "flight radius"),
     ("[tolerances]\njsbsim_force_residual_rel = 0.0\n", "residual force"),
 ])
-def test_cli_check_exits_1_outside_a_tolerance(tmp_path, text, failed):
+def test_cli_check_exits_1_outside_a_tolerance(tmp_path, text, failed, _check):
     f = tmp_path / "tol.toml"
     f.write_text(text)
     out = _check("--tolerances", str(f))
@@ -263,7 +260,7 @@ def test_cli_check_exits_1_outside_a_tolerance(tmp_path, text, failed):
                                         ("[geometry]\nradius_m = 3.0\n", "geometry"),
                                         ("flight_radius_error_m = -1.0\n", "flight_radius_error_m"),
                                         ("flight_radius_error_m = \n", "TOML")])
-def test_cli_check_refuses_a_bad_tolerance_file_in_one_line(tmp_path, text, word):
+def test_cli_check_refuses_a_bad_tolerance_file_in_one_line(tmp_path, text, word, _check):
     f = tmp_path / "tol.toml"
     f.write_text(text)
     out = _check("--tolerances", str(f))
@@ -271,7 +268,7 @@ def test_cli_check_refuses_a_bad_tolerance_file_in_one_line(tmp_path, text, word
     assert len(out.stderr.strip().splitlines()) == 1 and word in out.stderr and "--tolerances" in out.stderr
 
 
-def test_cli_check_json_keeps_stdout_json_and_the_verdict_on_stderr():
+def test_cli_check_json_keeps_stdout_json_and_the_verdict_on_stderr(_check):
     out = _check("--json", "--no-series")
     assert out.returncode == 0
     d = json.loads(out.stdout)

@@ -4,8 +4,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import shutil
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -127,14 +125,13 @@ def test_lateral_mixing_decouples_roll_and_yaw_commands():
         np.testing.assert_allclose([br.get("ifd/da-rad"), br.get("ifd/dr-rad")], M @ [0.3, -0.2], rtol=1e-14)
 
 
-def test_cli_builds_and_refuses_bad_input(tmp_path):
-    exe = [sys.executable, "-m", "ifd"]
-    out = subprocess.run(exe + ["aircraft", "build", "paper-2kg", "--out", str(tmp_path)], capture_output=True, text=True)
+def test_cli_builds_and_refuses_bad_input(tmp_path, ifd_cli):
+    out = ifd_cli("aircraft", "build", "paper-2kg", "--out", tmp_path)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / "paper-2kg.xml").read_text() == (aircraft_dir() / "paper-2kg" / "paper-2kg.xml").read_text()
     bad = tmp_path / "bad.toml"
     bad.write_text("[mass]\nmass_kg = -1\n")
-    out = subprocess.run(exe + ["aircraft", "build", str(bad), "--out", str(tmp_path / "x")], capture_output=True, text=True)
+    out = ifd_cli("aircraft", "build", bad, "--out", tmp_path / "x")
     assert out.returncode == 2
     assert len(out.stderr.strip().splitlines()) == 1 and "Traceback" not in out.stderr
     assert not (tmp_path / "x").exists()  # nothing half-written

@@ -5,8 +5,6 @@ import ast
 import dataclasses
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -127,12 +125,11 @@ def test_failed_report_leaves_previous_report_untouched(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["latest"]
 
 
-def test_cli_bad_case_exits_2_with_one_line(tmp_path):
+def test_cli_bad_case_exits_2_with_one_line(tmp_path, ifd_cli):
     bad = tmp_path / "bad.toml"
     bad.write_text("[geometry]\nradius_m = 99.0\n")
     out = tmp_path / "out"
-    r = subprocess.run([sys.executable, "-m", "ifd", "report", "--case", str(bad), "--out", str(out)],
-                       capture_output=True, text=True, cwd=REPO)
+    r = ifd_cli("report", "--case", bad, "--out", out, cwd=REPO)
     assert r.returncode == 2
     assert r.stderr.strip().count("\n") == 0 and "radius_m = 99.0" in r.stderr
     assert "Traceback" not in r.stderr
@@ -313,36 +310,34 @@ def test_context_keeps_a_failure_for_every_reader(tmp_path, monkeypatch):
     assert calls == [1]
 
 
-def test_cli_report_writes_and_strict_exit(tmp_path):
+def test_cli_report_writes_and_strict_exit(tmp_path, ifd_cli):
     case = tmp_path / "fast.toml"
     case.write_text(FAST.replace("[checks]", "[checks]\nconventions = false"))
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "ifd", "report", "--case", str(case), "--out", str(out)]
-    r = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO)
+    cmd = ["report", "--case", case, "--out", out]
+    r = ifd_cli(*cmd, cwd=REPO)
     assert r.returncode == 0, r.stderr
     assert "verdict: INCOMPLETE" in r.stdout and "not run" in r.stdout
     assert "ifd report:" in r.stderr  # progress on stderr
     assert (out / "index.html").is_file()
     # --strict: a report with checks not run is not a pass
-    r = subprocess.run(cmd + ["--strict", "--quiet"], capture_output=True, text=True, cwd=REPO)
+    r = ifd_cli(*cmd, "--strict", "--quiet", cwd=REPO)
     assert r.returncode == 1 and r.stderr == ""
 
 
-def test_cli_out_is_a_file_exits_2(tmp_path):
+def test_cli_out_is_a_file_exits_2(tmp_path, ifd_cli):
     f = tmp_path / "file.txt"
     f.write_text("keep me")
-    r = subprocess.run([sys.executable, "-m", "ifd", "report", "--quiet", "--out", str(f)], capture_output=True,
-                       text=True, cwd=REPO)
+    r = ifd_cli("report", "--quiet", "--out", f, cwd=REPO)
     assert r.returncode == 2 and "is not a folder" in r.stderr and "untouched" in r.stderr
     assert f.read_text() == "keep me"
 
 
-def test_cli_unknown_aircraft_exits_2_before_writing(tmp_path):
+def test_cli_unknown_aircraft_exits_2_before_writing(tmp_path, ifd_cli):
     case = tmp_path / "c.toml"
     case.write_text('[case]\naircraft = "no-such-aircraft"\n')
     out = tmp_path / "out"
-    r = subprocess.run([sys.executable, "-m", "ifd", "report", "--quiet", "--case", str(case), "--out", str(out)],
-                       capture_output=True, text=True, cwd=REPO)
+    r = ifd_cli("report", "--quiet", "--case", case, "--out", out, cwd=REPO)
     assert r.returncode == 2 and "no-such-aircraft" in r.stderr and "Traceback" not in r.stderr
     assert not out.exists()
 
