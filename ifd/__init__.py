@@ -23,21 +23,14 @@ import importlib
 
 __version__ = "0.1.0"
 
-#: The public API, name -> (module, attribute or None for the module itself). ``import ifd`` imports none of
+#: The public API, module -> the names it exports (``views`` is a module itself). ``import ifd`` imports none of
 #: them (it stays cheap for every ``ifd`` command); each is imported on first use (PEP 562) and then cached.
-_API = {
-    "Aircraft": ("ifd.aircraft", "Aircraft"),
-    "load_aircraft": ("ifd.aircraft", "load_aircraft"),
-    "IFDResult": ("ifd.inverse", "IFDResult"),
-    "invert": ("ifd.inverse", "invert"),
-    "ParallelSolution": ("ifd.parallel", "ParallelSolution"),
-    "solve_parallel": ("ifd.parallel", "solve_parallel"),
-    "views": ("ifd.views", None),
-    "run_suite": ("ifd.jsbsim.suite", "run_suite"),
-    "Circle": ("ifd.jsbsim.circle", "Circle"),
-    "write_report": ("ifd.report.build", "write_report"),
-    "Case": ("ifd.report.case", "Case"),
+_EXPORTS = {
+    "ifd.aircraft": ("Aircraft", "load_aircraft"), "ifd.inverse": ("IFDResult", "invert"),
+    "ifd.parallel": ("ParallelSolution", "solve_parallel"), "ifd.jsbsim.suite": ("run_suite",),
+    "ifd.jsbsim.circle": ("Circle",), "ifd.report.build": ("write_report",), "ifd.report.case": ("Case",),
 }
+_API = {name: (module, name) for module, names in _EXPORTS.items() for name in names} | {"views": ("ifd.views", None)}
 
 __all__ = sorted(_API)
 
