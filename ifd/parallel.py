@@ -157,6 +157,16 @@ class ParallelSolution(FRDViews):
 
         return nest(flat, list(shape))
 
+    @property
+    def reason_text(self) -> list:
+        """The reasons of a single circle in words (:data:`REASONS`), in the order of :attr:`reasons`."""
+        return [REASONS[c] for c in self.reasons]
+
+    @property
+    def regime_name(self):
+        """The regime of eq. 42 by name (:func:`ifd.bank.regime_name`)."""
+        return bank.regime_name(self.regime)
+
     # --- the state along the circle --------------------------------------------------------------
     def state_at(self, psi) -> dict:
         """State at phase ``psi`` (azimuth of the position, rad; broadcasts with the solution's shape).

@@ -3,6 +3,9 @@
 Every section is rendered from one typed result by its module in ``ifd.report.sections``. The renderers
 (html, markdown) and ``summary.json`` only read these objects, so the three outputs cannot disagree.
 
+The model is frozen: every object is built in one expression, its sequences are tuples (lists given to a constructor
+are stored as tuples), and a copy with a changed field is ``dataclasses.replace(obj, field=value)``.
+
 A :class:`Check` is one verdict line: a measured value against a tolerance. Its status is ``pass``, ``fail``,
 ``not_run`` (the section is switched off or its input is absent: counted, never faked) or ``info`` (a number
 shown for the reader that no tolerance applies to, e.g. a discrepancy with the seed's printed value).
@@ -16,7 +19,17 @@ from typing import Any
 PASS, FAIL, NOT_RUN, INFO = "pass", "fail", "not_run", "info"
 
 
-@dataclass
+def _tuple(x) -> tuple:
+    return tuple(x) if x is not None else ()
+
+
+def _freeze(obj, **fields) -> None:
+    """Store the given fields of a frozen dataclass in its ``__post_init__`` (lists become tuples)."""
+    for name, value in fields.items():
+        object.__setattr__(obj, name, value)
+
+
+@dataclass(frozen=True)
 class Check:
     id: str
     title: str
@@ -47,44 +60,55 @@ class Check:
                 "op": self.op, "unit": self.unit, "detail": self.detail}
 
 
-@dataclass
+@dataclass(frozen=True)
 class Table:
     id: str  # also the CSV file name: data/<id>.csv
     title: str
-    columns: list[str]
-    rows: list[list[Any]]
+    columns: tuple[str, ...]
+    rows: tuple[tuple[Any, ...], ...]
     note: str = ""
-    highlight: list[int] = field(default_factory=list)  # row indices to highlight
+    highlight: tuple[int, ...] = ()  # row indices to highlight
     render: bool = True  # False: too long for the page, only data/<id>.csv (linked)
-    display: list[str] | None = None  # columns shown on the page (the CSV has all)
+    display: tuple[str, ...] | None = None  # columns shown on the page (the CSV has all)
+
+    def __post_init__(self):
+        _freeze(self, columns=tuple(self.columns), rows=tuple(tuple(r) for r in self.rows),
+                highlight=_tuple(self.highlight), display=None if self.display is None else tuple(self.display))
 
     def to_summary(self) -> dict:
-        return {"title": self.title, "columns": self.columns, "rows": self.rows}
+        return {"title": self.title, "columns": list(self.columns), "rows": [list(r) for r in self.rows]}
 
 
-@dataclass
+@dataclass(frozen=True)
 class Figure:
     id: str  # files figures/<id>.png and figures/<id>.svg
     title: str
     caption: str = ""
-    data: list[str] = field(default_factory=list)  # the data/*.csv the figure is drawn from
+    data: tuple[str, ...] = ()  # the data/*.csv the figure is drawn from
     files: dict = field(default_factory=dict)  # {"png": "figures/x.png", "svg": ...}
 
+    def __post_init__(self):
+        _freeze(self, data=_tuple(self.data), files=dict(self.files or {}))
 
-@dataclass
+
+@dataclass(frozen=True)
 class Section:
     id: str
     title: str
     status: str = "ok"  # ok | not_available | error
     reason: str = ""
-    paragraphs: list[str] = field(default_factory=list)
-    tables: list[Table] = field(default_factory=list)
-    figures: list[Figure] = field(default_factory=list)
-    checks: list[Check] = field(default_factory=list)
+    paragraphs: tuple[str, ...] = ()
+    tables: tuple[Table, ...] = ()
+    figures: tuple[Figure, ...] = ()
+    checks: tuple[Check, ...] = ()
     results: dict = field(default_factory=dict)  # what summary.json records for this section
     show_checks: bool = True  # False when a table of the section already shows every check
     layout: str = "column"  # "row": tables side by side where the page is wide enough
     seconds: float = 0.0
+
+    def __post_init__(self):
+        _freeze(self, paragraphs=_tuple(self.paragraphs), tables=_tuple(self.tables), figures=_tuple(self.figures),
+                checks=_tuple(self.checks), results=dict(self.results or {}))
 
     def to_summary(self) -> dict:
         return {"title": self.title, "status": self.status, "reason": self.reason,
@@ -92,7 +116,7 @@ class Section:
                 "tables": [t.id for t in self.tables], "figures": [f.id for f in self.figures]}
 
 
-def verdict(sections: list[Section]) -> dict:
+def verdict(sections) -> dict:
     """Counts of pass / fail / not_run / info over all checks, and the overall word.
 
     ``FAIL`` when any check failed, ``INCOMPLETE`` when none failed but some did not run, else ``PASS``.

@@ -7,6 +7,7 @@ section that raises is shown as an error and its declared checks fail -- nothing
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 import traceback
 from pathlib import Path
@@ -31,27 +32,24 @@ def produce(ctx: Context, spec: SectionSpec) -> Section:
         with ctx.step(f"section {spec.id}"):
             sec = spec.render(ctx)
     except NotAvailable as exc:
-        sec = Section(spec.id, spec.title, "not_available", str(exc))
-        sec.checks = [Check.not_run(i, t, f"not available: {exc}") for i, t in spec.checks]
+        sec = Section(spec.id, spec.title, "not_available", str(exc),
+                      checks=tuple(Check.not_run(i, t, f"not available: {exc}") for i, t in spec.checks))
     except Exception as exc:  # noqa: BLE001 - a section bug is shown, and fails its checks
         tb = traceback.extract_tb(exc.__traceback__)
         where = f" at {Path(tb[-1].filename).name}:{tb[-1].lineno}" if tb else ""
         msg = f"{type(exc).__name__}: {exc}{where}"
-        sec = Section(spec.id, spec.title, "error", msg)
-        sec.checks = [Check(i, t, FAIL, detail=f"producer failed: {msg}") for i, t in spec.checks]
-    sec.id, sec.title = spec.id, spec.title
-    sec.seconds = time.perf_counter() - t0
-    return sec
+        sec = Section(spec.id, spec.title, "error", msg,
+                      checks=tuple(Check(i, t, FAIL, detail=f"producer failed: {msg}") for i, t in spec.checks))
+    return dataclasses.replace(sec, id=spec.id, title=spec.title, seconds=time.perf_counter() - t0)
 
 
 def produce_all(ctx: Context, sections: list[SectionSpec] | None = None) -> list[Section]:
     out = []
     for spec in SECTIONS if sections is None else sections:
         if spec.switch is not None and not ctx.case.checks.get(spec.switch, True):
-            sec = Section(spec.id, spec.title, "not_available",
-                          f"switched off in the case file ([checks] {spec.switch} = false)")
-            sec.checks = [Check.not_run(i, t, sec.reason) for i, t in spec.checks]
-            out.append(sec)
+            why = f"switched off in the case file ([checks] {spec.switch} = false)"
+            out.append(Section(spec.id, spec.title, "not_available", why,
+                               checks=tuple(Check.not_run(i, t, why) for i, t in spec.checks)))
             continue
         out.append(produce(ctx, spec))
     return out

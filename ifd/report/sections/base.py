@@ -39,8 +39,3 @@ def short(v) -> str:
         return "(" + ", ".join(short(x) for x in v) + ")"
     return str(v)
 
-
-def deflections_rad(d: dict) -> np.ndarray:
-    """(delta_a, delta_e, delta_r) rad from a solution summary."""
-    u = d["deflections_rad"]
-    return np.array([u["aileron"], u["elevator"], u["rudder"]], dtype=float)

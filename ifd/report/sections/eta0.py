@@ -23,50 +23,48 @@ SHOWN = ["speed_mps", "phi_cmd_deg", "radius_m", "phi_deg_jsbsim", "beta_deg_jsb
          "d_alpha_deg", "tol_alpha_deg", "d_thrust_N", "tol_thrust_N"]
 
 
-def _ifd_part(ctx: Context, sec: Section) -> None:
-    c, tol = ctx.case, ctx.case.tolerances
+def _ifd_part(ctx: Context) -> tuple[Table, Check, dict]:
+    """The IFD at F_ext = 0 beside the classical turn: its table, the identity shown as information, its results."""
+    c = ctx.case
     d = solution_summary(ctx.sweep.eta0)
     turn = classical_turn(d, c.speed_mps, c.g_mps2)
     e = d["euler_frd_deg"]
-    sec.tables.append(Table("eta0_ifd", "IFD at F_ext = 0 on the case circle beside the classical turn",
-                            ["quantity", "IFD", "classical", "unit"],
-                            [["wind-axis bank mu", d["bank_deg"], turn.mu_classical_deg, "deg"],
-                             ["Euler roll phi (JSBSim convention)", e["phi"], "", "deg"],
-                             ["Euler pitch theta", e["theta"], "", "deg"],
-                             ["alpha", d["alpha_deg"], "", "deg"], ["thrust", d["thrust_N"], "", "N"]]))
-    sec.checks.append(Check("classical_turn", CLASSICAL_TITLE, INFO, turn.tan_rel, None, "<=", "",
-                            "an identity, not a check: eq. 41 at eta = 0 is the classical relation itself (relative "
-                            "difference of tan(mu), rounding only); the independent comparison is JSBSim's residual "
-                            "of this circle below"))
-    _jsbsim_eta0(ctx, sec)
-    sec.results["ifd"] = {"bank_deg": d["bank_deg"], "mu_classical_deg": turn.mu_classical_deg,
-                          "tan_mu_rel": turn.tan_rel,
-                          "euler_frd_deg": e, "alpha_deg": d["alpha_deg"], "thrust_N": d["thrust_N"]}
+    table = Table("eta0_ifd", "IFD at F_ext = 0 on the case circle beside the classical turn",
+                  ["quantity", "IFD", "classical", "unit"],
+                  [["wind-axis bank mu", d["bank_deg"], turn.mu_classical_deg, "deg"],
+                   ["Euler roll phi (JSBSim convention)", e["phi"], "", "deg"],
+                   ["Euler pitch theta", e["theta"], "", "deg"],
+                   ["alpha", d["alpha_deg"], "", "deg"], ["thrust", d["thrust_N"], "", "N"]])
+    check = Check("classical_turn", CLASSICAL_TITLE, INFO, turn.tan_rel, None, "<=", "",
+                  "an identity, not a check: eq. 41 at eta = 0 is the classical relation itself (relative "
+                  "difference of tan(mu), rounding only); the independent comparison is JSBSim's residual "
+                  "of this circle below")
+    results = {"bank_deg": d["bank_deg"], "mu_classical_deg": turn.mu_classical_deg, "tan_mu_rel": turn.tan_rel,
+               "euler_frd_deg": e, "alpha_deg": d["alpha_deg"], "thrust_N": d["thrust_N"]}
+    return table, check, results
 
 
-def _jsbsim_eta0(ctx: Context, sec: Section) -> None:
-    """The case's circle (same radius and speed) at F_ext = 0 put into JSBSim: its residual is the IFD turn's."""
+def _jsbsim_eta0(ctx: Context) -> tuple[tuple[Check, ...], dict]:
+    """The case's circle (same radius and speed) at F_ext = 0 put into JSBSim: its residual is the IFD turn's.
+    Returns the two checks and the results entry (``{}`` when JSBSim did not run)."""
     c, tol = ctx.case, ctx.case.tolerances
     if not c.checks["jsbsim"]:
-        for i, t in CHECKS[:2]:
-            sec.checks.append(Check.not_run(i, t, "switched off in the case file ([checks] jsbsim = false)"))
-        return
+        return tuple(Check.not_run(i, t, "switched off in the case file ([checks] jsbsim = false)")
+                     for i, t in CHECKS[:2]), {}
     try:
         tr = ctx.jsbsim_eta0.trim
         if tr is None:
             raise RuntimeError(ctx.jsbsim_eta0.errors.get("trim_residuals") or "no trim residuals")
     except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: these checks fail, the IFD part stands
-        for i, t in CHECKS[:2]:
-            sec.checks.append(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}"))
-        return
+        return tuple(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}") for i, t in CHECKS[:2]), {}
     where = f"{len(tr.exact.residuals)} phases, F_ext = 0"
-    sec.checks.append(Check.within(CHECKS[0][0], CHECKS[0][1], tr.exact.max_force_residual_rel,
-                                   tol["jsbsim_force_residual_rel"], "", where))
-    sec.checks.append(Check.within(CHECKS[1][0], CHECKS[1][1], tr.exact.max_moment_residual_rel,
-                                   tol["jsbsim_moment_residual_rel"], "", where))
-    sec.results["jsbsim_eta0"] = {"force_residual_rel": tr.exact.max_force_residual_rel,
-                                  "moment_residual_rel": tr.exact.max_moment_residual_rel,
-                                  "points": len(tr.exact.residuals)}
+    checks = (Check.within(CHECKS[0][0], CHECKS[0][1], tr.exact.max_force_residual_rel,
+                           tol["jsbsim_force_residual_rel"], "", where),
+              Check.within(CHECKS[1][0], CHECKS[1][1], tr.exact.max_moment_residual_rel,
+                           tol["jsbsim_moment_residual_rel"], "", where))
+    return checks, {"jsbsim_eta0": {"force_residual_rel": tr.exact.max_force_residual_rel,
+                                    "moment_residual_rel": tr.exact.max_moment_residual_rel,
+                                    "points": len(tr.exact.residuals)}}
 
 
 def _sideslip_paragraph(tt: list[TurnTrimRow]) -> str:
@@ -83,8 +81,9 @@ def _sideslip_paragraph(tt: list[TurnTrimRow]) -> str:
             f"makes up the side force with a sideslip beta = {r.beta_deg_jsbsim:.4g} deg.")
 
 
-def _turn_trim_rows(ctx: Context, sec: Section) -> list[TurnTrimRow] | None:
-    """The converged JSBSim turn trims, or None after recording why there are none."""
+def _turn_trim_rows(ctx: Context) -> tuple[list[TurnTrimRow] | None, tuple[str, ...], tuple[Check, ...]]:
+    """The converged JSBSim turn trims (None when there are none), with the paragraphs and checks that say why
+    there are none or which trims did not converge."""
     c = ctx.case
     title = CHECKS[2][1]
     try:
@@ -92,60 +91,55 @@ def _turn_trim_rows(ctx: Context, sec: Section) -> list[TurnTrimRow] | None:
             raise NotAvailable("switched off in the case file ([checks] jsbsim / turn_trim)")
         js = ctx.jsbsim
     except NotAvailable as exc:
-        sec.paragraphs.append(f"JSBSim turn trim: not available: {exc}")
-        sec.checks.append(Check.not_run("turn_trim_alpha", title, f"not available: {exc}"))
-        return None
+        return None, (f"JSBSim turn trim: not available: {exc}",), (
+            Check.not_run("turn_trim_alpha", title, f"not available: {exc}"),)
     except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: that check fails, the IFD part stands
-        sec.paragraphs.append(f"JSBSim turn trim failed: {type(exc).__name__}: {exc}")
-        sec.checks.append(Check("turn_trim_alpha", title, FAIL, detail=f"JSBSim checks failed: {exc}"))
-        return None
+        return None, (f"JSBSim turn trim failed: {type(exc).__name__}: {exc}",), (
+            Check("turn_trim_alpha", title, FAIL, detail=f"JSBSim checks failed: {exc}"),)
     why = js.errors.get("turn_trim_comparison") or js.errors.get("bridge")
     if why:
-        sec.paragraphs.append(f"JSBSim turn trim failed: {why}")
-        sec.checks.append(Check("turn_trim_alpha", title, FAIL, detail=f"JSBSim turn trim failed: {why}"))
-        return None
+        return None, (f"JSBSim turn trim failed: {why}",), (
+            Check("turn_trim_alpha", title, FAIL, detail=f"JSBSim turn trim failed: {why}"),)
     if js.turn_trim is None or not js.turn_trim.rows:
-        sec.checks.append(Check.not_run("turn_trim_alpha", title, "the JSBSim checks returned no turn trim"))
-        return None
+        return None, (), (Check.not_run("turn_trim_alpha", title, "the JSBSim checks returned no turn trim"),)
     tt = js.turn_trim.rows
-    for r in tt:
-        if not r.trim_ok:
-            sec.checks.append(Check(f"turn_trim_failed_{r.speed_mps:g}_{r.phi_cmd_deg:g}",
-                                    f"JSBSim turn trim at V = {short(r.speed_mps)} m/s, phi = {short(r.phi_cmd_deg)} "
-                                    "deg did not converge", INFO, detail=str(r.trim_failure)))
+    failed = tuple(Check(f"turn_trim_failed_{r.speed_mps:g}_{r.phi_cmd_deg:g}",
+                         f"JSBSim turn trim at V = {short(r.speed_mps)} m/s, phi = {short(r.phi_cmd_deg)} "
+                         "deg did not converge", INFO, detail=str(r.trim_failure)) for r in tt if not r.trim_ok)
     tt = [r for r in tt if r.trim_ok]
     if not tt:
-        sec.checks.append(Check("turn_trim_alpha", title, FAIL, detail="no JSBSim turn trim converged"))
-        return None
-    return tt
+        return None, (), failed + (Check("turn_trim_alpha", title, FAIL, detail="no JSBSim turn trim converged"),)
+    return tt, (), failed
 
 
-def _turn_trim_checks(sec: Section, tt: list[TurnTrimRow]) -> None:
+def _turn_trim_checks(tt: list[TurnTrimRow]) -> tuple[Check, ...]:
     level = [row for row in tt if abs(row.phi_cmd_deg) == 0.0]
     banked = [row for row in tt if abs(row.phi_cmd_deg) > 0.0]
     if level:
         worst = max(level, key=lambda row: abs(row.d_alpha_deg) / row.tol_alpha_deg)
         ratio = abs(worst.d_alpha_deg) / worst.tol_alpha_deg
-        sec.checks.append(Check.within("turn_trim_alpha", CHECKS[2][1] + " (wings level, where the models agree)",
-                                       ratio, 1.0, "x trim tol",
-                                       f"|d_alpha| = {abs(worst.d_alpha_deg):.3g} deg against FGTrim's "
-                                       f"{worst.tol_alpha_deg:.3g} deg at V = {worst.speed_mps:g} m/s"))
+        alpha = Check.within("turn_trim_alpha", CHECKS[2][1] + " (wings level, where the models agree)",
+                             ratio, 1.0, "x trim tol",
+                             f"|d_alpha| = {abs(worst.d_alpha_deg):.3g} deg against FGTrim's "
+                             f"{worst.tol_alpha_deg:.3g} deg at V = {worst.speed_mps:g} m/s")
     else:
-        sec.checks.append(Check.not_run("turn_trim_alpha", CHECKS[2][1], "no wings-level trim in the grid"))
-    if banked:
-        worst = max(abs(r.mu_deg_ifd - r.phi_deg_jsbsim) for r in banked)
-        sec.checks.append(Check("turn_trim_rate", "banked turns: the IFD's wind-axis bank mu minus JSBSim's "
-                                "trimmed Euler roll", INFO, worst, None, "<=", "deg",
-                                f"an identity, not a check: the IFD circle's radius is derived from JSBSim's roll "
-                                f"(psi_dot = g tan(phi)/V = g tan(mu)/V); {len(banked)} banked trims"))
-    if banked:  # one finding for every banked trim (the table of the section has each row)
-        betas = [r.beta_deg_jsbsim for r in banked]
-        d_alpha = max(abs(r.d_alpha_deg) for r in banked)
-        sec.checks.append(Check("turn_trim_banked", f"banked turns ({len(banked)} trims): JSBSim's trim sideslips",
-                                INFO, None, None, "<=", "",
-                                f"beta from {min(betas):.3g} to {max(betas):.3g} deg; alpha differs from the IFD's "
-                                f"by at most {d_alpha:.3g} deg; each trim is a row of the table 'JSBSim turn trim' "
-                                "in the section"))
+        alpha = Check.not_run("turn_trim_alpha", CHECKS[2][1], "no wings-level trim in the grid")
+    if not banked:
+        return (alpha,)
+    worst = max(abs(r.mu_deg_ifd - r.phi_deg_jsbsim) for r in banked)
+    betas = [r.beta_deg_jsbsim for r in banked]
+    d_alpha = max(abs(r.d_alpha_deg) for r in banked)
+    return (alpha,
+            Check("turn_trim_rate", "banked turns: the IFD's wind-axis bank mu minus JSBSim's "
+                  "trimmed Euler roll", INFO, worst, None, "<=", "deg",
+                  f"an identity, not a check: the IFD circle's radius is derived from JSBSim's roll "
+                  f"(psi_dot = g tan(phi)/V = g tan(mu)/V); {len(banked)} banked trims"),
+            # one finding for every banked trim (the table of the section has each row)
+            Check("turn_trim_banked", f"banked turns ({len(banked)} trims): JSBSim's trim sideslips",
+                  INFO, None, None, "<=", "",
+                  f"beta from {min(betas):.3g} to {max(betas):.3g} deg; alpha differs from the IFD's "
+                  f"by at most {d_alpha:.3g} deg; each trim is a row of the table 'JSBSim turn trim' "
+                  "in the section"))
 
 
 def _figure(ctx: Context, tt: list[TurnTrimRow]) -> Figure:
@@ -161,38 +155,41 @@ def _figure(ctx: Context, tt: list[TurnTrimRow]) -> Figure:
         panels[keys[0]][lab] = (v, get(rows, "phi_deg_ifd") - get(rows, "phi_deg_jsbsim"))
         panels[keys[1]][lab] = (v, get(rows, "beta_deg_jsbsim"))
         panels[keys[2]][lab] = (v, get(rows, "d_alpha_deg"))
-    fig = Figure("eta0_turn_trim", "JSBSim turn trim beside the IFD coordinated turn",
-                 "JSBSim's turn trim holds the Euler roll phi with psi_dot = g tan(phi)/V; the IFD's coordinated turn "
-                 "at that rate has wind-axis bank mu = phi_JSBSim but a larger Euler roll, and JSBSim's trim flies "
-                 "the turn with a sideslip instead. Grey: FGTrim's own tolerance converted into alpha.",
-                 data=["eta0_turn_trim"])
+    fig_id = "eta0_turn_trim"
     level = sorted(tt, key=lambda r: r.speed_mps)
     tol = {}
     for r in level:  # FGTrim's tolerance in alpha per speed (the same at every bank), the band of the alpha panel
         tol.setdefault(r.speed_mps, r.tol_alpha_deg)
     band = {keys[2]: (np.array(list(tol)), np.array(list(tol.values())), "FGTrim's tolerance in alpha")}
-    fig.files = figures.xy_figure(ctx.out / "figures" / fig.id, panels, "speed [m/s]", bands=band)
-    return fig
+    return Figure(fig_id, "JSBSim turn trim beside the IFD coordinated turn",
+                  "JSBSim's turn trim holds the Euler roll phi with psi_dot = g tan(phi)/V; the IFD's coordinated turn "
+                  "at that rate has wind-axis bank mu = phi_JSBSim but a larger Euler roll, and JSBSim's trim flies "
+                  "the turn with a sideslip instead. Grey: FGTrim's own tolerance converted into alpha.",
+                  data=["eta0_turn_trim"],
+                  files=figures.xy_figure(ctx.out / "figures" / fig_id, panels, "speed [m/s]", bands=band))
 
 
 def render(ctx: Context) -> Section:
-    sec = Section("eta0", TITLE)
-    _ifd_part(ctx, sec)
-    tt = _turn_trim_rows(ctx, sec)
+    ifd_table, classical, ifd_results = _ifd_part(ctx)
+    eta0_checks, eta0_results = _jsbsim_eta0(ctx)
+    tt, why_paragraphs, tt_checks = _turn_trim_rows(ctx)
+    head = (classical,) + eta0_checks + tt_checks
     if tt is None:
-        return sec
+        return Section("eta0", TITLE, paragraphs=why_paragraphs, tables=(ifd_table,), checks=head,
+                       results={**eta0_results, "ifd": ifd_results})
     rows = [[getattr(row, k) for k in COLUMNS] for row in tt]
-    sec.tables.append(Table("eta0_turn_trim", "JSBSim turn trim (FGTrim mode 5) beside the IFD coordinated turn at "
-                            "the same speed and turn rate", COLUMNS, rows, display=SHOWN,
-                            note="tol_* convert FGTrim's own tolerance (udot..wdot 1e-3 ft/s^2, pdot..rdot 1e-4 "
-                                 "rad/s^2) into alpha and thrust."))
-    _turn_trim_checks(sec, tt)
     banked = [row for row in tt if abs(row.phi_cmd_deg) > 0.0]
-    if banked:
-        sec.paragraphs.append(_sideslip_paragraph(banked))
-    sec.figures.append(_figure(ctx, tt))
-    sec.results["turn_trim"] = [dict(zip(COLUMNS, r)) for r in rows]
-    return sec
+    return Section(
+        "eta0", TITLE,
+        paragraphs=(_sideslip_paragraph(banked),) if banked else (),
+        tables=(ifd_table,
+                Table("eta0_turn_trim", "JSBSim turn trim (FGTrim mode 5) beside the IFD coordinated turn at "
+                      "the same speed and turn rate", COLUMNS, rows, display=SHOWN,
+                      note="tol_* convert FGTrim's own tolerance (udot..wdot 1e-3 ft/s^2, pdot..rdot 1e-4 "
+                           "rad/s^2) into alpha and thrust.")),
+        figures=(_figure(ctx, tt),),
+        checks=head + _turn_trim_checks(tt),
+        results={**eta0_results, "ifd": ifd_results, "turn_trim": [dict(zip(COLUMNS, r)) for r in rows]})
 
 
 SPEC = SectionSpec("eta0", TITLE, render, CHECKS, "ifd")

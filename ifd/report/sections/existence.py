@@ -18,33 +18,33 @@ def render(ctx: Context) -> Section:
         raise NotAvailable(str(exc)) from None
     res = ex.result
     hl = ex.F_ext_N
-    sec = Section("existence", TITLE)
-    sec.paragraphs.append(
-        f"At F_ext = {hl:.6g} N the steady circle needs f_perp = {ex.f_perp_N:.6g} N perpendicular to the flow and "
-        "nothing along it, which is seed 001's longitudinal problem in level flight at v0 with an effective gravity "
-        f"f_perp/m. Polar: {ex.polar_text}. Verdict of ifd.existence: {res.verdict}.")
-    fig = Figure("existence_ft", f"f_t(theta) of seed 001 (eq. 17) at F_ext = {hl:.6g} N",
-                 "Zeros are the equilibrium orientations; filled markers have T >= 0.", data=["existence_equilibria"])
-    fig.files = ft_figure_files(ctx.out / "figures" / fig.id, res)
-    sec.figures.append(fig)
     eqs = ex.equilibria
-    sec.tables.append(Table("existence_equilibria", "Equilibria (zeros of f_t); the IFD alpha is in the first section",
-                            ["theta_deg", "alpha_deg", "thrust_N", "positive_thrust", "tangent"],
-                            [[e["theta_deg"], e["alpha_deg"], e["thrust_N"], e["positive_thrust"], e["tangent"]]
-                             for e in eqs]))
-    sec.checks.append(Check.truth("existence_positive", CHECKS[0][1], res.count_positive >= 1, res.verdict))
     near = ex.nearest_positive_alpha_deg
+    extra = ()
     if near is not None:
         a_ifd = ex.alpha_ifd_deg
         same = abs(near - a_ifd) <= 1e-6
-        sec.checks.append(Check("existence_vs_ifd", "alpha of the nearest T >= 0 equilibrium minus the IFD's alpha",
-                                INFO, near - a_ifd, None, "", "deg",
-                                f"equilibrium {near:.6g} deg, IFD {a_ifd:.6g} deg "
-                                + ("(the IFD's branch is a zero of f_t: same polar)" if same else
-                                   "(the IFD uses the aircraft's polar beyond its validity limit, the existence "
-                                   "polar stalls there)")))
-    sec.results = ex.to_summary()
-    return sec
+        extra = (Check("existence_vs_ifd", "alpha of the nearest T >= 0 equilibrium minus the IFD's alpha",
+                       INFO, near - a_ifd, None, "", "deg",
+                       f"equilibrium {near:.6g} deg, IFD {a_ifd:.6g} deg "
+                       + ("(the IFD's branch is a zero of f_t: same polar)" if same else
+                          "(the IFD uses the aircraft's polar beyond its validity limit, the existence "
+                          "polar stalls there)")),)
+    return Section(
+        "existence", TITLE,
+        paragraphs=(f"At F_ext = {hl:.6g} N the steady circle needs f_perp = {ex.f_perp_N:.6g} N perpendicular to the "
+                    "flow and nothing along it, which is seed 001's longitudinal problem in level flight at v0 with an "
+                    f"effective gravity f_perp/m. Polar: {ex.polar_text}. Verdict of ifd.existence: {res.verdict}.",),
+        figures=(Figure("existence_ft", f"f_t(theta) of seed 001 (eq. 17) at F_ext = {hl:.6g} N",
+                        "Zeros are the equilibrium orientations; filled markers have T >= 0.",
+                        data=["existence_equilibria"],
+                        files=ft_figure_files(ctx.out / "figures" / "existence_ft", res)),),
+        tables=(Table("existence_equilibria", "Equilibria (zeros of f_t); the IFD alpha is in the first section",
+                      ["theta_deg", "alpha_deg", "thrust_N", "positive_thrust", "tangent"],
+                      [[e["theta_deg"], e["alpha_deg"], e["thrust_N"], e["positive_thrust"], e["tangent"]]
+                       for e in eqs]),),
+        checks=(Check.truth("existence_positive", CHECKS[0][1], res.count_positive >= 1, res.verdict),) + extra,
+        results=ex.to_summary())
 
 
 SPEC = SectionSpec("existence", TITLE, render, CHECKS, "existence")

@@ -7,9 +7,10 @@ conventions section (inside JSBSim).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from ...frames import flu_to_frd
 from ..model import Section, Table
 from .base import SectionSpec
 from .context import Context
@@ -26,29 +27,25 @@ def _meaning(name: str, v: float, frame: str) -> str:
 def render(ctx: Context) -> Section:
     sw = ctx.sweep
     hl = sw.focus_N
-    d = sw.summaries[sw.focus_index]
-    sec = Section("frd", "FLU -> FRD at the JSBSim boundary")
-    C_B = np.array([d["C_l"], d["C_m"], d["C_n"]], dtype=float)
-    C_FRD = np.array([d["C_l"], d["C_m_frd"], d["C_n_frd"]], dtype=float)
-    om = np.asarray(d["omega_B_flu"], dtype=float)
-    om_frd = flu_to_frd(om)
-    rows = []
-    for k, n in enumerate(("C_l", "C_m", "C_n")):
-        rows.append([n, C_B[k], _meaning(n, C_B[k], "FLU"), C_FRD[k], _meaning(n, C_FRD[k], "FRD"),
-                     "same" if k == 0 else "sign flips"])
-    for k, n in enumerate(("p", "q", "r")):
-        rows.append([f"{n} [rad/s]", om[k], "", om_frd[k], "", "same" if k == 0 else "sign flips"])
-    e = d["euler_frd_deg"]
-    rows.append(["Euler (phi, theta, psi) [deg]", "", "", f"{e['phi']:.6g}, {e['theta']:.6g}, {e['psi']:.6g}", "",
-                 "3-2-1 of R_NED_FRD = D R_W_B D"])
-    sec.tables.append(Table("frd_signs", f"Moment coefficients and rates at F_ext = {hl:.6g} N, phase 0",
-                            ["quantity", "FLU (IFD)", "meaning FLU", "FRD (JSBSim)", "meaning FRD", "rule"], rows,
-                            note="The FRD values are derived from the stored FLU ones (D = diag(1, -1, -1)); they are "
-                                 "shown for reading JSBSim's signs, not checked here (that would be an identity)."))
-    sec.paragraphs.append("Information only: the FRD column is D applied to the FLU column. Whether JSBSim reads "
-                          "these signs the same way is tested by experiments inside JSBSim (conventions section).")
-    sec.results = {"F_ext_N": hl, "C_B_flu": C_B, "C_frd": C_FRD, "omega_B_flu": om, "omega_frd": om_frd}
-    return sec
+    sol = sw.solutions[sw.focus_index]
+    C_B, C_FRD = np.asarray(sol.C_B, dtype=float), np.asarray(sol.C_FRD, dtype=float)  # C_FRD derived from C_B
+    om, om_frd = np.asarray(sol.omega_B, dtype=float), np.asarray(sol.omega_FRD, dtype=float)
+    phi, theta, psi = (math.degrees(float(a)) for a in sol.euler_frd)  # derived from R_W_B
+    rows = ([[n, C_B[k], _meaning(n, C_B[k], "FLU"), C_FRD[k], _meaning(n, C_FRD[k], "FRD"),
+              "same" if k == 0 else "sign flips"] for k, n in enumerate(("C_l", "C_m", "C_n"))]
+            + [[f"{n} [rad/s]", om[k], "", om_frd[k], "", "same" if k == 0 else "sign flips"]
+               for k, n in enumerate(("p", "q", "r"))]
+            + [["Euler (phi, theta, psi) [deg]", "", "", f"{phi:.6g}, {theta:.6g}, {psi:.6g}", "",
+                "3-2-1 of R_NED_FRD = D R_W_B D"]])
+    return Section(
+        "frd", "FLU -> FRD at the JSBSim boundary",
+        paragraphs=("Information only: the FRD column is D applied to the FLU column. Whether JSBSim reads "
+                    "these signs the same way is tested by experiments inside JSBSim (conventions section).",),
+        tables=(Table("frd_signs", f"Moment coefficients and rates at F_ext = {hl:.6g} N, phase 0",
+                      ["quantity", "FLU (IFD)", "meaning FLU", "FRD (JSBSim)", "meaning FRD", "rule"], rows,
+                      note="The FRD values are derived from the stored FLU ones (D = diag(1, -1, -1)); they are "
+                           "shown for reading JSBSim's signs, not checked here (that would be an identity)."),),
+        results={"F_ext_N": hl, "C_B_flu": C_B, "C_frd": C_FRD, "omega_B_flu": om, "omega_frd": om_frd})
 
 
 SPEC = SectionSpec("frd", "FLU -> FRD at the JSBSim boundary", render, (), "ifd")

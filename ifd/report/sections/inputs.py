@@ -10,7 +10,6 @@ from .context import Context
 def render(ctx: Context) -> Section:
     c = ctx.case
     ac = ctx.aircraft
-    sec = Section("inputs", "Inputs")
     geo_key, geo_val = next(iter(c.geometry.items()))
     rows = [
         ["case", c.name, ""], ["case source", c.source, ""], ["aircraft", ac.name, str(ac.path or "")],
@@ -20,7 +19,6 @@ def render(ctx: Context) -> Section:
         ["tension sweep", ", ".join(f"{t:g}" for t in c.tensions_N), "N"],
         ["zero-bank tension added", c.include_zero_bank, ""],
     ]
-    sec.tables.append(Table("inputs_case", "Case", ["quantity", "value", "unit"], rows))
     pol = ac.polar
     arows = [["mass", ac.mass_kg, "kg"], ["wing area S", ac.S_m2, "m^2"], ["span b", ac.b_m, "m"],
              ["chord c", ac.c_m, "m"], ["T_max", ac.T_max_N, "N"]]
@@ -39,17 +37,18 @@ def render(ctx: Context) -> Section:
             f"-z_FRD it equals the parameter file's Ixz_frd_kgm2 = int x z_FRD dm (the product of inertia, same "
             f"number and sign); JSBSim's FRD tensor D I_B D holds -Ixz = {float(ac.I_FRD[0, 2]):.4g} kg m^2 there."
             if ixz else "")
-    sec.tables.append(Table("inputs_aircraft", "Aircraft (from the parameter file)", ["quantity", "value", "unit"], arows,
-                            note=note))
     drows = [[k, float(v)] for k, v in vars(ac.derivatives).items() if v]
-    sec.tables.append(Table("inputs_derivatives", "Stability and control derivatives (FRD, per rad)",
-                            ["derivative", "value"], drows,
-                            note="Rates nondimensionalised as p b/2V, q c/2V, r b/2V; zero entries left out."))
-    sec.layout = "row"
-    sec.results = {"case": c.data, "aircraft": {"name": ac.name, "mass_kg": ac.mass_kg, "S_m2": ac.S_m2,
-                                                "b_m": ac.b_m, "c_m": ac.c_m, "I_B": I.tolist(),
-                                                "T_max_N": ac.T_max_N}}
-    return sec
+    return Section(
+        "inputs", "Inputs", layout="row",
+        tables=(Table("inputs_case", "Case", ["quantity", "value", "unit"], rows),
+                Table("inputs_aircraft", "Aircraft (from the parameter file)", ["quantity", "value", "unit"], arows,
+                      note=note),
+                Table("inputs_derivatives", "Stability and control derivatives (FRD, per rad)",
+                      ["derivative", "value"], drows,
+                      note="Rates nondimensionalised as p b/2V, q c/2V, r b/2V; zero entries left out.")),
+        results={"case": c.data, "aircraft": {"name": ac.name, "mass_kg": ac.mass_kg, "S_m2": ac.S_m2,
+                                              "b_m": ac.b_m, "c_m": ac.c_m, "I_B": I.tolist(),
+                                              "T_max_N": ac.T_max_N}})
 
 
 SPEC = SectionSpec("inputs", "Inputs", render)

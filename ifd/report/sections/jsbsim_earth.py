@@ -24,37 +24,37 @@ def render(ctx: Context) -> Section:
     et = tr.earth_terms if tr is not None else None
     if et is None:
         raise NotAvailable("the JSBSim bridge gave no Earth-term breakdown")
-    sec = Section("jsbsim_earth", TITLE)
-    sec.paragraphs.append(
-        "The residual check again, with JSBSim's default rotating WGS84 Earth instead of the non-rotating sphere: "
-        "the IFD knows no Earth rotation, so JSBSim's derivatives now contain the Coriolis and centrifugal terms "
-        "(and the Earth-rate terms of the rotational equation). They are shown separately; what remains after "
-        f"subtracting them is the residual proper. {et.note}.")
     fs, ms = float(tr.force_scale_N), float(tr.moment_scale_Nm)
     norm = lambda v, s: float(np.linalg.norm(v)) / s  # noqa: E731
     trows = [[r.phase_deg, norm(r.force_N, fs), norm(r.moment_Nm, ms), norm(r.force_minus_terms_N, fs),
               norm(r.moment_minus_terms_Nm, ms)] for r in et.rows]
-    sec.tables.append(Table("jsbsim_earth", "Earth terms and what is left after subtracting them, per phase",
-                            ["phase_deg", "earth_terms_force_rel", "earth_terms_moment_rel",
-                             "residual_minus_terms_force_rel", "residual_minus_terms_moment_rel"], trows,
-                            render=len(trows) <= 12))
     ph = np.array([r[0] for r in trows], dtype=float)
     T = np.array([r[1:] for r in trows], dtype=float)
-    fig = Figure("jsbsim_earth", "Rotating Earth: JSBSim's Earth terms and the residual left after subtracting them",
-                 "Log scale; exact zeros are drawn at 1e-18. Dashed: the residual tolerance.", data=["jsbsim_earth"])
-    fig.files = figures.residual_figure(ctx.out / "figures" / fig.id, ph, {
-        "Earth terms, forces / (m g)": T[:, 0], "Earth terms, moments / (q S b)": T[:, 1],
-        "residual minus terms, forces / (m g)": T[:, 2], "residual minus terms, moments / (q S b)": T[:, 3]},
-        tol["jsbsim_force_residual_rel"])
-    sec.figures.append(fig)
-    sec.checks.append(Check("earth_terms", "size of the Earth terms, forces / (m g)", INFO, et.max_terms_force_rel,
-                            detail=f"moments / (q S b): {short(et.max_terms_moment_rel)}"))
-    sec.checks.append(Check.within("earth_force_minus_terms", CHECKS[0][1], et.max_force_residual_minus_terms_rel,
-                                   tol["jsbsim_force_residual_rel"]))
-    sec.checks.append(Check.within("earth_moment_minus_terms", CHECKS[1][1], et.max_moment_residual_minus_terms_rel,
-                                   tol["jsbsim_moment_residual_rel"]))
-    sec.results = {k: v for k, v in et.to_summary().items() if k != "rows"}
-    return sec
+    return Section(
+        "jsbsim_earth", TITLE,
+        paragraphs=("The residual check again, with JSBSim's default rotating WGS84 Earth instead of the non-rotating "
+                    "sphere: the IFD knows no Earth rotation, so JSBSim's derivatives now contain the Coriolis and "
+                    "centrifugal terms (and the Earth-rate terms of the rotational equation). They are shown "
+                    f"separately; what remains after subtracting them is the residual proper. {et.note}.",),
+        tables=(Table("jsbsim_earth", "Earth terms and what is left after subtracting them, per phase",
+                      ["phase_deg", "earth_terms_force_rel", "earth_terms_moment_rel",
+                       "residual_minus_terms_force_rel", "residual_minus_terms_moment_rel"], trows,
+                      render=len(trows) <= 12),),
+        figures=(Figure("jsbsim_earth", "Rotating Earth: JSBSim's Earth terms and the residual left after subtracting "
+                        "them", "Log scale; exact zeros are drawn at 1e-18. Dashed: the residual tolerance.",
+                        data=["jsbsim_earth"],
+                        files=figures.residual_figure(ctx.out / "figures" / "jsbsim_earth", ph, {
+                            "Earth terms, forces / (m g)": T[:, 0], "Earth terms, moments / (q S b)": T[:, 1],
+                            "residual minus terms, forces / (m g)": T[:, 2],
+                            "residual minus terms, moments / (q S b)": T[:, 3]},
+                            tol["jsbsim_force_residual_rel"])),),
+        checks=(Check("earth_terms", "size of the Earth terms, forces / (m g)", INFO, et.max_terms_force_rel,
+                      detail=f"moments / (q S b): {short(et.max_terms_moment_rel)}"),
+                Check.within("earth_force_minus_terms", CHECKS[0][1], et.max_force_residual_minus_terms_rel,
+                             tol["jsbsim_force_residual_rel"]),
+                Check.within("earth_moment_minus_terms", CHECKS[1][1], et.max_moment_residual_minus_terms_rel,
+                             tol["jsbsim_moment_residual_rel"])),
+        results={k: v for k, v in et.to_summary().items() if k != "rows"})
 
 
 SPEC = SectionSpec("jsbsim_earth", TITLE, render, CHECKS, "jsbsim")

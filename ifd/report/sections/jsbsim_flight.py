@@ -23,29 +23,27 @@ def _scalar_rows(fl: Flight) -> tuple[list[str], list[dict]]:
     return list(rows[0]), rows
 
 
-def _tables(sec: Section, js: SuiteResult) -> list[dict]:
+def _tables(js: SuiteResult) -> tuple[tuple[Table, ...], tuple[str, ...], list[dict]]:
+    """The per-step tables, the set-up paragraph and the runs' scalar rows (summary.json)."""
     cols, rows = _scalar_rows(js.flight)
     shown = [k for k in SHOWN if k in cols]
-    sec.tables.append(Table("jsbsim_flight", "Largest deviation from the IFD circle per time step", cols,
-                            [[r[k] for k in cols] for r in rows], display=shown))
+    tables = (Table("jsbsim_flight", "Largest deviation from the IFD circle per time step", cols,
+                    [[r[k] for k in cols] for r in rows], display=shown),)
     if js.flight_python is not None and js.flight_python.runs:
         pcols, prows = _scalar_rows(js.flight_python)
-        sec.tables.append(Table("jsbsim_flight_python_tether", "The same flight with the tether direction written "
-                                "from Python before each step", pcols, [[r[k] for k in pcols] for r in prows],
-                                display=[k for k in shown if k in pcols],
-                                note=FLIGHT_PYTHON_TETHER_NOTE))
+        tables += (Table("jsbsim_flight_python_tether", "The same flight with the tether direction written "
+                         "from Python before each step", pcols, [[r[k] for k in pcols] for r in prows],
+                         display=[k for k in shown if k in pcols], note=FLIGHT_PYTHON_TETHER_NOTE),)
     fl = js.flight
     extra = []
     if fl.planet_radius_m:
         extra.append(f"planet radius for the flight {fl.planet_radius_m:.3g} m")
     if fl.integrators:
         extra.append("JSBSim integrators " + ", ".join(f"{k}: {v}" for k, v in fl.integrators.items()))
-    if extra:
-        sec.paragraphs.append("Set-up: " + "; ".join(extra) + ".")
-    return rows
+    return tables, (("Set-up: " + "; ".join(extra) + ".",) if extra else ()), rows
 
 
-def _series(ctx: Context, sec: Section, fl: Flight) -> None:
+def _series(ctx: Context, fl: Flight) -> tuple[tuple[Table, ...], tuple[Figure, ...]]:
     panels: dict = {}
     srows = []
     for r in fl.runs:
@@ -56,42 +54,39 @@ def _series(ctx: Context, sec: Section, fl: Flight) -> None:
         cols = [getattr(ts, k) for k in SERIES]
         srows += [[r.dt_s, ts.t_s[j]] + [c[j] for c in cols] for j in range(len(t))]
     if not srows:
-        return
-    sec.tables.append(Table("jsbsim_flight_series", "Flight time series (deviation from the IFD circle)",
-                            ["dt_s", "t_s", *SERIES], srows, render=False))
-    fig = Figure("jsbsim_flight", "Deviation from the IFD circle over time, per time step",
-                 data=["jsbsim_flight_series"])
-    fig.files = figures.timeseries_figure(ctx.out / "figures" / fig.id, panels)
-    sec.figures.append(fig)
+        return (), ()
+    return ((Table("jsbsim_flight_series", "Flight time series (deviation from the IFD circle)",
+                   ["dt_s", "t_s", *SERIES], srows, render=False),),
+            (Figure("jsbsim_flight", "Deviation from the IFD circle over time, per time step",
+                    data=["jsbsim_flight_series"],
+                    files=figures.timeseries_figure(ctx.out / "figures" / "jsbsim_flight", panels)),))
 
 
-def _verdict(sec: Section, fl: Flight) -> None:
+def _verdict(fl: Flight) -> tuple[Check, ...]:
     v = fl.verdict
-    sec.checks.append(Check("flight_cause", "cause of the deviation", INFO, detail=f"{v.kind}: {v.reason}"))
-    sec.paragraphs.append(f"Verdict: {v.kind}: {v.reason}.")
-    for key, title, unit in (("observed_order", "observed convergence order of the deviation with dt", ""),
-                             ("max_mode_real_part_per_s", "largest real part of the circle's open-loop modes", "1/s"),
-                             ("mode_growth_over_run", "growth of that mode over the run", "x")):
-        value = getattr(v, key)
-        if value is not None:
-            sec.checks.append(Check(f"flight_{key}", title, INFO, float(value), None, "", unit))
+    return (Check("flight_cause", "cause of the deviation", INFO, detail=f"{v.kind}: {v.reason}"),) + tuple(
+        Check(f"flight_{key}", title, INFO, float(getattr(v, key)), None, "", unit)
+        for key, title, unit in (("observed_order", "observed convergence order of the deviation with dt", ""),
+                                 ("max_mode_real_part_per_s", "largest real part of the circle's open-loop modes",
+                                  "1/s"),
+                                 ("mode_growth_over_run", "growth of that mode over the run", "x"))
+        if getattr(v, key) is not None)
 
 
-def _radius_check(sec: Section, fl: Flight, tol_fixed_m: float) -> None:
+def _radius_check(fl: Flight, tol_fixed_m: float) -> tuple[Check, dict]:
     """The finest flight's radius deviation against a tolerance derived from the observed integration error
-    (Richardson, :mod:`ifd.compare.richardson`); with one time step only, against the case's fixed tolerance."""
+    (Richardson, :mod:`ifd.compare.richardson`); with one time step only, against the case's fixed tolerance.
+    Returns the check and the results entry (the tolerance's derivation; ``{}`` with one time step)."""
     runs = sorted(fl.runs, key=lambda r: r.dt_s)
     finest = runs[0]
     if len(runs) < 2:
-        sec.checks.append(Check.within("flight_radius", CHECKS[0][1], finest.max_radius_error_m, tol_fixed_m, "m",
-                                       f"dt = {finest.dt_s:.6g} s; one time step only: the case's fixed tolerance"))
-        return
+        return Check.within("flight_radius", CHECKS[0][1], finest.max_radius_error_m, tol_fixed_m, "m",
+                            f"dt = {finest.dt_s:.6g} s; one time step only: the case's fixed tolerance"), {}
     coarse = runs[1]
     rt = richardson_tolerance(coarse.dt_s, coarse.max_radius_error_m, finest.dt_s, finest.max_radius_error_m,
                               lowest_order(fl.integrators or {}))
-    sec.checks.append(Check.within("flight_radius", CHECKS[0][1], finest.max_radius_error_m, rt.tolerance, "m",
-                                   f"dt = {finest.dt_s:.6g} s; {rt.text('m')}"))
-    sec.results["radius_tolerance"] = rt.to_summary()
+    return (Check.within("flight_radius", CHECKS[0][1], finest.max_radius_error_m, rt.tolerance, "m",
+                         f"dt = {finest.dt_s:.6g} s; {rt.text('m')}"), {"radius_tolerance": rt.to_summary()})
 
 
 def render(ctx: Context) -> Section:
@@ -102,17 +97,18 @@ def render(ctx: Context) -> Section:
             raise RuntimeError(f"JSBSim flight failed: {js.errors[part]}")
     if js.flight is None or not js.flight.runs:
         raise NotAvailable("the JSBSim checks returned no flight run")
-    sec = Section("jsbsim_flight", TITLE)
-    sec.paragraphs.append(
-        "From the IFD state at phase 0, JSBSim flies the IFD's constant thrust and deflections with the tether "
-        "direction computed inside its own time step, for each time step below. A deviation that shrinks with the "
-        "step is integration error; one that does not is the aircraft's own open-loop instability.")
-    rows = _tables(sec, js)
-    _series(ctx, sec, js.flight)
-    _radius_check(sec, js.flight, tol["flight_radius_error_m"])
-    _verdict(sec, js.flight)
-    sec.results.update({"runs": rows, "verdict": js.flight.verdict.to_summary()})
-    return sec
+    tables, setup, rows = _tables(js)
+    series_tables, figs = _series(ctx, js.flight)
+    radius, radius_results = _radius_check(js.flight, tol["flight_radius_error_m"])
+    v = js.flight.verdict
+    return Section(
+        "jsbsim_flight", TITLE,
+        paragraphs=("From the IFD state at phase 0, JSBSim flies the IFD's constant thrust and deflections with the "
+                    "tether direction computed inside its own time step, for each time step below. A deviation that "
+                    "shrinks with the step is integration error; one that does not is the aircraft's own open-loop "
+                    "instability.",) + setup + (f"Verdict: {v.kind}: {v.reason}.",),
+        tables=tables + series_tables, figures=figs, checks=(radius,) + _verdict(js.flight),
+        results={**radius_results, "runs": rows, "verdict": v.to_summary()})
 
 
 SPEC = SectionSpec("jsbsim_flight", TITLE, render, CHECKS, "jsbsim")

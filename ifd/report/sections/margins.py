@@ -28,7 +28,8 @@ def _boundary_table(m: Margins) -> Table:
                       "feasibility verdict flips (grid scan, then bisection to 1e-9 relative).")
 
 
-def _nearest(ctx: Context, sec: Section, m: Margins) -> None:
+def _nearest(ctx: Context, m: Margins) -> tuple[Table, tuple[Check, ...], dict]:
+    """The case's circle beside the nearest feasible one, that circle's JSBSim checks and its results entry."""
     c, sw = ctx.case, ctx.sweep
     v = m.nearest_speed_mps
     case_d = sw.summaries[sw.focus_index]
@@ -38,57 +39,49 @@ def _nearest(ctx: Context, sec: Section, m: Margins) -> None:
     rows = [[name, case_d[k], near[k], unit] for name, k, unit in keys]
     rows.append(["verdict", reason_words(case_d["reasons"] if not case_d["feasible"] else ()),
                  reason_words(near["reasons"] if not near["feasible"] else ()), ""])
-    sec.tables.append(Table("margins_nearest", "The case's circle beside the nearest feasible circle (same tension "
-                            "and geometry, the nearest feasible speed)", ["quantity", "case", "nearest feasible",
-                                                                          "unit"], rows))
+    table = Table("margins_nearest", "The case's circle beside the nearest feasible circle (same tension "
+                  "and geometry, the nearest feasible speed)", ["quantity", "case", "nearest feasible", "unit"], rows)
     tol = c.tolerances
     if not c.checks["jsbsim"]:
-        for i, t in CHECKS:
-            sec.checks.append(Check.not_run(i, t, "switched off in the case file ([checks] jsbsim = false)"))
-        return
+        return table, tuple(Check.not_run(i, t, "switched off in the case file ([checks] jsbsim = false)")
+                            for i, t in CHECKS), {}
     try:
         js = ctx.jsbsim_nearest
         tr = js.trim
         if tr is None:
             raise RuntimeError(js.errors.get("trim_residuals") or js.errors.get("bridge") or "no trim residuals")
     except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: its checks fail, the margins stand
-        for i, t in CHECKS:
-            sec.checks.append(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}"))
-        return
+        return table, tuple(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}") for i, t in CHECKS), {}
     n = len(tr.exact.residuals)
     where = f"v0 = {v:.4g} m/s, F_ext = {sw.focus_N:.6g} N, {n} phases"
-    sec.checks.append(Check.within(CHECKS[0][0], CHECKS[0][1], tr.exact.max_force_residual_rel,
-                                   tol["jsbsim_force_residual_rel"], "", where))
-    sec.checks.append(Check.within(CHECKS[1][0], CHECKS[1][1], tr.exact.max_moment_residual_rel,
-                                   tol["jsbsim_moment_residual_rel"], "", where))
-    sec.results["nearest"] = {"speed_mps": v, "solution": {k: near[k] for _, k, _ in keys},
-                              "feasible": near["feasible"],
-                              "jsbsim_force_residual_rel": tr.exact.max_force_residual_rel,
-                              "jsbsim_moment_residual_rel": tr.exact.max_moment_residual_rel}
+    checks = (Check.within(CHECKS[0][0], CHECKS[0][1], tr.exact.max_force_residual_rel,
+                           tol["jsbsim_force_residual_rel"], "", where),
+              Check.within(CHECKS[1][0], CHECKS[1][1], tr.exact.max_moment_residual_rel,
+                           tol["jsbsim_moment_residual_rel"], "", where))
+    return table, checks, {"nearest": {"speed_mps": v, "solution": {k: near[k] for _, k, _ in keys},
+                                       "feasible": near["feasible"],
+                                       "jsbsim_force_residual_rel": tr.exact.max_force_residual_rel,
+                                       "jsbsim_moment_residual_rel": tr.exact.max_moment_residual_rel}}
 
 
 def render(ctx: Context) -> Section:
     fc, m = ctx.flight_condition, ctx.margins
-    sec = Section("margins", TITLE)
-    sec.paragraphs.append(fc.sentence())
-    sec.tables.append(_boundary_table(m))
     if m.nearest_speed_mps is None or fc.feasible:
-        sec.paragraphs.append("No nearest feasible circle is shown: " + (
+        text = "No nearest feasible circle is shown: " + (
             "the case's circle is feasible." if fc.feasible else
-            "no speed in the scanned range makes it feasible at the case's tension and geometry."))
-        for i, t in CHECKS:
-            sec.checks.append(Check.not_run(i, t, "no nearest feasible circle"))
+            "no speed in the scanned range makes it feasible at the case's tension and geometry.")
+        tables, checks, nearest = (), tuple(Check.not_run(i, t, "no nearest feasible circle") for i, t in CHECKS), {}
     else:
-        sp = m.along("speed")
-        sec.paragraphs.append(
-            f"At the same tension ({fc.F_ext_N:.6g} N) and geometry the circle becomes feasible at v0 = "
-            + ", ".join(f"{b.value:.4g} m/s" for b in sp)
-            + f"; the nearest feasible circle flown here is v0 = {m.nearest_speed_mps:.4g} m/s (1 % inside the "
-              "boundary, rounded outward to 0.1 m/s). Its IFD state is put into JSBSim like the case's circle "
-              "(trim residuals only, no flight).")
-        _nearest(ctx, sec, m)
-    sec.results.update({"flight_condition": fc.to_summary(), "margins": m.to_summary()})
-    return sec
+        text = (f"At the same tension ({fc.F_ext_N:.6g} N) and geometry the circle becomes feasible at v0 = "
+                + ", ".join(f"{b.value:.4g} m/s" for b in m.along("speed"))
+                + f"; the nearest feasible circle flown here is v0 = {m.nearest_speed_mps:.4g} m/s (1 % inside the "
+                  "boundary, rounded outward to 0.1 m/s). Its IFD state is put into JSBSim like the case's circle "
+                  "(trim residuals only, no flight).")
+        table, checks, nearest = _nearest(ctx, m)
+        tables = (table,)
+    return Section("margins", TITLE, paragraphs=(fc.sentence(), text), tables=(_boundary_table(m),) + tables,
+                   checks=checks,
+                   results={**nearest, "flight_condition": fc.to_summary(), "margins": m.to_summary()})
 
 
 SPEC = SectionSpec("margins", TITLE, render, CHECKS, "ifd")

@@ -19,17 +19,24 @@ FIGURE_TITLES = {"fig1a": "Fig. 1a: bank mu against eta", "fig1b": "Fig. 1b: ban
                  "fig2_reading_A": "Fig. 2 reading A", "fig2_reading_B": "Fig. 2 reading B"}
 
 
-def _checks(sec: Section, res) -> None:
+def _checks(res) -> tuple[Check, ...]:
     bad = [r["parameter"] for r in res.table1 if not r["agrees"]]
-    sec.checks.append(Check.truth("paper_table1", CHECKS[0][1], not bad,
-                                  "disagree: " + ", ".join(map(str, bad)) if bad else f"{len(res.table1)} parameters"))
-    for k, v in res.table1_extra.items():
-        if isinstance(v, bool):
-            sec.checks.append(Check.truth(f"paper_{k}", k.replace("_", " "), v))
-        else:
-            sec.checks.append(Check(f"paper_{k}", k.replace("_", " "), INFO, float(v)))
-    for k, text in enumerate(res.discrepancies):
-        sec.checks.append(Check(f"paper_discrepancy_{k}", "discrepancy with the seed", INFO, detail=text))
+    return ((Check.truth("paper_table1", CHECKS[0][1], not bad,
+                         "disagree: " + ", ".join(map(str, bad)) if bad else f"{len(res.table1)} parameters"),)
+            + tuple(Check.truth(f"paper_{k}", k.replace("_", " "), v) if isinstance(v, bool)
+                    else Check(f"paper_{k}", k.replace("_", " "), INFO, float(v))
+                    for k, v in res.table1_extra.items())
+            + tuple(Check(f"paper_discrepancy_{k}", "discrepancy with the seed", INFO, detail=text)
+                    for k, text in enumerate(res.discrepancies)))
+
+
+def _table(key: str, title: str, rows: list[dict]) -> Table:
+    cols = list(dict.fromkeys(c for r in rows for c in r))
+    if len(cols) > WIDE and len(rows) <= 4:  # a few wide rows: transposed, one column per row
+        head = ["quantity", *(str(r.get(cols[0])) for r in rows)]
+        return Table(f"paper_{key}", title, head, [[c, *(r.get(c) for r in rows)] for c in cols[1:]],
+                     note=f"Transposed: one column per {cols[0]}.")
+    return Table(f"paper_{key}", title, cols, [[r.get(c) for c in cols] for r in rows])
 
 
 def render(ctx: Context) -> Section:
@@ -37,33 +44,23 @@ def render(ctx: Context) -> Section:
     out = ctx.out / "paper"
     out.mkdir(mode=0o755)
     files = write_paper_folder(out, res, ctx.progress)
-    sec = Section("paper", TITLE)
-    sec.paragraphs.append(
-        "The seed reproduction (ifd.compare.paper, also scripts/reproduce_paper.py) recomputes seed 000's Fig. 1, "
-        "Fig. 2, Table I, the Sec. V numbers for both readings of its geometry and Table IV's derived quantities; "
-        "every number below is computed, the seed's printed values sit beside them. Its own write-up is "
-        "paper/paper.md.")
     desc = {r["reading"]: r["description"] for r in res.sec5_readings}
-    sec.paragraphs.append(f"The reading that matches the seed's other claims (bank near zero at 16 N) is "
-                          f"{res.matching_reading}: {desc.get(res.matching_reading, '')}.")
     pngs = {k: f"paper/{v}" for k, v in files.items() if v.endswith(".png")}
-    for k, png in pngs.items():
-        sec.figures.append(Figure(f"paper_{k}", FIGURE_TITLES[k],
-                                  files={"png": png, "svg": png[: -len(".png")] + ".svg"}))
-    for key, title, rows in (("sec5_readings", "Sec. V: both readings of the geometry", res.sec5_readings),
-                             ("table1", "Table I: sensitivity signs, computed and printed", res.table1),
-                             ("table4", "Table IV: derived quantities recomputed beside the printed values",
-                              res.table4)):
-        cols = list(dict.fromkeys(c for r in rows for c in r))
-        if len(cols) > WIDE and len(rows) <= 4:  # a few wide rows: transposed, one column per row
-            head = ["quantity", *(str(r.get(cols[0])) for r in rows)]
-            sec.tables.append(Table(f"paper_{key}", title, head, [[c, *(r.get(c) for r in rows)] for c in cols[1:]],
-                                    note=f"Transposed: one column per {cols[0]}."))
-            continue
-        sec.tables.append(Table(f"paper_{key}", title, cols, [[r.get(c) for c in cols] for r in rows]))
-    _checks(sec, res)
-    sec.results = {"figures": pngs, **res.to_summary()}
-    return sec
+    return Section(
+        "paper", TITLE,
+        paragraphs=(
+            "The seed reproduction (ifd.compare.paper, also scripts/reproduce_paper.py) recomputes seed 000's Fig. 1, "
+            "Fig. 2, Table I, the Sec. V numbers for both readings of its geometry and Table IV's derived quantities; "
+            "every number below is computed, the seed's printed values sit beside them. Its own write-up is "
+            "paper/paper.md.",
+            f"The reading that matches the seed's other claims (bank near zero at 16 N) is "
+            f"{res.matching_reading}: {desc.get(res.matching_reading, '')}."),
+        figures=tuple(Figure(f"paper_{k}", FIGURE_TITLES[k], files={"png": png, "svg": png[: -len(".png")] + ".svg"})
+                      for k, png in pngs.items()),
+        tables=(_table("sec5_readings", "Sec. V: both readings of the geometry", res.sec5_readings),
+                _table("table1", "Table I: sensitivity signs, computed and printed", res.table1),
+                _table("table4", "Table IV: derived quantities recomputed beside the printed values", res.table4)),
+        checks=_checks(res), results={"figures": pngs, **res.to_summary()})
 
 
 SPEC = SectionSpec("paper", TITLE, render, CHECKS, "paper")
