@@ -56,6 +56,7 @@ flight_revolutions = 3
 turn_trim = true
 paper = true                    # reproduction of the seed's figures and numbers
 existence = true                # seed 001 f_t figure (existence of equilibria)
+fly = true                      # closed-loop flights in JSBSim with the IFD as feed-forward ([fly]; needs jsbsim)
 
 [tolerances]
 inverse_forward_rel = 1e-9      # IFD -> forward dynamics residual / (m g)
@@ -64,7 +65,21 @@ classical_turn_rel = 1e-12      # eta = 0: tan(mu) against v0^2/(g r)
 jsbsim_force_residual_rel = 1e-9   # JSBSim trim residual / (m g), issue 4 goal
 jsbsim_moment_residual_rel = 1e-9  # JSBSim trim residual / (q S b)
 flight_radius_error_m = 1.0     # open-loop flight, largest radius deviation at the finest step
+fly_feedforward_ratio = 0.1     # RMS position error with / without the feed-forward (issue 13: >= 10 x smaller)
+fly_circle_position_error_m = 0.01   # closed loop on the seed's circle: largest position error
+fly_robustness_circle_error_m = 5.0  # mismatch and W20 = 1 m/s turbulence on the circle: largest position error
+fly_robustness_eight_error_m = 10.0  # the same on the paper-2kg figure-eight
+
+[fly]                           # the closed-loop experiments of issue 13 (short here: ~10 s of CPU in the report)
+experiments = ["circle", "figure_eight", "robustness"]   # "feedforward" compares the circle and figure-eight runs
+circle_revolutions = 2.0        # the issue's full lengths are in the shipped case fly-experiments: 20
+figure_eight_loops = 1.0        # full: 10
+robustness_revolutions = 1.0    # full: 6
+robustness_loops = 0.0          # the paper-2kg figure-eight with mismatch and turbulence (0: not flown); full: 4
 """
+
+#: The experiments a case's ``[fly] experiments`` may list.
+FLY_EXPERIMENTS = ("circle", "figure_eight", "robustness")
 
 _SCHEMA = {
     "case": {"name": str, "title": str, "aircraft": str},
@@ -74,10 +89,14 @@ _SCHEMA = {
     "sweep": {"tension_N": (dict, list), "include_zero_bank": bool},
     "checks": {"ifd": bool, "conventions": bool, "jsbsim": bool, "jsbsim_earth": bool, "jsbsim_points": int,
                "flight_revolutions": int,
-               "turn_trim": bool, "paper": bool, "existence": bool},
+               "turn_trim": bool, "paper": bool, "existence": bool, "fly": bool},
     "tolerances": {"inverse_forward_rel": float, "zero_bank_mu_rad": float, "classical_turn_rel": float,
                    "jsbsim_force_residual_rel": float, "jsbsim_moment_residual_rel": float,
-                   "flight_radius_error_m": float},
+                   "flight_radius_error_m": float, "fly_feedforward_ratio": float,
+                   "fly_circle_position_error_m": float, "fly_robustness_circle_error_m": float,
+                   "fly_robustness_eight_error_m": float},
+    "fly": {"experiments": list, "circle_revolutions": float, "figure_eight_loops": float,
+            "robustness_revolutions": float, "robustness_loops": float},
 }
 
 #: Old key spellings still read (section, old) -> new; the unit suffix ``_ms`` read as milliseconds.
@@ -109,6 +128,7 @@ class Case:
     tolerances: dict
     source: str = "embedded default case"
     data: dict = field(default_factory=dict, repr=False)
+    fly: dict = field(default_factory=dict)  # the [fly] table: experiments (tuple) and their lengths
 
     @property
     def colatitude_rad(self) -> float:
@@ -200,6 +220,24 @@ def _positive(v: float, what: str, where: str) -> float:
     return float(v)
 
 
+def _fly(tab: dict, where: str) -> dict:
+    """The ``[fly]`` table checked: known experiment names, each once; lengths finite, > 0 (robustness_loops >= 0)."""
+    names = tab["experiments"]
+    for n in names:
+        if n not in FLY_EXPERIMENTS:
+            raise CaseError(f"{where}: [fly] experiments: unknown experiment {n!r} (known: {', '.join(FLY_EXPERIMENTS)})")
+    if len(set(names)) != len(names):
+        raise CaseError(f"{where}: [fly] experiments lists an experiment twice")
+    out = {"experiments": tuple(names)}
+    for k in ("circle_revolutions", "figure_eight_loops", "robustness_revolutions", "robustness_loops"):
+        v = float(tab[k])
+        if not math.isfinite(v) or v < 0 or (v == 0 and k != "robustness_loops") or v > 1000:
+            raise CaseError(f"{where}: [fly] {k} must be a number in {'[' if k == 'robustness_loops' else '('}0, "
+                            f"1000], got {tab[k]}")
+        out[k] = v
+    return out
+
+
 def parse_case(text: str, where: str = "case") -> Case:
     """Parse TOML case text merged over the default case."""
     try:
@@ -236,11 +274,12 @@ def parse_case(text: str, where: str = "case") -> Case:
     for k in ("jsbsim_points", "flight_revolutions"):
         if checks[k] < 1:
             raise CaseError(f"{where}: [checks] {k} must be >= 1, got {checks[k]}")
+    fly = _fly(data["fly"], where)
     c = data["case"]
     return Case(name=c["name"], title=c.get("title", c["name"]), aircraft=c["aircraft"], tether_length_m=L,
                 geometry={key: val}, clockwise=bool(g.get("clockwise", False)), speed_mps=v0, rho_kgm3=rho,
                 g_mps2=gg, tensions_N=tensions, include_zero_bank=bool(data["sweep"]["include_zero_bank"]),
-                checks=checks, tolerances=tol, source=where, data=data)
+                checks=checks, tolerances=tol, source=where, data=data, fly=fly)
 
 
 def default_case() -> Case:

@@ -5,7 +5,8 @@ Every numeric leaf of the baseline is compared with the same path in the new sum
 is a difference; NaN against NaN is equal, and the table's last line counts those leaves. Booleans must be
 equal. A leaf missing from the new summary fails; a leaf only in the new summary is listed as added (it does
 not fail: new results are not a regression). Strings are compared only for paths listed in
-``exact_strings`` (e.g. verdict words), others are ignored (timestamps, paths).
+``exact_strings`` (e.g. verdict words), others are ignored (timestamps, paths). The verdict's counts are taken
+over the baseline's checks (:func:`_counts_over_baseline_checks`): a check added since is listed, not counted.
 
 Per-key tolerances come from a TOML file::
 
@@ -36,7 +37,8 @@ from ..tomlfile import read_toml
 
 #: Leaves that change on every run and are never a regression.
 DEFAULT_IGNORE = ("generated_utc", "git_commit", "timings_s", "timings_s.*", "versions.*", "inputs.case.source",
-                  "sections.*.reason", "*.detail", "*.wall_s", "*wall_s")
+                  "sections.*.reason", "*.detail", "*.wall_s", "*wall_s", "*cpu_s", "*precompute_s",
+                  "*realtime_factor", "*realtime_factor_wall")
 DEFAULT_EXACT_STRINGS = ("verdict.overall", "sections.*.status", "checks.*.status")
 #: The top-level keys every ``ifd report`` summary has.
 REPORT_KEYS = ("schema_version", "inputs", "verdict", "checks", "sections")
@@ -221,10 +223,30 @@ def _canonical(flat: dict) -> dict:
     return {_rename(p): v for p, v in flat.items()}
 
 
+#: The verdict's counts (``verdict.passed`` ...) and the check status each counts.
+VERDICT_COUNTS = {"passed": "pass", "failed": "fail", "not_run": "not_run", "info": "info"}
+
+
+def _counts_over_baseline_checks(baseline: dict, new: dict) -> dict:
+    """``new`` with its verdict counts taken over the baseline's checks only.
+
+    A check added since the baseline is listed as added (not a regression); counting it in ``verdict.passed``
+    would make every new check a difference. Each baseline check's status is compared on its own
+    (``checks.*.status``) and ``verdict.overall`` stays exact, so a new failing check still changes the verdict.
+    """
+    checks_b, checks_n, verdict = baseline.get("checks"), new.get("checks"), new.get("verdict")
+    if not (isinstance(checks_b, dict) and isinstance(checks_n, dict) and isinstance(verdict, dict)):
+        return new
+    shared = [c for k, c in checks_n.items() if k in checks_b and isinstance(c, dict)]
+    counts = {k: sum(c.get("status") == st for c in shared) for k, st in VERDICT_COUNTS.items() if k in verdict}
+    return {**new, "verdict": {**verdict, **counts}}
+
+
 def compare(baseline: dict, new: dict, tol: Tolerances) -> Comparison:
     if baseline.get("schema_version") != new.get("schema_version"):
         raise RegressError(f"schema_version differs: baseline {baseline.get('schema_version')!r}, "
                            f"new {new.get('schema_version')!r}")
+    new = _counts_over_baseline_checks(baseline, new)
     fb, fn = _canonical(flatten(baseline)), _canonical(flatten(new))
     diffs: list[Difference] = []
     n = 0

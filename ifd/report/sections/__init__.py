@@ -13,8 +13,8 @@ import traceback
 from pathlib import Path
 
 from ..model import FAIL, Check, Section
-from . import (conventions, eta0, existence, frd, ifd_solution, inputs, jsbsim_earth, jsbsim_flight,
-               jsbsim_residuals, margins, paper)
+from . import (conventions, eta0, existence, fly_circle, fly_feedforward, fly_figure_eight, fly_robustness, frd,
+               ifd_solution, inputs, jsbsim_earth, jsbsim_flight, jsbsim_residuals, margins, paper)
 from .base import NotAvailable, SectionSpec
 from .context import Context
 
@@ -22,7 +22,8 @@ __all__ = ["SECTIONS", "Context", "NotAvailable", "SectionSpec", "produce", "pro
 
 #: The sections in page order.
 SECTIONS: list[SectionSpec] = [m.SPEC for m in (inputs, ifd_solution, margins, frd, jsbsim_residuals, jsbsim_earth,
-                                                jsbsim_flight, eta0, conventions, existence, paper)]
+                                                jsbsim_flight, eta0, conventions, existence, paper,
+                                                fly_circle, fly_figure_eight, fly_feedforward, fly_robustness)]
 
 
 def produce(ctx: Context, spec: SectionSpec) -> Section:

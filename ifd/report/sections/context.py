@@ -14,6 +14,8 @@ from ...aircraft import Aircraft
 from ...jsbsim.identified_file import load_any_aircraft
 from ...compare.conventions_live import LiveConventions, live_conventions
 from ...compare.existence_at_circle import ExistenceAtCircle, existence_at_circle
+from ...compare.fly_experiments import (Experiment, circle_experiments, figure_eight_experiments,
+                                        robustness_experiments)
 from ...compare.forward import ForwardSweep, forward_sweep
 from ...compare.margins import FlightCondition, Margins, flight_condition, margins
 from ...compare.paper import PaperReproduction, reproduce
@@ -23,6 +25,7 @@ from ...jsbsim.circle import Circle
 from ...jsbsim.results import SuiteResult
 from ...jsbsim.suite import run_suite
 from ..case import Case
+from .base import NotAvailable
 
 
 #: Phases of the small JSBSim runs (the untethered circle, the nearest feasible circle): residuals only.
@@ -167,3 +170,25 @@ class Context:
     @_Result("seed reproduction (ifd.compare.paper)")
     def paper(self) -> PaperReproduction:
         return reproduce(self.progress)
+
+    def _fly_wanted(self, experiment: str) -> dict:
+        """The case's ``[fly]`` lengths when it flies ``experiment``; NotAvailable when JSBSim or it is off."""
+        c = self.case
+        if not c.checks["jsbsim"]:
+            raise NotAvailable("needs JSBSim, switched off in the case file ([checks] jsbsim = false)")
+        if experiment not in c.fly["experiments"]:
+            raise NotAvailable(f"not in the case file's [fly] experiments ({', '.join(c.fly['experiments'])})")
+        return c.fly
+
+    @_Result("fly: the seed's circle closed loop (ifd.compare.fly_experiments)")
+    def fly_circle(self) -> tuple[Experiment, ...]:
+        return circle_experiments(self._fly_wanted("circle")["circle_revolutions"])
+
+    @_Result("fly: the figure-eight in shear wind (ifd.compare.fly_experiments)")
+    def fly_figure_eight(self) -> tuple[Experiment, ...]:
+        return figure_eight_experiments(self._fly_wanted("figure_eight")["figure_eight_loops"])
+
+    @_Result("fly: robustness, mismatch and turbulence (ifd.compare.fly_experiments)")
+    def fly_robustness(self) -> tuple[Experiment, ...]:
+        f = self._fly_wanted("robustness")
+        return robustness_experiments(f["robustness_revolutions"], f["robustness_loops"])

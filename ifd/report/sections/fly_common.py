@@ -1,0 +1,100 @@
+"""What the four fly sections share: the runs table, the saturation check, the lengths sentence, the figures.
+
+Saturation is never silent: every run's table row names the actuators at a limit and for how long, and
+:func:`saturation_check` compares JSBSim's own ``saturated`` flags with an independent reading (the actuator
+outputs at their clip limits), step by step.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ...jsbsim.fly_results import ACTUATOR_NAMES
+from .. import fly_figures
+from ..model import Check, Figure, Table
+from .context import Context
+
+RUN_COLUMNS = ("experiment", "run", "flown_s", "rms_position_error_m", "max_position_error_m",
+               "max_attitude_error_deg", "max_saturation_pct", "saturated", "ifd_feasible_pct", "realtime_factor",
+               "end")
+#: A clip limit is reached when the normalised actuator output is within this of it.
+AT_LIMIT = 1e-9
+
+
+def runs_table(table_id: str, title: str, experiments, note: str = "") -> Table:
+    """One row per run of every experiment (whole flight)."""
+    rows = []
+    for e in experiments:
+        for label, r in e.runs:
+            t = r.total
+            sat = t.saturation_fraction
+            rows.append([e.id, label, t.duration_s, t.rms_position_error_m, t.max_position_error_m,
+                         t.max_attitude_error_deg, 100.0 * max(sat.values()),
+                         ", ".join(f"{k} {100 * v:.1f} %" for k, v in sat.items() if v > 0) or "none",
+                         100.0 * r.feasible_fraction, r.realtime_factor, r.stop_reason])
+    return Table(table_id, title, RUN_COLUMNS, rows,
+                 note=(note + " " if note else "") + "realtime_factor: flown time over the CPU time of the flight "
+                      "(one core, the IFD precomputation included); ifd_feasible_pct: the IFD samples along the path "
+                      "that are feasible (stall, thrust, deflection limits, slack tether).")
+
+
+def _disagreement(r) -> tuple[float, float]:
+    """(fraction of steps where JSBSim's saturated flag and the outputs at their clips disagree, fraction of steps
+    with the throttle at a zero lower clip -- a clip at 0, which JSBSim's flag does not report)."""
+    s = r.series
+    if s.actuator_norm.shape[0] == 0:
+        return 0.0, 0.0
+    lower = np.array([-1.0, -1.0, -1.0, -r.actuator_limits.get("regeneration", 0.0)])
+    out = s.actuator_norm
+    at_upper = out >= 1.0 - AT_LIMIT
+    at_lower = (out <= lower + AT_LIMIT) & (lower != 0.0)
+    idle = float(np.mean((out[:, 3] <= AT_LIMIT) & (lower[3] == 0.0)))
+    return float(np.mean((at_upper | at_lower) != s.saturated)), idle
+
+
+def saturation_check(check_id: str, experiments) -> Check:
+    """JSBSim's saturated flags against the outputs at their clip limits, over every step of every run."""
+    worst, where, idle = 0.0, "", 0.0
+    runs = [(e.id, label, r) for e in experiments for label, r in e.runs]
+    for eid, label, r in runs:
+        d, i = _disagreement(r)
+        idle = max(idle, i)
+        if d > worst or not where:
+            worst, where = d, f"{eid} {label}"
+    return Check.within(check_id, "saturation reported: JSBSim's saturated flags agree with the actuator outputs at "
+                        "their clip limits (fraction of steps that disagree)", worst, 0.0, "",
+                        f"{len(runs)} runs x {len(ACTUATOR_NAMES)} actuators, worst {where}; the throttle sits at its "
+                        f"zero lower clip (idle, not flagged by JSBSim) in at most {100 * idle:.1f} % of the steps "
+                        "of a run")
+
+
+def lengths_sentence(ctx: Context, what: str) -> str:
+    """Which case produced the section and how long it flew."""
+    c = ctx.case
+    return (f"Flown for the case {c.name!r} ({c.source}): {what}. The issue's full lengths (20 revolutions, "
+            "10 loops) are the shipped case fly-experiments (`ifd report --case fly-experiments`) and "
+            "`python scripts/fly_experiments.py` (reports/fly/).")
+
+
+def bounded(value: float, diverged: bool) -> float:
+    """A run's largest error for a bound check: NaN (fails) when the flight stopped before its end."""
+    return float("nan") if diverged else float(value)
+
+
+def errors_figure(ctx: Context, fig_id: str, title: str, exp, data: str) -> Figure:
+    return Figure(fig_id, title, "Position, attitude, speed and wind-axis bank errors over time (for a circle also "
+                  "radius and height), every run of the experiment.", data=[data],
+                  files=fly_figures.error_figure(ctx.out / "figures" / fig_id, list(exp.runs)))
+
+
+def path_figure(ctx: Context, fig_id: str, title: str, exp, data: str) -> Figure:
+    ref = exp.path.sample(np.linspace(0.0, exp.path.lap_s, 400)).p_W
+    return Figure(fig_id, title, "The reference path (dashed, one lap) and every flown track, in W (NWU) about the "
+                  "tether's anchor.", data=[data],
+                  files=fly_figures.path_figure(ctx.out / "figures" / fig_id, list(exp.runs), ref))
+
+
+def actuator_figure(ctx: Context, fig_id: str, title: str, exp, data: str) -> Figure:
+    label, r = exp.runs[0]
+    return Figure(fig_id, title, "The four JSBSim actuator outputs normalised to their limits (red dotted) and what "
+                  "the controller asked (grey).", data=[data],
+                  files=fly_figures.actuator_figure(ctx.out / "figures" / fig_id, label, r))

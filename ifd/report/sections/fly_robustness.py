@@ -1,0 +1,60 @@
+"""Section "Robustness": experiment 4 of issue 13, model mismatch and turbulence (ifd.compare.fly_experiments).
+
+The JSBSim aircraft's mass, CL_alpha and Cm0 10 % off from the model the IFD uses, and JSBSim's turbulence; the
+errors must stay below the bound stated in the case file's ``[tolerances]``; the MIL-F-8785C light-turbulence run
+is a finding shown as information (the controller is not robust to it), never hidden.
+"""
+from __future__ import annotations
+
+from ...compare.fly_experiments import BOUNDED_ROBUSTNESS
+from ..model import INFO, Check, Section
+from .base import SectionSpec
+from .context import Context
+from .fly_common import bounded, errors_figure, lengths_sentence, runs_table, saturation_check
+
+TITLE = "Robustness: model mismatch and turbulence (JSBSim)"
+CHECKS = (("fly_robustness-circle", "mismatch and W20 = 1 m/s turbulence on the circle: largest position error"),
+          ("fly_robustness_saturation", "saturation reported (JSBSim's flags against the actuator outputs)"))
+
+
+def _checks(ctx: Context, experiments) -> tuple[Check, ...]:
+    tol = ctx.case.tolerances
+    out = []
+    for e in experiments:
+        bound = tol["fly_robustness_circle_error_m" if e.id == "robustness-circle" else "fly_robustness_eight_error_m"]
+        runs = [(label, r) for label, r in e.runs if label in BOUNDED_ROBUSTNESS]
+        label, worst = max(runs, key=lambda lr: float("inf") if lr[1].diverged else lr[1].total.max_position_error_m)
+        out.append(Check.within(f"fly_{e.id}", f"{e.title}: largest position error over the mismatch and "
+                                "W20 = 1 m/s runs", bounded(worst.total.max_position_error_m, worst.diverged), bound,
+                                "m", f"worst: {label} ({worst.stop_reason}); {len(runs)} runs"))
+        for label, r in e.runs:
+            if label not in BOUNDED_ROBUSTNESS:
+                sat = max(r.total.saturation_fraction.values())
+                out.append(Check(f"fly_{e.id}_{label.split()[1]}", f"{e.title}, {label}: largest position error",
+                                 INFO, r.total.max_position_error_m, None, "", "m",
+                                 f"{r.stop_reason} after {r.total.duration_s:.4g} s; an actuator at its limit in "
+                                 f"{100 * sat:.1f} % of the steps (not bounded: the finding of issue 13)"))
+    return tuple(out) + (saturation_check("fly_robustness_saturation", experiments),)
+
+
+def render(ctx: Context) -> Section:
+    exps = ctx.fly_robustness
+    f = ctx.case.fly
+    what = f"{f['robustness_revolutions']:g} revolutions of the circle" + (
+        f" and {f['robustness_loops']:g} loops of the figure-eight" if f["robustness_loops"] > 0 else
+        " (the figure-eight robustness runs are not flown: [fly] robustness_loops = 0)")
+    return Section(
+        "fly_robustness", TITLE,
+        paragraphs=("Closed loop with the JSBSim aircraft differing from the model the IFD and the controller use "
+                    "(mass, CL_alpha and Cm0 all +10 %, all -10 %, mixed) and with JSBSim's turbulence (Tustin "
+                    "filters, MIL-F-8785C table: W20 = 1 m/s, and the 'light' level, W20 = 15 kt).",
+                    lengths_sentence(ctx, what)),
+        tables=(runs_table("fly_robustness_runs", "Mismatch and turbulence, closed loop", exps),),
+        figures=(errors_figure(ctx, f"fly_{exps[0].id}_errors", f"Errors over time, {exps[0].title}", exps[0],
+                               "fly_robustness_runs"),),
+        checks=_checks(ctx, exps),
+        results={"lengths": {"revolutions": f["robustness_revolutions"], "loops": f["robustness_loops"]},
+                 "experiments": {e.id: e.to_summary() for e in exps}})
+
+
+SPEC = SectionSpec("fly_robustness", TITLE, render, CHECKS, "fly")
