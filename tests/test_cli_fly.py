@@ -5,8 +5,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from ifd.cli import fly as cli_fly
 from ifd.cli import main
-from ifd.paths import Helix
+from ifd.jsbsim.fly import fly
+from ifd.jsbsim.fly_results import FlightResult
+from ifd.paths import Helix, Parallel, Tether
 
 SHORT = ["fly", "--revolutions", "0.2"]
 
@@ -99,3 +102,23 @@ def test_a_trajectory_csv_with_unused_columns_is_refused(capsys, tmp_path):
     _helix_csv(f, {"w_W_x": 0.0, "w_W_y": 0.0, "w_W_z": 0.0})
     code, out, err = _run(capsys, ["fly", "--path", str(f)])
     assert code == 2 and "column 'w_W_x' is not used by ifd fly" in err and err.count("\n") == 1
+
+
+
+@pytest.mark.jsbsim
+def test_the_text_output_is_printed_from_the_typed_results(capsys, monkeypatch, paper):
+    """``ifd fly`` without --json prints from the FlightResult's attributes, never from its summary dict (made for
+    --json and --out only): every printed number is the attribute's."""
+    res = fly(paper, Parallel(tether=Tether(10.0)), laps=0.2)
+
+    def no_summary(self):
+        raise AssertionError("the text output read the summary dict")
+
+    monkeypatch.setattr(FlightResult, "to_summary", no_summary)
+    cli_fly._print(res)
+    out = capsys.readouterr().out
+    t = res.total
+    assert out.startswith(f"paper-2kg on circle (closed-loop), {t.duration_s:.4g} s at dt = {res.dt_s:.4g} s")
+    assert f"rms {t.rms_position_error_m:.3g} m" in out and f"max {t.max_attitude_error_deg:.3g} deg" in out
+    assert f"IFD feasible at {100 * res.feasible_fraction:.1f} %" in out
+    assert f"realtime factor {res.realtime_factor:.3g}" in out and res.stop_reason in out

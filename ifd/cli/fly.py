@@ -24,7 +24,8 @@ from ..atomic import OutputError, atomic_dir, check_replaceable_dir
 from ..bank import zero_bank_tension
 from ..jsbsim.actuators import ActuatorLimits
 from ..jsbsim.fly import MISMATCH_KEYS, fly
-from ..jsbsim.path_residuals import path_residuals
+from ..jsbsim.fly_results import FlightResult
+from ..jsbsim.path_residuals import PathResiduals, path_residuals
 from ..jsonsafe import jsonable
 from ..path_table import TablePath
 from ..paths import FigureEight, Helix, Loop, Parallel, Tether
@@ -198,10 +199,11 @@ def _run(args) -> int:
     res = fly(ac, path, wind=wind, laps=args.revolutions, mode=mode, mismatch=mismatch, turbulence=args.turbulence,
               dt_s=args.dt, limits=ActuatorLimits(regeneration=args.regeneration), anchor_height_m=args.anchor_height,
               progress=_Progress())
+    residuals = (path_residuals(ac, path, wind, n=args.residuals, anchor_height_m=args.anchor_height)
+                 if args.residuals else None)
     summary = res.to_summary()
-    if args.residuals:
-        summary["static_residuals"] = path_residuals(ac, path, wind, n=args.residuals,
-                                                     anchor_height_m=args.anchor_height).to_summary()
+    if residuals is not None:
+        summary["static_residuals"] = residuals.to_summary()
     summary = jsonable(summary)
     if out is not None:
         _write_out(out, res, summary, path)
@@ -209,24 +211,29 @@ def _run(args) -> int:
         json.dump(summary, sys.stdout, allow_nan=False)
         sys.stdout.write("\n")
     else:
-        _print(summary)
+        _print(res, residuals)
     return 1 if res.diverged else 0
 
 
-def _print(s: dict) -> None:
-    print(f"{s['aircraft']} on {s['path']['path']} ({s['mode']}), {s['duration_s']:.4g} s at dt = {s['dt_s']:.4g} s: "
-          f"position error max {s['max_position_error_m']:.3g} m, rms {s['rms_position_error_m']:.3g} m; "
-          f"attitude error max {s['max_attitude_error_deg']:.3g} deg")
-    sat = ", ".join(f"{k} {100 * v:.1f} %" for k, v in s["saturation_fraction"].items())
-    why = ", ".join(f"{k} at {n} samples" for k, n in (s["ifd"]["reasons"] or {}).items())
-    print(f"saturation: {sat}; IFD feasible at {100 * s['feasible_fraction']:.1f} % of the samples"
+def _print(res: FlightResult, residuals: PathResiduals | None = None) -> None:
+    """The flight in three lines (four with the static residuals), read from the typed results."""
+    t = res.total
+    print(f"{res.aircraft} on {res.path_name} ({res.mode}), {t.duration_s:.4g} s at dt = {res.dt_s:.4g} s: "
+          f"position error max {t.max_position_error_m:.3g} m, rms {t.rms_position_error_m:.3g} m; "
+          f"attitude error max {t.max_attitude_error_deg:.3g} deg")
+    sat = ", ".join(f"{k} {100 * v:.1f} %" for k, v in t.saturation_fraction.items())
+    why = ", ".join(f"{k} at {n} samples" for k, n in res.infeasible_samples.items())
+    print(f"saturation: {sat}; IFD feasible at {100 * res.feasible_fraction:.1f} % of the samples"
           + (f" (infeasible: {why})" if why else ""))
-    print(f"realtime factor {s['realtime_factor']:.3g} (CPU, one core), {s['realtime_factor_wall']:.3g} (elapsed); "
-          f"{s['stop_reason']}")
-    r = s.get("static_residuals")
-    if r:
-        print(f"static residuals of the IFD in JSBSim at {r['transferred']} of {r['samples']} samples: force "
-              f"{r['max_force_residual_rel']:.3g} m g, moment {r['max_moment_residual_rel']:.3g} q S b")
+    print(f"realtime factor {res.realtime_factor:.3g} (CPU, one core), {res.realtime_factor_wall:.3g} (elapsed); "
+          f"{res.stop_reason}")
+    if residuals is not None:
+        ok = residuals.transferred
+        n_ok = int(np.count_nonzero(ok))
+        if n_ok:
+            print(f"static residuals of the IFD in JSBSim at {n_ok} of {residuals.t_s.size} samples: force "
+                  f"{float(np.max(residuals.force_rel[ok])):.3g} m g, moment "
+                  f"{float(np.max(residuals.moment_rel[ok])):.3g} q S b")
 
 
 def _series_csv(res) -> str:

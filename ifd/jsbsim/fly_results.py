@@ -86,6 +86,16 @@ class FlightResult:
     precompute_cpu_s: float
     series: FlightSeries = field(repr=False)
 
+    @property
+    def path_name(self) -> str:
+        """The path's kind (``circle``, ``figure-eight``, ...), as its summary names it."""
+        return str(self.path.get("path", ""))
+
+    @property
+    def infeasible_samples(self) -> dict:
+        """Reason -> number of the IFD's samples along the path that are infeasible for it (none: ``{}``)."""
+        return dict(self.feedforward_summary.get("reasons") or {})
+
     def _factor(self, seconds: float) -> float:
         return self.total.duration_s / seconds if seconds > 0 else float("inf")
 
