@@ -8,7 +8,7 @@ from __future__ import annotations
 from ..model import INFO, Check, Section
 from .base import SectionSpec
 from .context import Context
-from .fly_common import bounded, errors_figure, lengths_sentence, runs_table, saturation_check
+from .fly_common import bounded, count, errors_figure, lengths_sentence, runs_table, saturation_check
 
 TITLE = "Closed loop on the seed's circle (JSBSim)"
 CHECKS = (("fly_circle-zero-bank", "closed loop on the seed's circle at the zero-bank tension: largest position error"),
@@ -43,7 +43,7 @@ def render(ctx: Context) -> Section:
                     "feedback only is the same controller and gains without it; open loop flies the IFD's thrust and "
                     "deflections alone. The controller runs at every JSBSim step; the one-step input delay is "
                     "accounted for by prediction; the actuators, their limits and rate limits are in the JSBSim model.",
-                    lengths_sentence(ctx, f"{revs:g} revolutions per run")),
+                    lengths_sentence(ctx, count(revs, "revolution") + " per run")),
         tables=(runs_table("fly_circle_runs", "Closed loop, feedback only and open loop on the seed's circle", exps),),
         # one figure (the zero-bank circle): each figure of a flight costs about a second of report time
         figures=(errors_figure(ctx, f"fly_{exps[0].id}_errors", f"Errors over time on {exps[0].title}", exps[0],

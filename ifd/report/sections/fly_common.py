@@ -75,6 +75,11 @@ def lengths_sentence(ctx: Context, what: str) -> str:
             "`python scripts/fly_experiments.py` (reports/fly/).")
 
 
+def count(n: float, word: str) -> str:
+    """``2 revolutions``, ``1 loop``, ``0.5 loops``."""
+    return f"{n:g} {word}" + ("" if n == 1 else "s")
+
+
 def bounded(value: float, diverged: bool) -> float:
     """A run's largest error for a bound check: NaN (fails) when the flight stopped before its end."""
     return float("nan") if diverged else float(value)

@@ -4,7 +4,7 @@ from __future__ import annotations
 from ..model import INFO, Check, Section
 from .base import SectionSpec
 from .context import Context
-from .fly_common import actuator_figure, lengths_sentence, path_figure, runs_table, saturation_check
+from .fly_common import actuator_figure, count, lengths_sentence, path_figure, runs_table, saturation_check
 
 TITLE = "Closed loop on a figure-eight in shear wind (JSBSim)"
 CHECKS = (("fly_figure-eight-paper-2kg", "closed loop on the paper-2kg figure-eight: flown to the end"),
@@ -38,7 +38,7 @@ def render(ctx: Context) -> Section:
                     "class-b closed loop and feedback only. The propeller may brake (regeneration 1.0): in crosswind "
                     "the wind feeds power a fixed-length tether cannot take, and the IFD asks for negative thrust "
                     "there; where the IFD is infeasible (stall, limits) the controller's feedback carries the "
-                    "difference.", lengths_sentence(ctx, f"{loops:g} loops per run")),
+                    "difference.", lengths_sentence(ctx, count(loops, "loop") + " per run")),
         tables=(runs_table("fly_figure_eight_runs", "Closed loop and feedback only on the figure-eight", exps),),
         figures=tuple(path_figure(ctx, f"fly_{e.id}_path", f"The figure-eight with {e.id.split('-', 2)[-1]}: "
                                   "reference and flown tracks", e, "fly_figure_eight_runs") for e in exps)

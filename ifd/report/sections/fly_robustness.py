@@ -10,7 +10,7 @@ from ...compare.fly_experiments import BOUNDED_ROBUSTNESS
 from ..model import INFO, Check, Section
 from .base import SectionSpec
 from .context import Context
-from .fly_common import bounded, errors_figure, lengths_sentence, runs_table, saturation_check
+from .fly_common import bounded, count, errors_figure, lengths_sentence, runs_table, saturation_check
 
 TITLE = "Robustness: model mismatch and turbulence (JSBSim)"
 CHECKS = (("fly_robustness-circle", "mismatch and W20 = 1 m/s turbulence on the circle: largest position error"),
@@ -40,8 +40,8 @@ def _checks(ctx: Context, experiments) -> tuple[Check, ...]:
 def render(ctx: Context) -> Section:
     exps = ctx.fly_robustness
     f = ctx.case.fly
-    what = f"{f['robustness_revolutions']:g} revolutions of the circle" + (
-        f" and {f['robustness_loops']:g} loops of the figure-eight" if f["robustness_loops"] > 0 else
+    what = count(f["robustness_revolutions"], "revolution") + " of the circle" + (
+        " and " + count(f["robustness_loops"], "loop") + " of the figure-eight" if f["robustness_loops"] > 0 else
         " (the figure-eight robustness runs are not flown: [fly] robustness_loops = 0)")
     return Section(
         "fly_robustness", TITLE,
