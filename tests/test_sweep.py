@@ -362,3 +362,49 @@ def test_progress_line_has_rate_and_time_left():
     first, last = out.getvalue().splitlines()
     assert first.startswith("sweep: 600/1000 points (60%), ") and "points/s" in first and first.endswith(" left")
     assert last.startswith("sweep: 1000/1000 points (100%), ") and last.endswith("0 s left") and p.rate > 0
+
+
+# --- closed-loop flights per point (--fly-laps) ---------------------------------------------------------------
+
+GRID_F = "speed_mps=15|18, tension_N=12, colatitude_deg=30|70"  # 4 points: 2 IFD-feasible (flown), 2 not
+
+
+@pytest.mark.jsbsim
+def test_flights_per_point_resumed_and_on_a_cluster_give_the_same_rows(tmp_path, cluster):
+    spec = _spec(GRID_F, fly_laps=1, chunk_size=1)
+    here = run_sweep(spec, SweepStore(tmp_path / "here", spec.identity()), SerialEngine())
+    t = _rows(tmp_path / "here").to_pandas()
+    flown = t["ifd_feasible"].to_numpy(bool)
+    assert flown.sum() == 2 and here.stats.n_flown == 2
+    assert (t.loc[flown, "fly_status"] == "completed").all() and (t.loc[flown, "fly_lost"] == False).all()  # noqa: E712
+    assert (t.loc[flown, "fly_max_position_error_m"] < 0.05).all()  # a feasible circle is tracked to centimetres
+    assert (t.loc[flown, "fly_rms_position_error_m"] <= t.loc[flown, "fly_max_position_error_m"]).all()
+    lap_s = 2 * math.pi * t["radius_m"] / t["speed_mps"]
+    assert np.allclose(t.loc[flown, "fly_duration_s"], lap_s[flown], rtol=0, atol=1 / 120)
+    assert t.loc[~flown, "fly_status"].str.startswith("not_flown: ifd_infeasible (alpha_beyond_validity)").all()
+    assert t.loc[~flown, "fly_max_position_error_m"].isna().all() and t.loc[~flown, "fly_lost"].isna().all()
+
+    class Stop(Exception):
+        pass
+
+    def stop(k, seen=[]):
+        seen.append(k)
+        if len(seen) == 2:
+            raise Stop
+
+    with pytest.raises(Stop):
+        run_sweep(spec, SweepStore(tmp_path / "cut", spec.identity()), on_chunk=stop)
+    run_sweep(spec, SweepStore(tmp_path / "cut", spec.identity()))
+    addr, _ = cluster
+    with DaskEngine(address=addr) as eng:
+        remote = run_sweep(spec, SweepStore(tmp_path / "remote", spec.identity()), eng)
+    assert remote.stats == here.stats
+    assert _same(_rows(tmp_path / "cut"), _rows(tmp_path / "here"))
+    assert _same(_rows(tmp_path / "remote"), _rows(tmp_path / "here"))
+
+
+def test_fly_laps_refused_when_not_a_finite_number_above_zero(tmp_path):
+    for bad in ("-1", "nan"):
+        r = _cli("--grid", GRID_F, "--fly-laps", bad, "--out", str(tmp_path / "o"))
+        assert r.returncode == 2 and "--fly-laps" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+        assert not (tmp_path / "o").exists()

@@ -23,7 +23,7 @@ from ..sweep.progress import Progress
 from ..sweep.run import run_sweep
 from ..sweep.spec import make_spec
 from ..sweep.store import SweepStore
-from . import CliError
+from . import CliError, finite_float
 
 _ADDRESS = re.compile(r"^(tcp|tls|inproc|ucx)://[^\s/]+(:\d+)?$")
 
@@ -45,6 +45,9 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, help="with --method lhs: random seed (default 0)")
     p.add_argument("--jsbsim-points", type=int, default=0, metavar="K",
                    help="JSBSim residuals at K phases per point (default 0: IFD only)")
+    p.add_argument("--fly-laps", type=finite_float, default=0.0, metavar="N",
+                   help="also fly N laps of each IFD-feasible point's circle closed loop in JSBSim with the IFD "
+                        "feed-forward (as `ifd fly --path circle`; default 0: no flights)")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (new, empty, or a sweep to resume)")
     eng = p.add_mutually_exclusive_group()
     eng.add_argument("--workers", type=int, metavar="N",
@@ -53,7 +56,7 @@ def register(subparsers) -> None:
                      help="an existing Dask cluster, e.g. tcp://127.0.0.1:8786 (started with `dask scheduler` and "
                           "`dask worker ADDRESS`)")
     p.add_argument("--chunk-size", type=int, metavar="N",
-                   help="points per chunk (default 50000 for the IFD only, 512 with JSBSim)")
+                   help="points per chunk (default 50000 for the IFD only, 512 with JSBSim residuals, 8 with flights)")
     p.add_argument("--no-figures", action="store_true", help="skip the envelope figures and the HTML page")
     p.add_argument("--json", action="store_true", help="print summary.json's content on stdout")
     p.set_defaults(func=run)
@@ -78,6 +81,10 @@ def text_summary(summary: dict) -> str:
                      f"{r['n_both_feasible']} feasible and within; largest residuals "
                      f"{r['max_force_residual_rel']:.3g} (force / m g), {r['max_moment_residual_rel']:.3g} "
                      "(moment / q S b)")
+    if r["n_flown"]:
+        worst = r["max_fly_position_error_m"]
+        lines.append(f"  flights: {r['n_flown']} flown closed loop, {r['n_fly_lost']} lost"
+                     + (f"; largest position error of the completed ones {worst:.3g} m" if worst is not None else ""))
     lines.append(f"  {run['chunks_total']} chunks ({run['chunks_resumed']} already done), {run['wall_s']:.3g} s, "
                  f"engine: {run['engine']}, {run['workers']} worker(s)")
     return "\n".join(lines)
@@ -87,12 +94,12 @@ def run(args) -> int:
     _check_args(args)
     grid = parse_grid(args.grid, method=args.method, samples=args.samples, seed=args.seed)
     case = load_case(args.case)
-    spec = make_spec(grid, case, jsbsim_points=args.jsbsim_points, chunk_size=args.chunk_size)
+    spec = make_spec(grid, case, jsbsim_points=args.jsbsim_points, chunk_size=args.chunk_size, fly_laps=args.fly_laps)
     store = SweepStore(args.out, spec.identity())
     store.check()
     done = sum(spec.chunk_range(k)[1] - spec.chunk_range(k)[0] for k in store.done_chunks() if k < spec.n_chunks)
     prog = Progress(spec.n_points, start=done)
-    engine = make_engine(args.workers, args.scheduler) if spec.jsbsim_points else None
+    engine = make_engine(args.workers, args.scheduler) if spec.needs_engine else None
     try:
         result = run_sweep(spec, store, engine, progress=prog)
     finally:

@@ -31,7 +31,9 @@ def render_page(summary: dict) -> str:
               ("checked in JSBSim", r["n_jsbsim_checked"]), ("within the JSBSim tolerances", r["n_jsbsim_ok"]),
               ("feasible and within the tolerances", r["n_both_feasible"]), ("JSBSim errors", r["n_jsbsim_error"]),
               ("largest force residual / (m g)", _num(r["max_force_residual_rel"])),
-              ("largest moment residual / (q S b)", _num(r["max_moment_residual_rel"]))]
+              ("largest moment residual / (q S b)", _num(r["max_moment_residual_rel"])),
+              ("flown closed loop", r.get("n_flown", 0)), ("flights lost", r.get("n_fly_lost", 0)),
+              ("largest position error of a completed flight [m]", _num(r.get("max_fly_position_error_m")))]
     bounds = [(k, v) for k, v in r["bound_counts"].items()] or [("(none)", 0)]
     figs = "".join(f'<figure><img src="{_e(f["png"])}" alt="{_e(f["title"])}" style="max-width:100%">'
                    f'<figcaption>{_e(f["title"])} (<a href="{_e(f["svg"])}">SVG</a>)</figcaption></figure>'
@@ -42,7 +44,8 @@ def render_page(summary: dict) -> str:
         f"<title>ifd sweep: {_e(summary['case'])}</title><style>{CSS}</style></head><body><main>",
         f"<h1>Sweep: {_e(summary['case'])}</h1>",
         f"<p class='meta'>{_e(sw['grid']['method'])} of {r['n_points']} points, aircraft {_e(sw['aircraft'])} "
-        f"unless swept, JSBSim residuals at {sw['jsbsim_points']} phases per point; rows in points/*.parquet</p>",
+        f"unless swept, JSBSim residuals at {sw['jsbsim_points']} phases per point, closed-loop flights of "
+        f"{_num(sw.get('fly_laps', 0))} laps per feasible point; rows in points/*.parquet</p>",
         "<h2>Swept</h2>", _table(dims),
         "<h2>Verdicts</h2>", _table(counts),
         "<h3>What bounds the envelope (first reason of each infeasible point)</h3>", _table(bounds),

@@ -1,9 +1,11 @@
-"""A sweep from start to finish: the chunks still missing, the IFD of each (here, vectorised), the JSBSim residual
-tasks on the engine, one Parquet file per completed chunk, then the statistics over every row.
+"""A sweep from start to finish: the chunks still missing, the IFD of each (here, vectorised), the JSBSim tasks
+(residuals, closed-loop flights) on the engine, one Parquet file per completed chunk, then the statistics over
+every row.
 
 Order of the work: chunk ``k`` holds points ``k*chunk_size ...``; its IFD is computed in this process, its
-JSBSim task (when ``jsbsim_points > 0``) goes to the engine, and the chunk is written when its task comes back,
-in whatever order the tasks complete. A chunk already on disk is not computed again (resuming).
+JSBSim task (when ``jsbsim_points > 0`` or ``fly_laps > 0``) goes to the engine, and the chunk is written when
+its task comes back, in whatever order the tasks complete. A chunk already on disk is not computed again
+(resuming).
 """
 from __future__ import annotations
 
@@ -15,6 +17,7 @@ import pyarrow.parquet as pq
 
 from .engine import Engine, SerialEngine
 from .ifd_bulk import REASON_CODES, solve_chunk
+from .fly_task import FLY_COLUMNS, fly_chunk, not_flown
 from .jsbsim_task import JSBSIM_COLUMNS, not_checked, residual_chunk
 from .progress import Progress
 from .spec import SweepSpec
@@ -33,18 +36,25 @@ def ifd_rows(spec: SweepSpec, k: int) -> tuple[dict, dict]:
 
 
 def assemble(inputs: dict, ifd: dict, jsb: dict) -> dict:
-    """One chunk's columns in the row order: inputs, IFD outputs, JSBSim residuals."""
+    """One chunk's columns in the row order: inputs, IFD outputs, JSBSim residuals, flight errors."""
     cols = {k: (inputs[k] if k in inputs else ifd[k]) for k in INPUT_COLUMNS}
     cols.update((k, v) for k, v in ifd.items() if k not in cols)
-    cols.update((k, jsb[k]) for k in JSBSIM_COLUMNS)
+    cols.update((k, jsb[k]) for k in JSBSIM_COLUMNS + FLY_COLUMNS)
     return cols
 
 
-def jsbsim_task(inputs: dict, clockwise: bool, K: int, force_tol: float, moment_tol: float) -> tuple[dict, float]:
-    """The engine task of one chunk (a module-level function, so that Dask can pickle it by reference):
-    its JSBSim columns and the seconds it computed (for the scheduling overhead)."""
+def jsbsim_task(inputs: dict, ifd: dict, clockwise: bool, K: int, force_tol: float, moment_tol: float,
+                fly_laps: float = 0.0) -> tuple[dict, float]:
+    """The engine task of one chunk (a module-level function, so that Dask can pickle it by reference): its
+    JSBSim columns (residuals at ``K`` phases, flights of ``fly_laps`` laps; ``ifd`` holds the chunk's
+    ``radius_m``, ``ifd_feasible`` and ``ifd_bound``) and the seconds it computed (for the scheduling overhead)."""
     t0 = time.perf_counter()
-    cols = residual_chunk(inputs, clockwise, K, force_tol, moment_tol)
+    n = len(inputs["point_id"])
+    cols = residual_chunk(inputs, clockwise, K, force_tol, moment_tol) if K else not_checked(n, "not_requested")
+    if fly_laps:
+        cols.update(fly_chunk(inputs, ifd["radius_m"], ifd["ifd_feasible"], ifd["ifd_bound"], clockwise, fly_laps))
+    else:
+        cols.update(not_flown(n, "not_requested"))
     return cols, time.perf_counter() - t0
 
 
@@ -62,13 +72,17 @@ class SweepStats:
     n_both_feasible: int  # IFD feasible and within the JSBSim tolerances
     max_force_residual_rel: float | None
     max_moment_residual_rel: float | None
+    n_flown: int = 0  # points flown closed loop (--fly-laps), lost or not
+    n_fly_lost: int = 0
+    max_fly_position_error_m: float | None = None  # over the flights flown to the end
 
     def to_summary(self) -> dict:
         return {"n_points": self.n_points, "n_ifd_feasible": self.n_ifd_feasible, "bound_counts": self.bound_counts,
                 "reason_counts": self.reason_counts, "n_jsbsim_checked": self.n_jsbsim_checked,
                 "n_jsbsim_ok": self.n_jsbsim_ok, "n_jsbsim_error": self.n_jsbsim_error,
                 "n_both_feasible": self.n_both_feasible, "max_force_residual_rel": self.max_force_residual_rel,
-                "max_moment_residual_rel": self.max_moment_residual_rel}
+                "max_moment_residual_rel": self.max_moment_residual_rel, "n_flown": self.n_flown,
+                "n_fly_lost": self.n_fly_lost, "max_fly_position_error_m": self.max_fly_position_error_m}
 
 
 @dataclass(frozen=True)
@@ -107,7 +121,9 @@ class SweepResult:
 
 def _statistics(store: SweepStore) -> SweepStats:
     cols = ["ifd_feasible", "ifd_bound", "ifd_reason_bits", "jsbsim_ok", "jsbsim_status", "jsbsim_force_residual_rel",
-            "jsbsim_moment_residual_rel"]
+            "jsbsim_moment_residual_rel", "fly_lost", "fly_max_position_error_m"]
+    flown = lost = 0
+    fly_max = None
     n = feas = checked = ok = err = both = 0
     bounds: dict = {}
     reasons = np.zeros(len(REASON_CODES), dtype=np.int64)
@@ -133,8 +149,15 @@ def _statistics(store: SweepStore) -> SweepStats:
             mr = t["jsbsim_moment_residual_rel"].to_numpy()[has]
             fmax = max(fmax or 0.0, float(fr.max()))
             mmax = max(mmax or 0.0, float(mr.max()))
+        fl = t["fly_lost"].to_pylist()
+        flown += sum(x is not None for x in fl)
+        lost += sum(x is True for x in fl)
+        done = np.array([x is False for x in fl], dtype=bool)
+        if done.any():
+            fly_max = max(fly_max or 0.0, float(t["fly_max_position_error_m"].to_numpy()[done].max()))
     return SweepStats(n, feas, dict(sorted(bounds.items())),
-                      {c: int(x) for c, x in zip(REASON_CODES, reasons) if x}, checked, ok, err, both, fmax, mmax)
+                      {c: int(x) for c, x in zip(REASON_CODES, reasons) if x}, checked, ok, err, both, fmax, mmax,
+                      flown, lost, fly_max)
 
 
 def run_sweep(spec: SweepSpec, store: SweepStore, engine: Engine | None = None, *, progress: Progress | None = None,
@@ -166,13 +189,16 @@ def run_sweep(spec: SweepSpec, store: SweepStore, engine: Engine | None = None, 
             t = time.perf_counter()
             inputs, ifd = ifd_rows(spec, k)
             ifd_s += time.perf_counter() - t
-            if spec.jsbsim_points == 0:
-                finish(k, assemble(inputs, ifd, not_checked(len(inputs["point_id"]), "not_requested")))
+            if not spec.needs_engine:
+                n = len(inputs["point_id"])
+                finish(k, assemble(inputs, ifd, {**not_checked(n, "not_requested"), **not_flown(n, "not_requested")}))
                 continue
             pending[k] = (inputs, ifd)
-            yield k, (inputs, spec.clockwise, spec.jsbsim_points, spec.force_tol_rel, spec.moment_tol_rel)
+            part = {c: ifd[c] for c in ("radius_m", "ifd_feasible", "ifd_bound")}
+            yield k, (inputs, part, spec.clockwise, spec.jsbsim_points, spec.force_tol_rel, spec.moment_tol_rel,
+                      spec.fly_laps)
 
-    if spec.jsbsim_points == 0:
+    if not spec.needs_engine:
         for _ in tasks():
             pass
         engine_desc = {"engine": "in-process (IFD only)", "workers": 1}

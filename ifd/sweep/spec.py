@@ -8,6 +8,7 @@ fails in the middle of a long run on an input a user could have fixed.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,13 +21,17 @@ from .grid import GEOMETRY, Grid, GridError, value_range, with_case_defaults
 #: chunk's fresh JSBSim instance).
 CHUNK_IFD = 50_000
 CHUNK_JSBSIM = 512
+#: With closed-loop flights (~0.3-1 s of JSBSim per lap and point): a chunk of 8 points is seconds of work per
+#: task, against a few ms of scheduling, and small enough to spread a small sweep over every worker.
+CHUNK_FLY = 8
 
 
 @dataclass(frozen=True)
 class SweepSpec:
     """``grid`` (with the case's tensions added when the tension is not swept); ``base`` the case's value of every
     numeric parameter not swept (one geometry key); ``aircraft`` the case's aircraft; ``jsbsim_points`` the phases
-    per point (0: no JSBSim); ``tolerances`` the JSBSim verdict's bounds (relative to m g and q S b)."""
+    per point (0: no JSBSim residuals); ``fly_laps`` the laps of each point's closed-loop flight (0: none);
+    ``tolerances`` the JSBSim verdict's bounds (relative to m g and q S b)."""
 
     grid: Grid
     base: tuple  # ((name, value), ...)
@@ -37,6 +42,12 @@ class SweepSpec:
     force_tol_rel: float
     moment_tol_rel: float
     case_name: str = ""
+    fly_laps: float = 0.0
+
+    @property
+    def needs_engine(self) -> bool:
+        """Whether the chunks have JSBSim tasks (residuals or flights) for the engine."""
+        return bool(self.jsbsim_points or self.fly_laps)
 
     @property
     def n_points(self) -> int:
@@ -70,11 +81,13 @@ class SweepSpec:
     def identity(self) -> dict:
         """JSON form of everything that decides the rows (a resumed sweep must have the same)."""
         return {"grid": self.grid.describe(), "base": dict(self.base), "aircraft": self.aircraft,
-                "clockwise": self.clockwise, "jsbsim_points": self.jsbsim_points, "chunk_size": self.chunk_size,
+                "clockwise": self.clockwise, "jsbsim_points": self.jsbsim_points, "fly_laps": self.fly_laps,
+                "chunk_size": self.chunk_size,
                 "force_tol_rel": self.force_tol_rel, "moment_tol_rel": self.moment_tol_rel}
 
 
-def make_spec(grid: Grid, case, *, jsbsim_points: int = 0, chunk_size: int | None = None) -> SweepSpec:
+def make_spec(grid: Grid, case, *, jsbsim_points: int = 0, chunk_size: int | None = None,
+              fly_laps: float = 0.0) -> SweepSpec:
     """The sweep of ``grid`` over ``case`` (a :class:`ifd.report.case.Case`); validated (:class:`GridError`)."""
     grid = with_case_defaults(grid, case.tensions_N)
     geo_key = next(iter(case.geometry))
@@ -85,13 +98,16 @@ def make_spec(grid: Grid, case, *, jsbsim_points: int = 0, chunk_size: int | Non
     base = tuple((k, float(v)) for k, v in base.items() if k not in grid.names)
     if jsbsim_points < 0:
         raise GridError(f"--jsbsim-points must be >= 0, got {jsbsim_points}")
-    size = chunk_size or (CHUNK_JSBSIM if jsbsim_points else CHUNK_IFD)
+    if not (math.isfinite(fly_laps) and fly_laps >= 0):
+        raise GridError(f"--fly-laps must be a finite number >= 0, got {fly_laps!r}")
+    size = chunk_size or (CHUNK_FLY if fly_laps else CHUNK_JSBSIM if jsbsim_points else CHUNK_IFD)
     if size < 1:
         raise GridError(f"--chunk-size must be >= 1, got {size}")
     spec = SweepSpec(grid=grid, base=base, aircraft=case.aircraft, clockwise=case.clockwise,
                      jsbsim_points=int(jsbsim_points), chunk_size=int(size),
                      force_tol_rel=float(case.tolerances["jsbsim_force_residual_rel"]),
-                     moment_tol_rel=float(case.tolerances["jsbsim_moment_residual_rel"]), case_name=case.name)
+                     moment_tol_rel=float(case.tolerances["jsbsim_moment_residual_rel"]), case_name=case.name,
+                     fly_laps=float(fly_laps))
     validate(spec)
     return spec
 

@@ -115,7 +115,7 @@ class SweepStore:
 
 
 #: Object columns that hold booleans with missing values (every other object column holds strings).
-NULLABLE_BOOL = ("jsbsim_ok",)
+NULLABLE_BOOL = ("jsbsim_ok", "fly_lost")
 
 
 def to_table(columns: dict) -> pa.Table:
