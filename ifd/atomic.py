@@ -1,8 +1,9 @@
 """Every file and folder ifd writes: atomically, never over what ifd did not write, no debris on any exit.
 
-- :func:`atomic_write_text` / :func:`atomic_write_bytes`: a regular file is written to a temp file beside it and
-  renamed into place (a replaced file keeps its mode, a new one gets the mode the umask allows); an existing
-  output that is not a regular file (``/dev/stdout``, a pipe, a character device) is written into, never replaced.
+- :func:`atomic_write_text` / :func:`atomic_write_bytes` / :func:`atomic_stream` (in pieces): a regular file is
+  written to a temp file beside it and renamed into place (a replaced file keeps its mode, a new one gets the
+  mode the umask allows); an existing output that is not a regular file (``/dev/stdout``, a pipe, a character
+  device) is written into, never replaced.
 - :func:`atomic_dir`: a report folder is built in a temporary sibling and moved into place at the end; it
   replaces only a folder that is absent, empty, or a previous ifd report (recognised by :data:`MARKER`), and
   never one holding ``.git``, the current folder or one of its ancestors.
@@ -60,6 +61,16 @@ def _pid_alive(pid: int) -> bool:
 
 def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
     """Write ``data`` to ``path``: temp file beside it + ``os.replace``; a non-regular target is written into."""
+    with atomic_stream(path) as fh:
+        fh.write(data)
+    return Path(path)
+
+
+@contextlib.contextmanager
+def atomic_stream(path: str | os.PathLike):
+    """``with atomic_stream(path) as fh:`` write ``path`` in pieces (binary): into a temp file beside it, renamed
+    into place when the block ends; on any exception (SIGINT too) the temp file is removed and ``path`` is
+    untouched. A non-regular target (``/dev/stdout``, a pipe) is written into directly."""
     path = Path(path)
     if str(path) == "":
         raise OutputError("output file name is empty")
@@ -74,10 +85,10 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
     if st is not None and not stat.S_ISREG(st.st_mode):  # /dev/stdout, a pipe, a character device
         try:
             with open(path, "wb") as fh:
-                fh.write(data)
+                yield fh
         except OSError as exc:
             raise OutputError(f"{path}: cannot write ({_why(exc)})") from None
-        return path
+        return
     target = Path(os.path.realpath(path)) if st is not None else path  # a symlink's target is what we replace
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.is_dir():
@@ -89,7 +100,7 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
         raise OutputError(f"{path}: cannot write into {folder} ({_why(exc)})") from None
     try:
         with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
+            yield fh
             os.fchmod(fh.fileno(), mode)
         os.replace(tmp, target)
     except BaseException as exc:
@@ -98,7 +109,6 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
         if isinstance(exc, OSError):
             raise OutputError(f"{path}: cannot write ({_why(exc)})") from None
         raise
-    return path
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> Path:

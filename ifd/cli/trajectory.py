@@ -13,22 +13,28 @@ Which columns make which output analytic (nothing differentiated over the sample
 
 A rate column without its quantity, or without the jerk (snap) it is used with, is refused: it would be
 ignored. The printed ``omega:`` says which way each was obtained.
+
+The file is read, checked and inverted ``--chunk-rows`` rows at a time and the output appended to a temp file
+beside ``--output``, renamed into place at the end (nothing is left on an error or SIGINT): the memory is that
+of one chunk for any length of file, and the rows are those of one inversion of the whole file, bit for bit
+(:mod:`ifd.cli.trajectory_stream`).
 """
 from __future__ import annotations
 
 import argparse
 import csv
 import difflib
+import itertools
 import os
 
 import numpy as np
 import pandas as pd
 
 from ..jsbsim.identified_file import load_any_aircraft
-from ..atomic import atomic_write_text, check_writable_file
-from ..inverse import invert
-from ..views import trajectory_frame
+from ..atomic import atomic_stream, check_writable_file
+from ..userfile import reading
 from . import CliError, finite_float
+from .trajectory_stream import CHUNK_ROWS, FileSpacing, StreamedInversion
 
 REQUIRED = ["t"] + [f"{q}_W_{ax}" for q in ("p", "v", "a") for ax in "xyz"]
 OPTIONAL = {"j_W": "jerk", "s_W": "snap", "w_W": "wind", "w_dot_W": "wind rate", "w_ddot_W": "wind second rate",
@@ -59,24 +65,20 @@ def register(sub) -> None:
     p.add_argument("--allow-extra-columns", action="store_true",
                    help="ignore input columns that are not part of the format (default: refuse them)")
     p.add_argument("--require-feasible", action="store_true", help="exit 1 when any sample is infeasible")
+    p.add_argument("--chunk-rows", type=int, default=CHUNK_ROWS, metavar="N",
+                   help=f"rows read and inverted at a time (default {CHUNK_ROWS}): memory stays bounded for any "
+                        "file length, the output is the same for every N")
     p.set_defaults(func=run)
 
 
 def _header(path: str) -> list[str]:
     """The first row of the CSV; file-system and encoding faults become one line naming the file."""
-    try:
-        with open(path, newline="", encoding="utf-8-sig") as fh:  # a spreadsheet's byte-order mark is not a name
-            return next(csv.reader(fh), [])
-    except FileNotFoundError:
-        raise CliError(f"--input {path}: the file does not exist") from None
-    except IsADirectoryError:
-        raise CliError(f"--input {path}: is a folder, not a CSV file") from None
-    except UnicodeDecodeError:
-        raise CliError(f"--input {path}: not a text CSV file (not UTF-8)") from None
-    except csv.Error as exc:
-        raise CliError(f"--input {path}: not a readable CSV ({exc})") from None
-    except OSError as exc:
-        raise CliError(f"--input {path}: cannot read ({exc.strerror})") from None
+    with reading(f"--input {path}", CliError, "text CSV"):
+        try:
+            with open(path, newline="", encoding="utf-8-sig") as fh:  # a spreadsheet's byte-order mark is no name
+                return next(csv.reader(fh), [])
+        except csv.Error as exc:
+            raise CliError(f"--input {path}: not a readable CSV ({exc})") from None
 
 
 def _check_columns(path: str, header: list[str], allow_extra: bool) -> None:
@@ -98,40 +100,66 @@ def _check_columns(path: str, header: list[str], allow_extra: bool) -> None:
         raise CliError(f"{path}: missing column(s) {', '.join(missing)}")
 
 
-def read_trajectory_csv(path: str, allow_extra_columns: bool = False) -> dict:
-    """Columns of a trajectory CSV as arrays; raises CliError with a one-line reason."""
-    _check_columns(path, _header(path), allow_extra_columns)
-    try:
-        df = pd.read_csv(path, dtype=str, keep_default_na=False, encoding="utf-8-sig")
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise CliError(f"{path}: not a readable CSV ({str(exc).splitlines()[0]})") from None
-    except OSError as exc:
-        raise CliError(f"--input {path}: cannot read ({exc.strerror})") from None
-    if len(df) == 0:
-        raise CliError(f"{path}: no rows")
-    out = {}
+def _groups(path: str, header: list[str]) -> list[str]:
+    """The column groups present (each complete, each with the groups it needs)."""
+    out = []
     for key in GROUPS:
-        cols = [f"{key}_{ax}" for ax in "xyz"]
-        present = [c for c in cols if c in df.columns]
+        present = [c for c in (f"{key}_{ax}" for ax in "xyz") if c in header]
         if not present:
             continue
         if len(present) != 3:
             raise CliError(f"{path}: column group {key}_* needs x, y and z (found {', '.join(present)})")
-        out[key] = _numeric(df[cols], path)
+        out.append(key)
     for key, needs in NEEDS.items():
         lacking = [g for g in needs if key in out and g not in out]
         if lacking:
             raise CliError(f"{path}: columns {key}_* need {lacking[0]}_* ({OPTIONAL[lacking[0]]}); without it they "
                            "would be ignored")
-    out["t"] = _numeric(df[["t"]], path)[:, 0]
-    if len(out["t"]) > 1 and np.any(np.diff(out["t"]) <= 0):
-        i = int(np.flatnonzero(np.diff(out["t"]) <= 0)[0]) + 1
-        raise CliError(f"{path}: time is not strictly increasing at row {i + 1} (t = {out['t'][i]:g})")
     return out
 
 
-def _numeric(frame, path) -> np.ndarray:
-    """Finite floats, or one line naming the first bad cell (empty, a word, nan, inf)."""
+def _parse(df, path: str, groups: list[str], offset: int, t_before: float | None) -> dict:
+    """The arrays of one block of rows (the first is row ``offset + 1`` of the file); ``t_before`` is the time
+    of the row before the block (None for the first block): the time must increase across blocks too."""
+    out = {key: _numeric(df[[f"{key}_{ax}" for ax in "xyz"]], path, offset) for key in groups}
+    out["t"] = t = _numeric(df[["t"]], path, offset)[:, 0]
+    tt = t if t_before is None else np.concatenate([[t_before], t])
+    if len(tt) > 1 and np.any(np.diff(tt) <= 0):
+        i = int(np.flatnonzero(np.diff(tt) <= 0)[0]) + 1 - (t_before is not None)
+        raise CliError(f"{path}: time is not strictly increasing at row {offset + i + 1} (t = {t[i]:g})")
+    return out
+
+
+def _blocks(path: str, allow_extra_columns: bool, rows: int | None):
+    """Yield the file's rows as parsed blocks of at most ``rows`` rows (None: one block), checked as they come."""
+    header = _header(path)
+    _check_columns(path, header, allow_extra_columns)
+    groups = _groups(path, header)
+    offset, t_last = 0, None
+    with reading(f"--input {path}", CliError, "text CSV"):
+        try:
+            reader = pd.read_csv(path, dtype=str, keep_default_na=False, encoding="utf-8-sig", chunksize=rows)
+            for df in ([reader] if rows is None else reader):
+                if len(df) == 0:
+                    continue
+                cols = _parse(df, path, groups, offset, t_last)
+                offset += len(df)
+                t_last = float(cols["t"][-1])
+                yield cols
+        except (pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+            raise CliError(f"{path}: not a readable CSV ({str(exc).splitlines()[0]})") from None
+    if offset == 0:
+        raise CliError(f"{path}: no rows")
+
+
+def read_trajectory_csv(path: str, allow_extra_columns: bool = False) -> dict:
+    """Columns of a trajectory CSV as arrays (the whole file at once); raises CliError with a one-line reason."""
+    return next(iter(_blocks(path, allow_extra_columns, None)))
+
+
+def _numeric(frame, path, offset: int = 0) -> np.ndarray:
+    """Finite floats, or one line naming the first bad cell (empty, a word, nan, inf); the frame's first row is
+    row ``offset + 1`` of the file."""
     cols = []
     for col in frame.columns:
         text = frame[col].astype(str).str.strip()
@@ -142,7 +170,7 @@ def _numeric(frame, path) -> np.ndarray:
             cell = text.iloc[i]
             what = ("an empty value" if cell == "" else f"non-finite value {cell!r}"
                     if _is_float(cell) else f"{cell!r} (not a number)")
-            raise CliError(f"{path}: {what} in column {col} at row {i + 1}")
+            raise CliError(f"{path}: {what} in column {col} at row {offset + i + 1}")
         cols.append(vals)
     return np.column_stack(cols)
 
@@ -161,16 +189,21 @@ def run(args: argparse.Namespace) -> int:
     check_writable_file(args.output, "--output")
     if os.path.exists(args.output) and os.path.exists(args.input) and os.path.samefile(args.output, args.input):
         raise CliError(f"--output {args.output} is the input file; choose another output")
+    if args.chunk_rows < 1:
+        raise CliError(f"--chunk-rows must be >= 1, got {args.chunk_rows}")
     ac = load_any_aircraft(args.aircraft)
-    cols = read_trajectory_csv(args.input, args.allow_extra_columns)
-    n = cols["t"].size
-    if "j_W" not in cols and n < 3:
+
+    blocks = _blocks(args.input, args.allow_extra_columns, args.chunk_rows)
+    ahead = [next(blocks)]  # the header and the first two chunks are checked before anything is created
+    ahead += [b for b in (next(blocks, None),) if b is not None]
+    if len(ahead) == 1 and ahead[0]["t"].size < 3 and "j_W" not in ahead[0]:
         raise CliError("without jerk columns (j_W_*) at least 3 samples are needed to differentiate R(t)")
-    res = invert(ac, cols["t"], cols["p_W"], cols["v_W"], cols["a_W"], j_W=cols.get("j_W"), s_W=cols.get("s_W"),
-                 w_W=cols.get("w_W"), w_dot_W=cols.get("w_dot_W"), w_ddot_W=cols.get("w_ddot_W"),
-                 f_ext_W=cols.get("f_ext_W"), f_ext_dot_W=cols.get("f_ext_dot_W"),
-                 f_ext_ddot_W=cols.get("f_ext_ddot_W"), tau_ext_B=cols.get("tau_ext_B"), rho=args.rho, g=args.g)
-    atomic_write_text(args.output, trajectory_frame(res).to_csv(index=False))
-    nf = int((~res.feasible).sum())
-    print(f"ifd trajectory: {n} samples of {ac.name} -> {args.output} ({nf} infeasible; omega: {res.omega_method})")
+    with atomic_stream(args.output) as fh:
+        inv = StreamedInversion(ac, args.rho, args.g, lambda text: fh.write(text.encode("utf-8")),
+                                FileSpacing(args.input, args.chunk_rows))
+        for block in itertools.chain(ahead, blocks):
+            inv.add(block)
+        inv.finish()
+    n, nf = inv.n, inv.n_infeasible
+    print(f"ifd trajectory: {n} samples of {ac.name} -> {args.output} ({nf} infeasible; omega: {inv.omega_method})")
     return 1 if (args.require_feasible and nf) else 0

@@ -1,0 +1,131 @@
+"""``ifd trajectory`` in bounded memory: the CSV is inverted in overlapping windows of rows and the output appended
+window by window, so that a file of 1e7 rows needs the memory of one window, and the rows written equal, bit for
+bit, the rows of one :func:`ifd.inverse.invert` call over the whole file.
+
+Why windows overlap, and by how much (:data:`STENCIL`): every output of ``invert`` at a sample is pointwise in the
+sample except what is differentiated over the samples by second-order central differences (``np.gradient``):
+``omega_B`` from ``dR/dt`` (neighbours ``i +- 1``), ``omega_dot_B`` from ``d omega_B / dt`` (so ``i +- 2``), the
+wind's and the external force's rates and second rates when not given (``i +- 1``, ``i +- 2``). Next to the
+file's ends ``np.gradient``'s second-order one-sided formula reaches two samples inward, so the first row's
+``omega_dot_B`` depends on ``omega_B`` at rows 0-2, and that on row 3. A row whose window holds three samples
+on each side (or reaches the file's own end) is therefore computed exactly as in the whole file; a window's
+three edge rows on each side are context, written by the neighbouring window.
+
+One more subtlety of ``np.gradient``: for exactly equal time steps it switches to its uniform-spacing formula
+(the same derivative, other rounding). A window whose steps are all equal while the file's are not (e.g. a
+stretch of dyadic times in an irregular file) gets one extra sample beyond its context rows (a copy of its edge
+row, 1.5 steps further out): the window is then as irregular as the file, and the rows it writes do not see the
+extra sample. Whether the whole file is uniform is read, only when such a window occurs, by one pass over the
+``t`` column.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..inverse import IFDResult, invert
+from ..views import trajectory_frame
+
+#: Samples on each side that an output row depends on (two differences, omega_dot of omega of R, and the
+#: one-sided formula at the file's ends reaching one sample further).
+STENCIL = 3
+#: Rows per window by default: with ~2.7 KB per row inside ``invert`` about 60 MB, whatever the file's length.
+CHUNK_ROWS = 20_000
+
+
+def _uniform(t: np.ndarray) -> bool:
+    """``np.gradient``'s own test for a uniform spacing."""
+    d = np.diff(t)
+    return bool(d.size) and bool((d == d[0]).all())
+
+
+class FileSpacing:
+    """Whether the time steps of the whole file are all equal (read once, on first use, from the ``t`` column)."""
+
+    def __init__(self, path: str, rows: int):
+        self.path, self.rows = path, rows
+        self._uniform: bool | None = None
+
+    def uniform(self) -> bool:
+        if self._uniform is None:
+            self._uniform = self._read()
+        return self._uniform
+
+    def _read(self) -> bool:
+        d0 = last = None
+        for df in pd.read_csv(self.path, usecols=["t"], dtype=str, keep_default_na=False, encoding="utf-8-sig",
+                              chunksize=self.rows):
+            t = pd.to_numeric(df["t"].astype(str).str.strip(), errors="coerce").to_numpy(dtype=float)
+            d = np.diff(t if last is None else np.concatenate([[last], t]))
+            if d.size:
+                d0 = d[0] if d0 is None else d0
+                if not (d == d0).all():
+                    return False
+            last = t[-1] if t.size else last
+        return True
+
+
+def _cat(a: dict | None, b: dict) -> dict:
+    return dict(b) if a is None else {k: np.concatenate([a[k], b[k]]) for k in b}
+
+
+def _rows(cols: dict, lo: int, hi: int | None = None) -> dict:
+    return {k: v[lo:hi] for k, v in cols.items()}
+
+
+def _padded(win: dict, first: bool, last: bool, spacing: FileSpacing) -> tuple[dict, int]:
+    """The window with one irregular extra sample when it is uniform and the file is not (module docstring),
+    and the number of samples added in front (0 or 1)."""
+    t = win["t"]
+    if (first and last) or t.size < 2 or not _uniform(t) or spacing.uniform():
+        return win, 0
+    if first:  # the extra sample after the end (the window's end is context here)
+        extra = {k: v[-1:] for k, v in win.items()}
+        extra["t"] = np.array([t[-1] + 1.5 * (t[-1] - t[-2])])
+        return _cat(win, extra), 0
+    extra = {k: v[:1] for k, v in win.items()}
+    extra["t"] = np.array([t[0] - 1.5 * (t[1] - t[0])])
+    return _cat(extra, win), 1
+
+
+def invert_columns(ac, cols: dict, rho: float, g: float) -> IFDResult:
+    """:func:`ifd.inverse.invert` on the columns of a trajectory CSV (as :func:`ifd.cli.trajectory._blocks` gives)."""
+    return invert(ac, cols["t"], cols["p_W"], cols["v_W"], cols["a_W"], j_W=cols.get("j_W"), s_W=cols.get("s_W"),
+                  w_W=cols.get("w_W"), w_dot_W=cols.get("w_dot_W"), w_ddot_W=cols.get("w_ddot_W"),
+                  f_ext_W=cols.get("f_ext_W"), f_ext_dot_W=cols.get("f_ext_dot_W"),
+                  f_ext_ddot_W=cols.get("f_ext_ddot_W"), tau_ext_B=cols.get("tau_ext_B"), rho=rho, g=g)
+
+
+class StreamedInversion:
+    """Feed blocks of rows (:meth:`add`), then :meth:`finish`; each window's finished rows go to ``write(text)``
+    as CSV (the header with the first). ``n`` rows and ``n_infeasible`` so far; ``omega_method`` of the rows."""
+
+    def __init__(self, ac, rho: float, g: float, write, spacing: FileSpacing):
+        self.ac, self.rho, self.g, self.write, self.spacing = ac, rho, g, write, spacing
+        self.buf: dict | None = None
+        self.buf_start = self.out_next = self.n = self.n_infeasible = 0
+        self.omega_method = ""
+
+    def add(self, block: dict) -> None:
+        self.buf = _cat(self.buf, block)
+        hi = self.buf_start + self.buf["t"].size - STENCIL
+        if hi > self.out_next:
+            self._emit(hi, final=False)
+            keep = max(0, self.out_next - STENCIL)
+            self.buf, self.buf_start = _rows(self.buf, keep - self.buf_start), keep
+
+    def finish(self) -> None:
+        if self.buf is not None:
+            self._emit(self.buf_start + self.buf["t"].size, final=True)
+
+    def _emit(self, hi: int, final: bool) -> None:
+        """Invert the window and write its rows ``out_next <= i < hi`` (file row numbers)."""
+        win, shift = _padded(self.buf, self.buf_start == 0, final, self.spacing)
+        res = invert_columns(self.ac, win, self.rho, self.g)
+        lo = self.out_next - self.buf_start + shift
+        frame = trajectory_frame(res).iloc[lo:lo + hi - self.out_next]
+        self.write(frame.to_csv(index=False, header=self.n == 0))
+        self.omega_method = self.omega_method or res.omega_method
+        self.n += len(frame)
+        self.n_infeasible += int((~frame["feasible"].to_numpy(dtype=bool)).sum())
+        self.out_next = hi
