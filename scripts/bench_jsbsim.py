@@ -60,8 +60,21 @@ def bench() -> list[dict]:
         fdm.run_ic()
         return [fdm[d] for d in deriv]
 
-    r_bridge = _rate(through_bridge)
-    r_bare = _rate(bare)
+    P = np.array([s["p_W"] for s in states])
+    V = np.array([s["v_W"] for s in states])
+    R = np.array([s["R_W_B"] for s in states])
+    W = np.array([s["omega_B"] for s in states])
+    E = -np.array([s["e_r_W"] for s in states])
+
+    def batched():  # the sweep's path: 36 states per call, vectorised transfer (a rate per state below)
+        br.residuals_SI(P, V, R, W, thrust_N=T, u=u, tether_N=F, tether_dir_W=E)
+
+    # interleaved, best of 3 each: the machine is shared, so a burst of other work hits every loop alike
+    r_bridge = r_bare = r_batch = 0.0
+    for _ in range(3):
+        r_bridge = max(r_bridge, _rate(through_bridge, 0.5))
+        r_bare = max(r_bare, _rate(bare, 0.5))
+        r_batch = max(r_batch, 36 * _rate(batched, 0.5))
     # flight: steps per second with the XML tether system
     s = states[0]
     br.set_state(s["p_W"], s["v_W"], s["R_W_B"], s["omega_B"], thrust_N=T, u=u, tether_N=0.0)
@@ -78,6 +91,11 @@ def bench() -> list[dict]:
         dict(name="jsbsim: residual evaluations through the bridge (set state, run_ic, read 6)", value=r_bridge,
              unit="1/s", target=2000.0),
         dict(name="jsbsim: same loop in bare JSBSim property calls", value=r_bare, unit="1/s"),
+        dict(name="jsbsim: residual evaluations through the bridge, batched (Bridge.residuals_SI, 36 per call)",
+             value=r_batch, unit="1/s"),
+        dict(name="jsbsim: bridge one state per call / bare JSBSim", value=100 * r_bridge / r_bare, unit="%"),
+        dict(name="jsbsim: bridge batched / bare JSBSim (target >= 70 %)", value=100 * r_batch / r_bare, unit="%",
+             target=70.0),
         dict(name="jsbsim: flight steps (run() with the XML tether)", value=r_run, unit="steps/s"),
         dict(name="jsbsim: state read-backs (Bridge.read, attitude from Tec2b)", value=r_read, unit="1/s"),
         dict(name="jsbsim: ifd check suite, default circle (36 phases, 3 revolutions x 2 steps)", value=t_suite,

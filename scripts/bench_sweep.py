@@ -143,10 +143,11 @@ def bench(growth_out: dict | None = None) -> list[dict]:
     import bench_jsbsim  # the bridge and bare-JSBSim loops of issue 4, measured the same way
 
     r = {row["name"]: row["value"] for row in bench_jsbsim.bench()}
-    bridge = next(v for k, v in r.items() if "through the bridge" in k)
-    bare = next(v for k, v in r.items() if "bare JSBSim" in k)
-    rows.append(dict(name="sweep: bridge residual rate / bare JSBSim rate (target >= 70 %)", value=100 * bridge / bare,
-                     unit="%", target=70.0))
+    batched = next(v for k, v in r.items() if k.startswith("jsbsim: bridge batched / bare"))
+    one = next(v for k, v in r.items() if k.startswith("jsbsim: bridge one state per call / bare"))
+    rows += [dict(name="sweep: bridge residual rate (batched, the sweep's path) / bare JSBSim rate (target >= 70 %)",
+                  value=batched, unit="%", target=70.0),
+             dict(name="sweep: the same, one state per call (the report's path)", value=one, unit="%")]
     return rows
 
 

@@ -1,5 +1,6 @@
 """The JSBSim bridge: load an aircraft, transfer an IFD state (SI, FLU/NWU) in, read derivatives out. The only
-place in ``ifd`` with JSBSim property names, IC writes, JSBSim units and JSBSim's logger.
+place in ``ifd`` with JSBSim property names, IC writes and JSBSim units (the logger: :mod:`ifd.jsbsim.jsbsim_import`;
+the vectorised arithmetic of a batch of state transfers: :mod:`ifd.jsbsim.transfer`).
 
 State transfer (docs/conventions.md): W (NWU) has its origin at the anchor, which JSBSim places at lat = lon = 0,
 ``anchor_height_m`` above the planet's surface, with NED frame ``D W``. ``r_ECEF = r_anchor + R_ECEF_W p_W``
@@ -12,6 +13,7 @@ read back in SI and FLU; the attitude comes from JSBSim's own body-from-ECEF mat
 from __future__ import annotations
 
 import contextlib
+import functools
 import math
 import shutil
 import warnings
@@ -21,82 +23,14 @@ import numpy as np
 
 from ..aircraft import Aircraft
 from ..atomic import private_temp_dir
-from ..frames import D, euler321_to_rotation, rotation_to_euler321
+from ..frames import D, euler321_to_rotation
 from . import model as _model
 from .geodesy import WGS84_A_FT, WGS84_B_FT, T_ec2l, geodetic_latitude, sea_level_radius
 from .planet import SpherePlanet
 from .state import JSBSimState, TurnTrimState
+from .transfer import euler321_one, flip_frd, ic_rows
+from .jsbsim_import import CollectingLogger, JSBSimError, import_jsbsim, jsbsim_version  # noqa: F401 - re-exported
 from .units import FT_M, LBF_N, LBFFT_NM, SLUG_KG, SLUGFT2_KGM2, SLUGFT3_KGM3
-
-_jsbsim = None
-
-
-class JSBSimError(ValueError):
-    """JSBSim refused a model, a state or a trim (one-line reason)."""
-
-
-def import_jsbsim():
-    global _jsbsim
-    if _jsbsim is None:
-        import jsbsim  # optional heavy dependency, imported on first use
-
-        jsbsim.FGJSBBase().debug_lvl = 0  # before any FGFDMExec: silences the banner
-        jsbsim.set_logger(CollectingLogger.instance(jsbsim))
-        _jsbsim = jsbsim
-    return _jsbsim
-
-
-class CollectingLogger:
-    """A JSBSim logger that prints nothing and keeps the WARN/ERROR/FATAL records (for error messages)."""
-
-    _inst = None
-
-    @classmethod
-    def instance(cls, jsbsim):
-        if cls._inst is None:
-            class Logger(jsbsim.FGLogger):
-                def __init__(self):
-                    super().__init__()
-                    self.records: list[tuple[int, str]] = []
-                    self._level = 0
-                    self._buf: list[str] = []
-
-                def set_level(self, level):
-                    self._level = int(level)
-                    self._buf = []
-
-                def file_location(self, filename, line):
-                    self._buf.append(f"{filename}:{line}: ")
-
-                def message(self, message):
-                    self._buf.append(message)
-
-                def format(self, format):
-                    pass
-
-                def flush(self):
-                    if self._level >= int(jsbsim.LogLevel.WARN):
-                        text = " ".join("".join(self._buf).split())
-                        if text:
-                            self.records.append((self._level, text))
-                            del self.records[:-50]
-                    self._buf = []
-
-            cls._inst = Logger()
-        return cls._inst
-
-    @classmethod
-    def take(cls) -> list[tuple[int, str]]:
-        if cls._inst is None:
-            return []
-        out = list(cls._inst.records)
-        cls._inst.records.clear()
-        return out
-
-
-def jsbsim_version() -> str:
-    return import_jsbsim().__version__
-
 
 _INTEGRATORS = {0: "none", 1: "rectangular Euler", 2: "trapezoidal", 3: "Adams-Bashforth 2", 4: "Adams-Bashforth 3",
                 5: "Adams-Bashforth 4", 6: "Buss 1", 7: "Buss 2", 8: "local linearization", 9: "Adams-Bashforth 5"}
@@ -117,6 +51,8 @@ class Bridge:
     terms (Coriolis, centrifugal, J2) then appear in the residuals. ``model_dir`` loads existing XML
     files (``NAME.xml`` and ``planet.xml``) instead of generating them from ``aircraft``.
     """
+
+    FT_M, LBF_N = FT_M, LBF_N  # for the vectorised state transfer (ifd.jsbsim.transfer)
 
     def __init__(self, aircraft: Aircraft, *, planet: SpherePlanet | None = None, earth: bool = False,
                  anchor_height_m: float = 0.0, model_dir: str | Path | None = None):
@@ -157,6 +93,23 @@ class Bridge:
         self._setup_anchor(anchor_height_m)
 
     # --- plumbing ---------------------------------------------------------------------------
+    # bound methods of the nodes every state transfer writes and reads, looked up once (not per call)
+    @functools.cached_property
+    def _set_ic(self) -> list:
+        return [self.node(k).set_double_value for k in _IC_STATE]
+
+    @functools.cached_property
+    def _set_in(self) -> list:
+        return [self.node(k).set_double_value for k in ("fcs/throttle-cmd-norm", *_INPUTS)]
+
+    @functools.cached_property
+    def _set_tether(self) -> list:
+        return [self.node(k).set_double_value for k in ("external_reactions/tether/magnitude", *_TETHER_DIR)]
+
+    @functools.cached_property
+    def _get_deriv(self) -> list:
+        return [n.get_double_value for n in self._deriv_nodes]
+
     @staticmethod
     def _reason() -> str:
         recs = CollectingLogger.take()
@@ -226,8 +179,9 @@ class Bridge:
         one; on the WGS84 Earth the two differ by ~2 f lat, 1.8e-8 rad at 20 m from the equator).
         """
         r = self.ecef_ft(p_W)
-        lat, lon = math.atan2(r[2], math.hypot(r[0], r[1])), math.atan2(r[1], r[0])
-        radius = float(np.linalg.norm(r))
+        x, y, z = r.tolist()
+        lat, lon = math.atan2(z, math.hypot(x, y)), math.atan2(y, x)
+        radius = math.sqrt(r.dot(r))  # np.linalg.norm's own arithmetic for a vector
         if self.earth:
             slr = sea_level_radius(lat, WGS84_A_FT, WGS84_B_FT)
             lat_geod = geodetic_latitude(r, WGS84_A_FT, WGS84_B_FT)
@@ -246,20 +200,20 @@ class Bridge:
         p_W = np.asarray(p_W, dtype=float)
         R_W_B = np.asarray(R_W_B, dtype=float)
         lat, lon, h_ft, Tl = self.local_frame(p_W)
-        R_NED_FRD = Tl @ self.R_ECEF_W @ R_W_B @ D
-        phi, theta, psi = (float(x) for x in rotation_to_euler321(R_NED_FRD))
+        Tl_R = Tl @ self.R_ECEF_W
+        phi, theta, psi = euler321_one(Tl_R @ R_W_B @ D)
         uvw = D @ (R_W_B.T @ np.asarray(v_W, dtype=float)) / FT_M
         pqr = D @ np.asarray(omega_B, dtype=float)
-        for k, v in zip(_IC_STATE, (lat, lon, h_ft, phi, theta, psi, *uvw.tolist(), *pqr.tolist())):
-            self.set(k, v)
+        for f, v in zip(self._set_ic, (lat, lon, h_ft, phi, theta, psi, *uvw.tolist(), *pqr.tolist())):
+            f(v)
         self.set_inputs(thrust_N=thrust_N, u=u, C_extra_B=C_extra_B)
         if tether_dir_W is None:
             d = -p_W
             n = np.linalg.norm(d)
             tether_dir_W = d / n if n > 0 else np.zeros(3)
-        d_ned = Tl @ self.R_ECEF_W @ np.asarray(tether_dir_W, dtype=float)
-        self.set("external_reactions/tether/magnitude", tether_N / LBF_N)
-        self._set_tether_ned(d_ned)
+        d_ned = Tl_R @ np.asarray(tether_dir_W, dtype=float)
+        for f, v in zip(self._set_tether, (tether_N / LBF_N, *d_ned.tolist())):
+            f(v)
 
     def _set_tether_ned(self, d_ned) -> None:
         for k, v in zip(_TETHER_DIR, d_ned):
@@ -269,9 +223,8 @@ class Bridge:
         """Throttle, control commands and extra moment coefficients (FLU in, FRD written)."""
         cmd = np.asarray(u, dtype=float) / self.u_max
         C = D @ np.asarray(C_extra_B, dtype=float)
-        self.set("fcs/throttle-cmd-norm", thrust_N / self.T_scale_N)
-        for k, v in zip(_INPUTS, (*cmd.tolist(), 0.0, 0.0, 0.0, *C.tolist())):
-            self.set(k, v)
+        for f, v in zip(self._set_in, (thrust_N / self.T_scale_N, *cmd.tolist(), 0.0, 0.0, 0.0, *C.tolist())):
+            f(float(v))
 
     def set_tether_direction_from_state(self):
         """Point the LOCAL-frame tether at the anchor from JSBSim's CURRENT position (Python side; JSBSim
@@ -293,7 +246,7 @@ class Bridge:
             raise JSBSimError(f"JSBSim run_ic failed: {' '.join(str(exc).split())}") from None
         if ok is False:
             raise JSBSimError("JSBSim run_ic failed: " + self._reason())
-        if not np.isfinite(self.derivatives_raw()).all():
+        if not all(map(math.isfinite, [g() for g in self._get_deriv])):
             h = self.get("position/h-agl-ft") * FT_M
             raise JSBSimError(f"JSBSim returned NaN state derivatives (height above the terrain {h:.6g} m; "
                               "JSBSim needs the aircraft above the terrain: raise the anchor height)")
@@ -366,12 +319,34 @@ class Bridge:
     # --- read-back -------------------------------------------------------------------------
     def derivatives_raw(self) -> np.ndarray:
         """(udot, vdot, wdot [ft/s^2], pdot, qdot, rdot [rad/s^2]) as JSBSim reports them (FRD)."""
-        return np.array([n.get_double_value() for n in self._deriv_nodes])
+        return np.array([g() for g in self._get_deriv])
 
     def derivatives_SI(self) -> np.ndarray:
         """The six derivatives in SI and FLU: ``(v_dot_B [m/s^2], omega_dot_B [rad/s^2])``."""
         d = self.derivatives_raw()
         return np.concatenate([D @ d[:3] * FT_M, D @ d[3:]])
+
+    def residuals_SI(self, p_W, v_W, R_W_B, omega_B, *, thrust_N, u, tether_N, tether_dir_W):
+        """:meth:`set_state`, :meth:`run_ic` and :meth:`residual_SI` for N states at once (arrays (N, 3), (N, 3, 3);
+        thrust, deflections and tension per state or shared): the state values are computed vectorised
+        (:func:`ifd.jsbsim.transfer.ic_rows`), JSBSim runs the N initial conditions through the cached setters.
+        Returns ``(residuals (N, 6), {i: error})``; a state JSBSim refuses has NaN residuals and its error."""
+        rows = ic_rows(self, p_W, v_W, R_W_B, omega_B, thrust_N, u, tether_N, tether_dir_W).tolist()
+        setters = self._set_ic + self._set_in + self._set_tether
+        raw = np.full((len(rows), 6), np.nan)
+        errors = {}
+        for i, row in enumerate(rows):
+            for f, v in zip(setters, row):
+                f(v)
+            try:
+                self.run_ic()
+            except JSBSimError as exc:
+                errors[i] = str(exc)
+                continue
+            raw[i] = [g() for g in self._get_deriv]
+        f = flip_frd(raw[:, :3] * FT_M) * self.aircraft.mass_kg
+        tau = flip_frd(raw[:, 3:]) @ np.asarray(self.aircraft.I_B).T
+        return np.hstack([f, tau]), errors
 
     def residual_SI(self) -> np.ndarray:
         """The six derivatives as forces and moments in FLU: ``m v_dot_B`` (N), ``I_B omega_dot_B`` (N m)."""

@@ -23,7 +23,6 @@ import numpy as np
 from ..bank import circle_geometry
 from ..jsbsim.bridge import Bridge, JSBSimError
 from ..inverse import invert
-from ..jsbsim.residuals import state_residual
 from .ifd_bulk import aircraft_named, geometry_kwargs, solve_rows
 
 #: The JSBSim columns of a sweep row, in order.
@@ -137,16 +136,21 @@ def _residual_rows(out: dict, br: Bridge, ac, inputs: dict, sel, clockwise: bool
     m_scale = sol.q * ac.S_m2 * ac.b_m
     n = len(sel)
     F = np.broadcast_to(sol.F_ext, (K, n)).reshape(-1)
+    order = np.arange(K * n).reshape(K, n).T.reshape(-1)  # point by point, its phases in turn: s = k n + i
+    r, errors = br.residuals_SI(st["p_W"][order], st["v_W"][order], ex.R_W_B[order], ex.omega_B[order],
+                                thrust_N=ex.T[order], u=ex.u_required[order], tether_N=F[order],
+                                tether_dir_W=-st["e_r_W"][order])
+    r = r.reshape(n, K, 6)
+    fr = np.linalg.norm(r[..., :3], axis=-1).max(axis=1) / f_scale
+    mr = np.linalg.norm(r[..., 3:], axis=-1).max(axis=1) / m_scale
+    failed = {}
+    for j in sorted(errors):  # the first failing phase of a point names its error
+        failed.setdefault(j // K, errors[j])
     for i, row in enumerate(sel):
-        try:  # sample s = k n + i is phase k of point i
-            r = np.array([state_residual(br, st["p_W"][s], st["v_W"][s], ex.R_W_B[s], ex.omega_B[s], float(ex.T[s]),
-                                         ex.u_required[s], float(F[s]), st["e_r_W"][s]) for s in range(i, K * n, n)])
-        except JSBSimError as exc:
-            out["jsbsim_status"][row] = "jsbsim_error: " + str(exc)[:200]
+        if i in failed:
+            out["jsbsim_status"][row] = "jsbsim_error: " + failed[i][:200]
             continue
-        fr = float(np.linalg.norm(r[:, :3], axis=-1).max() / f_scale[i])
-        mr = float(np.linalg.norm(r[:, 3:], axis=-1).max() / m_scale[i])
-        out["jsbsim_force_residual_rel"][row], out["jsbsim_moment_residual_rel"][row] = fr, mr
-        good = bool(fr <= force_tol_rel and mr <= moment_tol_rel)
+        out["jsbsim_force_residual_rel"][row], out["jsbsim_moment_residual_rel"][row] = float(fr[i]), float(mr[i])
+        good = bool(fr[i] <= force_tol_rel and mr[i] <= moment_tol_rel)
         out["jsbsim_ok"][row] = good
         out["jsbsim_status"][row] = "ok" if good else "outside_tolerance"
