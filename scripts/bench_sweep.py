@@ -40,6 +40,36 @@ print(json.dumps({"wall_s": wall, "ifd_s": res.ifd_s, "n": res.stats.n_points,
 """
 
 
+_TRAJ_CHILD = """
+import json, resource, sys, time
+from ifd.cli import main
+t0 = time.perf_counter()
+rc = main(["trajectory", "--aircraft", "paper-2kg", "--input", sys.argv[1], "--output", sys.argv[2]])
+print(json.dumps({"rc": rc, "wall_s": time.perf_counter() - t0,
+                  "peak_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+"""
+
+
+def trajectory_stream(n: int) -> dict:
+    """``ifd trajectory`` on an ``n``-row helix CSV (p, v, a, j) in a fresh process: time, rows/s, peak memory."""
+    import pandas as pd
+
+    from ifd import trajectories as tr
+
+    T = tr.helix(np.linspace(0.0, n / 100.0, n), radius=40, speed=15, climb=1)
+    cols = {"t": T.t}
+    for k in "pvaj":
+        for i, ax in enumerate("xyz"):
+            cols[f"{k}_W_{ax}"] = getattr(T, f"{k}_W")[:, i]
+    with tempfile.TemporaryDirectory() as tmp:
+        src = Path(tmp) / "in.csv"
+        pd.DataFrame(cols).to_csv(src, index=False)
+        out = subprocess.run([sys.executable, "-c", _TRAJ_CHILD, str(src), str(Path(tmp) / "out.csv")],
+                             capture_output=True, text=True, check=True)
+    res = json.loads(out.stdout.strip().splitlines()[-1])
+    return {**res, "n": n, "rows_per_s": n / res["wall_s"]}
+
+
 def _grid(n: int) -> str:
     """A speed x tension x colatitude grid of ``n`` points (n a power of 10, >= 100)."""
     e = int(round(math.log10(n)))
@@ -94,6 +124,12 @@ def bench(growth_out: dict | None = None) -> list[dict]:
     from ifd.sweep.engine import DaskEngine, SerialEngine
 
     rows = []
+    for n in (100_000, 1_000_000):
+        tj = trajectory_stream(n)
+        rows += [dict(name=f"trajectory: streamed ifd trajectory, {n:.0e} rows (p, v, a, j), rows per second",
+                      value=tj["rows_per_s"], unit="rows/s"),
+                 dict(name="trajectory: the same, peak memory of the process (ru_maxrss)", value=tj["peak_MB"],
+                      unit="MB")]
     big = ifd_sweep(1_000_000)
     print(f"# 1e6 IFD sweep: {big}", file=sys.stderr)
     rows += [dict(name="sweep: IFD over 1e6 points in process, incl. Parquet (s)", value=big["wall_s"], unit="s"),
