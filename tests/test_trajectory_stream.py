@@ -81,7 +81,11 @@ def test_a_bad_row_in_a_later_chunk_is_named_and_nothing_is_written(tmp_path, ca
     back = df.copy()
     back.loc[33, "t"] = back.loc[32, "t"]
     back.to_csv(tmp_path / "back.csv", index=False)
-    for name, words in (("nan.csv", "in column v_W_y at row 31"), ("back.csv", "not strictly increasing at row 34")):
+    edge = df.copy()
+    edge.loc[32, "t"] = edge.loc[31, "t"]  # the first row of the fifth chunk of 8 repeats the last of the fourth
+    edge.to_csv(tmp_path / "edge.csv", index=False)
+    for name, words in (("nan.csv", "in column v_W_y at row 31"), ("back.csv", "not strictly increasing at row 34"),
+                        ("edge.csv", "not strictly increasing at row 33")):
         out = tmp_path / "out.csv"
         rc = main(["trajectory", "--aircraft", "paper-2kg", "--input", str(tmp_path / name), "--output", str(out),
                    "--chunk-rows", "8"])
