@@ -152,15 +152,15 @@ def test_flaps_must_be_set_not_only_commanded():
 def test_simple_trim_modes_and_fgtrim_moves_the_pitch_trim():
     with _started() as fa:
         fa.set_controls()
-        ok, why = fa.trim("full")
-        assert ok, why
+        out = fa.trim("full")
+        assert out.converged, out.reason
         assert fa.get("fcs/elevator-cmd-norm") == 0.0 and abs(fa.get("fcs/pitch-trim-cmd-norm")) > 0.05
         fa.set_state(vt_mps=50.0, altitude_m=1000.0, alpha_rad=0.0, phi_rad=math.radians(30.0))
-        ok, why = fa.trim("turn")
-        assert ok, why
+        out = fa.trim("turn")
+        assert out.converged, out.reason
         assert fa.get("velocities/psidot-rad_sec") > 0.05  # mode 5 turns at g tan(phi)/u
         fa.set_state(vt_mps=50.0, altitude_m=1000.0, alpha_rad=0.0)
-        assert fa.trim("longitudinal")[0]
+        assert fa.trim("longitudinal").converged
 
 
 def test_euler_matrix_matches_frames():

@@ -24,6 +24,7 @@ from ..atomic import private_temp_dir
 from ..frames import D, euler321_to_rotation, rotation_to_euler321
 from . import model as _model
 from .geodesy import WGS84_A_FT, WGS84_B_FT, T_ec2l, geodetic_latitude, sea_level_radius
+from .loading import load_error, load_model
 from .planet import SpherePlanet
 from .state import JSBSimState, TurnTrimState
 from .units import FT_M, LBF_N, LBFFT_NM, SLUG_KG, SLUGFT2_KGM2, SLUGFT3_KGM3
@@ -136,18 +137,14 @@ class Bridge:
             CollectingLogger.take()
             fdm = jsbsim.FGFDMExec(str(self._tmp))
             fdm.disable_output()
-            if not fdm.load_model(aircraft.name):
-                raise JSBSimError(f"JSBSim could not load aircraft {aircraft.name!r}: " + self._reason())
+            load_model(fdm, aircraft.name, JSBSimError, self._reason)
             if not earth:
                 planet_path = ac_dir / _model.PLANET_FILE
                 if not fdm.load_planet(str(planet_path), False):
                     raise JSBSimError(f"JSBSim could not load the planet {planet_path}: " + self._reason())
-        except JSBSimError:
+        except Exception as exc:  # jsbsim raises its own BaseError subclasses: one line (ifd.jsbsim.loading)
             self.close()
-            raise
-        except Exception as exc:  # jsbsim raises its own BaseError subclasses
-            self.close()
-            raise JSBSimError(f"JSBSim failed loading {aircraft.name!r}: {' '.join(str(exc).split())}") from None
+            raise load_error(exc, aircraft.name, JSBSimError) from None
         self.fdm = fdm
         self._pm = fdm.get_property_manager()
         self._nodes: dict = {}

@@ -4,7 +4,8 @@ Besides :mod:`ifd.jsbsim.bridge` this is the only module that knows JSBSim prope
 folder is copied into a temporary root (JSBSim's installed folders are only read); engines and systems are
 read from JSBSim's own folders. The planet is JSBSim's default rotating WGS84 Earth (FGTrim's world).
 
-Facts about JSBSim 1.3.3 this module relies on (each checked in ``tests/test_identify.py``):
+Facts about JSBSim 1.3.3 this module relies on (each checked in ``tests/test_identify.py`` or
+``tests/test_foreign_facts.py``):
 
 * ``run_ic()`` runs the models twice at zero time step (``FGFDMExec::RunIC``: ``Initialize`` runs once, then
   ``Run``), and ``aero/alphadot-rad_sec`` in the second pass is computed from the first pass's accelerations:
@@ -22,30 +23,35 @@ Facts about JSBSim 1.3.3 this module relies on (each checked in ``tests/test_ide
 * a failed FGTrim can leave a piston engine's state NaN (c172x turning at 65 m/s): the aircraft is reloaded.
 
 Frames: JSBSim body axes are FRD; everything returned is SI in FLU (``D`` flips y and z).
+
+Split by idea: :mod:`ifd.jsbsim.foreign_locate` (where an aircraft lives), :mod:`ifd.jsbsim.foreign_engines`
+(starting, settling and freezing the engines), :mod:`ifd.jsbsim.foreign_trim` (FGTrim and its model passes),
+:mod:`ifd.jsbsim.foreign_types` (the typed readings); their public names are re-exported here.
 """
 from __future__ import annotations
 
 import math
 import shutil
 import warnings
-from pathlib import Path
 
 import numpy as np
 
 from ..atomic import private_temp_dir
 from ..frames import D
-from .bridge import JSBSimError, CollectingLogger, import_jsbsim
+from .bridge import CollectingLogger, JSBSimError, import_jsbsim
+from .foreign_engines import EngineControls
+from .foreign_locate import ForeignError, jsbsim_root, locate, shipped_names
+from .foreign_trim import TRIM_MODES, TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, TrimOutcome, counted_trim
 from .foreign_types import SOURCES, MassProperties, Reading, euler321
+from .loading import load_error, load_model, reason_of
 from .units import FT_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
 
 #: 1 inch in m (JSBSim's structural frame is in inches).
 IN_M = FT_M / 12.0
 
-#: FGTrim's modes as ``simulation/do_simple_trim`` takes them.
-TRIM_MODES = {"longitudinal": 0, "full": 1, "turn": 5}
-#: FGTrimAxis tolerances (``FGTrimAxis.cpp``): accelerations in ft/s^2, angular accelerations in rad/s^2.
-TRIM_TOL_FT_S2 = 1e-3
-TRIM_TOL_RAD_S2 = 1e-4
+#: Re-exported: the public names of the split-off modules (callers import them from here).
+__all__ = ["ForeignAircraft", "ForeignError", "Reading", "MassProperties", "TRIM_MODES", "TRIM_TOL_FT_S2",
+           "TRIM_TOL_RAD_S2", "TrimOutcome", "SURFACE_CANDIDATES", "IN_M", "jsbsim_root", "locate", "shipped_names"]
 _SOURCES = SOURCES
 #: Where each surface's position [rad] may live, in order of preference (the IFD deflections delta_a, delta_e,
 #: delta_r); the first that exists and moves with its command is used (``ifd/*-rad``: ifd's own generated models).
@@ -63,43 +69,7 @@ _READ_FIXED = tuple(
     + [f"velocities/{c}-rad_sec" for c in "pqr"] + [f"velocities/{c}-fps" for c in "uvw"])
 
 
-
-class ForeignError(JSBSimError):
-    """An aircraft that cannot be found or loaded (one-line reason)."""
-
-
-def jsbsim_root() -> Path:
-    """JSBSim's own data folder (its aircraft, engine and systems folders) of the installed ``jsbsim`` package.
-
-    ``jsbsim.get_default_root_dir()`` looks for it under the interpreter's own prefix, so it fails (``OSError``)
-    when the package is importable from another environment's site-packages; the package folder itself holds
-    the same data, so that is where we look next."""
-    js = import_jsbsim()
-    try:
-        return Path(js.get_default_root_dir())
-    except OSError:
-        here = Path(js.__file__).resolve().parent
-        if (here / "aircraft").is_dir():
-            return here
-        raise ForeignError(f"JSBSim's aircraft folder cannot be found (not beside {here})") from None
-
-
-def locate(name_or_path: str) -> tuple[str, Path]:
-    """(model name, folder holding ``NAME.xml``): a shipped aircraft name, a folder or an XML file."""
-    p = Path(name_or_path)
-    if p.suffix == ".xml" and p.is_file():
-        return p.stem, p.parent
-    if p.is_dir() and (p / f"{p.name}.xml").is_file():
-        return p.name, p
-    shipped = jsbsim_root() / "aircraft" / str(name_or_path)
-    if "/" not in str(name_or_path) and (shipped / f"{name_or_path}.xml").is_file():
-        return str(name_or_path), shipped
-    raise ForeignError(f"no JSBSim aircraft {name_or_path!r} (neither a shipped aircraft in "
-                       f"{jsbsim_root() / 'aircraft'} nor a folder NAME/NAME.xml nor an XML file)")
-
-
-
-class ForeignAircraft:
+class ForeignAircraft(EngineControls):
     """One unmodified JSBSim aircraft in its own FGFDMExec (a temporary copy of its folder)."""
 
     def __init__(self, name_or_path: str, *, flaps_norm: float = 0.0, gear_down: bool | None = None):
@@ -126,15 +96,11 @@ class ForeignAircraft:
             fdm.set_engine_path(str(root / "engine"))
             fdm.set_systems_path(str(root / "systems"))
             fdm.disable_output()
-            if not fdm.load_model(self.name):
-                raise ForeignError(f"JSBSim could not load aircraft {self.name!r}: {_reason()}")
+            load_model(fdm, self.name, ForeignError, _reason)
             fdm.disable_output()  # the model's own <output> elements would write files
-        except JSBSimError:
+        except Exception as exc:  # jsbsim raises its own BaseError subclasses: one line (ifd.jsbsim.loading)
             self.close()
-            raise
-        except Exception as exc:  # jsbsim raises its own BaseError subclasses
-            self.close()
-            raise ForeignError(f"JSBSim failed loading {self.name!r}: {' '.join(str(exc).split())}") from None
+            raise load_error(exc, self.name, ForeignError, keep=(JSBSimError,)) from None
         self.fdm = fdm
         self._pm = fdm.get_property_manager()
         self.n_engines = fdm.get_propulsion().get_num_engines()
@@ -154,9 +120,6 @@ class ForeignAircraft:
             pass
         return str(self.source_dir)
 
-    def engines_finite(self) -> bool:
-        return all(math.isfinite(self.get(f"propulsion/engine[{i}]/thrust-lbs")) for i in range(self.n_engines))
-
     def reload(self):
         """Start over after JSBSim's engine state became NaN (FGTrim can leave it so): a new FGFDMExec configured
         as before (flaps, gear, engines, frozen blade angles, surface properties)."""
@@ -170,9 +133,7 @@ class ForeignAircraft:
         if running:
             self.start_engines(mixture)
         if angles:
-            for i, a in zip(governed, angles):
-                self.set(f"propulsion/engine[{i}]/constant-speed-mode", 0)
-                self.set(f"propulsion/engine[{i}]/blade-angle", a)
+            self.hold_blade_angles(governed, angles)
         self._governed, self.blade_angles_deg = governed, angles
         self.reloads += 1
 
@@ -258,80 +219,6 @@ class ForeignAircraft:
 
     def set_flight_path(self, gamma_rad: float):
         self.set("ic/gamma-rad", gamma_rad)
-
-    def start_engines(self, mixture: float | None = None):
-        """``propulsion/set-running = -1`` (all engines; JSBSim sets throttle and mixture to 1), the mixture if
-        given, the propeller levers forward (``fcs/advance-*-norm = 1``); call after one ``run_ic``."""
-        if self.n_engines == 0:
-            return
-        self.set("propulsion/set-running", -1)
-        self._mixture = mixture
-        for i in range(self.n_engines):
-            if mixture is not None:
-                self.set(f"fcs/mixture-cmd-norm[{i}]", mixture)
-                self.set(f"fcs/mixture-pos-norm[{i}]", mixture)
-            # propeller levers forward: a constant-speed propeller governs to its lowest rpm at advance = 0
-            # (c310 at 150 kt: 1577 rpm, 33 N of thrust at throttle 0.6, and FGTrim's "udot doesn't appear to be
-            # trimmable")
-            for k in (f"fcs/advance-cmd-norm[{i}]", f"fcs/advance-pos-norm[{i}]"):
-                if self.has(k):
-                    self.set(k, 1.0)
-        self.engines_running = True
-
-    def governed_engines(self) -> list[int]:
-        """Engines whose propeller the aircraft defines as constant-speed (read once, before any freezing)."""
-        if self._governed is None:
-            self._governed = [i for i in range(self.n_engines)
-                              if self.has(f"propulsion/engine[{i}]/constant-speed-mode")
-                              and self.has(f"propulsion/engine[{i}]/blade-angle")
-                              and self.get(f"propulsion/engine[{i}]/constant-speed-mode") == 1.0]
-        return self._governed
-
-    def freeze_governors(self, seconds: float = 20.0) -> list[float]:
-        """Hold each constant-speed propeller at the blade angle its governor reaches at the current IC and throttle
-        (ifd's identification calls it once, at full throttle).
-
-        FGPropeller's governor (``Pitch -= dRPM * dt``) diverges under ``GetSteadyState``'s 0.5 s step, which FGTrim
-        also uses, so the blade angle bangs between its limits. Here JSBSim marches ``seconds`` at its own time step
-        with ``forces/hold-down`` (velocity and attitude held), then the propeller is put in manual pitch
-        (``constant-speed-mode = 0``) at the angle reached. Returns the blade angles [deg].
-        """
-        engines = self.governed_engines()
-        if not engines:
-            self.blade_angles_deg = []
-            return []
-        for i in engines:
-            self.set(f"propulsion/engine[{i}]/constant-speed-mode", 1)
-        tanks = [f"propulsion/tank[{i}]/contents-lbs" for i in range(64) if self.has(f"propulsion/tank[{i}]/contents-lbs")]
-        fuel = [self.get(t) for t in tanks]
-        self.fdm.set_trim_status(False)
-        self.run_ic()
-        self.set("forces/hold-down", 1)
-        try:
-            for _ in range(int(seconds / self.fdm.get_delta_t())):
-                self.fdm.run()
-        finally:
-            self.set("forces/hold-down", 0)
-            self.fdm.set_trim_status(True)
-            for t, f in zip(tanks, fuel):  # the march burnt fuel: mass and CG back to t = 0
-                self.set(t, f)
-        angles = [self.get(f"propulsion/engine[{i}]/blade-angle") for i in engines]
-        self.blade_angles_deg = angles
-        for i, a in zip(engines, angles):
-            self.set(f"propulsion/engine[{i}]/constant-speed-mode", 0)
-            self.set(f"propulsion/engine[{i}]/blade-angle", a)
-        return angles
-
-    def set_throttle(self, throttle: float):
-        for i in range(self.n_engines):
-            self.set(f"fcs/throttle-cmd-norm[{i}]", throttle)
-
-    def settle_engines(self):
-        """Run the models at the IC, march the engines to their steady thrust, evaluate again."""
-        self.run_ic()
-        if self.n_engines:
-            self.fdm.get_propulsion().get_steady_state()
-            self.run_ic()
 
     def set_controls(self, aileron=0.0, elevator=0.0, rudder=0.0):
         """Normalised commands; the trim commands are zeroed."""
@@ -426,26 +313,19 @@ class ForeignAircraft:
         return self.read()
 
     # --- FGTrim ---------------------------------------------------------------------------------
-    def trim(self, mode: str) -> tuple[bool, str]:
-        """FGTrim from the current IC (``simulation/do_simple_trim``). (converged, JSBSim's last message)."""
-        CollectingLogger.take()
+    def trim(self, mode: str) -> TrimOutcome:
+        """FGTrim from the current IC (``simulation/do_simple_trim``, :mod:`ifd.jsbsim.foreign_trim`): converged or
+        not, JSBSim's last message, the model passes it took. A trim that left the engines NaN reloads the aircraft."""
         try:
-            self.set("simulation/do_simple_trim", TRIM_MODES[mode])
-        except Exception as exc:  # TrimFailureError
-            msgs = [t for _, t in CollectingLogger.take()]
-            why = next((m for m in reversed(msgs) if "trimmable" in m or "Trim" in m), None)
-            why = " ".join((why or str(exc) or "trim failed").split())[:200]
-            if not self.engines_finite():
-                why += " (FGTrim left the engine state NaN; the aircraft was reloaded)"
-            return False, why
+            ok, why, passes = counted_trim(self.fdm, mode)
         finally:
             self.fdm.set_trim_status(True)
-            if not self.engines_finite():
-                self.reload()
-        return True, "trim successful"
+        if not self.engines_finite():
+            if not ok:
+                why += " (FGTrim left the engine state NaN; the aircraft was reloaded)"
+            self.reload()
+        return TrimOutcome(ok, why, passes)
 
 
 def _reason() -> str:
-    recs = CollectingLogger.take()
-    errs = [t for lvl, t in recs if lvl >= 4] or [t for _, t in recs]
-    return (errs[-1] if errs else "no message from JSBSim")[:300]
+    return reason_of(CollectingLogger.take())

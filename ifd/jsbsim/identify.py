@@ -250,6 +250,85 @@ def _aircraft(name, mp, table, d, prop, umax, description, sources, offset=(0.0,
                     sources=tuple(sources))
 
 
+@dataclass(frozen=True)
+class _Setup:
+    """What the fixed point starts from: the probe, mass properties, the surfaces' command -> position maps."""
+
+    P: Prober
+    mp: object  # MassProperties
+    maps: dict
+    umax: np.ndarray
+    pos0: float
+    cmd_zero: tuple
+
+
+def _setup(fa: ForeignAircraft, cond: Condition) -> _Setup:
+    """Configure, read the mass properties, start the engines, choose the surfaces and map their commands."""
+    fa.configure()
+    fa.set_state(vt_mps=cond.speed_mps, altitude_m=cond.altitude_m, alpha_rad=0.05)
+    fa.evaluate()
+    mp = fa.mass_properties()
+    if not (mp.mass_kg > 0 and mp.S_m2 > 0 and mp.b_m > 0 and mp.c_m > 0):
+        raise IdentificationError(f"{fa.name}: no fixed-wing reference geometry to identify (mass "
+                                  f"{mp.mass_kg:g} kg, S {mp.S_m2:g} m^2, b {mp.b_m:g} m, c {mp.c_m:g} m)")
+    fa.start_engines(cond.mixture)
+    P = Prober(fa, cond)
+    fa.choose_surfaces()
+    maps = {s: _deflection_map(fa, s) for s in _SURFACES}
+    umax = np.array([np.abs(maps[s][1]).max() for s in _SURFACES])
+    # "neutral controls": every surface at zero position (c172x's elevator sits at 0.11 deg for a zero command)
+    cmd_zero = tuple(_cmd_for(*maps[s], 0.0) for s in _SURFACES)
+    return _Setup(P, mp, maps, umax, float(np.interp(0.0, *maps["elevator"])), cmd_zero)
+
+
+def _fixed_point(fa, su: _Setup, V, alpha_range_deg, alpha_step_deg, max_passes, tol, gamma_rad, turn_rate_radps):
+    """Identify at a throttle and linearisation, solve the IFD, move both to the IFD state; repeat until the
+    step is below ``tol`` (a glider: its zero-thrust glide). Returns the last pass's pieces."""
+    P, mp, lo, hi = su.P, su.mp, *alpha_range_deg
+    alpha_op, u_op, throttle = math.radians(2.0), np.zeros(3), (0.5 if fa.n_engines else 0.0)
+    gamma_op, w_op, cmd_op = gamma_rad, np.zeros(3), su.cmd_zero
+    worst_adot, history = 0.0, []
+    if fa.blade_angles_deg is None:  # constant-speed propellers: frozen once, at full throttle (see foreign.py)
+        P.set_throttle(1.0, alpha_op, govern=True)
+    P.set_throttle(throttle, alpha_op)
+    alpha_op = _first_alpha(P, mp, lo, hi, su.cmd_zero, V)
+    ref = np.array([mp.b_m, mp.c_m, mp.b_m]) / (2 * V)
+    for n_pass in range(1, max_passes + 1):
+        P.set_throttle(throttle, alpha_op, omega_FRD=w_op / ref)  # engines settled at the flight's rates
+        d, checks, G, s_op = _derivatives(P, mp, alpha_op, cmd_op, u_op, su.cmd_zero, w_op)
+        prop = _propulsion(P, alpha_op, throttle, G, w_op, w_op / ref)
+        g_W, rho = _gravity_W(s_op.base), s_op.base.rho_kgm3
+        table, w1 = _polar_table(P, _alpha_grid(lo, hi, alpha_step_deg, alpha_op), mp, su.cmd_zero)
+        worst_adot = max(worst_adot, w1)
+        ac = _aircraft(fa.name, mp, table, d, prop, su.umax, "", (), checks["polar_offset"])
+        if fa.n_engines:
+            st = solve_steady(ac, prop, rho, g_W, V, gamma_rad=gamma_rad, turn_rate_radps=turn_rate_radps)
+        else:  # a glider: the steady state is the glide at which the IFD's thrust is zero
+            gamma_op, st = solve_glide(ac, rho, g_W, V)
+            if not math.isfinite(gamma_op):
+                raise IdentificationError(f"{fa.name}: no engine and no zero-thrust glide at {V:g} m/s down to "
+                                          "46 deg with the probed polar")
+        new_thr = (_solve_throttle(P, prop, st.thrust_N, st.alpha_rad, throttle, D @ st.omega_B)
+                   if fa.n_engines else 0.0)
+        w_new = (D @ st.omega_B) * ref
+        step = max(abs(st.alpha_rad - alpha_op), float(np.abs(st.u_rad - u_op).max()), abs(new_thr - throttle),
+                   float(np.abs(w_new - w_op).max()))
+        history.append(step)
+        if not (math.isfinite(st.alpha_rad) and math.isfinite(st.thrust_N)
+                and lo <= math.degrees(st.alpha_rad) <= hi):
+            raise IdentificationError(
+                f"{fa.name}: the IFD finds no steady flight at {V:g} m/s inside the probed alpha range {lo:g} to "
+                f"{hi:g} deg with the model of pass {n_pass} (alpha {math.degrees(st.alpha_rad):.4g} deg; "
+                f"{', '.join(st.reasons) or 'no reason'})")
+        if step <= tol or n_pass == max_passes:
+            break
+        alpha_op, u_op, throttle, w_op = st.alpha_rad, st.u_rad.copy(), new_thr, w_new
+        cmd_op = tuple(_cmd_for(*su.maps[s], u_op[i]) for i, s in enumerate(_SURFACES))
+    checks["fixed_point_steps"] = history
+    return dict(d=d, checks=checks, prop=prop, g_W=g_W, rho=rho, table=table, worst_adot=worst_adot,
+                n_pass=n_pass, alpha_op=alpha_op, de_op=float(u_op[1]), throttle=throttle, gamma_op=gamma_op)
+
+
 def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0), alpha_step_deg: float = 0.5,
              max_passes: int = 8, tol: float = 1e-8, fa: ForeignAircraft | None = None, gamma_rad: float = 0.0,
              turn_rate_radps: float = 0.0) -> Identification:
@@ -261,78 +340,23 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
     fa = fa or ForeignAircraft(name_or_path, flaps_norm=cond.flaps_norm, gear_down=cond.gear_down)
     try:
         V, h = cond.speed_mps, cond.altitude_m
-        fa.configure()
-        fa.set_state(vt_mps=V, altitude_m=h, alpha_rad=0.05)
-        fa.evaluate()
-        mp = fa.mass_properties()
-        if not (mp.mass_kg > 0 and mp.S_m2 > 0 and mp.b_m > 0 and mp.c_m > 0):
-            raise IdentificationError(f"{fa.name}: no fixed-wing reference geometry to identify (mass "
-                                      f"{mp.mass_kg:g} kg, S {mp.S_m2:g} m^2, b {mp.b_m:g} m, c {mp.c_m:g} m)")
-        fa.start_engines(cond.mixture)
-        P = Prober(fa, cond)
-        fa.choose_surfaces()
-        maps = {s: _deflection_map(fa, s) for s in _SURFACES}
-        umax = np.array([np.abs(maps[s][1]).max() for s in _SURFACES])
-        pos0 = float(np.interp(0.0, *maps["elevator"]))
-        # "neutral controls": every surface at zero position (c172x's elevator sits at 0.11 deg for a zero command)
-        cmd_zero = tuple(_cmd_for(*maps[s], 0.0) for s in _SURFACES)
-        alpha_op, u_op, throttle = math.radians(2.0), np.zeros(3), (0.5 if fa.n_engines else 0.0)
-        gamma_op, w_op = gamma_rad, np.zeros(3)
-        cmd_op = cmd_zero
-        lo, hi = alpha_range_deg
-        worst_adot, history = 0.0, []
-        if fa.blade_angles_deg is None:  # constant-speed propellers: frozen once, at full throttle (see foreign.py)
-            P.set_throttle(1.0, alpha_op, govern=True)
-        P.set_throttle(throttle, alpha_op)
-        alpha_op = _first_alpha(P, mp, lo, hi, cmd_zero, V)
-        ref = np.array([mp.b_m, mp.c_m, mp.b_m]) / (2 * V)
-        for n_pass in range(1, max_passes + 1):
-            P.set_throttle(throttle, alpha_op, omega_FRD=w_op / ref)  # engines settled at the flight's rates
-            d, checks, G, s_op = _derivatives(P, mp, alpha_op, cmd_op, u_op, cmd_zero, w_op)
-            prop = _propulsion(P, alpha_op, throttle, G, w_op, w_op / ref)
-            g_W, rho = _gravity_W(s_op.base), s_op.base.rho_kgm3
-            table, w1 = _polar_table(P, _alpha_grid(lo, hi, alpha_step_deg, alpha_op), mp, cmd_zero)
-            worst_adot = max(worst_adot, w1)
-            ac = _aircraft(fa.name, mp, table, d, prop, umax, "", (), checks["polar_offset"])
-            if fa.n_engines:
-                st = solve_steady(ac, prop, rho, g_W, V, gamma_rad=gamma_rad, turn_rate_radps=turn_rate_radps)
-            else:  # a glider: the steady state is the glide at which the IFD's thrust is zero
-                gamma_op, st = solve_glide(ac, rho, g_W, V)
-                if not math.isfinite(gamma_op):
-                    raise IdentificationError(f"{fa.name}: no engine and no zero-thrust glide at {V:g} m/s down to "
-                                              "46 deg with the probed polar")
-            new_thr = (_solve_throttle(P, prop, st.thrust_N, st.alpha_rad, throttle, D @ st.omega_B)
-                       if fa.n_engines else 0.0)
-            w_new = (D @ st.omega_B) * np.array([mp.b_m, mp.c_m, mp.b_m]) / (2 * V)
-            step = max(abs(st.alpha_rad - alpha_op), float(np.abs(st.u_rad - u_op).max()), abs(new_thr - throttle),
-                       float(np.abs(w_new - w_op).max()))
-            history.append(step)
-            if not (math.isfinite(st.alpha_rad) and math.isfinite(st.thrust_N)
-                    and lo <= math.degrees(st.alpha_rad) <= hi):
-                raise IdentificationError(
-                    f"{fa.name}: the IFD finds no steady flight at {V:g} m/s inside the probed alpha range {lo:g} to "
-                    f"{hi:g} deg with the model of pass {n_pass} (alpha {math.degrees(st.alpha_rad):.4g} deg; "
-                    f"{', '.join(st.reasons) or 'no reason'})")
-            if step <= tol or n_pass == max_passes:
-                break
-            alpha_op, u_op, throttle = st.alpha_rad, st.u_rad.copy(), new_thr
-            w_op = w_new
-            cmd_op = tuple(_cmd_for(*maps[s], u_op[i]) for i, s in enumerate(_SURFACES))
-        de_op = float(u_op[1])
-        checks["fixed_point_steps"] = history
+        su = _setup(fa, cond)
+        fp = _fixed_point(fa, su, V, alpha_range_deg, alpha_step_deg, max_passes, tol, gamma_rad, turn_rate_radps)
+        checks = fp["checks"]
         checks["blade_angles_frozen_deg"] = list(fa.blade_angles_deg or [])
-        checks["deflection_max_deg"] = np.degrees(umax).tolist()
-        checks["elevator_pos_at_zero_cmd_deg"] = math.degrees(pos0)
-        sources = _provenance(fa, cond, mp, alpha_range_deg, alpha_step_deg, n_pass, throttle, alpha_op, de_op,
-                              checks["polar_offset"])
-        ac = _aircraft(fa.name, mp, table, d, prop, umax,
+        checks["deflection_max_deg"] = np.degrees(su.umax).tolist()
+        checks["elevator_pos_at_zero_cmd_deg"] = math.degrees(su.pos0)
+        sources = _provenance(fa, cond, su.mp, alpha_range_deg, alpha_step_deg, fp["n_pass"], fp["throttle"],
+                              fp["alpha_op"], fp["de_op"], checks["polar_offset"])
+        ac = _aircraft(fa.name, su.mp, fp["table"], fp["d"], fp["prop"], su.umax,
                        f"Identified from JSBSim's {fa.name} at {V:g} m/s, {h:g} m (ifd aircraft import-jsbsim)", sources,
                        checks["polar_offset"])
         return Identification(
-            aircraft=ac, jsbsim_name=fa.name, condition=cond, rho_kgm3=rho, g_W=g_W, propulsion=prop,
-            alpha_op_rad=alpha_op, gamma_op_rad=gamma_op, turn_rate_radps=turn_rate_radps, elevator_op_rad=de_op, throttle_op=throttle,
-            table={k: np.asarray(v) for k, v in table.items()}, derivative_checks=checks,
-            alphadot_removed_max=worst_adot, fixed_point_passes=n_pass, n_evaluations=P.n_evals,
+            aircraft=ac, jsbsim_name=fa.name, condition=cond, rho_kgm3=fp["rho"], g_W=fp["g_W"],
+            propulsion=fp["prop"], alpha_op_rad=fp["alpha_op"], gamma_op_rad=fp["gamma_op"],
+            turn_rate_radps=turn_rate_radps, elevator_op_rad=fp["de_op"], throttle_op=fp["throttle"],
+            table={k: np.asarray(v) for k, v in fp["table"].items()}, derivative_checks=checks,
+            alphadot_removed_max=fp["worst_adot"], fixed_point_passes=fp["n_pass"], n_evaluations=su.P.n_evals,
             seconds=time.perf_counter() - t_start)
     finally:
         if own:

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..frames import D
-from .foreign import TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, ForeignAircraft
+from .foreign import TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, ForeignAircraft, TrimOutcome
 from .identify import Identification, IdentificationError, _solve_throttle, identify
 from .probe import Condition, Prober, ProbeError, _cmd_for, _deflection_map
 from .steady import SteadyIFD, solve_steady
@@ -42,6 +42,7 @@ class TrimResult:
     mode: str
     converged: bool
     reason: str
+    model_passes: int  # FGFDMExec::Run passes during the trim (FGTrim's own iteration count is not reachable)
     alpha_rad: float
     beta_rad: float
     theta_rad: float
@@ -57,6 +58,7 @@ class TrimResult:
 
     def to_summary(self) -> dict:
         return {"start": self.start, "mode": self.mode, "converged": self.converged, "reason": self.reason,
+                "model_passes": self.model_passes,
                 "alpha_deg": math.degrees(self.alpha_rad), "beta_deg": math.degrees(self.beta_rad),
                 "theta_deg": math.degrees(self.theta_rad), "phi_deg": math.degrees(self.phi_rad),
                 "throttle": self.throttle, "thrust_N": self.thrust_N, "aileron_deg": math.degrees(self.u_rad[0]),
@@ -147,9 +149,10 @@ class ComparisonRow:
                 "identification_seconds": self.identification_seconds, "note": self.note}
 
 
-def _read_trim(fa: ForeignAircraft, start, mode, ok, why, seconds) -> TrimResult:
+def _read_trim(fa: ForeignAircraft, start, mode, out: TrimOutcome, seconds) -> TrimResult:
     r, o = fa.read(), fa.trim_outputs()
-    return TrimResult(start=start, mode=mode, converged=ok, reason=why, alpha_rad=r.alpha_rad, beta_rad=r.beta_rad,
+    return TrimResult(start=start, mode=mode, converged=out.converged, reason=out.reason,
+                      model_passes=out.model_passes, alpha_rad=r.alpha_rad, beta_rad=r.beta_rad,
                       theta_rad=o["theta_rad"], phi_rad=o["phi_rad"], throttle=o["throttle"],
                       thrust_N=float(r.F_B["prop"][0]), u_rad=fa.surface_positions(),
                       pitch_trim_cmd=o["pitch_trim_cmd"], v_dot_B=r.v_dot_B, omega_dot_B=r.omega_dot_B,
@@ -180,17 +183,17 @@ def run_fgtrim(fa: ForeignAircraft, cond: Condition, *, gamma_rad=0.0, phi_rad=0
     fa.set_flight_path(gamma_rad)
     fa.settle_engines()
     if seed is None:
-        ok, why = fa.trim(mode)
+        out = fa.trim(mode)
     else:
         # FGTrim starts every control at the middle of its range, so the IC alone seeds little; its alpha axis
         # starts at the middle of [alpha-min, alpha-max]: centre that bracket on the IFD's alpha
         saved = fa.alpha_bracket()
         fa.set_alpha_bracket(seed.alpha_rad - SEED_BRACKET_RAD, seed.alpha_rad + SEED_BRACKET_RAD)
         try:
-            ok, why = fa.trim(mode)
+            out = fa.trim(mode)
         finally:
             fa.set_alpha_bracket(*saved)
-    return _read_trim(fa, "default" if seed is None else "ifd-seeded", mode, ok, why, time.perf_counter() - t0)
+    return _read_trim(fa, "default" if seed is None else "ifd-seeded", mode, out, time.perf_counter() - t0)
 
 
 def ifd_state_in_jsbsim(fa: ForeignAircraft, P: Prober, ident: Identification, st: SteadyIFD, maps) -> StateResidual:

@@ -1,0 +1,23 @@
+"""Loading a JSBSim model and refusing in one line: what :mod:`ifd.jsbsim.bridge` and :mod:`ifd.jsbsim.foreign`
+share when they open an FGFDMExec (the error class is the caller's, so this module imports neither)."""
+from __future__ import annotations
+
+
+def reason_of(records: list[tuple[int, str]]) -> str:
+    """JSBSim's last ERROR/FATAL record (else its last record) of ``CollectingLogger.take()``, one line."""
+    errs = [t for lvl, t in records if lvl >= 4] or [t for _, t in records]
+    return (errs[-1] if errs else "no message from JSBSim")[:300]
+
+
+def load_model(fdm, name: str, error: type[Exception], reason) -> None:
+    """``fdm.load_model(name)``; a refusal raises ``error`` with JSBSim's reason (``reason()``, one line)."""
+    if not fdm.load_model(name):
+        raise error(f"JSBSim could not load aircraft {name!r}: {reason()}")
+
+
+def load_error(exc: BaseException, name: str, error: type[Exception], keep=()) -> BaseException:
+    """What a failed load block raises: ``exc`` itself when it is already one of ours (``error`` or ``keep``),
+    else ``error`` with the jsbsim module's message on one line (it raises its own BaseError subclasses)."""
+    if isinstance(exc, (error, *keep)):
+        return exc
+    return error(f"JSBSim failed loading {name!r}: {' '.join(str(exc).split())}")
