@@ -6,6 +6,7 @@
 - :mod:`ifd.compare.existence_at_circle` -- seed 001's existence analysis ((P) eq. 17) at the highlighted circle.
 - :mod:`ifd.compare.conventions_live` -- the conventions table checked live, JSBSim's sign experiments attached.
 - :mod:`ifd.compare.paper` -- the reproduction of seed 000's figures and numbers.
+- :mod:`ifd.compare.jsbsim_aircraft` -- the IFD on unmodified JSBSim aircraft against FGTrim (issue 12).
 
 The JSBSim checks are :func:`ifd.jsbsim.suite.run_suite` (typed results of :mod:`ifd.jsbsim.results`).
 Nothing here draws or writes files: :mod:`ifd.report` renders these results.

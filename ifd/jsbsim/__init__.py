@@ -12,7 +12,10 @@
   :mod:`ifd.jsbsim.verdict` -- the suite against tolerances (``ifd check``'s exit code);
 * :mod:`ifd.jsbsim.results` -- the frozen result types, each with ``to_summary()`` (the JSON);
 * unmodified JSBSim aircraft (issue 12): :mod:`ifd.jsbsim.foreign` (their bridge, the other module with property
-  names), :mod:`ifd.jsbsim.probe` and :mod:`ifd.jsbsim.identify` (an IFD model identified by probing),
+  names; split into :mod:`ifd.jsbsim.foreign_locate`, :mod:`ifd.jsbsim.foreign_engines`,
+  :mod:`ifd.jsbsim.foreign_trim`, :mod:`ifd.jsbsim.foreign_types`; :mod:`ifd.jsbsim.loading` shared with the
+  bridge), :mod:`ifd.jsbsim.shipped_conditions` (the six aircraft of the issue and their conditions),
+  :mod:`ifd.jsbsim.probe` and :mod:`ifd.jsbsim.identify` (an IFD model identified by probing),
   :mod:`ifd.jsbsim.steady` (the IFD answer for a steady flight), :mod:`ifd.jsbsim.identified_file` (the
   parameter file, the ``jsbsim:NAME`` hook), :mod:`ifd.jsbsim.trim_compare` and :mod:`ifd.jsbsim.trim_grid`
   (against FGTrim).

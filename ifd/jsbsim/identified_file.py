@@ -23,12 +23,12 @@ from ..aircraft import Aircraft, load_aircraft
 from ..atomic import atomic_write_text, private_temp_folder
 from .identify import Identification, identify
 from .probe import Condition
+from .shipped_conditions import SHIPPED_CASES
 
 #: The first line of every TOML this module writes; a file without it is never overwritten.
 HEADER = "# Written by `ifd aircraft import-jsbsim` (ifd/jsbsim/identified_file.py); identified from JSBSim itself."
 #: A sensible condition per shipped aircraft (true airspeed m/s, altitude m) for ``jsbsim:NAME`` without ``@V,H``.
-DEFAULT_CONDITIONS = {"c172x": (50.0, 1000.0), "J3Cub": (35.0, 500.0), "737": (180.0, 9000.0),
-                      "DHC6": (70.0, 2000.0), "c310": (150 * 1852.0 / 3600.0, 6000 * 0.3048), "SGS": (25.0, 1000.0)}
+DEFAULT_CONDITIONS = {n: (c.condition.speed_mps, c.condition.altitude_m) for n, c in SHIPPED_CASES.items()}
 PREFIX = "jsbsim:"
 
 

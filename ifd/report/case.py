@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..jsbsim.shipped_conditions import SHIPPED_CASES
 from ..resources import case_names, cases_dir
 
 try:  # Python >= 3.11
@@ -56,6 +57,10 @@ flight_revolutions = 3
 turn_trim = true
 paper = true                    # reproduction of the seed's figures and numbers
 existence = true                # seed 001 f_t figure (existence of equilibria)
+jsbsim_aircraft = false         # shipped JSBSim aircraft identified and compared with FGTrim ([jsbsim_aircraft])
+
+[jsbsim_aircraft]
+names = ["c172x", "737", "SGS"]  # of c172x J3Cub 737 DHC6 c310 SGS (case jsbsim-aircraft: all six)
 
 [tolerances]
 inverse_forward_rel = 1e-9      # IFD -> forward dynamics residual / (m g)
@@ -74,7 +79,8 @@ _SCHEMA = {
     "sweep": {"tension_N": (dict, list), "include_zero_bank": bool},
     "checks": {"ifd": bool, "conventions": bool, "jsbsim": bool, "jsbsim_earth": bool, "jsbsim_points": int,
                "flight_revolutions": int,
-               "turn_trim": bool, "paper": bool, "existence": bool},
+               "turn_trim": bool, "paper": bool, "existence": bool, "jsbsim_aircraft": bool},
+    "jsbsim_aircraft": {"names": list},
     "tolerances": {"inverse_forward_rel": float, "zero_bank_mu_rad": float, "classical_turn_rel": float,
                    "jsbsim_force_residual_rel": float, "jsbsim_moment_residual_rel": float,
                    "flight_radius_error_m": float},
@@ -236,6 +242,11 @@ def parse_case(text: str, where: str = "case") -> Case:
     for k in ("jsbsim_points", "flight_revolutions"):
         if checks[k] < 1:
             raise CaseError(f"{where}: [checks] {k} must be >= 1, got {checks[k]}")
+    names = data["jsbsim_aircraft"]["names"]
+    bad = [n for n in names if n not in SHIPPED_CASES] or [n for i, n in enumerate(names) if n in names[:i]]
+    if bad:
+        raise CaseError(f"{where}: [jsbsim_aircraft] names: {'unknown' if bad[0] not in SHIPPED_CASES else 'repeated'}"
+                        f" aircraft {bad[0]!r} (known: {', '.join(SHIPPED_CASES)})")
     c = data["case"]
     return Case(name=c["name"], title=c.get("title", c["name"]), aircraft=c["aircraft"], tether_length_m=L,
                 geometry={key: val}, clockwise=bool(g.get("clockwise", False)), speed_mps=v0, rho_kgm3=rho,

@@ -12,7 +12,7 @@ import traceback
 from pathlib import Path
 
 from ..model import FAIL, Check, Section
-from . import (conventions, eta0, existence, frd, ifd_solution, inputs, jsbsim_earth, jsbsim_flight,
+from . import (conventions, eta0, existence, frd, ifd_solution, inputs, jsbsim_aircraft, jsbsim_earth, jsbsim_flight,
                jsbsim_residuals, margins, paper)
 from .base import NotAvailable, SectionSpec
 from .context import Context
@@ -21,7 +21,7 @@ __all__ = ["SECTIONS", "Context", "NotAvailable", "SectionSpec", "produce", "pro
 
 #: The sections in page order.
 SECTIONS: list[SectionSpec] = [m.SPEC for m in (inputs, ifd_solution, margins, frd, jsbsim_residuals, jsbsim_earth,
-                                                jsbsim_flight, eta0, conventions, existence, paper)]
+                                                jsbsim_flight, eta0, conventions, existence, paper, jsbsim_aircraft)]
 
 
 def produce(ctx: Context, spec: SectionSpec) -> Section:

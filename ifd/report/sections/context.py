@@ -15,6 +15,7 @@ from ...jsbsim.identified_file import load_any_aircraft
 from ...compare.conventions_live import LiveConventions, live_conventions
 from ...compare.existence_at_circle import ExistenceAtCircle, existence_at_circle
 from ...compare.forward import ForwardSweep, forward_sweep
+from ...compare.jsbsim_aircraft import JSBSimAircraft, compare_all
 from ...compare.margins import FlightCondition, Margins, flight_condition, margins
 from ...compare.paper import PaperReproduction, reproduce
 from ...compare.sweep import TensionSweep, tension_sweep
@@ -167,3 +168,8 @@ class Context:
     @_Result("seed reproduction (ifd.compare.paper)")
     def paper(self) -> PaperReproduction:
         return reproduce(self.progress)
+
+    @_Result("JSBSim aircraft against FGTrim (ifd.compare.jsbsim_aircraft)")
+    def jsbsim_aircraft(self) -> JSBSimAircraft:
+        """The case's ``[jsbsim_aircraft] names`` identified and compared with FGTrim (level flight, 30 deg turn)."""
+        return compare_all(self.case.data["jsbsim_aircraft"]["names"], climb=False, progress=self.progress)

@@ -1,0 +1,106 @@
+"""The report's ``jsbsim_aircraft`` section and :mod:`ifd.compare.jsbsim_aircraft` (issue 12): the case key, the
+checks (two independently computed numbers against the issue's targets, able to fail), one real aircraft."""
+import dataclasses
+import json
+import math
+
+import pytest
+
+from ifd.compare.jsbsim_aircraft import AircraftComparison, JSBSimAircraft, compare_aircraft, compare_all
+from ifd.jsbsim.shipped_conditions import SHIPPED_CASES
+from ifd.jsbsim.trim_compare import LEVEL_TARGETS
+from ifd.jsonsafe import jsonable
+from ifd.report import sections as sec_mod
+from ifd.report.case import CaseError, default_case, load_case, parse_case
+from ifd.report.model import FAIL, INFO, NOT_RUN, PASS
+
+ON = "[checks]\njsbsim = false\npaper = false\njsbsim_aircraft = true\n[jsbsim_aircraft]\nnames = [\"c172x\"]\n"
+
+
+@pytest.fixture(scope="module")
+def c172x():
+    return compare_aircraft("c172x", climb=False)
+
+
+def _render(tmp_path, result: JSBSimAircraft, text=ON):
+    ctx = sec_mod.Context(parse_case(text, "t.toml"), tmp_path)
+    ctx.preset("jsbsim_aircraft", result)
+    return sec_mod.produce(ctx, sec_mod.jsbsim_aircraft.SPEC)
+
+
+def test_the_default_case_has_the_section_off_and_names_three():
+    c = default_case()
+    assert c.checks["jsbsim_aircraft"] is False
+    assert c.data["jsbsim_aircraft"]["names"] == ["c172x", "737", "SGS"]
+    shipped = load_case("jsbsim-aircraft")
+    assert shipped.checks["jsbsim_aircraft"] and shipped.data["jsbsim_aircraft"]["names"] == list(SHIPPED_CASES)
+
+
+@pytest.mark.parametrize("text, needle", [
+    ('[jsbsim_aircraft]\nnames = ["c999"]\n', "unknown aircraft 'c999'"),
+    ('[jsbsim_aircraft]\nnames = ["c172x", "c172x"]\n', "repeated aircraft 'c172x'"),
+    ('[jsbsim_aircraft]\nnames = "c172x"\n', "names has the wrong type"),
+    ('[jsbsim_aircraft]\naircraft = ["c172x"]\n', "unknown key 'aircraft' in [jsbsim_aircraft]"),
+])
+def test_case_key_errors_are_one_line(text, needle):
+    with pytest.raises(CaseError) as e:
+        parse_case(text, "bad.toml")
+    assert needle in str(e.value) and "\n" not in str(e.value) and str(e.value).startswith("bad.toml: ")
+
+
+def test_switched_off_and_empty_sections_declare_no_checks(tmp_path):
+    off = sec_mod.produce_all(sec_mod.Context(default_case(), tmp_path), [sec_mod.jsbsim_aircraft.SPEC])[0]
+    assert off.status == "not_available" and "jsbsim_aircraft = false" in off.reason and not off.checks
+    empty = _render(tmp_path, JSBSimAircraft((), "x"), ON.replace('["c172x"]', "[]"))
+    assert empty.status == "not_available" and "names = []" in empty.reason and not empty.checks
+
+
+@pytest.mark.jsbsim
+def test_c172x_section_checks_compare_ifd_with_fgtrim(c172x, tmp_path):
+    sec = _render(tmp_path, JSBSimAircraft((c172x,), "1.3.3"))
+    assert sec.status == "ok", sec.reason
+    checks = {c.id: c for c in sec.checks}
+    level = c172x.row("level").differences()
+    for key, tol in LEVEL_TARGETS.items():
+        c = checks[f"c172x_level_{key}"]
+        assert c.status == PASS and c.tolerance == tol and c.value == pytest.approx(level[key], abs=0.0)
+    turn = checks["c172x_turn_alpha_deg"]
+    assert turn.status == PASS and turn.value == pytest.approx(c172x.row("turn").differences()["alpha_deg"])
+    assert checks["c172x_turn_Cm_residual"].status == PASS
+    assert checks["c172x_level_seeded"].status == PASS and "model passes" in checks["c172x_level_seeded"].detail
+    assert checks["c172x_identification_s"].status == INFO
+    (table,) = sec.tables
+    assert table.id == "jsbsim_aircraft_c172x" and len(table.rows) == 5 + 5 + 3
+    json.dumps(jsonable(sec.results), allow_nan=False)  # strict JSON
+
+
+@pytest.mark.jsbsim
+def test_a_missed_target_fails_and_a_failed_fgtrim_is_not_run(c172x, tmp_path):
+    """The checks can fail: the IFD's alpha moved by 0.05 deg misses the 0.02 deg target; a turn whose FGTrim did
+    not converge cannot be compared (not run), while the IFD state's residuals are still judged."""
+    lvl, turn = c172x.row("level"), c172x.row("turn")
+    off = dataclasses.replace(lvl, ifd=dataclasses.replace(lvl.ifd, alpha_rad=lvl.ifd.alpha_rad + math.radians(0.05)))
+    failed = dataclasses.replace(turn, fgtrim=dataclasses.replace(turn.fgtrim, converged=False, reason="Trim Failed"))
+    bad = dataclasses.replace(c172x, rows=(off, failed))
+    checks = {c.id: c for c in _render(tmp_path, JSBSimAircraft((bad,), "1.3.3")).checks}
+    assert checks["c172x_level_alpha_deg"].status == FAIL
+    assert checks["c172x_level_theta_deg"].status == PASS
+    assert checks["c172x_turn_alpha_deg"].status == NOT_RUN and "Trim Failed" in checks["c172x_turn_alpha_deg"].detail
+    assert checks["c172x_turn_wdot_mps2"].status == PASS
+    assert checks["c172x_turn_seeded"].status == INFO
+
+
+def test_an_aircraft_the_library_refuses_fails_its_check(tmp_path):
+    e = AircraftComparison("737", SHIPPED_CASES["737"], None, (), 0.1, "ForeignError: no JSBSim aircraft")
+    sec = _render(tmp_path, JSBSimAircraft((e,), "1.3.3"), ON.replace('["c172x"]', '["737"]'))
+    (c,) = sec.checks
+    assert c.id == "737_compared" and c.status == FAIL and "no JSBSim aircraft" in c.detail
+
+
+@pytest.mark.jsbsim
+def test_compare_all_keeps_the_order_and_the_summary_is_strict_json(c172x):
+    res = compare_all(["SGS"], climb=False)
+    assert [e.name for e in res.entries] == ["SGS"] and res.entries[0].row("glide") is not None
+    s = JSBSimAircraft((c172x, *res.entries), res.jsbsim).to_summary()
+    assert [a["aircraft"] for a in s["aircraft"]] == ["c172x", "SGS"]
+    json.dumps(jsonable(s), allow_nan=False)  # NaN (a glide's relative thrust) -> null, as summary.json writes it
