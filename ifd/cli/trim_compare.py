@@ -68,5 +68,6 @@ def _run(args) -> int:
             print(f"{'':>14} FGTrim: {r.fgtrim.reason}")
         print(f"{'':>14} IFD-seeded FGTrim {'converged' if r.seeded.converged else 'failed: ' + r.seeded.reason}; "
               f"IFD state in JSBSim |udot|,|wdot| = {abs(r.residual.v_dot_B[0]):.2e}, {abs(r.residual.v_dot_B[2]):.2e} "
-              f"m/s^2, C_m residual {r.residual.Cm_residual:.2e}")
+              f"m/s^2, C_m residual {r.residual.Cm_residual:.2e}; FGTrim model passes: default start "
+              f"{r.fgtrim.model_passes}, IFD-seeded {r.seeded.model_passes}")
     return 0

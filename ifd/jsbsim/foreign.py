@@ -43,7 +43,7 @@ from .foreign_engines import EngineControls
 from .foreign_locate import ForeignError, jsbsim_root, locate, shipped_names
 from .foreign_trim import TRIM_MODES, TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, TrimOutcome, counted_trim
 from .foreign_types import SOURCES, MassProperties, Reading, euler321
-from .loading import load_error, load_model, reason_of
+from .loading import load_error, load_model, reason_of, run_ic
 from .units import FT_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
 
 #: 1 inch in m (JSBSim's structural frame is in inches).
@@ -249,12 +249,7 @@ class ForeignAircraft(EngineControls):
             s(f"ic/{k}-rad_sec", x)
 
     def run_ic(self):
-        try:
-            ok = self.fdm.run_ic()
-        except Exception as exc:
-            raise ForeignError(f"JSBSim run_ic failed on {self.name!r}: {' '.join(str(exc).split())}") from None
-        if ok is False:
-            raise ForeignError(f"JSBSim run_ic failed on {self.name!r}: {_reason()}")
+        run_ic(self.fdm, ForeignError, f" on {self.name!r}", _reason)
 
     # --- read-back ------------------------------------------------------------------------------
     def mass_properties(self) -> MassProperties:

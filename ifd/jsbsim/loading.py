@@ -1,5 +1,6 @@
-"""Loading a JSBSim model and refusing in one line: what :mod:`ifd.jsbsim.bridge` and :mod:`ifd.jsbsim.foreign`
-share when they open an FGFDMExec (the error class is the caller's, so this module imports neither)."""
+"""Loading a JSBSim model (and running its initial condition) and refusing in one line: what
+:mod:`ifd.jsbsim.bridge` and :mod:`ifd.jsbsim.foreign` share when they open an FGFDMExec (the error class is the
+caller's, so this module imports neither)."""
 from __future__ import annotations
 
 
@@ -21,3 +22,13 @@ def load_error(exc: BaseException, name: str, error: type[Exception], keep=()) -
     if isinstance(exc, (error, *keep)):
         return exc
     return error(f"JSBSim failed loading {name!r}: {' '.join(str(exc).split())}")
+
+
+def run_ic(fdm, error: type[Exception], where: str, reason) -> None:
+    """``fdm.run_ic()``; an exception or a refusal raises ``error`` ("JSBSim run_ic failed{where}: ...", one line)."""
+    try:
+        ok = fdm.run_ic()
+    except Exception as exc:  # jsbsim raises its own BaseError subclasses
+        raise error(f"JSBSim run_ic failed{where}: {' '.join(str(exc).split())}") from None
+    if ok is False:
+        raise error(f"JSBSim run_ic failed{where}: {reason()}")
