@@ -5,6 +5,8 @@ import json
 import math
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from ifd.compare.jsbsim_aircraft import AircraftComparison, JSBSimAircraft, compare_aircraft, compare_all
 from ifd.jsbsim.shipped_conditions import SHIPPED_CASES
@@ -46,6 +48,16 @@ def test_case_key_errors_are_one_line(text, needle):
     with pytest.raises(CaseError) as e:
         parse_case(text, "bad.toml")
     assert needle in str(e.value) and "\n" not in str(e.value) and str(e.value).startswith("bad.toml: ")
+
+
+@given(st.permutations(list(SHIPPED_CASES)), st.integers(0, 6), st.from_regex(r"[A-Za-z0-9_.-]{1,8}", fullmatch=True))
+def test_any_ordered_subset_of_the_known_names_parses_and_anything_else_is_refused(perm, k, other):
+    names = perm[:k]
+    text = "[jsbsim_aircraft]\nnames = [" + ", ".join(json.dumps(n) for n in names) + "]\n"
+    assert parse_case(text).data["jsbsim_aircraft"]["names"] == names
+    if other not in SHIPPED_CASES:
+        with pytest.raises(CaseError, match="unknown aircraft"):
+            parse_case("[jsbsim_aircraft]\nnames = [" + json.dumps(other) + "]\n")
 
 
 def test_switched_off_and_empty_sections_declare_no_checks(tmp_path):
