@@ -15,7 +15,9 @@ Facts about JSBSim 1.3.3 this module relies on (each checked in ``tests/test_ide
   propeller reaches its steady state for a throttle only through ``FGPropulsion::GetSteadyState``;
 * control actuators with lag are bypassed only while the trim status is on, so every probe runs with it on;
 * ``simulation/do_simple_trim``: 0 longitudinal, 1 full, 5 turn; it raises when FGTrim fails; FGTrim moves
-  ``fcs/pitch-trim-cmd-norm``, not the elevator command;
+  ``fcs/pitch-trim-cmd-norm``, not the elevator command; its alpha axis searches ``[aero/alpha-min-rad,
+  aero/alpha-max-rad]``, -5..20 deg when an aircraft leaves both at 0 (the 737: at 153 m/s, 9000 m that bracket
+  fails, alpha-max lowered to 15 deg converges);
 * some aerodynamics also take ``aero/cl-squared`` (an induced drag, J3Cub) from the previous pass;
 * a constant-speed propeller's governor (``Pitch -= dRPM * dt``) diverges under ``GetSteadyState``'s 0.5 s step,
   which FGTrim uses too (c310: the blade angle bangs between its limits and FGTrim reports that udot "doesn't
