@@ -42,6 +42,8 @@ def test_the_default_case_has_the_section_off_and_names_three():
     ('[jsbsim_aircraft]\nnames = ["c999"]\n', "unknown aircraft 'c999'"),
     ('[jsbsim_aircraft]\nnames = ["c172x", "c172x"]\n', "repeated aircraft 'c172x'"),
     ('[jsbsim_aircraft]\nnames = "c172x"\n', "names has the wrong type"),
+    ('[jsbsim_aircraft]\nnames = [["c172x"]]\n', "names must be a list of aircraft names (strings)"),
+    ('[jsbsim_aircraft]\nnames = [1]\n', "names must be a list of aircraft names (strings)"),
     ('[jsbsim_aircraft]\naircraft = ["c172x"]\n', "unknown key 'aircraft' in [jsbsim_aircraft]"),
 ])
 def test_case_key_errors_are_one_line(text, needle):

@@ -243,6 +243,8 @@ def parse_case(text: str, where: str = "case") -> Case:
         if checks[k] < 1:
             raise CaseError(f"{where}: [checks] {k} must be >= 1, got {checks[k]}")
     names = data["jsbsim_aircraft"]["names"]
+    if not all(isinstance(n, str) for n in names):
+        raise CaseError(f"{where}: [jsbsim_aircraft] names must be a list of aircraft names (strings)")
     bad = [n for n in names if n not in SHIPPED_CASES] or [n for i, n in enumerate(names) if n in names[:i]]
     if bad:
         raise CaseError(f"{where}: [jsbsim_aircraft] names: {'unknown' if bad[0] not in SHIPPED_CASES else 'repeated'}"
