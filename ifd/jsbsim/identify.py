@@ -36,7 +36,7 @@ from ..aircraft import Aircraft, StabilityDerivatives
 from ..frames import D, inertia_frd_to_flu
 from ..polar import TabulatedPolar
 from .bridge import jsbsim_version
-from .foreign import ForeignAircraft, Reading
+from .foreign import ForeignAircraft, MassProperties, Reading
 from .probe import (_SURFACES, STEP_ALPHA_RAD, STEP_BETA_RAD, STEP_CMD, STEP_RATE_HAT, Condition, Prober,
                     _central, _cmd_for, _control_derivative, _deflection_map, coefficients)
 from .steady import PropulsionModel, solve_glide, solve_steady
@@ -255,7 +255,7 @@ class _Setup:
     """What the fixed point starts from: the probe, mass properties, the surfaces' command -> position maps."""
 
     P: Prober
-    mp: object  # MassProperties
+    mp: MassProperties
     maps: dict
     umax: np.ndarray
     pos0: float
@@ -281,7 +281,26 @@ def _setup(fa: ForeignAircraft, cond: Condition) -> _Setup:
     return _Setup(P, mp, maps, umax, float(np.interp(0.0, *maps["elevator"])), cmd_zero)
 
 
-def _fixed_point(fa, su: _Setup, V, alpha_range_deg, alpha_step_deg, max_passes, tol, gamma_rad, turn_rate_radps):
+@dataclass(frozen=True)
+class _FixedPoint:
+    """The last pass of the fixed point: the model's pieces at the operating point."""
+
+    d: StabilityDerivatives
+    checks: dict
+    prop: PropulsionModel
+    g_W: np.ndarray
+    rho: float
+    table: dict
+    worst_adot: float
+    n_pass: int
+    alpha_op: float
+    de_op: float
+    throttle: float
+    gamma_op: float
+
+
+def _fixed_point(fa, su: _Setup, V, alpha_range_deg, alpha_step_deg, max_passes, tol, gamma_rad,
+                 turn_rate_radps) -> _FixedPoint:
     """Identify at a throttle and linearisation, solve the IFD, move both to the IFD state; repeat until the
     step is below ``tol`` (a glider: its zero-thrust glide). Returns the last pass's pieces."""
     P, mp, lo, hi = su.P, su.mp, *alpha_range_deg
@@ -325,8 +344,8 @@ def _fixed_point(fa, su: _Setup, V, alpha_range_deg, alpha_step_deg, max_passes,
         alpha_op, u_op, throttle, w_op = st.alpha_rad, st.u_rad.copy(), new_thr, w_new
         cmd_op = tuple(_cmd_for(*su.maps[s], u_op[i]) for i, s in enumerate(_SURFACES))
     checks["fixed_point_steps"] = history
-    return dict(d=d, checks=checks, prop=prop, g_W=g_W, rho=rho, table=table, worst_adot=worst_adot,
-                n_pass=n_pass, alpha_op=alpha_op, de_op=float(u_op[1]), throttle=throttle, gamma_op=gamma_op)
+    return _FixedPoint(d=d, checks=checks, prop=prop, g_W=g_W, rho=rho, table=table, worst_adot=worst_adot,
+                       n_pass=n_pass, alpha_op=alpha_op, de_op=float(u_op[1]), throttle=throttle, gamma_op=gamma_op)
 
 
 def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0), alpha_step_deg: float = 0.5,
@@ -342,21 +361,21 @@ def identify(name_or_path: str, cond: Condition, *, alpha_range_deg=(-6.0, 16.0)
         V, h = cond.speed_mps, cond.altitude_m
         su = _setup(fa, cond)
         fp = _fixed_point(fa, su, V, alpha_range_deg, alpha_step_deg, max_passes, tol, gamma_rad, turn_rate_radps)
-        checks = fp["checks"]
+        checks = fp.checks
         checks["blade_angles_frozen_deg"] = list(fa.blade_angles_deg or [])
         checks["deflection_max_deg"] = np.degrees(su.umax).tolist()
         checks["elevator_pos_at_zero_cmd_deg"] = math.degrees(su.pos0)
-        sources = _provenance(fa, cond, su.mp, alpha_range_deg, alpha_step_deg, fp["n_pass"], fp["throttle"],
-                              fp["alpha_op"], fp["de_op"], checks["polar_offset"])
-        ac = _aircraft(fa.name, su.mp, fp["table"], fp["d"], fp["prop"], su.umax,
+        sources = _provenance(fa, cond, su.mp, alpha_range_deg, alpha_step_deg, fp.n_pass, fp.throttle,
+                              fp.alpha_op, fp.de_op, checks["polar_offset"])
+        ac = _aircraft(fa.name, su.mp, fp.table, fp.d, fp.prop, su.umax,
                        f"Identified from JSBSim's {fa.name} at {V:g} m/s, {h:g} m (ifd aircraft import-jsbsim)", sources,
                        checks["polar_offset"])
         return Identification(
-            aircraft=ac, jsbsim_name=fa.name, condition=cond, rho_kgm3=fp["rho"], g_W=fp["g_W"],
-            propulsion=fp["prop"], alpha_op_rad=fp["alpha_op"], gamma_op_rad=fp["gamma_op"],
-            turn_rate_radps=turn_rate_radps, elevator_op_rad=fp["de_op"], throttle_op=fp["throttle"],
-            table={k: np.asarray(v) for k, v in fp["table"].items()}, derivative_checks=checks,
-            alphadot_removed_max=fp["worst_adot"], fixed_point_passes=fp["n_pass"], n_evaluations=su.P.n_evals,
+            aircraft=ac, jsbsim_name=fa.name, condition=cond, rho_kgm3=fp.rho, g_W=fp.g_W,
+            propulsion=fp.prop, alpha_op_rad=fp.alpha_op, gamma_op_rad=fp.gamma_op,
+            turn_rate_radps=turn_rate_radps, elevator_op_rad=fp.de_op, throttle_op=fp.throttle,
+            table={k: np.asarray(v) for k, v in fp.table.items()}, derivative_checks=checks,
+            alphadot_removed_max=fp.worst_adot, fixed_point_passes=fp.n_pass, n_evaluations=su.P.n_evals,
             seconds=time.perf_counter() - t_start)
     finally:
         if own:
