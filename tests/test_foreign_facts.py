@@ -11,7 +11,7 @@ import pytest
 
 from ifd.jsbsim.bridge import import_jsbsim
 from ifd.jsbsim.foreign import ForeignAircraft
-from ifd.jsbsim.foreign_trim import passes_counted
+from ifd.jsbsim.foreign_trim import failure_reason, passes_counted
 from ifd.jsbsim.probe import Condition, Prober, coefficients
 from ifd.jsbsim.trim_compare import run_fgtrim
 
@@ -134,3 +134,18 @@ def test_fgtrim_binds_no_iteration_count():
     jsbsim = import_jsbsim()
     public = {n for n in dir(jsbsim.FGTrim) if not n.startswith("_")}
     assert public == {"do_trim", "report"}
+
+
+PASSED_PITCH = "Pitch Trim : 0.2 qdot : -3.12e-08 Tolerance: 1e-04 Passed"
+FAILED_ALPHA = "Angle of Attack : 20 wdot : -9.68e+01 Tolerance: 1e-03 Failed"
+
+
+@pytest.mark.parametrize("records, want", [
+    (["Trim Failed", "Sorry, wdot doesn't appear to be trimmable", PASSED_PITCH], "Sorry, wdot doesn't appear to be trimmable"),
+    (["Trim Failed", FAILED_ALPHA, "Pitch Trim : 1 qdot : 5.17e+00 Tolerance: 1e-04 Failed", "Trim Results:"], FAILED_ALPHA),
+    (["Trim Failed", PASSED_PITCH, "Trim Results:"], "Trim Failed"),
+    ([PASSED_PITCH, "Trim Results:"], "TrimFailureError"),
+    (["  several\n  lines  "], "trim failed"),
+])
+def test_failure_reason_names_what_failed_never_a_passed_axis(records, want):
+    assert failure_reason(records, "TrimFailureError" if "Trim Results:" in records else "") == want

@@ -96,12 +96,15 @@ def counted_trim(fdm, mode: str) -> tuple[bool, str, int]:
             ok, exc = False, e
     if ok:
         return True, "trim successful", counter.passes
-    # the axis FGTrim found untrimmable, else the first axis its report marks Failed ("Pitch Trim : 0.21 qdot :
-    # 5.17e-01 Tolerance: 1e-04 Failed"), else its verdict ("Trim Failed"; the report's header and passed axes are
-    # no reason)
-    msgs = counter.records
-    why = (next((m for m in reversed(msgs) if "trimmable" in m), None)
-           or next((m for m in msgs if "Tolerance" in m and m.endswith("Failed")), None)
-           or next((m for m in reversed(msgs) if "Trim" in m and "Trim Results" not in m and "Tolerance" not in m),
+    return False, failure_reason(counter.records, str(exc)), counter.passes
+
+
+def failure_reason(records: list[str], fallback: str = "") -> str:
+    """Why FGTrim failed, from its WARN-and-above records: the axis it found untrimmable, else the first axis its
+    report marks Failed ("Pitch Trim : 0.21 qdot : 5.17e-01 Tolerance: 1e-04 Failed"), else its verdict ("Trim
+    Failed"); the report's header and its passed axes are never the reason. One line, at most 200 characters."""
+    why = (next((m for m in reversed(records) if "trimmable" in m), None)
+           or next((m for m in records if "Tolerance" in m and m.endswith("Failed")), None)
+           or next((m for m in reversed(records) if "Trim" in m and "Trim Results" not in m and "Tolerance" not in m),
                    None))
-    return False, " ".join((why or str(exc) or "trim failed").split())[:200], counter.passes
+    return " ".join((why or fallback or "trim failed").split())[:200]
