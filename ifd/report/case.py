@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..jsbsim.shipped_conditions import SHIPPED_CASES
 from ..resources import case_names, cases_dir
 
 try:  # Python >= 3.11
@@ -57,6 +58,10 @@ turn_trim = true
 paper = true                    # reproduction of the seed's figures and numbers
 existence = true                # seed 001 f_t figure (existence of equilibria)
 fly = true                      # closed-loop flights in JSBSim with the IFD as feed-forward ([fly]; needs jsbsim)
+jsbsim_aircraft = false         # shipped JSBSim aircraft identified and compared with FGTrim ([jsbsim_aircraft])
+
+[jsbsim_aircraft]
+names = ["c172x", "737", "SGS"]  # of c172x J3Cub 737 DHC6 c310 SGS (case jsbsim-aircraft: all six)
 
 [tolerances]
 inverse_forward_rel = 1e-9      # IFD -> forward dynamics residual / (m g)
@@ -89,7 +94,9 @@ _SCHEMA = {
     "sweep": {"tension_N": (dict, list), "include_zero_bank": bool},
     "checks": {"ifd": bool, "conventions": bool, "jsbsim": bool, "jsbsim_earth": bool, "jsbsim_points": int,
                "flight_revolutions": int,
-               "turn_trim": bool, "paper": bool, "existence": bool, "fly": bool},
+               "turn_trim": bool, "paper": bool, "existence": bool, "fly": bool,
+               "jsbsim_aircraft": bool},
+    "jsbsim_aircraft": {"names": list},
     "tolerances": {"inverse_forward_rel": float, "zero_bank_mu_rad": float, "classical_turn_rel": float,
                    "jsbsim_force_residual_rel": float, "jsbsim_moment_residual_rel": float,
                    "flight_radius_error_m": float, "fly_feedforward_ratio": float,
@@ -275,6 +282,13 @@ def parse_case(text: str, where: str = "case") -> Case:
         if checks[k] < 1:
             raise CaseError(f"{where}: [checks] {k} must be >= 1, got {checks[k]}")
     fly = _fly(data["fly"], where)
+    names = data["jsbsim_aircraft"]["names"]
+    if not all(isinstance(n, str) for n in names):
+        raise CaseError(f"{where}: [jsbsim_aircraft] names must be a list of aircraft names (strings)")
+    bad = [n for n in names if n not in SHIPPED_CASES] or [n for i, n in enumerate(names) if n in names[:i]]
+    if bad:
+        raise CaseError(f"{where}: [jsbsim_aircraft] names: {'unknown' if bad[0] not in SHIPPED_CASES else 'repeated'}"
+                        f" aircraft {bad[0]!r} (known: {', '.join(SHIPPED_CASES)})")
     c = data["case"]
     return Case(name=c["name"], title=c.get("title", c["name"]), aircraft=c["aircraft"], tether_length_m=L,
                 geometry={key: val}, clockwise=bool(g.get("clockwise", False)), speed_mps=v0, rho_kgm3=rho,

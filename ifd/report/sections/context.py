@@ -17,6 +17,7 @@ from ...compare.existence_at_circle import ExistenceAtCircle, existence_at_circl
 from ...compare.fly_experiments import (Experiment, circle_experiments, figure_eight_experiments,
                                         robustness_experiments)
 from ...compare.forward import ForwardSweep, forward_sweep
+from ...compare.jsbsim_aircraft import JSBSimAircraft, compare_all
 from ...compare.margins import FlightCondition, Margins, flight_condition, margins
 from ...compare.paper import PaperReproduction, reproduce
 from ...compare.sweep import TensionSweep, tension_sweep
@@ -192,3 +193,8 @@ class Context:
     def fly_robustness(self) -> tuple[Experiment, ...]:
         f = self._fly_wanted("robustness")
         return robustness_experiments(f["robustness_revolutions"], f["robustness_loops"])
+
+    @_Result("JSBSim aircraft against FGTrim (ifd.compare.jsbsim_aircraft)")
+    def jsbsim_aircraft(self) -> JSBSimAircraft:
+        """The case's ``[jsbsim_aircraft] names`` identified and compared with FGTrim (level flight, 30 deg turn)."""
+        return compare_all(self.case.data["jsbsim_aircraft"]["names"], climb=False, progress=self.progress)
