@@ -41,7 +41,7 @@ def _label(row: ComparisonRow) -> str:
     return f"glide {row.climb_deg:.3g} deg" if row.kind == "glide" else row.kind
 
 
-def _compare_rows(sec: Section, name: str, row: ComparisonRow, targets: dict, rows: list) -> None:
+def _compare_rows(checks: list, name: str, row: ComparisonRow, targets: dict, rows: list) -> None:
     """Table rows and checks for the quantities compared with FGTrim (a target each, or shown only)."""
     d, fg, flight = row.differences(), row.fgtrim, _label(row)
     for key, (label, ifd_of, fg_of) in _QUANTITIES.items():
@@ -55,28 +55,28 @@ def _compare_rows(sec: Section, name: str, row: ComparisonRow, targets: dict, ro
             continue
         cid, title = f"{name}_{row.kind}_{key}", f"{name} {flight}: {label} IFD - FGTrim"
         if diff is None:
-            sec.checks.append(Check.not_run(cid, title, f"FGTrim (default start) did not converge: {fg.reason}"))
+            checks.append(Check.not_run(cid, title, f"FGTrim (default start) did not converge: {fg.reason}"))
         else:
-            sec.checks.append(Check.within(cid, title, diff, tol, "", f"IFD {ifd_of(row):.6g}, FGTrim {fg_of(fg):.6g}"))
+            checks.append(Check.within(cid, title, diff, tol, "", f"IFD {ifd_of(row):.6g}, FGTrim {fg_of(fg):.6g}"))
 
 
-def _state_rows(sec: Section, name: str, row: ComparisonRow, rows: list) -> None:
+def _state_rows(checks: list, name: str, row: ComparisonRow, rows: list) -> None:
     for key, (label, of) in _STATE.items():
         v, tol = of(row.residual), TURN_TARGETS[key]
         rows.append([_label(row), label, v, None, None, tol, abs(v) <= tol])
-        sec.checks.append(Check.within(f"{name}_{row.kind}_{key}", f"{name} {_label(row)}: {label}", v, tol))
+        checks.append(Check.within(f"{name}_{row.kind}_{key}", f"{name} {_label(row)}: {label}", v, tol))
 
 
-def _seeded_check(sec: Section, name: str, row: ComparisonRow) -> None:
+def _seeded_check(checks: list, name: str, row: ComparisonRow) -> None:
     """FGTrim seeded with the IFD converges wherever its default start does (a check); else shown."""
     fg, sd = row.fgtrim, row.seeded
     cid, title = f"{name}_{row.kind}_seeded", f"{name} {_label(row)}: FGTrim seeded with the IFD converges"
     detail = (f"model passes: default start {fg.model_passes}, seeded {sd.model_passes}"
               + ("" if sd.converged else f"; seeded: {sd.reason}"))
     if fg.converged:
-        sec.checks.append(Check.truth(cid, title, sd.converged, detail))
+        checks.append(Check.truth(cid, title, sd.converged, detail))
     else:
-        sec.checks.append(Check(cid, f"{name} {_label(row)}: FGTrim seeded with the IFD (its default start did not "
+        checks.append(Check(cid, f"{name} {_label(row)}: FGTrim seeded with the IFD (its default start did not "
                                 "converge)", INFO,
                                 detail=f"default start: {fg.reason}; seeded {'converged' if sd.converged else 'not'}; "
                                        + detail))
@@ -92,29 +92,30 @@ def _turn_note(row: ComparisonRow) -> str:
             f"difference {d['theta_deg']:.3f} deg, and its drag for the thrust difference {d['thrust_rel']:.2%}.")
 
 
-def _aircraft(sec: Section, e: AircraftComparison) -> None:
+def _aircraft(checks: list, paragraphs: list, tables: list, e: AircraftComparison) -> None:
+    """One aircraft's checks, paragraph (when not compared) and table, appended to the section's lists."""
     n = e.name
     if e.error:
-        sec.checks.append(Check.truth(f"{n}_compared", f"{n}: identified and compared", False, e.error))
-        sec.paragraphs.append(f"{n}: not compared: {e.error}.")
+        checks.append(Check.truth(f"{n}_compared", f"{n}: identified and compared", False, e.error))
+        paragraphs.append(f"{n}: not compared: {e.error}.")
         return
     ident, rows, notes = e.identification, [], []
     for row in e.rows:
         if row.kind == "level":
-            _compare_rows(sec, n, row, LEVEL_TARGETS, rows)
+            _compare_rows(checks, n, row, LEVEL_TARGETS, rows)
         elif row.kind == "turn":
-            _compare_rows(sec, n, row, {k: TURN_TARGETS[k] for k in ("alpha_deg", "elevator_deg")}, rows)
-            _state_rows(sec, n, row, rows)
+            _compare_rows(checks, n, row, {k: TURN_TARGETS[k] for k in ("alpha_deg", "elevator_deg")}, rows)
+            _state_rows(checks, n, row, rows)
             notes.append(_turn_note(row))
         else:  # a glide: no target in issue 12 (its targets are for aircraft with an engine), shown only
-            _compare_rows(sec, n, row, {}, rows)
+            _compare_rows(checks, n, row, {}, rows)
             notes.append(f"The glide has no target in issue 12; {row.note}.")
-        _seeded_check(sec, n, row)
+        _seeded_check(checks, n, row)
     c = e.case.condition
-    sec.checks.append(Check(f"{n}_identification_s", f"{n}: identification time", INFO, ident.seconds, None, "", "s",
+    checks.append(Check(f"{n}_identification_s", f"{n}: identification time", INFO, ident.seconds, None, "", "s",
                             f"issue 12's goal: at most 10 s; {ident.n_evaluations} JSBSim evaluations, "
                             f"{ident.fixed_point_passes} fixed-point passes"))
-    sec.tables.append(Table(
+    tables.append(Table(
         f"jsbsim_aircraft_{n}", f"{n}: {e.case.why} ({c.speed_mps:.4g} m/s, {c.altitude_m:.5g} m)", COLUMNS, rows,
         note=" ".join([f"Identified in {ident.seconds:.2f} s; every row {max(r.seconds for r in e.rows):.2f} s at "
                        "most (its own re-identification apart)."] + notes)))
@@ -125,18 +126,17 @@ def render(ctx: Context) -> Section:
     if not names:
         raise NotAvailable("no aircraft named in the case file ([jsbsim_aircraft] names = [])")
     res = ctx.jsbsim_aircraft
-    sec = Section("jsbsim_aircraft", TITLE)
-    sec.paragraphs.append(
+    checks, paragraphs, tables = [], [], []
+    for e in res.entries:
+        _aircraft(checks, paragraphs, tables, e)
+    intro = (
         f"JSBSim {res.jsbsim}. Each aircraft's IFD model is identified by probing JSBSim itself (ifd aircraft "
         "import-jsbsim); the IFD's answer is compared with FGTrim's full trim (turn trim when banked) on the "
         "unmodified aircraft from its default start. Targets of issue 12: straight and level "
         + ", ".join(f"{k} {v:g}" for k, v in LEVEL_TARGETS.items()) + "; 30 deg turn "
         + ", ".join(f"{k} {v:g}" for k, v in TURN_TARGETS.items()) + " (theta and thrust differ in the turn "
         "because FGTrim flies it with sideslip; the IFD turn state put into JSBSim is checked instead).")
-    for e in res.entries:
-        _aircraft(sec, e)
-    sec.results = res.to_summary()
-    return sec
-
+    return Section("jsbsim_aircraft", TITLE, paragraphs=(intro, *paragraphs), tables=tuple(tables),
+                   checks=tuple(checks), results=res.to_summary())
 
 SPEC = SectionSpec("jsbsim_aircraft", TITLE, render, (), "jsbsim_aircraft")
