@@ -14,8 +14,8 @@ from pathlib import Path
 
 from ..model import FAIL, Check, Section
 from . import (conventions, eta0, existence, fly_circle, fly_feedforward, fly_figure_eight, fly_robustness, frd,
-               ifd_solution, inputs, jsbsim_aircraft, jsbsim_earth, jsbsim_flight, jsbsim_residuals, margins,
-               paper)
+               ifd_solution, inputs, jsbsim_aircraft, jsbsim_earth, jsbsim_flight, jsbsim_real_aircraft,
+               jsbsim_residuals, margins, paper)
 from .base import NotAvailable, SectionSpec
 from .context import Context
 
@@ -23,7 +23,7 @@ __all__ = ["SECTIONS", "Context", "NotAvailable", "SectionSpec", "produce", "pro
 
 #: The sections in page order.
 SECTIONS: list[SectionSpec] = [m.SPEC for m in (inputs, ifd_solution, margins, frd, jsbsim_residuals, jsbsim_earth,
-                                                jsbsim_flight, eta0, conventions, existence, paper, jsbsim_aircraft,
+                                                jsbsim_real_aircraft, jsbsim_flight, eta0, conventions, existence, paper, jsbsim_aircraft,
                                                 fly_circle, fly_figure_eight, fly_feedforward, fly_robustness)]
 
 

@@ -11,7 +11,8 @@ import time
 from pathlib import Path
 
 from ...aircraft import Aircraft
-from ...jsbsim.identified_file import load_any_aircraft
+from ...jsbsim.foreign_tether import real_aircraft_check
+from ...jsbsim.identified_file import load_any_aircraft, parse_spec
 from ...compare.conventions_live import LiveConventions, live_conventions
 from ...compare.existence_at_circle import ExistenceAtCircle, existence_at_circle
 from ...compare.fly_experiments import (Experiment, circle_experiments, figure_eight_experiments,
@@ -23,7 +24,7 @@ from ...compare.paper import PaperReproduction, reproduce
 from ...compare.sweep import TensionSweep, tension_sweep
 from ...conventions import jsbsim_frame_checks
 from ...jsbsim.circle import Circle
-from ...jsbsim.results import SuiteResult
+from ...jsbsim.results import RealTetherCheck, SuiteResult
 from ...jsbsim.suite import run_suite
 from ..case import Case
 from .base import NotAvailable
@@ -151,6 +152,17 @@ class Context:
                          sweep_tensions_N=sw.tensions_N, branches=True,
                          earth_residuals=c.checks.get("jsbsim_earth", True), frame_checks=jsbsim_frame_checks,
                          progress=self.progress)
+
+    @_Result("JSBSim: the circle on the tethered real aircraft (ifd.jsbsim.foreign_tether)")
+    def jsbsim_real_aircraft(self) -> RealTetherCheck:
+        """The case's circle on a tethered copy of the real JSBSim aircraft a ``jsbsim:NAME`` case names (its anchor
+        at the identification altitude minus the circle's height, as ``ifd check`` places it)."""
+        c = self.case
+        circle = Circle(L=c.tether_length_m, v0=c.speed_mps, F_ext=self.sweep.focus_N, clockwise=c.clockwise,
+                        **c.geometry_kwargs())
+        anchor = max(parse_spec(c.aircraft)[1].altitude_m - float(circle.geometry().z0), 0.0)
+        return real_aircraft_check(c.aircraft, self.aircraft, circle, points=c.checks["jsbsim_points"],
+                                   anchor_height_m=anchor)
 
     @_Result("conventions (ifd.conventions)")
     def conventions(self) -> LiveConventions:
