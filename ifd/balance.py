@@ -40,7 +40,8 @@ import numpy as np
 from .force_balance import broadcast_float, balance_partials, balance_residual, balance_thrust  # noqa: F401 (API)
 from .frames import wrap_angle  # noqa: F401 (also part of this module's API)
 from .polar import LinearParabolicPolar, Polar
-from .root_search import empty_solution, fast_physical, full_search, merge_rows, pack_roots
+from .root_search import (WINDOWS, empty_solution, fast_physical, full_search, merge_rows, pack_roots,
+                          window_search)
 
 #: The rule :func:`solve_balance` uses to pick one root per sample.
 PICK_RULE = (
@@ -127,6 +128,14 @@ def _physical(fp, fq, Qa, dL, dD, apa, bad, polar: Polar, n_grid: int, tangent_t
         sub["all_branches"][:] = False
         merge_rows(out, todo[good], {k: v[good] for k, v in sub.items()})
         todo = todo[~good]
+    for half_width in WINDOWS:
+        if not todo.size:
+            break
+        # beyond the validity range: the full search's pick, searched in widening windows about alpha_prev
+        done, sub = window_search(fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar, apa[todo], n_grid,
+                                  tangent_tol, half_width)
+        merge_rows(out, todo[done], {k: v[done] for k, v in sub.items()})
+        todo = todo[~done]
     if todo.size:
         s, a, t = full_search(fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar, n_grid, tangent_tol)
         merge_rows(out, todo, pack_roots(todo.size, s, a, t, fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo],

@@ -60,19 +60,20 @@ def _extremum(lo, hi, dglo, f_par, f_perp, Q, dC_L, dC_D, polar, n_iter=42):
     return 0.5 * (lo + hi)
 
 
-def _grid(polar: Polar, n_grid: int, lo: float = -math.pi, hi: float = math.pi):
+def _grid(polar: Polar, n_grid: int, lo: float = -math.pi, hi: float = math.pi, nodes=None):
     """Grid over the circle and the polar's part of g and g' on it.
 
     ``g = u sin - w cos + Q H`` and ``g' = u cos + w sin + Q H'`` with per-sample ``u = f_par + Q dC_D``,
     ``w = f_perp - Q dC_L`` and the grid rows ``H = C_D sin + C_L cos``, ``H' = C_D' sin + C_D cos + C_L' cos
-    - C_L sin``: both are (m, 3) @ (3, N) products.
+    - C_L sin``: both are (m, 3) @ (3, N) products. ``nodes`` (a slice of the full circle's nodes) replaces
+    ``linspace(lo, hi, n_grid + 1)``: a window of the full search evaluates g on the very same nodes.
     """
-    A = np.linspace(lo, hi, n_grid + 1)
+    A = np.linspace(lo, hi, n_grid + 1) if nodes is None else nodes
     sA, cA = np.sin(A), np.cos(A)
     CL, CD, dCL, dCD = polar_coefficients(polar, A)
     H = CD * sA + CL * cA
     dH = dCD * sA + CD * cA + dCL * cA - CL * sA
-    closed = bool(polar.periodic and lo == -math.pi and hi == math.pi)
+    closed = bool(polar.periodic and nodes is None and lo == -math.pi and hi == math.pi)
     if closed:  # alpha = pi and -pi are the same point: make the last node the first one
         sA[-1], cA[-1], H[-1], dH[-1] = sA[0], cA[0], H[0], dH[0]
     return A, np.stack([sA, -cA, H]), np.stack([cA, sA, dH]), closed
@@ -155,14 +156,15 @@ def _search_chunk(fp, fq, Q, dL, dD, polar, grid, tangent_tol):
     return np.concatenate(samp), np.concatenate(alphas), np.concatenate(tang)
 
 
-def full_search(fp, fq, Q, dL, dD, polar, n_grid, tangent_tol, lo=-math.pi, hi=math.pi):
+def full_search(fp, fq, Q, dL, dD, polar, n_grid, tangent_tol, lo=-math.pi, hi=math.pi, nodes=None):
     """Flat arrays of (sample index, alpha, tangent) for all samples, chunked. ``n_grid`` intervals per full
-    circle; a range ``[lo, hi]`` narrower than the circle gets the same spacing."""
+    circle; a range ``[lo, hi]`` narrower than the circle gets the same spacing; ``nodes`` (see :func:`_grid`)
+    searches exactly those nodes' intervals."""
     n = fp.size
-    if lo != -math.pi or hi != math.pi:
+    if nodes is None and (lo != -math.pi or hi != math.pi):
         n_grid = max(8, int(math.ceil(n_grid * (hi - lo) / (2.0 * math.pi))))
-    grid = _grid(polar, n_grid, lo, hi)
-    chunk = max(1, _CHUNK_ELEMS // (n_grid + 1))
+    grid = _grid(polar, n_grid, lo, hi, nodes)
+    chunk = max(1, _CHUNK_ELEMS // grid[0].size)
     S, Al, Tg = [], [], []
     for start in range(0, n, chunk):
         sl = slice(start, min(n, start + chunk))
@@ -171,6 +173,59 @@ def full_search(fp, fq, Q, dL, dD, polar, n_grid, tangent_tol, lo=-math.pi, hi=m
         Al.append(a)
         Tg.append(t)
     return np.concatenate(S), np.concatenate(Al), np.concatenate(Tg)
+
+
+#: Half-widths [rad] of the windows about ``alpha_prev`` that :func:`window_search` tries, in turn.
+WINDOWS = (0.4, 0.8, 1.6)
+#: Window ends are rounded outwards to multiples of this many grid intervals (few distinct windows per batch).
+_WINDOW_STEP = 8
+#: More distinct windows than this in one stage: the remaining samples go to the next stage.
+_MAX_WINDOW_GROUPS = 16
+
+
+def _window_nodes(apa, half_width, n_grid, polar):
+    """Node index ranges ``[k0, k1]`` of the full circle's grid whose intervals cover ``alpha_prev +- half_width``
+    and the polar's validity range; ``ok`` False where the window would reach past +-pi (wrapped distance)."""
+    h = 2.0 * math.pi / n_grid
+    vlo, vhi = max(-math.pi, float(polar.alpha_valid[0])), min(math.pi, float(polar.alpha_valid[1]))
+    a_lo = np.minimum(apa - half_width, vlo)
+    a_hi = np.maximum(apa + half_width, vhi)
+    k0 = np.floor((a_lo + math.pi) / h / _WINDOW_STEP).astype(np.int64) * _WINDOW_STEP
+    k1 = np.ceil((a_hi + math.pi) / h / _WINDOW_STEP).astype(np.int64) * _WINDOW_STEP
+    return k0, k1, (k0 >= 0) & (k1 <= n_grid)
+
+
+def window_search(fp, fq, Q, dL, dD, polar, apa, n_grid, tangent_tol, half_width):
+    """The full search restricted to a window of the circle about ``alpha_prev``, with the SAME pick.
+
+    The window is a run of whole intervals of the full search's own grid (the same nodes, so the same
+    brackets, extrema and polished roots in it) that covers ``alpha_prev +- half_width`` and the polar's
+    validity range. A sample is settled (``done``) when its pick inside the window is provably the full
+    search's: a root with ``T >= 0`` inside the validity range (all of which the window holds), or else a
+    ``T >= 0`` root no farther from ``alpha_prev`` than the window reaches on both sides (every nearer root
+    lies in the window). Returns ``(done, solution rows of the done samples)``; the root lists hold the
+    window's roots only.
+    """
+    n = fp.size
+    A_full = np.linspace(-math.pi, math.pi, n_grid + 1)
+    k0, k1, ok = _window_nodes(apa, half_width, n_grid, polar)
+    key = np.where(ok, k0 * (n_grid + 1) + k1, -1)
+    keys = np.unique(key[ok])
+    done = np.zeros(n, bool)
+    out = empty_solution(n)
+    for kk in keys[:_MAX_WINDOW_GROUPS]:
+        idx = np.flatnonzero(key == kk)
+        a, b = divmod(int(kk), n_grid + 1)
+        s, al, t = full_search(fp[idx], fq[idx], Q[idx], dL[idx], dD[idx], polar, n_grid, tangent_tol,
+                               nodes=A_full[a:b + 1])
+        sub = pack_roots(idx.size, s, al, t, fp[idx], fq[idx], Q[idx], dL[idx], dD[idx], polar, apa[idx])
+        reach = np.minimum(apa[idx] - A_full[a], A_full[b] - apa[idx])
+        dist = np.abs(wrap_angle(sub["alpha"] - apa[idx]))
+        good = sub["valid"] | ((sub["branch"] >= 0) & (dist <= reach))
+        sub["all_branches"][:] = False
+        merge_rows(out, idx[good], {k: v[good] for k, v in sub.items()})
+        done[idx[good]] = True
+    return done, out
 
 
 def pack_roots(n, samp, alph, tang, fp, fq, Q, dL, dD, polar, alpha_prev):
