@@ -100,10 +100,12 @@ def _search_chunk(fp, fq, Q, dL, dD, polar, grid, tangent_tol):
         sc_end = np.zeros(G.shape[0], bool)
     # (b) same-sign intervals where g' changes sign and g first heads towards zero: maybe two close
     # roots or a tangent root
-    ext = (~sc) & (db[:, :-1] != db[:, 1:]) & (db[:, :-1] != sb[:, :-1])
-    if ext.any():
+    # (g' changes sign in few intervals: filter those, instead of combining three full masks)
+    i_s, i_j = np.nonzero(db[:, :-1] != db[:, 1:])
+    keep = ~sc[i_s, i_j] & (db[i_s, i_j] != sb[i_s, i_j])
+    i_s, i_j = i_s[keep], i_j[keep]
+    if i_s.size:
         # cubic Hermite estimate of the extremum; keep only intervals where it comes near zero
-        i_s, i_j = np.nonzero(ext)
         G0, G1, D0, D1 = g0[i_s, i_j], g1[i_s, i_j], d0[i_s, i_j] * h, d1[i_s, i_j] * h
         t = np.linspace(0.1, 0.9, 9)[None, :]
         t2, t3 = t * t, t * t * t
