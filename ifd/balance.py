@@ -104,12 +104,16 @@ def pick_nearest_positive(sol: BalanceSolution, alpha_prev) -> BalanceSolution:
 
 def _physical(fp, fq, Qa, dL, dD, apa, bad, polar: Polar, n_grid: int, tangent_tol: float) -> dict:
     """``branches="physical"`` of :func:`solve_balance` on flat samples: the fast path, then the search of the
-    validity range, then the full search for the samples still without a pick (see its docstring)."""
+    validity range, then the search of widening windows about ``alpha_prev`` and at last the full search for
+    the samples still without a pick (see its docstring)."""
     n = fp.size
     out = empty_solution(n)
     todo = np.nonzero(~bad)[0]
+    lo, hi = (max(-math.pi, float(polar.alpha_valid[0])), min(math.pi, float(polar.alpha_valid[1])))
+    width = np.full(n, WINDOWS[0])  # the first window's half-width about alpha_prev
+    skip_range = np.zeros(n, bool)  # proven: no root inside the validity range
     if isinstance(polar, LinearParabolicPolar) and todo.size:
-        x, T, ok = fast_physical(fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar)
+        x, T, ok, root, absent = fast_physical(fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar)
         idx = todo[ok]
         out["alpha"][idx], out["T"][idx], out["branch"][idx] = x[ok], T[ok], 0
         out["n_branches"][idx] = 1
@@ -117,25 +121,31 @@ def _physical(fp, fq, Qa, dL, dD, apa, bad, polar: Polar, n_grid: int, tangent_t
         for key in ("positive_thrust", "in_validity"):
             out[key][idx, 0] = True
         out["converged"][idx] = out["valid"][idx] = True
+        # a root Newton found outside the range sizes the first window (two grid steps beyond it)
+        width[todo[root]] = np.abs(x[root] - apa[todo[root]]) + 4.0 * math.pi / n_grid
+        skip_range[todo] = absent
         todo = todo[~ok]
-    lo, hi = (max(-math.pi, float(polar.alpha_valid[0])), min(math.pi, float(polar.alpha_valid[1])))
-    if todo.size and lo < hi and (lo > -math.pi or hi < math.pi):
+    search = todo[~skip_range[todo]]
+    if search.size and lo < hi and (lo > -math.pi or hi < math.pi):
         # tier 1 of the pick rule only concerns roots inside the validity range: search there first
-        s, a, t = full_search(fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar, n_grid, tangent_tol,
-                              lo, hi)
-        sub = pack_roots(todo.size, s, a, t, fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar, apa[todo])
+        s, a, t = full_search(fp[search], fq[search], Qa[search], dL[search], dD[search], polar, n_grid,
+                              tangent_tol, lo, hi)
+        sub = pack_roots(search.size, s, a, t, fp[search], fq[search], Qa[search], dL[search], dD[search], polar,
+                         apa[search])
         good = sub["valid"]
         sub["all_branches"][:] = False
-        merge_rows(out, todo[good], {k: v[good] for k, v in sub.items()})
-        todo = todo[~good]
-    for half_width in WINDOWS:
+        merge_rows(out, search[good], {k: v[good] for k, v in sub.items()})
+        todo = np.setdiff1d(todo, search[good], assume_unique=True)
+    for stage in range(len(WINDOWS)):
         if not todo.size:
             break
         # beyond the validity range: the full search's pick, searched in widening windows about alpha_prev
         done, sub = window_search(fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar, apa[todo], n_grid,
-                                  tangent_tol, half_width)
+                                  tangent_tol, width[todo])
         merge_rows(out, todo[done], {k: v[done] for k, v in sub.items()})
         todo = todo[~done]
+        if stage + 1 < len(WINDOWS):
+            width[todo] = np.maximum(WINDOWS[stage + 1], 2.0 * width[todo])
     if todo.size:
         s, a, t = full_search(fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar, n_grid, tangent_tol)
         merge_rows(out, todo, pack_roots(todo.size, s, a, t, fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo],

@@ -296,15 +296,16 @@ def cubic_root(p, d):
 def fast_physical(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, n_newton=3, chunk=1 << 14):
     """Newton from the small-angle cubic, verified to be the unique root inside the validity range.
 
-    Returns (alpha, T, ok). ``ok`` holds where: after ``n_newton`` Newton steps the residual at the returned
-    alpha is ``|g| <= 1e-10`` x force scale, the root is inside ``alpha_valid`` with ``T >= 0``, and a lower
-    bound of ``g'`` over the whole validity range is positive (so no other root lies inside it, and the pick
-    rule must select this one whatever alpha_prev is). Processed in cache-sized chunks.
+    Returns ``(alpha, T, ok, root, absent)``. ``ok`` holds where: after ``n_newton`` Newton steps the residual
+    at the returned alpha is ``|g| <= 1e-10`` x force scale (``root``), the root is inside ``alpha_valid``
+    with ``T >= 0``, and a lower bound of ``g'`` over the whole validity range is positive (so no other root
+    lies inside it, and the pick rule must select this one whatever alpha_prev is). ``absent`` holds where
+    that bound is positive and ``g`` has the same strict sign at both ends of the range: no root lies inside
+    it at all. Processed in cache-sized chunks.
     """
     n = fp.size
-    x_out = np.empty(n)
-    T_out = np.empty(n)
-    ok_out = np.empty(n, bool)
+    x_out, T_out = np.empty(n), np.empty(n)
+    ok_out, root_out, absent_out = np.empty(n, bool), np.empty(n, bool), np.zeros(n, bool)
     a, k = float(polar.CL_alpha), float(polar.k_alpha)
     lo, hi = polar.alpha_valid
     bounded = -0.5 * math.pi < lo and hi < 0.5 * math.pi and k >= 0
@@ -335,15 +336,19 @@ def fast_physical(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, n_newton=3, ch
                 x = x - g / dg
         T = T_par * c + T_perp * s
         scale = np.abs(f_par) + np.abs(f_perp) + np.abs(q * (polar.CL0 + dL[sl]) + Qa * x) + np.abs(T_par - f_par)
-        ok = (np.abs(g) <= 1e-10 * scale) & (x >= lo - 1e-12) & (x <= hi + 1e-12) & (T >= 0)
+        root = np.abs(g) <= 1e-10 * scale
+        ok = root & (x >= lo - 1e-12) & (x <= hi + 1e-12) & (T >= 0)
         if bounded:
             P0 = A + Qa
-            lb = cmin * P0 - smax * (np.abs(Bc) + np.abs(Qa) * amax)
-            ok &= (P0 > 0) & (lb > 0)
+            monotone = (P0 > 0) & (cmin * P0 - smax * (np.abs(Bc) + np.abs(Qa) * amax) > 0)
+            ok &= monotone
+            g_lo = (A + Qk * lo * lo) * math.sin(lo) - (Bc - Qa * lo) * math.cos(lo)
+            g_hi = (A + Qk * hi * hi) * math.sin(hi) - (Bc - Qa * hi) * math.cos(hi)
+            absent_out[sl] = monotone & (((g_lo > 0) & (g_hi > 0)) | ((g_lo < 0) & (g_hi < 0)))
         else:
             ok[:] = False
-        x_out[sl], T_out[sl], ok_out[sl] = x, T, ok
-    return x_out, T_out, ok_out
+        x_out[sl], T_out[sl], ok_out[sl], root_out[sl] = x, T, ok, root
+    return x_out, T_out, ok_out, root_out, absent_out
 
 
 def empty_solution(n: int, K: int = 1) -> dict:
