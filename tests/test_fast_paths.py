@@ -1,0 +1,169 @@
+"""The fast paths of the inversion core give the reference path's results to 1e-12.
+
+The physical branch of :func:`ifd.balance.solve_balance` (the Newton fast path, the proof that no root lies in
+the validity range, the search of windows about ``alpha_prev``) must pick what the full search of the whole
+circle picks (``branches="all"``, the reference: every root, then the pick rule); and
+:func:`ifd.parallel.solve_parallel` on it must give the same circle. The inputs are drawn by hypothesis over
+the in-envelope region, far beyond the validity range (stalled circles) and infeasible points (slack tether,
+pushed over, negative thrust, no root).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from ifd.aircraft import load_aircraft
+from ifd.balance import solve_balance
+from ifd.parallel import solve_parallel
+from ifd.polar import LinearParabolicPolar
+from ifd.polar360 import stall_symmetric
+
+finite = dict(allow_nan=False, allow_infinity=False)
+RTOL = 1e-12
+
+
+def close(a, b, rtol=RTOL):
+    """``|a - b| <= rtol max(1, |b|)`` elementwise, NaN where both are NaN."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    assert np.array_equal(np.isnan(a), np.isnan(b))
+    ok = np.isnan(b) | (np.abs(a - b) <= rtol * np.maximum(1.0, np.abs(b)))
+    assert ok.all(), f"max deviation {np.nanmax(np.abs(a - b)):.3g}"
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return load_aircraft("paper-2kg")
+
+
+def assert_same_pick(fast, ref):
+    close(fast.alpha, ref.alpha)
+    close(fast.T, ref.T)
+    np.testing.assert_array_equal(fast.branch >= 0, ref.branch >= 0)
+    np.testing.assert_array_equal(fast.valid, ref.valid)
+    np.testing.assert_array_equal(fast.n_branches > 0, ref.n_branches > 0)
+
+
+# samples per draw: force ratios from well inside to far beyond the validity range, pushes and pulls
+ratios = st.lists(st.tuples(st.floats(-0.6, 0.6, **finite), st.floats(-3.0, 4.0, **finite),
+                            st.floats(0.5, 60.0, **finite), st.floats(-0.1, 0.1, **finite)), min_size=1, max_size=40)
+
+
+def _columns(rows):
+    fp, fq, Q, dL = (np.array(c) for c in zip(*rows))
+    return fp * Q, fq * Q, Q, dL
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(ratios, st.floats(-0.5, 0.5, **finite))
+def test_physical_balance_equals_the_full_search_linear_parabolic(paper, rows, ap):
+    f_par, f_perp, Q, dL = _columns(rows)
+    ref = solve_balance(f_par, f_perp, Q, paper.polar, dC_L=dL, alpha_prev=ap)
+    fast = solve_balance(f_par, f_perp, Q, paper.polar, dC_L=dL, alpha_prev=ap, branches="physical")
+    assert_same_pick(fast, ref)
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(ratios, st.floats(-0.5, 0.5, **finite), st.floats(0.05, 0.5, **finite))
+def test_physical_balance_equals_the_full_search_other_validity(rows, ap, half_range):
+    """A narrow or wide validity range and a lift offset move the windows' edges and the proof's bounds."""
+    pol = LinearParabolicPolar(CL_alpha=5.0, CD0=0.02, k_alpha=0.9, CL0=0.1, alpha_valid=(-half_range, half_range))
+    f_par, f_perp, Q, dL = _columns(rows)
+    ref = solve_balance(f_par, f_perp, Q, pol, dC_L=dL, alpha_prev=ap)
+    fast = solve_balance(f_par, f_perp, Q, pol, dC_L=dL, alpha_prev=ap, branches="physical")
+    assert_same_pick(fast, ref)
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(ratios, st.floats(-1.0, 1.0, **finite))
+def test_physical_balance_equals_the_full_search_360_polar(rows, ap):
+    """A periodic 360-degree polar (no Newton fast path): validity-range search, then the windows."""
+    f_par, f_perp, Q, dL = _columns(rows)
+    pol = stall_symmetric()
+    ref = solve_balance(f_par, f_perp, Q, pol, dC_L=dL, alpha_prev=ap)
+    fast = solve_balance(f_par, f_perp, Q, pol, dC_L=dL, alpha_prev=ap, branches="physical")
+    assert_same_pick(fast, ref)
+
+
+circles = st.lists(st.tuples(st.floats(5.0, 120.0, **finite), st.floats(0.05, 1.55, **finite),
+                             st.floats(3.0, 40.0, **finite), st.floats(-10.0, 200.0, **finite)),
+                   min_size=1, max_size=30)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(circles, st.booleans())
+def test_solve_parallel_fast_equals_reference(paper, rows, clockwise):
+    """The whole circle (attitude, moments, deflections, verdicts) on the physical branch equals the one on
+    the reference full search, for circles inside, beyond and far beyond the validity range and infeasible
+    ones (slack tether, the tether pushing over, thrust above its maximum)."""
+    L, th, v0, F = (np.array(c) for c in zip(*rows))
+    ref = solve_parallel(paper, L, v0, F, colatitude=th, clockwise=clockwise, branches="all")
+    fast = solve_parallel(paper, L, v0, F, colatitude=th, clockwise=clockwise, branches="physical")
+    for name in ("alpha", "T", "C_L", "C_D", "R_W_B", "omega_B", "C_B", "u", "u_unclipped", "specific_force_B"):
+        close(getattr(fast, name), getattr(ref, name))
+    np.testing.assert_array_equal(fast.feasible, ref.feasible)
+    for code in ref.flags:
+        np.testing.assert_array_equal(fast.flags[code], ref.flags[code], err_msg=code)
+
+
+def test_the_draws_reach_beyond_the_validity_range(paper):
+    """The strategies above are not all in-envelope: a fixed sample of them has stalled and infeasible circles
+    that the windows (not the Newton path) settle."""
+    rng = np.random.default_rng(3)
+    n = 2000
+    L, th, v0, F = rng.uniform(5, 120, n), rng.uniform(0.05, 1.55, n), rng.uniform(3, 40, n), rng.uniform(-10, 200, n)
+    fast = solve_parallel(paper, L, v0, F, colatitude=th, branches="physical")
+    ref = solve_parallel(paper, L, v0, F, colatitude=th, branches="all")
+    beyond = fast.flags["alpha_beyond_validity"]
+    assert beyond.mean() > 0.2 and (~fast.feasible).mean() > 0.3
+    assert (~fast.balance.all_branches & beyond).any()  # settled by a window, not by the full search
+    close(fast.alpha, ref.alpha)
+    close(fast.u, ref.u)
+    np.testing.assert_array_equal(fast.feasible, ref.feasible)
+
+
+def test_windows_search_the_full_search_nodes(paper):
+    """A window is a run of the full search's own intervals: the roots it lists are the full search's roots
+    there, bit for bit up to the polish (1e-13 rad)."""
+    from ifd.root_search import full_search, window_search
+
+    rng = np.random.default_rng(5)
+    n = 500
+    Q = rng.uniform(5, 40, n)
+    fp, fq = Q * rng.uniform(-0.05, 0.2, n), Q * rng.uniform(0.9, 2.5, n)  # stalled: the root is beyond 12 deg
+    z = np.zeros(n)
+    done, sub = window_search(fp, fq, Q, z, z, paper.polar, z, 720, 1e-10, np.full(n, 0.9))
+    s, a, _ = full_search(fp, fq, Q, z, z, paper.polar, 720, 1e-10)
+    assert done.mean() > 0.9
+    for i in np.flatnonzero(done)[:50]:
+        listed = sub["alphas"][i][np.isfinite(sub["alphas"][i])]
+        every = a[s == i]
+        inside = every[np.abs(every) <= 0.9]
+        assert all(np.min(np.abs(every - x)) < 1e-12 for x in listed)
+        assert all(np.min(np.abs(listed - x)) < 1e-12 for x in inside)
+    assert math.isfinite(float(np.nanmax(sub["alpha"][done])))
+
+
+@pytest.mark.parametrize("polar_name", ["paper-2kg", "stall-symmetric"])
+def test_a_window_settles_only_what_the_full_search_picks(paper, polar_name):
+    """Narrow windows about alpha_prev far from 0 (so the window's two reaches differ, the validity range
+    sticking out on one side): a sample is settled only when no nearer root can lie outside the window. A rule
+    that took any T >= 0 root found in the window gets a few of these samples wrong (checked by hand when the
+    windows were written); this one none."""
+    from ifd.root_search import full_search, pack_roots, window_search
+
+    pol = paper.polar if polar_name == "paper-2kg" else stall_symmetric()
+    rng = np.random.default_rng(0)
+    n = 20000
+    Q = rng.uniform(5, 40, n)
+    fp, fq, z = Q * rng.uniform(-0.6, 0.6, n), Q * rng.uniform(-3, 4, n), np.zeros(n)
+    ap = rng.uniform(-1.5, 1.5, n)
+    done, sub = window_search(fp, fq, Q, z, z, pol, ap, 720, 1e-10, np.full(n, 0.05))
+    s, a, t = full_search(fp, fq, Q, z, z, pol, 720, 1e-10)
+    ref = pack_roots(n, s, a, t, fp, fq, Q, z, z, pol, ap)
+    assert done.mean() > 0.05
+    close(sub["alpha"][done], ref["alpha"][done])
+    close(sub["T"][done], ref["T"][done])
