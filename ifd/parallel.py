@@ -33,6 +33,9 @@ import numpy as np
 
 from . import bank
 from .aircraft import Aircraft, load_aircraft
+from .balance import PICK_RULE, BalanceSolution
+from .parallel_one import solve_one
+from .root_search import cubic_root_one
 from .small_angle import cardano_alpha_thrust
 from .bank import (CircleGeometry, GeometryError, ParallelInputError, circle_geometry,  # noqa: F401 (API)
                    circle_kinematics)
@@ -341,6 +344,10 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
         SI throughout, angles in rad; the infeasible edge cases follow :mod:`ifd.steps`.
     """
     ac = aircraft if isinstance(aircraft, Aircraft) else load_aircraft(aircraft)
+    if branches == "physical" and prefer_valid:  # one circle given by floats: the float path when it settles it
+        one = solve_one(ac, L, v0, F_ext, colatitude, radius, height, clockwise, rho, g, allow_push)
+        if one is not None:
+            return _solution_from_one(ac, one, allow_push)
     geo = circle_geometry(L, colatitude=colatitude, radius=radius, height=height)
     geo, v0, F_ext, rho, g, direction = _broadcast_inputs(geo, v0, F_ext, rho, g, clockwise)
     shape = v0.shape
@@ -377,4 +384,38 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
         T_cardano=T_c, C_L=res.C_L, C_D=res.C_D, R_W_B=res.R_W_B, omega_W=omega_W, omega_B=res.omega.omega_B,
         D_omega_B=res.D_omega_B, C_B=res.C_B, u=alloc.u, u_unclipped=alloc.u_unclipped, u_saturated=alloc.saturated,
         specific_force_B=f_meas_B, flags=flags, feasible=feasible_from(flags, REASONS), iterations=res.iterations,
+    )
+
+
+def _solution_from_one(ac: Aircraft, d: dict, allow_push: bool) -> ParallelSolution:
+    """The :class:`ParallelSolution` of :func:`ifd.parallel_one.solve_one`'s floats (0-d arrays, as the array
+    path gives for one circle); the balance lists the one proven root."""
+    one = d["one"]
+    A = np.asarray
+    R = A(one.R_W_B)
+    f_meas_B = R.T @ A((d["a_W"][0], d["a_W"][1], d["a_W"][2] + d["g"]))
+    a1, f1, t1 = np.array([one.alpha]), np.array([True]), np.array([False])
+    bal = BalanceSolution(alpha=A(one.alpha), T=A(one.T), branch=A(0), n_branches=A(1), alphas=a1,
+                          thrusts=np.array([one.T]), positive_thrust=f1, in_validity=f1, tangent=t1, converged=A(True),
+                          valid=A(True), all_branches=A(False), pick_rule=PICK_RULE)
+    pol, Q = ac.polar, d["q"] * ac.S_m2
+    alpha_c = T_c = math.nan
+    if pol.CL0 == 0.0 and pol.CD0 + pol.CL_alpha > 0:  # eq. 38, eq. 39 (_cardano)
+        k = pol.k_alpha
+        alpha_c = (cubic_root_one((pol.CD0 + pol.CL_alpha) / k, d["f_perp"] / (Q * k)) if k > 0
+                   else d["f_perp"] / (Q * (pol.CD0 + pol.CL_alpha)))
+        T_c = Q * (pol.CD0 + k * alpha_c * alpha_c) / math.cos(alpha_c)
+    flags = {k: A(v) for k, v in d["flags"].items()}
+    geo = CircleGeometry(L=A(d["L"]), theta=A(d["theta"]), r=A(d["r"]), z0=A(d["z0"]))
+    omega_W = A((0.0, 0.0, d["direction"] * d["omega_cir"]))
+    return ParallelSolution(
+        aircraft=ac, geometry=geo, v0=A(d["v0"]), F_ext=A(d["F_ext"]), rho=A(d["rho"]), g=A(d["g"]),
+        direction=A(d["direction"]), allow_push=allow_push, eta=A(d["eta"]), kappa=A(d["kappa"]),
+        omega_cir=A(d["omega_cir"]), q=A(d["q"]), A_h=A(d["A_h"]), A_z=A(d["A_z"]), A_h_in=A(d["A_h_in"]),
+        f_par=A(d["f_par"]), f_perp=A(d["f_perp"]), mu=A(d["mu"]), regime=A(d["regime"], dtype=np.int8),
+        zero_bank_tension=A(d["zero_bank_tension"]), alpha=A(one.alpha), T=A(one.T), balance=bal,
+        alpha_cardano=A(alpha_c), T_cardano=A(T_c), C_L=A(one.C_L), C_D=A(one.C_D), R_W_B=R, omega_W=omega_W,
+        omega_B=A(one.omega_B), D_omega_B=A(one.D_omega_B), C_B=A(one.C_B), u=A(one.u), u_unclipped=A(one.u_unclipped),
+        u_saturated=A(one.saturated), specific_force_B=f_meas_B, flags=flags,
+        feasible=A(not any(flags[k] for k in REASONS if k in flags)), iterations=1,
     )

@@ -293,6 +293,14 @@ def cubic_root(p, d):
     return np.sign(d) * np.abs(d) / (s * s + p / 3.0 + t * t)
 
 
+def cubic_root_one(p: float, d: float) -> float:
+    """:func:`cubic_root` of one sample in floats."""
+    sq = math.sqrt((0.5 * d) ** 2 + (p / 3.0) ** 3)
+    s = math.cbrt(0.5 * abs(d) + sq)
+    t = (p / 3.0) / s
+    return d / (s * s + p / 3.0 + t * t)
+
+
 def fast_physical(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, n_newton=3, chunk=1 << 14):
     """Newton from the small-angle cubic, verified to be the unique root inside the validity range.
 
@@ -349,6 +357,40 @@ def fast_physical(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, n_newton=3, ch
             ok[:] = False
         x_out[sl], T_out[sl], ok_out[sl], root_out[sl] = x, T, ok, root
     return x_out, T_out, ok_out, root_out, absent_out
+
+
+def fast_physical_one(f_par: float, f_perp: float, Q: float, dL: float, dD: float, polar: LinearParabolicPolar,
+                      n_newton: int = 3):
+    """:func:`fast_physical` for ONE sample in plain floats (the one-circle call): the same cubic start, the
+    same Newton steps and the same proof; returns ``(alpha, T)`` where the proof holds, else ``None``."""
+    a, k = float(polar.CL_alpha), float(polar.k_alpha)
+    lo, hi = polar.alpha_valid
+    if not (-0.5 * math.pi < lo and hi < 0.5 * math.pi and k >= 0):
+        return None
+    A = f_par + Q * (polar.CD0 + dD)
+    Bc = f_perp - Q * (polar.CL0 + dL)
+    Qa, Qk = Q * a, Q * k
+    P = A + Qa
+    if not P > 0 or Q <= 0:
+        return None
+    x = cubic_root_one(P / Qk, Bc / Qk) if k > 0 else Bc / P
+    x = min(max(x, -1.0), 1.0) if math.isfinite(x) else 0.0
+    for it in range(n_newton + 1):
+        s, c = math.sin(x), math.cos(x)
+        T_par = A + Qk * x * x
+        T_perp = Bc - Qa * x
+        g = T_par * s - T_perp * c
+        if it == n_newton:
+            break
+        x = x - g / ((2.0 * Qk * x + T_perp) * s + (T_par + Qa) * c)
+    T = T_par * c + T_perp * s
+    scale = abs(f_par) + abs(f_perp) + abs(Q * (polar.CL0 + dL) + Qa * x) + abs(T_par - f_par)
+    cmin = min(math.cos(lo), math.cos(hi))
+    smax = max(abs(math.sin(lo)), abs(math.sin(hi)))
+    lb = cmin * P - smax * (abs(Bc) + abs(Qa) * max(abs(lo), abs(hi)))
+    if abs(g) <= 1e-10 * scale and lo - 1e-12 <= x <= hi + 1e-12 and T >= 0 and lb > 0:
+        return x, T
+    return None
 
 
 def empty_solution(n: int, K: int = 1) -> dict:

@@ -11,6 +11,8 @@ Either way every downstream quantity (``R_W_B``, moments, deflections) stays def
 """
 from __future__ import annotations
 
+import functools
+import math
 from dataclasses import dataclass, replace
 from typing import Callable
 
@@ -19,6 +21,8 @@ import numpy as np
 from . import aero, moments
 from .aircraft import Aircraft
 from .balance import solve_balance
+from .polar import LinearParabolicPolar
+from .root_search import fast_physical_one
 from .flow import FlowState, attitude_from_flow, thrust_along_force
 from .frames import cross, wrap_angle
 
@@ -210,3 +214,87 @@ def aerodynamic_flags(ac: Aircraft, res: StepsResult, zero_airspeed=None) -> dic
 def feasible_from(flags: dict, infeasible=INFEASIBLE) -> np.ndarray:
     """``True`` where no flag of ``infeasible`` is set."""
     return ~np.logical_or.reduce([np.asarray(v) for k, v in flags.items() if k in infeasible])
+
+
+# --- the same Steps 5-9 for ONE sample in plain floats (the one-circle call) -------------------------------
+
+@dataclass(frozen=True, eq=False)
+class OneSample:
+    """:class:`StepsResult` of one sample in floats: vectors are 3-tuples, matrices tuples of rows (FLU/NWU)."""
+
+    alpha: float
+    T: float
+    C_L: float
+    C_D: float
+    R_W_B: tuple
+    omega_B: tuple
+    D_omega_B: tuple
+    C_B: tuple
+    beta: float
+    u: tuple
+    u_unclipped: tuple
+    saturated: tuple
+
+
+@functools.lru_cache(maxsize=64)
+def _pinv(d, rcond: float = 1e-9) -> tuple:
+    """The pseudoinverse of eq. 28's ``B_eff`` (as :func:`ifd.moments.allocate_controls` computes it), once per
+    set of derivatives."""
+    B_pinv = np.linalg.pinv(moments.control_effectiveness_B(d), rcond=rcond)
+    return tuple(tuple(float(x) for x in row) for row in B_pinv)
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _mv(M, v):
+    return tuple(M[i][0] * v[0] + M[i][1] * v[1] + M[i][2] * v[2] for i in range(3))
+
+
+def steps_5_to_9_one(ac: Aircraft, f_par: float, f_perp: float, q: float, speed: float, rho: float, e_a_W: tuple,
+                     n_curve_W: tuple, omega_W: tuple):
+    """Steps 5-9 of ONE sample in floats, for a :class:`~ifd.polar.LinearParabolicPolar` without control
+    effects on lift and drag and Step 7 given as a constant ``omega_W`` with ``omega_dot = 0`` (the circle):
+    eq. 23 by :func:`ifd.root_search.fast_physical_one`, eq. 19, ``omega_B = R^T omega_W``, eq. 26 and eq. 28,
+    each the formula of the array path above. ``None`` where the fast path's proof fails (the caller then
+    takes the array path, which settles every case)."""
+    d = ac.derivatives
+    pol = ac.polar
+    if not isinstance(pol, LinearParabolicPolar) or d.CL_de != 0.0 or d.CD_de != 0.0:
+        return None
+    S, b, c = ac.S_m2, ac.b_m, ac.c_m
+    root = fast_physical_one(f_par, f_perp, q * S, 0.0, 0.0, pol)
+    if root is None:
+        return None
+    alpha, T = root
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    # eq. 18, eq. 19: R_W_B = [c s n]
+    cb = tuple(ca * e_a_W[i] + sa * n_curve_W[i] for i in range(3))
+    nb = tuple(-sa * e_a_W[i] + ca * n_curve_W[i] for i in range(3))
+    sb = _cross(n_curve_W, e_a_W)
+    R = tuple((cb[i], sb[i], nb[i]) for i in range(3))
+    RT = (cb, sb, nb)
+    omega_B = _mv(RT, omega_W)
+    # eq. 12's damping in FLU and eq. 25, eq. 26 with omega_dot = 0
+    k = 0.25 * rho * speed * S
+    bb, cc = b * b, c * c
+    D_om = ((k * (bb * d.Cl_p), 0.0, k * -(bb * d.Cl_r)), (0.0, k * (cc * d.Cm_q), 0.0),
+            (k * -(bb * d.Cn_p), 0.0, k * (bb * d.Cn_r)))
+    I = tuple(tuple(float(x) for x in row) for row in ac.I_B)
+    tau = _cross(omega_B, _mv(I, omega_B))
+    damp = _mv(D_om, omega_B)
+    qS = q * S
+    C_B = tuple((tau[i] - damp[i]) / (qS * ref) for i, ref in enumerate((b, c, b)))
+    # eq. 9 at the attitude (0 up to rounding: coordinated flight) and eq. 27, eq. 28
+    e_aB = _mv(RT, e_a_W)
+    sy = e_aB[1] / max(math.sqrt(e_aB[0] * e_aB[0] + e_aB[1] * e_aB[1] + e_aB[2] * e_aB[2]), 1e-300)
+    beta = math.atan2(-sy, math.sqrt(max(1.0 - sy * sy, 0.0)))
+    passive = (d.Cl0 + d.Cl_beta * beta, -(d.Cm0 + d.Cm_alpha * alpha), -(d.Cn0 + d.Cn_beta * beta))
+    dC = tuple(C_B[i] - passive[i] for i in range(3))
+    u_raw = _mv(_pinv(d), dC)
+    u_max = [float(x) for x in np.broadcast_to(ac.deflection_max_rad, (3,))]
+    u = tuple(min(max(u_raw[i], -u_max[i]), u_max[i]) for i in range(3))
+    return OneSample(alpha=alpha, T=T, C_L=pol.CL0 + pol.CL_alpha * alpha, C_D=pol.CD0 + pol.k_alpha * alpha * alpha,
+                     R_W_B=R, omega_B=omega_B, D_omega_B=D_om, C_B=C_B, beta=beta, u=u, u_unclipped=u_raw,
+                     saturated=tuple(abs(u_raw[i]) > u_max[i] for i in range(3)))

@@ -167,3 +167,57 @@ def test_a_window_settles_only_what_the_full_search_picks(paper, polar_name):
     assert done.mean() > 0.05
     close(sub["alpha"][done], ref["alpha"][done])
     close(sub["T"][done], ref["T"][done])
+
+
+def _leaves(x, path=""):
+    """The numeric and text leaves of a summary, by path."""
+    if isinstance(x, dict):
+        for k, v in x.items():
+            yield from _leaves(v, f"{path}/{k}")
+    elif isinstance(x, (list, tuple)):
+        for i, v in enumerate(x):
+            yield from _leaves(v, f"{path}/{i}")
+    else:
+        yield path, x
+
+
+def assert_same_summary(one, ref):
+    a, b = dict(_leaves(one)), dict(_leaves(ref))
+    assert a.keys() == b.keys()
+    for k, y in b.items():
+        x = a[k]
+        if isinstance(y, float) and not isinstance(y, bool):
+            if math.isnan(y):
+                assert x is None or math.isnan(x), k
+            else:
+                assert abs(x - y) <= RTOL * max(1.0, abs(y)), (k, x, y)
+        else:
+            assert x == y, (k, x, y)
+
+
+one_circles = st.tuples(st.floats(5.0, 120.0, **finite), st.floats(0.05, 1.55, **finite),
+                        st.floats(3.0, 40.0, **finite), st.floats(-10.0, 200.0, **finite),
+                        st.sampled_from(["colatitude", "radius", "height"]), st.booleans())
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(one_circles)
+def test_one_circle_float_path_equals_the_array_path(paper, circle):
+    """A call with floats (the float path of ifd.parallel_one where it settles the circle) and the same circle
+    as a one-element array (the array path) give the same summary, every number to 1e-12."""
+    L, th, v0, F, how, cw = circle
+    geo = {"colatitude": th, "radius": L * math.sin(th), "height": L * math.cos(th)}[how]
+    one = solve_parallel(paper, L, v0, F, clockwise=cw, branches="physical", **{how: geo})
+    ref = solve_parallel(paper, np.array([L]), v0, F, clockwise=cw, branches="physical", **{how: np.array([geo])})
+    assert_same_summary(one.to_summary(), ref.to_summary(0))
+
+
+def test_the_float_path_settles_most_circles(paper):
+    """The draws of the test above do exercise the float path (it is not always falling back)."""
+    from ifd.parallel_one import solve_one
+
+    rng = np.random.default_rng(2)
+    taken = [solve_one(paper, L, v0, F, th, None, None, False, 1.225, 9.80665, False) is not None
+             for L, th, v0, F in zip(rng.uniform(5, 120, 300), rng.uniform(0.05, 1.55, 300), rng.uniform(3, 40, 300),
+                                     rng.uniform(-10, 200, 300))]
+    assert 0.1 < np.mean(taken) < 1.0
