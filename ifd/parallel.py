@@ -345,7 +345,7 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
     """
     ac = aircraft if isinstance(aircraft, Aircraft) else load_aircraft(aircraft)
     if branches == "physical" and prefer_valid:  # one circle given by floats: the float path when it settles it
-        one = solve_one(ac, L, v0, F_ext, colatitude, radius, height, clockwise, rho, g, allow_push)
+        one = solve_one(ac, L, v0, F_ext, colatitude, radius, height, clockwise, rho, g, allow_push, alpha_prev)
         if one is not None:
             return _solution_from_one(ac, one, allow_push)
     geo = circle_geometry(L, colatitude=colatitude, radius=radius, height=height)
@@ -394,10 +394,10 @@ def _solution_from_one(ac: Aircraft, d: dict, allow_push: bool) -> ParallelSolut
     A = np.asarray
     R = A(one.R_W_B)
     f_meas_B = R.T @ A((d["a_W"][0], d["a_W"][1], d["a_W"][2] + d["g"]))
-    a1, f1, t1 = np.array([one.alpha]), np.array([True]), np.array([False])
-    bal = BalanceSolution(alpha=A(one.alpha), T=A(one.T), branch=A(0), n_branches=A(1), alphas=a1,
-                          thrusts=np.array([one.T]), positive_thrust=f1, in_validity=f1, tangent=t1, converged=A(True),
-                          valid=A(True), all_branches=A(False), pick_rule=PICK_RULE)
+    bal = BalanceSolution(alpha=A(one.alpha), T=A(one.T), branch=A(0), n_branches=A(1), alphas=np.array([one.alpha]),
+                          thrusts=np.array([one.T]), positive_thrust=np.array([True]), in_validity=np.array([one.valid]),
+                          tangent=np.array([False]), converged=A(True), valid=A(one.valid), all_branches=A(False),
+                          pick_rule=PICK_RULE)
     pol, Q = ac.polar, d["q"] * ac.S_m2
     alpha_c = T_c = math.nan
     if pol.CL0 == 0.0 and pol.CD0 + pol.CL_alpha > 0:  # eq. 38, eq. 39 (_cardano)

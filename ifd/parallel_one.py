@@ -38,10 +38,13 @@ def _geometry(L: float, colatitude, radius, height):
     return math.atan2(r, z0), r, z0
 
 
-def solve_one(ac: Aircraft, L, v0, F_ext, colatitude, radius, height, clockwise, rho, g, allow_push):
+def solve_one(ac: Aircraft, L, v0, F_ext, colatitude, radius, height, clockwise, rho, g, allow_push,
+              alpha_prev=None):
     """The steady circle of one sample in floats: a dict of the :class:`ifd.parallel.ParallelSolution` fields
     (floats, tuples) and the Steps 5-9 result ``one`` (:class:`ifd.steps.OneSample`), or ``None``."""
     if not all(_is_number(x) for x in (L, v0, F_ext, rho, g)) or not isinstance(clockwise, bool):
+        return None
+    if alpha_prev is not None and not _is_number(alpha_prev):
         return None
     L, v0, F_ext, rho, g = float(L), float(v0), float(F_ext), float(rho), float(g)
     geo = _geometry(L, colatitude, radius, height)
@@ -67,7 +70,8 @@ def solve_one(ac: Aircraft, L, v0, F_ext, colatitude, radius, height, clockwise,
     n_curve = (F_perp[0] / f_perp, F_perp[1] / f_perp, F_perp[2] / f_perp)  # eq. 16
     q = 0.5 * rho * v0 * v0
     omega_cir = v0 / r
-    one = steps_5_to_9_one(ac, f_par, f_perp, q, v0, rho, e_a, n_curve, (0.0, 0.0, direction * omega_cir))
+    one = steps_5_to_9_one(ac, f_par, f_perp, q, v0, rho, e_a, n_curve, (0.0, 0.0, direction * omega_cir),
+                           0.0 if alpha_prev is None else float(alpha_prev))
     if one is None:
         return None
     return dict(L=L, theta=theta, r=r, z0=z0, v0=v0, F_ext=F_ext, rho=rho, g=g, direction=direction, eta=eta,
@@ -87,7 +91,7 @@ def _regime(eta, kappa, theta, rtol=1e-12):
 
 def _flags(ac: Aircraft, one: OneSample, A_z, F_ext, allow_push) -> dict:
     """The verdicts of :func:`ifd.parallel.solve_parallel` (tether, then :func:`ifd.steps.aerodynamic_flags`)
-    for a sample the fast path settled: one root, inside the validity range, ``T >= 0``, converged."""
+    for a sample the fast path settled: a root with ``T >= 0``, converged."""
     lo, hi = ac.polar.alpha_valid
     return {"tether_pushes_over": A_z <= 0, "slack_tether": F_ext < 0 and not allow_push,
             "no_attitude": False, "negative_thrust": not one.T > 0,

@@ -234,6 +234,7 @@ class OneSample:
     u: tuple
     u_unclipped: tuple
     saturated: tuple
+    valid: bool  # the root is inside the polar's validity range
 
 
 @functools.lru_cache(maxsize=64)
@@ -253,7 +254,7 @@ def _mv(M, v):
 
 
 def steps_5_to_9_one(ac: Aircraft, f_par: float, f_perp: float, q: float, speed: float, rho: float, e_a_W: tuple,
-                     n_curve_W: tuple, omega_W: tuple):
+                     n_curve_W: tuple, omega_W: tuple, alpha_prev: float = 0.0):
     """Steps 5-9 of ONE sample in floats, for a :class:`~ifd.polar.LinearParabolicPolar` without control
     effects on lift and drag and Step 7 given as a constant ``omega_W`` with ``omega_dot = 0`` (the circle):
     eq. 23 by :func:`ifd.root_search.fast_physical_one`, eq. 19, ``omega_B = R^T omega_W``, eq. 26 and eq. 28,
@@ -264,10 +265,10 @@ def steps_5_to_9_one(ac: Aircraft, f_par: float, f_perp: float, q: float, speed:
     if not isinstance(pol, LinearParabolicPolar) or d.CL_de != 0.0 or d.CD_de != 0.0:
         return None
     S, b, c = ac.S_m2, ac.b_m, ac.c_m
-    root = fast_physical_one(f_par, f_perp, q * S, 0.0, 0.0, pol)
+    root = fast_physical_one(f_par, f_perp, q * S, 0.0, 0.0, pol, alpha_prev)
     if root is None:
         return None
-    alpha, T = root
+    alpha, T, valid = root
     ca, sa = math.cos(alpha), math.sin(alpha)
     # eq. 18, eq. 19: R_W_B = [c s n]
     cb = tuple(ca * e_a_W[i] + sa * n_curve_W[i] for i in range(3))
@@ -297,4 +298,4 @@ def steps_5_to_9_one(ac: Aircraft, f_par: float, f_perp: float, q: float, speed:
     u = tuple(min(max(u_raw[i], -u_max[i]), u_max[i]) for i in range(3))
     return OneSample(alpha=alpha, T=T, C_L=pol.CL0 + pol.CL_alpha * alpha, C_D=pol.CD0 + pol.k_alpha * alpha * alpha,
                      R_W_B=R, omega_B=omega_B, D_omega_B=D_om, C_B=C_B, beta=beta, u=u, u_unclipped=u_raw,
-                     saturated=tuple(abs(u_raw[i]) > u_max[i] for i in range(3)))
+                     saturated=tuple(abs(u_raw[i]) > u_max[i] for i in range(3)), valid=valid)

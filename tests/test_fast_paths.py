@@ -182,6 +182,11 @@ def _leaves(x, path=""):
 
 
 def assert_same_summary(one, ref):
+    """Every leaf equal (numbers to 1e-12), but of the root lists only the picked root: beyond the validity range
+    the array path lists the roots of the window it searched, the float path the one it proved."""
+    one, ref = dict(one), dict(ref)
+    picked = [[b for b in s.pop("branches") if b["picked"]] for s in (one, ref)]
+    one["picked_branch"], ref["picked_branch"] = picked
     a, b = dict(_leaves(one)), dict(_leaves(ref))
     assert a.keys() == b.keys()
     for k, y in b.items():
@@ -221,3 +226,27 @@ def test_the_float_path_settles_most_circles(paper):
              for L, th, v0, F in zip(rng.uniform(5, 120, 300), rng.uniform(0.05, 1.55, 300), rng.uniform(3, 40, 300),
                                      rng.uniform(-10, 200, 300))]
     assert 0.1 < np.mean(taken) < 1.0
+
+
+def test_float_balance_picks_what_the_full_search_picks(paper):
+    """:func:`ifd.root_search.fast_physical_one` (one sample in floats) against the full search, alpha_prev
+    anywhere on the circle: inside the validity range and beyond it (the second tier of the pick, with its
+    proof that no other root lies as near to alpha_prev), or no answer at all."""
+    from ifd.root_search import fast_physical_one
+
+    pol = paper.polar
+    rng = np.random.default_rng(1)
+    n = 1500
+    Q = rng.uniform(5, 40, n)
+    fp, fq, ap = Q * rng.uniform(-0.3, 0.3, n), Q * rng.uniform(-3, 4, n), rng.uniform(-2.5, 2.5, n)
+    ref = solve_balance(fp, fq, Q, pol, alpha_prev=ap)
+    settled = {True: 0, False: 0}
+    for i in range(n):
+        r = fast_physical_one(fp[i], fq[i], Q[i], 0.0, 0.0, pol, ap[i])
+        if r is None:
+            continue
+        settled[r[2]] += 1
+        close(r[0], ref.alpha[i])
+        close(r[1], ref.T[i])
+        assert r[2] == bool(ref.valid[i])
+    assert settled[True] > 100 and settled[False] > 100
