@@ -69,6 +69,16 @@ def _first_bad(mask: np.ndarray, *arrays):
     return [float(np.broadcast_to(a, mask.shape)[idx]) for a in arrays]
 
 
+def _leg(L, x, label: str, note: str, symbol: str):
+    """A leg ``x`` (radius or height) of the right triangle whose hypotenuse is the tether ``L``, refused outside
+    ``[0, L]``, and the other leg ``sqrt((L - x)(L + x))`` (well conditioned for any ``x``)."""
+    bad = (x < 0) | (x > L)
+    if np.any(bad):
+        xb, Lb = _first_bad(bad, x, L)
+        raise GeometryError(f"circle {label} must be in [0, L]{note}, got {symbol} = {xb:g} m with L = {Lb:g} m")
+    return x * np.ones_like(L), np.sqrt((L - x) * (L + x))
+
+
 def circle_geometry(L, colatitude=None, radius=None, height=None, rtol: float = GEOMETRY_RTOL) -> CircleGeometry:
     """The circle of Sec. IV from the tether length ``L`` and any one of ``theta``, ``r``, ``z0``.
 
@@ -102,19 +112,10 @@ def circle_geometry(L, colatitude=None, radius=None, height=None, rtol: float = 
             raise GeometryError(f"colatitude must be in [0, 90] deg (upper hemisphere), got {np.degrees(b):g} deg")
         candidates["colatitude"] = (L * np.sin(th), L * np.cos(th))
     if "radius" in given:
-        r = given["radius"]
-        bad = (r < 0) | (r > L)
-        if np.any(bad):
-            rb, Lb = _first_bad(bad, r, L)
-            raise GeometryError(f"circle radius must be in [0, L], got r = {rb:g} m with L = {Lb:g} m")
-        candidates["radius"] = (r * np.ones_like(L), np.sqrt((L - r) * (L + r)))
+        candidates["radius"] = _leg(L, given["radius"], "radius", "", "r")
     if "height" in given:
-        z = given["height"]
-        bad = (z < 0) | (z > L)
-        if np.any(bad):
-            zb, Lb = _first_bad(bad, z, L)
-            raise GeometryError(f"circle height must be in [0, L] (upper hemisphere), got z0 = {zb:g} m with L = {Lb:g} m")
-        candidates["height"] = (np.sqrt((L - z) * (L + z)), z * np.ones_like(L))
+        z0, r = _leg(L, given["height"], "height", " (upper hemisphere)", "z0")
+        candidates["height"] = (r, z0)
     names = list(candidates)
     r, z0 = candidates[names[0]]
     _value = {"colatitude": lambda t: f"colatitude {np.degrees(t):.10g} deg",

@@ -35,7 +35,7 @@ from . import bank
 from .aircraft import Aircraft, load_aircraft
 from .balance import PICK_RULE, BalanceSolution
 from .parallel_one import solve_one
-from .root_search import cubic_root_one
+from .root_one import cubic_root_one
 from .small_angle import cardano_alpha_thrust
 from .bank import (CircleGeometry, GeometryError, ParallelInputError, circle_geometry,  # noqa: F401 (API)
                    circle_kinematics)

@@ -22,7 +22,7 @@ from . import aero, moments
 from .aircraft import Aircraft
 from .balance import solve_balance
 from .polar import LinearParabolicPolar
-from .root_search import fast_physical_one
+from .root_one import fast_physical_one
 from .flow import FlowState, attitude_from_flow, thrust_along_force
 from .frames import cross, wrap_angle
 
@@ -257,7 +257,7 @@ def steps_5_to_9_one(ac: Aircraft, f_par: float, f_perp: float, q: float, speed:
                      n_curve_W: tuple, omega_W: tuple, alpha_prev: float = 0.0):
     """Steps 5-9 of ONE sample in floats, for a :class:`~ifd.polar.LinearParabolicPolar` without control
     effects on lift and drag and Step 7 given as a constant ``omega_W`` with ``omega_dot = 0`` (the circle):
-    eq. 23 by :func:`ifd.root_search.fast_physical_one`, eq. 19, ``omega_B = R^T omega_W``, eq. 26 and eq. 28,
+    eq. 23 by :func:`ifd.root_one.fast_physical_one`, eq. 19, ``omega_B = R^T omega_W``, eq. 26 and eq. 28,
     each the formula of the array path above. ``None`` where the fast path's proof fails (the caller then
     takes the array path, which settles every case)."""
     d = ac.derivatives

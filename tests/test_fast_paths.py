@@ -229,10 +229,10 @@ def test_the_float_path_settles_most_circles(paper):
 
 
 def test_float_balance_picks_what_the_full_search_picks(paper):
-    """:func:`ifd.root_search.fast_physical_one` (one sample in floats) against the full search, alpha_prev
+    """:func:`ifd.root_one.fast_physical_one` (one sample in floats) against the full search, alpha_prev
     anywhere on the circle: inside the validity range and beyond it (the second tier of the pick, with its
     proof that no other root lies as near to alpha_prev), or no answer at all."""
-    from ifd.root_search import fast_physical_one
+    from ifd.root_one import fast_physical_one
 
     pol = paper.polar
     rng = np.random.default_rng(1)

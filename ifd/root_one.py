@@ -1,0 +1,117 @@
+"""The balance of eq. 23 for ONE sample in plain floats (the one-circle call of :mod:`ifd.parallel_one`): the
+Newton fast path of :func:`ifd.root_search.fast_physical` with its proof, and beyond the polar's validity range
+the second tier of :data:`ifd.balance.PICK_RULE` with a proof that no other root lies as near to
+``alpha_prev``. Anything not proven returns ``None``: the array path (:func:`ifd.balance.solve_balance`)
+then settles the sample.
+"""
+from __future__ import annotations
+
+import math
+
+from .polar import LinearParabolicPolar
+from .root_search import newton_steps
+
+
+def cubic_root_one(p: float, d: float) -> float:
+    """:func:`ifd.root_search.cubic_root` of one sample in floats."""
+    sq = math.sqrt((0.5 * d) ** 2 + (p / 3.0) ** 3)
+    s = math.cbrt(0.5 * abs(d) + sq)
+    t = (p / 3.0) / s
+    return d / (s * s + p / 3.0 + t * t)
+
+
+def _g_one(x, A, Bc, Qa, Qk):
+    """Eq. 23's residual ``g`` of the linear-parabolic polar at one alpha (``T_par = A + Qk x^2``, ``T_perp = Bc - Qa x``)."""
+    return (A + Qk * x * x) * math.sin(x) - (Bc - Qa * x) * math.cos(x)
+
+
+def _no_root_between(u, v, A, Bc, Qa, Qk, M1, budget=64) -> bool:
+    """True when ``g`` provably has no zero on ``[u, v]``: on every piece of a bisection, ``g`` has the same
+    strict sign at both ends and ``|g(u)| + |g(v)| > M1 (v - u)`` with ``M1 >= |g'|`` (so it cannot reach 0)."""
+    stack = [(u, v, _g_one(u, A, Bc, Qa, Qk), _g_one(v, A, Bc, Qa, Qk))]
+    while stack:
+        a, b, ga, gb = stack.pop()
+        if (ga > 0) != (gb > 0) or ga == 0 or gb == 0:
+            return False
+        if abs(ga) + abs(gb) > M1 * (b - a):
+            continue
+        budget -= 1
+        if budget < 0:
+            return False
+        m = 0.5 * (a + b)
+        gm = _g_one(m, A, Bc, Qa, Qk)
+        stack += [(a, m, ga, gm), (m, b, gm, gb)]
+    return True
+
+
+def fast_physical_one(f_par: float, f_perp: float, Q: float, dL: float, dD: float, polar: LinearParabolicPolar,
+                      alpha_prev: float = 0.0, n_newton: int = 3):
+    """:func:`fast_physical` for ONE sample in plain floats (the one-circle call), with the same pick as the full
+    search: ``(alpha, T, valid)`` or ``None`` where nothing is proven.
+
+    Inside the validity range: the same cubic start, Newton steps and proof as :func:`fast_physical`. Where
+    that proof shows no root inside the range (``g`` monotone there, the same sign at both ends), the root
+    Newton reached beyond it is the pick of the rule's second tier if ``T >= 0`` and no other root lies as
+    near to ``alpha_prev``: proven on the interval ``alpha_prev +- |alpha - alpha_prev|`` by ``|g'| > 0`` near
+    the root (a bound of ``g''``) and a bisection elsewhere (a bound of ``g'``)."""
+    a, k = float(polar.CL_alpha), float(polar.k_alpha)
+    lo, hi = polar.alpha_valid
+    if not (-0.5 * math.pi < lo and hi < 0.5 * math.pi and k >= 0):
+        return None
+    A = f_par + Q * (polar.CD0 + dD)
+    Bc = f_perp - Q * (polar.CL0 + dL)
+    Qa, Qk = Q * a, Q * k
+    P = A + Qa
+    if not P > 0 or Q <= 0:
+        return None
+    x = cubic_root_one(P / Qk, Bc / Qk) if k > 0 else Bc / P
+    x = min(max(x, -1.0), 1.0) if math.isfinite(x) else 0.0
+    x, s, c, T_par, T_perp, g = newton_steps(x, A, Bc, Qa, Qk, n_newton, math.sin, math.cos)
+    T = T_par * c + T_perp * s
+    scale = abs(f_par) + abs(f_perp) + abs(Q * (polar.CL0 + dL) + Qa * x) + abs(T_par - f_par)
+    cmin = min(math.cos(lo), math.cos(hi))
+    smax = max(abs(math.sin(lo)), abs(math.sin(hi)))
+    monotone = cmin * P - smax * (abs(Bc) + abs(Qa) * max(abs(lo), abs(hi))) > 0
+    if not monotone:
+        return None
+    if abs(g) <= 1e-10 * scale and lo - 1e-12 <= x <= hi + 1e-12 and T >= 0:
+        return x, T, True
+    g_lo, g_hi = _g_one(lo, A, Bc, Qa, Qk), _g_one(hi, A, Bc, Qa, Qk)
+    if not ((g_lo > 0 and g_hi > 0) or (g_lo < 0 and g_hi < 0)):
+        return None
+    return _beyond_validity_one(x, A, Bc, Qa, Qk, f_par, f_perp, Q, polar, dL, alpha_prev)
+
+
+def _beyond_validity_one(x, A, Bc, Qa, Qk, f_par, f_perp, Q, polar, dL, a0):
+    """The second tier of the pick for :func:`fast_physical_one` (see there): ``(alpha, T, False)`` or None."""
+    for _ in range(8):  # polish as the full search does (to ~1e-13 rad)
+        s, c = math.sin(x), math.cos(x)
+        T_par, T_perp = A + Qk * x * x, Bc - Qa * x
+        dg = (2.0 * Qk * x + T_perp) * s + (T_par + Qa) * c
+        step = (T_par * s - T_perp * c) / dg if dg != 0 else math.nan
+        if not math.isfinite(step):
+            return None
+        x -= step
+        if abs(step) <= 1e-15 * max(1.0, abs(x)):
+            break
+    s, c = math.sin(x), math.cos(x)
+    T_par, T_perp = A + Qk * x * x, Bc - Qa * x
+    g, T = T_par * s - T_perp * c, T_par * c + T_perp * s
+    scale = abs(f_par) + abs(f_perp) + abs(Q * (polar.CL0 + dL) + Qa * x) + abs(T_par - f_par)
+    d = abs(x - a0)
+    if not (abs(g) <= 1e-12 * scale and T >= 0 and abs(x) < 0.5 * math.pi and -math.pi <= a0 - d
+            and a0 + d <= math.pi and d > 0):
+        return None
+    X = abs(a0) + d
+    K = abs(2.0 * Qk - Qa)
+    M1 = abs(Bc) + K * X + abs(A) + abs(Qa) + Qk * X * X  # >= |g'| on [a0 - d, a0 + d]
+    M2 = K + abs(Bc) + K * X + 2.0 * Qk * X + abs(A) + abs(Qa) + Qk * X * X  # >= |g''| there
+    gp = (2.0 * Qk * x + T_perp) * s + (T_par + Qa) * c
+    delta = 0.5 * abs(gp) / M2  # |g'| >= |gp|/2 > 0 within delta of the root: no other zero there
+    if not delta > 0:
+        return None
+    if delta < 2.0 * d:
+        u, v = (a0 - d, x - delta) if x > a0 else (x + delta, a0 + d)
+        if not _no_root_between(u, v, A, Bc, Qa, Qk, M1):
+            return None
+    return x, T, False
