@@ -40,8 +40,8 @@ import numpy as np
 from .force_balance import broadcast_float, balance_partials, balance_residual, balance_thrust  # noqa: F401 (API)
 from .frames import wrap_angle  # noqa: F401 (also part of this module's API)
 from .polar import LinearParabolicPolar, Polar
-from .root_search import (WINDOWS, empty_solution, fast_physical, full_search, merge_rows, pack_roots,
-                          window_search)
+from .root_search import (WINDOWS, beyond_validity, empty_solution, fast_physical, full_search, merge_rows,
+                          pack_roots, window_search)
 
 #: The rule :func:`solve_balance` uses to pick one root per sample.
 PICK_RULE = (
@@ -124,7 +124,17 @@ def _physical(fp, fq, Qa, dL, dD, apa, bad, polar: Polar, n_grid: int, tangent_t
         # a root Newton found outside the range sizes the first window (two grid steps beyond it)
         width[todo[root]] = np.abs(x[root] - apa[todo[root]]) + 4.0 * math.pi / n_grid
         skip_range[todo] = absent
-        todo = todo[~ok]
+        # no root in the range: the root beyond it, where no other lies as near to alpha_prev (tier 2)
+        far = ~ok & absent
+        xb, Tb, okb = beyond_validity(fp[todo[far]], fq[todo[far]], Qa[todo[far]], dL[todo[far]], dD[todo[far]],
+                                      polar, x[far], apa[todo[far]])
+        idx = todo[far][okb]
+        out["alpha"][idx], out["T"][idx], out["branch"][idx], out["n_branches"][idx] = xb[okb], Tb[okb], 0, 1
+        out["alphas"][idx, 0], out["thrusts"][idx, 0], out["positive_thrust"][idx, 0] = xb[okb], Tb[okb], True
+        out["converged"][idx] = True
+        settled = ok.copy()
+        settled[np.flatnonzero(far)[okb]] = True
+        todo = todo[~settled]
     search = todo[~skip_range[todo]]
     if search.size and lo < hi and (lo > -math.pi or hi < math.pi):
         # tier 1 of the pick rule only concerns roots inside the validity range: search there first

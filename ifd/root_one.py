@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 
 from .polar import LinearParabolicPolar
-from .root_search import newton_steps
+from .root_search import derivative_bounds, newton_steps
 
 
 def cubic_root_one(p: float, d: float) -> float:
@@ -99,13 +99,11 @@ def _beyond_validity_one(x, A, Bc, Qa, Qk, f_par, f_perp, Q, polar, dL, a0):
     g, T = T_par * s - T_perp * c, T_par * c + T_perp * s
     scale = abs(f_par) + abs(f_perp) + abs(Q * (polar.CL0 + dL) + Qa * x) + abs(T_par - f_par)
     d = abs(x - a0)
+    lo, hi = polar.alpha_valid
     if not (abs(g) <= 1e-12 * scale and T >= 0 and abs(x) < 0.5 * math.pi and -math.pi <= a0 - d
-            and a0 + d <= math.pi and d > 0):
+            and a0 + d <= math.pi and d > 0 and not lo - 1e-12 <= x <= hi + 1e-12):
         return None
-    X = abs(a0) + d
-    K = abs(2.0 * Qk - Qa)
-    M1 = abs(Bc) + K * X + abs(A) + abs(Qa) + Qk * X * X  # >= |g'| on [a0 - d, a0 + d]
-    M2 = K + abs(Bc) + K * X + 2.0 * Qk * X + abs(A) + abs(Qa) + Qk * X * X  # >= |g''| there
+    M1, M2 = derivative_bounds(A, Bc, Qa, Qk, abs(a0) + d)
     gp = (2.0 * Qk * x + T_perp) * s + (T_par + Qa) * c
     delta = 0.5 * abs(gp) / M2  # |g'| >= |gp|/2 > 0 within delta of the root: no other zero there
     if not delta > 0:

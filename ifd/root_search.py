@@ -308,6 +308,46 @@ def newton_steps(x, A, Bc, Qa, Qk, n_newton, sin, cos):
     return x, s, c, T_par, T_perp, g
 
 
+def derivative_bounds(A, Bc, Qa, Qk, X):
+    """``(M1, M2) >= (|g'|, |g''|)`` on ``[-X, X]`` for eq. 23's ``g`` of the linear-parabolic polar
+    (``g' = (Bc + (2 Qk - Qa) x) sin x + (A + Qa + Qk x^2) cos x``), on arrays or floats alike."""
+    K = abs(2.0 * Qk - Qa)
+    M1 = abs(Bc) + K * X + abs(A) + abs(Qa) + Qk * X * X
+    return M1, M1 + K + 2.0 * Qk * X
+
+
+def beyond_validity(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, x, apa, n_newton=6, n_pieces=24):
+    """:func:`ifd.root_one.fast_physical_one`'s second tier on arrays, for samples whose validity range holds no
+    root (``fast_physical``'s ``absent``): Newton from ``x``, then the proof that no other root lies as near to
+    ``alpha_prev`` -- ``|g'| > 0`` within ``delta`` of the root (bound of ``g''``) and, on ``n_pieces`` equal
+    pieces of the rest, the same strict sign of ``g`` at both ends with ``|g(u)| + |g(v)| > M1 (v - u)`` (bound
+    of ``g'``). Returns ``(alpha, T, ok)``; ``ok`` False where anything is not proven."""
+    A = fp + Q * (polar.CD0 + dD)
+    Bc = fq - Q * (polar.CL0 + dL)
+    Qa, Qk = Q * float(polar.CL_alpha), Q * float(polar.k_alpha)
+    lo, hi = polar.alpha_valid
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        x, s, c, T_par, T_perp, g = newton_steps(np.array(x, dtype=float), A, Bc, Qa, Qk, n_newton, np.sin, np.cos)
+        T = T_par * c + T_perp * s
+        scale = np.abs(fp) + np.abs(fq) + np.abs(Q * (polar.CL0 + dL) + Qa * x) + np.abs(T_par - fp)
+        d = np.abs(x - apa)
+        ok = ((np.abs(g) <= 1e-12 * scale) & (T >= 0) & (np.abs(x) < 0.5 * math.pi) & (apa - d >= -math.pi)
+              & (apa + d <= math.pi) & (d > 0) & ~((x >= lo - 1e-12) & (x <= hi + 1e-12)))
+        M1, M2 = derivative_bounds(A, Bc, Qa, Qk, np.abs(apa) + d)
+        delta = 0.5 * np.abs((2.0 * Qk * x + T_perp) * s + (T_par + Qa) * c) / M2
+        ok &= delta > 0
+        right = x > apa
+        u = np.where(right, apa - d, x + delta)[:, None]
+        v = np.where(right, x - delta, apa + d)[:, None]
+        t = np.linspace(0.0, 1.0, n_pieces + 1)[None, :]
+        pts = u + (v - u) * t
+        G = (A[:, None] + Qk[:, None] * pts * pts) * np.sin(pts) - (Bc[:, None] - Qa[:, None] * pts) * np.cos(pts)
+        same = ((G[:, :-1] > 0) & (G[:, 1:] > 0)) | ((G[:, :-1] < 0) & (G[:, 1:] < 0))
+        apart = np.abs(G[:, :-1]) + np.abs(G[:, 1:]) > (M1 * (v[:, 0] - u[:, 0]) / n_pieces)[:, None]
+        ok &= (delta >= 2.0 * d) | np.all(same & apart, axis=1)
+    return x, T, ok
+
+
 def fast_physical(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, n_newton=3, chunk=1 << 14):
     """Newton from the small-angle cubic, verified to be the unique root inside the validity range.
 

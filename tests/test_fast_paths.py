@@ -111,7 +111,7 @@ def test_solve_parallel_fast_equals_reference(paper, rows, clockwise):
 
 def test_the_draws_reach_beyond_the_validity_range(paper):
     """The strategies above are not all in-envelope: a fixed sample of them has stalled and infeasible circles
-    that the windows (not the Newton path) settle."""
+    that the proof beyond the range or the windows (not the Newton path inside it) settle."""
     rng = np.random.default_rng(3)
     n = 2000
     L, th, v0, F = rng.uniform(5, 120, n), rng.uniform(0.05, 1.55, n), rng.uniform(3, 40, n), rng.uniform(-10, 200, n)
@@ -119,7 +119,7 @@ def test_the_draws_reach_beyond_the_validity_range(paper):
     ref = solve_parallel(paper, L, v0, F, colatitude=th, branches="all")
     beyond = fast.flags["alpha_beyond_validity"]
     assert beyond.mean() > 0.2 and (~fast.feasible).mean() > 0.3
-    assert (~fast.balance.all_branches & beyond).any()  # settled by a window, not by the full search
+    assert (~fast.balance.all_branches & beyond).any()  # settled beyond the range without the full search
     close(fast.alpha, ref.alpha)
     close(fast.u, ref.u)
     np.testing.assert_array_equal(fast.feasible, ref.feasible)
@@ -250,3 +250,30 @@ def test_float_balance_picks_what_the_full_search_picks(paper):
         close(r[1], ref.T[i])
         assert r[2] == bool(ref.valid[i])
     assert settled[True] > 100 and settled[False] > 100
+
+
+def test_the_proof_beyond_the_validity_range_holds(paper):
+    """What :func:`ifd.root_search.beyond_validity` proves where it says ``ok``: no root of eq. 23 at all (any
+    thrust) lies nearer to alpha_prev than the root it returns, checked against every root of the full search;
+    and it does refuse samples where one does."""
+    from ifd.root_search import beyond_validity, fast_physical, full_search
+
+    pol = paper.polar
+    rng = np.random.default_rng(4)
+    n = 4000
+    Q = rng.uniform(5, 40, n)
+    fp, fq, ap, z = Q * rng.uniform(-0.3, 0.3, n), Q * rng.uniform(-3, 4, n), rng.uniform(-2.0, 2.0, n), np.zeros(n)
+    x, _, ok_fast, _, absent = fast_physical(fp, fq, Q, z, z, pol)
+    far = ~ok_fast & absent
+    xb, _, ok = beyond_validity(fp[far], fq[far], Q[far], z[far], z[far], pol, x[far], ap[far])
+    s, a, _ = full_search(fp, fq, Q, z, z, pol, 720, 1e-10)
+    idx = np.flatnonzero(far)
+    refused_with_a_nearer_root = 0
+    for j, i in enumerate(idx):
+        roots = a[s == i]
+        d = abs(xb[j] - ap[i])
+        nearer = roots[np.abs(roots - ap[i]) < d - 1e-9]
+        if ok[j]:
+            assert nearer.size == 0 and np.min(np.abs(roots - xb[j])) < 1e-12
+        refused_with_a_nearer_root += (not ok[j]) and nearer.size > 0
+    assert ok.sum() > 100 and refused_with_a_nearer_root > 0
