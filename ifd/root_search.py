@@ -316,7 +316,7 @@ def derivative_bounds(A, Bc, Qa, Qk, X):
     return M1, M1 + K + 2.0 * Qk * X
 
 
-def beyond_validity(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, x, apa, n_newton=6, n_pieces=24):
+def beyond_validity(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, x, apa, n_newton=3, n_pieces=8):
     """:func:`ifd.root_one.fast_physical_one`'s second tier on arrays, for samples whose validity range holds no
     root (``fast_physical``'s ``absent``): Newton from ``x``, then the proof that no other root lies as near to
     ``alpha_prev`` -- ``|g'| > 0`` within ``delta`` of the root (bound of ``g''``) and, on ``n_pieces`` equal
@@ -337,14 +337,20 @@ def beyond_validity(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, x, apa, n_ne
         delta = 0.5 * np.abs((2.0 * Qk * x + T_perp) * s + (T_par + Qa) * c) / M2
         ok &= delta > 0
         right = x > apa
-        u = np.where(right, apa - d, x + delta)[:, None]
-        v = np.where(right, x - delta, apa + d)[:, None]
-        t = np.linspace(0.0, 1.0, n_pieces + 1)[None, :]
-        pts = u + (v - u) * t
-        G = (A[:, None] + Qk[:, None] * pts * pts) * np.sin(pts) - (Bc[:, None] - Qa[:, None] * pts) * np.cos(pts)
-        same = ((G[:, :-1] > 0) & (G[:, 1:] > 0)) | ((G[:, :-1] < 0) & (G[:, 1:] < 0))
-        apart = np.abs(G[:, :-1]) + np.abs(G[:, 1:]) > (M1 * (v[:, 0] - u[:, 0]) / n_pieces)[:, None]
-        ok &= (delta >= 2.0 * d) | np.all(same & apart, axis=1)
+        u = np.where(right, apa - d, x + delta)
+        h = (np.where(right, x - delta, apa + d) - u) / n_pieces
+        # g at the nodes u + j h, sin and cos by the rotation through h (no per-node sin/cos)
+        sn, cs, sh, ch = np.sin(u), np.cos(u), np.sin(h), np.cos(h)
+        g_prev = (A + Qk * u * u) * sn - (Bc - Qa * u) * cs
+        proven = np.ones(x.shape, bool)
+        for j in range(1, n_pieces + 1):
+            sn, cs = sn * ch + cs * sh, cs * ch - sn * sh
+            t = u + j * h
+            g_next = (A + Qk * t * t) * sn - (Bc - Qa * t) * cs
+            proven &= (((g_prev > 0) & (g_next > 0)) | ((g_prev < 0) & (g_next < 0))) & (
+                np.abs(g_prev) + np.abs(g_next) > M1 * h)
+            g_prev = g_next
+        ok &= (delta >= 2.0 * d) | proven
     return x, T, ok
 
 
