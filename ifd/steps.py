@@ -250,7 +250,9 @@ def _cross(a, b):
 
 
 def _mv(M, v):
-    return tuple(M[i][0] * v[0] + M[i][1] * v[1] + M[i][2] * v[2] for i in range(3))
+    a, b, c = M
+    return (a[0] * v[0] + a[1] * v[1] + a[2] * v[2], b[0] * v[0] + b[1] * v[1] + b[2] * v[2],
+            c[0] * v[0] + c[1] * v[1] + c[2] * v[2])
 
 
 def steps_5_to_9_one(ac: Aircraft, f_par: float, f_perp: float, q: float, speed: float, rho: float, e_a_W: tuple,
@@ -282,7 +284,7 @@ def steps_5_to_9_one(ac: Aircraft, f_par: float, f_perp: float, q: float, speed:
     bb, cc = b * b, c * c
     D_om = ((k * (bb * d.Cl_p), 0.0, k * -(bb * d.Cl_r)), (0.0, k * (cc * d.Cm_q), 0.0),
             (k * -(bb * d.Cn_p), 0.0, k * (bb * d.Cn_r)))
-    I = tuple(tuple(float(x) for x in row) for row in ac.I_B)
+    I = ac.I_B.tolist()
     tau = _cross(omega_B, _mv(I, omega_B))
     damp = _mv(D_om, omega_B)
     qS = q * S
@@ -294,7 +296,7 @@ def steps_5_to_9_one(ac: Aircraft, f_par: float, f_perp: float, q: float, speed:
     passive = (d.Cl0 + d.Cl_beta * beta, -(d.Cm0 + d.Cm_alpha * alpha), -(d.Cn0 + d.Cn_beta * beta))
     dC = tuple(C_B[i] - passive[i] for i in range(3))
     u_raw = _mv(_pinv(d), dC)
-    u_max = [float(x) for x in np.broadcast_to(ac.deflection_max_rad, (3,))]
+    u_max = np.broadcast_to(ac.deflection_max_rad, (3,)).tolist()
     u = tuple(min(max(u_raw[i], -u_max[i]), u_max[i]) for i in range(3))
     return OneSample(alpha=alpha, T=T, C_L=pol.CL0 + pol.CL_alpha * alpha, C_D=pol.CD0 + pol.k_alpha * alpha * alpha,
                      R_W_B=R, omega_B=omega_B, D_omega_B=D_om, C_B=C_B, beta=beta, u=u, u_unclipped=u_raw,
