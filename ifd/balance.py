@@ -121,20 +121,22 @@ def _physical(fp, fq, Qa, dL, dD, apa, bad, polar: Polar, n_grid: int, tangent_t
         for key in ("positive_thrust", "in_validity"):
             out[key][idx, 0] = True
         out["converged"][idx] = out["valid"][idx] = True
+        miss = ~ok
+        todo, x, root, absent = todo[miss], x[miss], root[miss], absent[miss]
         # a root Newton found outside the range sizes the first window (two grid steps beyond it)
         width[todo[root]] = np.abs(x[root] - apa[todo[root]]) + 4.0 * math.pi / n_grid
         skip_range[todo] = absent
         # no root in the range: the root beyond it, where no other lies as near to alpha_prev (tier 2)
-        far = ~ok & absent
-        xb, Tb, okb = beyond_validity(fp[todo[far]], fq[todo[far]], Qa[todo[far]], dL[todo[far]], dD[todo[far]],
-                                      polar, x[far], apa[todo[far]])
-        idx = todo[far][okb]
-        out["alpha"][idx], out["T"][idx], out["branch"][idx], out["n_branches"][idx] = xb[okb], Tb[okb], 0, 1
-        out["alphas"][idx, 0], out["thrusts"][idx, 0], out["positive_thrust"][idx, 0] = xb[okb], Tb[okb], True
-        out["converged"][idx] = True
-        settled = ok.copy()
-        settled[np.flatnonzero(far)[okb]] = True
-        todo = todo[~settled]
+        if absent.any():
+            far = todo[absent]
+            xb, Tb, okb = beyond_validity(fp[far], fq[far], Qa[far], dL[far], dD[far], polar, x[absent], apa[far])
+            idx = far[okb]
+            out["alpha"][idx], out["T"][idx], out["branch"][idx], out["n_branches"][idx] = xb[okb], Tb[okb], 0, 1
+            out["alphas"][idx, 0], out["thrusts"][idx, 0], out["positive_thrust"][idx, 0] = xb[okb], Tb[okb], True
+            out["converged"][idx] = True
+            settled = np.zeros(todo.size, bool)
+            settled[np.flatnonzero(absent)[okb]] = True
+            todo = todo[~settled]
     search = todo[~skip_range[todo]]
     if search.size and lo < hi and (lo > -math.pi or hi < math.pi):
         # tier 1 of the pick rule only concerns roots inside the validity range: search there first

@@ -395,9 +395,12 @@ def fast_physical(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, n_newton=3, ch
             P0 = A + Qa
             monotone = (P0 > 0) & (cmin * P0 - smax * (np.abs(Bc) + np.abs(Qa) * amax) > 0)
             ok &= monotone
-            g_lo = (A + Qk * lo * lo) * math.sin(lo) - (Bc - Qa * lo) * math.cos(lo)
-            g_hi = (A + Qk * hi * hi) * math.sin(hi) - (Bc - Qa * hi) * math.cos(hi)
-            absent_out[sl] = monotone & (((g_lo > 0) & (g_hi > 0)) | ((g_lo < 0) & (g_hi < 0)))
+            miss = np.flatnonzero(~ok & monotone)  # only there can the range hold no root at all
+            if miss.size:
+                Am, Bm, Qam, Qkm = A[miss], Bc[miss], Qa[miss], Qk[miss]
+                g_lo = (Am + Qkm * lo * lo) * math.sin(lo) - (Bm - Qam * lo) * math.cos(lo)
+                g_hi = (Am + Qkm * hi * hi) * math.sin(hi) - (Bm - Qam * hi) * math.cos(hi)
+                absent_out[st + miss] = ((g_lo > 0) & (g_hi > 0)) | ((g_lo < 0) & (g_hi < 0))
         else:
             ok[:] = False
         x_out[sl], T_out[sl], ok_out[sl], root_out[sl] = x, T, ok, root
