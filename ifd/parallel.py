@@ -349,7 +349,13 @@ def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, heig
         if one is not None:
             return _solution_from_one(ac, one, allow_push)
     geo = circle_geometry(L, colatitude=colatitude, radius=radius, height=height)
-    geo, v0, F_ext, rho, g, direction = _broadcast_inputs(geo, v0, F_ext, rho, g, clockwise)
+    return _solve_arrays(ac, *_broadcast_inputs(geo, v0, F_ext, rho, g, clockwise), allow_push, branches, alpha_prev,
+                         max_iter, u_tol, prefer_valid)
+
+
+def _solve_arrays(ac: Aircraft, geo, v0, F_ext, rho, g, direction, allow_push, branches, alpha_prev, max_iter, u_tol,
+                  prefer_valid) -> ParallelSolution:
+    """:func:`solve_parallel` on arrays (any shape), the inputs broadcast and checked (:func:`_broadcast_inputs`)."""
     shape = v0.shape
     m = ac.mass_kg
 
