@@ -60,19 +60,20 @@ def _extremum(lo, hi, dglo, f_par, f_perp, Q, dC_L, dC_D, polar, n_iter=42):
     return 0.5 * (lo + hi)
 
 
-def _grid(polar: Polar, n_grid: int, lo: float = -math.pi, hi: float = math.pi):
+def _grid(polar: Polar, n_grid: int, lo: float = -math.pi, hi: float = math.pi, nodes=None):
     """Grid over the circle and the polar's part of g and g' on it.
 
     ``g = u sin - w cos + Q H`` and ``g' = u cos + w sin + Q H'`` with per-sample ``u = f_par + Q dC_D``,
     ``w = f_perp - Q dC_L`` and the grid rows ``H = C_D sin + C_L cos``, ``H' = C_D' sin + C_D cos + C_L' cos
-    - C_L sin``: both are (m, 3) @ (3, N) products.
+    - C_L sin``: both are (m, 3) @ (3, N) products. ``nodes`` (a slice of the full circle's nodes) replaces
+    ``linspace(lo, hi, n_grid + 1)``: a window of the full search evaluates g on the very same nodes.
     """
-    A = np.linspace(lo, hi, n_grid + 1)
+    A = np.linspace(lo, hi, n_grid + 1) if nodes is None else nodes
     sA, cA = np.sin(A), np.cos(A)
     CL, CD, dCL, dCD = polar_coefficients(polar, A)
     H = CD * sA + CL * cA
     dH = dCD * sA + CD * cA + dCL * cA - CL * sA
-    closed = bool(polar.periodic and lo == -math.pi and hi == math.pi)
+    closed = bool(polar.periodic and nodes is None and lo == -math.pi and hi == math.pi)
     if closed:  # alpha = pi and -pi are the same point: make the last node the first one
         sA[-1], cA[-1], H[-1], dH[-1] = sA[0], cA[0], H[0], dH[0]
     return A, np.stack([sA, -cA, H]), np.stack([cA, sA, dH]), closed
@@ -99,10 +100,12 @@ def _search_chunk(fp, fq, Q, dL, dD, polar, grid, tangent_tol):
         sc_end = np.zeros(G.shape[0], bool)
     # (b) same-sign intervals where g' changes sign and g first heads towards zero: maybe two close
     # roots or a tangent root
-    ext = (~sc) & (db[:, :-1] != db[:, 1:]) & (db[:, :-1] != sb[:, :-1])
-    if ext.any():
+    # (g' changes sign in few intervals: filter those, instead of combining three full masks)
+    i_s, i_j = np.nonzero(db[:, :-1] != db[:, 1:])
+    keep = ~sc[i_s, i_j] & (db[i_s, i_j] != sb[i_s, i_j])
+    i_s, i_j = i_s[keep], i_j[keep]
+    if i_s.size:
         # cubic Hermite estimate of the extremum; keep only intervals where it comes near zero
-        i_s, i_j = np.nonzero(ext)
         G0, G1, D0, D1 = g0[i_s, i_j], g1[i_s, i_j], d0[i_s, i_j] * h, d1[i_s, i_j] * h
         t = np.linspace(0.1, 0.9, 9)[None, :]
         t2, t3 = t * t, t * t * t
@@ -155,14 +158,15 @@ def _search_chunk(fp, fq, Q, dL, dD, polar, grid, tangent_tol):
     return np.concatenate(samp), np.concatenate(alphas), np.concatenate(tang)
 
 
-def full_search(fp, fq, Q, dL, dD, polar, n_grid, tangent_tol, lo=-math.pi, hi=math.pi):
+def full_search(fp, fq, Q, dL, dD, polar, n_grid, tangent_tol, lo=-math.pi, hi=math.pi, nodes=None):
     """Flat arrays of (sample index, alpha, tangent) for all samples, chunked. ``n_grid`` intervals per full
-    circle; a range ``[lo, hi]`` narrower than the circle gets the same spacing."""
+    circle; a range ``[lo, hi]`` narrower than the circle gets the same spacing; ``nodes`` (see :func:`_grid`)
+    searches exactly those nodes' intervals."""
     n = fp.size
-    if lo != -math.pi or hi != math.pi:
+    if nodes is None and (lo != -math.pi or hi != math.pi):
         n_grid = max(8, int(math.ceil(n_grid * (hi - lo) / (2.0 * math.pi))))
-    grid = _grid(polar, n_grid, lo, hi)
-    chunk = max(1, _CHUNK_ELEMS // (n_grid + 1))
+    grid = _grid(polar, n_grid, lo, hi, nodes)
+    chunk = max(1, _CHUNK_ELEMS // grid[0].size)
     S, Al, Tg = [], [], []
     for start in range(0, n, chunk):
         sl = slice(start, min(n, start + chunk))
@@ -171,6 +175,59 @@ def full_search(fp, fq, Q, dL, dD, polar, n_grid, tangent_tol, lo=-math.pi, hi=m
         Al.append(a)
         Tg.append(t)
     return np.concatenate(S), np.concatenate(Al), np.concatenate(Tg)
+
+
+#: Half-widths [rad] of the windows about ``alpha_prev`` that :func:`window_search` tries, in turn.
+WINDOWS = (0.4, 0.8, 1.6)
+#: Window ends are rounded outwards to multiples of this many grid intervals (few distinct windows per batch).
+_WINDOW_STEP = 8
+#: More distinct windows than this in one stage: the remaining samples go to the next stage.
+_MAX_WINDOW_GROUPS = 16
+
+
+def _window_nodes(apa, half_width, n_grid, polar):
+    """Node index ranges ``[k0, k1]`` of the full circle's grid whose intervals cover ``alpha_prev +- half_width``
+    and the polar's validity range; ``ok`` False where the window would reach past +-pi (wrapped distance)."""
+    h = 2.0 * math.pi / n_grid
+    vlo, vhi = max(-math.pi, float(polar.alpha_valid[0])), min(math.pi, float(polar.alpha_valid[1]))
+    a_lo = np.minimum(apa - half_width, vlo)
+    a_hi = np.maximum(apa + half_width, vhi)
+    k0 = np.floor((a_lo + math.pi) / h / _WINDOW_STEP).astype(np.int64) * _WINDOW_STEP
+    k1 = np.ceil((a_hi + math.pi) / h / _WINDOW_STEP).astype(np.int64) * _WINDOW_STEP
+    return k0, k1, (k0 >= 0) & (k1 <= n_grid)
+
+
+def window_search(fp, fq, Q, dL, dD, polar, apa, n_grid, tangent_tol, half_width):
+    """The full search restricted to a window of the circle about ``alpha_prev``, with the SAME pick.
+
+    The window is a run of whole intervals of the full search's own grid (the same nodes, so the same
+    brackets, extrema and polished roots in it) that covers ``alpha_prev +- half_width`` and the polar's
+    validity range. A sample is settled (``done``) when its pick inside the window is provably the full
+    search's: a root with ``T >= 0`` inside the validity range (all of which the window holds), or else a
+    ``T >= 0`` root no farther from ``alpha_prev`` than the window reaches on both sides (every nearer root
+    lies in the window). Returns ``(done, solution rows of the done samples)``; the root lists hold the
+    window's roots only.
+    """
+    n = fp.size
+    A_full = np.linspace(-math.pi, math.pi, n_grid + 1)
+    k0, k1, ok = _window_nodes(apa, half_width, n_grid, polar)
+    key = np.where(ok, k0 * (n_grid + 1) + k1, -1)
+    keys = np.unique(key[ok])
+    done = np.zeros(n, bool)
+    out = empty_solution(n)
+    for kk in keys[:_MAX_WINDOW_GROUPS]:
+        idx = np.flatnonzero(key == kk)
+        a, b = divmod(int(kk), n_grid + 1)
+        s, al, t = full_search(fp[idx], fq[idx], Q[idx], dL[idx], dD[idx], polar, n_grid, tangent_tol,
+                               nodes=A_full[a:b + 1])
+        sub = pack_roots(idx.size, s, al, t, fp[idx], fq[idx], Q[idx], dL[idx], dD[idx], polar, apa[idx])
+        reach = np.minimum(apa[idx] - A_full[a], A_full[b] - apa[idx])
+        dist = np.abs(wrap_angle(sub["alpha"] - apa[idx]))
+        good = sub["valid"] | ((sub["branch"] >= 0) & (dist <= reach))
+        sub["all_branches"][:] = False
+        merge_rows(out, idx[good], {k: v[good] for k, v in sub.items()})
+        done[idx[good]] = True
+    return done, out
 
 
 def pack_roots(n, samp, alph, tang, fp, fq, Q, dL, dD, polar, alpha_prev):
@@ -236,18 +293,80 @@ def cubic_root(p, d):
     return np.sign(d) * np.abs(d) / (s * s + p / 3.0 + t * t)
 
 
+def newton_steps(x, A, Bc, Qa, Qk, n_newton, sin, cos):
+    """``n_newton`` Newton steps on eq. 23's ``g = T_par sin - T_perp cos`` of the linear-parabolic polar
+    (``T_par = A + Qk x^2``, ``T_perp = Bc - Qa x``), on arrays (``np.sin``) or floats (``math.sin``) alike;
+    returns ``(x, sin x, cos x, T_par, T_perp, g)`` at the last iterate."""
+    for it in range(n_newton + 1):
+        s, c = sin(x), cos(x)
+        T_par = A + Qk * x * x
+        T_perp = Bc - Qa * x
+        g = T_par * s - T_perp * c
+        if it == n_newton:
+            break
+        x = x - g / ((2.0 * Qk * x + T_perp) * s + (T_par + Qa) * c)
+    return x, s, c, T_par, T_perp, g
+
+
+def derivative_bounds(A, Bc, Qa, Qk, X):
+    """``(M1, M2) >= (|g'|, |g''|)`` on ``[-X, X]`` for eq. 23's ``g`` of the linear-parabolic polar
+    (``g' = (Bc + (2 Qk - Qa) x) sin x + (A + Qa + Qk x^2) cos x``), on arrays or floats alike."""
+    K = abs(2.0 * Qk - Qa)
+    M1 = abs(Bc) + K * X + abs(A) + abs(Qa) + Qk * X * X
+    return M1, M1 + K + 2.0 * Qk * X
+
+
+def beyond_validity(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, x, apa, n_newton=3, n_pieces=8):
+    """:func:`ifd.root_one.fast_physical_one`'s second tier on arrays, for samples whose validity range holds no
+    root (``fast_physical``'s ``absent``): Newton from ``x``, then the proof that no other root lies as near to
+    ``alpha_prev`` -- ``|g'| > 0`` within ``delta`` of the root (bound of ``g''``) and, on ``n_pieces`` equal
+    pieces of the rest, the same strict sign of ``g`` at both ends with ``|g(u)| + |g(v)| > M1 (v - u)`` (bound
+    of ``g'``). Returns ``(alpha, T, ok)``; ``ok`` False where anything is not proven."""
+    A = fp + Q * (polar.CD0 + dD)
+    Bc = fq - Q * (polar.CL0 + dL)
+    Qa, Qk = Q * float(polar.CL_alpha), Q * float(polar.k_alpha)
+    lo, hi = polar.alpha_valid
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        x, s, c, T_par, T_perp, g = newton_steps(np.array(x, dtype=float), A, Bc, Qa, Qk, n_newton, np.sin, np.cos)
+        T = T_par * c + T_perp * s
+        scale = np.abs(fp) + np.abs(fq) + np.abs(Q * (polar.CL0 + dL) + Qa * x) + np.abs(T_par - fp)
+        d = np.abs(x - apa)
+        ok = ((np.abs(g) <= 1e-12 * scale) & (T >= 0) & (np.abs(x) < 0.5 * math.pi) & (apa - d >= -math.pi)
+              & (apa + d <= math.pi) & (d > 0) & ~((x >= lo - 1e-12) & (x <= hi + 1e-12)))
+        M1, M2 = derivative_bounds(A, Bc, Qa, Qk, np.abs(apa) + d)
+        delta = 0.5 * np.abs((2.0 * Qk * x + T_perp) * s + (T_par + Qa) * c) / M2
+        ok &= delta > 0
+        right = x > apa
+        u = np.where(right, apa - d, x + delta)
+        h = (np.where(right, x - delta, apa + d) - u) / n_pieces
+        # g at the nodes u + j h, sin and cos by the rotation through h (no per-node sin/cos)
+        sn, cs, sh, ch = np.sin(u), np.cos(u), np.sin(h), np.cos(h)
+        g_prev = (A + Qk * u * u) * sn - (Bc - Qa * u) * cs
+        proven = np.ones(x.shape, bool)
+        for j in range(1, n_pieces + 1):
+            sn, cs = sn * ch + cs * sh, cs * ch - sn * sh
+            t = u + j * h
+            g_next = (A + Qk * t * t) * sn - (Bc - Qa * t) * cs
+            proven &= (((g_prev > 0) & (g_next > 0)) | ((g_prev < 0) & (g_next < 0))) & (
+                np.abs(g_prev) + np.abs(g_next) > M1 * h)
+            g_prev = g_next
+        ok &= (delta >= 2.0 * d) | proven
+    return x, T, ok
+
+
 def fast_physical(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, n_newton=3, chunk=1 << 14):
     """Newton from the small-angle cubic, verified to be the unique root inside the validity range.
 
-    Returns (alpha, T, ok). ``ok`` holds where: after ``n_newton`` Newton steps the residual at the returned
-    alpha is ``|g| <= 1e-10`` x force scale, the root is inside ``alpha_valid`` with ``T >= 0``, and a lower
-    bound of ``g'`` over the whole validity range is positive (so no other root lies inside it, and the pick
-    rule must select this one whatever alpha_prev is). Processed in cache-sized chunks.
+    Returns ``(alpha, T, ok, root, absent)``. ``ok`` holds where: after ``n_newton`` Newton steps the residual
+    at the returned alpha is ``|g| <= 1e-10`` x force scale (``root``), the root is inside ``alpha_valid``
+    with ``T >= 0``, and a lower bound of ``g'`` over the whole validity range is positive (so no other root
+    lies inside it, and the pick rule must select this one whatever alpha_prev is). ``absent`` holds where
+    that bound is positive and ``g`` has the same strict sign at both ends of the range: no root lies inside
+    it at all. Processed in cache-sized chunks.
     """
     n = fp.size
-    x_out = np.empty(n)
-    T_out = np.empty(n)
-    ok_out = np.empty(n, bool)
+    x_out, T_out = np.empty(n), np.empty(n)
+    ok_out, root_out, absent_out = np.empty(n, bool), np.empty(n, bool), np.zeros(n, bool)
     a, k = float(polar.CL_alpha), float(polar.k_alpha)
     lo, hi = polar.alpha_valid
     bounded = -0.5 * math.pi < lo and hi < 0.5 * math.pi and k >= 0
@@ -267,26 +386,25 @@ def fast_physical(fp, fq, Q, dL, dD, polar: LinearParabolicPolar, n_newton=3, ch
             x = cubic_root(P / Qk, Bc / Qk) if k > 0 else Bc / P
             x[~(P > 0) | ~np.isfinite(x)] = 0.0
             np.clip(x, -1.0, 1.0, out=x)
-            for it in range(n_newton + 1):
-                s, c = np.sin(x), np.cos(x)
-                T_par = A + Qk * x * x
-                T_perp = Bc - Qa * x
-                g = T_par * s - T_perp * c
-                if it == n_newton:
-                    break
-                dg = (2.0 * Qk * x + T_perp) * s + (T_par + Qa) * c
-                x = x - g / dg
+            x, s, c, T_par, T_perp, g = newton_steps(x, A, Bc, Qa, Qk, n_newton, np.sin, np.cos)
         T = T_par * c + T_perp * s
         scale = np.abs(f_par) + np.abs(f_perp) + np.abs(q * (polar.CL0 + dL[sl]) + Qa * x) + np.abs(T_par - f_par)
-        ok = (np.abs(g) <= 1e-10 * scale) & (x >= lo - 1e-12) & (x <= hi + 1e-12) & (T >= 0)
+        root = np.abs(g) <= 1e-10 * scale
+        ok = root & (x >= lo - 1e-12) & (x <= hi + 1e-12) & (T >= 0)
         if bounded:
             P0 = A + Qa
-            lb = cmin * P0 - smax * (np.abs(Bc) + np.abs(Qa) * amax)
-            ok &= (P0 > 0) & (lb > 0)
+            monotone = (P0 > 0) & (cmin * P0 - smax * (np.abs(Bc) + np.abs(Qa) * amax) > 0)
+            ok &= monotone
+            miss = np.flatnonzero(~ok & monotone)  # only there can the range hold no root at all
+            if miss.size:
+                Am, Bm, Qam, Qkm = A[miss], Bc[miss], Qa[miss], Qk[miss]
+                g_lo = (Am + Qkm * lo * lo) * math.sin(lo) - (Bm - Qam * lo) * math.cos(lo)
+                g_hi = (Am + Qkm * hi * hi) * math.sin(hi) - (Bm - Qam * hi) * math.cos(hi)
+                absent_out[st + miss] = ((g_lo > 0) & (g_hi > 0)) | ((g_lo < 0) & (g_hi < 0))
         else:
             ok[:] = False
-        x_out[sl], T_out[sl], ok_out[sl] = x, T, ok
-    return x_out, T_out, ok_out
+        x_out[sl], T_out[sl], ok_out[sl], root_out[sl] = x, T, ok, root
+    return x_out, T_out, ok_out, root_out, absent_out
 
 
 def empty_solution(n: int, K: int = 1) -> dict:
