@@ -34,6 +34,7 @@ import numpy as np
 from ..aero import aero_directions
 from ..aircraft import Aircraft
 from ..atomic import private_temp_folder
+from ..bracketing import illinois
 from ..frames import D, rotation_to_euler321
 from .bridge import Bridge
 from .circle import Circle, exact_ifd_state, phases, prepare, scalar
@@ -237,7 +238,7 @@ class _Tethered:
         return float(self.evaluate(x, throttle).F_B["prop"][0])
 
     def solve_throttle(self, x: "_Inputs", T_N: float) -> float:
-        """The throttle at which JSBSim's propulsive force along body x is ``T_N`` (Illinois steps on [0, 1])."""
+        """The throttle at which JSBSim's propulsive force along body x is ``T_N`` (:func:`ifd.bracketing.illinois` on [0, 1])."""
         if self.fa.n_engines == 0:
             if T_N > 1e-9:
                 raise ForeignTetherError(f"{self.fa.name} has no engine and the circle needs {T_N:.4g} N of thrust")
@@ -249,21 +250,8 @@ class _Tethered:
                                      f"{f_hi + T_N:.5g} N there")
         if f_lo > 0:
             return 0.0  # idle thrust exceeds the IFD thrust: the excess is a propulsion residual
-        side, t = 0, hi
-        for _ in range(60):
-            t = hi - f_hi * (hi - lo) / (f_hi - f_lo)
-            f = self.thrust_at(x, t) - T_N
-            if abs(f) <= 1e-9 * max(T_N, 1.0) or hi - lo < 1e-13:
-                break
-            if f > 0:
-                hi, f_hi = t, f
-                f_lo = f_lo / 2 if side == 1 else f_lo
-                side = 1
-            else:
-                lo, f_lo = t, f
-                f_hi = f_hi / 2 if side == -1 else f_hi
-                side = -1
-        return t
+        return illinois(lambda t: self.thrust_at(x, t) - T_N, lo, hi, f_lo, f_hi, ftol=1e-9 * max(T_N, 1.0),
+                        xtol=1e-13)
 
 
 def _wind_axes_FLU(alpha: float, beta: float) -> np.ndarray:

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..aircraft import Aircraft, StabilityDerivatives
+from ..bracketing import illinois
 from ..frames import D, inertia_frd_to_flu
 from ..polar import TabulatedPolar
 from .bridge import jsbsim_version
@@ -132,8 +133,8 @@ def _propulsion(P: Prober, alpha, throttle_op, G_B, w_op=(0.0, 0.0, 0.0), omega_
 def _solve_throttle(P: Prober, prop: PropulsionModel, T_target: float, alpha: float, guess: float,
                     omega_FRD=(0.0, 0.0, 0.0)) -> float:
     """The throttle whose steady thrust (body x) is ``T_target`` at the condition: a secant on the settled engine,
-    kept inside a bracket of [0, 1] (Illinois steps), since thrust grows with throttle. 1 (0) when even full (zero)
-    throttle gives less (more) thrust."""
+    kept inside a bracket of [0, 1] (:func:`ifd.bracketing.illinois`), since thrust grows with throttle.
+    1 (0) when even full (zero) throttle gives less (more) thrust."""
     def f(t):
         P.set_throttle(t, alpha, omega_FRD=omega_FRD)
         return P.fa.read().F_B["prop"][0] - T_target
@@ -144,22 +145,8 @@ def _solve_throttle(P: Prober, prop: PropulsionModel, T_target: float, alpha: fl
         return 1.0
     if f_lo >= 0.0:
         return 0.0
-    t = min(max(prop.throttle_for(T_target), 0.0), 1.0) if math.isfinite(prop.throttle_for(T_target)) else guess
-    side = 0
-    for _ in range(60):
-        ft = f(t)
-        if abs(ft) <= 1e-9 * max(1.0, abs(T_target)) or hi - lo < 1e-13:
-            return t
-        if ft < 0.0:
-            lo, f_lo = t, ft
-            f_hi = f_hi / 2 if side == -1 else f_hi
-            side = -1
-        else:
-            hi, f_hi = t, ft
-            f_lo = f_lo / 2 if side == 1 else f_lo
-            side = 1
-        t = lo - f_lo * (hi - lo) / (f_hi - f_lo)
-    return t
+    x0 = min(max(prop.throttle_for(T_target), 0.0), 1.0) if math.isfinite(prop.throttle_for(T_target)) else guess
+    return illinois(f, lo, hi, f_lo, f_hi, ftol=1e-9 * max(1.0, abs(T_target)), xtol=1e-13, x0=x0)
 
 
 def _alpha_grid(lo_deg, hi_deg, step_deg, alpha_op):

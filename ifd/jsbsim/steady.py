@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..aircraft import Aircraft
+from ..bracketing import illinois
 from ..inverse import invert
 
 
@@ -131,18 +132,11 @@ def solve_glide(ac: Aircraft, rho: float, g_W, V: float, *, step_rad: float = 0.
         t_lo, st = T(lo)
     if not (t_lo <= 0.0 < t_hi) or not (math.isfinite(t_lo) and math.isfinite(t_hi)):
         return math.nan, st
-    side, g = 0, lo
-    for _ in range(80):
-        g = hi - t_hi * (hi - lo) / (t_hi - t_lo)
-        t_g, st = T(g)
-        if abs(t_g) <= 1e-10 * ac.mass_kg * 9.80665 or hi - lo < 1e-14:
-            break
-        if t_g > 0.0:
-            hi, t_hi = g, t_g
-            t_lo = t_lo / 2 if side == 1 else t_lo
-            side = 1
-        else:
-            lo, t_lo = g, t_g
-            t_hi = t_hi / 2 if side == -1 else t_hi
-            side = -1
-    return g, st
+    last = {}
+
+    def thrust(g):
+        t_g, last["st"] = T(g)
+        return t_g
+
+    g = illinois(thrust, lo, hi, t_lo, t_hi, ftol=1e-10 * ac.mass_kg * 9.80665, xtol=1e-14, maxiter=80)
+    return g, last["st"]

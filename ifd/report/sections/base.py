@@ -25,6 +25,16 @@ class SectionSpec:
     switch: str | None = None
 
 
+def suite_part(suite, parts: tuple[str, ...], what: str, present: bool, missing: str) -> None:
+    """Before a section reads one part of a JSBSim :class:`~ifd.jsbsim.results.SuiteResult`: a part in ``parts`` that
+    failed fails the section (its reason shown); a part that returned nothing makes it not available."""
+    for part in parts:
+        if suite.errors.get(part):
+            raise RuntimeError(f"JSBSim {what} failed: {suite.errors[part]}")
+    if not present:
+        raise NotAvailable(f"the JSBSim checks returned no {missing}")
+
+
 def deg(x) -> float:
     return float(np.degrees(x))
 

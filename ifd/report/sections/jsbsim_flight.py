@@ -7,7 +7,7 @@ from ...compare.richardson import lowest_order, richardson_tolerance
 from ...jsbsim.results import FLIGHT_PYTHON_TETHER_NOTE, Flight, FlightSeries, SuiteResult
 from .. import figures
 from ..model import INFO, Check, Figure, Section, Table
-from .base import NotAvailable, SectionSpec
+from .base import SectionSpec, suite_part
 from .context import Context
 
 TITLE = "Flight along the parallel in JSBSim"
@@ -92,11 +92,8 @@ def _radius_check(fl: Flight, tol_fixed_m: float) -> tuple[Check, dict]:
 def render(ctx: Context) -> Section:
     tol = ctx.case.tolerances
     js = ctx.jsbsim
-    for part in ("flight_bridge", "flight_along_parallel"):
-        if js.errors.get(part):
-            raise RuntimeError(f"JSBSim flight failed: {js.errors[part]}")
-    if js.flight is None or not js.flight.runs:
-        raise NotAvailable("the JSBSim checks returned no flight run")
+    suite_part(js, ("flight_bridge", "flight_along_parallel"), "flight", js.flight is not None and bool(js.flight.runs),
+               "flight run")
     tables, setup, rows = _tables(js)
     series_tables, figs = _series(ctx, js.flight)
     radius, radius_results = _radius_check(js.flight, tol["flight_radius_error_m"])

@@ -6,7 +6,7 @@ import numpy as np
 from .. import figures
 from ..model import FAIL, INFO, Check, Figure, Section, Table
 from ...jsbsim.results import SuiteResult
-from .base import NotAvailable, SectionSpec
+from .base import SectionSpec, suite_part
 from .context import Context
 
 TITLE = "JSBSim trim residuals along the circle"
@@ -99,11 +99,8 @@ def _info(tr) -> tuple[Check, ...]:
 def render(ctx: Context) -> Section:
     tol = ctx.case.tolerances
     js = ctx.jsbsim
-    for part in ("bridge", "trim_residuals"):
-        if js.errors.get(part):
-            raise RuntimeError(f"JSBSim trim residuals failed: {js.errors[part]}")
-    if js.trim is None or not js.trim.residuals:
-        raise NotAvailable("the JSBSim checks returned no residuals")
+    suite_part(js, ("bridge", "trim_residuals"), "trim residuals", js.trim is not None and bool(js.trim.residuals),
+               "residuals")
     tr = js.trim
     text, phase_table, fig, rows = _phase_table(ctx, js)
     n = len(tr.residuals)
