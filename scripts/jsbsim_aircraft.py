@@ -24,7 +24,7 @@ if str(REPO) not in sys.path:  # running from a checkout without installing
 
 from ifd.atomic import atomic_write_text  # noqa: E402
 from ifd.compare.jsbsim_aircraft import SHIPPED_CONDITIONS, compare_aircraft, try_every_shipped  # noqa: E402
-from ifd.jsbsim.bridge import jsbsim_version  # noqa: E402
+from ifd.jsbsim.jsbsim_import import jsbsim_version  # noqa: E402
 from ifd.jsbsim.shipped_conditions import SHIPPED_CASES  # noqa: E402
 from ifd.jsbsim.trim_compare import LEVEL_TARGETS  # noqa: E402
 from ifd.jsonsafe import jsonable  # noqa: E402

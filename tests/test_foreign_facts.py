@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from ifd.jsbsim.bridge import import_jsbsim
+from ifd.jsbsim.jsbsim_import import import_jsbsim
 from ifd.jsbsim.foreign import ForeignAircraft
 from ifd.jsbsim.foreign_trim import failure_reason, passes_counted
 from ifd.jsbsim.probe import Condition, Prober, coefficients

@@ -137,7 +137,7 @@ def test_spring_tether_tension_law():
 
 def test_terrain_contact_is_a_one_line_error():
     """JSBSim gives NaN derivatives with the aircraft on the terrain: the bridge says so instead."""
-    from ifd.jsbsim.bridge import JSBSimError
+    from ifd.jsbsim.jsbsim_import import JSBSimError
 
     br = _bridge()
     br.set_state(np.zeros(3), np.array([6.0, 0.0, 0.0]), np.eye(3), np.zeros(3))

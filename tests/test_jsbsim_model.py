@@ -15,7 +15,8 @@ from ifd.resources import aircraft_dir
 from ifd.frames import inertia_frd_to_flu
 from ifd.jsbsim import functions as F
 from ifd.jsbsim import model, units
-from ifd.jsbsim.bridge import Bridge, JSBSimError, import_jsbsim
+from ifd.jsbsim.bridge import Bridge
+from ifd.jsbsim.jsbsim_import import JSBSimError, import_jsbsim
 from ifd.jsbsim.planet import PlanetError, SpherePlanet
 
 pytestmark = pytest.mark.jsbsim

@@ -15,7 +15,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
-from ..jsbsim.bridge import jsbsim_version
+from ..jsbsim.jsbsim_import import jsbsim_version
 from ..jsbsim.foreign import shipped_names
 from ..jsbsim.identify import Identification
 from ..jsbsim.probe import Condition

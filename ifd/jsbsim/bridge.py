@@ -30,7 +30,7 @@ from .loading import load_error, load_model
 from .planet import SpherePlanet
 from .state import JSBSimState, TurnTrimState
 from .transfer import euler321_one, flip_frd, ic_rows
-from .jsbsim_import import CollectingLogger, JSBSimError, import_jsbsim, jsbsim_version  # noqa: F401 - re-exported
+from .jsbsim_import import CollectingLogger, JSBSimError, import_jsbsim
 from .units import FT_M, LBF_N, LBFFT_NM, SLUG_KG, SLUGFT2_KGM2, SLUGFT3_KGM3
 
 _INTEGRATORS = {0: "none", 1: "rectangular Euler", 2: "trapezoidal", 3: "Adams-Bashforth 2", 4: "Adams-Bashforth 3",

@@ -39,7 +39,8 @@ from ..frames import D
 from ..wind import Wind
 from .actuators import ACTUATORS, ActuatorLimits, command_property, model_files_with_actuators, saturated_property, \
     set_rate_limits
-from .bridge import Bridge, JSBSimError
+from .bridge import Bridge
+from .jsbsim_import import JSBSimError
 from .geodesy import T_ec2l
 from .flight import FLIGHT_PLANET_RADIUS_M
 from .fly_results import ErrorStats, FlightResult, FlightSeries

@@ -40,7 +40,7 @@ import numpy as np
 
 from ..atomic import private_temp_dir
 from ..frames import D
-from .bridge import CollectingLogger, JSBSimError, import_jsbsim
+from .jsbsim_import import CollectingLogger, JSBSimError, import_jsbsim
 from .foreign_engines import EngineControls
 from .foreign_locate import ForeignError, jsbsim_root, locate, shipped_names
 from .foreign_trim import TRIM_MODES, TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, TrimOutcome, counted_trim

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .bridge import JSBSimError, import_jsbsim
+from .jsbsim_import import JSBSimError, import_jsbsim
 
 
 class ForeignError(JSBSimError):

@@ -13,7 +13,7 @@ from __future__ import annotations
 import contextlib
 from dataclasses import dataclass
 
-from .bridge import CollectingLogger, import_jsbsim
+from .jsbsim_import import CollectingLogger, import_jsbsim
 
 #: FGTrim's modes as ``simulation/do_simple_trim`` takes them.
 TRIM_MODES = {"longitudinal": 0, "full": 1, "turn": 5}

@@ -36,7 +36,7 @@ from ..aircraft import Aircraft, StabilityDerivatives
 from ..bracketing import illinois
 from ..frames import D, inertia_frd_to_flu
 from ..polar import TabulatedPolar
-from .bridge import jsbsim_version
+from .jsbsim_import import jsbsim_version
 from .foreign import ForeignAircraft, MassProperties, Reading
 from .probe import (_SURFACES, STEP_ALPHA_RAD, STEP_BETA_RAD, STEP_CMD, STEP_RATE_HAT, Condition, Prober,
                     _central, _cmd_for, _control_derivative, _deflection_map, coefficients)

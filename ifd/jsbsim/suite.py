@@ -11,7 +11,8 @@ import contextlib
 import time
 
 from ..aircraft import Aircraft
-from .bridge import Bridge, jsbsim_version
+from .bridge import Bridge
+from .jsbsim_import import jsbsim_version
 from .circle import Circle, NoIFDSolution
 from .flight import FLIGHT_PLANET_RADIUS_M, flight_along_parallel
 from .foreign_tether import real_aircraft_check

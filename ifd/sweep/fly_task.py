@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..jsbsim.bridge import JSBSimError
+from ..jsbsim.jsbsim_import import JSBSimError
 from ..jsbsim.fly import FlyError, fly
 from ..jsbsim.fly_results import ACTUATOR_NAMES
 from ..paths import Parallel, PathError, Tether

@@ -21,7 +21,8 @@ import math
 import numpy as np
 
 from ..bank import circle_geometry
-from ..jsbsim.bridge import Bridge, JSBSimError
+from ..jsbsim.bridge import Bridge
+from ..jsbsim.jsbsim_import import JSBSimError
 from ..inverse import invert
 from .ifd_bulk import aircraft_named, geometry_kwargs, solve_rows
 
