@@ -144,12 +144,12 @@ def bench(growth_out: dict | None = None) -> list[dict]:
 
     # JSBSim-checked points: per-point cost in process, then Dask with 1 and 2 workers (cluster start excluded)
     ceiling = machine_parallel_efficiency()
-    n_scale = 4000  # 16 chunks of 250 points
-    serial, _ = jsbsim_sweep(n_scale, SerialEngine(), chunk_size=250)
+    n_scale, chunk = 32_000, 2_000  # 16 chunks of ~1 s of JSBSim work each
+    serial, _ = jsbsim_sweep(n_scale, SerialEngine(), chunk_size=chunk)
     with DaskEngine(workers=1) as e1:
-        t1, r1 = jsbsim_sweep(n_scale, e1, chunk_size=250)
+        t1, r1 = jsbsim_sweep(n_scale, e1, chunk_size=chunk)
     with DaskEngine(workers=2) as e2:
-        t2, r2 = jsbsim_sweep(n_scale, e2, chunk_size=250)
+        t2, r2 = jsbsim_sweep(n_scale, e2, chunk_size=chunk)
         growth = [jsbsim_sweep(n, e2)[0] for n in (100, 1000)]
         t_1e4, r4 = jsbsim_sweep(10_000, e2)
     print(f"# JSBSim sweeps of {n_scale} points: in process {serial:.3g} s, 1 worker {t1:.3g} s, 2 workers {t2:.3g} s",

@@ -30,9 +30,9 @@ def _render(tmp_path, result: JSBSimAircraft, text=ON):
     return sec_mod.produce(ctx, sec_mod.jsbsim_aircraft.SPEC)
 
 
-def test_the_default_case_has_the_section_off_and_names_three():
+def test_the_default_case_has_the_section_on_and_names_three():
     c = default_case()
-    assert c.checks["jsbsim_aircraft"] is False
+    assert c.checks["jsbsim_aircraft"] is True
     assert c.data["jsbsim_aircraft"]["names"] == ["c172x", "737", "SGS"]
     shipped = load_case("jsbsim-aircraft")
     assert shipped.checks["jsbsim_aircraft"] and shipped.data["jsbsim_aircraft"]["names"] == list(SHIPPED_CASES)
@@ -63,7 +63,8 @@ def test_any_ordered_subset_of_the_known_names_parses_and_anything_else_is_refus
 
 
 def test_switched_off_and_empty_sections_declare_no_checks(tmp_path):
-    off = sec_mod.produce_all(sec_mod.Context(default_case(), tmp_path), [sec_mod.jsbsim_aircraft.SPEC])[0]
+    case = parse_case("[checks]\njsbsim_aircraft = false\n", "off.toml")
+    off = sec_mod.produce_all(sec_mod.Context(case, tmp_path), [sec_mod.jsbsim_aircraft.SPEC])[0]
     assert off.status == "not_available" and "jsbsim_aircraft = false" in off.reason and not off.checks
     empty = _render(tmp_path, JSBSimAircraft((), "x"), ON.replace('["c172x"]', "[]"))
     assert empty.status == "not_available" and "names = []" in empty.reason and not empty.checks

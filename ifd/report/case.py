@@ -58,7 +58,7 @@ turn_trim = true
 paper = true                    # reproduction of the seed's figures and numbers
 existence = true                # seed 001 f_t figure (existence of equilibria)
 fly = true                      # closed-loop flights in JSBSim with the IFD as feed-forward ([fly]; needs jsbsim)
-jsbsim_aircraft = false         # shipped JSBSim aircraft identified and compared with FGTrim ([jsbsim_aircraft])
+jsbsim_aircraft = true          # shipped JSBSim aircraft identified and compared with FGTrim ([jsbsim_aircraft])
 
 [jsbsim_aircraft]
 names = ["c172x", "737", "SGS"]  # of c172x J3Cub 737 DHC6 c310 SGS (case jsbsim-aircraft: all six)

@@ -7,8 +7,8 @@ back as forces and moments. The residuals are the largest norms over the phases 
 ``q S b``; the JSBSim verdict compares them with the case's tolerances.
 
 A worker process imports JSBSim and loads each aircraft once (:func:`ifd.sweep.ifd_bulk.aircraft_named`), and
-opens a fresh JSBSim instance for each chunk (:func:`chunk_bridge`, ~15 ms against ~0.5 s of work in a chunk
-of 512 points): JSBSim's initial-condition object keeps rounding-level history from the state set before
+opens a fresh JSBSim instance for each chunk (:func:`chunk_bridge`, ~15 ms against ~1 s of work in a chunk
+of 2048 points): JSBSim's initial-condition object keeps rounding-level history from the state set before
 (measured: the same state transferred after another one differs by 1e-15 to 3e-10 N), so an instance reused
 across chunks would make a row depend on which chunks its worker ran before. A fresh instance per chunk makes
 every row a function of its chunk only: the local cluster, an external cluster, a resumed sweep and a sweep

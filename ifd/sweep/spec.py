@@ -17,10 +17,10 @@ from ..aircraft import load_aircraft
 from .grid import GEOMETRY, Grid, GridError, value_range, with_case_defaults
 
 #: Default chunk sizes (points per chunk): IFD only, and with JSBSim residuals (one engine task per chunk; with
-#: 8 phases a chunk of 512 points is ~0.5 s of JSBSim work, against a few ms of scheduling and ~15 ms for the
-#: chunk's fresh JSBSim instance).
+#: 8 phases a point costs ~0.45 ms, so a chunk of 2048 points is ~1 s of work, against a few ms of scheduling and
+#: ~15 ms for the chunk's fresh JSBSim instance).
 CHUNK_IFD = 50_000
-CHUNK_JSBSIM = 512
+CHUNK_JSBSIM = 2048
 #: With closed-loop flights (~0.3-1 s of JSBSim per lap and point): a chunk of 8 points is seconds of work per
 #: task, against a few ms of scheduling, and small enough to spread a small sweep over every worker.
 CHUNK_FLY = 8
