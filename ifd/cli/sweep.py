@@ -56,7 +56,8 @@ def register(subparsers) -> None:
                      help="an existing Dask cluster, e.g. tcp://127.0.0.1:8786 (started with `dask scheduler` and "
                           "`dask worker ADDRESS`)")
     p.add_argument("--chunk-size", type=int, metavar="N",
-                   help="points per chunk (default 50000 for the IFD only, 2048 with JSBSim residuals, 8 with flights)")
+                   help="points per chunk (default 50000 for the IFD only, 2048 with JSBSim residuals (fewer to make at "
+                   "least 8 chunks), 8 with flights)")
     p.add_argument("--no-figures", action="store_true", help="skip the envelope figures and the HTML page")
     p.add_argument("--json", action="store_true", help="print summary.json's content on stdout")
     p.set_defaults(func=run)

@@ -21,6 +21,10 @@ from .grid import GEOMETRY, Grid, GridError, value_range, with_case_defaults
 #: ~15 ms for the chunk's fresh JSBSim instance).
 CHUNK_IFD = 50_000
 CHUNK_JSBSIM = 2048
+#: A JSBSim sweep smaller than MIN_CHUNKS full chunks is cut into MIN_CHUNKS chunks (of at least MIN_CHUNK_JSBSIM
+#: points), so that every worker of a small cluster gets a share and the last chunk does not run alone.
+MIN_CHUNKS = 8
+MIN_CHUNK_JSBSIM = 64
 #: With closed-loop flights (~0.3-1 s of JSBSim per lap and point): a chunk of 8 points is seconds of work per
 #: task, against a few ms of scheduling, and small enough to spread a small sweep over every worker.
 CHUNK_FLY = 8
@@ -100,7 +104,9 @@ def make_spec(grid: Grid, case, *, jsbsim_points: int = 0, chunk_size: int | Non
         raise GridError(f"--jsbsim-points must be >= 0, got {jsbsim_points}")
     if not (math.isfinite(fly_laps) and fly_laps >= 0):
         raise GridError(f"--fly-laps must be a finite number >= 0, got {fly_laps!r}")
-    size = chunk_size or (CHUNK_FLY if fly_laps else CHUNK_JSBSIM if jsbsim_points else CHUNK_IFD)
+    size = chunk_size or (CHUNK_FLY if fly_laps else
+                          min(CHUNK_JSBSIM, max(MIN_CHUNK_JSBSIM, -(-grid.n_points // MIN_CHUNKS))) if jsbsim_points
+                          else CHUNK_IFD)
     if size < 1:
         raise GridError(f"--chunk-size must be >= 1, got {size}")
     spec = SweepSpec(grid=grid, base=base, aircraft=case.aircraft, clockwise=case.clockwise,
