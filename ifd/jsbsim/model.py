@@ -125,11 +125,27 @@ def lateral_mixing_matrix(ac: Aircraft) -> np.ndarray:
     return np.array([[LATERAL_MIX_GAIN * inv[i][j] * t[j] for j in range(2)] for i in range(2)])
 
 
+def _polar_functions(pol, d, de: str, alpha: str) -> list[str]:
+    """``ifd/CL`` and ``ifd/CD`` (eq. 10) as JSBSim functions: the tabulated polar's spline piece by piece, the
+    360-degree polar's formula, or the linear-parabolic polar, each plus the elevator's increment."""
+    if isinstance(pol, TabulatedPolar):
+        return _spline_polar_functions(pol, d, de)
+    if isinstance(pol, ExprPolar):
+        text = _xml_escape(getattr(pol, "formula", "") or getattr(pol, "name", "polar"))
+        return [_sum_function("ifd/CL", [polar_expression_xml(pol, "CL"), _prod(_val(d.CL_de), de)],
+                              f"lift coefficient of the 360-degree polar {text} + CL_de de"),
+                _sum_function("ifd/CD", [polar_expression_xml(pol, "CD"), _prod(_val(d.CD_de), de)],
+                              f"drag coefficient of the 360-degree polar {text} + CD_de de")]
+    return [_sum_function("ifd/CL", [_val(pol.CL0), _prod(_val(pol.CL_alpha), alpha), _prod(_val(d.CL_de), de)],
+                          "lift coefficient CL0 + CL_alpha alpha + CL_de de"),
+            _sum_function("ifd/CD", [_val(pol.CD0), _prod(_val(pol.k_alpha), alpha, alpha), _prod(_val(d.CD_de), de)],
+                          "drag coefficient CD0 + k_alpha alpha^2 + CD_de de")]
+
+
 def aerodynamics_xml(ac: Aircraft) -> str:
     pol = ac.polar
-    expr_polar = isinstance(pol, ExprPolar)  # the same formula as XML (ifd.jsbsim.functions)
-    spline_polar = isinstance(pol, TabulatedPolar)  # the same spline, piece by piece (ifd.jsbsim.functions)
-    if not isinstance(pol, LinearParabolicPolar) and not expr_polar and not spline_polar:
+    # the same formula as XML, the same spline piece by piece (ifd.jsbsim.functions), or the linear-parabolic polar
+    if not isinstance(pol, (LinearParabolicPolar, ExprPolar, TabulatedPolar)):
         raise ModelError(
             f"aircraft {ac.name!r}: the JSBSim model supports the linear-parabolic, tabulated (cubic spline) and "
             f"formula polars of ifd.polar360 only (got {getattr(pol, 'name', type(pol).__name__)!r})")
@@ -166,19 +182,7 @@ def aerodynamics_xml(ac: Aircraft) -> str:
     out.append(lat_defl("ifd/da-rad", da_max, "fcs/aileron-cmd-norm", "fcs/roll-trim-cmd-norm", 0, "aileron"))
     out.append(defl("ifd/de-rad", de_max, "fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm", "elevator"))
     out.append(lat_defl("ifd/dr-rad", dr_max, "fcs/rudder-cmd-norm", "fcs/yaw-trim-cmd-norm", 1, "rudder"))
-    if spline_polar:
-        out += _spline_polar_functions(pol, d, de)
-    elif expr_polar:
-        text = _xml_escape(getattr(pol, "formula", "") or getattr(pol, "name", "polar"))
-        out.append(_sum_function("ifd/CL", [polar_expression_xml(pol, "CL"), _prod(_val(d.CL_de), de)],
-                                 f"lift coefficient of the 360-degree polar {text} + CL_de de"))
-        out.append(_sum_function("ifd/CD", [polar_expression_xml(pol, "CD"), _prod(_val(d.CD_de), de)],
-                                 f"drag coefficient of the 360-degree polar {text} + CD_de de"))
-    else:
-        out.append(_sum_function("ifd/CL", [_val(pol.CL0), _prod(_val(pol.CL_alpha), alpha), _prod(_val(d.CL_de), de)],
-                                 "lift coefficient CL0 + CL_alpha alpha + CL_de de"))
-        out.append(_sum_function("ifd/CD", [_val(pol.CD0), _prod(_val(pol.k_alpha), alpha, alpha),
-                                            _prod(_val(d.CD_de), de)], "drag coefficient CD0 + k_alpha alpha^2 + CD_de de"))
+    out += _polar_functions(pol, d, de, alpha)
     out.append(_sum_function("ifd/CY", [_prod(_val(d.CY_beta), beta)], "side-force coefficient CY_beta beta"))
     out.append(_sum_function("ifd/Cl", [
         _val(d.Cl0), _prod(_val(d.Cl_beta), beta), _prod(_val(d.Cl_p), bi2, p), _prod(_val(d.Cl_r), bi2, r),
