@@ -28,7 +28,10 @@ Gains (:func:`gains_from_rule`): the attitude loop's natural frequency is the la
 control surfaces can give at the design dynamic pressure, ``qS l_i |B_ii| delta_max,i / I_ii``; it is
 capped at ``2 pi f_c / 20`` for the control rate ``f_c``; ``k_R = w_a^2``, ``k_w = 2 zeta_a w_a``. The
 position loop is ``SEPARATION`` times slower: ``k_p = w_p^2``, ``k_v = 2 zeta_p w_p``, ``k_i = w_p^3 / 4``
-(Routh: stable since ``k_v k_p > k_i``).
+(Routh: stable since ``k_v k_p > k_i``). ``E_REF_RAD = 0.05`` (half the weakest axis's authority at a 2.9 deg
+attitude error): at 0.2 rad the attitude loop was soft enough that MIL-F-8785C light turbulence (W20 = 15 kt)
+drove the rudder into its limits and the aircraft was lost after 13 s on the seed's circle; at 0.05 rad the same
+flight completes without saturating (measured on the circle at 10 N, 6 revolutions: RMS 1.0 m, max 3.3 m).
 """
 from __future__ import annotations
 
@@ -43,7 +46,7 @@ from .feedforward import FeedForward
 from .polar import LinearParabolicPolar
 
 HEADROOM = 0.5
-E_REF_RAD = 0.2
+E_REF_RAD = 0.05
 ZETA_ATT = 0.8
 ZETA_POS = 1.0
 SEPARATION = 5.0

@@ -43,7 +43,7 @@ def test_gain_rule_by_hand():
     dmax = math.radians(25.0)
     auth = (qS * b * 0.08 * dmax / AC.I_B[0, 0], qS * c * 0.5 * dmax / AC.I_B[1, 1], qS * b * 0.032 * dmax / AC.I_B[2, 2])
     assert np.allclose(g.authority_radps2, auth, rtol=1e-12)
-    w_a = math.sqrt(0.5 * min(auth) / 0.2)
+    w_a = math.sqrt(0.5 * min(auth) / 0.05)  # HEADROOM 0.5 of the weakest axis at E_REF_RAD = 0.05 rad
     assert g.omega_att_radps == pytest.approx(w_a, rel=1e-12)
     assert g.k_R == pytest.approx(w_a ** 2) and g.k_w == pytest.approx(1.6 * w_a)
     assert g.k_p == pytest.approx((w_a / 5) ** 2) and g.k_v == pytest.approx(2 * w_a / 5)
