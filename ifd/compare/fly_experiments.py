@@ -40,9 +40,9 @@ ROBUSTNESS = (("mismatch +10 %", dict(mismatch={"mass": 0.1, "CL_alpha": 0.1, "C
               ("mismatch mixed", dict(mismatch={"mass": 0.1, "CL_alpha": -0.1, "Cm0": 0.1})),
               ("turbulence W20 = 1 m/s", dict(turbulence="1")),
               ("turbulence light (MIL-F-8785C)", dict(turbulence="light")))
-#: The runs that must stay bounded (the last robustness run is the finding that the controller does not survive
-#: MIL-F-8785C light turbulence: reported, not bounded).
-BOUNDED_ROBUSTNESS = tuple(label for label, _ in ROBUSTNESS[:4])
+#: The runs that must stay bounded: all of them (with the gain rule of :mod:`ifd.control` the circle flies through
+#: MIL-F-8785C light turbulence too).
+BOUNDED_ROBUSTNESS = tuple(label for label, _ in ROBUSTNESS)
 
 
 @dataclass(frozen=True)
@@ -147,7 +147,8 @@ def figure_eight_experiments(loops: float, aircraft=FIGURE_EIGHT_AIRCRAFT, progr
 
 def robustness_experiments(revolutions: float, loops: float, progress=None) -> tuple[Experiment, ...]:
     """Experiment 4: model mismatch and turbulence on the circle at 10 N and (``loops`` > 0) on the paper-2kg
-    figure-eight (without the MIL-F-8785C run there: the circle already shows it is not survived)."""
+    figure-eight (without the MIL-F-8785C light run there: W20 = 15 kt at the figure-eight's 6 m/s wind and
+    shear is beyond what the issue asks)."""
     ac = load_aircraft("paper-2kg")
     path = seed_circle(10.0)
     out = [Experiment("robustness-circle", "robustness on the circle at 10 N",

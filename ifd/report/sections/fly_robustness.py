@@ -1,19 +1,20 @@
 """Section "Robustness": experiment 4 of issue 13, model mismatch and turbulence (ifd.compare.fly_experiments).
 
 The JSBSim aircraft's mass, CL_alpha and Cm0 10 % off from the model the IFD uses, and JSBSim's turbulence; the
-errors must stay below the bound stated in the case file's ``[tolerances]``; the MIL-F-8785C light-turbulence run
-is a finding shown as information (the controller is not robust to it), never hidden.
+errors of every run (MIL-F-8785C light turbulence included, on the circle) must stay below the bound stated in the
+case file's ``[tolerances]``; saturation is compared with JSBSim's own flags, never hidden.
 """
 from __future__ import annotations
 
 from ...compare.fly_experiments import BOUNDED_ROBUSTNESS
-from ..model import INFO, Check, Section
+from ..model import Check, Section
 from .base import SectionSpec
 from .context import Context
 from .fly_common import bounded, count, errors_figure, lengths_sentence, runs_table, saturation_check
 
 TITLE = "Robustness: model mismatch and turbulence (JSBSim)"
-CHECKS = (("fly_robustness-circle", "mismatch and W20 = 1 m/s turbulence on the circle: largest position error"),
+CHECKS = (("fly_robustness-circle",
+           "mismatch and turbulence (W20 = 1 m/s, MIL-F-8785C light) on the circle: largest position error"),
           ("fly_robustness_saturation", "saturation reported (JSBSim's flags against the actuator outputs)"))
 
 
@@ -25,15 +26,8 @@ def _checks(ctx: Context, experiments) -> tuple[Check, ...]:
         runs = [(label, r) for label, r in e.runs if label in BOUNDED_ROBUSTNESS]
         label, worst = max(runs, key=lambda lr: float("inf") if lr[1].diverged else lr[1].total.max_position_error_m)
         out.append(Check.within(f"fly_{e.id}", f"{e.title}: largest position error over the mismatch and "
-                                "W20 = 1 m/s runs", bounded(worst.total.max_position_error_m, worst.diverged), bound,
+                                "turbulence runs", bounded(worst.total.max_position_error_m, worst.diverged), bound,
                                 "m", f"worst: {label} ({worst.stop_reason}); {len(runs)} runs"))
-        for label, r in e.runs:
-            if label not in BOUNDED_ROBUSTNESS:
-                sat = max(r.total.saturation_fraction.values())
-                out.append(Check(f"fly_{e.id}_{label.split()[1]}", f"{e.title}, {label}: largest position error",
-                                 INFO, r.total.max_position_error_m, None, "", "m",
-                                 f"{r.stop_reason} after {r.total.duration_s:.4g} s; an actuator at its limit in "
-                                 f"{100 * sat:.1f} % of the steps (not bounded: the finding of issue 13)"))
     return tuple(out) + (saturation_check("fly_robustness_saturation", experiments),)
 
 
