@@ -268,3 +268,11 @@ def test_load_any_aircraft_passes_plain_names_through(paper):
     assert load_any_aircraft("paper-2kg").derivatives == paper.derivatives
     with pytest.raises(IdentifiedFileError, match="no default condition"):
         load_any_aircraft("jsbsim:nosuch")
+
+
+@pytest.mark.jsbsim
+def test_a_glider_identifies_and_loads_without_a_thrust_limit():
+    """SGS has no engine: its file carries no T_max_N (the loader's default, unlimited) and says no thrust was
+    probed; every command can then read it (a tethered check on it is refused in one line: no engine)."""
+    ac = load_jsbsim_aircraft("jsbsim:SGS")
+    assert ac.name == "SGS" and math.isinf(ac.T_max_N) and ac.mass_kg > 0

@@ -84,7 +84,8 @@ def parameter_sections(ident: Identification, polar_csv: str) -> dict:
         "geometry": {"S_m2": ac.S_m2, "b_m": ac.b_m, "c_m": ac.c_m},
         "polar": {"kind": "tabulated", "csv": polar_csv},
         "derivatives": {k: float(getattr(d, k)) for k in d.__dataclass_fields__},
-        "propulsion": {"T_max_N": ac.T_max_N},
+        # no thrust probed (a glider): no limit is written (the loader's default); [nominal] thrust_probed says so
+        "propulsion": {"T_max_N": ac.T_max_N} if math.isfinite(ac.T_max_N) else {},
         "controls": {f"{k}_max_deg": math.degrees(float(x)) for k, x in zip(("aileron", "elevator", "rudder"),
                                                                               ac.deflection_max_rad)},
         "nominal": {
@@ -93,7 +94,7 @@ def parameter_sections(ident: Identification, polar_csv: str) -> dict:
             "rho_kgm3": ident.rho_kgm3, "g_W_mps2": ident.g_W, "alpha_op_deg": math.degrees(ident.alpha_op_rad),
             "elevator_op_deg": math.degrees(ident.elevator_op_rad), "throttle_op": ident.throttle_op,
             "alphadot_removed_max_Cm": ident.alphadot_removed_max, "fixed_point_passes": ident.fixed_point_passes,
-            "seconds": ident.seconds,
+            "seconds": ident.seconds, "thrust_probed": bool(math.isfinite(ac.T_max_N)),
             "propeller": {"throttle": prop.throttle, "thrust_N": prop.thrust_N, "direction_B": prop.direction_B,
                           "M_op_B_Nm": prop.M_op_B, "T_op_N": prop.T_op_N, "dM_dT_B_m": prop.dM_dT_B,
                           "G_B_row0_Nms": prop.G_B[0], "G_B_row1_Nms": prop.G_B[1], "G_B_row2_Nms": prop.G_B[2]},
