@@ -46,12 +46,47 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     b = np.asarray(b, dtype=float)
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    # each component written in place (no np.stack of three temporaries); the same roundings as a1*b2 - a2*b1
+    for k, (x, y, u, v) in enumerate(((a1, b2, a2, b1), (a2, b0, a0, b2), (a0, b1, a1, b0))):
+        o = out[..., k]
+        np.multiply(x, y, out=o)
+        o -= u * v
+    return out
 
 
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Dot product over the last axis, shapes (..., 3) -> (...)."""
-    return np.einsum("...i,...i->...", a, b)
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    if a.shape[-1:] != (3,) or b.shape[-1:] != (3,):
+        return np.einsum("...i,...i->...", a, b)
+    out = a[..., 0] * b[..., 0]
+    out += a[..., 1] * b[..., 1]
+    out += a[..., 2] * b[..., 2]
+    return out
+
+
+#: Rows per BLAS call in :func:`matvec`: small enough that OpenBLAS stays on one thread (its threads, woken
+#: for one large (N, 3) x (3, 3) product, made it 30x slower on a loaded 2-core machine), large enough to
+#: amortise the call.
+_MATVEC_ROWS = 1024
+
+
+def matvec(M: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``M x`` for one constant matrix ``M`` (3, 3) and vectors ``x`` (..., 3): ``einsum('ij,...j->...i')``,
+    computed as blocks of ``x @ M.T`` (several times faster than einsum on a trailing dimension of 3)."""
+    M = np.asarray(M, dtype=float)
+    x = np.asarray(x, dtype=float)
+    flat = x.reshape(-1, x.shape[-1])
+    out = np.empty((flat.shape[0], M.shape[0]))
+    n_full = flat.shape[0] - flat.shape[0] % _MATVEC_ROWS
+    MT = M.T
+    if n_full:
+        out[:n_full] = (flat[:n_full].reshape(-1, _MATVEC_ROWS, flat.shape[1]) @ MT).reshape(n_full, -1)
+    if n_full < flat.shape[0]:
+        out[n_full:] = flat[n_full:] @ MT
+    return out.reshape(x.shape[:-1] + (M.shape[0],))
 
 
 def unit(x: np.ndarray) -> np.ndarray:
