@@ -70,7 +70,7 @@ def lift_direction_W(F_perp_W, f_perp, e_a_W, tol):
     return n, cross(n, e_a_W), level
 
 
-def attitude_from_flow(e_a_W, n_curve_W, alpha):
+def attitude_from_flow(e_a_W, n_curve_W, alpha, s_W=None):
     """The attitude of eq. 19, ``R_W_B = [c s n]``, from the body axes of eq. 18.
 
     Eq. 18: ``c = cos(alpha) e_a + sin(alpha) n_curve``, ``n = -sin(alpha) e_a + cos(alpha) n_curve``,
@@ -82,17 +82,28 @@ def attitude_from_flow(e_a_W, n_curve_W, alpha):
         Unit flow direction and lift direction in W.
     alpha : array_like, shape (...)
         Angle of attack [rad].
+    s_W : array_like, shape (..., 3), optional
+        ``n_curve x e_a`` when the caller has it already (:attr:`FlowState.s_W`); computed otherwise.
 
     Returns
     -------
     R_W_B : ndarray, shape (..., 3, 3)
         Columns are the FLU body axes in W.
     """
+    e_a_W = np.asarray(e_a_W, dtype=float)
+    n_curve_W = np.asarray(n_curve_W, dtype=float)
+    alpha = np.asarray(alpha, dtype=float)
     ca, sa = np.cos(alpha)[..., None], np.sin(alpha)[..., None]
-    c = ca * e_a_W + sa * n_curve_W
-    n = -sa * e_a_W + ca * n_curve_W
-    s = cross(n_curve_W, e_a_W)
-    return np.stack([c, s, n], axis=-1)
+    shape = np.broadcast_shapes(e_a_W.shape, n_curve_W.shape, ca.shape)
+    R = np.empty(shape + (3,))
+    # the columns written in place (no np.stack of temporaries); the same roundings as ca*e + sa*n, -sa*e + ca*n
+    c, s, n = R[..., 0], R[..., 1], R[..., 2]
+    np.multiply(ca, e_a_W, out=c)
+    c += sa * n_curve_W
+    np.multiply(ca, n_curve_W, out=n)
+    n -= sa * e_a_W
+    s[...] = cross(n_curve_W, e_a_W) if s_W is None else s_W
+    return R
 
 
 def aero_force_W(q, S, C_L, C_D, e_a_W, n_curve_W):
@@ -122,7 +133,7 @@ class FlowState:
     ``v_a_W`` air-relative velocity, ``e_a_W`` flow direction, ``speed`` its regularised norm [m/s],
     ``q`` dynamic pressure [Pa], ``F_req_W`` (eq. 14), ``f_par``, ``F_perp_W``, ``f_perp`` (eq. 15),
     ``n_curve_W`` (eq. 16), ``level`` the wings-level mask and ``zero_airspeed`` the samples whose flow
-    frame is undefined (Sec. III-B).
+    frame is undefined (Sec. III-B); ``s_W = n_curve x e_a`` (eq. 17) or None.
     """
 
     v_a_W: np.ndarray
@@ -136,6 +147,7 @@ class FlowState:
     n_curve_W: np.ndarray
     level: np.ndarray
     zero_airspeed: np.ndarray
+    s_W: np.ndarray | None = None  # n_curve x e_a (eq. 17), when the producer computed it
 
 
 def flow_from_force(v_a_W, e_a_W, speed, q, F_req_W, force_scale, zero_airspeed=None) -> FlowState:
@@ -144,18 +156,21 @@ def flow_from_force(v_a_W, e_a_W, speed, q, F_req_W, force_scale, zero_airspeed=
     ``force_scale`` [N] sets the wings-level threshold ``f_perp <= 1e-12 force_scale``.
     """
     f_par, F_perp, f_perp = decompose_required_force(F_req_W, e_a_W)
-    n_curve, _, level = lift_direction_W(F_perp, f_perp, e_a_W, 1e-12 * force_scale)
+    n_curve, s, level = lift_direction_W(F_perp, f_perp, e_a_W, 1e-12 * force_scale)
     za = np.zeros(np.shape(f_par), bool) if zero_airspeed is None else zero_airspeed
     return FlowState(v_a_W=v_a_W, e_a_W=e_a_W, speed=speed, q=q, F_req_W=F_req_W, f_par=f_par, F_perp_W=F_perp,
-                     f_perp=f_perp, n_curve_W=n_curve, level=level, zero_airspeed=za)
+                     f_perp=f_perp, n_curve_W=n_curve, level=level, zero_airspeed=za,
+                     s_W=s if np.shape(s) == np.shape(n_curve) else None)
 
 
 def flow_state(m, v_W, a_W, w_W, f_ext_W, rho, g_W, eps_airspeed) -> FlowState:
     """Steps 0-3 for sampled motion: air velocity (eq. 4), flow direction and ``q`` (eq. 6), the required
     force (eq. 14) and Steps 2-3 (:func:`flow_from_force`). Arrays of shape (N, 3) in W, ``rho`` (N,)."""
     v_a = v_W - w_W
-    e_a, speed = aero.flow_direction(v_a, eps_airspeed)
+    v_a_norm = norm(v_a)
+    speed = np.maximum(v_a_norm, eps_airspeed)  # aero.flow_direction, reusing |v_a| for the zero-airspeed mask
+    e_a = v_a / speed[..., None]
     q = aero.dynamic_pressure(rho, speed)
     F_req = required_force_W(m, a_W, g_W, f_ext_W)
     return flow_from_force(v_a, e_a, speed, q, F_req, norm(F_req) + m * norm(g_W),
-                           zero_airspeed=norm(v_a) < eps_airspeed)
+                           zero_airspeed=v_a_norm < eps_airspeed)

@@ -116,7 +116,7 @@ def _rates(flow: FlowState, a_a, F_req_dot):
     return e_a_dot, n_dot, f_par_dot, f_perp_dot
 
 
-def _omega_from_jet(e_a, e_a_dot, n, n_dot, alpha, alpha_dot):
+def _omega_from_jet(e_a, e_a_dot, n, n_dot, alpha, alpha_dot, s=None):
     """Angular velocity of eq. 19's ``R = [c s n]`` from the derivatives of eq. 18.
 
     Eq. 24, ``omega_W = (c x c_dot + s x s_dot + n x n_dot)/2``, is evaluated in the equivalent
@@ -124,7 +124,7 @@ def _omega_from_jet(e_a, e_a_dot, n, n_dot, alpha, alpha_dot):
     turns at ``e_a x e_a_dot - (s . n_curve_dot) e_a`` and the body pitches about ``s`` by ``alpha``
     (eq. 18 is a rotation by ``-alpha`` about ``s``), so ``omega_W = omega_traj - alpha_dot s``.
     """
-    s = cross(n, e_a)
+    s = cross(n, e_a) if s is None else s
     return cross(e_a, e_a_dot) - dot(s, n_dot)[..., None] * e_a - alpha_dot[..., None] * s
 
 
@@ -239,7 +239,7 @@ def _omega_dot_snap_jet(ac, inp: _Inputs, eps_airspeed, alpha, dCL, dCD, prefer_
         bal_h = solve_balance(fl.f_par, fl.f_perp, Qh, ac.polar, dC_L=dCL, dC_D=dCD, alpha_prev=alpha,
                               branches="physical", prefer_valid=prefer_valid)
         ah, _ = picked_or_nearest(bal_h, alpha)
-        Rh = attitude_from_flow(fl.e_a_W, fl.n_curve_W, ah)
+        Rh = attitude_from_flow(fl.e_a_W, fl.n_curve_W, ah, fl.s_W)
         a_h, j_h, wd_h, fd_h = _jet_derivatives(inp, hs)
         om_W, _ = _analytic_omega(ac, fl, ah, ac.polar.CL(ah) + dCL, ac.polar.CD(ah) + dCD, a_h, j_h, wd_h, fd_h,
                                   inp.rho)
@@ -356,4 +356,4 @@ def _analytic_omega(ac, flow: FlowState, alpha, C_L, C_D, a_W, j_W, w_dot, f_ext
     with np.errstate(divide="ignore", invalid="ignore"):
         alpha_dot = -(g_fpar * f_par_dot + g_fperp * f_perp_rate + g_Q * Q_dot) / g_a
     alpha_dot = np.where(np.isfinite(alpha_dot), alpha_dot, 0.0)
-    return _omega_from_jet(flow.e_a_W, e_a_dot, flow.n_curve_W, n_dot, alpha, alpha_dot), alpha_dot
+    return _omega_from_jet(flow.e_a_W, e_a_dot, flow.n_curve_W, n_dot, alpha, alpha_dot, flow.s_W), alpha_dot

@@ -140,7 +140,7 @@ def _pass(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, tau_ext_B, 
     alpha, T = picked_or_nearest(bal, prev)
     C_L = ac.polar.CL(alpha) + dCL
     C_D = ac.polar.CD(alpha) + dCD
-    R = attitude_from_flow(flow.e_a_W, flow.n_curve_W, alpha)
+    R = attitude_from_flow(flow.e_a_W, flow.n_curve_W, alpha, flow.s_W)
     za = flow.zero_airspeed
     if np.any(za):  # Sec. III-B zero airspeed
         R[za], T_z = thrust_along_force(flow.F_req_W[za])
