@@ -113,11 +113,13 @@ def _physical(fp, fq, Qa, dL, dD, apa, bad, polar: Polar, n_grid: int, tangent_t
     width = np.full(n, WINDOWS[0])  # the first window's half-width about alpha_prev
     skip_range = np.zeros(n, bool)  # proven: no root inside the validity range
     if isinstance(polar, LinearParabolicPolar) and todo.size:
-        x, T, ok, root, absent = fast_physical(fp[todo], fq[todo], Qa[todo], dL[todo], dD[todo], polar)
-        idx = todo[ok]
-        out["alpha"][idx], out["T"][idx], out["branch"][idx] = x[ok], T[ok], 0
+        every = todo.size == n  # no gathers (copies) of the inputs when every sample is finite
+        x, T, ok, root, absent = fast_physical(*((z if every else z[todo]) for z in (fp, fq, Qa, dL, dD)), polar)
+        idx = slice(None) if every and ok.all() else todo[ok]
+        x_ok, T_ok = (x, T) if isinstance(idx, slice) else (x[ok], T[ok])
+        out["alpha"][idx], out["T"][idx], out["branch"][idx] = x_ok, T_ok, 0
         out["n_branches"][idx] = 1
-        out["alphas"][idx, 0], out["thrusts"][idx, 0] = x[ok], T[ok]
+        out["alphas"][idx, 0], out["thrusts"][idx, 0] = x_ok, T_ok
         for key in ("positive_thrust", "in_validity"):
             out[key][idx, 0] = True
         out["converged"][idx] = out["valid"][idx] = True

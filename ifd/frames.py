@@ -57,14 +57,7 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Dot product over the last axis, shapes (..., 3) -> (...)."""
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    if a.shape[-1:] != (3,) or b.shape[-1:] != (3,):
-        return np.einsum("...i,...i->...", a, b)
-    out = a[..., 0] * b[..., 0]
-    out += a[..., 1] * b[..., 1]
-    out += a[..., 2] * b[..., 2]
-    return out
+    return np.einsum("...i,...i->...", a, b)
 
 
 #: Rows per BLAS call in :func:`matvec`: small enough that OpenBLAS stays on one thread (its threads, woken

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .aircraft import StabilityDerivatives
-from .frames import D, flu_to_frd, matvec
+from .frames import D, matvec
 
 
 def passive_coefficients_B(d: StabilityDerivatives, alpha, beta):
@@ -26,10 +26,12 @@ def passive_coefficients_B(d: StabilityDerivatives, alpha, beta):
     alpha = np.asarray(alpha, dtype=float)
     beta = np.asarray(beta, dtype=float)
     alpha, beta = np.broadcast_arrays(alpha, beta)
-    C_FRD = np.stack(
-        [d.Cl0 + d.Cl_beta * beta, d.Cm0 + d.Cm_alpha * alpha, d.Cn0 + d.Cn_beta * beta], axis=-1
-    )
-    return flu_to_frd(C_FRD)
+    C_B = np.empty(alpha.shape + (3,))
+    # the FRD coefficients, C_m and C_n negated into FLU (flu_to_frd), written in place
+    C_B[..., 0] = d.Cl0 + d.Cl_beta * beta
+    np.negative(d.Cm0 + d.Cm_alpha * alpha, out=C_B[..., 1])
+    np.negative(d.Cn0 + d.Cn_beta * beta, out=C_B[..., 2])
+    return C_B
 
 
 def control_effectiveness_FRD(d: StabilityDerivatives) -> np.ndarray:
