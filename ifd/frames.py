@@ -60,28 +60,6 @@ def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.einsum("...i,...i->...", a, b)
 
 
-#: Rows per BLAS call in :func:`matvec`: small enough that OpenBLAS stays on one thread (its threads, woken
-#: for one large (N, 3) x (3, 3) product, made it 30x slower on a loaded 2-core machine), large enough to
-#: amortise the call.
-_MATVEC_ROWS = 1024
-
-
-def matvec(M: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """``M x`` for one constant matrix ``M`` (3, 3) and vectors ``x`` (..., 3): ``einsum('ij,...j->...i')``,
-    computed as blocks of ``x @ M.T`` (several times faster than einsum on a trailing dimension of 3)."""
-    M = np.asarray(M, dtype=float)
-    x = np.asarray(x, dtype=float)
-    flat = x.reshape(-1, x.shape[-1])
-    out = np.empty((flat.shape[0], M.shape[0]))
-    n_full = flat.shape[0] - flat.shape[0] % _MATVEC_ROWS
-    MT = M.T
-    if n_full:
-        out[:n_full] = (flat[:n_full].reshape(-1, _MATVEC_ROWS, flat.shape[1]) @ MT).reshape(n_full, -1)
-    if n_full < flat.shape[0]:
-        out[n_full:] = flat[n_full:] @ MT
-    return out.reshape(x.shape[:-1] + (M.shape[0],))
-
-
 def unit(x: np.ndarray) -> np.ndarray:
     """``x / |x|`` over the last axis, shape (..., 3)."""
     return x / norm(x, keepdims=True)

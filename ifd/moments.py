@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .aircraft import StabilityDerivatives
-from .frames import D, matvec
+from .frames import D
 
 
 def passive_coefficients_B(d: StabilityDerivatives, alpha, beta):
@@ -60,7 +60,9 @@ def damping_matrix_B(d: StabilityDerivatives, rho, V, S, b, c):
 
 def moment_coefficients_B(d: StabilityDerivatives, alpha, beta, u):
     """``C_passive + B_eff u`` in FLU (eq. 27 without damping)."""
-    return passive_coefficients_B(d, alpha, beta) + matvec(control_effectiveness_B(d), u)
+    return passive_coefficients_B(d, alpha, beta) + np.einsum(
+        "ij,...j->...i", control_effectiveness_B(d), np.asarray(u, dtype=float)
+    )
 
 
 def force_coefficient_increments(d: StabilityDerivatives, u):
@@ -87,9 +89,9 @@ def allocate_controls(C_req_B, C_passive_B, B_eff_B, u_max, rcond: float = 1e-9)
     B = np.asarray(B_eff_B, dtype=float)
     B_pinv = np.linalg.pinv(B, rcond=rcond)
     dC = np.asarray(C_req_B, dtype=float) - np.asarray(C_passive_B, dtype=float)
-    u_raw = matvec(B_pinv, dC)
+    u_raw = np.einsum("...ij,...j->...i", B_pinv, dC)
     u_max = np.asarray(u_max, dtype=float)
     u = np.clip(u_raw, -u_max, u_max)
     saturated = np.abs(u_raw) > u_max
-    residual = dC - matvec(B, u)
+    residual = dC - np.einsum("...ij,...j->...i", B, u)
     return AllocationResult(u=u, u_unclipped=u_raw, saturated=saturated, residual_B=residual)

@@ -1,6 +1,6 @@
 """The faster vector algebra of the inversion core against the einsum/np.stack forms it replaced.
 
-The speed-ups (in-place components, blocked matmul, ``s = n_curve x e_a`` reused) reorder roundings only;
+The speed-ups (in-place components instead of ``np.stack``, ``s = n_curve x e_a`` reused) reorder roundings only;
 each is compared here with the literal formula on drawn inputs, to 1e-12 relative.
 """
 import numpy as np
@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from ifd import moments
 from ifd.aircraft import load_aircraft
 from ifd.flow import attitude_from_flow
-from ifd.frames import cross, matvec
+from ifd.frames import cross
 from ifd.steps import required_moment_coefficients_B
 
 seeds = st.integers(0, 2**32 - 1)
@@ -23,15 +23,12 @@ def _close(a, b, tol=1e-12):
 
 @given(seeds, sizes)
 @settings(max_examples=25, deadline=None)
-def test_cross_and_matvec_match_the_literal_forms(seed, n):
+def test_cross_matches_the_literal_form(seed, n):
     rng = np.random.default_rng(seed)
     a, b = rng.normal(size=(n, 3)) * 100, rng.normal(size=(n, 3))
-    M = rng.normal(size=(3, 3))
     assert _close(cross(a, b), np.cross(a, b))
-    assert _close(matvec(M, a), np.einsum("ij,...j->...i", M, a))
-    # broadcasting and a single vector
-    assert _close(cross(a[:1], b), np.cross(a[:1], b))
-    assert _close(matvec(M, b[0]) if n else matvec(M, np.ones(3)), M @ (b[0] if n else np.ones(3)))
+    assert _close(cross(a[:1], b), np.cross(a[:1], b))  # broadcasting
+    assert _close(cross(a[0], b[0]) if n else cross(np.ones(3), b[:0]), np.cross(a[0], b[0]) if n else b[:0])
 
 
 @given(seeds, st.integers(1, 50))
