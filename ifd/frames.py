@@ -46,7 +46,13 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     b = np.asarray(b, dtype=float)
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    # each component written in place (no np.stack of three temporaries); the same roundings as a1*b2 - a2*b1
+    for k, (x, y, u, v) in enumerate(((a1, b2, a2, b1), (a2, b0, a0, b2), (a0, b1, a1, b0))):
+        o = out[..., k]
+        np.multiply(x, y, out=o)
+        o -= u * v
+    return out
 
 
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -140,7 +140,7 @@ def _pass(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, tau_ext_B, 
     alpha, T = picked_or_nearest(bal, prev)
     C_L = ac.polar.CL(alpha) + dCL
     C_D = ac.polar.CD(alpha) + dCD
-    R = attitude_from_flow(flow.e_a_W, flow.n_curve_W, alpha)
+    R = attitude_from_flow(flow.e_a_W, flow.n_curve_W, alpha, flow.s_W)
     za = flow.zero_airspeed
     if np.any(za):  # Sec. III-B zero airspeed
         R[za], T_z = thrust_along_force(flow.F_req_W[za])
@@ -180,11 +180,11 @@ def steps_5_to_9(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, *, t
     for it in range(1, max_iter + 1):
         p = _pass(ac, flow, rho, omega_rule, tau_ext_B, dCL, dCD, prev, options)
         u_new = p.u
-        converged = np.abs(u_new - u).max(axis=-1) <= u_tol if u_new.size else np.zeros(shape, bool)
-        u = u_new
-        if not uses_controls:
+        if not uses_controls:  # one pass settles it (nothing to compare)
             converged = np.ones(shape, bool)
             break
+        converged = np.abs(u_new - u).max(axis=-1) <= u_tol if u_new.size else np.zeros(shape, bool)
+        u = u_new
         if converged.all():
             break
         dCL, dCD = moments.force_coefficient_increments(d, u)
