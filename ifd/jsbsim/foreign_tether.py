@@ -312,6 +312,12 @@ def _axis_split(tc: _Tethered, funcs: dict, ac: Aircraft, x: _Inputs, throttle: 
     return tuple(out)
 
 
+def identification_anchor_m(spec: str, circle: Circle) -> float:
+    """The anchor height [m] that puts ``circle`` at the altitude ``spec`` (``jsbsim:NAME[@V,H]``) was identified at:
+    that altitude minus the circle's height above its anchor, not below the ground (0)."""
+    return max(parse_spec(spec)[1].altitude_m - float(circle.geometry().z0), 0.0)
+
+
 def real_aircraft_check(spec: str, ac: Aircraft, circle: Circle, *, points: int = 36,
                         planet: SpherePlanet | None = None, anchor_height_m: float = 0.0) -> RealTetherCheck:
     """The IFD's circle of ``ac`` (the model identified from ``spec`` = ``jsbsim:NAME[@V,H]``) flown on a tethered

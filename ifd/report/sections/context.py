@@ -11,8 +11,8 @@ import time
 from pathlib import Path
 
 from ...aircraft import Aircraft
-from ...jsbsim.foreign_tether import real_aircraft_check
-from ...jsbsim.identified_file import load_any_aircraft, parse_spec
+from ...jsbsim.foreign_tether import identification_anchor_m, real_aircraft_check
+from ...jsbsim.identified_file import load_any_aircraft
 from ...compare.conventions_live import LiveConventions, live_conventions
 from ...compare.existence_at_circle import ExistenceAtCircle, existence_at_circle
 from ...compare.fly_experiments import (Experiment, circle_experiments, figure_eight_experiments,
@@ -160,9 +160,8 @@ class Context:
         c = self.case
         circle = Circle(L=c.tether_length_m, v0=c.speed_mps, F_ext=self.sweep.focus_N, clockwise=c.clockwise,
                         **c.geometry_kwargs())
-        anchor = max(parse_spec(c.aircraft)[1].altitude_m - float(circle.geometry().z0), 0.0)
         return real_aircraft_check(c.aircraft, self.aircraft, circle, points=c.checks["jsbsim_points"],
-                                   anchor_height_m=anchor)
+                                   anchor_height_m=identification_anchor_m(c.aircraft, circle))
 
     @_Result("conventions (ifd.conventions)")
     def conventions(self) -> LiveConventions:
