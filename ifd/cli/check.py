@@ -13,6 +13,7 @@ from pathlib import Path
 from ..jsbsim.identified_file import PREFIX, load_any_aircraft, parse_spec
 from ..jsbsim import verdict as _verdict
 from ..jsbsim.circle import Circle
+from ..jsbsim.foreign_tether import identification_anchor_m
 from ..jsbsim.planet import SpherePlanet
 from ..jsbsim.results import RealTetherCheck, SuiteResult, TrimResiduals
 from ..jsbsim.results.foreign_check import KINDS
@@ -94,7 +95,7 @@ def _run(args) -> int:
     real = args.aircraft if args.aircraft.startswith(PREFIX) else None
     anchor = args.anchor_height
     if anchor is None:
-        anchor = max(parse_spec(real)[1].altitude_m - float(circle.geometry().z0), 0.0) if real else 0.0
+        anchor = identification_anchor_m(real, circle) if real else 0.0
     ac = load_any_aircraft(args.aircraft)
     planets = (None, None) if args.earth else (SpherePlanet(args.planet_radius), SpherePlanet(args.flight_planet_radius))
     suite = run_suite(ac, circle, points=args.points, revolutions=args.revolutions, earth=args.earth,
@@ -195,11 +196,8 @@ def _print_real(rc: RealTetherCheck) -> None:
         return (f"   {name:12s} {f_frd[0]:10.4g} {f_frd[1]:10.4g} {f_frd[2]:10.4g} | {f_w[0]:10.4g} {f_w[1]:10.4g} "
                 f"{f_w[2]:10.4g} | {m[0]:10.4g} {m[1]:10.4g} {m[2]:10.4g}")
 
-    zero = (0.0, 0.0, 0.0)
-    for k in s.force_N:
-        m = s.moment_FRD(k) if k in s.moment_Nm else zero
-        print(row(k, s.force_FRD(k), s.force_wind(k), m))
-    print(row("total", s.force_FRD(), s.force_wind(), s.moment_FRD()))
+    for k, f, f_w, m in s.readings():
+        print(row(k, f, f_w, m))
     print("   aerodynamics by axis at phase 0: JSBSim - identified model, by kind of term")
     print("   axis   unit  " + "".join(f"{k:>11s}" for k in KINDS) + "      total  largest  (JSBSim's largest term)")
     for a in rc.axes:

@@ -100,6 +100,14 @@ class SourceSplit:
         """(roll, pitch, yaw) [N m], FRD."""
         return D @ (self.total_moment_Nm if source is None else self.moment_Nm[source])
 
+    def readings(self):
+        """``(source, force FRD, (drag, side, lift), moment (roll, pitch, yaw))`` per source, then ``"total"``; a source
+        with no moment (gravity, kinematics) reads a zero moment."""
+        zero = np.zeros(3)
+        rows = [(k, self.force_FRD(k), self.force_wind(k), self.moment_FRD(k) if k in self.moment_Nm else zero)
+                for k in self.force_N]
+        return rows + [("total", self.force_FRD(), self.force_wind(), self.moment_FRD())]
+
     def to_summary(self) -> dict:
         return {"force_FRD_N": {k: _floats(D @ v) for k, v in self.force_N.items()},
                 "force_drag_side_lift_N": {k: _floats(self.wind_axes_B @ v) for k, v in self.force_N.items()},

@@ -31,9 +31,7 @@ def render(ctx: Context) -> Section:
                        "in the case file names one)")
     rc = ctx.jsbsim_real_aircraft
     s = rc.split
-    src_rows = [[k, *s.force_FRD(k), *s.force_wind(k), *(s.moment_FRD(k) if k in s.moment_Nm else (0.0,) * 3)]
-                for k in s.force_N]
-    src_rows.append(["total", *s.force_FRD(), *s.force_wind(), *s.moment_FRD()])
+    src_rows = [[k, *f, *f_w, *m] for k, f, f_w, m in s.readings()]
     axis_rows = [[a.axis, a.unit, *(a.difference[k] for k in KINDS), a.total_difference, a.largest_kind]
                  for a in rc.axes]
     f_gap = float(np.linalg.norm(s.force_sum_N - s.total_force_N)) / rc.force_scale_N
