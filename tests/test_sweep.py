@@ -44,6 +44,23 @@ def _same(a, b) -> bool:
 
 # --- grid parsing ---------------------------------------------------------------------------------------------
 
+class _Stop(Exception):
+    pass
+
+
+def _interrupted_after(spec, folder, n_chunks: int) -> None:
+    """Run the sweep into ``folder`` and interrupt it after ``n_chunks`` chunks have been written."""
+    seen = []
+
+    def stop(k):
+        seen.append(k)
+        if len(seen) == n_chunks:
+            raise _Stop
+
+    with pytest.raises(_Stop):
+        run_sweep(spec, SweepStore(folder, spec.identity()), on_chunk=stop)
+
+
 def test_grid_values_lists_and_points():
     g = parse_grid("speed_mps=8:20:25, tension_N=0|5|12.5, colatitude_deg=40, aircraft=paper-2kg|class-a")
     assert g.names == ("speed_mps", "tension_N", "colatitude_deg", "aircraft")
@@ -132,16 +149,7 @@ def test_resumed_sweep_equals_uninterrupted(tmp_path):
     ref = run_sweep(spec, SweepStore(tmp_path / "ref", spec.identity()))
     assert ref.stats.n_points == 18 and ref.chunks_total == 5
 
-    class Stop(Exception):
-        pass
-
-    def stop_after_two(k, seen=[]):
-        seen.append(k)
-        if len(seen) == 2:
-            raise Stop
-
-    with pytest.raises(Stop):
-        run_sweep(spec, SweepStore(tmp_path / "cut", spec.identity()), on_chunk=stop_after_two)
+    _interrupted_after(spec, tmp_path / "cut", 2)
     assert len(list((tmp_path / "cut" / "points").glob("chunk-*.parquet"))) == 2
     done = []
     res = run_sweep(spec, SweepStore(tmp_path / "cut", spec.identity()), on_chunk=done.append)
@@ -384,16 +392,7 @@ def test_flights_per_point_resumed_and_on_a_cluster_give_the_same_rows(tmp_path,
     assert t.loc[~flown, "fly_status"].str.startswith("not_flown: ifd_infeasible (alpha_beyond_validity)").all()
     assert t.loc[~flown, "fly_max_position_error_m"].isna().all() and t.loc[~flown, "fly_lost"].isna().all()
 
-    class Stop(Exception):
-        pass
-
-    def stop(k, seen=[]):
-        seen.append(k)
-        if len(seen) == 2:
-            raise Stop
-
-    with pytest.raises(Stop):
-        run_sweep(spec, SweepStore(tmp_path / "cut", spec.identity()), on_chunk=stop)
+    _interrupted_after(spec, tmp_path / "cut", 2)
     run_sweep(spec, SweepStore(tmp_path / "cut", spec.identity()))
     addr, _ = cluster
     with DaskEngine(address=addr) as eng:
