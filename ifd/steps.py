@@ -161,13 +161,15 @@ def _pass(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, tau_ext_B, 
 
 def steps_5_to_9(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, *, tau_ext_B=None, alpha_prev=None,
                  branches: str = "all", prefer_valid: bool = True, max_iter: int = 50,
-                 u_tol: float = 1e-12) -> StepsResult:
+                 u_tol: float = 1e-12, min_iter: int = 1) -> StepsResult:
     """Steps 5-9 on a :class:`~ifd.flow.FlowState`, iterated when the controls change lift/drag
     (``CL_de`` or ``CD_de`` non-zero) until the deflections move by at most ``u_tol`` [rad].
 
     ``omega_rule`` is Step 7 (:data:`OmegaRule`): the general IFD passes its analytic or numerical rule,
     the tethered circle its closed form. ``branches``/``prefer_valid``/``alpha_prev`` go to
-    :func:`ifd.balance.solve_balance`; the edge cases follow the module docstring.
+    :func:`ifd.balance.solve_balance`; the edge cases follow the module docstring. ``min_iter`` passes are made
+    at least (when the controls change lift/drag): a batch cut into windows makes every window pass as often as
+    the slowest one, which is what one batch of all the samples does.
     """
     shape = np.shape(flow.f_par)
     d = ac.derivatives
@@ -185,7 +187,7 @@ def steps_5_to_9(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, *, t
             break
         converged = np.abs(u_new - u).max(axis=-1) <= u_tol if u_new.size else np.zeros(shape, bool)
         u = u_new
-        if converged.all():
+        if converged.all() and it >= min_iter:
             break
         dCL, dCD = moments.force_coefficient_increments(d, u)
         prev = p.alpha
