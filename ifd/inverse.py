@@ -26,6 +26,7 @@ from .dynamics import gravity_W
 from .flow import (FlowState, attitude_from_flow, decompose_required_force, flow_state,  # noqa: F401 (API)
                    level_reference, lift_direction_W, required_force_W)
 from .frames import FRDViews, cross, dot, norm, vee
+from .sample_windows import WINDOW_ROWS, Assembly, Window, windows
 from .steps import (INFEASIBLE, REASONS, Omega, aerodynamic_flags, feasible_from, picked_or_nearest,  # noqa: F401
                     required_moment_coefficients_B, steps_5_to_9)
 
@@ -164,6 +165,11 @@ class _Inputs:
     @property
     def n(self) -> int:
         return self.t.size
+
+    def window(self, w: Window) -> "_Inputs":
+        """The samples of window ``w`` (:mod:`ifd.sample_windows`)."""
+        return _Inputs(**{f: (None if getattr(self, f) is None else w.take(getattr(self, f), is_time=f == "t"))
+                          for f in self.__dataclass_fields__})
 
     def numdiff(self, x):
         """``dx/dt`` by second-order central differences (``np.gradient``, ``edge_order=2``)."""
@@ -324,13 +330,44 @@ def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None
     -------
     IFDResult
     """
-    ac = aircraft
     inp = _normalise(t, p_W, v_W, a_W, j_W, s_W, w_W, w_dot_W, w_ddot_W, f_ext_W, f_ext_dot_W, f_ext_ddot_W,
                      tau_ext_B, rho, g)
+    options = dict(eps_airspeed=eps_airspeed, max_iter=max_iter, u_tol=u_tol, branches=branches,
+                   prefer_valid=prefer_valid, jet_h=_jet_h)
+    if inp.n <= WINDOW_ROWS:
+        return _invert_window(aircraft, inp, alpha_prev, **options)
+    return _invert_windowed(aircraft, inp, alpha_prev, options)
+
+
+def _invert_windowed(ac: Aircraft, inp: _Inputs, alpha_prev, options: dict) -> IFDResult:
+    """:func:`invert` window by window (:mod:`ifd.sample_windows`): the same numbers as one window of all the
+    samples, bit for bit; where the controls change lift/drag every window makes as many Steps 5-9 passes as
+    the slowest one, as one window of all the samples would."""
+    ap = None if alpha_prev is None else np.broadcast_to(np.asarray(alpha_prev, dtype=float), (inp.n,))
+    wins = list(windows(inp.t, WINDOW_ROWS))
+
+    def run(w: Window, min_iter: int = 1) -> IFDResult:
+        return _invert_window(ac, inp.window(w), None if ap is None else w.take(ap), min_iter=min_iter, **options)
+
+    whole = Assembly(inp.n)
+    passes = []
+    for w in wins:
+        part = run(w)
+        whole.put(part, w)
+        passes.append(part.iterations)
+    for w, k in zip(wins, passes):
+        if k < max(passes):
+            whole.put(run(w, max(passes)), w)
+    return whole.result()
+
+
+def _invert_window(ac: Aircraft, inp: _Inputs, alpha_prev, *, eps_airspeed, max_iter, u_tol, branches, prefer_valid,
+                   jet_h, min_iter: int = 1) -> IFDResult:
+    """Steps 0-9 on validated inputs (:func:`invert`'s parameters)."""
     flow = _flow(ac, inp, eps_airspeed)
-    res = steps_5_to_9(ac, flow, inp.rho, _omega_rule(ac, inp, flow, eps_airspeed, prefer_valid, _jet_h),
+    res = steps_5_to_9(ac, flow, inp.rho, _omega_rule(ac, inp, flow, eps_airspeed, prefer_valid, jet_h),
                        tau_ext_B=inp.tau_ext_B, alpha_prev=alpha_prev, branches=branches, prefer_valid=prefer_valid,
-                       max_iter=max_iter, u_tol=u_tol)
+                       max_iter=max_iter, u_tol=u_tol, min_iter=min_iter)
     zero = flow.zero_airspeed
     flags = {"zero_airspeed": zero, "wings_level": flow.level & ~zero, **aerodynamic_flags(ac, res, zero)}
     alloc = res.allocation
