@@ -2,21 +2,9 @@
 window by window, so that a file of 1e7 rows needs the memory of one window, and the rows written equal, bit for
 bit, the rows of one :func:`ifd.inverse.invert` call over the whole file.
 
-Why windows overlap, and by how much (:data:`STENCIL`): every output of ``invert`` at a sample is pointwise in the
-sample except what is differentiated over the samples by second-order central differences (``np.gradient``):
-``omega_B`` from ``dR/dt`` (neighbours ``i +- 1``), ``omega_dot_B`` from ``d omega_B / dt`` (so ``i +- 2``), the
-wind's and the external force's rates and second rates when not given (``i +- 1``, ``i +- 2``). Next to the
-file's ends ``np.gradient``'s second-order one-sided formula reaches two samples inward, so the first row's
-``omega_dot_B`` depends on ``omega_B`` at rows 0-2, and that on row 3. A row whose window holds three samples
-on each side (or reaches the file's own end) is therefore computed exactly as in the whole file; a window's
-three edge rows on each side are context, written by the neighbouring window.
-
-One more subtlety of ``np.gradient``: for exactly equal time steps it switches to its uniform-spacing formula
-(the same derivative, other rounding). A window whose steps are all equal while the file's are not (e.g. a
-stretch of dyadic times in an irregular file) gets one extra sample beyond its context rows (a copy of its edge
-row, 1.5 steps further out): the window is then as irregular as the file, and the rows it writes do not see the
-extra sample. Whether the whole file is uniform is read, only when such a window occurs, by one pass over the
-``t`` column.
+Why windows overlap, by how much, and the one extra sample of a window whose time steps are all equal while the
+file's are not: :mod:`ifd.sample_windows` (the same rules serve ``invert``'s own windows in memory). Whether the
+whole file is uniform is read, only when such a window occurs, by one pass over the ``t`` column.
 """
 from __future__ import annotations
 
@@ -24,19 +12,11 @@ import numpy as np
 import pandas as pd
 
 from ..inverse import IFDResult, invert
+from ..sample_windows import STENCIL, extra_sample
 from ..views import trajectory_frame
 
-#: Samples on each side that an output row depends on (two differences, omega_dot of omega of R, and the
-#: one-sided formula at the file's ends reaching one sample further).
-STENCIL = 3
 #: Rows per window by default: with ~2.7 KB per row inside ``invert`` about 60 MB, whatever the file's length.
 CHUNK_ROWS = 20_000
-
-
-def _uniform(t: np.ndarray) -> bool:
-    """``np.gradient``'s own test for a uniform spacing."""
-    d = np.diff(t)
-    return bool(d.size) and bool((d == d[0]).all())
 
 
 class FileSpacing:
@@ -74,18 +54,14 @@ def _rows(cols: dict, lo: int, hi: int | None = None) -> dict:
 
 
 def _padded(win: dict, first: bool, last: bool, spacing: FileSpacing) -> tuple[dict, int]:
-    """The window with one irregular extra sample when it is uniform and the file is not (module docstring),
-    and the number of samples added in front (0 or 1)."""
-    t = win["t"]
-    if (first and last) or t.size < 2 or not _uniform(t) or spacing.uniform():
+    """The window with the extra sample of :func:`ifd.sample_windows.extra_sample` when it needs one, and the
+    number of samples added in front (0 or 1)."""
+    side, t_extra = extra_sample(win["t"], first, last, spacing.uniform)
+    if side == 0:
         return win, 0
-    if first:  # the extra sample after the end (the window's end is context here)
-        extra = {k: v[-1:] for k, v in win.items()}
-        extra["t"] = np.array([t[-1] + 1.5 * (t[-1] - t[-2])])
-        return _cat(win, extra), 0
-    extra = {k: v[:1] for k, v in win.items()}
-    extra["t"] = np.array([t[0] - 1.5 * (t[1] - t[0])])
-    return _cat(extra, win), 1
+    extra = {k: (v[-1:] if side > 0 else v[:1]) for k, v in win.items()}
+    extra["t"] = np.array([t_extra])
+    return (_cat(win, extra), 0) if side > 0 else (_cat(extra, win), 1)
 
 
 def invert_columns(ac, cols: dict, rho: float, g: float) -> IFDResult:
