@@ -5,6 +5,7 @@ from bench import best_rate
 
 from ifd import trajectories as tr
 from ifd.aircraft import load_aircraft
+from ifd import inverse
 from ifd.inverse import invert
 
 N = 1_000_000
@@ -20,6 +21,13 @@ def bench():
         rate = best_rate(lambda: invert(ac, **kw, branches=branches), N, repeat=2 if branches == "all" else 3)
         rows.append(dict(name=f"IFD invert, analytic omega, branches={branches} (1e6 helix samples)",
                          value=rate, unit="samples/s", target=1e6 if branches == "physical" else None))
+    one = inverse.WINDOW_ROWS
+    inverse.WINDOW_ROWS = N  # the same call as one window of all the samples (how invert ran before windows)
+    try:
+        rate = best_rate(lambda: invert(ac, **T.kwargs(3), branches="physical"), N, repeat=3)
+    finally:
+        inverse.WINDOW_ROWS = one
+    rows.append(dict(name="IFD invert, analytic omega, physical, one window of 1e6", value=rate, unit="samples/s"))
     rate = best_rate(lambda: invert(ac, **T.kwargs(2), branches="physical"), N, repeat=2)
     rows.append(dict(name="IFD invert, numerical omega, branches=physical", value=rate, unit="samples/s"))
     return rows
