@@ -288,32 +288,38 @@ def _remove_empty(folders: list[Path]) -> None:
             d.rmdir()
 
 
-def sweep_stale_temp_dirs(base: str | os.PathLike | None = None) -> list[str]:
-    """Remove ``<tmp>/ifd-<kind>-<pid>-*`` folders whose process is dead; returns the names removed."""
+def _remove_private_dirs(base: str | os.PathLike | None, doomed) -> list[str]:
+    """Remove the ``<base>/ifd-<kind>-<pid>-*`` folders (base: the temp folder) for which ``doomed(pid, entry)``
+    holds; returns the names removed."""
     base = Path(base or tempfile.gettempdir())
     removed = []
     with contextlib.suppress(OSError):
         for e in os.scandir(base):
             m = _PRIVATE_RE.match(e.name)
-            if m and int(m.group(1)) != os.getpid() and e.is_dir(follow_symlinks=False) \
-                    and e.stat(follow_symlinks=False).st_uid == os.getuid() and not _pid_alive(int(m.group(1))):
+            if m and doomed(int(m.group(1)), e):
                 shutil.rmtree(e.path, ignore_errors=True)
                 removed.append(e.name)
     return removed
+
+
+def _stale(pid: int, e: os.DirEntry) -> bool:
+    return pid != os.getpid() and e.is_dir(follow_symlinks=False) \
+        and e.stat(follow_symlinks=False).st_uid == os.getuid() and not _pid_alive(pid)
+
+
+def _own(pid: int, e: os.DirEntry) -> bool:
+    return pid == os.getpid() and e.is_dir(follow_symlinks=False)
+
+
+def sweep_stale_temp_dirs(base: str | os.PathLike | None = None) -> list[str]:
+    """Remove ``<tmp>/ifd-<kind>-<pid>-*`` folders whose process is dead; returns the names removed."""
+    return _remove_private_dirs(base, _stale)
 
 
 def remove_own_temp_dirs(base: str | os.PathLike | None = None) -> list[str]:
     """Remove this process's own ``<tmp>/ifd-<kind>-<pid>-*`` folders: the last step of an interrupted run, so a
     signal that lands inside a clean-up (and cut it short) leaves no debris either."""
-    base = Path(base or tempfile.gettempdir())
-    removed = []
-    with contextlib.suppress(OSError):
-        for e in os.scandir(base):
-            m = _PRIVATE_RE.match(e.name)
-            if m and int(m.group(1)) == os.getpid() and e.is_dir(follow_symlinks=False):
-                shutil.rmtree(e.path, ignore_errors=True)
-                removed.append(e.name)
-    return removed
+    return _remove_private_dirs(base, _own)
 
 
 def private_temp_dir(kind: str) -> Path:
