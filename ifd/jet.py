@@ -13,6 +13,13 @@ import math
 import numpy as np
 
 
+def _product_buffer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Zero coefficients for the product or quotient of two jets' coefficients ``a``, ``b``: the lower order of
+    the two, the broadcast of their trailing shapes."""
+    K = min(a.shape[0], b.shape[0])
+    return np.zeros((K,) + np.broadcast_shapes(a.shape[1:], b.shape[1:]))
+
+
 class Jet:
     """Taylor coefficients ``c`` of shape ``(K + 1, ...)``; ``derivative(k)`` is ``k! c[k]``."""
 
@@ -85,10 +92,8 @@ class Jet:
         if not isinstance(other, Jet):
             return Jet(self.c * np.asarray(other, dtype=float))
         a, b = self.c, other.c
-        K = min(a.shape[0], b.shape[0])
-        shape = np.broadcast_shapes(a.shape[1:], b.shape[1:])
-        out = np.zeros((K,) + shape)
-        for k in range(K):
+        out = _product_buffer(a, b)
+        for k in range(out.shape[0]):
             out[k] = sum(a[i] * b[k - i] for i in range(k + 1))
         return Jet(out)
 
@@ -98,10 +103,8 @@ class Jet:
         if not isinstance(other, Jet):
             return Jet(self.c / np.asarray(other, dtype=float))
         a, b = self.c, other.c
-        K = min(a.shape[0], b.shape[0])
-        shape = np.broadcast_shapes(a.shape[1:], b.shape[1:])
-        q = np.zeros((K,) + shape)
-        for k in range(K):
+        q = _product_buffer(a, b)
+        for k in range(q.shape[0]):
             q[k] = (a[k] - sum(b[i] * q[k - i] for i in range(1, k + 1))) / b[0]
         return Jet(q)
 
