@@ -13,7 +13,7 @@ from __future__ import annotations
 import contextlib
 from dataclasses import dataclass
 
-from .jsbsim_import import CollectingLogger, import_jsbsim
+from .jsbsim_import import CollectingLogger, buffered_logger, import_jsbsim
 
 #: FGTrim's modes as ``simulation/do_simple_trim`` takes them.
 TRIM_MODES = {"longitudinal": 0, "full": 1, "turn": 5}
@@ -37,32 +37,19 @@ class TrimOutcome:
 def _pass_counter(jsbsim):
     """A JSBSim logger that counts model passes and keeps the WARN/ERROR records (for the failure reason)."""
 
-    class PassCounter(jsbsim.FGLogger):
+    class PassCounter(buffered_logger(jsbsim)):
+        LOCATION = False
+
         def __init__(self):
             super().__init__()
             self.passes = 0
             self.records: list[str] = []
-            self._level, self._buf = 0, []
 
-        def set_level(self, level):
-            self._level, self._buf = int(level), []
-
-        def file_location(self, filename, line):
-            pass
-
-        def message(self, message):
-            self._buf.append(message)
-
-        def format(self, format):
-            pass
-
-        def flush(self):
-            text = "".join(self._buf)
+        def record(self, level, text):
             if "Run() for model FGPropagate" in text:
                 self.passes += 1
-            elif self._level >= _WARN and text.strip():
+            elif level >= _WARN and text.strip():
                 self.records.append(" ".join(text.split()))
-            self._buf = []
 
     return PassCounter()
 

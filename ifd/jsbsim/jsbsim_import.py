@@ -8,6 +8,7 @@ from __future__ import annotations
 
 
 _jsbsim = None
+_BufferedLogger = None
 
 
 class JSBSimError(ValueError):
@@ -25,6 +26,46 @@ def import_jsbsim():
     return _jsbsim
 
 
+def buffered_logger(jsbsim):
+    """The base class of this package's JSBSim loggers (built once, on first use: jsbsim is imported late). It
+    gathers the pieces of one log record (prefixed with its ``file:line`` when ``LOCATION``) and hands the
+    record's level and text to ``record`` when JSBSim flushes it."""
+    global _BufferedLogger
+    if _BufferedLogger is None:
+        class BufferedLogger(jsbsim.FGLogger):
+            LOCATION = True
+
+            def __init__(self):
+                super().__init__()
+                self._level = 0
+                self._buf: list[str] = []
+
+            def set_level(self, level):
+                self._level = int(level)
+                self._buf = []
+
+            def file_location(self, filename, line):
+                if self.LOCATION:
+                    self._buf.append(f"{filename}:{line}: ")
+
+            def message(self, message):
+                self._buf.append(message)
+
+            def format(self, format):
+                pass
+
+            def flush(self):
+                text = "".join(self._buf)
+                self._buf = []
+                self.record(self._level, text)
+
+            def record(self, level: int, text: str) -> None:  # pragma: no cover - interface
+                raise NotImplementedError
+
+        _BufferedLogger = BufferedLogger
+    return _BufferedLogger
+
+
 class CollectingLogger:
     """A JSBSim logger that prints nothing and keeps the WARN/ERROR/FATAL records (for error messages)."""
 
@@ -33,33 +74,17 @@ class CollectingLogger:
     @classmethod
     def instance(cls, jsbsim):
         if cls._inst is None:
-            class Logger(jsbsim.FGLogger):
+            class Logger(buffered_logger(jsbsim)):
                 def __init__(self):
                     super().__init__()
                     self.records: list[tuple[int, str]] = []
-                    self._level = 0
-                    self._buf: list[str] = []
 
-                def set_level(self, level):
-                    self._level = int(level)
-                    self._buf = []
-
-                def file_location(self, filename, line):
-                    self._buf.append(f"{filename}:{line}: ")
-
-                def message(self, message):
-                    self._buf.append(message)
-
-                def format(self, format):
-                    pass
-
-                def flush(self):
-                    if self._level >= int(jsbsim.LogLevel.WARN):
-                        text = " ".join("".join(self._buf).split())
+                def record(self, level, text):
+                    if level >= int(jsbsim.LogLevel.WARN):
+                        text = " ".join(text.split())
                         if text:
-                            self.records.append((self._level, text))
+                            self.records.append((level, text))
                             del self.records[:-50]
-                    self._buf = []
 
             cls._inst = Logger()
         return cls._inst
