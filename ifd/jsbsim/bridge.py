@@ -12,7 +12,6 @@ read back in SI and FLU; the attitude comes from JSBSim's own body-from-ECEF mat
 """
 from __future__ import annotations
 
-import contextlib
 import functools
 import math
 import shutil
@@ -26,7 +25,7 @@ from ..atomic import private_temp_dir
 from ..frames import D, euler321_to_rotation
 from . import model as _model
 from .geodesy import WGS84_A_FT, WGS84_B_FT, T_ec2l, geodetic_latitude, sea_level_radius
-from .loading import load_error, load_model
+from .loading import PrivateModelFolder, load_error, load_model
 from .planet import SpherePlanet
 from .state import JSBSimState, TurnTrimState
 from .transfer import euler321_one, flip_frd, ic_rows
@@ -45,7 +44,7 @@ _DERIV = ["accelerations/udot-ft_sec2", "accelerations/vdot-ft_sec2", "accelerat
           "accelerations/pdot-rad_sec2", "accelerations/qdot-rad_sec2", "accelerations/rdot-rad_sec2"]
 
 
-class Bridge:
+class Bridge(PrivateModelFolder):
     """One JSBSim instance flying ``aircraft`` on the spherical planet (or JSBSim's rotating Earth).
 
     ``earth=True`` skips the planet file: JSBSim's default WGS84 rotating Earth with J2, whose extra
@@ -134,21 +133,6 @@ class Bridge:
 
     def set(self, name: str, value: float) -> None:
         self.node(name).set_double_value(float(value))
-
-    def close(self):
-        if getattr(self, "_tmp", None) is not None:
-            shutil.rmtree(self._tmp, ignore_errors=True)
-            self._tmp = None
-
-    def __del__(self):  # pragma: no cover - best effort
-        with contextlib.suppress(Exception):
-            self.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
     # --- anchor frame ----------------------------------------------------------------------
     def _setup_anchor(self, h_m: float):

@@ -45,7 +45,7 @@ from .foreign_engines import EngineControls
 from .foreign_locate import ForeignError, jsbsim_root, locate, shipped_names
 from .foreign_trim import TRIM_MODES, TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, TrimOutcome, counted_trim
 from .foreign_types import SOURCES, MassProperties, Reading, euler321
-from .loading import load_error, load_model, reason_of, run_ic
+from .loading import PrivateModelFolder, load_error, load_model, reason_of, run_ic
 from .units import FT_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
 
 #: 1 inch in m (JSBSim's structural frame is in inches).
@@ -71,7 +71,7 @@ _READ_FIXED = tuple(
     + [f"velocities/{c}-rad_sec" for c in "pqr"] + [f"velocities/{c}-fps" for c in "uvw"])
 
 
-class ForeignAircraft(EngineControls):
+class ForeignAircraft(PrivateModelFolder, EngineControls):
     """One unmodified JSBSim aircraft in its own FGFDMExec (a temporary copy of its folder)."""
 
     def __init__(self, name_or_path: str, *, flaps_norm: float = 0.0, gear_down: bool | None = None):
@@ -151,22 +151,6 @@ class ForeignAircraft(EngineControls):
     def set(self, name: str, value: float) -> None:
         self.fdm[name] = float(value)
 
-    def close(self):
-        if getattr(self, "_tmp", None) is not None:
-            shutil.rmtree(self._tmp, ignore_errors=True)
-            self._tmp = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):  # pragma: no cover - best effort
-        try:
-            self.close()
-        except Exception:
-            pass
 
     # --- configuration --------------------------------------------------------------------------
     def configure(self):

@@ -1,7 +1,32 @@
 """Loading a JSBSim model (and running its initial condition) and refusing in one line: what
 :mod:`ifd.jsbsim.bridge` and :mod:`ifd.jsbsim.foreign` share when they open an FGFDMExec (the error class is the
-caller's, so this module imports neither)."""
+caller's, so this module imports neither), and the private model folder both own."""
 from __future__ import annotations
+
+import contextlib
+import shutil
+
+
+class PrivateModelFolder:
+    """What owns the private temporary folder (``self._tmp``, an :func:`ifd.atomic.private_temp_dir`) its
+    FGFDMExec loads the model from: ``close()`` removes it, also on leaving a ``with`` block and (best effort) when the object is collected."""
+
+    _tmp = None
+
+    def close(self):
+        if self._tmp is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+            self._tmp = None
+
+    def __del__(self):  # pragma: no cover - best effort
+        with contextlib.suppress(Exception):
+            self.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 def reason_of(records: list[tuple[int, str]]) -> str:
