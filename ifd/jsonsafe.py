@@ -27,3 +27,8 @@ def jsonable(x):
     if isinstance(x, Path):
         return str(x)
     return x
+
+
+def float_list(x) -> list[float]:
+    """``x`` (any array-like) flattened to a list of Python floats, as the JSON summaries store vectors."""
+    return [float(v) for v in np.asarray(x, dtype=float).reshape(-1)]

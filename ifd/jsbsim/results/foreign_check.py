@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...frames import D
+from ...jsonsafe import float_list
 
 #: The aerodynamic axes of JSBSim's ``<aerodynamics>`` as the check reads them (forces: wind axes, magnitudes of drag
 #: and lift; moments: FRD body axes about the CG).
@@ -19,10 +20,6 @@ AXES = ("drag", "side", "lift", "roll", "pitch", "yaw")
 KINDS = ("static", "sideslip", "rate", "control")
 TOLERANCE_NOTE = ("model-form errors of the identified model on the real aircraft: reported, not judged (the 1e-9 "
                   "tolerance applies to the identified model's own generated XML, check 1)")
-
-
-def _floats(x) -> list[float]:
-    return [float(v) for v in np.asarray(x, dtype=float).reshape(-1)]
 
 
 @dataclass(frozen=True)
@@ -109,13 +106,13 @@ class SourceSplit:
         return rows + [("total", self.force_FRD(), self.force_wind(), self.moment_FRD())]
 
     def to_summary(self) -> dict:
-        return {"force_FRD_N": {k: _floats(D @ v) for k, v in self.force_N.items()},
-                "force_drag_side_lift_N": {k: _floats(self.wind_axes_B @ v) for k, v in self.force_N.items()},
-                "moment_FRD_Nm": {k: _floats(D @ v) for k, v in self.moment_Nm.items()},
-                "total_force_FRD_N": _floats(self.force_FRD()), "total_force_drag_side_lift_N": _floats(self.force_wind()),
-                "total_moment_FRD_Nm": _floats(self.moment_FRD()),
-                "sum_minus_total_force_N": _floats(self.force_sum_N - self.total_force_N),
-                "sum_minus_total_moment_Nm": _floats(self.moment_sum_Nm - self.total_moment_Nm)}
+        return {"force_FRD_N": {k: float_list(D @ v) for k, v in self.force_N.items()},
+                "force_drag_side_lift_N": {k: float_list(self.wind_axes_B @ v) for k, v in self.force_N.items()},
+                "moment_FRD_Nm": {k: float_list(D @ v) for k, v in self.moment_Nm.items()},
+                "total_force_FRD_N": float_list(self.force_FRD()), "total_force_drag_side_lift_N": float_list(self.force_wind()),
+                "total_moment_FRD_Nm": float_list(self.moment_FRD()),
+                "sum_minus_total_force_N": float_list(self.force_sum_N - self.total_force_N),
+                "sum_minus_total_moment_Nm": float_list(self.moment_sum_Nm - self.total_moment_Nm)}
 
 
 @dataclass(frozen=True)
@@ -129,8 +126,8 @@ class RealPhase:
     thrust_N: float
 
     def to_summary(self) -> dict:
-        return {"phase_deg": self.phase_deg, "force_FRD_N": _floats(D @ self.force_N),
-                "moment_FRD_Nm": _floats(D @ self.moment_Nm), "alphadot_radps": self.alphadot_radps,
+        return {"phase_deg": self.phase_deg, "force_FRD_N": float_list(D @ self.force_N),
+                "moment_FRD_Nm": float_list(D @ self.moment_Nm), "alphadot_radps": self.alphadot_radps,
                 "thrust_N": self.thrust_N}
 
 

@@ -5,9 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
-def _floats(x) -> list[float]:
-    return [float(v) for v in np.asarray(x, dtype=float).reshape(-1)]
+from ...jsonsafe import float_list
 
 
 @dataclass(frozen=True)
@@ -29,7 +27,7 @@ class PhaseResidual:
         a, w = self.v_dot_B_mps2, self.omega_dot_B_radps2
         return dict(phase_deg=self.phase_deg, udot=float(a[0]), vdot=float(a[1]), wdot=float(a[2]),
                     pdot=float(w[0]), qdot=float(w[1]), rdot=float(w[2]),
-                    force_N=_floats(self.force_N), moment_Nm=_floats(self.moment_Nm))
+                    force_N=float_list(self.force_N), moment_Nm=float_list(self.moment_Nm))
 
 
 @dataclass(frozen=True)
@@ -67,9 +65,9 @@ class EarthTermsRow:
     moment_minus_terms_Nm: np.ndarray
 
     def to_summary(self) -> dict:
-        return dict(phase_deg=self.phase_deg, force_N=_floats(self.force_N), moment_Nm=_floats(self.moment_Nm),
-                    force_minus_terms_N=_floats(self.force_minus_terms_N),
-                    moment_minus_terms_Nm=_floats(self.moment_minus_terms_Nm))
+        return dict(phase_deg=self.phase_deg, force_N=float_list(self.force_N), moment_Nm=float_list(self.moment_Nm),
+                    force_minus_terms_N=float_list(self.force_minus_terms_N),
+                    moment_minus_terms_Nm=float_list(self.moment_minus_terms_Nm))
 
 
 EARTH_TERMS_NOTE = ("JSBSim's rotating WGS84 Earth: Coriolis and centrifugal terms (and the ECEF-rate terms of the "
