@@ -50,18 +50,16 @@ def fmt(v) -> str:
     return str(v)
 
 
+def _unit(c) -> str:
+    return f" {c.unit}" if c.unit else ""
+
+
 def _check_value(c) -> str:
-    if c.value is None:
-        return ""
-    u = f" {c.unit}" if c.unit else ""
-    return fmt(c.value) + u
+    return "" if c.value is None else fmt(c.value) + _unit(c)
 
 
 def _check_tol(c) -> str:
-    if c.tolerance is None:
-        return ""
-    u = f" {c.unit}" if c.unit else ""
-    return f"{c.op} {fmt(c.tolerance)}{u}"
+    return "" if c.tolerance is None else f"{c.op} {fmt(c.tolerance)}{_unit(c)}"
 
 
 CSS = """
