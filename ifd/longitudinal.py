@@ -126,17 +126,21 @@ class _ShiftedPolar(Polar):
     periodic: bool = True
     alpha_valid: tuple = (-math.pi, math.pi)
 
+    def _base_alpha(self, a):
+        """The base polar's angle (from the zero-lift line) of seed 000's alpha ``a`` (to the thrust line)."""
+        return wrap_angle(np.asarray(a, float) - self.delta)
+
     def CL(self, a):
-        return self.base.CL(wrap_angle(np.asarray(a, float) - self.delta))
+        return self.base.CL(self._base_alpha(a))
 
     def CD(self, a):
-        return self.base.CD(wrap_angle(np.asarray(a, float) - self.delta))
+        return self.base.CD(self._base_alpha(a))
 
     def dCL(self, a):
-        return self.base.dCL(wrap_angle(np.asarray(a, float) - self.delta))
+        return self.base.dCL(self._base_alpha(a))
 
     def dCD(self, a):
-        return self.base.dCD(wrap_angle(np.asarray(a, float) - self.delta))
+        return self.base.dCD(self._base_alpha(a))
 
 
 def thrust_line_polar(polar: Polar, delta: float) -> Polar:
