@@ -6,7 +6,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..model import Section
+from ..model import Check, Section
 
 
 class NotAvailable(Exception):
@@ -33,6 +33,14 @@ def suite_part(suite, parts: tuple[str, ...], what: str, present: bool, missing:
             raise RuntimeError(f"JSBSim {what} failed: {suite.errors[part]}")
     if not present:
         raise NotAvailable(f"the JSBSim checks returned no {missing}")
+
+
+def residual_checks(checks: tuple[tuple[str, str], ...], force_rel: float, moment_rel: float, tol: dict,
+                    where: str = "") -> tuple[Check, Check]:
+    """The section's first two declared ``checks`` (id, title): a JSBSim residual in forces / (m g) and in moments /
+    (q S b), each within the case's ``jsbsim_force_residual_rel`` and ``jsbsim_moment_residual_rel`` tolerances."""
+    return (Check.within(checks[0][0], checks[0][1], force_rel, tol["jsbsim_force_residual_rel"], "", where),
+            Check.within(checks[1][0], checks[1][1], moment_rel, tol["jsbsim_moment_residual_rel"], "", where))
 
 
 def deg(x) -> float:

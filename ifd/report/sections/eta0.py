@@ -7,7 +7,7 @@ from ...compare.sweep import classical_turn, solution_summary
 from ...jsbsim.results import TurnTrimRow
 from .. import figures
 from ..model import FAIL, INFO, Check, Figure, Section, Table
-from .base import NotAvailable, SectionSpec, short
+from .base import NotAvailable, SectionSpec, residual_checks, short
 from .context import Context
 
 TITLE = "No tether (eta = 0): IFD, classical turn and JSBSim's turn trim"
@@ -58,10 +58,7 @@ def _jsbsim_eta0(ctx: Context) -> tuple[tuple[Check, ...], dict]:
     except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: these checks fail, the IFD part stands
         return tuple(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}") for i, t in CHECKS[:2]), {}
     where = f"{len(tr.exact.residuals)} phases, F_ext = 0"
-    checks = (Check.within(CHECKS[0][0], CHECKS[0][1], tr.exact.max_force_residual_rel,
-                           tol["jsbsim_force_residual_rel"], "", where),
-              Check.within(CHECKS[1][0], CHECKS[1][1], tr.exact.max_moment_residual_rel,
-                           tol["jsbsim_moment_residual_rel"], "", where))
+    checks = residual_checks(CHECKS, tr.exact.max_force_residual_rel, tr.exact.max_moment_residual_rel, tol, where)
     return checks, {"jsbsim_eta0": {"force_residual_rel": tr.exact.max_force_residual_rel,
                                     "moment_residual_rel": tr.exact.max_moment_residual_rel,
                                     "points": len(tr.exact.residuals)}}

@@ -5,7 +5,7 @@ import numpy as np
 
 from .. import figures
 from ..model import INFO, Check, Figure, Section, Table
-from .base import NotAvailable, SectionSpec, short
+from .base import NotAvailable, SectionSpec, residual_checks, short
 from .context import Context
 
 TITLE = "The same residuals on JSBSim's rotating Earth"
@@ -49,11 +49,8 @@ def render(ctx: Context) -> Section:
                             "residual minus terms, moments / (q S b)": T[:, 3]},
                             tol["jsbsim_force_residual_rel"])),),
         checks=(Check("earth_terms", "size of the Earth terms, forces / (m g)", INFO, et.max_terms_force_rel,
-                      detail=f"moments / (q S b): {short(et.max_terms_moment_rel)}"),
-                Check.within("earth_force_minus_terms", CHECKS[0][1], et.max_force_residual_minus_terms_rel,
-                             tol["jsbsim_force_residual_rel"]),
-                Check.within("earth_moment_minus_terms", CHECKS[1][1], et.max_moment_residual_minus_terms_rel,
-                             tol["jsbsim_moment_residual_rel"])),
+                      detail=f"moments / (q S b): {short(et.max_terms_moment_rel)}"),)
+        + residual_checks(CHECKS, et.max_force_residual_minus_terms_rel, et.max_moment_residual_minus_terms_rel, tol),
         results={k: v for k, v in et.to_summary().items() if k != "rows"})
 
 

@@ -6,7 +6,7 @@ import numpy as np
 from .. import figures
 from ..model import FAIL, INFO, Check, Figure, Section, Table
 from ...jsbsim.results import SuiteResult
-from .base import SectionSpec, suite_part
+from .base import SectionSpec, residual_checks, suite_part
 from .context import Context
 
 TITLE = "JSBSim trim residuals along the circle"
@@ -118,9 +118,7 @@ def render(ctx: Context) -> Section:
     return Section(
         "jsbsim_residuals", TITLE, paragraphs=(text, f"What limits the figure: {tr.limit}"),
         tables=sweep_tables + (phase_table,) + branch_tables, figures=(fig,),
-        checks=(Check.within("jsbsim_force_residual", CHECKS[0][1], fr, tol["jsbsim_force_residual_rel"], "", where),
-                Check.within("jsbsim_moment_residual", CHECKS[1][1], mr, tol["jsbsim_moment_residual_rel"], "",
-                             where)) + _info(tr) + branch_checks,
+        checks=residual_checks(CHECKS, fr, mr, tol, where) + _info(tr) + branch_checks,
         results={"jsbsim_version": js.jsbsim_version, "tension_N": js.tension_N,
                  "max_force_residual_rel": fr, "max_moment_residual_rel": mr,
                  "per_tension": js.sweep.to_summary() if js.sweep is not None else None,

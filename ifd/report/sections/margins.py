@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ...compare.margins import Margins, reason_words
 from ..model import FAIL, Check, Section, Table
-from .base import SectionSpec
+from .base import SectionSpec, residual_checks
 from .context import Context
 
 TITLE = "Flight condition and feasibility margins"
@@ -54,10 +54,7 @@ def _nearest(ctx: Context, m: Margins) -> tuple[Table, tuple[Check, ...], dict]:
         return table, tuple(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}") for i, t in CHECKS), {}
     n = len(tr.exact.residuals)
     where = f"v0 = {v:.4g} m/s, F_ext = {sw.focus_N:.6g} N, {n} phases"
-    checks = (Check.within(CHECKS[0][0], CHECKS[0][1], tr.exact.max_force_residual_rel,
-                           tol["jsbsim_force_residual_rel"], "", where),
-              Check.within(CHECKS[1][0], CHECKS[1][1], tr.exact.max_moment_residual_rel,
-                           tol["jsbsim_moment_residual_rel"], "", where))
+    checks = residual_checks(CHECKS, tr.exact.max_force_residual_rel, tr.exact.max_moment_residual_rel, tol, where)
     return table, checks, {"nearest": {"speed_mps": v, "solution": {k: near[k] for _, k, _ in keys},
                                        "feasible": near["feasible"],
                                        "jsbsim_force_residual_rel": tr.exact.max_force_residual_rel,
