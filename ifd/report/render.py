@@ -150,15 +150,19 @@ def _displayed(t):
     return list(t.display), [[r[i] for i in idx] for r in t.rows]
 
 
+def _check_cells_html(c) -> str:
+    """A check's status, title, value and tolerance cells (the first four columns of every table of checks)."""
+    return (f'<td class="st-{c.status}">{_STATUS_WORD[c.status]}</td><td>{_e(c.title)}</td>'
+            f'<td class="num">{_e(_check_value(c))}</td><td class="num">{_e(_check_tol(c))}</td>')
+
+
 def _checks_html(checks) -> str:
     if not checks:
         return ""
     out = ['<div class="scroll"><table><thead><tr><th>status</th><th>check</th><th>value</th><th>tolerance</th>'
            '<th>detail</th></tr></thead><tbody>']
     for c in checks:
-        out.append(f'<tr><td class="st-{c.status}">{_STATUS_WORD[c.status]}</td><td>{_e(c.title)}</td>'
-                   f'<td class="num">{_e(_check_value(c))}</td><td class="num">{_e(_check_tol(c))}</td>'
-                   f"<td>{_e(c.detail)}</td></tr>")
+        out.append(f"<tr>{_check_cells_html(c)}<td>{_e(c.detail)}</td></tr>")
     out.append("</tbody></table></div>")
     return "".join(out)
 
@@ -187,8 +191,7 @@ def _verdict_rows_html(pairs, detail: bool) -> str:
     out = ['<div class="scroll"><table><thead><tr><th>status</th><th>check</th><th>value</th><th>tolerance</th>'
            + ("<th>why</th>" if detail else "") + "<th>section</th></tr></thead><tbody>"]
     for s, c in pairs:
-        out.append(f'<tr><td class="st-{c.status}">{_STATUS_WORD[c.status]}</td><td>{_e(c.title)}</td>'
-                   f'<td class="num">{_e(_check_value(c))}</td><td class="num">{_e(_check_tol(c))}</td>'
+        out.append(f"<tr>{_check_cells_html(c)}"
                    + (f"<td>{_e(c.detail)}</td>" if detail else "")
                    + f'<td><a href="#{s.id}">{_e(s.id)}</a></td></tr>')
     out.append("</tbody></table></div>")
@@ -304,6 +307,11 @@ def _md_table(columns, rows, highlight=()) -> list[str]:
     return out
 
 
+def _check_cells(c) -> list[str]:
+    """A check's status, title, value and tolerance (the first four columns of every Markdown table of checks)."""
+    return [_STATUS_WORD[c.status], c.title, _check_value(c), _check_tol(c)]
+
+
 def render_markdown(summary: dict, sections: list[Section]) -> str:
     v = summary["verdict"]
     case = summary["inputs"]["case"]
@@ -318,7 +326,7 @@ def render_markdown(summary: dict, sections: list[Section]) -> str:
     out += _md_table(["section", "status", "passed", "failed", "not run", "information"],
                      [[s.title, s.status.replace("_", " "), *(_counts(s)[k] for k in (PASS, FAIL, NOT_RUN, INFO))]
                       for s in sections])
-    bad = [[_STATUS_WORD[c.status], c.title, _check_value(c), _check_tol(c), c.detail, s.id]
+    bad = [[*_check_cells(c), c.detail, s.id]
            for s in sections for c in s.checks if c.status in (FAIL, NOT_RUN)]
     out += ["", "### Did not pass", ""]
     out += _md_table(["status", "check", "value", "tolerance", "why", "section"], bad) if bad else [
@@ -330,7 +338,7 @@ def render_markdown(summary: dict, sections: list[Section]) -> str:
                 + (f": {c.detail}" if c.detail else "") for s, c in info]
     out += ["", "### Passed, against these tolerances", ""]
     out += _md_table(["status", "check", "value", "tolerance", "section"],
-                     [[_STATUS_WORD[c.status], c.title, _check_value(c), _check_tol(c), s.id]
+                     [[*_check_cells(c), s.id]
                       for s in sections for c in s.checks if c.status == PASS])
     for s in sections:
         out += ["", f"## {s.title} ({s.status.replace('_', ' ')})", ""]
@@ -342,7 +350,7 @@ def render_markdown(summary: dict, sections: list[Section]) -> str:
             out += [p, ""]
         if s.checks and s.show_checks:
             out += _md_table(["status", "check", "value", "tolerance", "detail"],
-                             [[_STATUS_WORD[c.status], c.title, _check_value(c), _check_tol(c), c.detail] for c in s.checks])
+                             [[*_check_cells(c), c.detail] for c in s.checks])
             out.append("")
         for f in s.figures:
             if f.files:
