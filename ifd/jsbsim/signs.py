@@ -20,6 +20,13 @@ def _flow_B(V: float, al: float, be: float) -> np.ndarray:
     return V * np.array([math.cos(al) * math.cos(be), -math.sin(be), -math.sin(al) * math.cos(be)])
 
 
+def _level_at(bridge: Bridge, p_W, v, **extra) -> None:
+    """JSBSim at ``p_W`` with its body axes on the world's (``R_W_B = I``, so ``v`` [m/s] is the velocity in both),
+    not rotating, initial condition run; ``extra`` goes to :meth:`Bridge.set_state` (``C_extra_B``)."""
+    bridge.set_state(p_W, v, np.eye(3), np.zeros(3), **extra)
+    bridge.run_ic()
+
+
 def _moment_checks(bridge: Bridge, ac: Aircraft, p_W, v_W) -> list[SignCheck]:
     """A positive FLU moment coefficient turns the aircraft the way the conventions say (and JSBSim's FRD
     pdot/qdot/rdot carry the signs of ``D``); the product of inertia couples roll into yaw.
@@ -28,8 +35,7 @@ def _moment_checks(bridge: Bridge, ac: Aircraft, p_W, v_W) -> list[SignCheck]:
     :meth:`Bridge.derivatives_raw`), converted here with :data:`ifd.frames.D`, never the bridge's converted
     read-back: a sign error in the bridge's frame map would be made once on the way in and could not be undone
     on the way out."""
-    bridge.set_state(p_W, v_W, np.eye(3), np.zeros(3))
-    bridge.run_ic()
+    _level_at(bridge, p_W, v_W)
     base = bridge.read()
     raw0 = bridge.derivatives_raw()[3:]
     qSb = base.qbar * ac.S_m2 * ac.b_m
@@ -39,8 +45,7 @@ def _moment_checks(bridge: Bridge, ac: Aircraft, p_W, v_W) -> list[SignCheck]:
     for i, (name, meaning) in enumerate(_MOMENTS):
         C = np.zeros(3)
         C[i] = 0.01
-        bridge.set_state(p_W, v_W, np.eye(3), np.zeros(3), C_extra_B=C)
-        bridge.run_ic()
+        _level_at(bridge, p_W, v_W, C_extra_B=C)
         frd = bridge.derivatives_raw()[3:] - raw0  # JSBSim's pdot, qdot, rdot [rad/s^2], FRD, as it reports them
         dw = D @ frd
         pred = Iinv @ (C * np.array([qSb, qSc, qSb]))
@@ -64,8 +69,7 @@ def _flow_checks(bridge: Bridge, ac: Aircraft, p_W, V: float) -> list[SignCheck]
     out = []
     al, be = math.radians(6.0), math.radians(4.0)
     v_B = _flow_B(V, al, be)
-    bridge.set_state(p_W, v_B, np.eye(3), np.zeros(3))
-    bridge.run_ic()
+    _level_at(bridge, p_W, v_B)
     st = bridge.read()
     e_a = v_B / np.linalg.norm(v_B)
     for nm, js_val, ifd_val in (("alpha", st.alpha, float(aero.angle_of_attack(e_a))),
@@ -75,8 +79,7 @@ def _flow_checks(bridge: Bridge, ac: Aircraft, p_W, V: float) -> list[SignCheck]
                              row="alpha_beta"))
     for be_deg in (0.0, 4.0):  # at beta = 0 JSBSim's DRAG/SIDE/LIFT coincide with eq. 7's directions
         v_B = _flow_B(V, al, math.radians(be_deg))
-        bridge.set_state(p_W, v_B, np.eye(3), np.zeros(3))
-        bridge.run_ic()
+        _level_at(bridge, p_W, v_B)
         st = bridge.read()
         e_a = v_B / np.linalg.norm(v_B)
         F_ifd = aero.aero_force_B(st.qbar, ac.S_m2, float(ac.polar.CD(st.alpha)), float(ac.polar.CL(st.alpha)),
