@@ -161,10 +161,12 @@ def aerodynamics_xml(ac: Aircraft) -> str:
     for k in ("Cl", "Cm", "Cn"):
         out.append(f'    <property value="0.0">ifd/{k}-extra</property>\n')
 
-    def defl(name, scale, cmd, trim, what):
+    def deflection(name, scale, what, body):
         return (f'    <function name="{name}">\n      <description>{what} [rad] = {_f(scale)} rad per unit command'
-                f"</description>\n      <product>{_val(scale)}<sum>{_prop(cmd)}{_prop(trim)}</sum></product>\n"
-                "    </function>\n")
+                f"</description>\n      {body}\n    </function>\n")
+
+    def defl(name, scale, cmd, trim, what):
+        return deflection(name, scale, what, f"<product>{_val(scale)}<sum>{_prop(cmd)}{_prop(trim)}</sum></product>")
 
     M = lateral_mixing_matrix(ac)
     out.append('    <!-- ifd/lateral-mixing = 1 (only for FGTrim, see lateral_mixing_matrix): aileron-cmd-norm '
@@ -176,25 +178,24 @@ def aerodynamics_xml(ac: Aircraft) -> str:
     def lat_defl(name, scale, cmd, trim, row, what):
         plain = _prod(f"<difference>{_val(1.0)}{mix}</difference>", _val(scale), f"<sum>{_prop(cmd)}{_prop(trim)}</sum>")
         mixed = _prod(mix, f"<sum>{_prod(_val(M[row, 0]), ail)}{_prod(_val(M[row, 1]), rud)}</sum>")
-        return (f'    <function name="{name}">\n      <description>{what} [rad] = {_f(scale)} rad per unit command'
-                f"</description>\n      <sum>{plain}{mixed}</sum>\n    </function>\n")
+        return deflection(name, scale, what, f"<sum>{plain}{mixed}</sum>")
 
     out.append(lat_defl("ifd/da-rad", da_max, "fcs/aileron-cmd-norm", "fcs/roll-trim-cmd-norm", 0, "aileron"))
     out.append(defl("ifd/de-rad", de_max, "fcs/elevator-cmd-norm", "fcs/pitch-trim-cmd-norm", "elevator"))
     out.append(lat_defl("ifd/dr-rad", dr_max, "fcs/rudder-cmd-norm", "fcs/yaw-trim-cmd-norm", 1, "rudder"))
     out += _polar_functions(pol, d, de, alpha)
     out.append(_sum_function("ifd/CY", [_prod(_val(d.CY_beta), beta)], "side-force coefficient CY_beta beta"))
-    out.append(_sum_function("ifd/Cl", [
-        _val(d.Cl0), _prod(_val(d.Cl_beta), beta), _prod(_val(d.Cl_p), bi2, p), _prod(_val(d.Cl_r), bi2, r),
-        _prod(_val(d.Cl_da), da), _prod(_val(d.Cl_dr), dr), _prop("ifd/Cl-extra")],
-        "rolling-moment coefficient (FRD)"))
+    def lateral(k, what):  # C_l and C_n have one form: C0 + C_beta beta + (C_p p + C_r r) b/2V + C_da da + C_dr dr
+        c = {term: _val(getattr(d, f"{k}{term}")) for term in ("0", "_beta", "_p", "_r", "_da", "_dr")}
+        return _sum_function(f"ifd/{k}", [
+            c["0"], _prod(c["_beta"], beta), _prod(c["_p"], bi2, p), _prod(c["_r"], bi2, r), _prod(c["_da"], da),
+            _prod(c["_dr"], dr), _prop(f"ifd/{k}-extra")], f"{what}-moment coefficient (FRD)")
+
+    out.append(lateral("Cl", "rolling"))
     out.append(_sum_function("ifd/Cm", [
         _val(d.Cm0), _prod(_val(d.Cm_alpha), alpha), _prod(_val(d.Cm_q), ci2, q), _prod(_val(d.Cm_de), de),
         _prop("ifd/Cm-extra")], "pitching-moment coefficient (FRD, positive nose-up)"))
-    out.append(_sum_function("ifd/Cn", [
-        _val(d.Cn0), _prod(_val(d.Cn_beta), beta), _prod(_val(d.Cn_p), bi2, p), _prod(_val(d.Cn_r), bi2, r),
-        _prod(_val(d.Cn_da), da), _prod(_val(d.Cn_dr), dr), _prop("ifd/Cn-extra")],
-        "yawing-moment coefficient (FRD)"))
+    out.append(lateral("Cn", "yawing"))
     out.append('    <function name="ifd/lift-sign">\n      <description>sign(cos alpha): seed eq. 7 lift direction '
                "e_L = unit(n - (n.e_a) e_a) equals JSBSim's wind-axis lift direction for |alpha| &lt; 90 deg and is its "
                "opposite beyond (e_Y = e_a x e_L flips with it)</description>\n"
