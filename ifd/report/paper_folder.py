@@ -22,25 +22,29 @@ def _csv(out: Path, name: str, rows: list[dict]) -> str:
     return f"{name}.csv"
 
 
+def _with_csv(out: Path, files: dict, key: str, stem: str, rows: list[dict]) -> None:
+    """Enter a drawn figure ``<stem>.png`` as ``files[key]`` and write its data beside it (``files[key + '_csv']``)."""
+    files[key] = f"{stem}.png"
+    files[f"{key}_csv"] = _csv(out, stem, rows)
+
+
+def _bank_curves(curves: dict, curve_key: str, x_key: str, x) -> list[dict]:
+    """The rows of a family of bank curves ``{curve: mu_deg(x)}``: one row per curve and abscissa."""
+    return [{curve_key: c, x_key: float(xi), "mu_deg": float(y)} for c, mu in curves.items() for xi, y in zip(x, mu)]
+
+
 def _fig1(out: Path, res: PaperReproduction) -> dict:
     f1 = res.fig1
     files = {}
     figures.paper_fig1a(out / "fig1a_bank_vs_eta", FIG1_ETA, f1.mu_vs_eta_deg, f1.zero_bank_eta, f1.kappa)
-    files["fig1a"] = "fig1a_bank_vs_eta.png"
-    files["fig1a_csv"] = _csv(out, "fig1a_bank_vs_eta", [
-        dict(theta_deg=td, eta=float(x), mu_deg=float(y)) for td, mu in f1.mu_vs_eta_deg.items()
-        for x, y in zip(FIG1_ETA, mu)])
+    _with_csv(out, files, "fig1a", "fig1a_bank_vs_eta", _bank_curves(f1.mu_vs_eta_deg, "theta_deg", "eta", FIG1_ETA))
     th_deg = np.degrees(FIG1_THETA)
     figures.paper_fig1b(out / "fig1b_bank_vs_theta", th_deg, f1.mu_vs_theta_deg, f1.kappa)
-    files["fig1b"] = "fig1b_bank_vs_theta.png"
-    files["fig1b_csv"] = _csv(out, "fig1b_bank_vs_theta", [
-        dict(eta=e, theta_deg=float(x), mu_deg=float(y)) for e, mu in f1.mu_vs_theta_deg.items()
-        for x, y in zip(th_deg, mu)])
+    _with_csv(out, files, "fig1b", "fig1b_bank_vs_theta", _bank_curves(f1.mu_vs_theta_deg, "eta", "theta_deg", th_deg))
     TH_deg = np.degrees(f1.grid_theta_rad)
     figures.paper_fig1c(out / "fig1c_bank_heatmap", f1.grid_eta, TH_deg, f1.grid_mu_deg, f1.locus_eta,
                         np.degrees(LOCUS_THETA))
-    files["fig1c"] = "fig1c_bank_heatmap.png"
-    files["fig1c_csv"] = _csv(out, "fig1c_bank_heatmap", [
+    _with_csv(out, files, "fig1c", "fig1c_bank_heatmap", [
         dict(eta=float(a), theta_deg=float(b), mu_deg=float(c))
         for a, b, c in zip(f1.grid_eta.ravel(), TH_deg.ravel(), f1.grid_mu_deg.ravel())])
     return files
@@ -54,8 +58,7 @@ def write_paper_folder(out: Path, res: PaperReproduction, progress=None) -> dict
     files["table1_csv"] = _csv(out, "table1_signs", res.table1)
     for key, f2 in res.fig2.items():
         figures.paper_fig2(out / f"fig2_reading_{key}", f2)
-        files[f"fig2_reading_{key}"] = f"fig2_reading_{key}.png"
-        files[f"fig2_reading_{key}_csv"] = _csv(out, f"fig2_reading_{key}", f2.rows)
+        _with_csv(out, files, f"fig2_reading_{key}", f"fig2_reading_{key}", f2.rows)
     files["sec5_csv"] = _csv(out, "sec5_both_readings", res.sec5_rows)
     files["table4_csv"] = _csv(out, "table4_derived", res.table4)
     files["paper_md"] = "paper.md"
