@@ -152,7 +152,7 @@ def build_parser(chosen: str | None = None) -> Parser:
     return parser
 
 
-def command_parser(sub, name: str, description: str) -> Parser:
+def command_parser(sub, name: str, description: str | None = None) -> Parser:
     """The parser of sub-command ``name`` in ``sub`` (the ``add_subparsers`` action), its help line from COMMANDS."""
     return sub.add_parser(name, help=COMMANDS[name][1], description=description)
 

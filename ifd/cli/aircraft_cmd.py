@@ -12,12 +12,12 @@ from pathlib import Path
 from ..aircraft import load_aircraft
 from ..atomic import atomic_write_text, check_writable_file
 from ..jsbsim import model
-from . import CliError
+from . import CliError, command_parser
 from .import_jsbsim import register_action as _register_import_jsbsim
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("aircraft", help="aircraft definitions: build the JSBSim XML from the TOML")
+    p = command_parser(subparsers, "aircraft")
     sub = p.add_subparsers(dest="aircraft_command", metavar="ACTION")
     b = sub.add_parser("build", help="generate NAME.xml and planet.xml from NAME.toml")
     b.add_argument("name", nargs="?", help="a shipped aircraft NAME or the path of a TOML file")

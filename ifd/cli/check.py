@@ -21,14 +21,13 @@ from ..jsbsim.suite import run_suite
 from ..jsonsafe import jsonable
 from ..report.case import CaseError, default_case, parse_case
 from ..tomlfile import read_toml
-from . import CliError
+from . import CliError, command_parser
 from .circle_args import add_circle_arguments
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("check", help="prove the IFD solution against JSBSim (residuals, flight, turn trim, signs)",
-                              description="Exit code 0 when every check holds its tolerance, 1 when one does not, 2 "
-                                          "for a user error; the last line printed is the verdict.")
+    p = command_parser(subparsers, "check", "Exit code 0 when every check holds its tolerance, 1 when one does not, 2 "
+                                            "for a user error; the last line printed is the verdict.")
     add_circle_arguments(p, defaults=dict(aircraft="paper-2kg", tether_length=20.0, speed=11.7, colatitude_deg=60.0),
                          tension_help="tether tension F_ext [N] (default: the zero-bank tension, eq. 43)")
     p.add_argument("--points", type=int, default=36, help="phases for the trim residuals (default 36)")

@@ -31,7 +31,7 @@ from ..path_table import TablePath
 from ..paths import FigureEight, Helix, Loop, Parallel, Tether
 from ..report.fly_figures import actuator_figure, error_figure, path_figure
 from ..wind import Wind
-from . import CliError, finite_float
+from . import CliError, command_parser, finite_float
 from .trajectory import REQUIRED as TRAJECTORY_REQUIRED
 from .trajectory import read_trajectory_csv
 
@@ -39,7 +39,7 @@ PATHS = ("circle", "figure-eight", "loop", "helix")
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("fly", help="fly a path closed loop in JSBSim with the IFD as feed-forward")
+    p = command_parser(subparsers, "fly")
     p.add_argument("--aircraft", default="paper-2kg", help="aircraft name or TOML path (default paper-2kg)")
     p.add_argument("--path", default="circle",
                    help=f"one of {', '.join(PATHS)} (default circle), or a trajectory CSV "

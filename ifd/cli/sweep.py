@@ -23,14 +23,14 @@ from ..sweep.progress import Progress
 from ..sweep.run import run_sweep
 from ..sweep.spec import make_spec
 from ..sweep.store import SweepStore
-from . import CliError, finite_float
+from . import CliError, command_parser, finite_float
 
 _ADDRESS = re.compile(r"^(tcp|tls|inproc|ucx)://[^\s/]+(:\d+)?$")
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser(
-        "sweep", help="feasibility envelope over a grid/Latin hypercube, JSBSim residuals per point (Dask)",
+    p = command_parser(
+        subparsers, "sweep",
         description="Sweep any numeric case parameter and the aircraft: the IFD of every point (vectorised), the "
                     "JSBSim residuals at K phases per point as tasks on a Dask cluster, Parquet rows written per "
                     "chunk (resumable), summary.json, envelope figures and an HTML page.")

@@ -8,13 +8,13 @@ import sys
 
 from ..jsbsim.foreign import locate
 from ..jsonsafe import jsonable
-from . import CliError
+from . import CliError, command_parser
 from .jsbsim_args import add_condition_arguments, condition_from_args
 from ..jsbsim.trim_compare import trim_compare
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("trim-compare", help="the IFD against FGTrim on an unmodified JSBSim aircraft")
+    p = command_parser(subparsers, "trim-compare")
     p.add_argument("--jsbsim-aircraft", required=True, metavar="NAME_OR_PATH",
                    help="a shipped JSBSim aircraft, a folder NAME/NAME.xml or an aircraft XML file")
     add_condition_arguments(p)
