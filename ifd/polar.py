@@ -60,6 +60,14 @@ class Polar:
         return {"name": self.name, "alpha_valid_deg": [math.degrees(a) for a in self.alpha_valid]}
 
 
+def lift_or_drag(which: str, lift, drag):
+    """``lift`` for ``which="CL"``, ``drag`` for ``"CD"`` (how a polar's two coefficients are named); any other
+    ``which`` is a KeyError."""
+    if which not in ("CL", "CD"):
+        raise KeyError(f"which must be 'CL' or 'CD', got {which!r}")
+    return lift if which == "CL" else drag
+
+
 def oswald_k(AR: float, e: float) -> float:
     """Induced-drag factor ``k = 1/(pi e AR)`` (seed 000 eq. 45)."""
     return 1.0 / (math.pi * e * AR)
@@ -206,10 +214,7 @@ class TabulatedPolar(Polar):
     def spline(self, which: str) -> CubicSpline:
         """The cubic spline of ``C_L`` (``which="CL"``) or ``C_D`` over alpha [rad] (not wrapped), the one
         the polar evaluates (its pieces are what :mod:`ifd.jsbsim.functions` writes as XML)."""
-        spl = {"CL": self._spl_L, "CD": self._spl_D}.get(which)
-        if spl is None:
-            raise KeyError(f"which must be 'CL' or 'CD', got {which!r}")
-        return spl
+        return lift_or_drag(which, self._spl_L, self._spl_D)
 
     def describe(self) -> dict:
         d = super().describe()

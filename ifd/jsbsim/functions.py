@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from ..polar import TabulatedPolar
+from ..polar import TabulatedPolar, lift_or_drag
 from ..polar360 import Abs, Alpha, Const, Cos, Diff, Expr, ExprPolar, IfLt, Prod, Sin, Sum
 
 ALPHA_PROPERTY = "aero/alpha-rad"
@@ -47,17 +47,10 @@ def expression_xml(expr: Expr, var: str = ALPHA_PROPERTY) -> str:
     raise TypeError(f"no JSBSim element for expression node {kind.__name__}")
 
 
-def _tree(polar: ExprPolar, which: str) -> Expr:
-    expr = {"CL": polar.CL_expr, "CD": polar.CD_expr}.get(which)
-    if expr is None:
-        raise KeyError(f"which must be 'CL' or 'CD', got {which!r}")
-    return expr
-
-
 def polar_expression_xml(polar: ExprPolar, which: str, alpha_property: str = ALPHA_PROPERTY) -> str:
     """The bare JSBSim math element for ``C_L`` (``which="CL"``) or ``C_D`` of ``polar``, to embed in a larger
     function (e.g. ``<sum>`` with a control term)."""
-    return expression_xml(_tree(polar, which), alpha_property)
+    return expression_xml(lift_or_drag(which, polar.CL_expr, polar.CD_expr), alpha_property)
 
 
 def function_xml(polar: ExprPolar, which: str, name: str | None = None, alpha_property: str = ALPHA_PROPERTY) -> str:
