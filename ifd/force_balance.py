@@ -19,6 +19,12 @@ def broadcast_float(*xs):
     return [np.array(a, dtype=float) for a in arrs]
 
 
+def thrust_components(alpha, f_par, f_perp, Q, polar: Polar, dC_L=0.0, dC_D=0.0):
+    """Eq. 22: ``T_par = f_par + Q C_D(alpha)``, ``T_perp = f_perp - Q C_L(alpha)`` [N], the thrust's components
+    along and across the flow that balance the force (``dC_L, dC_D``: increments added to the polar's)."""
+    return f_par + Q * (polar.CD(alpha) + dC_D), f_perp - Q * (polar.CL(alpha) + dC_L)
+
+
 def balance_residual(alpha, f_par, f_perp, Q, polar: Polar, dC_L=0.0, dC_D=0.0):
     """The residual of eq. 23, ``g(alpha) = T_par sin(alpha) - T_perp cos(alpha)`` with eq. 22's ``T_par, T_perp``.
 
@@ -28,16 +34,14 @@ def balance_residual(alpha, f_par, f_perp, Q, polar: Polar, dC_L=0.0, dC_D=0.0):
     (control effects, Steps 5-9), added to ``polar.CL(alpha), polar.CD(alpha)``.
     """
     alpha = np.asarray(alpha, dtype=float)
-    T_par = f_par + Q * (polar.CD(alpha) + dC_D)
-    T_perp = f_perp - Q * (polar.CL(alpha) + dC_L)
+    T_par, T_perp = thrust_components(alpha, f_par, f_perp, Q, polar, dC_L, dC_D)
     return T_par * np.sin(alpha) - T_perp * np.cos(alpha)
 
 
 def balance_thrust(alpha, f_par, f_perp, Q, polar: Polar, dC_L=0.0, dC_D=0.0):
     """Signed thrust ``T = T_par cos(alpha) + T_perp sin(alpha)`` (eq. 21 with eq. 22; exact at a root of g)."""
     alpha = np.asarray(alpha, dtype=float)
-    T_par = f_par + Q * (polar.CD(alpha) + dC_D)
-    T_perp = f_perp - Q * (polar.CL(alpha) + dC_L)
+    T_par, T_perp = thrust_components(alpha, f_par, f_perp, Q, polar, dC_L, dC_D)
     return T_par * np.cos(alpha) + T_perp * np.sin(alpha)
 
 
