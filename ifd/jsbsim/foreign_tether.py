@@ -85,10 +85,16 @@ def with_tether(xml_text: str, cg_structural_m) -> str:
 
 def _cg_at_t0(name: str, cond: Condition) -> np.ndarray:
     with ForeignAircraft(name, flaps_norm=cond.flaps_norm, gear_down=cond.gear_down) as fa:
-        fa.configure()
-        fa.set_state(vt_mps=cond.speed_mps, altitude_m=cond.altitude_m, alpha_rad=0.05)
-        fa.run_ic()
+        _initial_state(fa, cond)
         return fa.mass_properties().cg_structural_m
+
+
+def _initial_state(fa: ForeignAircraft, cond: Condition) -> None:
+    """Configure the aircraft and run its initial condition at the condition's speed and altitude (alpha 0.05 rad):
+    where the centre of gravity is read at t = 0 and where the tethered copy starts."""
+    fa.configure()
+    fa.set_state(vt_mps=cond.speed_mps, altitude_m=cond.altitude_m, alpha_rad=0.05)
+    fa.run_ic()
 
 
 # --- the aerodynamic terms of the copy ------------------------------------------------------------
@@ -189,9 +195,7 @@ class _Tethered:
         fa, cond = self.fa, self.cond
         if not fa.fdm.load_planet(str(planet_xml), False):
             raise ForeignTetherError(f"JSBSim could not load the planet for {fa.name!r}")
-        fa.configure()
-        fa.set_state(vt_mps=cond.speed_mps, altitude_m=cond.altitude_m, alpha_rad=0.05)
-        fa.run_ic()
+        _initial_state(fa, cond)
         self.aero_rp_m = np.array([fa.get(f"metrics/aero-rp-{c}-in") for c in "xyz"]) * IN_M
         fa.start_engines(cond.mixture)
         fa.choose_surfaces()
