@@ -276,6 +276,15 @@ def _tether_system_xml() -> str:
     return "".join(parts)
 
 
+def _force_at_origin(name: str, frame: str, function: str = "") -> str:
+    """An ``<external_reactions>`` force at the origin along +z of ``frame`` (the tether's direction is written at
+    run time); ``function`` (an XML line) gives its magnitude."""
+    return (f'    <force name="{name}" frame="{frame}">\n{function}'
+            '      <location unit="IN"> <x>0.0</x> <y>0.0</y> <z>0.0</z> </location>\n'
+            "      <direction> <x>0.0</x> <y>0.0</y> <z>1.0</z> </direction>\n"
+            "    </force>\n")
+
+
 def aircraft_xml(ac: Aircraft) -> str:
     """The JSBSim ``fdm_config`` text of ``ac`` (deterministic: same input, same bytes)."""
     S_ft2 = ac.S_m2 / FT2_M2
@@ -314,15 +323,8 @@ def aircraft_xml(ac: Aircraft) -> str:
         "  </mass_balance>\n",
         "  <ground_reactions/>\n",
         "  <external_reactions>\n",
-        '    <force name="tether" frame="LOCAL">\n'
-        '      <location unit="IN"> <x>0.0</x> <y>0.0</y> <z>0.0</z> </location>\n'
-        "      <direction> <x>0.0</x> <y>0.0</y> <z>1.0</z> </direction>\n"
-        "    </force>\n",
-        '    <force name="tether_sys" frame="INERTIAL">\n'
-        f"      <function>{_prop('tether/tension-lbs')}</function>\n"
-        '      <location unit="IN"> <x>0.0</x> <y>0.0</y> <z>0.0</z> </location>\n'
-        "      <direction> <x>0.0</x> <y>0.0</y> <z>1.0</z> </direction>\n"
-        "    </force>\n",
+        _force_at_origin("tether", "LOCAL"),
+        _force_at_origin("tether_sys", "INERTIAL", f"      <function>{_prop('tether/tension-lbs')}</function>\n"),
         "  </external_reactions>\n",
         "  <propulsion>\n    <engine>\n",
         f"      <!-- thrust [lbf] = throttle * W / {JSBSIM_HPTOWATTS} * {JSBSIM_HPTOFTLBSSEC}; full throttle "
