@@ -96,15 +96,13 @@ def envelope_figures(store: SweepStore, spec: SweepSpec, folder: Path) -> list[d
         z = code.astype(float) if key == "bound" else cols[key].astype(float)
         if len(axes) == 1:
             _curve(ax, x, z, key, names, cmap)
-        elif spec.grid.method == "grid":
-            xs, ys, img = _grid_image(x, cols[axes[1]].astype(float), z)
-            m = ax.pcolormesh(xs, ys, img, shading="nearest", cmap=cmap if key == "bound" else cm,
-                              vmin=-0.5 if key == "bound" else None, vmax=cmap.N - 0.5 if key == "bound" else None)
-            if key != "bound":
-                fig.colorbar(m, ax=ax)
-        else:
-            m = ax.scatter(x, cols[axes[1]].astype(float), c=z, s=6, cmap=cmap if key == "bound" else cm,
-                           vmin=-0.5 if key == "bound" else None, vmax=cmap.N - 0.5 if key == "bound" else None)
+        else:  # the bound panel: one colour per reason code; the others: a colour scale with its bar
+            colour = dict(cmap=cmap, vmin=-0.5, vmax=cmap.N - 0.5) if key == "bound" else dict(cmap=cm)
+            if spec.grid.method == "grid":
+                xs, ys, img = _grid_image(x, cols[axes[1]].astype(float), z)
+                m = ax.pcolormesh(xs, ys, img, shading="nearest", **colour)
+            else:
+                m = ax.scatter(x, cols[axes[1]].astype(float), c=z, s=6, **colour)
             if key != "bound":
                 fig.colorbar(m, ax=ax)
         if key == "bound" and len(axes) == 2:
