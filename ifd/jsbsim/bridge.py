@@ -25,7 +25,7 @@ from ..atomic import private_temp_dir
 from ..frames import D, euler321_to_rotation
 from . import model as _model
 from .geodesy import WGS84_A_FT, WGS84_B_FT, T_ec2l, geodetic_latitude, sea_level_radius
-from .loading import PrivateModelFolder, load_error, load_model
+from .loading import PrivateModelFolder, jsbsim_reason, load_error, load_model, run_ic
 from .planet import SpherePlanet
 from .state import JSBSimState, TurnTrimState
 from .transfer import euler321_one, flip_frd, ic_rows
@@ -72,11 +72,11 @@ class Bridge(PrivateModelFolder):
             CollectingLogger.take()
             fdm = jsbsim.FGFDMExec(str(self._tmp))
             fdm.disable_output()
-            load_model(fdm, aircraft.name, JSBSimError, self._reason)
+            load_model(fdm, aircraft.name, JSBSimError, jsbsim_reason)
             if not earth:
                 planet_path = ac_dir / _model.PLANET_FILE
                 if not fdm.load_planet(str(planet_path), False):
-                    raise JSBSimError(f"JSBSim could not load the planet {planet_path}: " + self._reason())
+                    raise JSBSimError(f"JSBSim could not load the planet {planet_path}: " + jsbsim_reason())
         except Exception as exc:  # jsbsim raises its own BaseError subclasses: one line (ifd.jsbsim.loading)
             self.close()
             raise load_error(exc, aircraft.name, JSBSimError) from None
@@ -105,12 +105,6 @@ class Bridge(PrivateModelFolder):
     @functools.cached_property
     def _get_deriv(self) -> list:
         return [n.get_double_value for n in self._deriv_nodes]
-
-    @staticmethod
-    def _reason() -> str:
-        recs = CollectingLogger.take()
-        errs = [t for lvl, t in recs if lvl >= 4] or [t for _, t in recs]
-        return (errs[-1] if errs else "no message from JSBSim")[:300]
 
     @staticmethod
     def _last_message() -> str:
@@ -221,12 +215,7 @@ class Bridge(PrivateModelFolder):
         self.set("tether/L0-ft", L0_m / FT_M)
 
     def run_ic(self):
-        try:
-            ok = self.fdm.run_ic()
-        except Exception as exc:
-            raise JSBSimError(f"JSBSim run_ic failed: {' '.join(str(exc).split())}") from None
-        if ok is False:
-            raise JSBSimError("JSBSim run_ic failed: " + self._reason())
+        run_ic(self.fdm, JSBSimError, "", jsbsim_reason)
         if not all(map(math.isfinite, [g() for g in self._get_deriv])):
             h = self.get("position/h-agl-ft") * FT_M
             raise JSBSimError(f"JSBSim returned NaN state derivatives (height above the terrain {h:.6g} m; "
@@ -234,7 +223,7 @@ class Bridge(PrivateModelFolder):
 
     def run(self):
         if not self.fdm.run():
-            raise JSBSimError("JSBSim run() stopped: " + self._reason())
+            raise JSBSimError("JSBSim run() stopped: " + jsbsim_reason())
 
     def set_dt(self, dt_s: float) -> None:
         """JSBSim's integration time step [s]."""

@@ -6,6 +6,8 @@ from __future__ import annotations
 import contextlib
 import shutil
 
+from .jsbsim_import import CollectingLogger
+
 
 class PrivateModelFolder:
     """What owns the private temporary folder (``self._tmp``, an :func:`ifd.atomic.private_temp_dir`) its
@@ -33,6 +35,11 @@ def reason_of(records: list[tuple[int, str]]) -> str:
     """JSBSim's last ERROR/FATAL record (else its last record) of ``CollectingLogger.take()``, one line."""
     errs = [t for lvl, t in records if lvl >= 4] or [t for _, t in records]
     return (errs[-1] if errs else "no message from JSBSim")[:300]
+
+
+def jsbsim_reason() -> str:
+    """:func:`reason_of` the records JSBSim logged since the last call (they are taken, so each is told once)."""
+    return reason_of(CollectingLogger.take())
 
 
 def load_model(fdm, name: str, error: type[Exception], reason) -> None:
