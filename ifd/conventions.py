@@ -141,11 +141,6 @@ def _rows_frames(rng) -> list[Row]:
     return rows
 
 
-def _nose_and_wing_motion(omega):
-    """Velocity of the nose tip and of the right wing tip for a body rate ``omega`` (same frame)."""
-    return np.cross(omega, [1.0, 0.0, 0.0]), omega
-
-
 def _rows_moments(rng) -> list[Row]:
     rows = []
     I_B = np.diag([0.02, 0.03, 0.04])
