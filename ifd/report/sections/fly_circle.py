@@ -46,8 +46,7 @@ def render(ctx: Context) -> Section:
                     lengths_sentence(ctx, count(revs, "revolution") + " per run")),
         tables=(runs_table("fly_circle_runs", "Closed loop, feedback only and open loop on the seed's circle", exps),),
         # one figure (the zero-bank circle): each figure of a flight costs about a second of report time
-        figures=(errors_figure(ctx, f"fly_{exps[0].id}_errors", f"Errors over time on {exps[0].title}", exps[0],
-                               "fly_circle_runs"),),
+        figures=(errors_figure(ctx, f"Errors over time on {exps[0].title}", exps[0], "fly_circle_runs"),),
         checks=_checks(ctx, exps),
         results={"lengths": {"revolutions": revs}, "experiments": {e.id: e.to_summary() for e in exps}})
 

@@ -85,20 +85,28 @@ def bounded(value: float, diverged: bool) -> float:
     return float("nan") if diverged else float(value)
 
 
-def errors_figure(ctx: Context, fig_id: str, title: str, exp, data: str) -> Figure:
+def _figure_id(exp, kind: str) -> str:
+    """The id (and file stem) of an experiment's figure of one kind: ``fly_<experiment>_<kind>``."""
+    return f"fly_{exp.id}_{kind}"
+
+
+def errors_figure(ctx: Context, title: str, exp, data: str) -> Figure:
+    fig_id = _figure_id(exp, "errors")
     return Figure(fig_id, title, "Position, attitude, speed and wind-axis bank errors over time (for a circle also "
                   "radius and height), every run of the experiment.", data=[data],
                   files=fly_figures.error_figure(ctx.out / "figures" / fig_id, list(exp.runs)))
 
 
-def path_figure(ctx: Context, fig_id: str, title: str, exp, data: str) -> Figure:
+def path_figure(ctx: Context, title: str, exp, data: str) -> Figure:
+    fig_id = _figure_id(exp, "path")
     ref = exp.path.sample(np.linspace(0.0, exp.path.lap_s, 400)).p_W
     return Figure(fig_id, title, "The reference path (dashed, one lap) and every flown track, in W (NWU) about the "
                   "tether's anchor.", data=[data],
                   files=fly_figures.path_figure(ctx.out / "figures" / fig_id, list(exp.runs), ref))
 
 
-def actuator_figure(ctx: Context, fig_id: str, title: str, exp, data: str) -> Figure:
+def actuator_figure(ctx: Context, title: str, exp, data: str) -> Figure:
+    fig_id = _figure_id(exp, "actuators")
     label, r = exp.runs[0]
     return Figure(fig_id, title, "The four JSBSim actuator outputs normalised to their limits (red dotted) and what "
                   "the controller asked (grey).", data=[data],

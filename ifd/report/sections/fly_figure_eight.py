@@ -40,10 +40,10 @@ def render(ctx: Context) -> Section:
                     "there; where the IFD is infeasible (stall, limits) the controller's feedback carries the "
                     "difference.", lengths_sentence(ctx, count(loops, "loop") + " per run")),
         tables=(runs_table("fly_figure_eight_runs", "Closed loop and feedback only on the figure-eight", exps),),
-        figures=tuple(path_figure(ctx, f"fly_{e.id}_path", f"The figure-eight with {e.id.split('-', 2)[-1]}: "
-                                  "reference and flown tracks", e, "fly_figure_eight_runs") for e in exps)
-        + (actuator_figure(ctx, f"fly_{sat.id}_actuators", f"Actuators against their limits, {sat.title}, closed "
-                           "loop", sat, "fly_figure_eight_runs"),),
+        figures=tuple(path_figure(ctx, f"The figure-eight with {e.id.split('-', 2)[-1]}: reference and flown tracks",
+                                  e, "fly_figure_eight_runs") for e in exps)
+        + (actuator_figure(ctx, f"Actuators against their limits, {sat.title}, closed loop", sat,
+                           "fly_figure_eight_runs"),),
         checks=_checks(exps),
         results={"lengths": {"loops": loops}, "experiments": {e.id: e.to_summary() for e in exps}})
 

@@ -44,8 +44,7 @@ def render(ctx: Context) -> Section:
                     "filters, MIL-F-8785C table: W20 = 1 m/s, and the 'light' level, W20 = 15 kt).",
                     lengths_sentence(ctx, what)),
         tables=(runs_table("fly_robustness_runs", "Mismatch and turbulence, closed loop", exps),),
-        figures=(errors_figure(ctx, f"fly_{exps[0].id}_errors", f"Errors over time, {exps[0].title}", exps[0],
-                               "fly_robustness_runs"),),
+        figures=(errors_figure(ctx, f"Errors over time, {exps[0].title}", exps[0], "fly_robustness_runs"),),
         checks=_checks(ctx, exps),
         results={"lengths": {"revolutions": f["robustness_revolutions"], "loops": f["robustness_loops"]},
                  "experiments": {e.id: e.to_summary() for e in exps}})
