@@ -27,6 +27,13 @@ def _level_at(bridge: Bridge, p_W, v, **extra) -> None:
     bridge.run_ic()
 
 
+def _level_flow(bridge: Bridge, p_W, v_B):
+    """:func:`_level_at` with the body velocity ``v_B`` [m/s]; JSBSim's state read back and the flow direction
+    ``e_a`` (FLU) the IFD's eqs. 8 and 9 take."""
+    _level_at(bridge, p_W, v_B)
+    return bridge.read(), v_B / np.linalg.norm(v_B)
+
+
 def _moment_checks(bridge: Bridge, ac: Aircraft, p_W, v_W) -> list[SignCheck]:
     """A positive FLU moment coefficient turns the aircraft the way the conventions say (and JSBSim's FRD
     pdot/qdot/rdot carry the signs of ``D``); the product of inertia couples roll into yaw.
@@ -68,20 +75,14 @@ def _flow_checks(bridge: Bridge, ac: Aircraft, p_W, V: float) -> list[SignCheck]
     """alpha and beta read from JSBSim equal eqs. 8 and 9; JSBSim's wind-axis forces against eq. 10."""
     out = []
     al, be = math.radians(6.0), math.radians(4.0)
-    v_B = _flow_B(V, al, be)
-    _level_at(bridge, p_W, v_B)
-    st = bridge.read()
-    e_a = v_B / np.linalg.norm(v_B)
+    st, e_a = _level_flow(bridge, p_W, _flow_B(V, al, be))
     for nm, js_val, ifd_val in (("alpha", st.alpha, float(aero.angle_of_attack(e_a))),
                                 ("beta", st.beta, float(aero.sideslip(e_a)))):
         out.append(SignCheck(f"{nm} read from JSBSim equals the IFD's (eq. {8 if nm == 'alpha' else 9})",
                              math.degrees(ifd_val), math.degrees(js_val), bool(abs(js_val - ifd_val) <= 1e-12),
                              row="alpha_beta"))
     for be_deg in (0.0, 4.0):  # at beta = 0 JSBSim's DRAG/SIDE/LIFT coincide with eq. 7's directions
-        v_B = _flow_B(V, al, math.radians(be_deg))
-        _level_at(bridge, p_W, v_B)
-        st = bridge.read()
-        e_a = v_B / np.linalg.norm(v_B)
+        st, e_a = _level_flow(bridge, p_W, _flow_B(V, al, math.radians(be_deg)))
         F_ifd = aero.aero_force_B(st.qbar, ac.S_m2, float(ac.polar.CD(st.alpha)), float(ac.polar.CL(st.alpha)),
                                   ac.derivatives.CY_beta * st.beta, e_a)
         err = float(np.abs(st.F_aero_B - F_ifd).max() / np.linalg.norm(F_ifd))
