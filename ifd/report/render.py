@@ -218,17 +218,29 @@ def headline(summary: dict) -> str:
     return f"{cross} {flight}"
 
 
+def _verdict_groups(sections) -> tuple[list, list, list]:
+    """The ``(section, check)`` pairs the verdict lists: did not pass (failed or not run), information, passed."""
+    pairs = [(s, c) for s in sections for c in s.checks]
+    return ([p for p in pairs if p[1].status in (FAIL, NOT_RUN)], [p for p in pairs if p[1].status == INFO],
+            [p for p in pairs if p[1].status == PASS])
+
+
+def _provenance(summary: dict) -> list[str]:
+    """What made the report, as the line under its title says it: time, versions, git commit, case source."""
+    ver = summary.get("versions", {})
+    return [f"generated {summary.get('generated_utc', '')}", f"ifd {ver.get('ifd', '?')}",
+            f"JSBSim {ver.get('jsbsim') or 'not available'}", f"git {summary.get('git_commit') or 'unknown'}",
+            f"case source: {summary['inputs']['case'].get('source', '')}"]
+
+
 def render_html(summary: dict, sections: list[Section]) -> str:
     v = summary["verdict"]
     case = summary["inputs"]["case"]
-    ver = summary.get("versions", {})
     head = (f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8">'
             f'<meta name="viewport" content="width=device-width, initial-scale=1">'
             f"<title>ifd report: {_e(case['name'])}</title><style>{CSS}</style></head><body><main>")
     out = [head, f"<h1>ifd validation report: {_e(case['title'])}</h1>",
-           f'<p class="meta">generated {_e(summary.get("generated_utc", ""))} &middot; ifd {_e(ver.get("ifd", "?"))}'
-           f' &middot; JSBSim {_e(ver.get("jsbsim") or "not available")} &middot; git {_e(summary.get("git_commit") or "unknown")}'
-           f' &middot; case source: {_e(case.get("source", ""))}</p>']
+           f'<p class="meta">{" &middot; ".join(_e(x) for x in _provenance(summary))}</p>']
     fc = summary.get("flight_condition") or {}
     fc_cls = {True: "PASS", False: "FAIL"}.get(fc.get("feasible"), "INCOMPLETE")
     out.append(f'<p class="headline verdict {fc_cls}" id="headline">{_e(headline(summary))}</p>')
@@ -238,13 +250,11 @@ def render_html(summary: dict, sections: list[Section]) -> str:
     out.append('<p class="note">PASS: every check within its tolerance. FAIL: at least one is not. INCOMPLETE: none '
                'failed, but some could not run (switched off, or their input is absent); nothing is filled in by hand.</p>')
     out.append(_section_counts_html(sections))
-    bad = [(s, c) for s in sections for c in s.checks if c.status in (FAIL, NOT_RUN)]
-    good = [(s, c) for s in sections for c in s.checks if c.status == PASS]
+    bad, info, good = _verdict_groups(sections)
     if bad:
         out.append("<h3>Did not pass</h3>" + _verdict_rows_html(bad, detail=True))
     else:
         out.append('<p class="note">Every check ran and passed.</p>')
-    info = [(s, c) for s in sections for c in s.checks if c.status == INFO]
     if info:
         out.append("<h3>Findings (information: numbers no tolerance applies to)</h3><ul class=\"findings\">"
                    + "".join(f'<li><a href="#{s.id}">{_e(s.id)}</a>: <b>{_e(c.title)}</b>'
@@ -315,31 +325,24 @@ def _check_cells(c) -> list[str]:
 def render_markdown(summary: dict, sections: list[Section]) -> str:
     v = summary["verdict"]
     case = summary["inputs"]["case"]
-    ver = summary.get("versions", {})
     out = [f"# ifd validation report: {case['title']}", "",
-           f"generated {summary.get('generated_utc', '')} · ifd {ver.get('ifd', '?')} · JSBSim "
-           f"{ver.get('jsbsim') or 'not available'} · git {summary.get('git_commit') or 'unknown'} · case source: "
-           f"{case.get('source', '')}", "",
+           " · ".join(_provenance(summary)), "",
            f"**{headline(summary)}**", "",
            f"## Cross-check verdict: **{v['overall']}**", "",
            f"passed {v['passed']} · failed {v['failed']} · not run {v['not_run']} · information {v['info']}", ""]
     out += _md_table(["section", "status", "passed", "failed", "not run", "information"],
                      [[s.title, s.status.replace("_", " "), *(_counts(s)[k] for k in (PASS, FAIL, NOT_RUN, INFO))]
                       for s in sections])
-    bad = [[*_check_cells(c), c.detail, s.id]
-           for s in sections for c in s.checks if c.status in (FAIL, NOT_RUN)]
+    bad, info, good = _verdict_groups(sections)
     out += ["", "### Did not pass", ""]
-    out += _md_table(["status", "check", "value", "tolerance", "why", "section"], bad) if bad else [
-        "Every check ran and passed."]
-    info = [(s, c) for s in sections for c in s.checks if c.status == INFO]
+    out += _md_table(["status", "check", "value", "tolerance", "why", "section"],
+                     [[*_check_cells(c), c.detail, s.id] for s, c in bad]) if bad else ["Every check ran and passed."]
     if info:
         out += ["", "### Findings (information: numbers no tolerance applies to)", ""]
         out += [f"- {s.id}: **{c.title}**" + (f" = {_check_value(c)}" if c.value is not None else "")
                 + (f": {c.detail}" if c.detail else "") for s, c in info]
     out += ["", "### Passed, against these tolerances", ""]
-    out += _md_table(["status", "check", "value", "tolerance", "section"],
-                     [[*_check_cells(c), s.id]
-                      for s in sections for c in s.checks if c.status == PASS])
+    out += _md_table(["status", "check", "value", "tolerance", "section"], [[*_check_cells(c), s.id] for s, c in good])
     for s in sections:
         out += ["", f"## {s.title} ({s.status.replace('_', ' ')})", ""]
         if s.status == "not_available":
