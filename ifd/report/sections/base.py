@@ -6,7 +6,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..model import Check, Section
+from ..model import FAIL, Check, Section
 
 
 class NotAvailable(Exception):
@@ -41,6 +41,24 @@ def residual_checks(checks: tuple[tuple[str, str], ...], force_rel: float, momen
     (q S b), each within the case's ``jsbsim_force_residual_rel`` and ``jsbsim_moment_residual_rel`` tolerances."""
     return (Check.within(checks[0][0], checks[0][1], force_rel, tol["jsbsim_force_residual_rel"], "", where),
             Check.within(checks[1][0], checks[1][1], moment_rel, tol["jsbsim_moment_residual_rel"], "", where))
+
+
+def circle_trim(ctx, suite: Callable, checks: tuple[tuple[str, str], ...],
+                parts: tuple[str, ...] = ("trim_residuals",)):
+    """The JSBSim trim residuals of one more circle a section puts into JSBSim (``suite()`` runs it), and ``()``;
+    or, when there are none, ``None`` and the section's ``checks`` (id, title) saying why: not run when the case
+    file switches JSBSim off, failed with JSBSim's reason (the first of the suite's ``parts`` that failed)."""
+    if not ctx.case.checks["jsbsim"]:
+        return None, tuple(Check.not_run(i, t, "switched off in the case file ([checks] jsbsim = false)")
+                           for i, t in checks)
+    try:
+        js = suite()
+        tr = js.trim
+        if tr is None:
+            raise RuntimeError(next((js.errors[p] for p in parts if js.errors.get(p)), "no trim residuals"))
+    except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: these checks fail, the rest of the section stands
+        return None, tuple(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}") for i, t in checks)
+    return tr, ()
 
 
 def deg(x) -> float:

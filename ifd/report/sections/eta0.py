@@ -7,7 +7,7 @@ from ...compare.sweep import classical_turn, solution_summary
 from ...jsbsim.results import TurnTrimRow
 from .. import figures
 from ..model import FAIL, INFO, Check, Figure, Section, Table
-from .base import NotAvailable, SectionSpec, residual_checks, short
+from .base import NotAvailable, SectionSpec, circle_trim, residual_checks, short
 from .context import Context
 
 TITLE = "No tether (eta = 0): IFD, classical turn and JSBSim's turn trim"
@@ -47,16 +47,10 @@ def _ifd_part(ctx: Context) -> tuple[Table, Check, dict]:
 def _jsbsim_eta0(ctx: Context) -> tuple[tuple[Check, ...], dict]:
     """The case's circle (same radius and speed) at F_ext = 0 put into JSBSim: its residual is the IFD turn's.
     Returns the two checks and the results entry (``{}`` when JSBSim did not run)."""
-    c, tol = ctx.case, ctx.case.tolerances
-    if not c.checks["jsbsim"]:
-        return tuple(Check.not_run(i, t, "switched off in the case file ([checks] jsbsim = false)")
-                     for i, t in CHECKS[:2]), {}
-    try:
-        tr = ctx.jsbsim_eta0.trim
-        if tr is None:
-            raise RuntimeError(ctx.jsbsim_eta0.errors.get("trim_residuals") or "no trim residuals")
-    except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: these checks fail, the IFD part stands
-        return tuple(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}") for i, t in CHECKS[:2]), {}
+    tr, missing = circle_trim(ctx, lambda: ctx.jsbsim_eta0, CHECKS[:2])
+    if tr is None:
+        return missing, {}
+    tol = ctx.case.tolerances
     where = f"{len(tr.exact.residuals)} phases, F_ext = 0"
     checks = residual_checks(CHECKS, tr.exact.max_force_residual_rel, tr.exact.max_moment_residual_rel, tol, where)
     return checks, {"jsbsim_eta0": {"force_residual_rel": tr.exact.max_force_residual_rel,

@@ -3,8 +3,8 @@ ends along tension, speed and radius, and the nearest feasible circle with its o
 from __future__ import annotations
 
 from ...compare.margins import Margins, reason_words
-from ..model import FAIL, Check, Section, Table
-from .base import SectionSpec, residual_checks
+from ..model import Check, Section, Table
+from .base import SectionSpec, circle_trim, residual_checks
 from .context import Context
 
 TITLE = "Flight condition and feasibility margins"
@@ -41,17 +41,10 @@ def _nearest(ctx: Context, m: Margins) -> tuple[Table, tuple[Check, ...], dict]:
                  reason_words(near["reasons"] if not near["feasible"] else ()), ""])
     table = Table("margins_nearest", "The case's circle beside the nearest feasible circle (same tension "
                   "and geometry, the nearest feasible speed)", ["quantity", "case", "nearest feasible", "unit"], rows)
+    tr, missing = circle_trim(ctx, lambda: ctx.jsbsim_nearest, CHECKS, ("trim_residuals", "bridge"))
+    if tr is None:
+        return table, missing, {}
     tol = c.tolerances
-    if not c.checks["jsbsim"]:
-        return table, tuple(Check.not_run(i, t, "switched off in the case file ([checks] jsbsim = false)")
-                            for i, t in CHECKS), {}
-    try:
-        js = ctx.jsbsim_nearest
-        tr = js.trim
-        if tr is None:
-            raise RuntimeError(js.errors.get("trim_residuals") or js.errors.get("bridge") or "no trim residuals")
-    except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: its checks fail, the margins stand
-        return table, tuple(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}") for i, t in CHECKS), {}
     n = len(tr.exact.residuals)
     where = f"v0 = {v:.4g} m/s, F_ext = {sw.focus_N:.6g} N, {n} phases"
     checks = residual_checks(CHECKS, tr.exact.max_force_residual_rel, tr.exact.max_moment_residual_rel, tol, where)
