@@ -9,7 +9,7 @@ import shutil
 from .jsbsim_import import CollectingLogger
 
 
-class PrivateModelFolder:
+class PrivateModelFolder(contextlib.AbstractContextManager):
     """What owns the private temporary folder (``self._tmp``, an :func:`ifd.atomic.private_temp_dir`) its
     FGFDMExec loads the model from: ``close()`` removes it, also on leaving a ``with`` block and (best effort) when the object is collected."""
 
@@ -23,9 +23,6 @@ class PrivateModelFolder:
     def __del__(self):  # pragma: no cover - best effort
         with contextlib.suppress(Exception):
             self.close()
-
-    def __enter__(self):
-        return self
 
     def __exit__(self, *exc):
         self.close()

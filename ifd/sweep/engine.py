@@ -14,6 +14,7 @@ any size streams without holding every task's result at once.
 """
 from __future__ import annotations
 
+import contextlib
 import os
 from collections.abc import Callable, Iterable, Iterator
 
@@ -22,7 +23,7 @@ class EngineError(ValueError):
     """The engine cannot start (e.g. no scheduler at the address): one line."""
 
 
-class Engine:
+class Engine(contextlib.AbstractContextManager):
     """Run keyed tasks, yield ``(key, result)`` in completion order."""
 
     name = "engine"
@@ -39,9 +40,6 @@ class Engine:
 
     def close(self) -> None:
         pass
-
-    def __enter__(self):
-        return self
 
     def __exit__(self, *exc):
         self.close()
