@@ -32,6 +32,7 @@ from typing import Callable, ClassVar
 
 import numpy as np
 
+from .frames import wrap_angle
 from .polar import Polar, PolarError
 
 # ----------------------------------------------------------------------------------------------
@@ -227,11 +228,6 @@ def _poly(x: Expr, coeffs) -> Expr:
 # ----------------------------------------------------------------------------------------------
 
 
-def _wrap(a):
-    a = np.asarray(a, dtype=float)
-    return math.pi - np.mod(math.pi - a, 2.0 * math.pi)
-
-
 @dataclass(frozen=True, eq=False)
 class ExprPolar(Polar):
     """A polar whose ``C_L, C_D`` are :class:`Expr` trees of alpha (wrapped into (-pi, pi])."""
@@ -245,20 +241,20 @@ class ExprPolar(Polar):
     alpha_valid: tuple[float, float] = (-math.pi, math.pi)
 
     def CL(self, alpha):
-        return self.CL_expr.ev(_wrap(alpha))[0]
+        return self.CL_expr.ev(wrap_angle(alpha))[0]
 
     def CD(self, alpha):
-        return self.CD_expr.ev(_wrap(alpha))[0]
+        return self.CD_expr.ev(wrap_angle(alpha))[0]
 
     def dCL(self, alpha):
-        return self.CL_expr.ev(_wrap(alpha))[1]
+        return self.CL_expr.ev(wrap_angle(alpha))[1]
 
     def dCD(self, alpha):
-        return self.CD_expr.ev(_wrap(alpha))[1]
+        return self.CD_expr.ev(wrap_angle(alpha))[1]
 
     def coefficients(self, alpha):
         """``(C_L, C_D, C_L', C_D')`` in one pass over the trees (shared sub-expressions evaluated once)."""
-        a = _wrap(alpha)
+        a = wrap_angle(alpha)
         m: dict = {}
         (cl, dcl), (cd, dcd) = self.CL_expr.ev(a, m), self.CD_expr.ev(a, m)
         return cl, cd, dcl, dcd
