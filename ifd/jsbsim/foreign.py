@@ -45,7 +45,7 @@ from .foreign_engines import EngineControls
 from .foreign_locate import ForeignError, jsbsim_root, locate, shipped_names
 from .foreign_trim import TRIM_MODES, TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, TrimOutcome, counted_trim
 from .foreign_types import SOURCES, MassProperties, Reading, euler321
-from .loading import load_error, load_model, reason_of, run_ic
+from .loading import PrivateModelFolder, jsbsim_reason, load_error, load_model, run_ic
 from .units import FT_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
 
 #: 1 inch in m (JSBSim's structural frame is in inches).
@@ -71,7 +71,7 @@ _READ_FIXED = tuple(
     + [f"velocities/{c}-rad_sec" for c in "pqr"] + [f"velocities/{c}-fps" for c in "uvw"])
 
 
-class ForeignAircraft(EngineControls):
+class ForeignAircraft(PrivateModelFolder, EngineControls):
     """One unmodified JSBSim aircraft in its own FGFDMExec (a temporary copy of its folder)."""
 
     def __init__(self, name_or_path: str, *, flaps_norm: float = 0.0, gear_down: bool | None = None):
@@ -98,7 +98,7 @@ class ForeignAircraft(EngineControls):
             fdm.set_engine_path(str(root / "engine"))
             fdm.set_systems_path(str(root / "systems"))
             fdm.disable_output()
-            load_model(fdm, self.name, ForeignError, _reason)
+            load_model(fdm, self.name, ForeignError, jsbsim_reason)
             fdm.disable_output()  # the model's own <output> elements would write files
         except Exception as exc:  # jsbsim raises its own BaseError subclasses: one line (ifd.jsbsim.loading)
             self.close()
@@ -151,22 +151,6 @@ class ForeignAircraft(EngineControls):
     def set(self, name: str, value: float) -> None:
         self.fdm[name] = float(value)
 
-    def close(self):
-        if getattr(self, "_tmp", None) is not None:
-            shutil.rmtree(self._tmp, ignore_errors=True)
-            self._tmp = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):  # pragma: no cover - best effort
-        try:
-            self.close()
-        except Exception:
-            pass
 
     # --- configuration --------------------------------------------------------------------------
     def configure(self):
@@ -251,7 +235,7 @@ class ForeignAircraft(EngineControls):
             s(f"ic/{k}-rad_sec", x)
 
     def run_ic(self):
-        run_ic(self.fdm, ForeignError, f" on {self.name!r}", _reason)
+        run_ic(self.fdm, ForeignError, f" on {self.name!r}", jsbsim_reason)
 
     # --- read-back ------------------------------------------------------------------------------
     def mass_properties(self) -> MassProperties:
@@ -324,5 +308,3 @@ class ForeignAircraft(EngineControls):
         return TrimOutcome(ok, why, passes)
 
 
-def _reason() -> str:
-    return reason_of(CollectingLogger.take())

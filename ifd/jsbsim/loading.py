@@ -1,13 +1,42 @@
 """Loading a JSBSim model (and running its initial condition) and refusing in one line: what
 :mod:`ifd.jsbsim.bridge` and :mod:`ifd.jsbsim.foreign` share when they open an FGFDMExec (the error class is the
-caller's, so this module imports neither)."""
+caller's, so this module imports neither), and the private model folder both own."""
 from __future__ import annotations
+
+import contextlib
+import shutil
+
+from .jsbsim_import import CollectingLogger
+
+
+class PrivateModelFolder(contextlib.AbstractContextManager):
+    """What owns the private temporary folder (``self._tmp``, an :func:`ifd.atomic.private_temp_dir`) its
+    FGFDMExec loads the model from: ``close()`` removes it, also on leaving a ``with`` block and (best effort) when the object is collected."""
+
+    _tmp = None
+
+    def close(self):
+        if self._tmp is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+            self._tmp = None
+
+    def __del__(self):  # pragma: no cover - best effort
+        with contextlib.suppress(Exception):
+            self.close()
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 def reason_of(records: list[tuple[int, str]]) -> str:
     """JSBSim's last ERROR/FATAL record (else its last record) of ``CollectingLogger.take()``, one line."""
     errs = [t for lvl, t in records if lvl >= 4] or [t for _, t in records]
     return (errs[-1] if errs else "no message from JSBSim")[:300]
+
+
+def jsbsim_reason() -> str:
+    """:func:`reason_of` the records JSBSim logged since the last call (they are taken, so each is told once)."""
+    return reason_of(CollectingLogger.take())
 
 
 def load_model(fdm, name: str, error: type[Exception], reason) -> None:

@@ -20,6 +20,20 @@ def _flow_B(V: float, al: float, be: float) -> np.ndarray:
     return V * np.array([math.cos(al) * math.cos(be), -math.sin(be), -math.sin(al) * math.cos(be)])
 
 
+def _level_at(bridge: Bridge, p_W, v, **extra) -> None:
+    """JSBSim at ``p_W`` with its body axes on the world's (``R_W_B = I``, so ``v`` [m/s] is the velocity in both),
+    not rotating, initial condition run; ``extra`` goes to :meth:`Bridge.set_state` (``C_extra_B``)."""
+    bridge.set_state(p_W, v, np.eye(3), np.zeros(3), **extra)
+    bridge.run_ic()
+
+
+def _level_flow(bridge: Bridge, p_W, v_B):
+    """:func:`_level_at` with the body velocity ``v_B`` [m/s]; JSBSim's state read back and the flow direction
+    ``e_a`` (FLU) the IFD's eqs. 8 and 9 take."""
+    _level_at(bridge, p_W, v_B)
+    return bridge.read(), v_B / np.linalg.norm(v_B)
+
+
 def _moment_checks(bridge: Bridge, ac: Aircraft, p_W, v_W) -> list[SignCheck]:
     """A positive FLU moment coefficient turns the aircraft the way the conventions say (and JSBSim's FRD
     pdot/qdot/rdot carry the signs of ``D``); the product of inertia couples roll into yaw.
@@ -28,8 +42,7 @@ def _moment_checks(bridge: Bridge, ac: Aircraft, p_W, v_W) -> list[SignCheck]:
     :meth:`Bridge.derivatives_raw`), converted here with :data:`ifd.frames.D`, never the bridge's converted
     read-back: a sign error in the bridge's frame map would be made once on the way in and could not be undone
     on the way out."""
-    bridge.set_state(p_W, v_W, np.eye(3), np.zeros(3))
-    bridge.run_ic()
+    _level_at(bridge, p_W, v_W)
     base = bridge.read()
     raw0 = bridge.derivatives_raw()[3:]
     qSb = base.qbar * ac.S_m2 * ac.b_m
@@ -39,8 +52,7 @@ def _moment_checks(bridge: Bridge, ac: Aircraft, p_W, v_W) -> list[SignCheck]:
     for i, (name, meaning) in enumerate(_MOMENTS):
         C = np.zeros(3)
         C[i] = 0.01
-        bridge.set_state(p_W, v_W, np.eye(3), np.zeros(3), C_extra_B=C)
-        bridge.run_ic()
+        _level_at(bridge, p_W, v_W, C_extra_B=C)
         frd = bridge.derivatives_raw()[3:] - raw0  # JSBSim's pdot, qdot, rdot [rad/s^2], FRD, as it reports them
         dw = D @ frd
         pred = Iinv @ (C * np.array([qSb, qSc, qSb]))
@@ -63,22 +75,14 @@ def _flow_checks(bridge: Bridge, ac: Aircraft, p_W, V: float) -> list[SignCheck]
     """alpha and beta read from JSBSim equal eqs. 8 and 9; JSBSim's wind-axis forces against eq. 10."""
     out = []
     al, be = math.radians(6.0), math.radians(4.0)
-    v_B = _flow_B(V, al, be)
-    bridge.set_state(p_W, v_B, np.eye(3), np.zeros(3))
-    bridge.run_ic()
-    st = bridge.read()
-    e_a = v_B / np.linalg.norm(v_B)
+    st, e_a = _level_flow(bridge, p_W, _flow_B(V, al, be))
     for nm, js_val, ifd_val in (("alpha", st.alpha, float(aero.angle_of_attack(e_a))),
                                 ("beta", st.beta, float(aero.sideslip(e_a)))):
         out.append(SignCheck(f"{nm} read from JSBSim equals the IFD's (eq. {8 if nm == 'alpha' else 9})",
                              math.degrees(ifd_val), math.degrees(js_val), bool(abs(js_val - ifd_val) <= 1e-12),
                              row="alpha_beta"))
     for be_deg in (0.0, 4.0):  # at beta = 0 JSBSim's DRAG/SIDE/LIFT coincide with eq. 7's directions
-        v_B = _flow_B(V, al, math.radians(be_deg))
-        bridge.set_state(p_W, v_B, np.eye(3), np.zeros(3))
-        bridge.run_ic()
-        st = bridge.read()
-        e_a = v_B / np.linalg.norm(v_B)
+        st, e_a = _level_flow(bridge, p_W, _flow_B(V, al, math.radians(be_deg)))
         F_ifd = aero.aero_force_B(st.qbar, ac.S_m2, float(ac.polar.CD(st.alpha)), float(ac.polar.CL(st.alpha)),
                                   ac.derivatives.CY_beta * st.beta, e_a)
         err = float(np.abs(st.F_aero_B - F_ifd).max() / np.linalg.norm(F_ifd))
