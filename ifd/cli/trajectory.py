@@ -33,7 +33,7 @@ import pandas as pd
 from ..jsbsim.identified_file import load_any_aircraft
 from ..atomic import atomic_stream, check_writable_file
 from ..userfile import reading
-from . import CliError, finite_float
+from . import CliError, command_parser, finite_float
 from .trajectory_stream import CHUNK_ROWS, FileSpacing, StreamedInversion
 
 REQUIRED = ["t"] + [f"{q}_W_{ax}" for q in ("p", "v", "a") for ax in "xyz"]
@@ -49,8 +49,8 @@ KNOWN_COLUMNS = ["t"] + [f"{g}_{ax}" for g in GROUPS for ax in "xyz"]
 
 
 def register(sub) -> None:
-    p = sub.add_parser(
-        "trajectory", help="inverse flight dynamics of a sampled trajectory (CSV in, CSV out)",
+    p = command_parser(
+        sub, "trajectory",
         description="Attitude, angular velocity, thrust, angle of attack, moment coefficients and deflections "
         "for a CoM trajectory (seed 000 Sec. III). Input columns: " + ", ".join(REQUIRED)
         + "; optional groups (x, y, z each): " + ", ".join(f"{k}_* ({v})" for k, v in OPTIONAL.items())
