@@ -101,7 +101,7 @@ def _rows_frames(rng) -> list[Row]:
     # the direct FLU path (euler321_from_flu reads R_W_B's entries) agrees with the D R D path
     direct = np.stack(frames.euler321_from_flu(R), -1)
     via = np.stack(frames.rotation_to_euler321(frames.rotation_flu_to_frd(R)), -1)
-    d = (direct - via + np.pi) % (2 * np.pi) - np.pi
+    d = frames.wrap_angle(direct - via)
     rows.append(_err_row("euler_paths", "Euler angles", "one attitude, one set of angles",
                          "euler321_from_flu(R_W_B) = rotation_to_euler321(D R_W_B D) for random attitudes",
                          np.abs(d).max(), 1e-12))
@@ -287,8 +287,7 @@ def jsbsim_frame_checks(bridge) -> list[dict]:
         bridge.set_state(p_W, R @ np.array([1.0, 0.0, 0.0]), R, np.zeros(3))
         bridge.run_ic()
         e = np.array(bridge.read().euler_frd, dtype=float)
-        d = np.array([phi, theta, psi]) - e
-        d = (d + math.pi) % (2 * math.pi) - math.pi
+        d = frames.wrap_angle(np.array([phi, theta, psi]) - e)
         worst = max(worst, float(np.abs(d).max()))
     out.append(dict(row="euler_roundtrip", name="JSBSim's Euler angles of random FLU attitudes equal euler321_from_flu",
                     expected=0.0, observed=worst, ok=worst <= 1e-9))
@@ -299,7 +298,7 @@ def jsbsim_frame_checks(bridge) -> list[dict]:
     e0 = np.array(bridge.read().euler_frd, dtype=float)
     bridge.run()
     e1 = np.array(bridge.read().euler_frd, dtype=float)
-    de = (e1 - e0 + math.pi) % (2 * math.pi) - math.pi
+    de = frames.wrap_angle(e1 - e0)
     pred = frames.flu_to_frd(om)
     err = float(np.abs(de / np.linalg.norm(de) - pred / np.linalg.norm(pred)).max())
     out.append(dict(row="rates", name="one JSBSim step with FLU omega = (0.3, -0.2, 0.4) rad/s moves (phi, theta, psi) "
