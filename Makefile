@@ -15,8 +15,10 @@ $(STAMP): pyproject.toml
 report: $(STAMP)
 	$(VENV)/bin/ifd report
 
+# The suite in parallel on the machine's cores (pytest-xdist), one test file per worker at a time so that a
+# file's module fixtures are built once; .ci/run adds a one-process run in reverse file order.
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto --dist loadfile
 
 bench: $(STAMP)
 	$(PY) scripts/bench.py

@@ -19,6 +19,17 @@ settings.register_profile("ci", parent=settings.get_profile("ifd"), print_blob=T
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "ifd"))
 
 
+def pytest_collection_modifyitems(config, items):
+    """In a parallel run (a pytest-xdist worker; ``make test``), the files that hold a test marked ``slow`` come
+    first, each file kept whole and every other order kept: ``--dist loadfile`` hands out whole files in this
+    order, so the longest ones start at once instead of ending the run alone on one core. A run in one process
+    keeps the order it was given (.ci/run's reverse-order run depends on that)."""
+    if not os.environ.get("PYTEST_XDIST_WORKER"):
+        return
+    slow_files = {item.path for item in items if item.get_closest_marker("slow")}
+    items.sort(key=lambda item: item.path not in slow_files)  # a stable sort: the order within each part stays
+
+
 @pytest.fixture(scope="session")
 def paper():
     from ifd.aircraft import load_aircraft

@@ -23,7 +23,7 @@ import pytest
 from ifd.report.build import write_report
 from ifd.report.case import parse_case
 
-pytestmark = pytest.mark.browser
+pytestmark = [pytest.mark.browser, pytest.mark.slow]  # slow: builds the full default report
 
 CHROMIUM = next((p for p in (os.environ.get("IFD_CHROMIUM"), shutil.which("chromium"), shutil.which("chromium-browser"),
                              shutil.which("google-chrome")) if p), None)

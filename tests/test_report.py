@@ -310,6 +310,7 @@ def test_context_keeps_a_failure_for_every_reader(tmp_path, monkeypatch):
     assert calls == [1]
 
 
+@pytest.mark.slow  # two reports through the command line
 def test_cli_report_writes_and_strict_exit(tmp_path, ifd_cli):
     case = tmp_path / "fast.toml"
     case.write_text(FAST.replace("[checks]", "[checks]\nconventions = false"))

@@ -295,6 +295,7 @@ GRID_J = "speed_mps=9:17:4, tension_N=0:24:4, colatitude_deg=30:70:2"  # 32 poin
 
 
 @pytest.mark.jsbsim
+@pytest.mark.slow  # a Dask scheduler and two worker processes
 def test_scheduler_and_two_workers_give_the_rows_of_the_local_run(tmp_path, cluster):
     addr, _ = cluster
     r = _cli("--grid", GRID_J, "--jsbsim-points", "4", "--chunk-size", "4", "--no-figures", "--scheduler", addr,
