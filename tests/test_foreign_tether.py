@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -105,22 +103,20 @@ def test_tether_force_is_added_to_every_kind_of_external_reactions():
         FT.with_tether(base.format('<external_reactions><force name="tether"/></external_reactions>'), cg)
 
 
-def test_an_aircraft_that_cannot_carry_the_circle_is_one_line_exit_2():
+def test_an_aircraft_that_cannot_carry_the_circle_is_one_line_exit_2(ifd_cli):
     """A circle the real aircraft's engines cannot fly (737, a tight fast circle): one line, exit 2, nothing else."""
-    out = subprocess.run([sys.executable, "-m", "ifd", "check", "--aircraft", "jsbsim:737", "--tether-length", "2000",
-                          "--radius", "1500", "--speed", "180", "--revolutions", "0", "--points", "2"],
-                         capture_output=True, text=True, timeout=600)
+    out = ifd_cli("check", "--aircraft", "jsbsim:737", "--tether-length", "2000", "--radius", "1500", "--speed", "180",
+                  "--revolutions", "0", "--points", "2")
     assert out.returncode == 2, out.stderr
     assert out.stdout == "" and len(out.stderr.strip().splitlines()) == 1
     assert "full throttle gives" in out.stderr and "Traceback" not in out.stderr
 
 
-def test_check_json_carries_the_real_aircraft_and_exits_0():
+def test_check_json_carries_the_real_aircraft_and_exits_0(ifd_cli):
     """``ifd check --json`` on a jsbsim: aircraft: exit 0 from the identified XML's checks, the real aircraft's
     residuals under ``real_aircraft`` (reported, not judged), the verdict line on stderr."""
-    out = subprocess.run([sys.executable, "-m", "ifd", "check", "--aircraft", SPEC, "--tether-length", "400",
-                          "--radius", "300", "--speed", "50", "--revolutions", "0", "--points", "2", "--json"],
-                         capture_output=True, text=True, timeout=600)
+    out = ifd_cli("check", "--aircraft", SPEC, "--tether-length", "400", "--radius", "300", "--speed", "50",
+                  "--revolutions", "0", "--points", "2", "--json")
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
     assert d["max_force_residual_rel"] <= 1e-9 and d["real_aircraft"]["max_moment_residual_rel"] > 1e-6

@@ -25,7 +25,8 @@ REPO = Path(__file__).resolve().parents[1]
 #: Folders of a checkout that are not part of the source distribution.
 _NOT_SOURCE = (".git", ".venv", "build", "dist", "*.egg-info", "__pycache__", ".pytest_cache", ".hypothesis", "reports")
 #: The small report case the installed package builds (all sections on; JSBSim and the closed-loop flight kept
-#: short: half a revolution of the seed's circle shows the fly sections read the installed package's aircraft).
+#: short: half a revolution of the seed's circle shows the fly sections read the installed package's aircraft,
+#: and one shipped JSBSim aircraft against FGTrim shows the jsbsim_aircraft section runs from the installed package).
 SMALL_CASE = """\
 [checks]
 jsbsim_points = 4
@@ -35,6 +36,9 @@ jsbsim_earth = false
 [fly]
 experiments = ["circle"]
 circle_revolutions = 0.5
+
+[jsbsim_aircraft]
+names = ["c172x"]
 """
 
 pytestmark = pytest.mark.slow
@@ -120,7 +124,7 @@ def test_report_runs_outside_the_checkout(installed):
     sections = summary["sections"]
     ran = {k for k, s in sections.items() if s["status"] == "ok"}
     assert ran >= {"inputs", "ifd", "frd", "jsbsim_residuals", "jsbsim_flight", "eta0", "conventions", "existence",
-                   "paper", "fly_circle"}  # the seed reproduction too: it lives in the package (ifd.compare.paper)
+                   "paper", "fly_circle", "jsbsim_aircraft"}  # the seed reproduction too: it lives in the package (ifd.compare.paper)
     assert not [k for k, c in summary["checks"].items() if c["status"] == "fail"]
     shutil.rmtree(work / "X")
     (work / "small.toml").unlink()

@@ -91,8 +91,15 @@ def test_every_command_block_runs_in_a_fresh_clone(clone):
     # what the blocks promise to have made; the regress block above compared this default report with the
     # committed baseline (exit 0), and its cross-check verdict is PASS (issue 9: end-to-end regression)
     assert (root / "reports" / "latest" / "index.html").is_file()
-    summary = json.loads((root / "reports" / "latest" / "summary.json").read_text())
+    latest = root / "reports" / "latest"
+    summary = json.loads((latest / "summary.json").read_text())
     assert summary["verdict"]["overall"] == "PASS", summary["verdict"]
+    # every section of the full report wrote the tables its summary lists, and every file the page links exists
+    for sec in summary["sections"].values():
+        for t in sec["tables"]:
+            assert (latest / "data" / f"{t}.csv").is_file(), t
+    for ref in re.findall(r'(?:src|href)="([^"#]+)"', (latest / "index.html").read_text()):
+        assert (latest / ref).is_file(), ref
     assert (root / "reports" / "class-b" / "summary.json").is_file()
     assert (root / "helix-ifd.csv").is_file()
     # the example trajectory regenerates to the committed bytes

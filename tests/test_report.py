@@ -26,10 +26,13 @@ from ifd.resources import cases_dir
 
 REPO = Path(__file__).resolve().parents[1]
 
-#: The default case without the slow producers (JSBSim, the seed reproduction): the framework under test.
+#: The default case without the slow producers (JSBSim, the shipped JSBSim aircraft against FGTrim, the seed
+#: reproduction): the framework under test. The jsbsim_aircraft section has its own tests
+#: (tests/test_jsbsim_aircraft_section.py, tests/test_report_real_aircraft.py) and runs in the full report.
 FAST = """
 [checks]
 jsbsim = false
+jsbsim_aircraft = false
 paper = false
 existence = false
 """

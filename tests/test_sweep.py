@@ -403,8 +403,8 @@ def test_flights_per_point_resumed_and_on_a_cluster_give_the_same_rows(tmp_path,
     assert _same(_rows(tmp_path / "remote"), _rows(tmp_path / "here"))
 
 
-def test_fly_laps_refused_when_not_a_finite_number_above_zero(tmp_path):
+def test_fly_laps_refused_when_not_a_finite_number_above_zero(tmp_path, ifd_cli):
     for bad in ("-1", "nan"):
-        r = _cli("--grid", GRID_F, "--fly-laps", bad, "--out", str(tmp_path / "o"))
+        r = ifd_cli("sweep", "--grid", GRID_F, "--fly-laps", bad, "--out", tmp_path / "o")
         assert r.returncode == 2 and "--fly-laps" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
         assert not (tmp_path / "o").exists()
