@@ -19,7 +19,7 @@ settings.register_profile("ci", parent=settings.get_profile("ifd"), print_blob=T
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE") or ("ci" if os.environ.get("CI") else "ifd"))
 
 
-def pytest_collection_modifyitems(config, items):
+def pytest_collection_modifyitems(items):
     """In a parallel run (a pytest-xdist worker; ``make test``), the files that hold a test marked ``slow`` come
     first, each file kept whole and every other order kept: ``--dist loadfile`` hands out whole files in this
     order, so the longest ones start at once instead of ending the run alone on one core. A run in one process
