@@ -26,10 +26,13 @@ from ifd.resources import cases_dir
 
 REPO = Path(__file__).resolve().parents[1]
 
-#: The default case without the slow producers (JSBSim, the seed reproduction): the framework under test.
+#: The default case without the slow producers (JSBSim, the shipped JSBSim aircraft against FGTrim, the seed
+#: reproduction): the framework under test. The jsbsim_aircraft section has its own tests
+#: (tests/test_jsbsim_aircraft_section.py, tests/test_report_real_aircraft.py) and runs in the full report.
 FAST = """
 [checks]
 jsbsim = false
+jsbsim_aircraft = false
 paper = false
 existence = false
 """
@@ -310,6 +313,7 @@ def test_context_keeps_a_failure_for_every_reader(tmp_path, monkeypatch):
     assert calls == [1]
 
 
+@pytest.mark.slow  # two reports through the command line
 def test_cli_report_writes_and_strict_exit(tmp_path, ifd_cli):
     case = tmp_path / "fast.toml"
     case.write_text(FAST.replace("[checks]", "[checks]\nconventions = false"))
