@@ -56,8 +56,29 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Dot product over the last axis, shapes (..., 3) -> (...)."""
-    return np.einsum("...i,...i->...", a, b)
+    """Dot product over the last axis, shapes (..., 3) -> (...): ``(a0 b0 + a2 b2) + a1 b1``, the order in which
+    ``np.einsum("...i,...i->...")`` sums contiguous 3-vectors (the same bits, twice as fast on large batches)."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    out = a[..., 0] * b[..., 0]
+    out += a[..., 2] * b[..., 2]
+    out += a[..., 1] * b[..., 1]
+    return out
+
+
+def apply_constant(M, v: np.ndarray) -> np.ndarray:
+    """``M v`` for one constant matrix ``M`` (3, 3) over a batch ``v`` (..., 3): each component summed as
+    :func:`dot` sums (``np.einsum("ij,...j->...i")``'s order for contiguous operands; the same bits, faster)."""
+    M = np.asarray(M, dtype=float)
+    v = np.asarray(v, dtype=float)
+    out = np.empty(v.shape)
+    v0, v1, v2 = v[..., 0], v[..., 1], v[..., 2]
+    for i in range(3):
+        o = out[..., i]
+        np.multiply(M[i, 0], v0, out=o)
+        o += M[i, 2] * v2
+        o += M[i, 1] * v1
+    return out
 
 
 def unit(x: np.ndarray) -> np.ndarray:
@@ -68,7 +89,7 @@ def unit(x: np.ndarray) -> np.ndarray:
 def norm(x: np.ndarray, keepdims: bool = False) -> np.ndarray:
     """Euclidean norm over the last axis (``np.linalg.norm(x, axis=-1)``, faster on large batches)."""
     x = np.asarray(x, dtype=float)
-    n = np.sqrt(np.einsum("...i,...i->...", x, x))
+    n = np.sqrt(dot(x, x))
     return n[..., None] if keepdims else n
 
 

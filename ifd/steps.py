@@ -24,7 +24,7 @@ from .balance import solve_balance
 from .polar import LinearParabolicPolar
 from .root_one import fast_physical_one
 from .flow import FlowState, attitude_from_flow, thrust_along_force
-from .frames import cross, wrap_angle
+from .frames import apply_constant, cross, wrap_angle
 
 #: Reasons a sample can carry (machine-readable). Only those in INFEASIBLE make it infeasible.
 REASONS = {
@@ -63,7 +63,7 @@ def required_moment_coefficients_B(I_B, omega_B, omega_dot_B, tau_ext_B, tau_pro
     """
     I_B = np.asarray(I_B, dtype=float)
     omega_B = np.asarray(omega_B, dtype=float)
-    tau = np.einsum("ij,...j->...i", I_B, omega_dot_B) + cross(omega_B, np.einsum("ij,...j->...i", I_B, omega_B))
+    tau = apply_constant(I_B, omega_dot_B) + cross(omega_B, apply_constant(I_B, omega_B))
     if tau_ext_B is not None:
         tau = tau - tau_ext_B
     if tau_prop_B is not None:

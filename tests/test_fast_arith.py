@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from ifd import moments
 from ifd.aircraft import load_aircraft
 from ifd.flow import attitude_from_flow
-from ifd.frames import cross
+from ifd.frames import apply_constant, cross, dot, norm
 from ifd.steps import required_moment_coefficients_B
 
 seeds = st.integers(0, 2**32 - 1)
@@ -70,3 +70,19 @@ def test_moments_and_allocation_match_the_einsum_forms(seed, n):
     u_lit = np.einsum("ij,...j->...i", np.linalg.pinv(B, rcond=1e-9), got - Cp)  # eq. 28
     assert _close(alloc.u_unclipped, u_lit)
     assert _close(alloc.residual_B, got - Cp - np.einsum("ij,...j->...i", B, alloc.u))
+
+
+@given(seeds, sizes)
+@settings(max_examples=25, deadline=None)
+def test_dot_norm_and_constant_products_match_einsum(seed, n):
+    """The component forms against the einsum forms they replaced: contiguous batches, strided column views
+    (einsum sums those in another order), broadcasting and single vectors."""
+    rng = np.random.default_rng(seed)
+    a, b = rng.normal(size=(n, 3)) * 100, rng.normal(size=(n, 3))
+    R = rng.normal(size=(n, 3, 3))
+    M = rng.normal(size=(3, 3)) * 10
+    for x, y in ((a, b), (R[..., 0], R[..., 2]), (a, b[0] if n else b), (a[0] if n else a, b)):
+        assert _close(dot(x, y), np.einsum("...i,...i->...", x, y))
+        assert _close(norm(x), np.sqrt(np.einsum("...i,...i->...", x, x)))
+        assert _close(apply_constant(M, x), np.einsum("ij,...j->...i", M, x))
+    assert _close(norm(a, keepdims=True), np.linalg.norm(a, axis=-1, keepdims=True))
