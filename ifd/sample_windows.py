@@ -27,9 +27,10 @@ import numpy as np
 
 #: Samples on each side that a row's outputs depend on (see the module docstring).
 STENCIL = 3
-#: Samples per window of the in-memory inversion: ~16k samples keep its working set (~2.7 KB a sample) near the
-#: processor's cache; 1e6 helix samples run ~1.5-1.8x faster than in one window (``scripts/bench_ifd.py``).
-WINDOW_ROWS = 16_384
+#: Samples per window of the in-memory inversion: small enough that its working set (~2.7 KB a sample) stays in
+#: the processor's caches, large enough that the ~1300 numpy calls of a window cost little against its arithmetic.
+#: 8192 was the fastest of 4096-32768 on 1e6 helix samples (``scripts/bench_ifd.py`` times one window of all beside).
+WINDOW_ROWS = 8_192
 
 
 def uniform_spacing(t: np.ndarray) -> bool:
