@@ -5,8 +5,10 @@ cost and the scheduling overhead, and how the cost grows (1e3..1e5 IFD points, 1
 with the fitted log-log slope). Run: ``python scripts/bench.py sweep`` (a few minutes on 2 cores).
 
 Every sweep runs through :func:`ifd.sweep.run.run_sweep` into a temporary folder, so the times include the
-Parquet writing; the IFD-only sweeps run in a fresh process each, so that the peak memory (``ru_maxrss``) is
-that sweep's own.
+Parquet writing; the IFD-only sweeps run in a fresh process each, so that the peak memory is that sweep's own: the
+child's ``VmHWM`` (Linux: the high-water mark of its own memory map, new at exec). Not ``ru_maxrss``: Linux carries
+it across fork and exec, so a child of the benchmark process, which holds ~1.2 GB after the inversion benchmarks,
+would report at least that.
 """
 from __future__ import annotations
 
@@ -24,8 +26,19 @@ HERE = Path(__file__).resolve().parent
 if str(HERE) not in sys.path:
     sys.path.insert(0, str(HERE))
 
-_CHILD = """
-import json, resource, sys, time
+#: The child's own peak resident memory [MB] (``VmHWM``; ``ru_maxrss`` where /proc is absent).
+_PEAK = """
+import resource
+def peak_MB():
+    try:
+        with open("/proc/self/status") as f:
+            return next(int(line.split()[1]) / 1024 for line in f if line.startswith("VmHWM:"))
+    except (OSError, StopIteration):
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+"""
+
+_CHILD = _PEAK + """
+import json, sys, time
 from ifd.report.case import default_case
 from ifd.sweep.grid import parse_grid
 from ifd.sweep.run import run_sweep
@@ -36,17 +49,17 @@ t0 = time.perf_counter()
 res = run_sweep(spec, SweepStore(sys.argv[2], spec.identity()))
 wall = time.perf_counter() - t0
 print(json.dumps({"wall_s": wall, "ifd_s": res.ifd_s, "n": res.stats.n_points,
-                  "peak_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+                  "peak_MB": peak_MB()}))
 """
 
 
-_TRAJ_CHILD = """
-import json, resource, sys, time
+_TRAJ_CHILD = _PEAK + """
+import json, sys, time
 from ifd.cli import main
 t0 = time.perf_counter()
 rc = main(["trajectory", "--aircraft", "paper-2kg", "--input", sys.argv[1], "--output", sys.argv[2]])
 print(json.dumps({"rc": rc, "wall_s": time.perf_counter() - t0,
-                  "peak_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+                  "peak_MB": peak_MB()}))
 """
 
 
@@ -128,7 +141,7 @@ def bench(growth_out: dict | None = None) -> list[dict]:
         tj = trajectory_stream(n)
         rows += [dict(name=f"trajectory: streamed ifd trajectory, {n:.0e} rows (p, v, a, j), rows per second",
                       value=tj["rows_per_s"], unit="rows/s"),
-                 dict(name="trajectory: the same, peak memory of the process (ru_maxrss)", value=tj["peak_MB"],
+                 dict(name="trajectory: the same, peak memory of the process (VmHWM)", value=tj["peak_MB"],
                       unit="MB")]
     big = ifd_sweep(1_000_000)
     print(f"# 1e6 IFD sweep: {big}", file=sys.stderr)
