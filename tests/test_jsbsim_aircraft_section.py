@@ -15,6 +15,7 @@ from ifd.jsonsafe import jsonable
 from ifd.report import sections as sec_mod
 from ifd.report.case import CaseError, default_case, load_case, parse_case
 from ifd.report.model import FAIL, INFO, NOT_RUN, PASS
+from refusals import case_refusal
 
 ON = "[checks]\njsbsim = false\npaper = false\njsbsim_aircraft = true\n[jsbsim_aircraft]\nnames = [\"c172x\"]\n"
 
@@ -47,9 +48,7 @@ def test_the_default_case_has_the_section_on_and_names_three():
     ('[jsbsim_aircraft]\naircraft = ["c172x"]\n', "unknown key 'aircraft' in [jsbsim_aircraft]"),
 ])
 def test_case_key_errors_are_one_line(text, needle):
-    with pytest.raises(CaseError) as e:
-        parse_case(text, "bad.toml")
-    assert needle in str(e.value) and "\n" not in str(e.value) and str(e.value).startswith("bad.toml: ")
+    assert needle in case_refusal(text)
 
 
 @given(st.permutations(list(SHIPPED_CASES)), st.integers(0, 6), st.from_regex(r"[A-Za-z0-9_.-]{1,8}", fullmatch=True))

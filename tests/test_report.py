@@ -22,6 +22,7 @@ from ifd.report.case import CaseError, default_case, load_case, parse_case
 from ifd.report.render import fmt
 from ifd.report.sections.base import short
 from ifd.report.writer import atomic_dir
+from refusals import case_refusal
 from ifd.resources import cases_dir
 
 REPO = Path(__file__).resolve().parents[1]
@@ -82,8 +83,7 @@ def test_case_geometry_key_replaces_the_default():
     ("not toml [", "not valid TOML"),
 ])
 def test_bad_case_is_refused_with_a_reason(text, words):
-    with pytest.raises(CaseError, match=words.replace("(", r"\(").replace(")", r"\)")):
-        parse_case(text, "bad.toml")
+    assert words in case_refusal(text)
 
 
 def test_missing_case_file(tmp_path):

@@ -9,9 +9,10 @@ import pytest
 
 from ifd.compare import fly_experiments as fe
 from ifd.report import sections as sec_mod
-from ifd.report.case import CaseError, default_case, load_case, parse_case
+from ifd.report.case import default_case, load_case, parse_case
 from ifd.report.model import FAIL, INFO, PASS, Check, Figure, Section, Table
 from ifd.report.sections import fly_common
+from refusals import case_refusal
 
 #: Short flights (a fraction of a lap): the sections' logic, not the experiments' numbers.
 SHORT = """
@@ -67,10 +68,7 @@ def test_the_default_case_flies_short_and_the_shipped_case_the_issues_lengths():
     ("[checks]\nfly = 1\n", "[checks] fly has the wrong type"),
 ])
 def test_a_bad_fly_table_is_refused_in_one_line(text, words):
-    with pytest.raises(CaseError) as e:
-        parse_case(text, "bad.toml")
-    msg = str(e.value)
-    assert words in msg and msg.startswith("bad.toml") and "\n" not in msg
+    assert words in case_refusal(text)
 
 
 def test_without_jsbsim_or_switched_off_the_fly_sections_say_so(tmp_path):
