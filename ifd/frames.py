@@ -67,17 +67,13 @@ def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def apply_constant(M, v: np.ndarray) -> np.ndarray:
-    """``M v`` for one constant matrix ``M`` (3, 3) over a batch ``v`` (..., 3): each component summed as
-    :func:`dot` sums (``np.einsum("ij,...j->...i")``'s order for contiguous operands; the same bits, faster)."""
+    """``M v`` for one constant matrix ``M`` (3, 3) over a batch ``v`` (..., 3): each component the :func:`dot` of
+    ``v`` with a row of ``M`` (``np.einsum("ij,...j->...i")``'s order for contiguous operands; the same bits, faster)."""
     M = np.asarray(M, dtype=float)
     v = np.asarray(v, dtype=float)
     out = np.empty(v.shape)
-    v0, v1, v2 = v[..., 0], v[..., 1], v[..., 2]
     for i in range(3):
-        o = out[..., i]
-        np.multiply(M[i, 0], v0, out=o)
-        o += M[i, 2] * v2
-        o += M[i, 1] * v1
+        out[..., i] = dot(v, M[i])
     return out
 
 

@@ -355,9 +355,10 @@ def _invert_windowed(ac: Aircraft, inp: _Inputs, alpha_prev, options: dict) -> I
         part = run(w)
         whole.put(part, w)
         passes.append(part.iterations)
+    slowest = max(passes)
     for w, k in zip(wins, passes):
-        if k < max(passes):
-            whole.put(run(w, max(passes)), w)
+        if k < slowest:
+            whole.put(run(w, slowest), w)
     return whole.result()
 
 

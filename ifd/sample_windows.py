@@ -20,6 +20,7 @@ spaced samples in an irregular trajectory) gets one extra sample beyond its cont
 from __future__ import annotations
 
 import dataclasses
+import functools
 from dataclasses import dataclass
 from typing import Callable, Iterator
 
@@ -80,13 +81,7 @@ class Window:
 def windows(t: np.ndarray, rows: int = WINDOW_ROWS) -> Iterator[Window]:
     """Windows of at most ``rows`` kept samples each covering the times ``t`` (shape (N,)), with their context."""
     n = t.size
-    uniform: list = []
-
-    def whole_uniform() -> bool:
-        if not uniform:
-            uniform.append(uniform_spacing(t))
-        return uniform[0]
-
+    whole_uniform = functools.cache(lambda: uniform_spacing(t))  # read once, and only if a window asks
     for lo in range(0, n, rows):
         hi = min(n, lo + rows)
         start, stop = max(0, lo - STENCIL), min(n, hi + STENCIL)
