@@ -5,7 +5,6 @@ against one iterative JSBSim turn trim (FGTrim, ``simulation/do_simple_trim`` = 
 (target: the closed form at least 15 x faster)."""
 
 import math
-import time
 
 import numpy as np
 from bench import best_rate

@@ -31,7 +31,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..aero import aero_directions
 from ..aircraft import Aircraft
 from ..atomic import private_temp_folder
 from ..bracketing import illinois
