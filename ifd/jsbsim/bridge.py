@@ -72,7 +72,7 @@ class Bridge(PrivateModelFolder):
             CollectingLogger.take()
             fdm = jsbsim.FGFDMExec(str(self._tmp))
             fdm.disable_output()
-            load_model(fdm, aircraft.name, JSBSimError, jsbsim_reason)
+            load_model(fdm, aircraft.name, JSBSimError)
             if not earth:
                 planet_path = ac_dir / _model.PLANET_FILE
                 if not fdm.load_planet(str(planet_path), False):
@@ -215,7 +215,7 @@ class Bridge(PrivateModelFolder):
         self.set("tether/L0-ft", L0_m / FT_M)
 
     def run_ic(self):
-        run_ic(self.fdm, JSBSimError, "", jsbsim_reason)
+        run_ic(self.fdm, JSBSimError, "")
         if not all(map(math.isfinite, [g() for g in self._get_deriv])):
             h = self.get("position/h-agl-ft") * FT_M
             raise JSBSimError(f"JSBSim returned NaN state derivatives (height above the terrain {h:.6g} m; "

@@ -45,7 +45,7 @@ from .foreign_engines import EngineControls
 from .foreign_locate import ForeignError, jsbsim_root, locate, shipped_names
 from .foreign_trim import TRIM_MODES, TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, TrimOutcome, counted_trim
 from .foreign_types import SOURCES, MassProperties, Reading, euler321
-from .loading import PrivateModelFolder, jsbsim_reason, load_error, load_model, run_ic
+from .loading import PrivateModelFolder, load_error, load_model, run_ic
 from .units import FT_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
 
 #: 1 inch in m (JSBSim's structural frame is in inches).
@@ -98,7 +98,7 @@ class ForeignAircraft(PrivateModelFolder, EngineControls):
             fdm.set_engine_path(str(root / "engine"))
             fdm.set_systems_path(str(root / "systems"))
             fdm.disable_output()
-            load_model(fdm, self.name, ForeignError, jsbsim_reason)
+            load_model(fdm, self.name, ForeignError)
             fdm.disable_output()  # the model's own <output> elements would write files
         except Exception as exc:  # jsbsim raises its own BaseError subclasses: one line (ifd.jsbsim.loading)
             self.close()
@@ -235,7 +235,7 @@ class ForeignAircraft(PrivateModelFolder, EngineControls):
             s(f"ic/{k}-rad_sec", x)
 
     def run_ic(self):
-        run_ic(self.fdm, ForeignError, f" on {self.name!r}", jsbsim_reason)
+        run_ic(self.fdm, ForeignError, f" on {self.name!r}")
 
     # --- read-back ------------------------------------------------------------------------------
     def mass_properties(self) -> MassProperties:

@@ -39,10 +39,10 @@ def jsbsim_reason() -> str:
     return reason_of(CollectingLogger.take())
 
 
-def load_model(fdm, name: str, error: type[Exception], reason) -> None:
-    """``fdm.load_model(name)``; a refusal raises ``error`` with JSBSim's reason (``reason()``, one line)."""
+def load_model(fdm, name: str, error: type[Exception]) -> None:
+    """``fdm.load_model(name)``; a refusal raises ``error`` with JSBSim's reason (:func:`jsbsim_reason`, one line)."""
     if not fdm.load_model(name):
-        raise error(f"JSBSim could not load aircraft {name!r}: {reason()}")
+        raise error(f"JSBSim could not load aircraft {name!r}: {jsbsim_reason()}")
 
 
 def load_error(exc: BaseException, name: str, error: type[Exception], keep=()) -> BaseException:
@@ -53,11 +53,11 @@ def load_error(exc: BaseException, name: str, error: type[Exception], keep=()) -
     return error(f"JSBSim failed loading {name!r}: {' '.join(str(exc).split())}")
 
 
-def run_ic(fdm, error: type[Exception], where: str, reason) -> None:
+def run_ic(fdm, error: type[Exception], where: str) -> None:
     """``fdm.run_ic()``; an exception or a refusal raises ``error`` ("JSBSim run_ic failed{where}: ...", one line)."""
     try:
         ok = fdm.run_ic()
     except Exception as exc:  # jsbsim raises its own BaseError subclasses
         raise error(f"JSBSim run_ic failed{where}: {' '.join(str(exc).split())}") from None
     if ok is False:
-        raise error(f"JSBSim run_ic failed{where}: {reason()}")
+        raise error(f"JSBSim run_ic failed{where}: {jsbsim_reason()}")
