@@ -88,6 +88,9 @@ def text_summary(summary: dict) -> str:
                      + (f"; largest position error of the completed ones {worst:.3g} m" if worst is not None else ""))
     lines.append(f"  {run['chunks_total']} chunks ({run['chunks_resumed']} already done), {run['wall_s']:.3g} s, "
                  f"engine: {run['engine']}, {run['workers']} worker(s)")
+    if run["overhead"] is not None:
+        lines.append(f"  workers idle {100 * run['overhead']:.1f} % of the time ({100 * run['overhead_between_tasks']:.1f}"
+                     " % between their tasks, the rest before the first and after the last)")
     return "\n".join(lines)
 
 

@@ -95,13 +95,17 @@ class SweepStore:
             return set()
         return {int(m.group(1)) for m in map(_CHUNK_RE.match, os.listdir(self.points_dir)) if m}
 
-    def write_chunk(self, k: int, columns: dict) -> Path:
+    def write_chunk(self, k: int, columns: dict) -> pa.Table:
+        """Write chunk ``k`` (columns as :func:`to_table` takes them); returns the table written."""
         table = to_table(columns)
         sink = pa.BufferOutputStream()
         pq.write_table(table, sink, compression="zstd")
-        path = self.points_dir / chunk_name(k)
-        atomic_write_bytes(path, sink.getvalue().to_pybytes())
-        return path
+        atomic_write_bytes(self.points_dir / chunk_name(k), sink.getvalue().to_pybytes())
+        return table
+
+    def read_chunk(self, k: int, columns=None) -> pa.Table:
+        """Chunk ``k`` as written (``columns``: only those)."""
+        return pq.read_table(self.points_dir / chunk_name(k), columns=None if columns is None else list(columns))
 
     def read(self, columns=None, filters=None):
         """All rows (sorted by ``point_id``) as a pyarrow Table."""
