@@ -12,6 +12,7 @@ import numpy as np
 from .force_balance import polar_coefficients, residual_and_slope, balance_thrust
 from .frames import wrap_angle
 from .polar import LinearParabolicPolar, Polar
+from .sample_windows import widen
 
 #: Grid evaluations (samples x grid points) per chunk of the full search.
 _CHUNK_ELEMS = 1 << 21
@@ -417,12 +418,8 @@ def empty_solution(n: int, K: int = 1) -> dict:
 
 def merge_rows(out: dict, idx: np.ndarray, sub: dict) -> None:
     """Write the per-sample results ``sub`` into rows ``idx`` of ``out``, widening the root lists if needed."""
-    K_out, K_sub = out["alphas"].shape[1], sub["alphas"].shape[1]
-    if K_sub > K_out:
-        for key in ("alphas", "thrusts", "positive_thrust", "in_validity", "tangent"):
-            v = out[key]
-            pad = np.full((v.shape[0], K_sub - K_out), np.nan if v.dtype.kind == "f" else False, dtype=v.dtype)
-            out[key] = np.concatenate([v, pad], axis=1)
+    for key in ("alphas", "thrusts", "positive_thrust", "in_validity", "tangent"):
+        out[key] = widen(out[key], sub["alphas"].shape[1])
     for key, v in sub.items():
         if v.ndim == 2:
             out[key][idx, : v.shape[1]] = v

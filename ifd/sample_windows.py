@@ -101,19 +101,27 @@ def _empty_like_rows(x, n: int):
     return None
 
 
-def _pad_value(a: np.ndarray):
+def pad_value(a: np.ndarray):
+    """What fills the missing entries of a per-root list (shape (n, K)): NaN for floats, False otherwise."""
     return np.nan if a.dtype.kind == "f" else False
+
+
+def widen(a: np.ndarray, K: int) -> np.ndarray:
+    """``a`` (shape (n, K0)) with at least ``K`` columns, the new ones :func:`pad_value` (the root search pads
+    lists of different widths so, and so do the windows)."""
+    if a.shape[1] >= K:
+        return a
+    return np.concatenate([a, np.full((a.shape[0], K - a.shape[1]), pad_value(a), dtype=a.dtype)], axis=1)
 
 
 def _write(dst, src, keep: slice, rows: slice):
     """Rows ``keep`` of ``src`` into rows ``rows`` of ``dst``; per-root lists of shape (n, K) are widened to the
     larger K, padded with NaN (floats) or False, as the root search pads them. Returns ``dst`` (or its widening)."""
     if isinstance(src, np.ndarray) and src.ndim:
-        if src.ndim == 2 and src.shape[1] > dst.shape[1]:
-            extra = np.full((dst.shape[0], src.shape[1] - dst.shape[1]), _pad_value(dst), dtype=dst.dtype)
-            dst = np.concatenate([dst, extra], axis=1)
+        if src.ndim == 2:
+            dst = widen(dst, src.shape[1])
         if src.ndim == 2 and src.shape[1] < dst.shape[1]:
-            dst[rows, src.shape[1]:] = _pad_value(dst)
+            dst[rows, src.shape[1]:] = pad_value(dst)
             dst[rows, :src.shape[1]] = src[keep]
         else:
             dst[rows] = src[keep]
