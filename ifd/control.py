@@ -43,6 +43,7 @@ import numpy as np
 from . import moments
 from .aircraft import Aircraft
 from .feedforward import FeedForward
+from .frames import cross3
 from .polar import LinearParabolicPolar
 
 HEADROOM = 0.5
@@ -159,10 +160,6 @@ def _vee(M):
     return np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]]) * 0.5
 
 
-def _cross(a, b):
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
 class Controller:
     """The tracking controller of the module docstring for one aircraft model (the IFD's, not JSBSim's)."""
 
@@ -226,7 +223,7 @@ class Controller:
         sa, ca = math.sin(a), math.cos(a)
         c = ca * e_a + sa * n_c
         n = -sa * e_a + ca * n_c
-        s = _cross(n_c, e_a)
+        s = cross3(n_c, e_a)
         return np.column_stack([c, s, n]), T, a
 
     @property
@@ -263,8 +260,8 @@ class Controller:
             wd_c = np.zeros(3)
         e_w = omega_B - w_c
         I = self.I
-        acc = wd_c - _cross(omega_B, w_c) - gn.k_R * e_R - gn.k_w * e_w
-        tau = I @ acc + _cross(omega_B, I @ omega_B)
+        acc = wd_c - cross3(omega_B, w_c) - gn.k_R * e_R - gn.k_w * e_w
+        tau = I @ acc + cross3(omega_B, I @ omega_B)
         V = math.sqrt(v_a @ v_a)
         q = 0.5 * rho * V * V
         zeta = tau - (rho * V) * (self.D_unit @ omega_B)

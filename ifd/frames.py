@@ -39,6 +39,13 @@ def skew(x: np.ndarray) -> np.ndarray:
     )
 
 
+def cross3(a, b) -> tuple:
+    """``a x b`` of two single 3-vectors (sequences of floats) as a tuple of floats, with no numpy call: the
+    one-sample paths (the one-circle solve, the controller's step), where numpy's per-call cost is most of the
+    time. The same roundings as :func:`cross`."""
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``a x b`` over the last axis; the same as ``np.cross`` for 3-vectors, without its axis shuffling
     (several times faster on large ``(N, 3)`` batches)."""

@@ -24,7 +24,7 @@ from .balance import solve_balance
 from .polar import LinearParabolicPolar
 from .root_one import fast_physical_one
 from .flow import FlowState, attitude_from_flow, thrust_along_force
-from .frames import apply_constant, cross, wrap_angle
+from .frames import apply_constant, cross, cross3, wrap_angle
 
 #: Reasons a sample can carry (machine-readable). Only those in INFEASIBLE make it infeasible.
 REASONS = {
@@ -247,10 +247,6 @@ def _pinv(d, rcond: float = 1e-9) -> tuple:
     return tuple(tuple(float(x) for x in row) for row in B_pinv)
 
 
-def _cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
 def _mv(M, v):
     a, b, c = M
     return (a[0] * v[0] + a[1] * v[1] + a[2] * v[2], b[0] * v[0] + b[1] * v[1] + b[2] * v[2],
@@ -277,7 +273,7 @@ def steps_5_to_9_one(ac: Aircraft, f_par: float, f_perp: float, q: float, speed:
     # eq. 18, eq. 19: R_W_B = [c s n]
     cb = tuple(ca * e_a_W[i] + sa * n_curve_W[i] for i in range(3))
     nb = tuple(-sa * e_a_W[i] + ca * n_curve_W[i] for i in range(3))
-    sb = _cross(n_curve_W, e_a_W)
+    sb = cross3(n_curve_W, e_a_W)
     R = tuple((cb[i], sb[i], nb[i]) for i in range(3))
     RT = (cb, sb, nb)
     omega_B = _mv(RT, omega_W)
@@ -287,7 +283,7 @@ def steps_5_to_9_one(ac: Aircraft, f_par: float, f_perp: float, q: float, speed:
     D_om = ((k * (bb * d.Cl_p), 0.0, k * -(bb * d.Cl_r)), (0.0, k * (cc * d.Cm_q), 0.0),
             (k * -(bb * d.Cn_p), 0.0, k * (bb * d.Cn_r)))
     I = ac.I_B.tolist()
-    tau = _cross(omega_B, _mv(I, omega_B))
+    tau = cross3(omega_B, _mv(I, omega_B))
     damp = _mv(D_om, omega_B)
     qS = q * S
     C_B = tuple((tau[i] - damp[i]) / (qS * ref) for i, ref in enumerate((b, c, b)))

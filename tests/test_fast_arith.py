@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from ifd import moments
 from ifd.aircraft import load_aircraft
 from ifd.flow import attitude_from_flow
-from ifd.frames import apply_constant, cross, dot, norm
+from ifd.frames import apply_constant, cross, cross3, dot, norm
 from ifd.steps import required_moment_coefficients_B
 
 seeds = st.integers(0, 2**32 - 1)
@@ -29,6 +29,17 @@ def test_cross_matches_the_literal_form(seed, n):
     assert _close(cross(a, b), np.cross(a, b))
     assert _close(cross(a[:1], b), np.cross(a[:1], b))  # broadcasting
     assert _close(cross(a[0], b[0]) if n else cross(np.ones(3), b[:0]), np.cross(a[0], b[0]) if n else b[:0])
+
+
+@given(seeds)
+@settings(max_examples=25, deadline=None)
+def test_one_vector_cross_in_floats_is_the_array_cross_bit_for_bit(seed):
+    """``cross3`` (tuples of floats, the one-sample paths) and ``cross`` (in-place array components) round alike:
+    the one-circle solve and the controller step get the bits the array paths get."""
+    rng = np.random.default_rng(seed)
+    a, b = rng.normal(size=3) * 10.0 ** rng.integers(-3, 4), rng.normal(size=3)
+    assert np.array_equal(np.array(cross3(a.tolist(), b.tolist())), cross(a, b))
+    assert np.array_equal(np.array(cross3(a, b)), cross(a, b))  # numpy scalars in: the same floats
 
 
 @given(seeds, st.integers(1, 50))

@@ -33,9 +33,9 @@ from pathlib import Path
 import numpy as np
 
 from ..aircraft import Aircraft
-from ..control import Controller, Reference, _cross, gains_from_rule, predict
+from ..control import Controller, Reference, gains_from_rule, predict
 from ..feedforward import feedforward
-from ..frames import D
+from ..frames import cross3
 from ..wind import Wind
 from .actuators import ACTUATORS, ActuatorLimits, command_property, model_files_with_actuators, saturated_property, \
     set_rate_limits
@@ -124,7 +124,7 @@ class _Lean:
         a, b, rho = (x.get_double_value() for x in self.ab)
         d = np.array([x.get_double_value() for x in self.deriv]) * np.array([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])
         v_B = R.T @ v
-        a_W = R @ (d[:3] * FT_M + _cross(om, v_B))  # body derivative of v_B plus the transport term
+        a_W = R @ (d[:3] * FT_M + cross3(om, v_B))  # body derivative of v_B plus the transport term
         return p, v, R, om, a, b, rho * SLUGFT3_KGM3, a_W, d[3:]
 
     def set_wind(self, w_W):  # NWU -> NED (the aircraft's NED differs from the anchor's by |p|/R_planet ~ 1e-6)
