@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import settings
 
+from ifd.aircraft import load_aircraft
 from ifd.cli import main
 
 # Property tests: a fixed, moderate budget so the suite stays fast and reproducible.
@@ -32,8 +33,6 @@ def pytest_collection_modifyitems(items):
 
 @pytest.fixture(scope="session")
 def paper():
-    from ifd.aircraft import load_aircraft
-
     return load_aircraft("paper-2kg")
 
 

@@ -14,6 +14,7 @@ from ifd import small_angle as SA
 from ifd import root_search as RS
 from ifd.aircraft import load_aircraft
 from ifd.polar import LinearParabolicPolar, Polar
+from ifd.polar360 import stall_symmetric
 
 RHO, G0 = 1.225, 9.80665
 
@@ -297,8 +298,6 @@ def test_fast_path_agrees_with_full_search(paper):
 def test_physical_mode_picks_the_same_root_for_any_polar():
     """branches="physical" (validity-range search first, full circle only where needed) picks exactly what the
     full search picks, for a 360-degree stalled polar whose validity range is the attached-flow range."""
-    from ifd.polar360 import stall_symmetric
-
     pol = stall_symmetric()
     rng = np.random.default_rng(7)
     n = 3000

@@ -9,6 +9,9 @@ from hypothesis import strategies as st
 
 from ifd.aircraft import load_aircraft
 from ifd.frames import random_rotation, rotation_to_euler321
+from ifd.jsbsim.bridge import Bridge
+from ifd.jsbsim.circle import Circle, prepare
+from ifd.jsbsim.residuals import state_residual
 from ifd.jsbsim.transfer import euler321_one
 
 
@@ -28,10 +31,6 @@ def test_float_euler_angles_at_the_gimbal_lock_hand_over():
 @pytest.mark.jsbsim
 @pytest.mark.parametrize("earth", [False, True])
 def test_batched_residuals_equal_one_state_at_a_time(earth):
-    from ifd.jsbsim.bridge import Bridge
-    from ifd.jsbsim.circle import Circle, prepare
-    from ifd.jsbsim.residuals import state_residual
-
     ac = load_aircraft("paper-2kg")
     rng = np.random.default_rng(3)
     with Bridge(ac, earth=earth, anchor_height_m=100.0) as br:

@@ -9,6 +9,7 @@ import pytest
 from ifd import trajectories as tr
 from ifd.cli import main
 from ifd.inverse import invert
+from ifd.parallel import solve_parallel
 
 
 def _csv(path, T, groups=("p", "v", "a", "j")):
@@ -105,8 +106,6 @@ def _circle_csv(path, sol, n=13, with_rates=True):
 def test_tethered_circle_with_force_rates_is_analytic(tmp_path, capsys):
     """With f_ext_dot_W_* and f_ext_ddot_W_* the 13-sample circle gives the closed-form omega_B (eq. 26) to
     1e-12 and omega_dot_B ~ 0; without them the sampled force is differentiated numerically and misses."""
-    from ifd.parallel import solve_parallel
-
     sol = solve_parallel("paper-2kg", 20.0, 11.7, 13.0, radius=18.544)
     inp, out = tmp_path / "circle.csv", tmp_path / "out.csv"
     st = _circle_csv(inp, sol)

@@ -11,6 +11,7 @@ import pytest
 
 from ifd import conventions as conv
 from ifd import frames
+from ifd.aircraft import load_aircraft
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -110,8 +111,6 @@ def test_cli_exits_1_when_a_row_fails(tmp_path):
 @pytest.fixture(scope="module")
 def bridge():
     br_mod = pytest.importorskip("ifd.jsbsim.bridge")
-    from ifd.aircraft import load_aircraft
-
     with br_mod.Bridge(load_aircraft("paper-2kg")) as br:
         yield br
 

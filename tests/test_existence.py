@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from ifd import existence as E
 from ifd import polar360 as P
+from ifd.aircraft import load_aircraft
 from ifd.balance import balance_residual, solve_balance
 from ifd.frames import wrap_angle
 from ifd.polar import Polar
@@ -288,8 +289,6 @@ def test_equilibrium_map_counts_respect_the_theorems():
 
 
 def test_non_periodic_polar_is_refused(tmp_path):
-    from ifd.aircraft import load_aircraft
-
     with pytest.raises(ValueError, match="whole circle"):
         E.analyse(E.LongitudinalProblem.from_flight(load_aircraft("paper-2kg").polar, speed=12.0))
 

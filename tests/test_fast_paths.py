@@ -19,8 +19,11 @@ from hypothesis import strategies as st
 from ifd.aircraft import load_aircraft
 from ifd.balance import solve_balance
 from ifd.parallel import solve_parallel
+from ifd.parallel_one import solve_one
 from ifd.polar import LinearParabolicPolar
 from ifd.polar360 import stall_symmetric
+from ifd.root_one import fast_physical_one
+from ifd.root_search import beyond_validity, fast_physical, full_search, pack_roots, window_search
 
 finite = dict(allow_nan=False, allow_infinity=False)
 RTOL = 1e-12
@@ -128,8 +131,6 @@ def test_the_draws_reach_beyond_the_validity_range(paper):
 def test_windows_search_the_full_search_nodes(paper):
     """A window is a run of the full search's own intervals: the roots it lists are the full search's roots
     there, bit for bit up to the polish (1e-13 rad)."""
-    from ifd.root_search import full_search, window_search
-
     rng = np.random.default_rng(5)
     n = 500
     Q = rng.uniform(5, 40, n)
@@ -153,8 +154,6 @@ def test_a_window_settles_only_what_the_full_search_picks(paper, polar_name):
     sticking out on one side): a sample is settled only when no nearer root can lie outside the window. A rule
     that took any T >= 0 root found in the window gets a few of these samples wrong (checked by hand when the
     windows were written); this one none."""
-    from ifd.root_search import full_search, pack_roots, window_search
-
     pol = paper.polar if polar_name == "paper-2kg" else stall_symmetric()
     rng = np.random.default_rng(0)
     n = 20000
@@ -219,8 +218,6 @@ def test_one_circle_float_path_equals_the_array_path(paper, circle):
 
 def test_the_float_path_settles_most_circles(paper):
     """The draws of the test above do exercise the float path (it is not always falling back)."""
-    from ifd.parallel_one import solve_one
-
     rng = np.random.default_rng(2)
     taken = [solve_one(paper, L, v0, F, th, None, None, False, 1.225, 9.80665, False) is not None
              for L, th, v0, F in zip(rng.uniform(5, 120, 300), rng.uniform(0.05, 1.55, 300), rng.uniform(3, 40, 300),
@@ -232,8 +229,6 @@ def test_float_balance_picks_what_the_full_search_picks(paper):
     """:func:`ifd.root_one.fast_physical_one` (one sample in floats) against the full search, alpha_prev
     anywhere on the circle: inside the validity range and beyond it (the second tier of the pick, with its
     proof that no other root lies as near to alpha_prev), or no answer at all."""
-    from ifd.root_one import fast_physical_one
-
     pol = paper.polar
     rng = np.random.default_rng(1)
     n = 1500
@@ -256,8 +251,6 @@ def test_the_proof_beyond_the_validity_range_holds(paper):
     """What :func:`ifd.root_search.beyond_validity` proves where it says ``ok``: no root of eq. 23 at all (any
     thrust) lies nearer to alpha_prev than the root it returns, checked against every root of the full search;
     and it does refuse samples where one does."""
-    from ifd.root_search import beyond_validity, fast_physical, full_search
-
     pol = paper.polar
     rng = np.random.default_rng(4)
     n = 4000

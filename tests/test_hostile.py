@@ -14,6 +14,7 @@ import signal
 import stat
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -25,6 +26,7 @@ from ifd import trajectories as tr
 from ifd.atomic import (MARKER, OutputError, atomic_dir, atomic_write_text, private_temp_dir,
                         sweep_stale_temp_dirs)
 from ifd.cli import main
+from ifd.report.case import parse_case
 from ifd.resources import aircraft_dir
 
 REPO = Path(__file__).resolve().parents[1]
@@ -559,8 +561,6 @@ def _dead_pid() -> int:
 
 def test_stale_private_temp_folders_are_swept(tmp_path, monkeypatch):
     monkeypatch.setenv("TMPDIR", str(tmp_path))
-    import tempfile
-
     monkeypatch.setattr(tempfile, "tempdir", None)
     mine = private_temp_dir("jsbsim")
     assert mine.parent == tmp_path and mine.name.startswith(f"ifd-jsbsim-{os.getpid()}-")
@@ -636,8 +636,6 @@ def test_numpy_warnings_never_reach_stderr(box, capsys):
 
 
 def test_old_case_spellings_are_still_read():
-    from ifd.report.case import parse_case
-
     old = parse_case("[flight]\nspeed_ms = 12.5\ng_ms2 = 9.81\n", "old.toml")
     new = parse_case("[flight]\nspeed_mps = 12.5\ng_mps2 = 9.81\n", "new.toml")
     assert old.speed_mps == new.speed_mps == 12.5 and old.g_mps2 == new.g_mps2 == 9.81

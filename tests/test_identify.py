@@ -14,8 +14,8 @@ from ifd.aircraft import load_aircraft
 from ifd.frames import euler321_to_rotation
 from ifd.jsbsim.foreign import ForeignAircraft, ForeignError, locate
 from ifd.jsbsim.foreign_types import euler321
-from ifd.jsbsim.identified_file import (HEADER, IdentifiedFileError, load_jsbsim_aircraft, parse_spec, toml_text,
-                                        write_parameter_file)
+from ifd.jsbsim.identified_file import (HEADER, IdentifiedFileError, load_any_aircraft, load_jsbsim_aircraft,
+                                        parse_spec, toml_text, write_parameter_file)
 from ifd.jsbsim.identify import identify
 from ifd.jsbsim.probe import Condition, Prober, coefficients
 from ifd.jsbsim.steady import solve_steady
@@ -263,8 +263,6 @@ def test_actuator_lag_is_bypassed_only_with_the_trim_status_on():
 
 
 def test_load_any_aircraft_passes_plain_names_through(paper):
-    from ifd.jsbsim.identified_file import load_any_aircraft
-
     assert load_any_aircraft("paper-2kg").derivatives == paper.derivatives
     with pytest.raises(IdentifiedFileError, match="no default condition"):
         load_any_aircraft("jsbsim:nosuch")

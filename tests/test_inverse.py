@@ -9,11 +9,12 @@ import pytest
 from ifd import aero
 from ifd import trajectories as tr
 from ifd.flow import aero_force_W
-from ifd.frames import wrap_angle
+from ifd.frames import cross, wrap_angle
 from ifd.steps import picked_or_nearest
 from ifd.dynamics import state_derivative
 from ifd.frames import is_rotation
-from ifd.inverse import INFEASIBLE, REASONS, TrajectoryError, attitude_from_flow, invert, required_force_W
+from ifd.inverse import (INFEASIBLE, REASONS, TrajectoryError, _omega_from_jet, attitude_from_flow, invert,
+                         omega_eq24, required_force_W)
 from ifd.polar import Polar
 
 G = 9.80665
@@ -252,8 +253,6 @@ def test_fast_and_full_branch_modes_agree(paper):
 
 
 def test_closed_form_omega_equals_eq_24_literally(rng):
-    from ifd.inverse import _omega_from_jet, omega_eq24
-
     e_a = rng.normal(size=(50, 3))
     e_a /= np.linalg.norm(e_a, axis=1, keepdims=True)
     n = rng.normal(size=(50, 3))
@@ -269,8 +268,6 @@ def test_closed_form_omega_equals_eq_24_literally(rng):
 
 
 def test_fast_cross_equals_numpy(rng):
-    from ifd.frames import cross
-
     a, b = rng.normal(size=(2, 7, 4, 3))
     np.testing.assert_allclose(cross(a, b), np.cross(a, b), atol=1e-15)
 

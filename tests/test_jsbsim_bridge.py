@@ -1,6 +1,7 @@
 """The bridge: JSBSim evaluates the same model as the IFD's forward model, state transfer is exact."""
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 
@@ -9,7 +10,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ifd import dynamics
+from ifd import dynamics, polar360
 from ifd.aircraft import load_aircraft
 from ifd.frames import quaternion_to_rotation
 from ifd.jsbsim.circle import Circle
@@ -17,6 +18,7 @@ from ifd.jsbsim.residuals import trim_residuals
 from ifd.jsbsim.signs import sign_checks
 from ifd.jsbsim.bridge import Bridge
 from ifd.jsbsim.geodesy import geodetic_latitude
+from ifd.jsbsim.jsbsim_import import JSBSimError
 from ifd.jsbsim.planet import SpherePlanet
 from ifd.jsbsim.units import FT_M
 
@@ -137,8 +139,6 @@ def test_spring_tether_tension_law():
 
 def test_terrain_contact_is_a_one_line_error():
     """JSBSim gives NaN derivatives with the aircraft on the terrain: the bridge says so instead."""
-    from ifd.jsbsim.jsbsim_import import JSBSimError
-
     br = _bridge()
     br.set_state(np.zeros(3), np.array([6.0, 0.0, 0.0]), np.eye(3), np.zeros(3))
     with pytest.raises(JSBSimError, match="terrain"):
@@ -187,10 +187,6 @@ def test_planet_radius_changes_only_the_closed_form_figure():
 def test_360_degree_polars_are_the_same_model_over_the_whole_circle(kind):
     """With an ifd.polar360 formula polar the XML model equals the forward model at every alpha, including
     |alpha| > 90 deg where eq. 7's lift direction is the opposite of JSBSim's wind-axis lift."""
-    import dataclasses
-
-    from ifd import polar360
-
     ac = dataclasses.replace(_ac(), polar=polar360.build_polar(kind, {}))
     rng = np.random.default_rng(11)
     with Bridge(ac) as br:

@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from ifd import moments
 from ifd.aircraft import load_aircraft
 from ifd.cli.check import load_tolerances
 from ifd.conventions import check_all
@@ -200,8 +201,6 @@ def test_cli_check_refuses_bad_input_in_one_line(args, tmp_path, ifd_cli):
 def test_saturated_elevator_residual_is_the_missing_moment():
     """Past the deflection limit the IFD clips the elevator; JSBSim's moment residual is then exactly the
     moment of the clipped-off deflection, q S c B_eff (u - u_unclipped) (FLU), and nothing else."""
-    from ifd import moments
-
     ac = _ac()
     c = Circle(F_ext=200.0, **PAPER)
     br = _bridge()

@@ -4,6 +4,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import shutil
+import warnings
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -18,6 +19,7 @@ from ifd.jsbsim import model, units
 from ifd.jsbsim.bridge import Bridge
 from ifd.jsbsim.jsbsim_import import JSBSimError, import_jsbsim
 from ifd.jsbsim.planet import PlanetError, SpherePlanet
+from ifd.polar import Polar
 
 pytestmark = pytest.mark.jsbsim
 NAMES = model.all_aircraft_names()
@@ -61,8 +63,6 @@ def test_committed_xml_loads_in_plain_jsbsim_from_a_clean_folder(name, tmp_path)
     assert fdm["metrics/Sw-sqft"] * units.FT2_M2 == pytest.approx(ac.S_m2, rel=1e-14)
     assert fdm["metrics/bw-ft"] * units.FT_M == pytest.approx(ac.b_m, rel=1e-14)
     assert fdm["metrics/cbarw-ft"] * units.FT_M == pytest.approx(ac.c_m, rel=1e-14)
-    import warnings
-
     with warnings.catch_warnings():  # jsbsim returns a numpy.matrix
         warnings.simplefilter("ignore", PendingDeprecationWarning)
         J = np.array(fdm.get_mass_balance().get_J(), dtype=float) * units.SLUGFT2_KGM2
@@ -139,8 +139,6 @@ def test_cli_builds_and_refuses_bad_input(tmp_path, ifd_cli):
 
 
 def test_unknown_polar_is_refused_with_a_reason():
-    from ifd.polar import Polar
-
     class Opaque(Polar):  # a polar with neither coefficients, a spline nor an expression tree to write
         name = "opaque"
 

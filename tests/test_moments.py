@@ -5,7 +5,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from ifd import aero, moments
-from ifd.aircraft import StabilityDerivatives
+from ifd.aircraft import StabilityDerivatives, load_aircraft
 from ifd.frames import flu_to_frd
 
 ang = st.floats(-0.4, 0.4)
@@ -14,8 +14,6 @@ rate = st.floats(-2, 2)
 
 @given(ang, ang, ang, ang, ang, rate, rate, rate, st.floats(5, 40))
 def test_flu_model_equals_the_frd_textbook_formula(alpha, beta, da, de, dr, p, q, r, V):
-    from ifd.aircraft import load_aircraft
-
     ac = load_aircraft("paper-2kg")
     d = ac.derivatives
     rho, S, b, c = 1.2, ac.S_m2, ac.b_m, ac.c_m

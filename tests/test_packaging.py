@@ -18,6 +18,9 @@ from pathlib import Path
 
 import pytest
 
+from ifd import resources
+from ifd.jsbsim import model
+from ifd.report.case import CaseError, load_case
 from ifd.resources import aircraft_names, case_names
 from venvs import pip_install, run, venv_with_runner_packages
 
@@ -133,8 +136,6 @@ def test_report_runs_outside_the_checkout(installed):
 # ----- the data accessor and its users, in this (editable) environment ----------------------------------------
 
 def test_the_editable_install_is_a_source_checkout_and_its_data_is_the_source_tree():
-    from ifd import resources
-
     assert resources.is_source_checkout()
     assert resources.aircraft_dir().resolve() == (REPO / "ifd" / "data" / "aircraft").resolve()
     assert set(aircraft_names()) == {p.parent.name for p in (REPO / "ifd" / "data" / "aircraft").glob("*/*.toml")}
@@ -143,8 +144,6 @@ def test_the_editable_install_is_a_source_checkout_and_its_data_is_the_source_tr
 
 @pytest.mark.parametrize("checkout", [True, False])
 def test_aircraft_build_writes_beside_a_shipped_toml_only_in_a_checkout(monkeypatch, checkout, tmp_path):
-    from ifd.jsbsim import model
-
     written = []
     monkeypatch.setattr(model, "is_source_checkout", lambda: checkout)
     monkeypatch.setattr(model, "write_model", lambda ac, out, planet=None: written.append(Path(out)) or [])
@@ -160,8 +159,6 @@ def test_aircraft_build_writes_beside_a_shipped_toml_only_in_a_checkout(monkeypa
 
 
 def test_a_shipped_case_is_found_by_name_and_a_wrong_name_is_refused(tmp_path, monkeypatch):
-    from ifd.report.case import CaseError, load_case
-
     monkeypatch.chdir(tmp_path)
     assert load_case("class-b-low-circle").aircraft == "class-b"
     with pytest.raises(CaseError, match="class-b-low-circle"):  # the message lists the shipped names

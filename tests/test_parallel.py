@@ -9,7 +9,9 @@ from hypothesis import strategies as st
 from ifd import bank, parallel
 from ifd.aircraft import load_aircraft
 from ifd.bank import GeometryError, ParallelInputError
-from ifd.frames import is_rotation, rot_z
+from ifd.dynamics import state_derivative
+from ifd.frames import is_rotation, rot_z, skew
+from ifd.inverse import invert
 from ifd.views import parallel_table
 from ifd.parallel import solve_parallel
 
@@ -133,8 +135,6 @@ def test_uniform_rotation_about_e3(ac):
 
 
 def _residuals(ac, sol, psi):
-    from ifd.dynamics import state_derivative
-
     st_ = sol.state_at(psi)
     der = state_derivative(ac, st_["p_W"], st_["v_W"], st_["R_W_B"], st_["omega_B"], sol.T, sol.u, RHO, G,
                            f_ext_W=st_["f_ext_W"])
@@ -156,14 +156,11 @@ def test_forward_dynamics_residual_is_zero_along_the_circle(ac):
             np.testing.assert_allclose(der.alpha, float(sol.alpha), atol=1e-12)
             assert np.abs(der.beta).max() <= 1e-13
             # R_dot = R [omega]x equals d/dt Rz(psi(t)) R0 = [omega_W]x R
-            from ifd.frames import skew
             np.testing.assert_allclose(der.R_dot_W_B, skew(np.broadcast_to(sol.omega_W, (psi.size, 3))) @ st_["R_W_B"],
                                        atol=1e-13)
 
 
 def test_general_inverse_agrees_with_closed_form(ac):
-    from ifd.inverse import invert
-
     for cw in (False, True):
         sol = _feasible_case(ac, clockwise=cw)
         w = float(sol.direction * sol.omega_cir)
@@ -193,8 +190,6 @@ def test_general_inverse_agrees_with_closed_form(ac):
 
 
 def test_general_inverse_snap_jet_with_rotating_tether(ac):
-    from ifd.inverse import invert
-
     sol = _feasible_case(ac)
     w = float(sol.omega_cir)
     t = np.linspace(0.0, 2 * np.pi / w, 9)

@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ifd import polar360 as P
+from ifd.aircraft import AircraftError, load_aircraft, resolve_aircraft_path
 from ifd.polar import PolarError
 
 ALL = [P.lemma1(), P.flat_plate(), P.stall_symmetric()]
@@ -95,8 +96,6 @@ def test_build_polar_and_errors():
 
 def test_aircraft_loader_builds_a_360_polar(tmp_path):
     """An aircraft file's [polar] kind = "stall-symmetric" goes through build_polar."""
-    from ifd.aircraft import AircraftError, load_aircraft, resolve_aircraft_path
-
     src = Path(resolve_aircraft_path("paper-2kg")).read_text()
     head, rest = src.split("[polar]", 1)
     tail = rest[rest.index("\n[", 1):]

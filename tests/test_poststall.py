@@ -7,6 +7,9 @@ import pytest
 
 from ifd.aircraft import load_aircraft
 from ifd.balance import pick_nearest_positive, solve_balance
+from ifd.jsbsim.bridge import Bridge
+from ifd.jsbsim.circle import Circle
+from ifd.jsbsim.residuals import branch_residuals
 from ifd.parallel import solve_parallel
 
 CIRCLE = dict(L=20.0, v0=11.7, F_ext=16.0, radius=18.544)
@@ -61,10 +64,6 @@ def test_pick_nearest_positive_ignores_validity_but_reports_it(paper):
 
 @pytest.mark.jsbsim
 def test_every_positive_branch_is_a_jsbsim_equilibrium(ac360):
-    from ifd.jsbsim.bridge import Bridge
-    from ifd.jsbsim.circle import Circle
-    from ifd.jsbsim.residuals import branch_residuals
-
     with Bridge(ac360) as br:
         out = branch_residuals(br, ac360, Circle(L=20.0, v0=11.7, F_ext=16.0, radius=18.544), n_points=4)
     pos = [b for b in out.branches if b.positive_thrust]

@@ -3,11 +3,15 @@ from __future__ import annotations
 
 import copy
 import json
+import re
+import tempfile
 from pathlib import Path
 
 import pytest
 
 from ifd.report import regress as rg
+from ifd.report.build import write_report
+from ifd.report.case import parse_case
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -18,10 +22,6 @@ def summary():
     base = REPO / "reports" / "baseline" / "summary.json"
     if base.is_file():
         return json.loads(base.read_text())
-    from ifd.report.build import write_report
-    from ifd.report.case import parse_case
-    import tempfile
-
     with tempfile.TemporaryDirectory() as d:
         write_report(parse_case("[checks]\njsbsim = false\npaper = false\n"), Path(d) / "r")
         return json.loads((Path(d) / "r" / "summary.json").read_text())
@@ -33,8 +33,6 @@ def _numeric_paths(s):
 
 
 def _set(obj, path, value):
-    import re
-
     parts = re.findall(r"[^.\[\]]+|\[\d+\]", path)
     for p in parts[:-1]:
         obj = obj[int(p[1:-1])] if p.startswith("[") else obj[p]

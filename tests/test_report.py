@@ -5,6 +5,8 @@ import ast
 import dataclasses
 import json
 import math
+import re
+from html.parser import HTMLParser
 from pathlib import Path
 
 import numpy as np
@@ -201,8 +203,6 @@ def test_ifd_section_highlights_the_zero_bank_tension(fast_report):
 
 
 def test_html_is_offline_and_links_resolve(fast_report):
-    import re
-
     out, _, _ = fast_report
     html = (out / "index.html").read_text()
     assert "http://" not in html and "https://" not in html and "<script" not in html
@@ -347,8 +347,6 @@ def test_cli_unknown_aircraft_exits_2_before_writing(tmp_path, ifd_cli):
 
 
 def test_html_is_well_formed(fast_report):
-    from html.parser import HTMLParser
-
     void = {"meta", "img", "br", "wbr", "link", "hr", "input"}
 
     class Nesting(HTMLParser):

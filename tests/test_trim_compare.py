@@ -4,6 +4,7 @@ import math
 
 import pytest
 
+from ifd.aircraft import load_aircraft
 from ifd.cli import main
 from ifd.jsbsim.foreign import TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2
 from ifd.jsbsim.probe import Condition
@@ -21,8 +22,6 @@ def c172x_level():
 
 def _paper_dir():
     """The folder of the project's own generated paper-2kg.xml (beside its TOML, wherever the package keeps it)."""
-    from ifd.aircraft import load_aircraft
-
     return str(load_aircraft("paper-2kg").path.parent)
 
 
@@ -112,8 +111,6 @@ def test_cli_import_writes_a_loadable_file_and_prints_json(capsys, tmp_path):
                  "--out", str(out), "--json"]) == 0
     s = json.loads(capsys.readouterr().out)
     assert s["jsbsim_aircraft"] == "paper-2kg" and len(s["files"]) == 3
-    from ifd.aircraft import load_aircraft
-
     toml = out / "paper-2kg" / "paper-2kg.toml"
     ac = load_aircraft(toml)
     assert ac.derivatives.Cm_alpha == pytest.approx(-0.38, rel=1e-9)
