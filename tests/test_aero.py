@@ -2,7 +2,6 @@
 import numpy as np
 import pytest
 from hypothesis import assume, given
-from hypothesis import strategies as st
 
 from ifd import aero
 from ifd.frames import flu_to_frd

@@ -5,7 +5,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from ifd import frames as F
-from strategies import rotations, unit_vectors, vectors
+from strategies import rotations, vectors
 
 
 @given(vectors)

@@ -78,7 +78,7 @@ def test_jsbsim_equals_the_ifd_forward_model_at_zero_sideslip(q, alpha, speed, o
 
 def test_state_transfer_round_trip():
     """What JSBSim reports back (position, attitude, velocity, rates) is the state that was written."""
-    ac, br = _ac(), _bridge()
+    br = _bridge()
     rng = np.random.default_rng(7)
     for _ in range(5):
         q = rng.normal(size=4)
@@ -108,7 +108,7 @@ def test_sideslip_is_where_the_lift_directions_differ():
 def test_xml_tether_system_equals_python_tether_at_a_static_state():
     """The tether computed inside JSBSim (direction to the anchor, constant tension) equals the Python one;
     the only difference is JSBSim's position quantisation (the direction error is <= quantum / length)."""
-    ac, br = _ac(), _bridge()
+    br = _bridge()
     p = np.array([12.0, -9.0, 14.0])
     R, v, om = np.eye(3), np.array([0.0, 12.0, 0.0]), np.zeros(3)
     F = 15.0
@@ -126,7 +126,7 @@ def test_xml_tether_system_equals_python_tether_at_a_static_state():
 
 def test_spring_tether_tension_law():
     """Elastic tether: tension T0 + k (length - L0), never negative."""
-    ac, br = _ac(), _bridge()
+    br = _bridge()
     p = np.array([0.0, 0.0, 20.0])
     for L0, expect in ((19.5, 5.0 + 100.0 * 0.5), (25.0, 0.0)):
         br.set_state(p, np.array([12.0, 0.0, 0.0]), np.eye(3), np.zeros(3))

@@ -170,6 +170,8 @@ def test_python_set_tether_direction_lags_one_step():
     (a, b), (sa, sb) = pyf.runs, sysf.runs
     ratio = a.max_radius_error_m / b.max_radius_error_m
     assert 2.5 < ratio < 6.0  # first order: 4
+    # far above the XML system's at both steps (measured: ~75x at 1/120 s, ~280x at 1/480 s)
+    assert a.max_radius_error_m > 10 * sa.max_radius_error_m
     assert b.max_radius_error_m > 10 * sb.max_radius_error_m
 
 

@@ -168,7 +168,6 @@ def test_general_inverse_agrees_with_closed_form(ac):
         st_ = sol.state_at_time(t)
         v, a = st_["v_W"], st_["a_W"]
         j = -w * w * v  # d a/dt on the circle
-        s = -w * w * a
         f_ext = st_["f_ext_W"]
         r_, L = float(sol.geometry.r), float(sol.geometry.L)
         F = float(sol.F_ext)
