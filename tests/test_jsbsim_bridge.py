@@ -1,6 +1,7 @@
 """The bridge: JSBSim evaluates the same model as the IFD's forward model, state transfer is exact."""
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 
@@ -9,7 +10,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ifd import dynamics
+from ifd import dynamics, polar360
 from ifd.aircraft import load_aircraft
 from ifd.frames import quaternion_to_rotation
 from ifd.jsbsim.circle import Circle
@@ -17,6 +18,7 @@ from ifd.jsbsim.residuals import trim_residuals
 from ifd.jsbsim.signs import sign_checks
 from ifd.jsbsim.bridge import Bridge
 from ifd.jsbsim.geodesy import geodetic_latitude
+from ifd.jsbsim.jsbsim_import import JSBSimError
 from ifd.jsbsim.planet import SpherePlanet
 from ifd.jsbsim.units import FT_M
 
@@ -76,7 +78,7 @@ def test_jsbsim_equals_the_ifd_forward_model_at_zero_sideslip(q, alpha, speed, o
 
 def test_state_transfer_round_trip():
     """What JSBSim reports back (position, attitude, velocity, rates) is the state that was written."""
-    ac, br = _ac(), _bridge()
+    br = _bridge()
     rng = np.random.default_rng(7)
     for _ in range(5):
         q = rng.normal(size=4)
@@ -106,7 +108,7 @@ def test_sideslip_is_where_the_lift_directions_differ():
 def test_xml_tether_system_equals_python_tether_at_a_static_state():
     """The tether computed inside JSBSim (direction to the anchor, constant tension) equals the Python one;
     the only difference is JSBSim's position quantisation (the direction error is <= quantum / length)."""
-    ac, br = _ac(), _bridge()
+    br = _bridge()
     p = np.array([12.0, -9.0, 14.0])
     R, v, om = np.eye(3), np.array([0.0, 12.0, 0.0]), np.zeros(3)
     F = 15.0
@@ -124,7 +126,7 @@ def test_xml_tether_system_equals_python_tether_at_a_static_state():
 
 def test_spring_tether_tension_law():
     """Elastic tether: tension T0 + k (length - L0), never negative."""
-    ac, br = _ac(), _bridge()
+    br = _bridge()
     p = np.array([0.0, 0.0, 20.0])
     for L0, expect in ((19.5, 5.0 + 100.0 * 0.5), (25.0, 0.0)):
         br.set_state(p, np.array([12.0, 0.0, 0.0]), np.eye(3), np.zeros(3))
@@ -137,8 +139,6 @@ def test_spring_tether_tension_law():
 
 def test_terrain_contact_is_a_one_line_error():
     """JSBSim gives NaN derivatives with the aircraft on the terrain: the bridge says so instead."""
-    from ifd.jsbsim.jsbsim_import import JSBSimError
-
     br = _bridge()
     br.set_state(np.zeros(3), np.array([6.0, 0.0, 0.0]), np.eye(3), np.zeros(3))
     with pytest.raises(JSBSimError, match="terrain"):
@@ -187,10 +187,6 @@ def test_planet_radius_changes_only_the_closed_form_figure():
 def test_360_degree_polars_are_the_same_model_over_the_whole_circle(kind):
     """With an ifd.polar360 formula polar the XML model equals the forward model at every alpha, including
     |alpha| > 90 deg where eq. 7's lift direction is the opposite of JSBSim's wind-axis lift."""
-    import dataclasses
-
-    from ifd import polar360
-
     ac = dataclasses.replace(_ac(), polar=polar360.build_polar(kind, {}))
     rng = np.random.default_rng(11)
     with Bridge(ac) as br:

@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from ifd import moments
 from ifd.aircraft import load_aircraft
 from ifd.cli.check import load_tolerances
 from ifd.conventions import check_all
@@ -169,6 +170,8 @@ def test_python_set_tether_direction_lags_one_step():
     (a, b), (sa, sb) = pyf.runs, sysf.runs
     ratio = a.max_radius_error_m / b.max_radius_error_m
     assert 2.5 < ratio < 6.0  # first order: 4
+    # far above the XML system's at both steps (measured: ~75x at 1/120 s, ~280x at 1/480 s)
+    assert a.max_radius_error_m > 10 * sa.max_radius_error_m
     assert b.max_radius_error_m > 10 * sb.max_radius_error_m
 
 
@@ -200,8 +203,6 @@ def test_cli_check_refuses_bad_input_in_one_line(args, tmp_path, ifd_cli):
 def test_saturated_elevator_residual_is_the_missing_moment():
     """Past the deflection limit the IFD clips the elevator; JSBSim's moment residual is then exactly the
     moment of the clipped-off deflection, q S c B_eff (u - u_unclipped) (FLU), and nothing else."""
-    from ifd import moments
-
     ac = _ac()
     c = Circle(F_ext=200.0, **PAPER)
     br = _bridge()
