@@ -1,6 +1,7 @@
 """ifd sweep: grid parsing, the vectorised IFD against one-point solves, Parquet chunks, resumability (in process and
 after kill -9), JSBSim residuals per point, a scheduler and two workers on 127.0.0.1 against the local run, a
 worker killed in the middle of a sweep."""
+import io
 import json
 import math
 import os
@@ -13,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from dask.distributed import Client
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -22,6 +24,8 @@ from ifd.report.case import default_case
 from ifd.sweep.engine import DaskEngine, SerialEngine
 from ifd.sweep.grid import GridError, parse_grid
 from ifd.sweep.ifd_bulk import solve_chunk
+from ifd.sweep.output import write_outputs
+from ifd.sweep.progress import Progress
 from ifd.sweep.run import run_sweep
 from ifd.sweep.spec import make_spec
 from ifd.sweep.store import SweepStore, StoreError
@@ -255,8 +259,6 @@ class Cluster:
 
     def ensure(self, n: int = 2) -> dict:
         """Start workers until ``n`` are live; returns {worker address: pid}."""
-        from dask.distributed import Client
-
         with Client(self.addr, timeout="30s") as client:
             missing = n - len(client.scheduler_info(n_workers=-1)["workers"])
             for _ in range(missing):
@@ -338,8 +340,6 @@ def test_a_killed_worker_loses_no_points(tmp_path, cluster):
 
 
 def test_outputs_summary_page_and_envelope(tmp_path):
-    from ifd.sweep.output import write_outputs
-
     spec = _spec()
     store = SweepStore(tmp_path / "o", spec.identity())
     summary = write_outputs(run_sweep(spec, store), store)
@@ -357,10 +357,6 @@ def test_outputs_summary_page_and_envelope(tmp_path):
 
 
 def test_progress_line_has_rate_and_time_left():
-    import io
-
-    from ifd.sweep.progress import Progress
-
     out = io.StringIO()
     p = Progress(1000, start=200, stream=out, interval=0.0)
     time.sleep(0.01)
