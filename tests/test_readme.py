@@ -9,8 +9,8 @@ written. The blocks run in README order with ``bash -e -o pipefail`` in the clon
 that holds no virtual environment (a bare ``ifd`` fails unless the block puts ``.venv/bin`` on the PATH).
 
 Two commands are checked with ``make -n`` (the target exists and what it would run) instead of being run:
-``make test`` is this very suite (running it here would recurse) and ``make bench`` takes about a minute and a
-half by design (benchmarks are not tests).
+``make test`` is this very suite (running it here would recurse) and ``make bench`` takes about five minutes of
+CPU by design (benchmarks are not tests).
 """
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ from venvs import pip_install, run, venv_with_runner_packages
 REPO = Path(__file__).resolve().parents[1]
 README = REPO / "README.md"
 #: Commands replaced by a dry run, and why.
-DRY_RUN = {"make test": "this very suite", "make bench": "the benchmarks, 1.5-2 min of CPU by design"}
+DRY_RUN = {"make test": "this very suite", "make bench": "the benchmarks, ~5 min of CPU by design"}
 
 pytestmark = pytest.mark.slow
 
