@@ -149,6 +149,8 @@ def _parse_values(name: str, text: str, method: str) -> Dimension:
         lo, hi = _number(parts[0], name), _number(parts[1], name)
         if not lo < hi:
             raise GridError(f"--grid {name}: a Latin-hypercube range needs START < STOP, got {text!r}")
+        if not math.isfinite(hi - lo):
+            raise GridError(f"--grid {name}: {text!r} spans more than a float can hold")
         return Dimension(name, (lo, hi), bounds=(lo, hi))
     if len(parts) != 3:
         raise GridError(f"--grid {name}: need START:STOP:N, one number or a|b|c, got {text!r}")
@@ -160,7 +162,12 @@ def _parse_values(name: str, text: str, method: str) -> Dimension:
     if n < 1 or (n == 1 and lo != hi) or (n > 1 and lo == hi):
         raise GridError(f"--grid {name}: START:STOP:N needs N >= 2 and START != STOP (or N = 1 and START = STOP), "
                         f"got {text!r}")
-    return Dimension(name, tuple(float(x) for x in np.linspace(lo, hi, n)))
+    if n > MAX_POINTS:  # before np.linspace tries to allocate them
+        raise GridError(f"--grid {name}: {n} values is more than {MAX_POINTS:.0e} points")
+    vals = np.linspace(lo, hi, n)
+    if not np.all(np.isfinite(vals)):  # STOP - START overflows (e.g. -1e308:1e308:3)
+        raise GridError(f"--grid {name}: {text!r} spans more than a float can hold")
+    return Dimension(name, tuple(float(x) for x in vals))
 
 
 def parse_grid(text: str, *, method: str = "grid", samples: int | None = None, seed: int = 0) -> Grid:
@@ -171,6 +178,8 @@ def parse_grid(text: str, *, method: str = "grid", samples: int | None = None, s
         raise GridError("--method lhs needs --samples N (N >= 1)")
     if method == "grid" and samples is not None:
         raise GridError("--samples needs --method lhs")
+    if seed < 0:
+        raise GridError(f"--seed must be >= 0, got {seed}")
     if method == "lhs" and samples > MAX_LHS_SAMPLES:
         raise GridError(f"--samples {samples} is more than {MAX_LHS_SAMPLES:.0e} (a Latin hypercube is drawn whole)")
     dims, seen = [], set()

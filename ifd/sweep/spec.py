@@ -28,6 +28,10 @@ MIN_CHUNK_JSBSIM = 64
 #: With closed-loop flights (~0.3-1 s of JSBSim per lap and point): a chunk of 8 points is seconds of work per
 #: task, against a few ms of scheduling, and small enough to spread a small sweep over every worker.
 CHUNK_FLY = 8
+#: Ceilings of the per-point JSBSim work, refused up front (a typo such as 1e12 would otherwise fail in the middle
+#: of the run, after the output folder was made): a phase every 0.1 deg; a thousand laps (~20 min of JSBSim a point).
+MAX_JSBSIM_POINTS = 3600
+MAX_FLY_LAPS = 1000.0
 
 
 @dataclass(frozen=True)
@@ -102,8 +106,12 @@ def make_spec(grid: Grid, case, *, jsbsim_points: int = 0, chunk_size: int | Non
     base = tuple((k, float(v)) for k, v in base.items() if k not in grid.names)
     if jsbsim_points < 0:
         raise GridError(f"--jsbsim-points must be >= 0, got {jsbsim_points}")
+    if jsbsim_points > MAX_JSBSIM_POINTS:
+        raise GridError(f"--jsbsim-points must be <= {MAX_JSBSIM_POINTS}, got {jsbsim_points}")
     if not (math.isfinite(fly_laps) and fly_laps >= 0):
         raise GridError(f"--fly-laps must be a finite number >= 0, got {fly_laps!r}")
+    if fly_laps > MAX_FLY_LAPS:
+        raise GridError(f"--fly-laps must be <= {MAX_FLY_LAPS:g}, got {fly_laps:g}")
     size = chunk_size or (CHUNK_FLY if fly_laps else
                           min(CHUNK_JSBSIM, max(MIN_CHUNK_JSBSIM, -(-grid.n_points // MIN_CHUNKS))) if jsbsim_points
                           else CHUNK_IFD)
