@@ -12,6 +12,7 @@ the chunks still missing. See :mod:`ifd.sweep`.
 from __future__ import annotations
 
 import json
+import os
 import re
 import sys
 
@@ -42,7 +43,7 @@ def register(subparsers) -> None:
     p.add_argument("--method", choices=("grid", "lhs"), default="grid",
                    help="full product grid (default) or Latin hypercube (needs --samples)")
     p.add_argument("--samples", type=int, metavar="N", help="with --method lhs: number of points")
-    p.add_argument("--seed", type=int, default=0, help="with --method lhs: random seed (default 0)")
+    p.add_argument("--seed", type=int, help="with --method lhs: random seed (default 0)")
     p.add_argument("--jsbsim-points", type=int, default=0, metavar="K",
                    help="JSBSim residuals at K phases per point (default 0: IFD only)")
     p.add_argument("--fly-laps", type=finite_float, default=0.0, metavar="N",
@@ -63,9 +64,24 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+#: A local cluster of more worker processes than this many per core is a typo (``--workers 100000`` would start
+#: processes until the machine gives up); a larger cluster is an existing one (``--scheduler``).
+_WORKERS_PER_CORE = 4
+
+
 def _check_args(args) -> None:
+    if not args.grid.strip(" ,"):
+        raise CliError("--grid: no parameters; give NAME=VALUES items, e.g. \"speed_mps=8:20:25\"")
+    if not args.out.strip():
+        raise CliError("--out: the folder name is empty")
+    if args.seed is not None and args.method != "lhs":
+        raise CliError("--seed needs --method lhs")
     if args.workers is not None and args.workers < 0:
         raise CliError(f"--workers must be >= 0, got {args.workers}")
+    limit = _WORKERS_PER_CORE * (os.cpu_count() or 1)
+    if args.workers is not None and args.workers > limit:
+        raise CliError(f"--workers must be <= {limit} ({_WORKERS_PER_CORE} per core) for a local cluster, got "
+                       f"{args.workers}; a larger cluster is an existing one (--scheduler)")
     if args.scheduler is not None and not _ADDRESS.match(args.scheduler):
         raise CliError(f"--scheduler must be an address like tcp://HOST:PORT, got {args.scheduler!r}")
     if args.chunk_size is not None and args.chunk_size < 1:
@@ -96,7 +112,7 @@ def text_summary(summary: dict) -> str:
 
 def run(args) -> int:
     _check_args(args)
-    grid = parse_grid(args.grid, method=args.method, samples=args.samples, seed=args.seed)
+    grid = parse_grid(args.grid, method=args.method, samples=args.samples, seed=args.seed or 0)
     case = load_case(args.case)
     spec = make_spec(grid, case, jsbsim_points=args.jsbsim_points, chunk_size=args.chunk_size, fly_laps=args.fly_laps)
     store = SweepStore(args.out, spec.identity())
