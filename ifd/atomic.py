@@ -190,6 +190,9 @@ def check_replaceable_dir(out: str | os.PathLike) -> Path:
     if ".git" in target.parts:
         raise OutputError(f"--out {out}: refusing to write inside a .git folder")
     if not target.exists() and not target.is_symlink():
+        above = existing_ancestor(target.parent)
+        if not above.is_dir():  # refused now, not after the work (atomic_dir would make the folders above)
+            raise OutputError(f"--out {out}: {above} is not a folder")
         return target
     if not target.is_dir():
         raise OutputError(f"--out {out}: exists and is not a folder")
@@ -261,6 +264,13 @@ def atomic_dir(out: str | os.PathLike, marker: str | None = MARKER):
         shutil.rmtree(tmp, ignore_errors=True)
         _remove_empty(created)
         raise
+
+
+def existing_ancestor(path: Path) -> Path:
+    """``path`` itself if it exists, else its nearest ancestor that does (what ``mkdir -p`` would create under)."""
+    while not path.exists() and not path.is_symlink():
+        path = path.parent
+    return path
 
 
 def _make_parents(parent: Path, out) -> list[Path]:

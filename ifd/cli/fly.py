@@ -36,6 +36,10 @@ from .trajectory import REQUIRED as TRAJECTORY_REQUIRED
 from .trajectory import read_trajectory_csv
 
 PATHS = ("circle", "figure-eight", "loop", "helix")
+#: Ceilings refused before any work: control steps of one flight (--revolutions x lap / --dt; ~1e7 steps are
+#: ~2 GB of series and ~40 min of JSBSim), and --residuals samples (~0.5 ms of JSBSim each).
+MAX_STEPS = 10_000_000
+MAX_RESIDUALS = 100_000
 
 
 def register(subparsers) -> None:
@@ -139,6 +143,8 @@ def build_path(args, ac):
             raise CliError(f"--{name.replace('_', '-')}: expected a finite number, got {v!r}")
     L = args.tether_length if args.tether_length is not None else (20.0 if args.path == "circle" else 50.0)
     speed = args.speed if args.speed is not None else (11.7 if args.path == "circle" else 16.0)
+    if args.tether_rest_length is not None and not args.tether_rest_length > 0:
+        raise CliError(f"--tether-rest-length: must be > 0, got {args.tether_rest_length!r}")
     tension = args.tension
     if tension is None:
         tension = float(zero_bank_tension(ac.mass_kg, speed, L, args.radius)) if args.path == "circle" else 25.0
@@ -176,7 +182,20 @@ def _check_out(out: str) -> Path:
     try:
         return check_replaceable_dir(out)
     except OutputError as exc:
-        raise CliError(f"{exc}; {out} is untouched") from None
+        raise CliError(f"{exc}; {out} is untouched" if out.strip() else str(exc)) from None
+
+
+def _check_flight(args, path) -> None:
+    """Refuse, before any work, a flight of no step or of too many, and a path that starts in the ground (JSBSim
+    would stop it at t = 0 and every statistic would be NaN)."""
+    steps = args.revolutions * path.lap_s / args.dt
+    if not 1 <= round(steps) <= MAX_STEPS:
+        raise CliError(f"--revolutions {args.revolutions:g} at --dt {args.dt:g} s: {steps:.3g} control steps of a "
+                       f"{path.lap_s:.3g} s lap; give at least 1 and at most {MAX_STEPS:.0e}")
+    z0 = float(path.sample(np.array([0.0])).p_W[0, 2])
+    if z0 <= -args.anchor_height:
+        raise CliError(f"the path starts {z0:.3g} m above the anchor, at or below the ground (--anchor-height "
+                       f"{args.anchor_height:g} m)")
 
 
 def _run(args) -> int:
@@ -189,11 +208,14 @@ def _run(args) -> int:
         raise CliError(f"--revolutions: must be > 0, got {args.revolutions!r}")
     if args.residuals < 0:
         raise CliError(f"--residuals: must be >= 0, got {args.residuals}")
+    if args.residuals > MAX_RESIDUALS:
+        raise CliError(f"--residuals: must be <= {MAX_RESIDUALS}, got {args.residuals}")
     if not (math.isfinite(args.regeneration) and 0.0 <= args.regeneration <= 1.0):
         raise CliError(f"--regeneration: must be in [0, 1], got {args.regeneration!r}")
-    out = _check_out(args.out) if args.out else None
+    out = _check_out(args.out) if args.out is not None else None
     ac = load_aircraft(args.aircraft)
     path = build_path(args, ac)
+    _check_flight(args, path)
     wind = Wind(args.wind, args.wind_direction_deg, args.shear_exponent, args.wind_ref_height, -args.anchor_height)
     mode = "open-loop" if args.open_loop else ("feedback-only" if args.no_feedforward else "closed-loop")
     res = fly(ac, path, wind=wind, laps=args.revolutions, mode=mode, mismatch=mismatch, turbulence=args.turbulence,
