@@ -7,9 +7,10 @@ import sys
 from pathlib import Path
 
 from ..jsbsim.foreign import locate
+from ..atomic import existing_ancestor
 from ..jsonsafe import jsonable
 from . import CliError
-from .jsbsim_args import add_condition_arguments, condition_from_args
+from .jsbsim_args import add_condition_arguments, condition_from_args, open_aircraft
 from ..jsbsim.identified_file import IdentifiedFileError, check_target, write_parameter_file
 from ..jsbsim.identify import identify
 
@@ -32,13 +33,16 @@ def _run(args) -> int:
     out = Path(args.out)
     if str(args.out) == "" or (out.exists() and not out.is_dir()):
         raise CliError(f"--out {args.out}: not a folder")
+    if not existing_ancestor(out).is_dir():  # the folders --out creates would have to go under a file
+        raise CliError(f"--out {args.out}: {existing_ancestor(out)} is not a folder")
     try:
         check_target(out, name)  # before any work: files ifd did not write are never replaced
     except IdentifiedFileError as exc:
         raise CliError(f"--out {args.out}: {exc}") from None
-    print(f"ifd aircraft import-jsbsim: probing {args.source} at {cond.speed_mps:g} m/s, {cond.altitude_m:g} m ...",
-          file=sys.stderr)
-    ident = identify(args.source, cond)
+    with open_aircraft(args.source, cond) as fa:  # one JSBSim refuses is refused before the progress line
+        print(f"ifd aircraft import-jsbsim: probing {args.source} at {cond.speed_mps:g} m/s, {cond.altitude_m:g} m "
+              "...", file=sys.stderr)
+        ident = identify(args.source, cond, fa=fa)
     try:
         paths = write_parameter_file(ident, out)
     except IdentifiedFileError as exc:

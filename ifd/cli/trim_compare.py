@@ -6,10 +6,9 @@ import json
 import math
 import sys
 
-from ..jsbsim.foreign import locate
 from ..jsonsafe import jsonable
 from . import CliError, command_parser
-from .jsbsim_args import add_condition_arguments, condition_from_args
+from .jsbsim_args import add_condition_arguments, condition_from_args, open_aircraft
 from ..jsbsim.trim_compare import trim_compare
 
 
@@ -34,9 +33,9 @@ def _check_angles(values, name, limit):
 
 def _run(args) -> int:
     cond = condition_from_args(args)
-    locate(args.jsbsim_aircraft)  # an unknown aircraft is refused before any work or progress output
     _check_angles(args.bank_deg, "--bank-deg", 75.0)
     _check_angles(args.climb_deg, "--climb-deg", 30.0)
+    open_aircraft(args.jsbsim_aircraft, cond).close()  # one JSBSim refuses is refused before any progress output
     print(f"ifd trim-compare: identifying {args.jsbsim_aircraft} and trimming ...", file=sys.stderr)
     ident, rows = trim_compare(args.jsbsim_aircraft, cond, climbs_deg=tuple(args.climb_deg),
                                banks_deg=tuple(args.bank_deg))
