@@ -49,7 +49,14 @@ def _helix_csv(path: Path, n: int = 11) -> None:
 
 @pytest.fixture
 def box(tmp_path, monkeypatch):
-    """A sandbox with good inputs, a folder of user files, a git checkout and an old ifd report."""
+    """A sandbox with good inputs, a folder of user files, a git checkout and an old ifd report (the cwd)."""
+    b = make_box(tmp_path)
+    monkeypatch.chdir(b)
+    return b
+
+
+def make_box(tmp_path: Path) -> Path:
+    """The sandbox of :func:`box`, made in ``tmp_path``."""
     b = tmp_path / "box"
     b.mkdir()
     _helix_csv(b / "traj.csv")
@@ -65,7 +72,6 @@ def box(tmp_path, monkeypatch):
     (b / "reports" / "baseline" / "summary.json").write_text(json.dumps(SUMMARY))
     (b / "a_file").write_text("not a folder\n")
     (b / "polar.csv").write_text("alpha_deg,C_L,C_D\n-180,0,1\n0,0,0.1\n180,0,1\n")
-    monkeypatch.chdir(b)
     return b
 
 
@@ -429,11 +435,18 @@ CASES = [
 
 @pytest.mark.parametrize("argv,setup,phrase", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
 def test_hostile_input_is_one_line_exit_2_and_changes_nothing(box, capsys, argv, setup, phrase):
+    assert_refused(box, capsys, argv, setup, phrase)
+
+
+def assert_refused(box: Path, capsys, argv: list, setup, phrase: str) -> None:
+    """``ifd argv`` in the sandbox ``box`` (after ``setup(box)``): exit 2, one line on stderr holding ``phrase``
+    and naming the command, no traceback, the sandbox's tree unchanged (the contract of every user error)."""
     if setup is not None:
         setup(box)
     argv = [a.replace("{box}", str(box)) for a in argv]
     before = snapshot(box.parent)
     tmp_before = {n for n in os.listdir(box.parent)}
+    capsys.readouterr()  # what a setup printed is not the refusal's
     code = main(argv)
     cap = capsys.readouterr()
     lines = cap.err.strip().splitlines()
