@@ -12,11 +12,14 @@ the chunks still missing. See :mod:`ifd.sweep`.
 from __future__ import annotations
 
 import json
+import logging
+import os
 import re
+import signal
 import sys
 
 from ..report.case import load_case
-from ..sweep.engine import make_engine
+from ..sweep.engine import DaskEngine, make_engine
 from ..sweep.grid import parse_grid
 from ..sweep.output import write_outputs
 from ..sweep.progress import Progress
@@ -42,7 +45,7 @@ def register(subparsers) -> None:
     p.add_argument("--method", choices=("grid", "lhs"), default="grid",
                    help="full product grid (default) or Latin hypercube (needs --samples)")
     p.add_argument("--samples", type=int, metavar="N", help="with --method lhs: number of points")
-    p.add_argument("--seed", type=int, default=0, help="with --method lhs: random seed (default 0)")
+    p.add_argument("--seed", type=int, help="with --method lhs: random seed (default 0)")
     p.add_argument("--jsbsim-points", type=int, default=0, metavar="K",
                    help="JSBSim residuals at K phases per point (default 0: IFD only)")
     p.add_argument("--fly-laps", type=finite_float, default=0.0, metavar="N",
@@ -63,9 +66,24 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+#: A local cluster of more worker processes than this many per core is a typo (``--workers 100000`` would start
+#: processes until the machine gives up); a larger cluster is an existing one (``--scheduler``).
+_WORKERS_PER_CORE = 4
+
+
 def _check_args(args) -> None:
+    if not args.grid.strip(" ,"):
+        raise CliError("--grid: no parameters; give NAME=VALUES items, e.g. \"speed_mps=8:20:25\"")
+    if not args.out.strip():
+        raise CliError("--out: the folder name is empty")
+    if args.seed is not None and args.method != "lhs":
+        raise CliError("--seed needs --method lhs")
     if args.workers is not None and args.workers < 0:
         raise CliError(f"--workers must be >= 0, got {args.workers}")
+    limit = _WORKERS_PER_CORE * (os.cpu_count() or 1)
+    if args.workers is not None and args.workers > limit:
+        raise CliError(f"--workers must be <= {limit} ({_WORKERS_PER_CORE} per core) for a local cluster, got "
+                       f"{args.workers}; a larger cluster is an existing one (--scheduler)")
     if args.scheduler is not None and not _ADDRESS.match(args.scheduler):
         raise CliError(f"--scheduler must be an address like tcp://HOST:PORT, got {args.scheduler!r}")
     if args.chunk_size is not None and args.chunk_size < 1:
@@ -94,16 +112,33 @@ def text_summary(summary: dict) -> str:
     return "\n".join(lines)
 
 
+def _start_engine(workers, scheduler):
+    """The engine; on a local cluster each worker process then ignores SIGINT (:func:`_worker_setup`)."""
+    engine = make_engine(workers, scheduler)
+    if isinstance(engine, DaskEngine) and engine.address is None:
+        engine.client.run(_worker_setup)
+    return engine
+
+
+def _worker_setup() -> None:
+    """Run in each local worker's main thread. A Ctrl-C at the terminal goes to the whole process group, and only
+    this process is to act on it (close the cluster, keep the chunks written, exit 130), not every worker with a
+    traceback of its own; the one warning of the worker's task-state logger ("Async instruction ... ended with
+    CancelledError", when the closing cluster cancels a running task) stays off the stderr we share."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    logging.getLogger("distributed.worker.state_machine").setLevel(logging.ERROR)
+
+
 def run(args) -> int:
     _check_args(args)
-    grid = parse_grid(args.grid, method=args.method, samples=args.samples, seed=args.seed)
+    grid = parse_grid(args.grid, method=args.method, samples=args.samples, seed=args.seed or 0)
     case = load_case(args.case)
     spec = make_spec(grid, case, jsbsim_points=args.jsbsim_points, chunk_size=args.chunk_size, fly_laps=args.fly_laps)
     store = SweepStore(args.out, spec.identity())
     store.check()
     done = sum(spec.chunk_range(k)[1] - spec.chunk_range(k)[0] for k in store.done_chunks() if k < spec.n_chunks)
     prog = Progress(spec.n_points, start=done)
-    engine = make_engine(args.workers, args.scheduler) if spec.needs_engine else None
+    engine = _start_engine(args.workers, args.scheduler) if spec.needs_engine else None
     try:
         result = run_sweep(spec, store, engine, progress=prog)
     finally:
