@@ -158,9 +158,10 @@ def test_ctrl_c_in_a_two_worker_sweep_exits_130_and_the_restart_finishes(tmp_pat
     done = sorted(os.listdir(points))
     assert sorted(os.listdir(work / "o")) == [".ifd-sweep", "points"]
     assert done and all(n.startswith("chunk-") and n.endswith(".parquet") for n in done)  # no temp file
-    assert not [n for n in os.listdir(tmp) if n.startswith("ifd-")]
+    assert os.listdir(tmp) == []  # no temp folder of ours, and Dask's scratch space was inside one
     r = subprocess.run(argv + ["--json"], cwd=work, env=_env(tmp), capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
+    assert os.listdir(tmp) == []
     run = json.loads(r.stdout)
     assert run["results"]["n_points"] == 40 and run["results"]["n_jsbsim_checked"] == 40
     assert run["run"]["chunks_resumed"] == len(done) and len(os.listdir(points)) == run["run"]["chunks_total"]

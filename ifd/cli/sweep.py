@@ -12,14 +12,12 @@ the chunks still missing. See :mod:`ifd.sweep`.
 from __future__ import annotations
 
 import json
-import logging
 import os
 import re
-import signal
 import sys
 
 from ..report.case import load_case
-from ..sweep.engine import DaskEngine, make_engine
+from ..sweep.engine import make_engine
 from ..sweep.grid import parse_grid
 from ..sweep.output import write_outputs
 from ..sweep.progress import Progress
@@ -104,29 +102,13 @@ def text_summary(summary: dict) -> str:
         worst = r["max_fly_position_error_m"]
         lines.append(f"  flights: {r['n_flown']} flown closed loop, {r['n_fly_lost']} lost"
                      + (f"; largest position error of the completed ones {worst:.3g} m" if worst is not None else ""))
-    lines.append(f"  {run['chunks_total']} chunks ({run['chunks_resumed']} already done), {run['wall_s']:.3g} s, "
+    chunks = f"{run['chunks_total']} chunk" + ("" if run["chunks_total"] == 1 else "s")
+    lines.append(f"  {chunks} ({run['chunks_resumed']} already done), {run['wall_s']:.3g} s, "
                  f"engine: {run['engine']}, {run['workers']} worker(s)")
     if run["overhead"] is not None:
         lines.append(f"  workers idle {100 * run['overhead']:.1f} % of the time ({100 * run['overhead_between_tasks']:.1f}"
                      " % between their tasks, the rest before the first and after the last)")
     return "\n".join(lines)
-
-
-def _start_engine(workers, scheduler):
-    """The engine; on a local cluster each worker process then ignores SIGINT (:func:`_worker_setup`)."""
-    engine = make_engine(workers, scheduler)
-    if isinstance(engine, DaskEngine) and engine.address is None:
-        engine.client.run(_worker_setup)
-    return engine
-
-
-def _worker_setup() -> None:
-    """Run in each local worker's main thread. A Ctrl-C at the terminal goes to the whole process group, and only
-    this process is to act on it (close the cluster, keep the chunks written, exit 130), not every worker with a
-    traceback of its own; the one warning of the worker's task-state logger ("Async instruction ... ended with
-    CancelledError", when the closing cluster cancels a running task) stays off the stderr we share."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    logging.getLogger("distributed.worker.state_machine").setLevel(logging.ERROR)
 
 
 def run(args) -> int:
@@ -138,7 +120,7 @@ def run(args) -> int:
     store.check()
     done = sum(spec.chunk_range(k)[1] - spec.chunk_range(k)[0] for k in store.done_chunks() if k < spec.n_chunks)
     prog = Progress(spec.n_points, start=done)
-    engine = _start_engine(args.workers, args.scheduler) if spec.needs_engine else None
+    engine = make_engine(args.workers, args.scheduler) if spec.needs_engine else None
     try:
         result = run_sweep(spec, store, engine, progress=prog)
     finally:

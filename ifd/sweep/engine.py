@@ -15,8 +15,13 @@ any size streams without holding every task's result at once.
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
+import shutil
+import signal
 from collections.abc import Callable, Iterable, Iterator
+
+from ..atomic import private_temp_dir
 
 
 class EngineError(ValueError):
@@ -66,24 +71,31 @@ class DaskEngine(Engine):
 
     def __init__(self, workers: int | None = None, address: str | None = None, window: int | None = None):
         # dask is imported here, not at module top: it is heavy and only the Dask engine needs it
+        import dask
         from dask.distributed import Client, LocalCluster
 
         self.address = address
-        self._cluster = None
+        self._cluster = self._scratch = None
         try:
             if address:
                 self.client = Client(address, timeout="10s")
             else:
                 n = workers or os.cpu_count() or 1
-                self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                             dashboard_address=":0")  # a free port, never a clash
+                # the scratch space of the scheduler and the workers in a folder of ours, removed at close
+                self._scratch = private_temp_dir("dask")
+                with dask.config.set({"temporary-directory": str(self._scratch)}):
+                    self._cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                                 dashboard_address=":0",  # a free port, never a clash
+                                                 silence_logs=logging.CRITICAL)
                 self.client = Client(self._cluster)
         except (OSError, TimeoutError) as exc:
             self.close()
             raise EngineError(f"--scheduler {address}: cannot reach a Dask scheduler "
                               f"({' '.join(str(exc).split())[:200]})") from None
         self.window = window or 4 * max(self.n_workers, 1)
-        self.client.run(preload)  # every worker imports ifd and JSBSim now, not inside its first task
+        # every worker imports ifd and JSBSim now, not inside its first task; our own local workers also leave
+        # Ctrl-C and their log to this process (see preload)
+        self.client.run(preload, self._cluster is not None)
 
     @property
     def n_workers(self) -> int:
@@ -122,22 +134,33 @@ class DaskEngine(Engine):
             yield key, result
 
     def close(self) -> None:
-        client = getattr(self, "client", None)
+        client, cluster = getattr(self, "client", None), getattr(self, "_cluster", None)
+        self.client = self._cluster = None
         if client is not None:
             client.close()
-            self.client = None
-        if self._cluster is not None:
-            self._cluster.close()
-            self._cluster = None
+        if cluster is not None:
+            cluster.close()
+        if getattr(self, "_scratch", None) is not None:
+            shutil.rmtree(self._scratch, ignore_errors=True)
+            self._scratch = None
 
 
-def preload() -> None:
+def preload(local: bool = False) -> None:
     """Run on each worker when the engine starts: import the sweep's task module and JSBSim (seconds on a busy
-    machine), so that the first task's time is its own and the workers start together."""
+    machine), so that the first task's time is its own and the workers start together.
+
+    ``local``: a worker of the local cluster this process started. A Ctrl-C at the terminal reaches the whole
+    process group, and only this process is to act on it (close the cluster, keep the chunks written, exit 130),
+    not every worker with a traceback of its own; and the workers' log (heartbeats failing while the cluster
+    closes, cancelled tasks) stays off the stderr they share with the sweep, whose one-line errors and progress
+    line are the user's. The workers of an existing cluster are the user's: left as they are."""
     import importlib
 
     importlib.import_module("ifd.sweep.run")
     importlib.import_module("jsbsim")
+    if local:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        logging.getLogger("distributed").setLevel(logging.CRITICAL)
 
 
 def make_engine(workers: int | None = None, scheduler: str | None = None) -> Engine:
