@@ -1,5 +1,7 @@
 """Identification of an IFD model from unmodified JSBSim aircraft (issue 12), and the JSBSim facts it relies on."""
 import math
+import os
+import tempfile
 try:  # Python >= 3.11
     import tomllib
 except ModuleNotFoundError:  # pragma: no cover - Python 3.10
@@ -12,6 +14,7 @@ from hypothesis import strategies as st
 
 from ifd.aircraft import load_aircraft
 from ifd.frames import euler321_to_rotation
+from ifd.jsbsim import foreign_locate
 from ifd.jsbsim.foreign import ForeignAircraft, ForeignError, locate
 from ifd.jsbsim.foreign_types import euler321
 from ifd.jsbsim.identified_file import (HEADER, IdentifiedFileError, load_any_aircraft, load_jsbsim_aircraft,
@@ -171,6 +174,35 @@ def test_euler_matrix_matches_frames():
 def test_unknown_aircraft_is_one_line():
     with pytest.raises(ForeignError, match="no JSBSim aircraft 'nosuch'"):
         locate("nosuch")
+
+
+def test_an_aircraft_folder_is_copied_without_fifos_and_broken_links(tmp_path):
+    src = tmp_path / "plane"
+    (src / "Systems").mkdir(parents=True)
+    (src / "plane.xml").write_text("<fdm_config/>")
+    (src / "Systems" / "fcs.xml").write_text("<system/>")
+    os.mkfifo(src / "pipe")  # copying it would fail (a named pipe), reading it would wait forever
+    (src / "gone.xml").symlink_to(tmp_path / "nosuch.xml")
+    (src / "fcs-link.xml").symlink_to(src / "Systems" / "fcs.xml")  # a link is copied as what it names
+    foreign_locate.copy_model_folder(src, tmp_path / "copy")
+    got = sorted(str(p.relative_to(tmp_path / "copy")) for p in (tmp_path / "copy").rglob("*"))
+    assert got == ["Systems", "Systems/fcs.xml", "fcs-link.xml", "plane.xml"]
+    assert not (tmp_path / "copy" / "fcs-link.xml").is_symlink()
+
+
+def test_a_folder_of_other_things_is_refused_before_anything_is_copied(tmp_path, monkeypatch):
+    monkeypatch.setattr(foreign_locate, "MAX_FILES", 5)
+    home = tmp_path / "home"
+    home.mkdir()
+    (home / "plane.xml").write_text("<fdm_config/>")
+    for k in range(6):
+        (home / f"notes{k}.txt").write_text("x")
+    ours = lambda: {p for p in os.listdir(tempfile.gettempdir()) if p.startswith("ifd-foreign-")}  # noqa: E731
+    before = ours()
+    with pytest.raises(ForeignError, match=r"home: holds more than 5 files") as exc:
+        ForeignAircraft(str(home / "plane.xml"))
+    assert "\n" not in str(exc.value)
+    assert ours() == before  # its temporary folder is gone again
 
 
 # --- the round trip on the project's own generated aircraft -------------------------------------------

@@ -33,7 +33,6 @@ Split by idea: :mod:`ifd.jsbsim.foreign_locate` (where an aircraft lives), :mod:
 from __future__ import annotations
 
 import math
-import shutil
 import warnings
 
 import numpy as np
@@ -42,7 +41,7 @@ from ..atomic import private_temp_dir
 from ..frames import D
 from .jsbsim_import import CollectingLogger, JSBSimError, import_jsbsim
 from .foreign_engines import EngineControls
-from .foreign_locate import ForeignError, jsbsim_root, locate, shipped_names
+from .foreign_locate import ForeignError, copy_model_folder, jsbsim_root, locate, shipped_names
 from .foreign_trim import TRIM_MODES, TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, TrimOutcome, counted_trim
 from .foreign_types import SOURCES, MassProperties, Reading, euler321
 from .loading import PrivateModelFolder, load_error, load_model, run_ic
@@ -79,10 +78,10 @@ class ForeignAircraft(PrivateModelFolder, EngineControls):
         self.source_dir = src
         self._tmp = private_temp_dir("foreign")
         try:
-            shutil.copytree(src, self._tmp / "aircraft" / self.name, symlinks=False)
-        except OSError as exc:
+            copy_model_folder(src, self._tmp / "aircraft" / self.name)
+        except ForeignError:
             self.close()
-            raise ForeignError(f"cannot copy {src} to a temporary folder: {exc.strerror}") from None
+            raise
         self.flaps_norm = float(flaps_norm)
         self.gear_down = gear_down
         self.reloads = 0

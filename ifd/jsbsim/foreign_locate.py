@@ -2,6 +2,9 @@
 XML file. :mod:`ifd.jsbsim.foreign` copies what is found here into a temporary root and only reads the original."""
 from __future__ import annotations
 
+import os
+import shutil
+import stat
 from pathlib import Path
 
 from .jsbsim_import import JSBSimError, import_jsbsim
@@ -39,6 +42,47 @@ def locate(name_or_path: str) -> tuple[str, Path]:
         return str(name_or_path), shipped
     raise ForeignError(f"no JSBSim aircraft {name_or_path!r} (neither a shipped aircraft in "
                        f"{jsbsim_root() / 'aircraft'} nor a folder NAME/NAME.xml nor an XML file)")
+
+
+#: What a copied aircraft folder may hold at most: a JSBSim aircraft is a folder of its own (NAME.xml, its
+#: systems, engines and a few more files; JSBSim's largest shipped aircraft folder is far below both).
+MAX_FILES, MAX_BYTES = 2000, 200 * 2**20
+
+
+def copy_model_folder(src: Path, dst: Path) -> None:
+    """Copy the aircraft folder ``src`` (as :func:`locate` found it) to ``dst``: its regular files and folders;
+    FIFOs, sockets and devices are left out (JSBSim reads none of them, and opening a FIFO would wait forever).
+    A folder beyond :data:`MAX_FILES` files or :data:`MAX_BYTES` bytes is refused before anything is copied:
+    an XML file in a folder of other things (a home folder, /tmp) is not an aircraft folder."""
+    n = size = 0
+    for root, _, files in os.walk(src):
+        for f in files:
+            mode, nbytes = _mode_and_size(os.path.join(root, f))
+            if stat.S_ISREG(mode):
+                n, size = n + 1, size + nbytes
+        if n > MAX_FILES or size > MAX_BYTES:
+            raise ForeignError(f"{src}: holds more than {MAX_FILES} files or {MAX_BYTES // 2**20} MB; a JSBSim "
+                               "aircraft is a folder of its own (NAME/NAME.xml with its systems and engines)")
+
+    def others(folder, names):
+        return [m for m in names if not (stat.S_ISREG(mode := _mode_and_size(os.path.join(folder, m))[0])
+                                         or stat.S_ISDIR(mode))]
+
+    try:
+        shutil.copytree(src, dst, symlinks=False, ignore=others)
+    except OSError as exc:  # shutil.Error (several files) is an OSError too
+        reason = exc.strerror or str(exc).split("\n")[0][:200]
+        raise ForeignError(f"cannot copy {src} to a temporary folder: {reason}") from None
+
+
+def _mode_and_size(path: str) -> tuple[int, int]:
+    """``st_mode`` and ``st_size`` of what ``path`` names (through a link, as the copy reads it); a broken link
+    is (0, 0): neither a file nor a folder, so it is left out."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return 0, 0
+    return st.st_mode, st.st_size
 
 
 def shipped_names() -> list[str]:

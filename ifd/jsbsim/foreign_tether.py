@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import math
 import re
-import shutil
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -37,7 +36,8 @@ from ..bracketing import illinois
 from ..frames import D, rotation_to_euler321
 from .bridge import Bridge
 from .circle import Circle, exact_ifd_state, phases, prepare, scalar
-from .foreign import ForeignAircraft, locate
+from .foreign import ForeignAircraft
+from .foreign_locate import copy_model_folder, locate
 from .identified_file import parse_spec
 from .planet import SpherePlanet
 from .probe import Condition, Prober, _cmd_for, _deflection_map
@@ -177,7 +177,7 @@ class _Tethered:
         src_name, src = locate(name)
         cg = _cg_at_t0(name, cond)
         folder = tmp / src_name
-        shutil.copytree(src, folder, symlinks=False)
+        copy_model_folder(src, folder)
         xml_path = folder / f"{src_name}.xml"
         self.xml_text = with_tether(xml_path.read_text(errors="replace"), cg)
         xml_path.write_text(self.xml_text)
