@@ -22,6 +22,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from ifd import cli
 from ifd import trajectories as tr
 from ifd.atomic import (MARKER, OutputError, atomic_dir, atomic_write_text, private_temp_dir,
                         sweep_stale_temp_dirs)
@@ -591,6 +592,17 @@ def _env(tmp: Path) -> dict:
     env = dict(os.environ, TMPDIR=str(tmp), PYTHONUNBUFFERED="1")
     env.pop("IFD_AIRCRAFT_PATH", None)
     return env
+
+
+def _interrupted_while_loading(_command):
+    raise KeyboardInterrupt  # as a Ctrl-C arriving while the chosen command's module and its libraries import
+
+
+def test_a_ctrl_c_while_the_command_loads_is_one_line_and_130(monkeypatch, capsys):
+    monkeypatch.setattr(cli, "build_parser", _interrupted_while_loading)
+    assert main(["parallel", "--help"]) == 130
+    out, err = capsys.readouterr()
+    assert out == "" and err.splitlines() == ["ifd: interrupted"]
 
 
 @pytest.mark.parametrize("sig,code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])

@@ -218,13 +218,15 @@ def _quiet_stdout() -> None:
 def main(argv: list[str] | None = None) -> int:
     if sys.stdout is None:  # started with stdout closed (``ifd ... >&-``): like a closed pipe, nothing to print to
         sys.stdout = open(os.devnull, "w")
-    parser = build_parser(chosen_command(sys.argv[1:] if argv is None else argv))
     old_term = old_int = None
     if threading.current_thread() is threading.main_thread():
         old_term = signal.signal(signal.SIGTERM, _on_term)
         old_int = signal.getsignal(signal.SIGINT)
     name = "ifd"
     try:
+        # the chosen command's module is imported here (its libraries: up to a second), inside the interrupt
+        # handling: a Ctrl-C while it loads is one line and exit 130 too
+        parser = build_parser(chosen_command(sys.argv[1:] if argv is None else argv))
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", RuntimeWarning)
             return _run(parser, argv)
