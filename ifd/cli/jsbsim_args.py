@@ -2,17 +2,10 @@
 from __future__ import annotations
 
 import math
-import re
 
 from . import CliError
 from ..jsbsim.foreign import ForeignAircraft
-from ..jsbsim.foreign_locate import locate
-from ..jsbsim.jsbsim_import import JSBSimError
 from ..jsbsim.probe import Condition
-
-#: The private copy JSBSim reads an aircraft from (:class:`ifd.jsbsim.foreign.ForeignAircraft`), as JSBSim's
-#: messages name it: ``.../ifd-foreign-<pid>-<random>/aircraft/NAME``.
-_TEMP_COPY = re.compile(r"\S*ifd-foreign-\d+-[^/\s]+/aircraft/[^/\s]+")
 
 
 def add_condition_arguments(p) -> None:
@@ -43,10 +36,5 @@ def condition_from_args(args):
 
 def open_aircraft(name_or_path: str, cond) -> ForeignAircraft:
     """The JSBSim aircraft loaded at ``cond``'s flaps and gear, before any work or progress output: an aircraft
-    JSBSim refuses (an XML file that does not parse, not an aircraft) is one line naming the user's folder, not
-    the temporary copy JSBSim read (gone by then)."""
-    _, src = locate(name_or_path)
-    try:
-        return ForeignAircraft(name_or_path, flaps_norm=cond.flaps_norm, gear_down=cond.gear_down)
-    except JSBSimError as exc:
-        raise CliError(_TEMP_COPY.sub(str(src), str(exc))) from None
+    JSBSim refuses (an XML file that does not parse, not an aircraft) is refused in one line first."""
+    return ForeignAircraft(name_or_path, flaps_norm=cond.flaps_norm, gear_down=cond.gear_down)

@@ -33,6 +33,7 @@ Split by idea: :mod:`ifd.jsbsim.foreign_locate` (where an aircraft lives), :mod:
 from __future__ import annotations
 
 import math
+import re
 import warnings
 
 import numpy as np
@@ -100,8 +101,10 @@ class ForeignAircraft(PrivateModelFolder, EngineControls):
             load_model(fdm, self.name, ForeignError)
             fdm.disable_output()  # the model's own <output> elements would write files
         except Exception as exc:  # jsbsim raises its own BaseError subclasses: one line (ifd.jsbsim.loading)
-            self.close()
-            raise load_error(exc, self.name, ForeignError, keep=(JSBSimError,)) from None
+            err = load_error(exc, self.name, ForeignError, keep=(JSBSimError,))
+            copy = re.compile(rf"\S*{re.escape(self._tmp.name)}/aircraft/{re.escape(self.name)}")
+            self.close()  # JSBSim's messages name the copy it read, gone now: name the user's folder instead
+            raise type(err)(copy.sub(lambda _: str(self.source_dir), str(err))) from None
         self.fdm = fdm
         self._pm = fdm.get_property_manager()
         self.n_engines = fdm.get_propulsion().get_num_engines()
@@ -149,7 +152,6 @@ class ForeignAircraft(PrivateModelFolder, EngineControls):
 
     def set(self, name: str, value: float) -> None:
         self.fdm[name] = float(value)
-
 
     # --- configuration --------------------------------------------------------------------------
     def configure(self):
@@ -305,5 +307,3 @@ class ForeignAircraft(PrivateModelFolder, EngineControls):
                 why += " (FGTrim left the engine state NaN; the aircraft was reloaded)"
             self.reload()
         return TrimOutcome(ok, why, passes)
-
-
