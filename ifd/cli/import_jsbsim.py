@@ -33,8 +33,9 @@ def _run(args) -> int:
     out = Path(args.out)
     if str(args.out) == "" or (out.exists() and not out.is_dir()):
         raise CliError(f"--out {args.out}: not a folder")
-    if not existing_ancestor(out).is_dir():  # the folders --out creates would have to go under a file
-        raise CliError(f"--out {args.out}: {existing_ancestor(out)} is not a folder")
+    above = existing_ancestor(out)
+    if not above.is_dir():  # the folders --out creates would have to go under a file
+        raise CliError(f"--out {args.out}: {above} is not a folder")
     try:
         check_target(out, name)  # before any work: files ifd did not write are never replaced
     except IdentifiedFileError as exc:

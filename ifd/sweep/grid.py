@@ -149,8 +149,7 @@ def _parse_values(name: str, text: str, method: str) -> Dimension:
         lo, hi = _number(parts[0], name), _number(parts[1], name)
         if not lo < hi:
             raise GridError(f"--grid {name}: a Latin-hypercube range needs START < STOP, got {text!r}")
-        if not math.isfinite(hi - lo):
-            raise GridError(f"--grid {name}: {text!r} spans more than a float can hold")
+        _check_span(name, text, lo, hi)
         return Dimension(name, (lo, hi), bounds=(lo, hi))
     if len(parts) != 3:
         raise GridError(f"--grid {name}: need START:STOP:N, one number or a|b|c, got {text!r}")
@@ -164,10 +163,14 @@ def _parse_values(name: str, text: str, method: str) -> Dimension:
                         f"got {text!r}")
     if n > MAX_POINTS:  # before np.linspace tries to allocate them
         raise GridError(f"--grid {name}: {n} values is more than {MAX_POINTS:.0e} points")
-    vals = np.linspace(lo, hi, n)
-    if not np.all(np.isfinite(vals)):  # STOP - START overflows (e.g. -1e308:1e308:3)
+    _check_span(name, text, lo, hi)
+    return Dimension(name, tuple(float(x) for x in np.linspace(lo, hi, n)))
+
+
+def _check_span(name: str, text: str, lo: float, hi: float) -> None:
+    """Refuse a range whose width overflows a float (e.g. -1e308:1e308): its values or samples would not be finite."""
+    if not math.isfinite(hi - lo):
         raise GridError(f"--grid {name}: {text!r} spans more than a float can hold")
-    return Dimension(name, tuple(float(x) for x in vals))
 
 
 def parse_grid(text: str, *, method: str = "grid", samples: int | None = None, seed: int = 0) -> Grid:
