@@ -63,7 +63,7 @@ def test_tally_is_the_same_for_any_split_and_order_of_the_chunks(order, cuts):
 
 
 def _t(worker, start, end):
-    return TaskTime(worker, start, end, end - start)
+    return TaskTime(worker, start, end - start)
 
 
 def test_between_tasks_counts_each_workers_gaps_on_its_own_clock():

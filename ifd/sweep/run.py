@@ -45,13 +45,16 @@ def assemble(inputs: dict, ifd: dict, jsb: dict) -> dict:
 
 @dataclass(frozen=True)
 class TaskTime:
-    """When one engine task ran: on which worker (``host:pid``), from ``start`` to ``end`` (that worker's
-    ``time.time()``), and for how many ``seconds`` (its ``perf_counter``)."""
+    """When one engine task ran: on which worker (``host:pid``), from ``start`` (that worker's ``time.time()``)
+    for ``seconds`` (its ``perf_counter``)."""
 
     worker: str
     start: float
-    end: float
     seconds: float
+
+    @property
+    def end(self) -> float:
+        return self.start + self.seconds
 
 
 def between_tasks_s(times: list[TaskTime]) -> float:
@@ -79,8 +82,7 @@ def jsbsim_task(inputs: dict, ifd: dict, clockwise: bool, K: int, force_tol: flo
         cols.update(fly_chunk(inputs, ifd["radius_m"], ifd["ifd_feasible"], ifd["ifd_bound"], clockwise, fly_laps))
     else:
         cols.update(not_flown(n, "not_requested"))
-    seconds = time.perf_counter() - t0
-    return cols, TaskTime(f"{socket.gethostname()}:{os.getpid()}", start, time.time(), seconds)
+    return cols, TaskTime(f"{socket.gethostname()}:{os.getpid()}", start, time.perf_counter() - t0)
 
 
 @dataclass(frozen=True)
@@ -103,22 +105,25 @@ class SweepResult:
         done = self.stats.n_points * (1 - self.chunks_resumed / max(self.chunks_total, 1))
         return done / self.wall_s if self.wall_s > 0 else float("nan")
 
+    def _share(self, seconds: float) -> float | None:
+        """``seconds`` as a share of the workers' wall time ``workers wall_s``; None without tasks."""
+        if not self.task_s or not self.wall_s:
+            return None
+        return seconds / (self.engine.get("workers", 1) * self.wall_s)
+
     @property
     def overhead(self) -> float | None:
         """Share of the workers' wall time not spent in a task: ``1 - task_s / (workers wall_s)`` (scheduling,
         transfers, the IFD and the writing in this process, idle workers at the end); None without tasks."""
-        if not self.task_s or not self.wall_s:
-            return None
-        return 1.0 - self.task_s / (self.engine.get("workers", 1) * self.wall_s)
+        share = self._share(self.task_s)
+        return None if share is None else 1.0 - share
 
     @property
     def overhead_between_tasks(self) -> float | None:
         """The part of :attr:`overhead` between a worker's tasks (the engine's dispatch and transfers); the rest
         is before each worker's first task and after its last (this process's start and end, the last task's
         imbalance), which a longer sweep spreads thinner. None without tasks."""
-        if not self.task_s or not self.wall_s:
-            return None
-        return self.between_tasks_s / (self.engine.get("workers", 1) * self.wall_s)
+        return self._share(self.between_tasks_s)
 
     def to_summary(self) -> dict:
         return {"sweep": self.spec.identity(), "case": self.spec.case_name, "results": self.stats.to_summary(),
