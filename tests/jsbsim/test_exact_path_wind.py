@@ -9,13 +9,20 @@ import pandas as pd
 import pytest
 
 from exact_runs import exact_trajectory
+from ifd.jsbsim.exact.motions import level
+from ifd.jsbsim.exact.residual import ExactModel
+from ifd.jsbsim.exact.seed import NEUTRAL
+from ifd.jsbsim.exact.solver import solve
+from ifd.jsbsim.stock.probe import Condition
+from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
 from ifd.paths.analytic import straight
 
 pytestmark = pytest.mark.jsbsim
 
 V_AIR_MPS, WIND_MPS, N, SPAN_S = 50.0, 5.0, 5, 4.0
-COMPARED = ("exact_alpha_rad", "exact_beta_rad", "exact_theta_rad", "exact_phi_rad", "exact_throttle",
-            "exact_elevator_cmd", "exact_aileron_cmd", "exact_rudder_cmd")
+RESIDUALS = tuple(f"exact_residual_{a}" for a in ("udot", "vdot", "wdot", "pdot", "qdot", "rdot"))
+COLUMN = {"alpha": "exact_alpha_rad", "mu": "exact_mu_rad", "throttle": "exact_throttle",
+          "elevator": "exact_elevator_cmd", "aileron": "exact_aileron_cmd", "rudder": "exact_rudder_cmd"}
 
 
 def run(tmp_path, name: str, ground_mps: float, wind_north_mps: float) -> pd.DataFrame:
@@ -33,16 +40,39 @@ def runs(tmp_path_factory):
             "tail": run(d, "tail", V_AIR_MPS + WIND_MPS, WIND_MPS)}
 
 
+@pytest.fixture(scope="module")
+def inverse_jacobian():
+    """|J^-1| of the calm level trim at the airspeed (c172x, 50 m/s, 1000 m), its columns the free unknowns: how far
+    an answer may sit from the root for a given residual (first order)."""
+    with ForeignAircraft("c172x") as fa:
+        model = ExactModel(fa, Condition(V_AIR_MPS, 1000.0))
+        req = level(V_AIR_MPS, 1000.0)
+        ex = solve(model, req, NEUTRAL)
+    assert ex.converged
+    return ex.free, np.abs(np.linalg.inv(ex.jacobian))
+
+
 @pytest.mark.parametrize("case", ["head", "tail"])
-def test_a_steady_wind_flies_the_calm_airs_controls_at_the_airspeed(runs, case):
+def test_a_steady_wind_flies_the_calm_airs_controls_at_the_airspeed(runs, case, inverse_jacobian):
     calm, windy = runs["calm"], runs[case]
     for df in (calm, windy):
         assert df["exact_converged"].all() and (df["exact_max_residual"] <= 1e-9).all()
-    # the ground speeds differ by 10 m/s, the air sees the same flight: the exact answers agree to 1e-10 rad and
-    # 1e-10 of a command's range (measured 9.3e-14 in the throttle, 7e-16 rad in alpha: JSBSim's forces and moments
-    # depend on the air's velocity only, and both solves end well inside the tolerance)
-    diff = np.abs(windy[list(COMPARED)].to_numpy() - calm[list(COMPARED)].to_numpy())
-    assert diff.max() <= 1e-10, dict(zip(COMPARED, diff.max(axis=0)))
+    # the ground speeds differ by 10 m/s, the air sees the same flight (JSBSim's forces and moments depend on the air's
+    # velocity only): the two answers are one root, each off it by what its residual leaves, |J^-1| (|r_calm| +
+    # |r_wind|) to first order; a factor 3 covers the Jacobian's change between 1000 m and the path's altitude
+    # (measured: 2.4e-10 in the throttle against a band of 1.2e-9, 4.7e-13 rad in alpha against 2.6e-12; the ground
+    # speed alone moves them by more than 1e-3)
+    free, Jinv = inverse_jacobian
+    r = np.abs(calm[list(RESIDUALS)].to_numpy()) + np.abs(windy[list(RESIDUALS)].to_numpy())
+    band = 3.0 * r @ Jinv.T + 1e-13  # (samples, free unknowns)
+    for j, name in enumerate(free):
+        col = COLUMN[name]
+        diff = np.abs(windy[col].to_numpy() - calm[col].to_numpy())
+        assert (diff <= band[:, j]).all(), (name, diff.max(), band[:, j].min())
+    # beta is held at 0 by both, theta and phi follow alpha and mu on a level path
+    assert np.abs(windy["exact_beta_rad"] - calm["exact_beta_rad"]).max() <= 1e-15
+    for col, name in (("exact_theta_rad", "alpha"), ("exact_phi_rad", "mu")):
+        assert (np.abs(windy[col] - calm[col]).to_numpy() <= band[:, free.index(name)]).all(), col
 
 
 def test_the_ground_speed_alone_is_another_flight(runs, tmp_path):

@@ -32,6 +32,12 @@ def path_angles(v_air_NED: np.ndarray) -> tuple[float, float]:
 def body_attitude(v_air_NED: np.ndarray, alpha: float, beta: float, mu: float) -> np.ndarray:
     """``R_NED_FRD`` of the flow angles."""
     chi, gam = path_angles(v_air_NED)
+    return attitude_on_path(chi, gam, alpha, beta, mu)
+
+
+def attitude_on_path(chi: float, gam: float, alpha: float, beta: float, mu: float) -> np.ndarray:
+    """``R_NED_FRD = Rz(chi) Ry(gamma_a) Rx(mu) C_BW(alpha, beta)^T`` of the air path's angles
+    (:func:`path_angles`, computed once per requirement by a solver that evaluates it many times)."""
     return euler321(mu, gam, chi) @ wind_to_body(alpha, beta).T
 
 

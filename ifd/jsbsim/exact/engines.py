@@ -128,12 +128,16 @@ class SteadyEngines:
     def _engine_values(self) -> np.ndarray:
         return self.fa.values(self._thrust + self._rpm)
 
-    def march(self) -> np.ndarray:
-        """``GetSteadyState`` repeated until every thrust and RPM is stationary (one call only when ``fast``);
-        returns them."""
+    def march(self) -> np.ndarray | None:
+        """``GetSteadyState`` repeated until every thrust and RPM is stationary; returns them (one call only when
+        ``fast``, returning None)."""
         prop = self.fa.fdm.get_propulsion()
+        if self.fast:  # one call, nothing compared (a solver step's settling: the caller reads what it needs)
+            prop.get_steady_state()
+            self.steady_calls += 1
+            return None
         prev = self._engine_values()  # as the last model pass left them: already steady if one call keeps them
-        for _ in range(1 if self.fast else _MAX_STEADY_CALLS):
+        for _ in range(_MAX_STEADY_CALLS):
             prop.get_steady_state()
             self.steady_calls += 1
             y = self._engine_values()

@@ -6,7 +6,7 @@ through the aircraft's own FCS; the trim commands stay 0). The requirement's con
 so six unknowns meet six equations (:func:`free_names`). An aircraft without engines glides: its flight-path
 angle replaces the throttle.
 
-One evaluation (three model passes):
+One evaluation (four model passes):
 
 1. the state: attitude from the flow angles about the required air velocity, the body velocity over the ground,
    the body rates ``R^T omega`` (Earth-relative, as JSBSim's ``ic/p-rad_sec``), wind, altitude, at lat = lon = 0;
@@ -14,11 +14,12 @@ One evaluation (three model passes):
    bypassed as in FGTrim: the trim status is on);
 3. the engines at steady state at that inflow (:class:`ifd.jsbsim.exact.engines.SteadyEngines`: JSBSim's
    ``GetSteadyState`` repeated to stationarity, constant-speed governors at their fixed point);
-4. one more pass at zero time step (``run()`` with dt = 0) so that the accelerations see the settled engines.
+4. two more passes at zero time step (``run()`` with dt = 0) so that the accelerations see the settled engines.
 
 JSBSim evaluates alpha-dot (and some aircraft ``aero/cl-squared``) from the previous pass's accelerations, so an
-evaluation far from the solution remembers its predecessor by ~1e-3 of the difference per pass; at the solution
-every pass has the required accelerations and the memory is exact. :meth:`ExactModel.evaluate` with
+evaluation remembers its predecessor: after one pass by 5e-5 to 1e-3 of the change of residual between the two
+(c172x, f16, J3Cub, a jump of 1e-3 in alpha), after two by 1e-6 to 2e-5, which is why a solver step runs two; at
+the solution every pass has the required accelerations and the memory is exact. :meth:`ExactModel.evaluate` with
 ``settle=True`` repeats the passes until the accelerations are stationary (the certified residual).
 
 Scaling (the six residuals returned, JSBSim's body axes FRD):
@@ -41,7 +42,7 @@ from ifd.jsbsim.bridge.units import FT_M, LBF_N
 from ifd.jsbsim.stock.probe import Condition
 from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
 from ifd.numerics.frames import D, cross3
-from .attitude import body_attitude, mu_for_roll
+from .attitude import attitude_on_path, mu_for_roll, path_angles
 from .engines import SteadyEngines
 from .requirement import Requirement
 
@@ -59,6 +60,9 @@ _SETTLE_RTOL = 1e-13
 #: Passes at most to let the flow settle after the wind is written into the atmosphere.
 _MAX_WIND_PASSES = 8
 _MAX_SETTLE = 8
+#: lbf/ft^2 -> Pa, slug -> kg.
+_PSF_PA = LBF_N / FT_M ** 2
+_SLUG_KG = LBF_N / FT_M
 
 
 def free_names(constraint: str, glider: bool = False) -> tuple[str, ...]:
@@ -119,6 +123,7 @@ class ExactModel:
         self._dt = fa.fdm.get_delta_t()
         self._thrust = tuple(f"propulsion/engine[{i}]/thrust-lbs" for i in range(fa.n_engines))
         self._Sb_over_I = self.mass.S_m2 * self.mass.b_m / np.diag(self.J_FRD)
+        self._names = {}  # (constraint, glider) -> free_names: asked at every evaluation
         names = (["ic/lat-gc-rad", "ic/long-gc-rad", "ic/h-sl-ft", "ic/vw-north-fps", "ic/vw-east-fps",
                   "ic/vw-down-fps", "ic/phi-rad", "ic/theta-rad", "ic/psi-true-rad", "ic/u-fps", "ic/v-fps",
                   "ic/w-fps", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec", *_CMD]
@@ -132,11 +137,14 @@ class ExactModel:
         self._body = None  # the body rows of the last state written
         # the surfaces the aircraft has, and where each goes in (aileron, elevator, rudder)
         self._surfaces = tuple(p for p in fa.surface_props if p)
+        self._read = _READ + self._thrust + self._surfaces  # one read a pass: accelerations, flow, engines, surfaces
         self._surface_index = np.zeros((3, len(self._surfaces)))
         for j, p in enumerate(self._surfaces):
             self._surface_index[fa.surface_props.index(p), j] = 1.0
         self._ned_req = None
         self._ned_rows = None
+        self._path = (0.0, 0.0)  # the air path's (chi, gamma_a) of the last requirement
+        self._wind_fps = None  # the last requirement's wind [ft/s] NED, None in calm air
         self._r_ext_FRD = None
         self._engine_key = self._settled_key = self._steady_key = None
         self.attitude_free_engines = self._engines_ignore_attitude(cond)
@@ -175,7 +183,11 @@ class ExactModel:
         return self.fa.n_engines == 0
 
     def free_names(self, req: Requirement) -> tuple[str, ...]:
-        return free_names(req.constraint, self.glider)
+        key = req.constraint
+        names = self._names.get(key)
+        if names is None:
+            names = self._names[key] = free_names(key, self.glider)
+        return names
 
     def flown(self, req: Requirement, x) -> Requirement:
         """The requirement as flown at ``x``: a glider's at the flight-path angle it glides at."""
@@ -184,7 +196,7 @@ class ExactModel:
     def full_values(self, req: Requirement, x) -> dict:
         """The seven unknowns of the six free ones (the held one from the constraint; a glider's throttle 0)."""
         names = self.free_names(req)
-        vals = dict(zip(names, (float(v) for v in x)))
+        vals = dict(zip(names, np.asarray(x, dtype=float).tolist()))
         vals.setdefault("throttle", 0.0)
         if req.constraint == "beta":
             vals["beta"] = req.value_rad
@@ -200,24 +212,27 @@ class ExactModel:
             self._r_ext_FRD = D @ req.r_ext_B if np.any(req.f_ext_W) else None  # no external force: no moment
             self._ned_rows = np.array([D @ req.v_W, D @ req.omega_W, D @ req.f_ext_W, D @ req.a_W,
                                        D @ req.omega_dot_W, D @ req.v_air_W, D @ req.wind_W])
+            self._path = path_angles(self._ned_rows[5])
+            self._wind_fps = self._ned_rows[6] / FT_M if self._ned_rows[6].any() else None
         return self._ned_rows
 
     def _write_state(self, req: Requirement, vals: dict) -> tuple[np.ndarray, np.ndarray]:
         """Write the IC and the commands; returns R_NED_FRD and the body rows (v, omega, f_ext, a, omega_dot)."""
         ned = self._ned(req)
-        R = body_attitude(ned[5], vals["alpha"], vals["beta"], vals["mu"])
+        R = attitude_on_path(*self._path, vals["alpha"], vals["beta"], vals["mu"])
         body = ned[:5] @ R  # each row carried to FRD: R^T x
         k = 1.0 / FT_M
-        wind = ned[6]
+        (r00, _, _), (r10, _, _), (r20, r21, r22) = R.tolist()
+        (u, v, w), (p, q, r) = (body[0] * k).tolist(), body[1].tolist()
+        wind = (0.0, 0.0, 0.0) if self._wind_fps is None else self._wind_fps.tolist()
         thr = vals["throttle"]
-        values = [0.0, 0.0, req.altitude_m * k, wind[0] * k, wind[1] * k, wind[2] * k,
-                  math.atan2(R[2, 1], R[2, 2]), -math.asin(max(-1.0, min(1.0, R[2, 0]))), math.atan2(R[1, 0], R[0, 0]),
-                  body[0, 0] * k, body[0, 1] * k, body[0, 2] * k, body[1, 0], body[1, 1], body[1, 2],
-                  vals["elevator"], vals["aileron"], vals["rudder"]] + [thr] * self.fa.n_engines
+        values = [0.0, 0.0, req.altitude_m * k, *wind,
+                  math.atan2(r21, r22), -math.asin(max(-1.0, min(1.0, r20))), math.atan2(r10, r00),
+                  u, v, w, p, q, r, vals["elevator"], vals["aileron"], vals["rudder"]] + [thr] * self.fa.n_engines
         for node, v in zip(self._ic_nodes, values):
             node.set_double_value(v)
         # what the engines' steady state depends on: the whole state, or (jets, rockets) the flight condition only
-        self._engine_key = ((values[2], *values[3:6], math.hypot(*values[9:12]), thr) if self.attitude_free_engines
+        self._engine_key = ((values[2], *values[3:6], math.hypot(u, v, w), thr) if self.attitude_free_engines
                             else tuple(values[:15]) + (thr,))
         self._body = body
         return R, body
@@ -231,7 +246,7 @@ class ExactModel:
         finally:
             fdm.set_dt(self._dt)
         self.passes += 1
-        return self.fa.values(_READ)
+        return self.fa.values(self._read)
 
     def _stationary(self) -> np.ndarray:
         """Passes at zero time step until JSBSim's accelerations stop moving (its alpha-dot remembers the last)."""
@@ -247,12 +262,12 @@ class ExactModel:
         back as 0 once the body velocity is written, so ``run_ic`` would leave the air calm at the ground velocity
         (c172x, 45 m/s north in a 3 m/s tail wind: vt 45.0 m/s, not 42); the wind is written into the atmosphere
         after ``run_ic`` and the passes repeated until stationary, before and after the engines settle."""
-        w_NED = self._ned_rows[6] / FT_M
+        w_NED = self._wind_fps
         self.fa.run_ic()
         self.passes += 2
-        if w_NED.any():
-            for node, x in zip(self._wind_nodes, w_NED):
-                node.set_double_value(float(x))
+        if w_NED is not None:
+            for node, x in zip(self._wind_nodes, w_NED.tolist()):
+                node.set_double_value(x)
             self._stationary()  # the flow and the propeller's inflow with the wind
         # the engines depend on the state and the throttle, not on the surface commands: a differenced column of a
         # command finds them settled already (a certified evaluation settles them to stationarity regardless)
@@ -260,13 +275,13 @@ class ExactModel:
         if not (key == self._steady_key or (self.engines.fast and key == self._settled_key)):
             self.engines.settle()
             self._settled_key, self._steady_key = key, (None if self.engines.fast else key)
-        return self._stationary() if w_NED.any() else self._pass()
+        return self._stationary() if w_NED is not None else self._pass()
 
     def evaluate_commands(self, req: Requirement, x) -> Evaluation:
         """The residual at ``x`` when it differs from the last evaluation's unknowns in the commands only (elevator,
-        aileron, rudder, throttle): JSBSim holds the state already, so the commands are written and one pass is run
+        aileron, rudder, throttle): JSBSim holds the state already, so the commands are written and two passes are run
         (the engines settled once more when the throttle moved: a pass for the FCS to carry the throttle, the
-        settling, a pass) instead of the initial condition's run. What a differenced Jacobian's command columns
+        settling, two passes) instead of the initial condition's run. What a differenced Jacobian's command columns
         need (as :meth:`evaluate` without ``settle``); the caller guarantees the state is the last evaluation's."""
         vals = self.full_values(req, x)
         thr = vals["throttle"]
@@ -279,7 +294,8 @@ class ExactModel:
             with self.engines.quick(True):
                 self.engines.settle()
             self._settled_key, self._steady_key = self._engine_key, None
-        y = self._pass()
+        self._pass()
+        y = self._pass()  # the second: the column's memory of the centre 1e-2 -> 1e-4 of its size (c172x)
         self.evaluations += 1
         return self._evaluation(req, vals, self._body, y, False)
 
@@ -296,15 +312,18 @@ class ExactModel:
         R, body = self._write_state(req, vals)
         with self.engines.quick(not settle):
             y = self._passes()
+        if not settle:  # one more pass: the memory of the previous evaluation ~1e-3 -> ~1e-6 of the change
+            self.evaluations += 1
+            return self._evaluation(req, vals, body, self._pass(), False)
         prev = y
-        for _ in range(_MAX_SETTLE if settle else 0):  # the same state again: only JSBSim's memory moves
+        for _ in range(_MAX_SETTLE):  # the same state again: only JSBSim's memory moves
             prev = y
             y = self._pass()
             if np.all(np.abs(y[:6] - prev[:6]) <= _SETTLE_RTOL * (1.0 + np.abs(y[:6]))):
                 prev = y
                 break
         self.evaluations += 1
-        ev = self._evaluation(req, vals, body, y, settle)
+        ev = self._evaluation(req, vals, body, y, True)
         if prev is y:
             return ev
         dy = np.abs(y[:6] - prev[:6])
@@ -312,26 +331,26 @@ class ExactModel:
         return replace(ev, drift=drift)
 
     def _evaluation(self, req: Requirement, vals: dict, body: np.ndarray, y: np.ndarray, full: bool) -> Evaluation:
-        fa = self.fa
+        """The residual of the pass ``y`` (:attr:`_read`) at the state whose body rows are ``body``."""
+        n = len(_READ)
         v_dot = y[0:3] * FT_M
         w_dot = y[3:6]
-        qbar = y[6] * LBF_N / FT_M ** 2
-        mass = y[7] * LBF_N / FT_M  # slug -> kg
-        v_FRD, omega_FRD, f_FRD, a_FRD, omega_dot_FRD = body
-        need_v = a_FRD - np.array(cross3(omega_FRD, v_FRD))
+        qbar = float(y[6]) * _PSF_PA
+        (vx, vy, vz), (wx, wy, wz), f_FRD = body[0].tolist(), body[1].tolist(), body[2]
         scale = np.empty(6)
         scale[:3] = G0
         scale[3:] = qbar * self._Sb_over_I
         raw = np.empty(6)
-        raw[:3] = v_dot + f_FRD / mass - need_v
-        raw[3:] = w_dot - omega_dot_FRD
+        # v-dot required: a - omega x v (body-frame derivative of the Earth-relative velocity)
+        raw[:3] = v_dot + f_FRD / (float(y[7]) * _SLUG_KG) - body[3] + (wy * vz - wz * vy, wz * vx - wx * vz,
+                                                                         wx * vy - wy * vx)
+        raw[3:] = w_dot - body[4]
         if self._r_ext_FRD is not None:
             raw[3:] += self.J_inv @ np.array(cross3(self._r_ext_FRD, f_FRD))
-        thrust = fa.values(self._thrust) * LBF_N if self._thrust else np.zeros(0)
-        surf = fa.values(self._surfaces)
+        ne = len(self._thrust)
+        surf = y[n + ne:]
         return Evaluation(values=vals, residual=raw / scale, v_dot_FRD=v_dot, omega_dot_FRD=w_dot,
                           euler_rad=(float(y[10]), float(y[11]), float(y[12])), alpha_jsbsim_rad=float(y[8]),
                           beta_jsbsim_rad=float(y[9]), surfaces_rad=self._surface_index @ surf if surf.size else
-                          np.zeros(3), thrust_N=thrust, engines=self.engines.state() if full else {}, qbar_Pa=qbar,
-                          scale=scale)
-
+                          np.zeros(3), thrust_N=y[n:n + ne] * LBF_N, engines=self.engines.state() if full else {},
+                          qbar_Pa=qbar, scale=scale)

@@ -2,7 +2,7 @@
 residuals of :mod:`ifd.jsbsim.exact.residual`, the Jacobian by forward differences of JSBSim runs.
 
 Why this method: the system is square (six equations, six unknowns) and smooth near the solution, and every
-residual costs three JSBSim model passes, so the Jacobian is what costs. ``hybrj`` asks for it once and then
+residual costs four JSBSim model passes, so the Jacobian is what costs. ``hybrj`` asks for it once and then
 keeps it current with Broyden's rank-one updates from the steps it takes anyway, asking again only when progress
 stalls; its dogleg trust region keeps it safe far from the solution. Along a path the previous sample's Jacobian
 can be passed in (``jacobian=``) and the first differences are saved too. A Levenberg-Marquardt
@@ -33,6 +33,13 @@ _MAX_EVALS = 60
 _MAX_BOUNDED = 12
 #: The solver stops once a residual is within this fraction of the tolerance; the certified evaluation follows.
 STOP_FRACTION = 1e-2
+#: ... and within this fraction when that residual is a certified one (settled: it is the certificate, the margin
+#: only keeps the answer clear of the tolerance; the path solver's, every evaluation of which is certified).
+SETTLED_STOP_FRACTION = 1e-1
+#: Once the best residual is within this many tolerances, the solver's evaluations are certified ones (settled):
+#: the step that ends inside the target is then the certificate itself, and the certification's evaluation is
+#: saved (its passes cost about a third of an evaluation; a Newton step from 1e-7 ends near 1e-9, the next inside).
+SETTLE_WITHIN = 100.0
 #: hybrj's initial trust region (its ``factor``): small, so that the first steps do not leave the control limits.
 FACTOR = 0.1
 #: A linear continuation of the residual beyond a stop is believed up to this share of the control's range beyond
@@ -163,9 +170,11 @@ class _Counted:
         self.best = None
         self.J = None
         self.J_x = None
+        self.centre = None  # (x, settled evaluation) at the centre of the last differenced Jacobian
         self.failed = ""
         self.start_drift = 0.0
         self.stop = 0.0
+        self.tol = TOL
         self.lo = np.array([LIMITS.get(k, (-np.inf, np.inf))[0] for k in self.names])
         self.hi = np.array([LIMITS.get(k, (-np.inf, np.inf))[1] for k in self.names])
 
@@ -194,8 +203,12 @@ class _Counted:
         the last Jacobian, so that the solver sees how far beyond the limit the trim lies."""
         x = np.array(x, dtype=float)
         xc = self.clip(x)
+        settle = settle or (self.best is not None and self.best[2] <= SETTLE_WITHIN * self.tol)
         try:
-            ev = self._at(xc, settle)
+            if self.centre is not None and np.array_equal(xc, self.centre[0]):
+                ev = self.centre[1]  # scipy evaluates x0 before hybrj does: the Jacobian's centre, settled
+            else:
+                ev = self._at(xc, settle)
         except ValueError as exc:  # no attitude with the held roll: push the solver back
             self.failed = str(exc)
             return np.full(6, 1e6)
@@ -204,7 +217,8 @@ class _Counted:
         size = float(np.abs(r).max())
         if self.best is None or size < self.best[2]:
             self.best = (x, ev, size)
-        if size <= self.stop and not beyond.any():
+        if not beyond.any() and (size <= self.stop or (self.settled and self.last[1] is ev and
+                                                        size <= SETTLED_STOP_FRACTION * self.tol)):
             raise _Done()
         return r
 
@@ -217,9 +231,10 @@ class _Counted:
         if self.J is not None and np.array_equal(x, self.J_x):
             return self.J  # scipy checks the Jacobian's shape at x0 before hybrj asks for it there
         xc = self.clip(x)  # the Jacobian of the continuation beyond a limit is the one at the limit
-        f0 = self._at(xc, True).residual  # free of JSBSim's memory of a distant trial point, like the columns
+        centre = self._at(xc, True)  # free of JSBSim's memory of a distant trial point, like the columns
+        self.centre, f0 = (xc, centre), centre.residual
         J = np.empty((6, len(x)))
-        # the commands first, at the state f0 left in JSBSim (one pass each, the throttle last: it moves the
+        # the commands first, at the state f0 left in JSBSim (two passes each, the throttle last: it moves the
         # engines), then the attitude (a full evaluation each)
         cmds = [j for k in ("elevator", "aileron", "rudder", "throttle") for j, n in enumerate(self.names) if n == k
                 and self.command_columns]
@@ -238,17 +253,17 @@ def solve(model: ExactModel, req: Requirement, start: dict, *, jacobian=None, to
           max_evals: int = _MAX_EVALS, command_columns: bool = False) -> ExactResult:
     """The exact trim of ``req`` on ``model`` from ``start`` (full values: the closed-form IFD's answer, or the
     previous sample's :attr:`ExactResult.values`); ``jacobian``: the previous sample's, to save the first
-    differences. ``command_columns``: the Jacobian's command columns by one pass each
+    differences. ``command_columns``: the Jacobian's command columns by two passes each
     (:meth:`ExactModel.evaluate_commands`: ~20 % of a trim's time saved; the columns carry JSBSim's memory of the
-    centre point, ~1e-3 of their size, so a Jacobian kept for a whole path, as the path solver keeps it, is
-    differenced the full way)."""
+    centre point, 1e-4 to 4e-4 of their size on c172x, so a Jacobian kept for a whole path, as the path solver
+    keeps it, is differenced the full way)."""
     from scipy.optimize import root  # heavy (0.8 s): imported where an exact solve starts
 
     t0 = time.perf_counter()
     p0, e0 = model.passes, model.evaluations
     c = _Counted(model, req, jacobian, command_columns)
     x0 = c.clip(start_vector(model, req, start))
-    c.stop = STOP_FRACTION * tol
+    c.stop, c.tol = STOP_FRACTION * tol, tol
     try:
         sol = root(c.fun, x0, jac=c.jac, method="hybr",
                    options={"xtol": 1e-15, "maxfev": max_evals, "factor": FACTOR})
