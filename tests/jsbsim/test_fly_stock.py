@@ -12,6 +12,7 @@ from ifd.jsbsim.exact import motions
 from ifd.jsbsim.exact.seed import NEUTRAL
 from ifd.jsbsim.exact.solver import TOL, solve
 from ifd.jsbsim.exact.residual import ExactModel
+from ifd.jsbsim.fly import stock_flight
 from ifd.jsbsim.fly.stock_flight import fly_stock
 from ifd.jsbsim.stock.probe import Condition
 from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
@@ -103,3 +104,30 @@ def test_a_trajectory_csv_is_flown_on_the_stock_aircraft(capsys, tmp_path):
     assert d["path"]["interpolation"] == "nonic (p, v, a, jerk, snap)"
     rms = {k: v["rms_position_error_m"] for k, v in d["flights"].items()}
     assert rms["exact"] < rms["closed-form"], rms
+
+
+def test_a_constant_speed_propeller_is_flown_with_its_governor(monkeypatch):
+    """pa28 (constant-speed propeller) on 3 % of a level helix (r = 600 m, 50 m/s, about 2.3 s). The plant keeps its
+    governor working, as the exact model does: every flight starts with the propeller in constant-speed mode at the
+    lever's RPM (the governor at rest), the exact feed-forward converged at every sample, and it tracks better than
+    the closed form, identified with the blade frozen (measured 0.39 m against 0.43 m; feedback only 1.66 m)."""
+    starts = []
+    write_ic = stock_flight._write_ic
+
+    def spy(tc, *args):
+        write_ic(tc, *args)
+        steady = args[-1]
+        for g in steady.governors:
+            base = f"propulsion/engine[{g.engine}]"
+            starts.append((tc.fa.get(f"{base}/constant-speed-mode"), tc.fa.get(f"{base}/propeller-rpm"), g.rpm_req))
+
+    monkeypatch.setattr(stock_flight, "_write_ic", spy)
+    res = fly_stock("jsbsim:pa28@50,1000", Helix(radius_m=600.0, speed_mps=50.0, climb_mps=0.0, z0_m=0.0), laps=0.03)
+    assert len(starts) == 3  # one governed engine, three flights
+    for mode, rpm, rpm_req in starts:
+        assert mode == 1.0 and abs(rpm - rpm_req) <= 1e-9 * rpm_req, (mode, rpm, rpm_req)
+    e = res.exact
+    assert bool(e.converged.all()) and float(e.max_residual.max()) <= TOL
+    assert all(f.stop_reason == "completed" for f in res.flights.values())
+    rms = {k: f.total.rms_position_error_m for k, f in res.flights.items()}
+    assert rms["exact"] < rms["closed-form"] < rms["none"], rms

@@ -175,9 +175,12 @@ def inputs_at(br: Bridge, p_W, v_W, R_W_B, omega_B, u, F_ext: float, tether_dir_
 
 
 class _Tethered:
-    """The tethered copy in its own FGFDMExec on the sphere, configured as the identification configures it."""
+    """The tethered copy in its own FGFDMExec on the sphere, configured as the identification configures it
+    (``freeze_governors``: a constant-speed propeller held at its full-throttle blade angle, as identified; a flight's
+    plant keeps its governors working)."""
 
-    def __init__(self, name: str, cond: Condition, planet: SpherePlanet, tmp: Path):
+    def __init__(self, name: str, cond: Condition, planet: SpherePlanet, tmp: Path, freeze_governors: bool = True):
+        self.freeze_governors = freeze_governors
         src_name, src = locate(name)
         cg = _cg_at_t0(name, cond)
         folder = tmp / src_name
@@ -203,7 +206,7 @@ class _Tethered:
         fa.start_engines(cond.mixture)
         fa.choose_surfaces()
         self.maps = {s: _deflection_map(fa, s) for s in ("aileron", "elevator", "rudder")}
-        if fa.n_engines and fa.governed_engines():  # as the identification: frozen at full throttle
+        if self.freeze_governors and fa.n_engines and fa.governed_engines():  # as identified: frozen, full throttle
             fa.set_throttle(1.0)
             fa.freeze_governors()
         self.prober = Prober(fa, cond)

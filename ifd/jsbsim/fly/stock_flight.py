@@ -15,8 +15,10 @@ feed-forwards compared on the same controller, the same gains and the same start
   the exact state's difference from it: the attitude ``R_cf^T R_exact`` applied to the commanded attitude, the
   throttle and the commands added; at the reference state the command is then the exact one,
   :mod:`ifd.jsbsim.fly.exact_feedforward`).
-* A constant-speed propeller is refused: the tethered copy holds it at the identification's blade angle while the
-  exact model governs it, so the exact feed-forward would not be the flown aircraft's.
+* A constant-speed propeller keeps its governor in the plant, as in the exact model (the identification froze it at
+  its full-throttle blade angle: that is the closed form's model-form error). Every flight's start settles the
+  engines as the exact trim settles them (:class:`ifd.jsbsim.exact.engines.SteadyEngines`: the blade angle at which
+  the settled RPM is the lever's), then hands the propeller back to its governor, at rest there.
 * Every flight starts at the exact state of the first sample (the same for all three). Saturation: the fraction of
   steps whose asked throttle or surface command was outside its range [0, 1], [-1, 1] (clipped).
 """
@@ -37,6 +39,7 @@ from ifd.jsbsim.checks.open_loop import FLIGHT_PLANET_RADIUS_M
 from ifd.jsbsim.checks.stock_tether import TETHER_DIRECTION, TETHER_MAGNITUDE, _Tethered
 from ifd.jsbsim.fly.closed_loop import FlightPlan, InfeasiblePath, _attitude_error_deg, _Lean, wind_at
 from ifd.jsbsim.fly.closed_loop_types import ErrorStats
+from ifd.jsbsim.exact.engines import SteadyEngines
 from ifd.jsbsim.exact.residual import ExactModel
 from ifd.jsbsim.fly.exact_feedforward import ExactAlong, exact_along
 from ifd.jsbsim.stock.identified_file import parse_spec
@@ -160,9 +163,21 @@ def _tension(path, p_W) -> float:
     return max(t.T0_N + (t.k_N_m * (math.sqrt(p_W @ p_W) - L0) if t.k_N_m else 0.0), 0.0)
 
 
-def _write_ic(tc: _Tethered, br: Bridge, p_W, v_W, R_W_B, omega_B, w_W, commands, throttle) -> None:
+def _governed_start(tc: _Tethered) -> SteadyEngines | None:
+    """The plant's constant-speed propellers measured for :func:`_write_ic` (their set-points and stops, once);
+    None when it has none."""
+    if not (tc.fa.n_engines and tc.fa.governed_engines()):
+        return None
+    steady = SteadyEngines(tc.fa)
+    steady.probe_governors()  # leaves them in manual pitch; _write_ic hands them back to the governor
+    return steady
+
+
+def _write_ic(tc: _Tethered, br: Bridge, p_W, v_W, R_W_B, omega_B, w_W, commands, throttle,
+              steady: SteadyEngines | None = None) -> None:
     """The state at ``p_W`` as JSBSim's IC (position on the sphere, attitude against the local NED frame, body
-    velocity and rates), the commands, the engines settled there."""
+    velocity and rates), the commands, the engines settled there (``steady``: a constant-speed propeller at the blade
+    angle where its governor rests, then governed again)."""
     lat, lon, h_ft, Tl = br.local_frame(p_W)
     R_NED_FRD = Tl @ br.R_ECEF_W @ R_W_B @ D
     phi, theta, psi = rotation_to_euler321(R_NED_FRD)
@@ -174,7 +189,16 @@ def _write_ic(tc: _Tethered, br: Bridge, p_W, v_W, R_W_B, omega_B, w_W, commands
         fa.set(k, float(x))
     fa.set_controls(*commands)
     fa.set_throttle(float(throttle))
-    fa.settle_engines()
+    if steady is None:
+        fa.settle_engines()
+        return
+    for g in steady.governors:  # manual pitch while settling: the governor diverges under the 0.5 s march
+        fa.set(f"propulsion/engine[{g.engine}]/constant-speed-mode", 0)
+    fa.run_ic()
+    steady.settle()
+    for g in steady.governors:
+        fa.set(f"propulsion/engine[{g.engine}]/constant-speed-mode", 1)
+    fa.run_ic()
 
 
 @dataclass(frozen=True)
@@ -182,6 +206,7 @@ class _Plant:
     """What every flight of the comparison shares."""
 
     tc: _Tethered
+    steady: SteadyEngines | None  # the plant's governors (None: no constant-speed propeller)
     br: Bridge
     ident: object
     path: object
@@ -223,7 +248,7 @@ def _fly_one(pl: _Plant, mode: str, limit_m: float, progress=None) -> StockFligh
                            L_m=pl.path.L_m)
     s = ff.sample
     _write_ic(pl.tc, pl.br, s.p_W[0], s.v_W[0], ex.R_W_B[0], ff.ifd.omega_B[0], ff.w_W[0], ex.commands[0],
-              ex.throttle[0])
+              ex.throttle[0], pl.steady)
     lean = _StockLean(pl.tc.fa, pl.br)
     lean.set_tether(_tension(pl.path, s.p_W[0]), s.p_W[0])
     lean.set_wind(wind_at(pl.wind, s.p_W[0], 0.0))  # run_ic leaves the atmosphere calm: the wind, then passes at
@@ -326,13 +351,10 @@ def fly_stock(spec: str, path, *, wind=None, laps: float = 1.0, dt_s: float = 1 
         plan = FlightPlan.of(ff, idx[:n])
         if not allow_infeasible and plan.feasible_fraction < 1.0:
             raise InfeasiblePath(plan)
-        tc = _Tethered(name, cond, planet, tmp)
+        tc = _Tethered(name, cond, planet, tmp, freeze_governors=False)
         fa2 = None
         try:
-            if tc.fa.n_engines and tc.fa.governed_engines():
-                raise FlyStockError(f"{name} has constant-speed propellers: the flown copy holds them at the "
-                                    "identification's blade angle, the exact model governs them (not the same "
-                                    "aircraft); not flown")
+            steady = _governed_start(tc)
             fa2 = ForeignAircraft(str(tmp / tc.fa.name), flaps_norm=cond.flaps_norm, gear_down=cond.gear_down)
             if not fa2.fdm.load_planet(str(tmp / "planet.xml"), False):
                 raise FlyStockError(f"JSBSim could not load the planet for {name!r}")
@@ -344,7 +366,8 @@ def fly_stock(spec: str, path, *, wind=None, laps: float = 1.0, dt_s: float = 1 
                 return None if progress is None else (lambda f: progress(a + (b - a) * f))
 
             exact = exact_along(model, ident, tc.maps, br, ff, f_ext, progress=part(0.0, 0.5))
-            pl = _Plant(tc=tc, br=br, ident=ident, path=path, wind=wind, dt=dt_s, n=n, idx=idx, ff=ff, exact=exact,
+            pl = _Plant(tc=tc, steady=steady, br=br, ident=ident, path=path, wind=wind, dt=dt_s, n=n, idx=idx, ff=ff,
+                        exact=exact,
                         cf_throttle=np.array([_throttle(ident.propulsion, float(T)) for T in ff.ifd.T]),
                         cf_commands=np.array([_to_commands(tc.maps, u) for u in ff.ifd.u]), g_W=g_W)
             limit = max_error_m if max_error_m is not None else max(path.L_m or 0.0, 100.0)
