@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from ifd.jsbsim.exact import motions
 from ifd.jsbsim.exact.residual import ExactModel
 from ifd.jsbsim.exact.seed import NEUTRAL, start_from
-from ifd.jsbsim.exact.solver import AT_LIMIT, FCS_MOVING, THROTTLE_AT_1, TOL, _outside_limits, solve
+from ifd.jsbsim.exact.solver import AT_LIMIT, FCS_MOVING, THROTTLE_AT_1, TOL, _outside_limits, solve, start_vector
 from ifd.jsbsim.exact.exact_trim import Motion, exact_trim
 from ifd.jsbsim.stock.probe import Condition
 from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
@@ -136,12 +136,22 @@ def test_a_need_far_beyond_a_stop_is_a_reason_not_a_number():
 def test_a_residual_that_moves_at_one_point_is_the_fcs_not_at_rest():
     """Short_S23 as it loads, level at its initialisation file's 77 m/s, 913 m: its throttle goes through a boost
     controller whose FCS integrator runs at every pass, even at zero time step, so the residual at one point is no
-    function of the unknowns (measured: 1.5e-3 from one certified evaluation to the next). The reason says so."""
+    function of the unknowns (measured: 1.5e-3 from one certified evaluation to the next). The reason says so, and
+    names what moved: the throttle positions the boost controller sets (fcs/throttle-pos-norm), while c172x's (an
+    FCS at rest) show nothing moving at the same kind of point."""
     with ForeignAircraft("Short_S23") as fa:
         model = ExactModel(fa, Condition(77.1667, 913.17))
-        res = solve(model, motions.level(77.1667, 913.17), NEUTRAL)
+        req = motions.level(77.1667, 913.17)
+        res = solve(model, req, NEUTRAL)
+        moving = dict(model.moving_states(req, start_vector(model, req, NEUTRAL), top=10))
     assert not res.converged and res.category == FCS_MOVING, res.reason
     assert res.reason.startswith("FCS not at rest")
+    assert "what moved between two evaluations at the best point: fcs/" in res.reason, res.reason
+    assert abs(moving["fcs/throttle-pos-norm"]) > 1e-6, moving
+    with ForeignAircraft("c172x") as fa:
+        model = ExactModel(fa, C172)
+        req = motions.level(C172.speed_mps, C172.altitude_m)
+        assert model.moving_states(req, start_vector(model, req, NEUTRAL)) == []
 
 
 def test_a_closed_form_on_the_stops_starts_from_neutral_commands():

@@ -34,6 +34,7 @@ The external force is added to JSBSim's totals here, as its ``<external_reaction
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -60,6 +61,8 @@ _SETTLE_RTOL = 1e-13
 #: Passes at most to let the flow settle after the wind is written into the atmosphere.
 _MAX_WIND_PASSES = 8
 _MAX_SETTLE = 8
+#: The FCS's control positions among its properties (what moves the forces), for :meth:`ExactModel.moving_states`.
+_POSITION = re.compile(r"-pos-(norm|rad|deg)(\[\d+\])?$")
 #: lbf/ft^2 -> Pa, slug -> kg.
 _PSF_PA = LBF_N / FT_M ** 2
 _SLUG_KG = LBF_N / FT_M
@@ -149,6 +152,7 @@ class ExactModel:
         self._engine_key = self._settled_key = self._steady_key = None
         self.attitude_free_engines = self._engines_ignore_attitude(cond)
         self._wind_nodes = [pm.get_node(f"atmosphere/wind-{c}-fps") for c in ("north", "east", "down")]
+        self._state_names = None  # the FCS's and engines' properties (moving_states), read from the catalog once
 
     def _engines_ignore_attitude(self, cond: Condition) -> bool:
         """Measured once: do the settled engines give the same thrust at two angles of attack (same airspeed,
@@ -165,6 +169,25 @@ class ExactModel:
             self.engines.settle()
             thrust.append(fa.values(self._thrust))
         return bool(np.allclose(thrust[0], thrust[1], rtol=1e-12, atol=0.0))
+
+    def moving_states(self, req: Requirement, x, top: int = 3) -> list[tuple[str, float]]:
+        """What moves between two certified evaluations at one point (the free unknowns ``x``) of what the forces
+        see: the FCS's control positions (``fcs/...-pos-norm``, ``-pos-rad``, ``-pos-deg``) and the engines' thrust,
+        largest relative change first, at most ``top`` (name, change; a change below 1e-9 of the value is JSBSim's
+        rounding). Empty where nothing moves. For a reason, not for a solver step."""
+        if self._state_names is None:
+            catalog = self.fa.fdm.query_property_catalog("")
+            self._state_names = tuple(n for n in (line.split(" (")[0] for line in catalog.splitlines())
+                                      if (n.startswith("fcs/") and _POSITION.search(n))
+                                      or (n.startswith("propulsion/engine") and n.endswith("/thrust-lbs")))
+        self.evaluate(req, x, settle=True)
+        before = self.fa.values(self._state_names)
+        self.evaluate(req, x, settle=True)
+        after = self.fa.values(self._state_names)
+        change = after - before
+        rel = np.abs(change) / (1.0 + np.abs(after))
+        order = [i for i in np.argsort(-rel) if np.isfinite(rel[i]) and rel[i] > 1e-9]
+        return [(self._state_names[i], float(change[i])) for i in order[:top]]
 
     def forget_engines(self) -> None:
         """The engines were moved outside :meth:`evaluate` (a flight in time): the next evaluation settles them."""

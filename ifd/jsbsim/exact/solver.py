@@ -301,11 +301,7 @@ def solve(model: ExactModel, req: Requirement, start: dict, *, jacobian=None, to
     if not converged:
         moved = _unrepeatable(model, req, x_best, ev, c)
         if moved > REPEAT_TOL:  # the residual is no function of the unknowns: nothing above means anything
-            reason, category = (f"FCS not at rest: JSBSim's residual at one state and one set of commands moves "
-                                f"by {moved:.3g} (scaled) between two passes or two certified evaluations, so a state of the aircraft's own moves at every "
-                                "pass, even at zero time step (an FCS integrator, an engine's or a gas cell's slow "
-                                "state), and the residual is no function of the unknowns; no trim with that state at "
-                                "rest was found"), FCS_MOVING
+            reason, category = _moving_reason(moved, model.moving_states(req, x_best)), FCS_MOVING
     category = category or NOT_CONVERGED
     J = c.J if c.J is not None else np.full((6, 6), np.nan)
     return ExactResult(aircraft=model.name, requirement=model.flown(req, x_best), values=ev.values, residual=ev.residual, evaluation=ev,
@@ -313,6 +309,17 @@ def solve(model: ExactModel, req: Requirement, start: dict, *, jacobian=None, to
                        evaluations=model.evaluations - e0, jacobians=c.jacobians,
                        seconds=time.perf_counter() - t0, jacobian=J, free=c.names,
                        category=category)
+
+
+def _moving_reason(moved: float, states: list) -> str:
+    """The reason of a residual that moves at a fixed point, with what moved (:meth:`ExactModel.moving_states`)."""
+    what = (", ".join(f"{name} by {change:+.3g}" for name, change in states) if states else
+            "no control position or engine thrust among them")
+    return (f"FCS not at rest: JSBSim's residual at one state and one set of commands moves by {moved:.3g} (scaled) "
+            "between two passes or two certified evaluations, so a state of the aircraft's own moves at every pass, "
+            "even at zero time step (an FCS integrator, an engine's or a gas cell's slow state), and the residual is "
+            f"no function of the unknowns; what moved between two evaluations at the best point: {what}; no trim "
+            "with that state at rest was found")
 
 
 def _unrepeatable(model: ExactModel, req: Requirement, x_best: np.ndarray, ev: Evaluation, c: _Counted) -> float:
