@@ -22,6 +22,7 @@ COLUMNS = {
     "constraint": _STR, "speed_mps": _F, "altitude_m": _F, "climb_deg": _F, "bank_deg": _F, "turn_rate_radps": _F,
     "fgtrim_problem": _B, "fgtrim_converged": _B, "fgtrim_mode": _STR, "fgtrim_reason": _STR,
     **{f"fgtrim_{k}": _F for k in _VARS + _CMDS + RESIDUALS}, "fgtrim_passes": _I, "fgtrim_s": _F,
+    "fgtrim_holds": _B, "fgtrim_in_exact_ratio": _F,
     "exact_available": _B, "exact_converged": _B, "exact_category": _STR,
     "exact_reason_category": _STR, "exact_reason": _STR,
     **{f"exact_{k}": _F for k in _VARS + _CMDS + RESIDUALS}, "exact_passes": _I, "exact_s": _F,

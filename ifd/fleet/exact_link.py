@@ -91,6 +91,9 @@ def fgtrim_columns(run: TrimRun) -> dict:
     row = {"fgtrim_problem": True, "fgtrim_converged": bool(t.converged), "fgtrim_reason": t.reason,
            "fgtrim_mode": t.mode, "fgtrim_passes": int(t.model_passes), "fgtrim_s": float(f.seconds_uncounted)}
     if t.converged:  # a failed FGTrim puts the initial state back: its accelerations are not the trim's
+        e = run.fgtrim_in_exact  # FGTrim's answer on the exact model (None: no bank gives its roll: taken as is)
+        row["fgtrim_holds"] = run.fgtrim_holds is not False
+        row["fgtrim_in_exact_ratio"] = math.nan if e is None else float(np.max(np.abs(e.residual) / f.tolerance))
         row.update(variables("fgtrim", t.alpha_rad, t.beta_rad, t.theta_rad, t.phi_rad, t.throttle, t.thrust_N,
                              t.u_rad, D @ t.v_dot_B, D @ t.omega_dot_B))
         row.update({f"fgtrim_{s}_cmd": f.values[s] for s in _SURF})

@@ -14,6 +14,7 @@ anything the fleet does not write, or a fleet run of other arguments (the stores
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import os
 import time
@@ -60,7 +61,8 @@ def pair_task(spec: PairSpec) -> list[dict]:
 
 def identity(folders: list[Path], conditions: tuple) -> dict:
     return {"tool": "ifd fleet", "aircraft": [p.name for p in folders], "aircraft_root": str(folders[0].parent)
-            if folders else "", "conditions": list(conditions), "jsbsim": jsbsim_version()}
+            if folders else "", "conditions": list(conditions), "jsbsim": jsbsim_version(),
+            "columns": hashlib.sha256(",".join(COLUMNS).encode()).hexdigest()[:16]}
 
 
 def stores(out: Path, ident: dict) -> tuple[SweepStore, SweepStore]:
@@ -154,10 +156,12 @@ def comparable_only(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def refuted_by_fgtrim(df: pd.DataFrame) -> pd.DataFrame:
-    """An exact solve that says no trim exists (``no-trim``) on a problem where FGTrim converged is refuted by
-    FGTrim's trim, inside every limit: it counts as ``failed`` (Short_S23 level: the solver extrapolated a throttle
-    of 1e8 where FGTrim trims at a throttle inside [0, 1]). Applied when the table is assembled."""
-    refuted = df.fgtrim_problem.astype(bool) & df.fgtrim_converged.astype(bool) & (df.exact_category == "no-trim")
+    """An exact solve that says no trim exists (``no-trim``) on a problem where FGTrim converged, on an answer that
+    holds in the exact model, is refuted by FGTrim's trim, inside every limit: it counts as ``failed`` (Short_S23
+    level: the solver extrapolated a throttle of 1e8 where FGTrim trims at a throttle inside [0, 1]). Applied when
+    the table is assembled."""
+    refuted = (df.fgtrim_problem.astype(bool) & df.fgtrim_converged.astype(bool) & df.fgtrim_holds.astype(bool)
+               & (df.exact_category == "no-trim"))
     df.loc[refuted, "exact_category"] = "failed"
     return df
 

@@ -45,10 +45,18 @@ def _ratio(a: float, b: float) -> float:
 
 def _convergence(df: pd.DataFrame) -> list[Target]:
     fg = df[df.fgtrim_problem]
-    ok = fg[fg.fgtrim_converged]
+    claimed = fg[fg.fgtrim_converged]
+    ok = claimed[claimed.fgtrim_holds]
     both = int(ok.exact_converged.sum())
+    text = f"FGTrim converges on {len(claimed)} rows"
+    if len(ok) < len(claimed):
+        no = claimed[~claimed.fgtrim_holds]
+        text += (f", {len(ok)} of them with an answer that holds in the unmodified aircraft as the exact trim "
+                 f"evaluates it (engines settled, the FCS at rest); {len(no)} ({', '.join(sorted(set(no.aircraft)))}) "
+                 f"leave up to {float(no.fgtrim_in_exact_ratio.max()):.3g} times FGTrim's own tolerance there, and "
+                 f"the exact solve converges on {int(no.exact_converged.sum())} of those")
     t1 = Target("convergence where FGTrim converges", both == len(ok) if len(ok) else None,
-                f"FGTrim converges on {len(ok)} rows; the exact solve converges on {both} of them")
+                f"{text}; the exact solve converges on {both} of the {len(ok)} where FGTrim's answer holds")
     bad = fg[~fg.fgtrim_converged]
     conv = int(bad.exact_converged.sum())
     none = int((bad.exact_category == "no-trim").sum())
@@ -60,8 +68,14 @@ def _convergence(df: pd.DataFrame) -> list[Target]:
     return [t1, t2]
 
 
+def comparable_rows(df: pd.DataFrame) -> pd.DataFrame:
+    """The rows where FGTrim and the exact solve both converged on the same problem: FGTrim's answer holds in the
+    unmodified aircraft as the exact trim evaluates it (``fgtrim_holds``)."""
+    return df[df.fgtrim_problem & df.fgtrim_converged & df.fgtrim_holds & df.exact_converged]
+
+
 def _agreement(df: pd.DataFrame) -> Target:
-    both = df[df.fgtrim_problem & df.fgtrim_converged & df.exact_converged]
+    both = comparable_rows(df)
     if not len(both):
         return Target("agreement", None, "no row where both FGTrim and the exact solve converge")
     within, worst = [], []
@@ -77,7 +91,7 @@ def _agreement(df: pd.DataFrame) -> Target:
 
 
 def _cost(df: pd.DataFrame) -> list[Target]:
-    both = df[df.fgtrim_problem & df.fgtrim_converged & df.exact_converged]
+    both = comparable_rows(df)
     if not len(both):
         return [Target("cost", None, "no row where both FGTrim and the exact solve converge")]
     p_fg, p_ex = float(both.fgtrim_passes.median()), float(both.exact_passes.median())

@@ -200,7 +200,7 @@ def _fleet_exact_case(r: dict, classname: str, command: str) -> JUnitCase:
         out, msg = SKIPPED, f"not judged: the exact solve shows no trim inside the limits: {reason}"
     else:
         refuted = " (FGTrim trims this problem inside the limits)" if r["fgtrim_problem"] and r["fgtrim_converged"] \
-            else ""
+            and r["fgtrim_holds"] else ""
         out, msg = FAILED, f"{name}: {reason or 'no reason given'}{refuted}"
     return JUnitCase(name, classname, out, value, TOL, margin, "g", msg, command)
 
@@ -234,6 +234,10 @@ def _fleet_information(r: dict) -> list[tuple[str, str]]:
         out.append((f"{where}: FGTrim", f"not its problem: {_text(r['fgtrim_reason'])}"))
     elif not r["fgtrim_converged"]:
         out.append((f"{where}: FGTrim", f"failed: {_text(r['fgtrim_reason'])}"))
+    elif not r["fgtrim_holds"]:
+        out.append((f"{where}: FGTrim", f"converged on an answer that does not hold in the unmodified aircraft as "
+                    f"the exact trim evaluates it (engines settled, the FCS at rest): "
+                    f"{r['fgtrim_in_exact_ratio']:.3g} times its own tolerance there; not compared"))
     errs = {k: r[f"err_{k}"] for k in ("alpha_deg", "theta_deg", "elevator_deg", "aileron_deg", "rudder_deg",
                                          "throttle", "thrust_pct") if _finite(r[f"err_{k}"])}
     if errs:
@@ -247,7 +251,8 @@ def _fleet_information(r: dict) -> list[tuple[str, str]]:
 def fleet_suite(rows, summary: dict, target_line, command: str = "", name: str = "ifd fleet") -> JUnitSuite:
     """The suite of ``ifd fleet`` from its table's rows (``fleet.csv`` as records) and ``summary.json``
     (``target_line(t)``: the text output's line of a target, a property's value): per flown
-    row, its exact trim (:func:`_fleet_exact_case`) and, where FGTrim and the exact solve both converged, their
+    row, its exact trim (:func:`_fleet_exact_case`) and, where FGTrim (on an answer that holds in the exact model) and
+    the exact solve both converged, their
     agreement (:func:`_fleet_agreement_case`). Information is in properties: the fleet's head line and targets
     (they summarise the cases, and the cost target is a wall time of this machine), the aircraft not flown and
     why, each row's FGTrim failure and model-form error."""
@@ -259,7 +264,7 @@ def fleet_suite(rows, summary: dict, target_line, command: str = "", name: str =
             props.append((f"info: {r['aircraft']}: not flown", _text(r["reason"])))
             continue
         cases.append(_fleet_exact_case(r, classname, command))
-        if r["fgtrim_problem"] and r["fgtrim_converged"] and r["exact_converged"]:
+        if r["fgtrim_problem"] and r["fgtrim_converged"] and r["fgtrim_holds"] and r["exact_converged"]:
             cases.append(_fleet_agreement_case(r, classname, command))
         props += _fleet_information(r)
     return JUnitSuite(name, tuple(cases), tuple(props))

@@ -98,7 +98,8 @@ def _rows(**cols) -> pd.DataFrame:
 
 
 def test_targets_are_computed_from_the_table():
-    df = _rows(fgtrim_converged=[True, True, False, False, False], exact_converged=[True, True, True, False, False],
+    df = _rows(fgtrim_converged=[True, True, False, False, False], fgtrim_holds=[True, True, False, False, False],
+               exact_converged=[True, True, True, False, False],
                exact_category=["converged", "converged", "converged", "no-trim", "failed"],
                fgtrim_passes=[500, 400, 0, 0, 0], exact_passes=[100, 60, 90, 0, 0],
                fgtrim_s=[0.3, 0.6, 0, 0, 0], exact_s=[0.1, 0.3, 0, 0, 0],
@@ -119,6 +120,30 @@ def test_targets_are_computed_from_the_table():
     assert [x.met for x in targets(no_exact)] == [None]
 
 
+def test_an_fgtrim_answer_that_does_not_hold_is_not_compared():
+    """FGTrim converged on three rows; on the third its answer, put into the exact model (engines settled, the FCS
+    at rest), leaves 16 times its tolerance: that row is left out of the convergence target's count, of the
+    agreement and of the cost (the exact solve's different answer there is not a disagreement), and the text says
+    so with the aircraft's name."""
+    df = _rows(aircraft=["a", "b", "boost"], fgtrim_converged=[True, True, True], fgtrim_holds=[True, True, False],
+               fgtrim_in_exact_ratio=[0.1, 0.2, 16.1], exact_converged=[True, True, True],
+               exact_category=["converged"] * 3, fgtrim_passes=[500, 400, 1800], exact_passes=[100, 60, 5000],
+               fgtrim_s=[0.3, 0.6, 0.08], exact_s=[0.1, 0.3, 0.3],
+               **{f"tol_{k}": [0.01] * 3 for k in ("alpha", "theta", "throttle", "aileron_cmd", "elevator_cmd",
+                                                   "rudder_cmd")},
+               **{f"fg_minus_exact_{k}_deg": [0.001, 0.002, 0.0] for k in ("alpha", "theta")},
+               **{f"fg_minus_exact_{k}_cmd": [0.0, 0.0, 0.0] for k in ("aileron", "elevator", "rudder")},
+               fg_minus_exact_throttle=[0.0, 0.0, 0.5])  # 50 tolerances: compared, it would fail the agreement
+    t = {x.name: x for x in targets(df)}
+    conv = t["convergence where FGTrim converges"]
+    assert conv.met is True and "FGTrim converges on 3 rows, 2 of them" in conv.text
+    assert "1 (boost) leave up to 16.1 times" in conv.text and "converges on 2 of the 2 " in conv.text
+    assert t["agreement"].met is True and "2 of 2 rows" in t["agreement"].text
+    assert "exact 80, FGTrim 450" in t["cost: model passes"].text  # the boost row's 5000 passes are not in it
+    assert refuted_by_fgtrim(df.assign(exact_category="no-trim")).exact_category.tolist() == \
+        ["failed", "failed", "no-trim"]
+
+
 def test_no_difference_is_kept_against_an_exact_solve_that_did_not_converge():
     df = pd.DataFrame([blank_row() | {"exact_converged": c, "err_alpha_deg": 1.0, "fg_minus_exact_throttle": 2.0,
                                       "exact_alpha_deg": 3.0} for c in (True, False)], columns=list(COLUMNS))
@@ -129,6 +154,7 @@ def test_no_difference_is_kept_against_an_exact_solve_that_did_not_converge():
 
 
 def test_fgtrims_trim_refutes_an_exact_no_trim():
-    df = pd.DataFrame([blank_row() | {"fgtrim_problem": p, "fgtrim_converged": c, "exact_category": "no-trim"}
+    df = pd.DataFrame([blank_row() | {"fgtrim_problem": p, "fgtrim_converged": c, "fgtrim_holds": c,
+                                      "exact_category": "no-trim"}
                        for p, c in ((True, True), (True, False), (False, False))], columns=list(COLUMNS))
     assert refuted_by_fgtrim(df).exact_category.tolist() == ["failed", "no-trim", "no-trim"]

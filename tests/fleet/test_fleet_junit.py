@@ -36,7 +36,7 @@ def test_the_quick_fleet_as_junit_read_back_by_both_readers(tmp_path):
     assert r.returncode == 0, r.stderr
     df = pd.read_csv(out / "fleet.csv", keep_default_na=False, na_values=[""])
     flown = df[df.status == "flown"]
-    both = flown[flown.fgtrim_problem & flown.fgtrim_converged & flown.exact_converged]
+    both = flown[flown.fgtrim_problem & flown.fgtrim_converged & flown.fgtrim_holds & flown.exact_converged]
     assert len(flown) == 3 and len(both) == 2  # level cruise and FGTrim's turn; the coordinated turn is not FGTrim's
     xml = JUnitXml.fromfile(str(f))
     assert (xml.tests, xml.failures, xml.errors, xml.skipped) == (len(flown) + len(both), 0, 0, 0)
@@ -78,7 +78,7 @@ def _row(**kw) -> dict:
 
 def _both(**kw) -> dict:
     """A row where FGTrim converged too: every difference half its tolerance, unless ``kw`` says otherwise."""
-    r = _row(fgtrim_problem=True, fgtrim_converged=True, fgtrim_reason="trim successful")
+    r = _row(fgtrim_problem=True, fgtrim_converged=True, fgtrim_holds=True, fgtrim_reason="trim successful")
     for k, col in AGREE.items():
         r[f"tol_{k}"], r[col] = 2e-4, -1e-4
     return r | kw
@@ -100,7 +100,9 @@ def test_each_row_judged_as_the_fleet_judges_it(tmp_path):
             _row(aircraft="heavy", exact_converged=False, exact_category="no-trim",
                  exact_reason="a control at its limit: the throttle would need 3.2", exact_udot_mps2=math.nan),
             _row(aircraft="refuted", exact_converged=False, exact_category="failed", fgtrim_problem=True,
-                 fgtrim_converged=True, exact_reason="a control at its limit: the throttle would need 1e8"),
+                 fgtrim_converged=True, fgtrim_holds=True,
+                 exact_reason="a control at its limit: the throttle would need 1e8"),
+            _both(aircraft="boost", fgtrim_holds=False, fgtrim_in_exact_ratio=16.1, fg_minus_exact_throttle=0.5),
             blank_row() | {"aircraft": "glider", "status": "not flown", "reason": "no engine"}]
     f = tmp_path / "fleet.xml"
     junit.write_junit(f, [junit.fleet_suite(rows, SUMMARY, _target, "ifd fleet --out x")])
@@ -112,7 +114,8 @@ def test_each_row_judged_as_the_fleet_judges_it(tmp_path):
                      "far level-cruise beta0: agreement with FGTrim": FAILED,
                      "stuck level-cruise beta0: exact trim": FAILED,
                      "heavy level-cruise beta0: exact trim": SKIPPED,
-                     "refuted level-cruise beta0: exact trim": FAILED}
+                     "refuted level-cruise beta0: exact trim": FAILED,
+                     "boost level-cruise beta0: exact trim": PASSED}  # FGTrim's answer does not hold: no agreement
     _, props, _ = read["cases"]["demo level-cruise beta0: exact trim"]
     assert float(props["value"]) == pytest.approx(4e-9, rel=1e-12)  # the largest force residual, in g
     assert float(props["margin"]) == pytest.approx(4.0, rel=1e-12) and props["command"] == "ifd fleet --out x"
@@ -124,12 +127,13 @@ def test_each_row_judged_as_the_fleet_judges_it(tmp_path):
     p = read["properties"]
     assert p["info: glider: not flown"] == "no engine" and p["target: agreement"] == "agreement: False"
     assert p["info: stuck level-cruise beta0: FGTrim"] == "failed: trim failed: no progress"
+    assert "16.1 times its own tolerance there; not compared" in p["info: boost level-cruise beta0: FGTrim"]
     xml = JUnitXml.fromfile(str(f))
     by = {c.name: c for c in list(xml)[0]}
     assert isinstance(by["heavy level-cruise beta0: exact trim"].result[0], Skipped)
     assert "throttle would need 3.2" in by["heavy level-cruise beta0: exact trim"].result[0].message
     assert isinstance(by["stuck level-cruise beta0: exact trim"].result[0], Failure)
-    assert (xml.tests, xml.failures, xml.skipped) == (7, 3, 1)
+    assert (xml.tests, xml.failures, xml.skipped) == (8, 3, 1)
 
 
 @pytest.mark.parametrize("where", ["nofolder/x.xml", "adir", "", "out/fleet.xml", "out"])

@@ -68,3 +68,18 @@ def test_a_fly_by_wire_turn_whose_fcs_is_not_at_rest():
     assert max(turn.fcs_moved_deg) > 1.0
     level = _run("f16", 180.0, 4572.0)
     assert level.converged and max(level.fcs_moved_deg) < 0.01
+
+
+def test_an_fcs_that_moves_at_zero_time_step_is_marched_to_rest():
+    """Short_S23 level at 77 m/s, 913 m: its boost controller's integrator moves at every pass, so the plain solves
+    end "FCS not at rest"; with the FCS marched to rest at every evaluation (ifd.jsbsim.exact.fcs_march) the trim
+    converges, flown 1 s from it with the stick held nothing moves, and FGTrim's answer (which converged on the
+    boost's state as FGTrim's passes left it) put into the same model with the boost at rest leaves more than its
+    own tolerance (measured: udot 16 times): it is no trim of the same problem, and the verdict says so."""
+    V, h = 77.1667, 913.17
+    run = exact_trim("Short_S23", Condition(V, h), Motion(V, h))
+    assert run.converged and run.exact.max_residual <= TOL, run.reason
+    assert "with the FCS marched to rest at every evaluation" in run.reason and not run.rest_reason
+    assert run.fgtrim.trim.converged and run.fgtrim_holds is False
+    assert float((abs(run.fgtrim_in_exact.residual) / run.fgtrim.tolerance).max()) > 2.0
+    assert "but its answer is no trim with the engines settled and the FCS at rest" in run.verdict()

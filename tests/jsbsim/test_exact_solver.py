@@ -38,8 +38,10 @@ def test_c172x_level_from_the_closed_form_agrees_with_fgtrim_inside_its_toleranc
     assert run.closed is not None and run.fgtrim is not None and run.fgtrim.trim.converged
     d = run.fgtrim_differences()
     assert d["within_fgtrim_tolerance"] and all(d["within_fgtrim_tolerance"].values()), d
-    # FGTrim's own residual is inside its tolerance but far above the exact trim's
+    # FGTrim's own residual is inside its tolerance but far above the exact trim's; put into the exact model (an
+    # independent evaluation: engines settled to stationarity, passes until stationary) its answer holds there too
     assert np.all(np.abs(run.fgtrim.residual) <= run.fgtrim.tolerance)
+    assert run.fgtrim_holds is True and np.all(np.abs(run.fgtrim_in_exact.residual) <= 0.5 * run.fgtrim.tolerance)
     assert np.abs(run.fgtrim.residual).max() > 1e3 * run.exact.max_residual
     # the closed form starts close: a few Newton-like steps, far fewer passes than FGTrim
     assert run.exact.jacobians == 1

@@ -13,7 +13,9 @@ import numpy as np
 from ifd.jsbsim.stock.identify import IdentificationError, identify
 from ifd.jsbsim.stock.probe import Condition, ProbeError, _SURFACES, _deflection_map
 from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
+from ifd.numerics.frames import D
 from . import motions
+from .attitude import mu_for_roll
 from .fgtrim import FGTrimAnswer, comparable, fgtrim_answer
 from .requirement import Requirement
 from .residual import Evaluation, ExactModel
@@ -90,6 +92,16 @@ class TrimRun:
     setup_seconds: float
     identification_seconds: float
     category: str = ""  # the outcome's category (:data:`ifd.jsbsim.exact.solver.CATEGORIES`), set with the reason
+    fgtrim_in_exact: Evaluation | None = None  # FGTrim's converged answer put into the exact model (certified)
+
+    @property
+    def fgtrim_holds(self) -> bool | None:
+        """Whether FGTrim's converged answer is a trim of the same problem: put into the unmodified aircraft as the
+        exact trim evaluates it (engines settled, the FCS at rest), every residual within FGTrim's own tolerance.
+        None where FGTrim did not converge or was not run."""
+        if self.fgtrim_in_exact is None:
+            return None
+        return bool(np.all(np.abs(self.fgtrim_in_exact.residual) <= self.fgtrim.tolerance))
 
     @property
     def converged(self) -> bool:
@@ -149,6 +161,11 @@ class TrimRun:
             ft = self.fgtrim.trim
             line += (f"; FGTrim {'converged' if ft.converged else 'failed'} in {ft.model_passes} passes, "
                      f"{self.fgtrim.seconds_uncounted * 1e3:.1f} ms")
+            if self.fgtrim_holds is False:
+                ratio = np.abs(self.fgtrim_in_exact.residual) / self.fgtrim.tolerance
+                line += (f", but its answer is no trim with the engines settled and the FCS at rest (put into the "
+                         f"exact model it leaves the {_AXES[int(np.argmax(ratio))]} residual at {ratio.max():.3g} "
+                         "times FGTrim's own tolerance)")
         else:
             line += f"; FGTrim not compared ({self.fgtrim_note})"
         return line
@@ -165,10 +182,14 @@ class TrimRun:
                 "closed_form_note": self.closed_note,
                 "model_form_error_ifd_minus_exact": self.model_form_error(),
                 "fgtrim": None if self.fgtrim is None else self.fgtrim.to_summary(), "fgtrim_note": self.fgtrim_note,
+                "fgtrim_answer_in_exact_model": None if self.fgtrim_in_exact is None else {
+                    "residual": dict(zip(_AXES, self.fgtrim_in_exact.residual.tolist())),
+                    "within_fgtrim_tolerance": self.fgtrim_holds},
                 "difference_fgtrim_minus_exact": self.fgtrim_differences(),
                 "setup_seconds": self.setup_seconds, "identification_seconds": self.identification_seconds}
 
 
+_AXES = ("udot", "vdot", "wdot", "pdot", "qdot", "rdot")
 _KEY = {"alpha": "alpha_deg", "beta": "beta_deg", "mu": "phi_deg", "throttle": "throttle",
         "elevator": "elevator_cmd", "aileron": "aileron_cmd", "rudder": "rudder_cmd"}
 
@@ -232,6 +253,21 @@ def _seed(name: str, cond: Condition, req: Requirement, model: ExactModel, motio
     return cf, in_jsbsim, "", time.perf_counter() - t0
 
 
+def fgtrim_in_exact(model: ExactModel, req: Requirement, fg: FGTrimAnswer) -> Evaluation | None:
+    """FGTrim's converged answer (alpha, beta, its Euler roll as the bank about the requirement's air velocity,
+    throttle, commands) evaluated on the exact model as the exact trim is certified (engines settled, passes until
+    stationary, an FCS that moves at zero time step marched to rest when the solve needed it); None when no bank
+    gives FGTrim's roll."""
+    t, v = fg.trim, fg.values
+    mu = mu_for_roll(D @ req.v_air_W, t.alpha_rad, t.beta_rad, t.phi_rad)
+    values = {"alpha": t.alpha_rad, "beta": t.beta_rad, "mu": mu, "throttle": t.throttle,
+              **{k: v[k] for k in ("elevator", "aileron", "rudder")}}
+    try:
+        return model.evaluate(req, start_vector(model, req, values), settle=True)
+    except ValueError:
+        return None
+
+
 def exact_trim(name: str, cond: Condition, motion: Motion, *, with_fgtrim: bool = True,
                with_seed: bool = True) -> TrimRun:
     """One exact trim of ``motion`` on the unmodified aircraft ``name`` (see the module docstring)."""
@@ -250,18 +286,19 @@ def exact_trim(name: str, cond: Condition, motion: Motion, *, with_fgtrim: bool 
         if beyond and ex.converged:
             ex = replace(ex, converged=False, reason=beyond, category=ALPHA_BEYOND)
         drift, rest_passes = fcs_drift(model, req, ex.values) if ex.converged else (np.zeros(3), 0)
-    why = comparable(req, motion.kind)
-    fg = None
-    if with_fgtrim and not why:
-        turn = req.constraint == "euler-roll"
-        v = ex.requirement.v_W  # a glider's: at the glide angle the exact trim found
-        fg = fgtrim_answer(name, cond, gamma_rad=math.atan2(v[2], math.hypot(v[0], v[1])),
-                           phi_rad=req.value_rad if turn else 0.0, mode="turn" if turn else "full")
-    elif not with_fgtrim:
-        why = "not asked for"
+        why = comparable(req, motion.kind)
+        fg, fg_in_exact = None, None
+        if with_fgtrim and not why:
+            turn = req.constraint == "euler-roll"
+            v = ex.requirement.v_W  # a glider's: at the glide angle the exact trim found
+            fg = fgtrim_answer(name, cond, gamma_rad=math.atan2(v[2], math.hypot(v[0], v[1])),
+                               phi_rad=req.value_rad if turn else 0.0, mode="turn" if turn else "full")
+            fg_in_exact = fgtrim_in_exact(model, ex.requirement, fg) if fg.trim.converged else None
+        elif not with_fgtrim:
+            why = "not asked for"
     rest = rest_reason(drift)
     return TrimRun(aircraft=name, motion=motion, requirement=ex.requirement, exact=ex, rest_reason=rest,
                    fcs_moved_deg=drift,
                    rest_passes=rest_passes, closed=cf, closed_in_jsbsim=cf_eval, closed_note=note, fgtrim=fg,
-                   fgtrim_note=why, setup_seconds=setup, identification_seconds=t_id,
+                   fgtrim_note=why, setup_seconds=setup, identification_seconds=t_id, fgtrim_in_exact=fg_in_exact,
                    category=FCS_MOVING if ex.converged and rest else ex.category)

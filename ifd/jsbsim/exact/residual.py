@@ -45,6 +45,7 @@ from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
 from ifd.numerics.frames import D, cross3
 from .attitude import attitude_on_path, mu_for_roll, path_angles
 from .engines import SteadyEngines
+from .fcs_march import FcsMarch
 from .requirement import Requirement
 
 #: Standard gravity [m/s^2], the scale of the translational residuals.
@@ -153,6 +154,7 @@ class ExactModel:
         self.attitude_free_engines = self._engines_ignore_attitude(cond)
         self._wind_nodes = [pm.get_node(f"atmosphere/wind-{c}-fps") for c in ("north", "east", "down")]
         self._state_names = None  # the FCS's and engines' properties (moving_states), read from the catalog once
+        self.fcs_march: FcsMarch | None = None  # set where the FCS's own state moves at zero time step
 
     def _engines_ignore_attitude(self, cond: Condition) -> bool:
         """Measured once: do the settled engines give the same thrust at two angles of attack (same airspeed,
@@ -306,6 +308,8 @@ class ExactModel:
         (the engines settled once more when the throttle moved: a pass for the FCS to carry the throttle, the
         settling, two passes) instead of the initial condition's run. What a differenced Jacobian's command columns
         need (as :meth:`evaluate` without ``settle``); the caller guarantees the state is the last evaluation's."""
+        if self.fcs_march is not None:  # a command moves what the FCS marches to: the full evaluation
+            return self.evaluate(req, x)
         vals = self.full_values(req, x)
         thr = vals["throttle"]
         for node, v in zip(self._cmd_nodes, [vals["elevator"], vals["aileron"], vals["rudder"]]
@@ -335,6 +339,9 @@ class ExactModel:
         R, body = self._write_state(req, vals)
         with self.engines.quick(not settle):
             y = self._passes()
+            if self.fcs_march is not None:
+                y = self.fcs_march.run(y)
+                self.forget_engines()  # they followed the FCS's throttle, not the key's
         if not settle:  # one more pass: the memory of the previous evaluation ~1e-3 -> ~1e-6 of the change
             self.evaluations += 1
             return self._evaluation(req, vals, body, self._pass(), False)

@@ -23,7 +23,8 @@ from ifd.numerics.frames import D
 from .attitude import flow_angles
 from .requirement import Requirement
 from .residual import LIMITS, ExactModel
-from .solver import FCS_MOVING, NO_TRIM, ExactResult, solve
+from .fcs_march import FcsMarch
+from .solver import FCS_MOVING, NO_TRIM, NOT_CONVERGED, ExactResult, solve, start_vector
 
 _PROP_ITER = 6
 
@@ -104,25 +105,51 @@ def start_from(cf: ClosedForm | None, req: Requirement) -> dict:
     return start
 
 
+def _marched(model: ExactModel, req: Requirement, cf: ClosedForm | None) -> ExactResult | None:
+    """The solve once more with the FCS marched to rest at every evaluation (:mod:`ifd.jsbsim.exact.fcs_march`),
+    from the closed form's start; None (and the march off again) when the FCS does not come to rest there."""
+    model.fcs_march = march = FcsMarch(model)
+    start = start_from(cf, req)
+    try:
+        model.evaluate(req, start_vector(model, req, start), settle=True)
+    except ValueError:
+        march.at_rest = False
+    if not march.at_rest:
+        model.fcs_march = None
+        return None
+    return solve(model, req, start)
+
+
 def solve_seeded(model: ExactModel, req: Requirement, cf: ClosedForm | None) -> ExactResult:
     """The exact solve from the closed form's start and, when that does not converge, once more from the neutral
-    start (the closed form may start on the wrong side of a kink or a stop). The converged one wins; else one whose
-    residual moved at a fixed point (the FCS not at rest: then the other's stop is no evidence either), else the one
-    whose reason shows no trim exists, else the first; the passes and time of both are counted."""
+    start (the closed form may start on the wrong side of a kink or a stop). The converged one wins; else, where a
+    residual moved at a fixed point (the FCS not at rest: then the other's stop is no evidence either), the solve
+    with the FCS marched to rest at every evaluation when that gives an answer; else the one whose reason shows no
+    trim exists, else the first; the passes and time of every solve are counted."""
     ex = solve(model, req, start_from(cf, req), command_columns=True)
-    if ex.converged or cf is None:
+    if ex.converged:
         return ex
-    retry = solve(model, req, NEUTRAL, command_columns=True)
-    both = {"model_passes": retry.model_passes + ex.model_passes, "seconds": retry.seconds + ex.seconds,
-            "evaluations": retry.evaluations + ex.evaluations, "jacobians": retry.jacobians + ex.jacobians}
+    retry = ex if cf is None else solve(model, req, NEUTRAL, command_columns=True)
+    tried = (ex,) if retry is ex else (ex, retry)
     if retry.converged:
-        return replace(retry, **both, reason=retry.reason + " (from a neutral start after the closed form's start "
-                       "failed)")
-    moving = [r for r in (ex, retry) if r.category == FCS_MOVING]
+        return replace(retry, **_cost(tried), reason=retry.reason + " (from a neutral start after the closed form's "
+                       "start failed)")
+    moving = [r for r in tried if r.category == FCS_MOVING]
     if moving:  # one solve saw the residual move at a fixed point: neither's other conclusion can be trusted
-        other = retry if moving[0] is ex else ex
-        return replace(moving[0], **both, reason=moving[0].reason + f" (the other start: {other.reason})")
+        others = "".join(f" (the other start: {r.reason})" for r in tried if r is not moving[0])
+        marched = _marched(model, req, cf)
+        if marched is not None and marched.category not in (FCS_MOVING, NOT_CONVERGED):
+            return replace(marched, **_cost(tried + (marched,)), reason=marched.reason + " (with the FCS marched to "
+                           f"rest at every evaluation: without, {moving[0].reason})")
+        if marched is not None:
+            others += f" (with the FCS marched to rest at every evaluation: {marched.reason})"
+        return replace(moving[0], **_cost(tried + ((marched,) if marched else ())), reason=moving[0].reason + others)
     if retry.category in NO_TRIM and ex.category not in NO_TRIM:
-        return replace(retry, **both, reason=retry.reason + " (from a neutral start; from the closed form's: "
+        return replace(retry, **_cost(tried), reason=retry.reason + " (from a neutral start; from the closed form's: "
                        f"{ex.reason})")
-    return replace(ex, **both)
+    return replace(ex, **_cost(tried))
+
+
+def _cost(results) -> dict:
+    """The passes, time, evaluations and Jacobians of several solves of one problem, summed."""
+    return {k: sum(getattr(r, k) for r in results) for k in ("model_passes", "seconds", "evaluations", "jacobians")}
