@@ -99,6 +99,8 @@ def norm(x: np.ndarray, keepdims: bool = False) -> np.ndarray:
 def vee(S: np.ndarray) -> np.ndarray:
     """Inverse of :func:`skew` (takes the skew-symmetric part first)."""
     S = np.asarray(S, dtype=float)
+    if S.ndim == 2:  # one matrix: the same differences, without np.stack's overhead (a fourth of the time)
+        return 0.5 * np.array((S[2, 1] - S[1, 2], S[0, 2] - S[2, 0], S[1, 0] - S[0, 1]))
     return 0.5 * np.stack(
         [S[..., 2, 1] - S[..., 1, 2], S[..., 0, 2] - S[..., 2, 0], S[..., 1, 0] - S[..., 0, 1]], axis=-1
     )
