@@ -21,7 +21,7 @@ from ifd.jsbsim.stock.identified_file import identify_and_load, parse_spec
 from ifd.jsbsim.stock.identify import Identification
 from ifd.jsbsim.stock.probe import _SURFACES, _deflection_map
 from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
-from ifd.jsbsim.exact.path import ExactPath, PathInput, PathSample
+from ifd.jsbsim.exact.path import ExactPath, PathInput, PathSample, exact_columns
 from ifd.jsbsim.exact.residual import ExactModel
 from ifd.jsbsim.exact.solver import TOL
 
@@ -111,44 +111,70 @@ class ExactRows:
         t0 = time.perf_counter()
         if self.path.n == 0:  # the closed form's rates are differences of its attitude without jerk and snap
             self.path.whole_attitude = self.stats.whole_attitude = not ("j_W" in cols and "s_W" in cols)
+        self.pending.append(frame)
         done = []
-        for k, row in enumerate(frame.to_dict("records")):
-            self.pending.append(row)
-            done += self.path.push(self._input(row, cols, k))
+        for x in self._inputs(frame, cols):
+            done += self.path.push(x)
         self._write(done, t0)
 
     def finish(self) -> None:
         t0 = time.perf_counter()
         self._write(self.path.finish(), t0)
 
-    def _input(self, row: dict, cols: dict, k: int) -> PathInput:
-        p = cols["p_W"][k]
+    def _inputs(self, frame: pd.DataFrame, cols: dict) -> list[PathInput]:
+        """The exact inverse's inputs of the closed form's rows and their input rows."""
         if self.z0 is None:
-            self.z0 = float(p[2])
-        z = lambda key: cols[key][k] if key in cols else np.zeros(3)  # noqa: E731
-        R = np.array([[row[f"R_W_B_{i}{j}"] for j in range(3)] for i in range(3)])
-        vec = lambda name: np.array([row[f"{name}_{a}"] for a in "xyz"])  # noqa: E731
-        return PathInput(t=float(cols["t"][k]), altitude_m=self.h0 + float(p[2]) - self.z0, v_W=cols["v_W"][k],
-                         a_W=cols["a_W"][k], wind_W=z("w_W"), f_ext_W=z("f_ext_W"), R_W_B=R, omega_B=vec("omega_B"),
-                         omega_dot_B=vec("omega_dot_B"), thrust_N=float(row["thrust_N"]),
-                         u_rad=np.array([row["delta_a_rad"], row["delta_e_rad"], row["delta_r_rad"]]),
-                         tau_ext_B=z("tau_ext_B"))
+            self.z0 = float(cols["p_W"][0][2])
+        m = len(frame)
+        z = lambda key: cols[key] if key in cols else np.zeros((m, 3))  # noqa: E731
+        # C order: every sample's vectors and matrix contiguous, whatever the frame's layout (numpy's products of
+        # small arrays may round differently on another layout)
+        arr = lambda names: np.ascontiguousarray(frame[list(names)].to_numpy(dtype=float))  # noqa: E731
+        R = arr(f"R_W_B_{i}{j}" for i in range(3) for j in range(3)).reshape(m, 3, 3)
+        omega, omega_dot = arr(f"omega_B_{a}" for a in "xyz"), arr(f"omega_dot_B_{a}" for a in "xyz")
+        thrust, u = arr(("thrust_N",))[:, 0], arr(("delta_a_rad", "delta_e_rad", "delta_r_rad"))
+        t, p_z = np.asarray(cols["t"], dtype=float), np.asarray(cols["p_W"], dtype=float)[:, 2]
+        wind, f_ext, tau = z("w_W"), z("f_ext_W"), z("tau_ext_B")
+        return [PathInput(t=float(t[k]), altitude_m=self.h0 + float(p_z[k]) - self.z0, v_W=cols["v_W"][k],
+                          a_W=cols["a_W"][k], wind_W=wind[k], f_ext_W=f_ext[k], R_W_B=R[k], omega_B=omega[k],
+                          omega_dot_B=omega_dot[k], thrust_N=float(thrust[k]), u_rad=u[k], tau_ext_B=tau[k])
+                for k in range(m)]
+
+    def _base(self, m: int) -> pd.DataFrame:
+        """The next ``m`` of the closed form's rows waiting for their exact answer (removed from the queue)."""
+        import pandas as pd  # heavy: imported where the path that needs it starts
+
+        parts = []
+        while m:
+            head = self.pending[0]
+            take = min(m, len(head))
+            parts.append(head.iloc[:take])
+            m -= take
+            if take == len(head):
+                self.pending.popleft()
+            else:
+                self.pending[0] = head.iloc[take:]
+        return pd.concat(parts, ignore_index=True) if len(parts) > 1 else parts[0].reset_index(drop=True)
 
     def _write(self, done: list[PathSample], t0: float) -> None:
         import pandas as pd  # heavy: imported where the path that needs it starts
 
-        rows = []
         for s in done:
-            base = self.pending.popleft()
-            ex = s.row()
-            ex.update({f"diff_{k}": base[k] - ex[f"exact_{k}"] for k in ("phi_rad", "theta_rad", "thrust_N")})
-            ex["diff_psi_rad"] = math.remainder(base["psi_rad"] - ex["exact_psi_rad"], 2 * math.pi)
-            ex.update({f"diff_delta_{c}_rad": base[f"delta_{c}_rad"] - ex[f"exact_delta_{c}_rad"] for c in "aer"})
-            rows.append({**base, **ex})
             self.stats.add(s)
+        if done:
+            base = self._base(len(done))
+            ex = exact_columns(done)
+            for k in ("phi_rad", "theta_rad", "thrust_N"):
+                ex[f"diff_{k}"] = base[k].to_numpy(dtype=float) - np.asarray(ex[f"exact_{k}"], dtype=float)
+            ex["diff_psi_rad"] = [math.remainder(a - b, 2 * math.pi)
+                                  for a, b in zip(base["psi_rad"].tolist(), ex["exact_psi_rad"].tolist())]
+            for c in "aer":
+                ex[f"diff_delta_{c}_rad"] = (base[f"delta_{c}_rad"].to_numpy(dtype=float)
+                                             - np.asarray(ex[f"exact_delta_{c}_rad"], dtype=float))
+            out = pd.concat([base, pd.DataFrame(ex)], axis=1)
         self.stats.seconds += time.perf_counter() - t0
-        if rows:
-            self.write(pd.DataFrame(rows).to_csv(index=False, header=self.header))
+        if done:
+            self.write(out.to_csv(index=False, header=self.header))
             self.header = False
 
 

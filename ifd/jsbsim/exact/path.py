@@ -38,7 +38,8 @@ from .path_rates import exact_rates, forget, richardson_error
 from .path_solver import Step, newton_step, solve_near
 from .residual import ExactModel
 from .seed import NEUTRAL
-from .solver import TOL, ExactResult, solve
+from .requirement import Requirement
+from .solver import TOL, ExactResult, solve, start_vector
 
 #: Attitude <-> rate sweeps after the first solve (measured: the unknowns change by ~1e-6 rad in the first, below
 #: 1e-12 by the third on the c172x helix; docs/exact.md).
@@ -87,29 +88,45 @@ class PathSample:
     omega_dot_error_radps2: float
     passes: int  # JSBSim model passes of every sweep of this sample
 
-    def row(self) -> dict:
-        """The output columns of this sample (``exact_*``, ``diff_*`` = closed form minus exact, residuals)."""
-        r, ev, v = self.result, self.result.evaluation, self.result.values
-        phi, theta, psi = ev.euler_rad
-        out = {"exact_alpha_rad": v["alpha"], "exact_beta_rad": v["beta"], "exact_mu_rad": v["mu"],
-               "exact_phi_rad": phi, "exact_theta_rad": theta, "exact_psi_rad": psi,
-               "exact_throttle": v["throttle"], "exact_elevator_cmd": v["elevator"],
-               "exact_aileron_cmd": v["aileron"], "exact_rudder_cmd": v["rudder"],
-               "exact_thrust_N": float(ev.thrust_N.sum())}
-        out.update({f"exact_delta_{s[0]}_rad": float(ev.surfaces_rad[k]) for k, s in enumerate(_SURFACES)})
-        out.update({f"exact_R_W_B_{i}{j}": float(self.R_W_B[i, j]) for i in range(3) for j in range(3)})
-        out.update({f"exact_omega_B_{a}": float(self.omega_B[k]) for k, a in enumerate("xyz")})
-        out.update({f"exact_omega_dot_B_{a}": float(self.omega_dot_B[k]) for k, a in enumerate("xyz")})
-        out.update({f"diff_{k}": float(wrap_angle(self.closed[k] - v[k])) if k in ("alpha", "mu") else
-                    self.closed[k] - v[k] for k in ("alpha", "mu", "throttle", "elevator", "aileron", "rudder")})
-        out.update({f"exact_residual_{a}": float(x) for a, x in zip(("udot", "vdot", "wdot", "pdot", "qdot", "rdot"),
-                                                                     r.residual)})
-        out.update(exact_max_residual=r.max_residual, exact_converged=r.converged,
-                   exact_last_sweep_change=self.changes[-1] if self.changes else math.nan,
-                   exact_omega_error_radps=self.omega_error_radps,
-                   exact_omega_dot_error_radps2=self.omega_dot_error_radps2, exact_model_passes=self.passes,
-                   exact_reason="" if r.converged else r.reason)
-        return out
+
+#: The output columns of :func:`exact_columns`, in order (``exact_*``, ``diff_*`` = closed form minus exact).
+_VALUE_COLUMNS = (("exact_alpha_rad", "alpha"), ("exact_beta_rad", "beta"), ("exact_mu_rad", "mu"))
+_COMMAND_COLUMNS = (("exact_throttle", "throttle"), ("exact_elevator_cmd", "elevator"),
+                    ("exact_aileron_cmd", "aileron"), ("exact_rudder_cmd", "rudder"))
+_DIFFERENCES = ("alpha", "mu", "throttle", "elevator", "aileron", "rudder")
+_RESIDUALS = ("udot", "vdot", "wdot", "pdot", "qdot", "rdot")
+
+
+def exact_columns(samples: list[PathSample]) -> dict:
+    """The output columns of finished samples (``exact_*``, ``diff_*`` = closed form minus exact, residuals), each
+    a list or an array with one entry per sample, in the output's order."""
+    res = [s.result for s in samples]
+    vals = [r.values for r in res]
+    ev = [r.evaluation for r in res]
+    out = {c: [v[k] for v in vals] for c, k in _VALUE_COLUMNS}
+    euler = np.array([e.euler_rad for e in ev], dtype=float).reshape(-1, 3)
+    out.update(exact_phi_rad=euler[:, 0], exact_theta_rad=euler[:, 1], exact_psi_rad=euler[:, 2])
+    out.update({c: [v[k] for v in vals] for c, k in _COMMAND_COLUMNS})
+    out["exact_thrust_N"] = [float(e.thrust_N.sum()) for e in ev]
+    surfaces = np.array([e.surfaces_rad for e in ev], dtype=float).reshape(-1, 3)
+    out.update({f"exact_delta_{s[0]}_rad": surfaces[:, k] for k, s in enumerate(_SURFACES)})
+    R = np.array([s.R_W_B for s in samples], dtype=float).reshape(-1, 3, 3)
+    out.update({f"exact_R_W_B_{i}{j}": R[:, i, j] for i in range(3) for j in range(3)})
+    for name, attr in (("omega_B", "omega_B"), ("omega_dot_B", "omega_dot_B")):
+        w = np.array([getattr(s, attr) for s in samples], dtype=float).reshape(-1, 3)
+        out.update({f"exact_{name}_{a}": w[:, k] for k, a in enumerate("xyz")})
+    for k in _DIFFERENCES:
+        d = np.array([s.closed[k] for s in samples], dtype=float) - np.array([v[k] for v in vals], dtype=float)
+        out[f"diff_{k}"] = wrap_angle(d) if k in ("alpha", "mu") else d
+    r6 = np.array([r.residual for r in res], dtype=float).reshape(-1, 6)
+    out.update({f"exact_residual_{a}": r6[:, k] for k, a in enumerate(_RESIDUALS)})
+    out.update(exact_max_residual=[r.max_residual for r in res], exact_converged=[r.converged for r in res],
+               exact_last_sweep_change=[s.changes[-1] if s.changes else math.nan for s in samples],
+               exact_omega_error_radps=[s.omega_error_radps for s in samples],
+               exact_omega_dot_error_radps2=[s.omega_dot_error_radps2 for s in samples],
+               exact_model_passes=[s.passes for s in samples],
+               exact_reason=["" if r.converged else r.reason for r in res])
+    return out
 
 
 def closed_values(model: ExactModel, prop, maps: dict, x: PathInput) -> dict:
@@ -135,8 +152,12 @@ class ExactPath:
         self.model, self.prop, self.maps, self.sweeps, self.tol = model, prop, maps, sweeps, tol
         self.whole_attitude = whole_attitude  # the error estimate of the whole attitude's differences (below)
         self.inp: dict[int, PathInput] = {}
+        self.t: dict[int, float] = {}
         self.closed: dict[int, dict] = {}
+        self.req: dict[int, Requirement] = {}  # sweep 0's requirement (the IFD's rates); later sweeps turn its rates
+        self.tau: dict[int, np.ndarray | None] = {}  # J^-1 tau_ext (FLU) of an external moment, None without one
         self.level: list[dict[int, ExactResult | Step]] = [dict() for _ in range(sweeps + 1)]  # Step: one Newton step
+        self.x: list[dict[int, np.ndarray]] = [dict() for _ in range(sweeps + 1)]  # the free unknowns of level[k]
         self.R: list[dict[int, np.ndarray]] = [dict() for _ in range(sweeps + 1)]
         self.E: list[dict[int, np.ndarray]] = [dict() for _ in range(sweeps + 1)]
         self.memo: list[dict] = [dict() for _ in range(sweeps + 2)]  # the correction's rates per level (+ R's)
@@ -148,13 +169,21 @@ class ExactPath:
         self.emitted = 0
         self.final_n: int | None = None
         self.J: np.ndarray | None = None  # the Jacobian of the latest solve (Broyden-updated), carried along
+        self.J_inv: np.ndarray | None = None  # its inverse (the intermediate sweeps' steps)
         self.J_inv_B = D @ model.J_inv @ D  # JSBSim's inverse inertia, FLU
         self.smooth = False  # the last certified solve converged in Newton steps on the carried Jacobian
 
     def push(self, x: PathInput) -> list[PathSample]:
         i = self.n
-        self.inp[i], self.n = x, i + 1
+        self.inp[i], self.t[i], self.n = x, x.t, i + 1
         self.closed[i] = closed_values(self.model, self.prop, self.maps, x)
+        # an external moment tau adds J^-1 tau to JSBSim's angular acceleration: the same residual as the required
+        # angular acceleration less J^-1 tau (the requirement carries a force only)
+        tau = self.J_inv_B @ x.tau_ext_B if np.any(x.tau_ext_B) else None
+        self.tau[i] = tau
+        self.req[i] = trajectory_sample(x.altitude_m, x.v_W, x.a_W, x.R_W_B, x.omega_B,
+                                        x.omega_dot_B if tau is None else x.omega_dot_B - tau,
+                                        wind_W=x.wind_W, f_ext_W=x.f_ext_W)
         self._advance()
         return self._emit()
 
@@ -182,43 +211,45 @@ class ExactPath:
     def _solve(self, k: int, i: int) -> None:
         x = self.inp[i]
         if k == 0:
-            omega, omega_dot, R = x.omega_B, x.omega_dot_B, x.R_W_B
-            start, jac = self._predicted_start(i), self.J
+            req, start = self.req[i], self._predicted_start(i)
         else:
             n = self.final_n if self.final_n is not None and self.final_n <= i + 2 else i + 3
-            t = {j: self.inp[j].t for j in range(max(0, i - 4), min(n, i + 3))}
-            omega, omega_dot = exact_rates(t, self.E[k - 1], {i: x.omega_B}, {i: x.omega_dot_B}, i, n,
+            omega, omega_dot = exact_rates(self.t, self.E[k - 1], x.omega_B, x.omega_dot_B, i, n,
                                            memo=self.memo[k - 1])
-            R = self.R[k - 1][i]
-            prev = self.level[k - 1][i]
-            start, jac = prev.values, self.J
-        # an external moment tau adds J^-1 tau to JSBSim's angular acceleration: the same residual as the required
-        # angular acceleration less J^-1 tau (the requirement carries a force only)
-        req = trajectory_sample(x.altitude_m, x.v_W, x.a_W, R, omega, omega_dot - self.J_inv_B @ x.tau_ext_B,
-                                wind_W=x.wind_W, f_ext_W=x.f_ext_W)
+            if k == self.sweeps:
+                self.rates[i] = (omega, omega_dot)
+            R, tau = self.R[k - 1][i], self.tau[i]
+            # as :func:`trajectory_sample`: the body rates carried to W by the sweep's attitude
+            req = self.req[i].with_rates(R @ omega, R @ (omega_dot if tau is None else omega_dot - tau))
+            start = self.x[k - 1][i]
+        jac = self.J
         p0 = self.model.passes
         if jac is None:
-            res = solve(self.model, req, start, tol=self.tol)
+            res = solve(self.model, req, self.level[k - 1][i].values if k else start, tol=self.tol)
         elif k < self.sweeps and self.smooth:
-            res = newton_step(self.model, req, start, jac, tol=self.tol)
+            res = newton_step(self.model, req, start, jac, tol=self.tol, inverse=self.J_inv)
         else:
             res = solve_near(self.model, req, start, jac, tol=self.tol)
         if jac is None and not res.converged and k == 0 and not res.reason.startswith("a control"):
             retry = solve(self.model, req, NEUTRAL, tol=self.tol)  # as ``ifd trim``: the other start
             res = retry if retry.converged else res
         self.passes[i] = self.passes.get(i, 0) + self.model.passes - p0
+        xk = res.x if isinstance(res, Step) else start_vector(self.model, req, res.values)
         if k:
-            names = res.free
-            self.changes.setdefault(i, []).append(float(max(abs(res.values[m] - prev.values[m]) for m in names)))
+            self.changes.setdefault(i, []).append(float(np.abs(xk - start).max()))
         if k == self.sweeps:
             self.smooth = res.converged and res.evaluations <= _SMOOTH_EVALUATIONS and not res.jacobians
+            if not k:
+                self.rates[i] = (x.omega_B, x.omega_dot_B)
         if getattr(res, "jacobians", 0) and np.isfinite(res.jacobian).all():
             self.J = res.jacobian  # differenced afresh: for every solve after this one
-        self.level[k][i] = res
+            try:
+                self.J_inv = np.linalg.inv(self.J)
+            except np.linalg.LinAlgError:
+                self.J_inv = None
+        self.level[k][i], self.x[k][i] = res, xk
         self.R[k][i] = attitude_W_B(x.v_W - x.wind_W, res.values)
         self.E[k][i] = x.R_W_B.T @ self.R[k][i]
-        if k == self.sweeps:
-            self.rates[i] = (omega, omega_dot)
 
     def _predicted_start(self, i: int) -> dict:
         """Sweep 0's start: this sample's closed form plus the model-form error (exact minus closed form) carried
@@ -243,10 +274,9 @@ class ExactPath:
                                                 (self.final_n is not None and self.next[K] == self.final_n)):
             i = self.emitted
             n = self.final_n if self.final_n is not None else self.next[K]
-            t = {j: self.inp[j].t for j in range(max(0, i - 4), min(n, i + 5))}
             # the closed form's own rates differenced (no jerk and snap columns): the estimate of the whole
             # attitude's differences, vee(R^T R_dot); else of the correction's only
-            e_w, e_wd = richardson_error(t, self.R[K] if self.whole_attitude else self.E[K], i, n,
+            e_w, e_wd = richardson_error(self.t, self.R[K] if self.whole_attitude else self.E[K], i, n,
                                          memo=self.memo[K + 1] if self.whole_attitude else self.memo[K])
             omega, omega_dot = self.rates[i]
             out.append(PathSample(index=i, result=self.level[K][i], closed=self.closed[i], R_W_B=self.R[K][i],
@@ -259,7 +289,8 @@ class ExactPath:
     def _forget(self, j: int) -> None:
         if j < 0:
             return
-        for d in (self.inp, self.closed, self.rates, self.passes, self.changes, *self.level, *self.R, *self.E):
+        for d in (self.inp, self.t, self.closed, self.req, self.tau, self.rates, self.passes, self.changes, *self.level,
+                  *self.x, *self.R, *self.E):
             d.pop(j, None)
         for memo in self.memo:
             forget(memo, j + 1)

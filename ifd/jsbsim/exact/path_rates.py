@@ -44,50 +44,56 @@ def weights(t: tuple, at: float) -> tuple[float, float, float]:
             ((at - t0) + (at - t1)) / ((t2 - t0) * (t2 - t1)))
 
 
-def derivative(t, y, at: float):
-    """The derivative at ``at`` of the quadratic through three samples ``(t[k], y[k])`` (``y``: three arrays)."""
-    w0, w1, w2 = weights(tuple(float(x) for x in t), at)
-    return w0 * y[0] + w1 * y[1] + w2 * y[2]
+def _derivative_at(t, y, idx: tuple, i: int):
+    """The derivative at sample ``i`` of the quadratic through the samples ``idx``: times ``t[k]`` (floats),
+    values ``y(k)`` (arrays)."""
+    a, b, c = idx
+    w0, w1, w2 = weights((t[a], t[b], t[c]), t[i])
+    return w0 * y(a) + w1 * y(b) + w2 * y(c)
 
 
 def correction_rate(t, E: dict, i: int, n: int, wide: bool = False, memo: dict | None = None):
-    """``(E_dot_i, vee(E_i^T E_dot_i))``; ``t`` and ``E`` indexed by sample number (dicts or arrays); ``memo``:
-    the answers already computed on the same ``E`` (keyed by the stencil, so the same whatever ``n``)."""
+    """``(E_dot_i, vee(E_i^T E_dot_i))``; ``t`` and ``E`` indexed by sample number (dicts or arrays; ``t`` of
+    floats); ``memo``: the answers already computed on the same ``E`` (keyed by the stencil, so the same whatever
+    ``n``)."""
     idx = stencil(i, n, wide)
     key = (i, idx)
-    if memo is not None and key in memo:
-        return memo[key]
-    Ed = derivative([t[k] for k in idx], [E[k] for k in idx], t[i])
+    if memo is not None:
+        hit = memo.get(key)
+        if hit is not None:
+            return hit
+    Ed = _derivative_at(t, E.__getitem__, idx, i)
     out = Ed, vee(E[i].T @ Ed)  # vee takes the skew-symmetric part
     if memo is not None:
         memo[key] = out
     return out
 
 
-def exact_rates(t, E: dict, omega_ifd: dict, omega_dot_ifd: dict, i: int, n: int,
+def exact_rates(t, E: dict, omega_ifd: np.ndarray, omega_dot_ifd: np.ndarray, i: int, n: int,
                 memo: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """``(omega_B, omega_dot_B)`` of the exact attitude at sample ``i`` (the module's formulas)."""
+    """``(omega_B, omega_dot_B)`` of the exact attitude at sample ``i`` (the module's formulas) from the IFD's
+    ``omega_ifd`` and ``omega_dot_ifd`` at ``i``."""
     Ed, dw = correction_rate(t, E, i, n, memo=memo)
-    idx = stencil(i, n)
-    dw_dot = derivative([t[k] for k in idx], [correction_rate(t, E, k, n, memo=memo)[1] for k in idx], t[i])
-    omega = E[i].T @ omega_ifd[i] + dw
-    omega_dot = Ed.T @ omega_ifd[i] + E[i].T @ omega_dot_ifd[i] + dw_dot
+    dw_dot = _derivative_at(t, lambda k: correction_rate(t, E, k, n, memo=memo)[1], stencil(i, n), i)
+    E_T = E[i].T
+    omega = E_T @ omega_ifd + dw
+    omega_dot = Ed.T @ omega_ifd + E_T @ omega_dot_ifd + dw_dot
     return omega, omega_dot
 
 
 def richardson_error(t, E: dict, i: int, n: int, memo: dict | None = None) -> tuple[float, float]:
     """Richardson's estimate of the differencing error of ``vee(E^T E_dot)`` [rad/s] and of its rate [rad/s^2] at
     ``i`` (NaN where the wide stencil does not exist)."""
-    if stencil(i, n, True) is None:
+    idw = stencil(i, n, True)
+    if idw is None:
         return float("nan"), float("nan")
     _, narrow = correction_rate(t, E, i, n, memo=memo)
     _, broad = correction_rate(t, E, i, n, wide=True, memo=memo)
     e_omega = float(np.abs(broad - narrow).max()) / 3.0
     if i - 4 < 0 or i + 4 >= n:  # the wide rate of the wide correction reads i +- 4
         return e_omega, float("nan")
-    idx, idw = stencil(i, n), stencil(i, n, True)
-    d_n = derivative([t[k] for k in idx], [correction_rate(t, E, k, n, memo=memo)[1] for k in idx], t[i])
-    d_w = derivative([t[k] for k in idw], [correction_rate(t, E, k, n, wide=True, memo=memo)[1] for k in idw], t[i])
+    d_n = _derivative_at(t, lambda k: correction_rate(t, E, k, n, memo=memo)[1], stencil(i, n), i)
+    d_w = _derivative_at(t, lambda k: correction_rate(t, E, k, n, wide=True, memo=memo)[1], idw, i)
     return e_omega, float(np.abs(d_w - d_n).max()) / 3.0
 
 

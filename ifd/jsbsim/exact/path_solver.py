@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -49,47 +50,63 @@ STOP_FRACTION = 0.1
 
 @dataclass(frozen=True)
 class Step:
-    """One Newton step of an intermediate attitude <-> rate sweep: the unknowns after it (full values), the
-    Jacobian it used, the free unknowns' names and the largest scaled residual at its start."""
+    """One Newton step of an intermediate attitude <-> rate sweep: the unknowns after it (full values, and the free
+    ones ``x`` in the order of ``free``), the Jacobian it used, the free unknowns' names and the largest scaled
+    residual at its start."""
 
     values: dict
     jacobian: np.ndarray
     free: tuple
     start_residual: float
+    x: np.ndarray
 
 
-def _limits(names) -> tuple[np.ndarray, np.ndarray]:
+@lru_cache(maxsize=None)
+def _limits(names: tuple) -> tuple[np.ndarray, np.ndarray]:
     lo = np.array([LIMITS.get(k, (-np.inf, np.inf))[0] for k in names])
     hi = np.array([LIMITS.get(k, (-np.inf, np.inf))[1] for k in names])
+    lo.setflags(write=False)
+    hi.setflags(write=False)
     return lo, hi
 
 
-def newton_step(model: ExactModel, req: Requirement, start: dict, jacobian: np.ndarray, *,
-                tol: float = TOL) -> Step | ExactResult:
-    """An intermediate sweep: one settled evaluation at ``start`` and the Newton step with ``jacobian`` (none when
-    the start is already inside the target); a start outside the Newton region is solved (:func:`solve_near`)."""
-    names = model.free_names(req)
+def _start(model: ExactModel, req: Requirement, start, names: tuple) -> np.ndarray:
+    """The start's free unknowns (``start``: full values, or already the free unknowns) inside the limits."""
     lo, hi = _limits(names)
-    x = np.minimum(np.maximum(start_vector(model, req, start), lo), hi)
+    x = start if isinstance(start, np.ndarray) else start_vector(model, req, start)
+    return np.minimum(np.maximum(x, lo), hi)
+
+
+def newton_step(model: ExactModel, req: Requirement, start, jacobian: np.ndarray, *, tol: float = TOL,
+                inverse: np.ndarray | None = None) -> Step | ExactResult:
+    """An intermediate sweep: one settled evaluation at ``start`` (full values, or the free unknowns) and the
+    Newton step with ``jacobian`` (none when the start is already inside the target; ``inverse``: the Jacobian's
+    inverse, when the caller keeps it); a start outside the Newton region is solved (:func:`solve_near`)."""
+    names = model.free_names(req)
+    x = _start(model, req, start, names)
     t0, p0, e0 = time.perf_counter(), model.passes, model.evaluations
     ev = model.evaluate(req, x, settle=True)
-    if ev.max_abs > ONE_STEP_RESIDUAL:
+    worst = ev.max_abs
+    if worst > ONE_STEP_RESIDUAL:
         return _converge(model, req, x, ev, np.array(jacobian, dtype=float), names, tol, (t0, p0, e0))
-    if ev.max_abs > STOP_FRACTION * tol:
-        try:
-            x = np.minimum(np.maximum(x + np.linalg.solve(jacobian, -ev.residual), lo), hi)
-        except np.linalg.LinAlgError:
-            pass
-    return Step(values=model.full_values(req, x), jacobian=jacobian, free=names, start_residual=ev.max_abs)
+    if worst > STOP_FRACTION * tol:
+        lo, hi = _limits(names)
+        if inverse is not None:
+            x = np.minimum(np.maximum(x - inverse @ ev.residual, lo), hi)
+        else:
+            try:
+                x = np.minimum(np.maximum(x + np.linalg.solve(jacobian, -ev.residual), lo), hi)
+            except np.linalg.LinAlgError:
+                pass
+    return Step(values=model.full_values(req, x), jacobian=jacobian, free=names, start_residual=worst, x=x)
 
 
-def solve_near(model: ExactModel, req: Requirement, start: dict, jacobian: np.ndarray, *,
+def solve_near(model: ExactModel, req: Requirement, start, jacobian: np.ndarray, *,
                tol: float = TOL) -> ExactResult:
-    """The exact solve of ``req`` from ``start`` (full values) with ``jacobian`` (its columns
+    """The exact solve of ``req`` from ``start`` (full values, or the free unknowns) with ``jacobian`` (its columns
     :meth:`ExactModel.free_names`): Newton-Broyden steps (module docstring), then :func:`solve` if needed."""
     names = model.free_names(req)
-    lo, hi = _limits(names)
-    x = np.minimum(np.maximum(start_vector(model, req, start), lo), hi)
+    x = _start(model, req, start, names)
     t0, p0, e0 = time.perf_counter(), model.passes, model.evaluations
     ev = model.evaluate(req, x, settle=True)
     return _converge(model, req, x, ev, np.array(jacobian, dtype=float), names, tol, (t0, p0, e0))

@@ -60,6 +60,17 @@ class Requirement:
         if np.linalg.norm(self.v_W - self.wind_W) < 1e-3:
             raise ValueError("the airspeed must be positive (the flow frame is undefined at zero airspeed)")
 
+    def with_rates(self, omega_W, omega_dot_W) -> "Requirement":
+        """The same sample with another angular velocity and rate (an attitude <-> rate sweep along a path): the
+        other fields are this requirement's, already checked; the two vectors are checked finite as the
+        constructor checks them (a fourth of the constructor's time)."""
+        omega_W, omega_dot_W = _vec(omega_W), _vec(omega_dot_W)
+        if not (np.isfinite(omega_W).all() and np.isfinite(omega_dot_W).all()):
+            raise ValueError("a requirement needs finite vectors")
+        out = object.__new__(Requirement)
+        out.__dict__.update(self.__dict__, omega_W=omega_W, omega_dot_W=omega_dot_W)
+        return out
+
     @property
     def v_air_W(self) -> np.ndarray:
         return self.v_W - self.wind_W
