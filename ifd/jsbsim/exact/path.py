@@ -47,8 +47,9 @@ SWEEPS = 3
 #: Samples behind the newest before a finished sample is handed out (its error estimate reads i + 4).
 _ERROR_LAG = 4
 #: The intermediate sweeps take one Newton step while the latest last-sweep solve took at most this many
-#: evaluations (two steps) on the carried Jacobian; else (the first samples, a kink such as c172x's full-throttle
-#: manifold pressure, a Jacobian gone stale) they are solved to the tolerance like the last.
+#: evaluations (two steps) on the carried Jacobian (and from the first sample's converged solve on, whose Jacobian is
+#: differenced at its answer); else (a first solve that failed, a kink such as c172x's full-throttle manifold
+#: pressure, a Jacobian gone stale) they are solved to the tolerance like the last.
 _SMOOTH_EVALUATIONS = 2
 #: Samples kept behind the oldest one still being solved (sweep k reads k-1 at i - 4).
 _KEEP = 6
@@ -171,7 +172,9 @@ class ExactPath:
         self.J: np.ndarray | None = None  # the Jacobian of the latest solve (Broyden-updated), carried along
         self.J_inv: np.ndarray | None = None  # its inverse (the intermediate sweeps' steps)
         self.J_inv_B = D @ model.J_inv @ D  # JSBSim's inverse inertia, FLU
-        self.smooth = False  # the last certified solve converged in Newton steps on the carried Jacobian
+        # the intermediate sweeps take one Newton step: the first solve converged (its Jacobian differenced at the
+        # answer), then the last certified solve converged in Newton steps on the carried Jacobian
+        self.smooth = False
 
     def push(self, x: PathInput) -> list[PathSample]:
         i = self.n
@@ -233,6 +236,8 @@ class ExactPath:
         if jac is None and not res.converged and k == 0 and not res.reason.startswith("a control"):
             retry = solve(self.model, req, NEUTRAL, tol=self.tol)  # as ``ifd trim``: the other start
             res = retry if retry.converged else res
+        if jac is None and k < self.sweeps:  # the first solve's Jacobian is differenced at (or near) its answer
+            self.smooth = res.converged
         self.passes[i] = self.passes.get(i, 0) + self.model.passes - p0
         xk = res.x if isinstance(res, Step) else start_vector(self.model, req, res.values)
         if k:
