@@ -130,9 +130,10 @@ def exact_columns(samples: list[PathSample]) -> dict:
     return out
 
 
-def closed_values(model: ExactModel, prop, maps: dict, x: PathInput) -> dict:
-    """The closed-form IFD's answer as the exact trim's unknowns (as :func:`ifd.jsbsim.exact.seed.closed_form`)."""
-    alpha, beta, mu = flow_angles(D @ x.R_W_B @ D, D @ (x.v_W - x.wind_W))
+def closed_values(model: ExactModel, prop, maps: dict, x: PathInput, v_air_NED: np.ndarray | None = None) -> dict:
+    """The closed-form IFD's answer as the exact trim's unknowns (as :func:`ifd.jsbsim.exact.seed.closed_form`);
+    ``v_air_NED``: the sample's air velocity in NED when the caller has it."""
+    alpha, beta, mu = flow_angles(D @ x.R_W_B @ D, D @ (x.v_W - x.wind_W) if v_air_NED is None else v_air_NED)
     thr = prop.throttle_for(x.thrust_N) if model.fa.n_engines else 0.0
     vals = {"alpha": alpha, "beta": beta, "mu": mu, "throttle": thr if math.isfinite(thr) else 1.0}
     vals.update({s: _cmd_for(*maps[s], float(x.u_rad[k])) for k, s in enumerate(_SURFACES)})
@@ -141,7 +142,11 @@ def closed_values(model: ExactModel, prop, maps: dict, x: PathInput) -> dict:
 
 def attitude_W_B(req_v_air_W: np.ndarray, values: dict) -> np.ndarray:
     """``R_W_B`` (NWU <- FLU) of the exact unknowns in the given air velocity."""
-    return D @ body_attitude(D @ req_v_air_W, values["alpha"], values["beta"], values["mu"]) @ D
+    return _attitude_W_B(D @ req_v_air_W, values)
+
+
+def _attitude_W_B(v_air_NED: np.ndarray, values: dict) -> np.ndarray:
+    return D @ body_attitude(v_air_NED, values["alpha"], values["beta"], values["mu"]) @ D
 
 
 class ExactPath:
@@ -154,6 +159,7 @@ class ExactPath:
         self.whole_attitude = whole_attitude  # the error estimate of the whole attitude's differences (below)
         self.inp: dict[int, PathInput] = {}
         self.t: dict[int, float] = {}
+        self.v_air_NED: dict[int, np.ndarray] = {}
         self.closed: dict[int, dict] = {}
         self.req: dict[int, Requirement] = {}  # sweep 0's requirement (the IFD's rates); later sweeps turn its rates
         self.tau: dict[int, np.ndarray | None] = {}  # J^-1 tau_ext (FLU) of an external moment, None without one
@@ -179,7 +185,8 @@ class ExactPath:
     def push(self, x: PathInput) -> list[PathSample]:
         i = self.n
         self.inp[i], self.t[i], self.n = x, x.t, i + 1
-        self.closed[i] = closed_values(self.model, self.prop, self.maps, x)
+        self.v_air_NED[i] = v = D @ (x.v_W - x.wind_W)
+        self.closed[i] = closed_values(self.model, self.prop, self.maps, x, v)
         # an external moment tau adds J^-1 tau to JSBSim's angular acceleration: the same residual as the required
         # angular acceleration less J^-1 tau (the requirement carries a force only)
         tau = self.J_inv_B @ x.tau_ext_B if np.any(x.tau_ext_B) else None
@@ -246,14 +253,14 @@ class ExactPath:
             self.smooth = res.converged and res.evaluations <= _SMOOTH_EVALUATIONS and not res.jacobians
             if not k:
                 self.rates[i] = (x.omega_B, x.omega_dot_B)
-        if getattr(res, "jacobians", 0) and np.isfinite(res.jacobian).all():
+        if not isinstance(res, Step) and res.jacobians and np.isfinite(res.jacobian).all():
             self.J = res.jacobian  # differenced afresh: for every solve after this one
             try:
                 self.J_inv = np.linalg.inv(self.J)
             except np.linalg.LinAlgError:
                 self.J_inv = None
         self.level[k][i], self.x[k][i] = res, xk
-        self.R[k][i] = attitude_W_B(x.v_W - x.wind_W, res.values)
+        self.R[k][i] = _attitude_W_B(self.v_air_NED[i], res.values)
         self.E[k][i] = x.R_W_B.T @ self.R[k][i]
 
     def _predicted_start(self, i: int) -> dict:
@@ -294,7 +301,7 @@ class ExactPath:
     def _forget(self, j: int) -> None:
         if j < 0:
             return
-        for d in (self.inp, self.t, self.closed, self.req, self.tau, self.rates, self.passes, self.changes, *self.level,
+        for d in (self.inp, self.t, self.v_air_NED, self.closed, self.req, self.tau, self.rates, self.passes, self.changes, *self.level,
                   *self.x, *self.R, *self.E):
             d.pop(j, None)
         for memo in self.memo:

@@ -65,7 +65,7 @@ class Requirement:
         other fields are this requirement's, already checked; the two vectors are checked finite as the
         constructor checks them (a fourth of the constructor's time)."""
         omega_W, omega_dot_W = _vec(omega_W), _vec(omega_dot_W)
-        if not (np.isfinite(omega_W).all() and np.isfinite(omega_dot_W).all()):
+        if not all(map(math.isfinite, omega_W.tolist() + omega_dot_W.tolist())):
             raise ValueError("a requirement needs finite vectors")
         out = object.__new__(Requirement)
         out.__dict__.update(self.__dict__, omega_W=omega_W, omega_dot_W=omega_dot_W)
