@@ -5,7 +5,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from ifd.numerics import frames as F
-from strategies import rotations, vectors
+from strategies import finite, rotations, vectors
 
 
 @given(vectors)
@@ -110,6 +110,19 @@ def test_inertia_products_change_sign_as_stated(Ixx, Iyy, Izz, Ixy, Ixz, Iyz):
 def test_skew_is_cross_product_and_vee_inverts_it(x, y):
     np.testing.assert_allclose(F.skew(x) @ y, np.cross(x, y), atol=1e-9)
     np.testing.assert_allclose(F.vee(F.skew(x)), x, atol=0)
+
+
+@given(st.lists(finite, min_size=18, max_size=18))
+def test_vee_of_one_matrix_is_the_batched_vee_bit_for_bit(entries):
+    """One 3x3 matrix takes its own (faster) branch; its vee must be the batch's entry exactly, and twice the vee is
+    the skew part's (2, 1), (0, 2), (1, 0) entries."""
+    S = np.array(entries).reshape(2, 3, 3)
+    batch = F.vee(S)
+    for k in range(2):
+        one = F.vee(S[k])
+        assert one.shape == (3,) and np.array_equal(one, batch[k])
+        A = S[k] - S[k].T
+        np.testing.assert_allclose(2.0 * one, (A[2, 1], A[0, 2], A[1, 0]), rtol=0, atol=1e-12)
 
 
 def test_is_rotation_rejects_reflections_and_scaling():
