@@ -6,7 +6,7 @@ core, and where the time goes (JSBSim model passes against everything else).
 A c172x helix (R = 600 m at 50 m/s, one revolution), or a figure of eight whose speed and bank vary along it
 (x = 3000 sin(0.017 t), y = 1000 sin(0.034 t) m: 31 to 61 m/s, one lap); SWEEPS the attitude <-> rate sweeps
 (default the command's). The identification and the aircraft's setup are timed apart (once per aircraft). Prints
-samples/s, passes and evaluations a sample, where the CPU time goes, and the time of one bare JSBSim pass here.
+samples/s, passes and evaluations a sample (and by sweep), where the CPU time goes, and the time of one bare JSBSim pass here.
 """
 from __future__ import annotations
 
@@ -81,7 +81,7 @@ def main(argv) -> int:
     print(f"exact path, c172x {kind}, {n} samples, {sweeps} sweeps: {n / cpu:.0f} samples/s per core "
           f"(CPU time {cpu:.2f} s); "
           f"{passes / n:.1f} model passes and {evals / n:.2f} evaluations a sample ({1e6 * evaluate / evals:.0f} us "
-          f"each); a bare JSBSim pass {bare * 1e6:.1f} us here, so the passes are "
+          f"each; by sweep {', '.join(f'{e / n:.2f}' for e in rows.path.evaluations)}); a bare JSBSim pass {bare * 1e6:.1f} us here, so the passes are "
           f"{100 * passes * bare / cpu:.0f} % of the time; setup and identification {t_setup:.1f} s (once)")
     print(f"where the CPU time goes: {where}; the rest of ExactModel.evaluate (writing the state, reading "
           f"JSBSim, the residual's arithmetic) {100 * (evaluate - sum(spent.values())) / cpu:.0f} %; outside it "

@@ -24,6 +24,7 @@ from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
 from ifd.jsbsim.exact.path import ExactPath, PathInput, PathSample, exact_columns
 from ifd.jsbsim.exact.residual import ExactModel
 from ifd.jsbsim.exact.solver import TOL
+from .frame_csv import frame_csv
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -174,7 +175,7 @@ class ExactRows:
             out = pd.concat([base, pd.DataFrame(ex)], axis=1)
         self.stats.seconds += time.perf_counter() - t0
         if done:
-            self.write(out.to_csv(index=False, header=self.header))
+            self.write(frame_csv(out, self.header))
             self.header = False
 
 

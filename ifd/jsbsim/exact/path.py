@@ -170,6 +170,7 @@ class ExactPath:
         self.memo: list[dict] = [dict() for _ in range(sweeps + 2)]  # the correction's rates per level (+ R's)
         self.rates: dict[int, tuple] = {}
         self.passes: dict[int, int] = {}
+        self.evaluations = [0] * (sweeps + 1)  # the model's evaluations at each sweep (every sample's)
         self.changes: dict[int, list] = {}
         self.n = 0  # samples pushed
         self.next = [0] * (sweeps + 1)  # next sample to solve at each sweep
@@ -233,7 +234,7 @@ class ExactPath:
             req = self.req[i].with_rates(R @ omega, R @ (omega_dot if tau is None else omega_dot - tau))
             start = self.x[k - 1][i]
         jac = self.J
-        p0 = self.model.passes
+        p0, e0 = self.model.passes, self.model.evaluations
         if jac is None:
             res = solve(self.model, req, self.level[k - 1][i].values if k else start, tol=self.tol)
         elif k < self.sweeps and self.smooth:
@@ -246,6 +247,7 @@ class ExactPath:
         if jac is None and k < self.sweeps:  # the first solve's Jacobian is differenced at (or near) its answer
             self.smooth = res.converged
         self.passes[i] = self.passes.get(i, 0) + self.model.passes - p0
+        self.evaluations[k] += self.model.evaluations - e0
         xk = res.x if isinstance(res, Step) else start_vector(self.model, req, res.values)
         if k:
             self.changes.setdefault(i, []).append(float(np.abs(xk - start).max()))
