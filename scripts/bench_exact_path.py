@@ -6,7 +6,9 @@ core, and where the time goes (JSBSim model passes against everything else).
 A c172x helix (R = 600 m at 50 m/s, one revolution), or a figure of eight whose speed and bank vary along it
 (x = 3000 sin(0.017 t), y = 1000 sin(0.034 t) m: 31 to 61 m/s, one lap); SWEEPS the attitude <-> rate sweeps
 (default the command's). The identification and the aircraft's setup are timed apart (once per aircraft). Prints
-samples/s, passes and evaluations a sample (and by sweep), where the CPU time goes, and the time of one bare JSBSim pass here.
+samples/s, passes and evaluations a sample (and by sweep), where the CPU time goes, and the time of one bare JSBSim
+pass here. ``scripts/bench.py exact_path`` runs :func:`bench`: both paths at 200 samples (the best of three runs), the helix
+against the target of 500 samples/s per core.
 """
 from __future__ import annotations
 
@@ -46,10 +48,9 @@ def _timed(setup) -> dict:
     return spent
 
 
-def main(argv) -> int:
-    n = int(argv[0]) if argv else 200
-    kind = argv[1] if len(argv) > 1 else "helix"
-    sweeps = int(argv[2]) if len(argv) > 2 else SWEEPS
+def measure(n: int = 200, kind: str = "helix", sweeps: int = SWEEPS) -> dict:
+    """One run of the exact inverse along the bench's path: its CPU time, the model's passes and evaluations (and by
+    sweep), the timers of :func:`_timed`, a bare JSBSim pass's time, and the pipeline's own statistics."""
     if kind == "helix":
         tr = helix(np.linspace(0.0, 2 * np.pi * 600.0 / 50.0, n), radius=600.0, speed=50.0, climb=1.0, z0=0.0)
     elif kind == "eight":
@@ -75,18 +76,42 @@ def main(argv) -> int:
         for _ in range(2000):
             fdm.run()
         bare = (time.process_time() - c1) / 2000
-    s = rows.stats
+    return dict(n=n, kind=kind, sweeps=sweeps, cpu=cpu, passes=passes, evaluations=evals,
+                by_sweep=list(rows.path.evaluations), spent=spent, bare=bare, setup=t_setup, stats=rows.stats)
+
+
+def bench(repeat: int = 3) -> list[dict]:
+    """For ``scripts/bench.py``: samples/s per core on the helix (the target 500) and on the eight, the best of
+    ``repeat`` runs (least disturbed by load, as :func:`bench.best_rate`), and the share of samples within the
+    tolerance."""
+    out = []
+    for kind, target in (("helix", 500.0), ("eight", None)):
+        m = min((measure(200, kind) for _ in range(repeat)), key=lambda r: r["cpu"])
+        out.append(dict(name=f"exact path c172x {kind}, 200 samples: samples/s per core", value=m["n"] / m["cpu"],
+                        unit="samples/s (CPU)", target=target))
+        out.append(dict(name=f"exact path c172x {kind}: samples within 1e-9", unit="share", target=1.0,
+                        value=(m["stats"].n - m["stats"].not_converged) / max(1, m["stats"].n)))
+    return out
+
+
+def main(argv) -> int:
+    n = int(argv[0]) if argv else 200
+    kind = argv[1] if len(argv) > 1 else "helix"
+    sweeps = int(argv[2]) if len(argv) > 2 else SWEEPS
+    m = measure(n, kind, sweeps)
+    cpu, passes, evals, spent, bare = m["cpu"], m["passes"], m["evaluations"], dict(m["spent"]), m["bare"]
     evaluate = spent.pop("evaluate")
     where = ", ".join(f"{k} {100 * v / cpu:.0f} %" for k, v in spent.items())
     print(f"exact path, c172x {kind}, {n} samples, {sweeps} sweeps: {n / cpu:.0f} samples/s per core "
           f"(CPU time {cpu:.2f} s); "
           f"{passes / n:.1f} model passes and {evals / n:.2f} evaluations a sample ({1e6 * evaluate / evals:.0f} us "
-          f"each; by sweep {', '.join(f'{e / n:.2f}' for e in rows.path.evaluations)}); a bare JSBSim pass {bare * 1e6:.1f} us here, so the passes are "
-          f"{100 * passes * bare / cpu:.0f} % of the time; setup and identification {t_setup:.1f} s (once)")
+          f"each; by sweep {', '.join(f'{e / n:.2f}' for e in m['by_sweep'])}); a bare JSBSim pass {bare * 1e6:.1f} us "
+          f"here, so the passes are {100 * passes * bare / cpu:.0f} % of the time; setup and identification "
+          f"{m['setup']:.1f} s (once)")
     print(f"where the CPU time goes: {where}; the rest of ExactModel.evaluate (writing the state, reading "
           f"JSBSim, the residual's arithmetic) {100 * (evaluate - sum(spent.values())) / cpu:.0f} %; outside it "
           f"(the path's solver, rates, requirements, output) {100 * (1 - evaluate / cpu):.0f} %")
-    print(s.line())
+    print(m["stats"].line())
     return 0
 
 
