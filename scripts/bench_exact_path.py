@@ -7,8 +7,8 @@ A c172x helix (R = 600 m at 50 m/s, one revolution), or a figure of eight whose 
 (x = 3000 sin(0.017 t), y = 1000 sin(0.034 t) m: 31 to 61 m/s, one lap); SWEEPS the attitude <-> rate sweeps
 (default the command's). The identification and the aircraft's setup are timed apart (once per aircraft). Prints
 samples/s, passes and evaluations a sample (and by sweep), where the CPU time goes, and the time of one bare JSBSim
-pass here. ``scripts/bench.py exact_path`` runs :func:`bench`: both paths at 200 samples (the best of three runs), the helix
-against the target of 500 samples/s per core.
+pass here. ``scripts/bench.py exact_path`` runs :func:`bench`: both paths at 200 samples (the best of three runs),
+the helix against the target of 500 samples/s per core.
 """
 from __future__ import annotations
 

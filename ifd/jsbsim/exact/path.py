@@ -303,8 +303,8 @@ class ExactPath:
     def _forget(self, j: int) -> None:
         if j < 0:
             return
-        for d in (self.inp, self.t, self.v_air_NED, self.closed, self.req, self.tau, self.rates, self.passes, self.changes, *self.level,
-                  *self.x, *self.R, *self.E):
+        for d in (self.inp, self.t, self.v_air_NED, self.closed, self.req, self.tau, self.rates, self.passes,
+                  self.changes, *self.level, *self.x, *self.R, *self.E):
             d.pop(j, None)
         for memo in self.memo:
             forget(memo, j + 1)
