@@ -62,6 +62,8 @@ _SETTLE_RTOL = 1e-13
 #: Passes at most to let the flow settle after the wind is written into the atmosphere.
 _MAX_WIND_PASSES = 8
 _MAX_SETTLE = 8
+#: The diagonal of :data:`ifd.numerics.frames.D` (a diagonal matrix: FLU -> FRD, NWU -> NED).
+_D_DIAG = np.diag(D).copy()
 #: The FCS's control positions among its properties (what moves the forces), for :meth:`ExactModel.moving_states`.
 _POSITION = re.compile(r"-pos-(norm|rad|deg)(\[\d+\])?$")
 #: lbf/ft^2 -> Pa, slug -> kg.
@@ -235,8 +237,9 @@ class ExactModel:
         if self._ned_req is not req:
             self._ned_req = req
             self._r_ext_FRD = D @ req.r_ext_B if np.any(req.f_ext_W) else None  # no external force: no moment
-            self._ned_rows = np.array([D @ req.v_W, D @ req.omega_W, D @ req.f_ext_W, D @ req.a_W,
-                                       D @ req.omega_dot_W, D @ req.v_air_W, D @ req.wind_W])
+            # D is diagonal: every row carried by one product with its diagonal
+            self._ned_rows = np.array([req.v_W, req.omega_W, req.f_ext_W, req.a_W, req.omega_dot_W, req.v_air_W,
+                                       req.wind_W], dtype=float) * _D_DIAG
             self._path = path_angles(self._ned_rows[5])
             self._wind_fps = self._ned_rows[6] / FT_M if self._ned_rows[6].any() else None
         return self._ned_rows
