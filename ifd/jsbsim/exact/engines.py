@@ -18,7 +18,6 @@ step of the governor itself (:meth:`SteadyEngines.probe_governors`), since the P
 """
 from __future__ import annotations
 
-import contextlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -146,16 +145,11 @@ class SteadyEngines:
             prev = y
         return prev
 
-    @contextlib.contextmanager
-    def quick(self, fast: bool = True):
-        """Inside, one ``GetSteadyState`` call per settling and the governors to ``FAST_RTOL``: what a solver step
-        or a differenced Jacobian needs (~1e-8 of thrust on a twin's slow propeller); a certified evaluation runs
-        outside, to stationarity."""
-        saved, self.fast = self.fast, fast
-        try:
-            yield
-        finally:
-            self.fast = saved
+    def quick(self, fast: bool = True) -> "_Quick":
+        """Inside (a ``with``), one ``GetSteadyState`` call per settling and the governors to ``FAST_RTOL``: what a
+        solver step or a differenced Jacobian needs (~1e-8 of thrust on a twin's slow propeller); a certified
+        evaluation runs outside, to stationarity."""
+        return _Quick(self, fast)
 
     def _rpm_of(self, g: Governor, pitch: float) -> float:
         """The settled propeller RPM of governed engine ``g`` at blade angle ``pitch`` [deg] (manual pitch)."""
@@ -224,3 +218,21 @@ class SteadyEngines:
                                   if fa.has(f"propulsion/engine[{i}]/blade-angle")]
         out["governor_rpm_req"] = [g.rpm_req for g in self.governors]
         return out
+
+
+class _Quick:
+    """:meth:`SteadyEngines.quick`'s context: the flag set, then put back (a class, not a generator: it is entered at
+    every evaluation, where a generator's context costs several microseconds)."""
+
+    __slots__ = ("engines", "fast", "saved")
+
+    def __init__(self, engines: SteadyEngines, fast: bool):
+        self.engines, self.fast = engines, fast
+
+    def __enter__(self):
+        self.saved, self.engines.fast = self.engines.fast, self.fast
+        return self
+
+    def __exit__(self, *exc):
+        self.engines.fast = self.saved
+        return False

@@ -81,26 +81,70 @@ def free_names(constraint: str, glider: bool = False) -> tuple[str, ...]:
 
 
 @dataclass(frozen=True)
+class ReadLayout:
+    """Where the pieces of one pass's read (:attr:`ExactModel._read`) are: :data:`_READ`, then every engine's
+    thrust [lbf], then the surfaces' positions [rad], carried to (aileron, elevator, rudder) by ``surface_index``."""
+
+    n_engines: int
+    surface_index: np.ndarray  # (3, surfaces present)
+
+
+@dataclass(frozen=True)
 class Evaluation:
-    """One evaluation of the residual: the full unknowns, JSBSim's state read back and the six residuals."""
+    """One evaluation of the residual: the full unknowns, the six residuals and JSBSim's pass read back (the rest
+    derived from it when asked: a solver step needs only the residual)."""
 
     values: dict  # VARIABLES -> value (rad, normalised commands)
     residual: np.ndarray  # (6,) scaled, FRD: udot, vdot, wdot, pdot, qdot, rdot
-    v_dot_FRD: np.ndarray  # JSBSim's (u,v,w)-dot [m/s^2]
-    omega_dot_FRD: np.ndarray  # JSBSim's (p,q,r)-dot [rad/s^2]
-    euler_rad: tuple  # JSBSim's (phi, theta, psi)
-    alpha_jsbsim_rad: float  # aero/alpha-rad, aero/beta-rad as JSBSim computed them
-    beta_jsbsim_rad: float
-    surfaces_rad: np.ndarray  # (aileron, elevator, rudder) positions the FCS set
-    thrust_N: np.ndarray  # per engine
-    engines: dict  # RPM, blade angles, the governors' set-points (a settled evaluation's; else empty)
-    qbar_Pa: float
     scale: np.ndarray  # (6,) what each raw residual was divided by
+    reading: np.ndarray  # the pass read back (:class:`ReadLayout`), JSBSim's units
+    layout: ReadLayout
+    engines: dict  # RPM, blade angles, the governors' set-points (a settled evaluation's; else empty)
     drift: float = 0.0  # a settled evaluation's last pass against the one before (scaled): 0 when stationary
 
     @property
     def max_abs(self) -> float:
         return float(np.abs(self.residual).max())
+
+    @property
+    def v_dot_FRD(self) -> np.ndarray:
+        """JSBSim's (u, v, w)-dot [m/s^2]."""
+        return self.reading[0:3] * FT_M
+
+    @property
+    def omega_dot_FRD(self) -> np.ndarray:
+        """JSBSim's (p, q, r)-dot [rad/s^2]."""
+        return self.reading[3:6].copy()
+
+    @property
+    def qbar_Pa(self) -> float:
+        return float(self.reading[6]) * _PSF_PA
+
+    @property
+    def alpha_jsbsim_rad(self) -> float:
+        """``aero/alpha-rad`` as JSBSim computed it (and :attr:`beta_jsbsim_rad`)."""
+        return float(self.reading[8])
+
+    @property
+    def beta_jsbsim_rad(self) -> float:
+        return float(self.reading[9])
+
+    @property
+    def euler_rad(self) -> tuple:
+        """JSBSim's (phi, theta, psi)."""
+        return float(self.reading[10]), float(self.reading[11]), float(self.reading[12])
+
+    @property
+    def thrust_N(self) -> np.ndarray:
+        """Per engine."""
+        n = len(_READ)
+        return self.reading[n:n + self.layout.n_engines] * LBF_N
+
+    @property
+    def surfaces_rad(self) -> np.ndarray:
+        """(aileron, elevator, rudder) positions the FCS set."""
+        surf = self.reading[len(_READ) + self.layout.n_engines:]
+        return self.layout.surface_index @ surf if surf.size else np.zeros(3)
 
 
 class ExactModel:
@@ -129,6 +173,7 @@ class ExactModel:
         self._dt = fa.fdm.get_delta_t()
         self._thrust = tuple(f"propulsion/engine[{i}]/thrust-lbs" for i in range(fa.n_engines))
         self._Sb_over_I = self.mass.S_m2 * self.mass.b_m / np.diag(self.J_FRD)
+        self._Sb_over_I_t = tuple(self._Sb_over_I.tolist())
         self._names = {}  # (constraint, glider) -> free_names: asked at every evaluation
         names = (["ic/lat-gc-rad", "ic/long-gc-rad", "ic/h-sl-ft", "ic/vw-north-fps", "ic/vw-east-fps",
                   "ic/vw-down-fps", "ic/phi-rad", "ic/theta-rad", "ic/psi-true-rad", "ic/u-fps", "ic/v-fps",
@@ -147,6 +192,7 @@ class ExactModel:
         self._surface_index = np.zeros((3, len(self._surfaces)))
         for j, p in enumerate(self._surfaces):
             self._surface_index[fa.surface_props.index(p), j] = 1.0
+        self._layout = ReadLayout(fa.n_engines, self._surface_index)
         self._ned_req = None
         self._ned_rows = None
         self._path = (0.0, 0.0)  # the air path's (chi, gamma_a) of the last requirement
@@ -364,26 +410,22 @@ class ExactModel:
         return replace(ev, drift=drift)
 
     def _evaluation(self, req: Requirement, vals: dict, body: np.ndarray, y: np.ndarray, full: bool) -> Evaluation:
-        """The residual of the pass ``y`` (:attr:`_read`) at the state whose body rows are ``body``."""
-        n = len(_READ)
-        v_dot = y[0:3] * FT_M
-        w_dot = y[3:6]
-        qbar = float(y[6]) * _PSF_PA
-        (vx, vy, vz), (wx, wy, wz), f_FRD = body[0].tolist(), body[1].tolist(), body[2]
-        scale = np.empty(6)
-        scale[:3] = G0
-        scale[3:] = qbar * self._Sb_over_I
-        raw = np.empty(6)
+        """The residual of the pass ``y`` (:attr:`_read`) at the state whose body rows are ``body`` (in floats: six
+        numbers, where numpy's per-call cost would be most of the time)."""
+        u_dot, v_dot, w_dot, p_dot, q_dot, r_dot, qbar_psf, mass_slug = y[:8].tolist()
+        (vx, vy, vz), (wx, wy, wz), (fx, fy, fz), (ax, ay, az), (pa, qa, ra) = body.tolist()
+        inv_m = 1.0 / (mass_slug * _SLUG_KG)
+        qbar = qbar_psf * _PSF_PA
+        sp, sq, sr = self._Sb_over_I_t
         # v-dot required: a - omega x v (body-frame derivative of the Earth-relative velocity)
-        raw[:3] = v_dot + f_FRD / (float(y[7]) * _SLUG_KG) - body[3] + (wy * vz - wz * vy, wz * vx - wx * vz,
-                                                                         wx * vy - wy * vx)
-        raw[3:] = w_dot - body[4]
+        raw = [(u_dot * FT_M + fx * inv_m - ax + (wy * vz - wz * vy)) / G0,
+               (v_dot * FT_M + fy * inv_m - ay + (wz * vx - wx * vz)) / G0,
+               (w_dot * FT_M + fz * inv_m - az + (wx * vy - wy * vx)) / G0,
+               p_dot - pa, q_dot - qa, r_dot - ra]
         if self._r_ext_FRD is not None:
-            raw[3:] += self.J_inv @ np.array(cross3(self._r_ext_FRD, f_FRD))
-        ne = len(self._thrust)
-        surf = y[n + ne:]
-        return Evaluation(values=vals, residual=raw / scale, v_dot_FRD=v_dot, omega_dot_FRD=w_dot,
-                          euler_rad=(float(y[10]), float(y[11]), float(y[12])), alpha_jsbsim_rad=float(y[8]),
-                          beta_jsbsim_rad=float(y[9]), surfaces_rad=self._surface_index @ surf if surf.size else
-                          np.zeros(3), thrust_N=y[n:n + ne] * LBF_N, engines=self.engines.state() if full else {},
-                          qbar_Pa=qbar, scale=scale)
+            raw[3:] = (np.array(raw[3:]) + self.J_inv @ np.array(cross3(self._r_ext_FRD, (fx, fy, fz)))).tolist()
+        scale = np.array([G0, G0, G0, qbar * sp, qbar * sq, qbar * sr])
+        residual = np.array(raw)
+        residual[3:] /= scale[3:]
+        return Evaluation(values=vals, residual=residual, scale=scale, reading=y, layout=self._layout,
+                          engines=self.engines.state() if full else {})

@@ -151,6 +151,11 @@ def _outside_limits(needed: dict, at: dict, stops: tuple, ev: Evaluation) -> tup
 _AXES = ("udot", "vdot", "wdot", "pdot", "qdot", "rdot")
 
 
+def _same(a: np.ndarray, b: np.ndarray) -> bool:
+    """Two points of unknowns equal bit for bit (asked at every evaluation: ``np.array_equal`` costs ten times)."""
+    return a.tobytes() == b.tobytes()
+
+
 class _Done(Exception):
     """Raised from inside the solver once a residual is far enough inside the tolerance to certify."""
 
@@ -189,7 +194,7 @@ class _Counted:
 
     def _at(self, xc, settle: bool):
         """The evaluation at a point inside the limits (the last one again when asked twice)."""
-        if self.last is not None and np.array_equal(xc, self.last[0]) and (self.settled or not settle):
+        if self.last is not None and _same(xc, self.last[0]) and (self.settled or not settle):
             return self.last[1]  # hybrj asks again for the point it has just evaluated
         settle = settle or self.last is None  # the start remembers whatever ran before: settled
         ev = self.model.evaluate(self.req, xc, settle=settle)
@@ -205,7 +210,7 @@ class _Counted:
         xc = self.clip(x)
         settle = settle or (self.best is not None and self.best[2] <= SETTLE_WITHIN * self.tol)
         try:
-            if self.centre is not None and np.array_equal(xc, self.centre[0]):
+            if self.centre is not None and _same(xc, self.centre[0]):
                 ev = self.centre[1]  # scipy evaluates x0 before hybrj does: the Jacobian's centre, settled
             else:
                 ev = self._at(xc, settle)
@@ -228,7 +233,7 @@ class _Counted:
             self.J, self.J_x = J, np.array(x, dtype=float)
             return J
         x = np.array(x, dtype=float)
-        if self.J is not None and np.array_equal(x, self.J_x):
+        if self.J is not None and _same(x, self.J_x):
             return self.J  # scipy checks the Jacobian's shape at x0 before hybrj asks for it there
         xc = self.clip(x)  # the Jacobian of the continuation beyond a limit is the one at the limit
         centre = self._at(xc, True)  # free of JSBSim's memory of a distant trial point, like the columns
