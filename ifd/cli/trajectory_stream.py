@@ -1,6 +1,8 @@
 """``ifd trajectory`` in bounded memory: the CSV is inverted in overlapping windows of rows and the output appended
 window by window, so that a file of 1e7 rows needs the memory of one window, and the rows written equal, bit for
-bit, the rows of one :func:`ifd.inverse.invert.invert` call over the whole file.
+bit, the rows of one :func:`ifd.inverse.invert.invert` call over the whole file (but for the exception
+:mod:`ifd.numerics.sample_windows` names: controls that change lift or drag without a jerk column, where they agree
+to about 1e-8 of a value).
 
 Why windows overlap, by how much, and the one extra sample of a window whose time steps are all equal while the
 file's are not: :mod:`ifd.numerics.sample_windows` (the same rules serve ``invert``'s own windows in memory). Whether the

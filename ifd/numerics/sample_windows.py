@@ -16,6 +16,14 @@ The spacing rule: for exactly equal time steps ``np.gradient`` switches to its u
 derivative, other rounding). A window whose steps are all equal while the whole's are not (a stretch of equally
 spaced samples in an irregular trajectory) gets one extra sample beyond its context rows (a copy of its edge row,
 1.5 steps further out): the window is then irregular like the whole, and the rows it keeps do not see the extra.
+
+The exception: an aircraft whose controls change lift or drag (``CL_de`` or ``CD_de`` non-zero: the models identified
+from JSBSim aircraft) on a trajectory without a jerk column. Steps 5-9 are then iterated, and each pass differences
+the attitude the previous pass left, so a sample's rates come to depend on samples farther than the context with
+every pass: a window's rows near its edges see, through the passes, its one-sided differences at its ends where the
+whole has central ones, and differ from the whole's by a little, not bit for bit (measured: c172x on a 60-row helix without jerk, ``ifd trajectory --chunk-rows 7`` against 20000: thrust within
+3.6e-6 N, 6e-9 of it; omega_dot_B within 6e-8 rad/s^2). With a jerk column, or controls that do not change lift or
+drag, the rule above holds bit for bit.
 """
 from __future__ import annotations
 
