@@ -1,10 +1,9 @@
 """``ifd trajectory`` in bounded memory: the CSV is inverted in overlapping windows of rows and the output appended
 window by window, so that a file of 1e7 rows needs the memory of one window, and the rows written equal, bit for
-bit, the rows of one :func:`ifd.inverse.invert.invert` call over the whole file (but for the exception
-:mod:`ifd.numerics.sample_windows` names: controls that change lift or drag without a jerk column, where they agree
-to about 1e-8 of a value).
+bit, the rows of one :func:`ifd.inverse.invert.invert` call over the whole file.
 
-Why windows overlap, by how much, and the one extra sample of a window whose time steps are all equal while the
+Why windows overlap, by how much (:func:`ifd.inverse.invert.window_context`: the stencil, or one per Steps 5-9 pass
+where the controls change lift or drag and the rates are differenced), and the one extra sample of a window whose time steps are all equal while the
 file's are not: :mod:`ifd.numerics.sample_windows` (the same rules serve ``invert``'s own windows in memory). Whether the
 whole file is uniform is read, only when such a window occurs, by one pass over the ``t`` column.
 """
@@ -13,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from ifd.compare.dataframes import trajectory_frame
-from ifd.inverse.invert import IFDResult, invert
-from ifd.numerics.sample_windows import STENCIL, extra_sample
+from ifd.inverse.invert import IFDResult, invert, window_context
+from ifd.numerics.sample_windows import extra_sample
 
 
 class FileSpacing:
@@ -84,13 +83,17 @@ class StreamedInversion:
         self.buf: dict | None = None
         self.buf_start = self.out_next = self.n = self.n_infeasible = 0
         self.omega_method = ""
+        self.context: int | None = None  # rows of context on each side (from the first block's columns)
 
     def add(self, block: dict) -> None:
+        if self.context is None:
+            self.context = window_context(self.ac, jerk=block.get("j_W") is not None,
+                                          snap=block.get("s_W") is not None)
         self.buf = _cat(self.buf, block)
-        hi = self.buf_start + self.buf["t"].size - STENCIL
+        hi = self.buf_start + self.buf["t"].size - self.context
         if hi > self.out_next:
             self._emit(hi, final=False)
-            keep = max(0, self.out_next - STENCIL)
+            keep = max(0, self.out_next - self.context)
             self.buf, self.buf_start = _rows(self.buf, keep - self.buf_start), keep
 
     def finish(self) -> None:

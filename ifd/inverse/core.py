@@ -27,6 +27,16 @@ from ifd.balance.one_sample import all_roots_one, fast_physical_one
 from ifd.inverse.flow_frame import FlowState, attitude_from_flow, thrust_along_force
 from ifd.numerics.frames import apply_constant, cross, cross3, wrap_angle
 
+#: Steps 5-9 passes at most where the controls change lift or drag.
+MAX_ITER = 50
+#: A sample's deflections are at rest when a pass moves them by at most this [rad] ...
+U_TOL = 1e-12
+#: ... or, within this many ``u_tol``, when a pass moved them no less than the pass before: the iteration has
+#: reached its rounding floor. That floor is the processor's and grows as 1/dt^2 where the rates are differenced
+#: from the attitude: a c172x helix in wind (the README's ``ifd fly``) settles below 1e-12 rad on one processor and
+#: cycles between two values 1.2e-12 rad apart on an AMD EPYC, where the tolerance alone failed it.
+FLOOR_FACTOR = 100.0
+
 #: Reasons a sample can carry (machine-readable). Only those in INFEASIBLE make it infeasible.
 REASONS = {
     "zero_airspeed": "airspeed below eps: the flow frame is undefined; thrust carries the whole required force (Sec. III-B)",
@@ -125,7 +135,12 @@ class StepsResult:
     allocation: moments.AllocationResult
     converged: np.ndarray
     balance: object
-    iterations: int
+    passes: np.ndarray
+
+    @property
+    def iterations(self) -> int:
+        """The passes the batch made: its slowest sample's."""
+        return int(self.passes.max()) if self.passes.size else 1
 
     @property
     def u(self):
@@ -157,42 +172,53 @@ def _pass(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, tau_ext_B, 
     alloc = moments.allocate_controls(C_req, moments.passive_coefficients_B(d, alpha, beta),
                                       moments.control_effectiveness_B(d), ac.deflection_max_rad)
     return StepsResult(alpha=alpha, T=T, beta=beta, C_L=C_L, C_D=C_D, R_W_B=R, omega=omega, D_omega_B=D_omega,
-                       C_B=C_req, allocation=alloc, converged=None, balance=bal, iterations=1)
+                       C_B=C_req, allocation=alloc, converged=None, balance=bal,
+                       passes=np.ones(np.shape(alpha), int))
 
 
 def steps_5_to_9(ac: Aircraft, flow: FlowState, rho, omega_rule: OmegaRule, *, tau_ext_B=None, alpha_prev=None,
-                 branches: str = "all", prefer_valid: bool = True, max_iter: int = 50,
-                 u_tol: float = 1e-12, min_iter: int = 1) -> StepsResult:
+                 branches: str = "all", prefer_valid: bool = True, max_iter: int = MAX_ITER,
+                 u_tol: float = U_TOL) -> StepsResult:
     """Steps 5-9 on a :class:`~ifd.inverse.flow_frame.FlowState`, iterated when the controls change lift/drag
     (``CL_de`` or ``CD_de`` non-zero) until the deflections move by at most ``u_tol`` [rad].
 
+    Each sample comes to rest on its own: from the pass where its deflections moved by at most ``u_tol`` (or by
+    at most :data:`FLOOR_FACTOR` ``u_tol`` and no less than the pass before: the rounding floor), its lift/drag
+    increments and its branch are held, while the others go on (``passes``: that pass per sample). A
+    sample's answer therefore depends on the samples within :func:`ifd.inverse.invert.window_context` of it only,
+    whatever else the batch holds -- what makes a batch cut into windows give the whole's numbers bit for bit.
+
     ``omega_rule`` is Step 7 (:data:`OmegaRule`): the general IFD passes its analytic or numerical rule,
     the tethered circle its closed form. ``branches``/``prefer_valid``/``alpha_prev`` go to
-    :func:`ifd.balance.all_roots.solve_balance`; the edge cases follow the module docstring. ``min_iter`` passes are made
-    at least (when the controls change lift/drag): a batch cut into windows makes every window pass as often as
-    the slowest one, which is what one batch of all the samples does.
+    :func:`ifd.balance.all_roots.solve_balance`; the edge cases follow the module docstring.
     """
     shape = np.shape(flow.f_par)
     d = ac.derivatives
-    uses_controls = (d.CL_de != 0.0) or (d.CD_de != 0.0)
     options = dict(branches=branches, prefer_valid=prefer_valid)
-    u = np.zeros(shape + (3,))
     dCL, dCD = np.zeros(shape), np.zeros(shape)
-    prev = alpha_prev
-    it = 0
+    p = _pass(ac, flow, rho, omega_rule, tau_ext_B, dCL, dCD, alpha_prev, options)
+    if (d.CL_de == 0.0) and (d.CD_de == 0.0):  # one pass settles it (nothing to compare)
+        return replace(p, converged=np.ones(shape, bool))
+    u = np.zeros(shape + (3,))
+    rest = np.zeros(shape, bool)
+    moved_before = np.full(shape, np.inf)
+    passes = np.full(shape, max_iter, int)
+    prev = p.alpha if alpha_prev is None else np.broadcast_to(alpha_prev, shape)
     for it in range(1, max_iter + 1):
-        p = _pass(ac, flow, rho, omega_rule, tau_ext_B, dCL, dCD, prev, options)
-        u_new = p.u
-        if not uses_controls:  # one pass settles it (nothing to compare)
-            converged = np.ones(shape, bool)
+        if it > 1:
+            p = _pass(ac, flow, rho, omega_rule, tau_ext_B, dCL, dCD, prev, options)
+        moved = np.abs(p.u - u).max(axis=-1)
+        new = ~rest & ((moved <= u_tol) | ((moved <= FLOOR_FACTOR * u_tol) & (moved >= moved_before)))
+        moved_before = moved
+        passes = np.where(new, it, passes)
+        rest = rest | new
+        u = p.u
+        if rest.all():
             break
-        converged = np.abs(u_new - u).max(axis=-1) <= u_tol if u_new.size else np.zeros(shape, bool)
-        u = u_new
-        if converged.all() and it >= min_iter:
-            break
-        dCL, dCD = moments.force_coefficient_increments(d, u)
-        prev = p.alpha
-    return replace(p, converged=converged, iterations=it)
+        dCL_next, dCD_next = moments.force_coefficient_increments(d, u)
+        dCL, dCD = np.where(rest, dCL, dCL_next), np.where(rest, dCD, dCD_next)
+        prev = np.where(rest, prev, p.alpha)
+    return replace(p, converged=rest, passes=passes)
 
 
 def aerodynamic_flags(ac: Aircraft, res: StepsResult, zero_airspeed=None) -> dict:

@@ -23,12 +23,12 @@ import numpy as np
 from ifd.aircraft.dynamics import gravity_W
 from ifd.aircraft.parameters import Aircraft
 from ifd.balance.all_roots import balance_partials, solve_balance
-from ifd.inverse.core import (INFEASIBLE, REASONS, Omega, aerodynamic_flags, feasible_from, picked_or_nearest,
-                              required_moment_coefficients_B, steps_5_to_9)
+from ifd.inverse.core import (INFEASIBLE, MAX_ITER, REASONS, U_TOL, Omega, aerodynamic_flags, feasible_from,
+                              picked_or_nearest, required_moment_coefficients_B, steps_5_to_9)
 from ifd.inverse.flow_frame import (FlowState, attitude_from_flow, decompose_required_force, flow_state,
                                     level_reference, lift_direction_W, required_force_W)
 from ifd.numerics.frames import FRDViews, cross, dot, norm, vee
-from ifd.numerics.sample_windows import WINDOW_ROWS, Assembly, Window, windows
+from ifd.numerics.sample_windows import STENCIL, WINDOW_ROWS, Assembly, Window, windows
 
 
 class TrajectoryError(ValueError):
@@ -66,8 +66,13 @@ class IFDResult(FRDViews):
     flags: dict  # reason code -> bool array over samples (see REASONS)
     feasible: np.ndarray
     balance: object = field(repr=False, default=None)
-    iterations: int = 0
+    passes: np.ndarray | None = None  # Steps 5-9 passes until each sample's deflections came to rest
     omega_method: str = ""
+
+    @property
+    def iterations(self) -> int:
+        """The Steps 5-9 passes of the slowest sample (1 where the controls do not change lift or drag)."""
+        return int(self.passes.max()) if self.passes is not None and self.passes.size else 1
 
     @property
     def reasons(self) -> list:
@@ -283,7 +288,7 @@ def _omega_rule(ac, inp: _Inputs, flow: FlowState, eps_airspeed, prefer_valid, j
 def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None, w_dot_W=None,
            f_ext_W=None, f_ext_dot_W=None, f_ext_ddot_W=None, w_ddot_W=None, tau_ext_B=None,
            rho=1.225, g=9.80665,
-           eps_airspeed: float = 1e-3, max_iter: int = 50, u_tol: float = 1e-12, alpha_prev=None, branches: str = "all",
+           eps_airspeed: float = 1e-3, max_iter: int = MAX_ITER, u_tol: float = U_TOL, alpha_prev=None, branches: str = "all",
            prefer_valid: bool = True,
            _jet_h: float = 1e-5) -> IFDResult:
     """Steps 0-9 of Franchi & Gabellieri Sec. III-A for ``N`` samples.
@@ -339,36 +344,38 @@ def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None
     return _invert_windowed(aircraft, inp, alpha_prev, options)
 
 
+def window_context(ac: Aircraft, *, jerk: bool, snap: bool, max_iter: int = MAX_ITER) -> int:
+    """Samples on each side that a sample's :func:`invert` answer depends on (:mod:`ifd.numerics.sample_windows`).
+
+    :data:`~ifd.numerics.sample_windows.STENCIL` where one pass of Steps 5-9 settles the answer or where the rates
+    do not depend on the attitude (jerk and snap given: eq. 24 and its snap jet, pointwise). Where the controls
+    change lift or drag and the rates are differenced from the attitude (no jerk, or jerk without snap), every
+    pass differences the attitude the pass before left, so each of the ``max_iter`` passes reaches one stencil
+    farther: ``STENCIL * (max_iter + 1)``."""
+    d = ac.derivatives
+    if (d.CL_de == 0.0 and d.CD_de == 0.0) or (jerk and snap):
+        return STENCIL
+    return STENCIL * (max_iter + 1)
+
+
 def _invert_windowed(ac: Aircraft, inp: _Inputs, alpha_prev, options: dict) -> IFDResult:
-    """:func:`invert` window by window (:mod:`ifd.numerics.sample_windows`): the same numbers as one window of all the
-    samples, bit for bit; where the controls change lift/drag every window makes as many Steps 5-9 passes as
-    the slowest one, as one window of all the samples would."""
+    """:func:`invert` window by window (:mod:`ifd.numerics.sample_windows`), each with :func:`window_context` rows
+    of context: the same numbers as one window of all the samples, bit for bit."""
     ap = None if alpha_prev is None else np.broadcast_to(np.asarray(alpha_prev, dtype=float), (inp.n,))
-    wins = list(windows(inp.t, WINDOW_ROWS))
-
-    def run(w: Window, min_iter: int = 1) -> IFDResult:
-        return _invert_window(ac, inp.window(w), None if ap is None else w.take(ap), min_iter=min_iter, **options)
-
+    context = window_context(ac, jerk=inp.j_W is not None, snap=inp.s_W is not None, max_iter=options["max_iter"])
     whole = Assembly(inp.n)
-    passes = []
-    for w in wins:
-        part = run(w)
-        whole.put(part, w)
-        passes.append(part.iterations)
-    slowest = max(passes)
-    for w, k in zip(wins, passes):
-        if k < slowest:
-            whole.put(run(w, slowest), w)
+    for w in windows(inp.t, WINDOW_ROWS, context):
+        whole.put(_invert_window(ac, inp.window(w), None if ap is None else w.take(ap), **options), w)
     return whole.result()
 
 
 def _invert_window(ac: Aircraft, inp: _Inputs, alpha_prev, *, eps_airspeed, max_iter, u_tol, branches, prefer_valid,
-                   jet_h, min_iter: int = 1) -> IFDResult:
+                   jet_h) -> IFDResult:
     """Steps 0-9 on validated inputs (:func:`invert`'s parameters)."""
     flow = _flow(ac, inp, eps_airspeed)
     res = steps_5_to_9(ac, flow, inp.rho, _omega_rule(ac, inp, flow, eps_airspeed, prefer_valid, jet_h),
                        tau_ext_B=inp.tau_ext_B, alpha_prev=alpha_prev, branches=branches, prefer_valid=prefer_valid,
-                       max_iter=max_iter, u_tol=u_tol, min_iter=min_iter)
+                       max_iter=max_iter, u_tol=u_tol)
     zero = flow.zero_airspeed
     flags = {"zero_airspeed": zero, "wings_level": flow.level & ~zero, **aerodynamic_flags(ac, res, zero)}
     alloc = res.allocation
@@ -377,7 +384,7 @@ def _invert_window(ac: Aircraft, inp: _Inputs, alpha_prev, *, eps_airspeed, max_
         beta=res.beta, T=res.T, C_L=res.C_L, C_D=res.C_D, C_B=res.C_B, u=alloc.u, u_saturated=alloc.saturated,
         u_required=alloc.u_unclipped, q=flow.q, f_par=flow.f_par, f_perp=flow.f_perp, e_a_W=flow.e_a_W,
         n_curve_W=flow.n_curve_W, F_req_W=flow.F_req_W, D_omega_B=res.D_omega_B, flags=flags,
-        feasible=feasible_from(flags), balance=res.balance, iterations=res.iterations, omega_method=res.omega.method,
+        feasible=feasible_from(flags), balance=res.balance, passes=res.passes, omega_method=res.omega.method,
     )
 
 

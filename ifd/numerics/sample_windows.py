@@ -17,13 +17,12 @@ derivative, other rounding). A window whose steps are all equal while the whole'
 spaced samples in an irregular trajectory) gets one extra sample beyond its context rows (a copy of its edge row,
 1.5 steps further out): the window is then irregular like the whole, and the rows it keeps do not see the extra.
 
-The exception: an aircraft whose controls change lift or drag (``CL_de`` or ``CD_de`` non-zero: the models identified
-from JSBSim aircraft) on a trajectory without a jerk column. Steps 5-9 are then iterated, and each pass differences
-the attitude the previous pass left, so a sample's rates come to depend on samples farther than the context with
-every pass: a window's rows near its edges see, through the passes, its one-sided differences at its ends where the
-whole has central ones, and differ from the whole's by a little, not bit for bit (measured: c172x on a 60-row helix without jerk, ``ifd trajectory --chunk-rows 7`` against 20000: thrust within
-3.6e-6 N, 6e-9 of it; omega_dot_B within 6e-8 rad/s^2). With a jerk column, or controls that do not change lift or
-drag, the rule above holds bit for bit.
+Where the controls change lift or drag (``CL_de`` or ``CD_de`` non-zero: the models identified from JSBSim
+aircraft) and the rates are differenced from the attitude (no jerk column, or jerk without snap), Steps 5-9 are
+iterated and each pass differences the attitude the pass before left: a sample's answer reaches one stencil
+farther with every pass. Each sample comes to rest on its own (:func:`ifd.inverse.core.steps_5_to_9`), so it
+depends on the samples within ``STENCIL * (max_iter + 1)`` of it only, and windows with that much context give
+the whole's numbers bit for bit too (:func:`ifd.inverse.invert.window_context`).
 """
 from __future__ import annotations
 
@@ -86,13 +85,14 @@ class Window:
         return slice(first, first + self.hi - self.lo)
 
 
-def windows(t: np.ndarray, rows: int = WINDOW_ROWS) -> Iterator[Window]:
-    """Windows of at most ``rows`` kept samples each covering the times ``t`` (shape (N,)), with their context."""
+def windows(t: np.ndarray, rows: int = WINDOW_ROWS, context: int = STENCIL) -> Iterator[Window]:
+    """Windows of at most ``rows`` kept samples each covering the times ``t`` (shape (N,)), with ``context`` rows
+    of context on each side (where the whole has them)."""
     n = t.size
     whole_uniform = functools.cache(lambda: uniform_spacing(t))  # read once, and only if a window asks
     for lo in range(0, n, rows):
         hi = min(n, lo + rows)
-        start, stop = max(0, lo - STENCIL), min(n, hi + STENCIL)
+        start, stop = max(0, lo - context), min(n, hi + context)
         side, t_extra = extra_sample(t[start:stop], start == 0, stop == n, whole_uniform)
         yield Window(start, stop, lo, hi, side, t_extra)
 

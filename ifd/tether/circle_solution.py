@@ -38,7 +38,7 @@ from ifd.balance.all_roots import PICK_RULE, BalanceSolution
 from ifd.balance.one_sample import cubic_root_one
 from ifd.balance.small_angle import cardano_alpha_thrust
 from ifd.inverse.core import INFEASIBLE as IFD_INFEASIBLE
-from ifd.inverse.core import Omega, OneSample, aerodynamic_flags, feasible_from, steps_5_to_9
+from ifd.inverse.core import MAX_ITER, U_TOL, Omega, OneSample, aerodynamic_flags, feasible_from, steps_5_to_9
 from ifd.inverse.core import REASONS as IFD_REASONS
 from ifd.inverse.flow_frame import FlowState, attitude_from_flow, flow_from_force, required_force_W
 from ifd.io.jsonsafe import jsonable
@@ -291,7 +291,7 @@ def _cardano(polar, f_perp, Q):
 
 def solve_parallel(aircraft, L, v0, F_ext, *, colatitude=None, radius=None, height=None, clockwise=False,
                    rho=1.225, g=9.80665, allow_push: bool = False, branches: str = "all", alpha_prev=None,
-                   max_iter: int = 50, u_tol: float = 1e-12, prefer_valid: bool = True) -> ParallelSolution:
+                   max_iter: int = MAX_ITER, u_tol: float = U_TOL, prefer_valid: bool = True) -> ParallelSolution:
     """The steady tethered circle of Sec. IV, solved by the shared Steps 5-9 with its closed-form omega.
 
     All numeric arguments broadcast against each other; the solution's arrays have the broadcast shape

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ifd.aircraft.parameters import load_aircraft
+from ifd.aircraft.parameters import load_aircraft, resolve_aircraft_path
 from ifd.cli import main
 from ifd.cli.trajectory_run import read_trajectory_csv
 from ifd.cli.trajectory_stream import invert_columns
@@ -32,17 +32,26 @@ def _csv(path, T, groups, t=None, wind=False):
     return path
 
 
-def _one_shot(path) -> bytes:
+def _one_shot(path, aircraft="paper-2kg") -> bytes:
     """The output of one inversion over the whole file (what ``ifd trajectory`` wrote before streaming)."""
     cols = read_trajectory_csv(str(path))
-    return trajectory_frame(invert_columns(load_aircraft("paper-2kg"), cols, 1.225, 9.80665)).to_csv(
+    return trajectory_frame(invert_columns(load_aircraft(aircraft), cols, 1.225, 9.80665)).to_csv(
         index=False).encode()
 
 
-def _streamed(path, out, rows) -> bytes:
-    assert main(["trajectory", "--aircraft", "paper-2kg", "--input", str(path), "--output", str(out),
+def _streamed(path, out, rows, aircraft="paper-2kg") -> bytes:
+    assert main(["trajectory", "--aircraft", str(aircraft), "--input", str(path), "--output", str(out),
                  "--chunk-rows", str(rows)]) == 0
     return out.read_bytes()
+
+
+def _controls_aircraft(tmp_path):
+    """paper-2kg whose elevator changes lift and drag (as the models identified from JSBSim aircraft do)."""
+    text = resolve_aircraft_path("paper-2kg").read_text().replace(
+        "[derivatives]", "[derivatives]\nCL_de = -0.36\nCD_de = 0.02", 1)
+    p = tmp_path / "controls.toml"
+    p.write_text(text)
+    return p
 
 
 HELIX = tr.helix(np.linspace(0, 6, 40), radius=40, speed=15, climb=1)
@@ -59,6 +68,19 @@ def test_streamed_output_equals_one_shot_for_every_chunk_size(tmp_path, groups, 
     assert ref.count(b"\n") == 41
     for rows in (1, 2, 3, 5, 7, 39, 40, 1000):
         assert _streamed(src, tmp_path / f"o{rows}.csv", rows) == ref, rows
+
+
+@pytest.mark.parametrize("groups", [("p", "v", "a"), ("p", "v", "a", "j")])
+def test_controls_that_change_lift_stream_exactly(tmp_path, groups):
+    """Steps 5-9 iterated, each pass differencing the attitude the pass before left: the windows carry one stencil
+    of context a pass (more rows than some chunks hold), and the file still streams byte for byte."""
+    ac = _controls_aircraft(tmp_path)
+    T = tr.helix(np.linspace(0, 60, 400), radius=40, speed=15, climb=1)
+    src = _csv(tmp_path / "in.csv", T, groups)
+    ref = _one_shot(src, ac)
+    assert ref != _one_shot(src)  # the elevator's lift and drag change the answer
+    for rows in (7, 120, 399, 1000):
+        assert _streamed(src, tmp_path / f"o{rows}.csv", rows, ac) == ref, rows
 
 
 def test_a_uniform_stretch_in_an_irregular_file_streams_exactly(tmp_path):

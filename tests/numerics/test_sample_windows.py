@@ -1,5 +1,5 @@
 """``invert`` window by window (:mod:`ifd.numerics.sample_windows`) gives, bit for bit, the result of one window over all the
-samples: every array of the result, the flags, the balance's root lists, the iteration count and the method --
+samples: every array of the result, the flags, the balance's root lists, each sample's Steps 5-9 passes and the method --
 for analytic, snap-jet and numerical omega, differentiated wind and force rates, irregular times with a stretch of
 equal steps, a followed branch, controls that change lift and drag, and every position of the last window."""
 import dataclasses
@@ -65,14 +65,16 @@ def _case(name, n, rng):
         return PAPER, dict(T.kwargs(3), alpha_prev=rng.uniform(-0.2, 0.3, n), branches="all")
     if name == "controls":
         return _controls_aircraft(), T.kwargs(3)
+    if name == "controls-numerical":  # the rates differenced from each pass's attitude: one stencil a pass
+        return _controls_aircraft(), T.kwargs(2)
     w = np.stack([np.sin(0.3 * t + i) * (1.0 + i) for i in range(3)], axis=1)
     f = np.stack([np.cos(0.2 * t + i) * (2.0 + i) for i in range(3)], axis=1)
     tau = rng.normal(0.0, 0.05, (n, 3))
     return PAPER, dict(T.kwargs(4 if n % 2 else 3), w_W=w, f_ext_W=f, tau_ext_B=tau)
 
 
-@pytest.mark.parametrize("name", ["jerk", "snap", "numerical", "branch", "controls", "wind"])
-@pytest.mark.parametrize("n, rows", [(400, 64), (321, 40), (257, 128), (130, 64)])
+@pytest.mark.parametrize("name", ["jerk", "snap", "numerical", "branch", "controls", "controls-numerical", "wind"])
+@pytest.mark.parametrize("n, rows", [(400, 64), (321, 40), (257, 128), (130, 64), (900, 100)])
 def test_windowed_invert_equals_one_window(monkeypatch, name, n, rows):
     ac, kw = _case(name, n, np.random.default_rng(n))
     got, want = _both(monkeypatch, rows, ac, **kw)
@@ -89,24 +91,37 @@ def test_irregular_times_with_an_equal_step_stretch(monkeypatch, name):
         _equal(got, want)
 
 
-def test_controls_make_every_window_pass_as_often_as_the_slowest(monkeypatch):
-    """Straight flight at 14 m/s needs 11 Steps 5-9 passes, at 40 m/s 10 (the deflections start farther from
-    the tolerance at low speed): the windowed result still equals the one-window result, because every window
-    made the slowest window's passes."""
-    n = 200
+def test_controls_every_sample_comes_to_rest_on_its_own(monkeypatch):
+    """Straight flight at 14 m/s needs more Steps 5-9 passes than at 40 m/s (the deflections start farther from
+    the tolerance at low speed): each sample counts its own passes, a sample's answer does not depend on samples
+    farther than the window context (the fast half alone gives the batch's numbers there), and the windowed result
+    equals the one-window result."""
+    n = 600
     t = np.arange(n) * 0.1
     v_W = np.zeros((n, 3))
     v_W[:, 0] = np.where(np.arange(n) < n // 2, 14.0, 40.0)
     a_W = np.zeros((n, 3))
-    kw = dict(t=t, p_W=v_W * t[:, None], v_W=v_W, a_W=a_W, j_W=a_W)
+    kw = dict(t=t, p_W=v_W * t[:, None], v_W=v_W, a_W=a_W)
     ac = _controls_aircraft()
-    monkeypatch.setattr(inverse, "WINDOW_ROWS", n)
-    fast = inverse.invert(ac, **{k: v[n // 2:] for k, v in kw.items()})
-    slow = inverse.invert(ac, **{k: v[:n // 2] for k, v in kw.items()})
-    assert fast.iterations < slow.iterations  # the case exercises what it claims
     got, want = _both(monkeypatch, 50, ac, **kw)
-    assert want.iterations == slow.iterations
     _equal(got, want)
+    slow, fast = want.passes[:n // 2], want.passes[n // 2:]
+    # the case exercises what it claims (next to the jump in speed the samples see each other)
+    assert fast[10:].max() < slow[:-10].min() and want.iterations == slow.max()
+    ctx = inverse.window_context(ac, jerk=False, snap=False)
+    assert ctx > STENCIL
+    alone = inverse.invert(ac, **{k: v[n // 2:] for k, v in kw.items()})
+    keep = slice(ctx, None)  # farther than the context from the cut
+    assert np.array_equal(alone.u[keep], want.u[n // 2:][keep])
+    assert np.array_equal(alone.R_W_B[keep], want.R_W_B[n // 2:][keep])
+
+
+def test_window_context_is_the_stencil_unless_each_pass_differences_the_attitude():
+    ac = _controls_aircraft()
+    assert inverse.window_context(PAPER, jerk=False, snap=False) == STENCIL
+    assert inverse.window_context(ac, jerk=True, snap=True) == STENCIL
+    assert inverse.window_context(ac, jerk=True, snap=False) == STENCIL * (inverse.MAX_ITER + 1)
+    assert inverse.window_context(ac, jerk=False, snap=False, max_iter=4) == STENCIL * 5
 
 
 def test_windows_cover_every_row_once_with_context():
