@@ -19,6 +19,8 @@ Per-key tolerances come from a TOML file::
     "sections.jsbsim_flight.*" = { rtol = 1e-6, atol = 1e-9 }
 
 Paths are dotted with list indices in brackets: ``sections.ifd.results.solutions[2].alpha_deg``.
+A check's ``margin`` (``|value| / tolerance``) that no pattern names is allowed its value's and its tolerance's
+allowances carried through that quotient (:func:`_allowed`), not a tolerance of its own.
 
 Keys renamed since a baseline was written are compared under their new name (:data:`ALIASES`, old -> new,
 applied to every dotted segment of both summaries), so a committed baseline keeps passing after a rename.
@@ -69,10 +71,14 @@ class Tolerances:
     keys: list = field(default_factory=list)  # [(pattern, rtol, atol)]
 
     def for_path(self, path: str) -> tuple[float, float]:
+        return self.named(path) or (self.rtol, self.atol)
+
+    def named(self, path: str) -> tuple[float, float] | None:
+        """``(rtol, atol)`` of the first ``[keys]`` pattern matching ``path``; None where none does."""
         for pat, r, a in self.keys:
             if fnmatch.fnmatchcase(path, pat):
                 return r, a
-        return self.rtol, self.atol
+        return None
 
     def ignored(self, path: str) -> bool:
         return _globs(self.ignore).match(path) is not None
@@ -307,6 +313,22 @@ def _counts_over_baseline_checks(baseline: dict, new: dict) -> dict:
     return {**new, "verdict": {**verdict, **counts}}
 
 
+def _allowed(path: str, old: float, base: dict, tol: Tolerances) -> float:
+    """``|new - old|`` allowed for the numeric leaf ``path`` of the (flattened) baseline ``base``: ``atol + rtol |old|``
+    of the first matching pattern. A check's margin (``|value| / tolerance``, derived from the two) that no pattern
+    names is allowed what its value and tolerance are allowed, carried through that quotient: a value that is
+    rounding noise has a margin that is rounding noise too."""
+    if path.startswith("checks.") and path.endswith(".margin") and tol.named(path) is None:
+        check = path[:-len(".margin")]
+        value, limit = base.get(check + ".value"), base.get(check + ".tolerance")
+        if _is_num(value) and _is_num(limit) and limit > 0:
+            dv, dl = (_allowed(check + k, abs(float(x)), base, tol) for k, x in ((".value", value),
+                                                                                 (".tolerance", limit)))
+            return dv / limit + abs(value) * dl / (limit * limit)
+    r, a = tol.for_path(path)
+    return a + r * abs(old)
+
+
 def compare(baseline: dict, new: dict, tol: Tolerances) -> Comparison:
     if baseline.get("schema_version") != new.get("schema_version"):
         raise RegressError(f"schema_version differs: baseline {baseline.get('schema_version')!r}, "
@@ -348,9 +370,8 @@ def compare(baseline: dict, new: dict, tol: Tolerances) -> Comparison:
             if not _is_num(cur):
                 diffs.append(Difference(path, "type", old, cur))
                 continue
-            r, a = tol.for_path(path)
             d = abs(float(cur) - float(old))
-            allowed = a + r * abs(float(old))
+            allowed = _allowed(path, float(old), fb, tol)
             numeric.append(Leaf(path, float(old), float(cur), d, allowed))
             if d > allowed:
                 rel = d / abs(float(old)) if old != 0 else math.inf

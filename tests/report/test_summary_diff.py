@@ -374,3 +374,21 @@ def test_check_shows_its_parts_on_a_terminal_and_writes_its_junit_file(tmp_path)
     names = {c.name for s in xml for c in s}
     assert {"residual force", "residual moment", "flight radius"} <= names
     assert "sign experiments" not in names and xml.failures == 0
+
+
+def test_a_checks_margin_is_allowed_what_its_value_is_allowed_over_its_tolerance():
+    """margin = |value| / tolerance: a value that is rounding noise (allowed 1e-13 absolutely) moves its margin by
+    1e-13 / tolerance, which passes; the same margin moved ten times that fails; a pattern naming it wins."""
+    def summary(value):
+        check = {"value": value, "tolerance": 1e-12, "margin": abs(value) / 1e-12, "status": "pass"}
+        return {"schema_version": 1, "checks": {"conventions.roundtrip": check}}
+
+    tol = rg.Tolerances(keys=[("checks.conventions.*.value", 0.0, 1e-13)])
+    base, moved = summary(1.03e-14), summary(1.03e-14 + 0.9e-13)
+    assert rg.compare(base, moved, tol).ok  # its margin moved by 9 %: rtol 1e-9 of its own would refuse it
+    far = copy.deepcopy(moved)
+    far["checks"]["conventions.roundtrip"]["margin"] = (1.03e-14 + 10 * 0.9e-13) / 1e-12
+    (d,) = rg.compare(base, far, tol).failures
+    assert d.path == "checks.conventions.roundtrip.margin"
+    named = rg.Tolerances(keys=[("checks.*.margin", 0.0, 0.0), ("checks.conventions.*.value", 0.0, 1e-13)])
+    assert [d.path for d in rg.compare(base, moved, named).failures] == ["checks.conventions.roundtrip.margin"]
