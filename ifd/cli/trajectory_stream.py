@@ -91,7 +91,9 @@ class StreamedInversion:
                                           snap=block.get("s_W") is not None)
         self.buf = _cat(self.buf, block)
         hi = self.buf_start + self.buf["t"].size - self.context
-        if hi > self.out_next:
+        # a window is inverted once it has as many finished rows as context on each side: blocks smaller than the
+        # context (--chunk-rows 1) cost at most three times their rows, not 2 context + 1 rows each
+        if hi - self.out_next >= self.context:
             self._emit(hi, final=False)
             keep = max(0, self.out_next - self.context)
             self.buf, self.buf_start = _rows(self.buf, keep - self.buf_start), keep
