@@ -84,6 +84,27 @@ def test_the_same_numbers_for_two_chunk_sizes(runs):
     np.testing.assert_allclose(a[num].to_numpy(), b[num].to_numpy(), rtol=0, atol=1e-12)
 
 
+def test_without_jerk_the_same_bytes_for_any_chunk_size(tmp_path):
+    """A sampled path (no jerk, no snap): the closed form's rates are differenced from each Steps 5-9 pass's
+    attitude, so its windows carry a stencil of context a pass; the exact output is still the same bytes for a chunk
+    smaller than that context and for one chunk of the whole (measured before the context: exact omega_dot 5.3e-8
+    rad/s^2 and the elevator 7.2e-9 apart on 801 samples)."""
+    tr = helix(np.linspace(0.0, 40.0, 321), radius=R_M, speed=V_MPS, climb=1.0, z0=0.0)
+    cols = {"t": tr.t, **{f"{g}_{a}": getattr(tr, g)[:, i] for g in ("p_W", "v_W", "a_W") for i, a in enumerate("xyz")}}
+    src = tmp_path / "sampled.csv"
+    pd.DataFrame(cols).to_csv(src, index=False)
+    out = {}
+    for chunk in (40, 20000):
+        o = tmp_path / f"out{chunk}.csv"
+        with contextlib.redirect_stdout(io.StringIO()):
+            assert main(["trajectory", "--aircraft", "jsbsim:c172x", "--exact", "--input", str(src), "--output",
+                         str(o), "--chunk-rows", str(chunk)]) == 0
+        out[chunk] = o.read_bytes()
+    assert out[40] == out[20000]
+    df = pd.read_csv(tmp_path / "out40.csv")
+    assert df["exact_converged"].all() and (df["exact_max_residual"] <= 1e-9).all()
+
+
 def replay_error(df: pd.DataFrame, csv_path, *, row: int, dt_s: float, spec: str = "jsbsim:c172x"):
     """Replaying the exact inverse open loop: from one sample's exact state and commands, JSBSim flown for a short
     step with the commands held. ``(|v_JSBSim(t + dt) - v_path(t + dt)|, dt |a(t + dt) - a(t)|)`` [m/s] from ``row``
