@@ -24,6 +24,7 @@ import numpy as np
 
 from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
 from ifd.numerics.bracket_root import illinois
+from ifd.numerics.stationary import stationary
 
 #: Stationarity of repeated ``GetSteadyState`` calls (relative change of thrust and RPM).
 STEADY_RTOL = 1e-12
@@ -140,7 +141,7 @@ class SteadyEngines:
             prop.get_steady_state()
             self.steady_calls += 1
             y = self._engine_values()
-            if np.all(np.abs(y - prev) <= STEADY_RTOL * (1.0 + np.abs(y))):
+            if stationary(y, prev, STEADY_RTOL):
                 return y
             prev = y
         return prev

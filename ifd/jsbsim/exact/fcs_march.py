@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ifd.numerics.stationary import stationary
+
 #: Passes at zero time step per cycle (Short_S23's boost: a cycle cuts its error about threefold at 50; at 80 and
 #: more the cycle overshoots on some throttles and takes longer).
 PASSES = 50
@@ -47,7 +49,7 @@ class FcsMarch:
                 m._pass()
             m.engines.settle()
             prev, y = y, m._pass()
-            if np.all(np.abs(y[:6] - prev[:6]) <= RTOL * (1.0 + np.abs(y[:6]))):
+            if stationary(y, prev, RTOL, 6):
                 self.cycles, self.at_rest = c + 1, True
                 return y
         self.cycles, self.at_rest = CYCLES, False

@@ -43,6 +43,7 @@ from ifd.jsbsim.bridge.units import FT_M, LBF_N
 from ifd.jsbsim.stock.probe import Condition
 from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
 from ifd.numerics.frames import D, cross3
+from ifd.numerics.stationary import stationary
 from .attitude import attitude_on_path, mu_for_roll, path_angles
 from .engines import SteadyEngines
 from .fcs_march import FcsMarch
@@ -327,7 +328,7 @@ class ExactModel:
         y = self._pass()
         for _ in range(_MAX_WIND_PASSES):
             prev, y = y, self._pass()
-            if np.all(np.abs(y[:6] - prev[:6]) <= 1e-13 * (1.0 + np.abs(y[:6]))):
+            if stationary(y, prev, 1e-13, 6):
                 break
         return y
 
@@ -398,7 +399,7 @@ class ExactModel:
         for _ in range(_MAX_SETTLE):  # the same state again: only JSBSim's memory moves
             prev = y
             y = self._pass()
-            if np.all(np.abs(y[:6] - prev[:6]) <= _SETTLE_RTOL * (1.0 + np.abs(y[:6]))):
+            if stationary(y, prev, _SETTLE_RTOL, 6):
                 prev = y
                 break
         self.evaluations += 1

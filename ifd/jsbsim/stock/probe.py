@@ -17,6 +17,7 @@ import numpy as np
 from ifd.aircraft import aero
 from ifd.jsbsim.stock.stock_fdm import ForeignAircraft, Reading
 from ifd.numerics.frames import D
+from ifd.numerics.stationary import stationary
 
 #: Probe steps (rad, normalised command, nondimensional rate).
 STEP_ALPHA_RAD = math.radians(0.1)
@@ -130,7 +131,7 @@ class Prober:
             self.fa.run_ic()
             self.n_evals += 1
             y = self.fa.aero_now()
-            if prev is not None and np.all(np.abs(y - prev) <= 1e-11 * (1.0 + np.abs(y))):
+            if prev is not None and stationary(y, prev, 1e-11):
                 break
             prev = y
         return self.fa.read()

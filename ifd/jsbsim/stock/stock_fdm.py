@@ -71,6 +71,11 @@ _READ_FIXED = tuple(
     + [f"velocities/{c}-rad_sec" for c in "pqr"] + [f"velocities/{c}-fps" for c in "uvw"])
 
 
+def _zero() -> float:
+    """The reading of a property the aircraft lacks."""
+    return 0.0
+
+
 class ForeignAircraft(PrivateModelFolder, EngineControls):
     """One unmodified JSBSim aircraft in its own FGFDMExec (a temporary copy of its folder)."""
 
@@ -109,6 +114,7 @@ class ForeignAircraft(PrivateModelFolder, EngineControls):
         self._pm = fdm.get_property_manager()
         self.n_engines = fdm.get_propulsion().get_num_engines()
         self._node_cache: dict = {}
+        self._reader_cache: dict = {}  # names -> the nodes' bound readers (values())
         self._governed = None
         self.blade_angles_deg: list | None = None  # set by freeze_governors
         self.engines_running = False
@@ -258,9 +264,13 @@ class ForeignAircraft(PrivateModelFolder, EngineControls):
         return nodes
 
     def values(self, names: tuple) -> np.ndarray:
-        """The current values of ``names`` (nodes cached per tuple; 0 for a property the aircraft lacks, e.g. the
-        propulsion forces of a glider)."""
-        return np.array([n.get_double_value() if n is not None else 0.0 for n in self._nodes_for(names)])
+        """The current values of ``names`` (the nodes' readers cached per tuple; 0 for a property the aircraft
+        lacks, e.g. the propulsion forces of a glider)."""
+        readers = self._reader_cache.get(names)
+        if readers is None:
+            readers = [_zero if n is None else n.get_double_value for n in self._nodes_for(names)]
+            self._reader_cache[names] = readers
+        return np.array([r() for r in readers])
 
     def aero_now(self) -> np.ndarray:
         """(F_aero FRD lbf, M_aero FRD lbf ft, alpha-dot, beta-dot): the quick read of a repeated probe."""
