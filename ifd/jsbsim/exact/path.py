@@ -11,9 +11,10 @@ iterated to agreement, a fixed number of sweeps (:data:`SWEEPS`), sample by samp
 * sweep k: the rates of sweep k-1's exact attitudes (:mod:`ifd.jsbsim.exact.path_rates`: the IFD's rates turned by
   the correction, only the correction differenced), the start sweep k-1's answer of the same sample.
 
-Sweeps 0 .. K-1 take one Newton step each (:func:`ifd.jsbsim.exact.path_solver.newton_step`: one evaluation; the
-rates and the attitude converge together, as Newton on the coupled problem with the rates lagged one sweep); the
-last sweep is solved to the tolerance and certified (:func:`~ifd.jsbsim.exact.path_solver.solve_near`, the trim's
+Sweeps 0 .. K-1 take one Newton step each (:func:`ifd.jsbsim.exact.path_solver.newton_step`: one evaluation, a
+solver step's, not settled: one steady-state call for the engines and one pass more, since only the last sweep's
+answer is certified; the rates and the attitude converge together, as Newton on the coupled problem with the rates
+lagged one sweep); the last sweep is solved to the tolerance and certified (:func:`~ifd.jsbsim.exact.path_solver.solve_near`, the trim's
 solver behind it). Every solve uses the Jacobian last differenced along the path (the first sample's, by the
 trim's solver, or a later one's where the steps stalled). A start farther than the Newton region is solved to the
 tolerance at any sweep.
@@ -238,7 +239,8 @@ class ExactPath:
         if jac is None:
             res = solve(self.model, req, self.level[k - 1][i].values if k else start, tol=self.tol)
         elif k < self.sweeps and self.smooth:
-            res = newton_step(self.model, req, start, jac, tol=self.tol, inverse=self.J_inv)
+            res = newton_step(self.model, req, start, jac, tol=self.tol, inverse=self.J_inv,
+                              settle=False)
         else:
             res = solve_near(self.model, req, start, jac, tol=self.tol)
         if jac is None and not res.converged and k == 0 and not res.reason.startswith("a control"):
