@@ -117,6 +117,11 @@ class Omega:
 OmegaRule = Callable[..., Omega]
 
 
+def slowest(passes) -> int:
+    """The Steps 5-9 passes a batch made: those of its slowest sample (``passes`` per sample; 1 for no samples)."""
+    return int(passes.max()) if passes is not None and passes.size else 1
+
+
 @dataclass(frozen=True, eq=False)
 class StepsResult:
     """Steps 5-9 for a batch of leading shape ``(...)``: angles [rad], thrust [N], coefficients, ``R_W_B``
@@ -140,7 +145,7 @@ class StepsResult:
     @property
     def iterations(self) -> int:
         """The passes the batch made: its slowest sample's."""
-        return int(self.passes.max()) if self.passes.size else 1
+        return slowest(self.passes)
 
     @property
     def u(self):

@@ -24,7 +24,7 @@ from ifd.aircraft.dynamics import gravity_W
 from ifd.aircraft.parameters import Aircraft
 from ifd.balance.all_roots import balance_partials, solve_balance
 from ifd.inverse.core import (INFEASIBLE, MAX_ITER, REASONS, U_TOL, Omega, aerodynamic_flags, feasible_from,
-                              picked_or_nearest, required_moment_coefficients_B, steps_5_to_9)
+                              picked_or_nearest, required_moment_coefficients_B, slowest, steps_5_to_9)
 from ifd.inverse.flow_frame import (FlowState, attitude_from_flow, decompose_required_force, flow_state,
                                     level_reference, lift_direction_W, required_force_W)
 from ifd.numerics.frames import FRDViews, cross, dot, norm, vee
@@ -72,7 +72,7 @@ class IFDResult(FRDViews):
     @property
     def iterations(self) -> int:
         """The Steps 5-9 passes of the slowest sample (1 where the controls do not change lift or drag)."""
-        return int(self.passes.max()) if self.passes is not None and self.passes.size else 1
+        return slowest(self.passes)
 
     @property
     def reasons(self) -> list:
