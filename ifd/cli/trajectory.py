@@ -19,7 +19,8 @@ zero because its columns are absent.
 The file is read, checked and inverted ``--chunk-rows`` rows at a time and the output appended to a temp file
 beside ``--output``, renamed into place at the end (nothing is left on an error or SIGINT): the memory is that
 of one chunk and its context rows (:func:`ifd.inverse.invert.window_context`) for any length of file, and the rows
-are those of one inversion of the whole file, bit for bit (:mod:`ifd.cli.trajectory_stream`). Its run is :mod:`ifd.cli.trajectory_run`.
+are those of one inversion of the whole file, bit for bit (:mod:`ifd.cli.trajectory_stream`). Its run is
+:mod:`ifd.cli.trajectory_run`.
 """
 from __future__ import annotations
 

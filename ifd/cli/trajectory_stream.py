@@ -3,9 +3,10 @@ window by window, so that a file of 1e7 rows needs the memory of one window, and
 bit, the rows of one :func:`ifd.inverse.invert.invert` call over the whole file.
 
 Why windows overlap, by how much (:func:`ifd.inverse.invert.window_context`: the stencil, or one per Steps 5-9 pass
-where the controls change lift or drag and the rates are differenced), and the one extra sample of a window whose time steps are all equal while the
-file's are not: :mod:`ifd.numerics.sample_windows` (the same rules serve ``invert``'s own windows in memory). Whether the
-whole file is uniform is read, only when such a window occurs, by one pass over the ``t`` column.
+where the controls change lift or drag and the rates are differenced), and the one extra sample of a window whose
+time steps are all equal while the file's are not: :mod:`ifd.numerics.sample_windows` (the same rules serve
+``invert``'s own windows in memory). Whether the whole file is uniform is read, only when such a window occurs, by
+one pass over the ``t`` column.
 """
 from __future__ import annotations
 

@@ -288,8 +288,8 @@ def _omega_rule(ac, inp: _Inputs, flow: FlowState, eps_airspeed, prefer_valid, j
 def invert(aircraft: Aircraft, t, p_W, v_W, a_W, *, j_W=None, s_W=None, w_W=None, w_dot_W=None,
            f_ext_W=None, f_ext_dot_W=None, f_ext_ddot_W=None, w_ddot_W=None, tau_ext_B=None,
            rho=1.225, g=9.80665,
-           eps_airspeed: float = 1e-3, max_iter: int = MAX_ITER, u_tol: float = U_TOL, alpha_prev=None, branches: str = "all",
-           prefer_valid: bool = True,
+           eps_airspeed: float = 1e-3, max_iter: int = MAX_ITER, u_tol: float = U_TOL, alpha_prev=None,
+           branches: str = "all", prefer_valid: bool = True,
            _jet_h: float = 1e-5) -> IFDResult:
     """Steps 0-9 of Franchi & Gabellieri Sec. III-A for ``N`` samples.
 

@@ -14,10 +14,10 @@ iterated to agreement, a fixed number of sweeps (:data:`SWEEPS`), sample by samp
 Sweeps 0 .. K-1 take one Newton step each (:func:`ifd.jsbsim.exact.path_solver.newton_step`: one evaluation, a
 solver step's, not settled: one steady-state call for the engines and one pass more, since only the last sweep's
 answer is certified; the rates and the attitude converge together, as Newton on the coupled problem with the rates
-lagged one sweep); the last sweep is solved to the tolerance and certified (:func:`~ifd.jsbsim.exact.path_solver.solve_near`, the trim's
-solver behind it). Every solve uses the Jacobian last differenced along the path (the first sample's, by the
-trim's solver, or a later one's where the steps stalled). A start farther than the Newton region is solved to the
-tolerance at any sweep.
+lagged one sweep); the last sweep is solved to the tolerance and certified
+(:func:`~ifd.jsbsim.exact.path_solver.solve_near`, the trim's solver behind it). Every solve uses the Jacobian last
+differenced along the path (the first sample's, by the trim's solver, or a later one's where the steps stalled). A
+start farther than the Newton region is solved to the tolerance at any sweep.
 
 Sweep k of sample i reads sweep k-1 of samples ``i - 4 .. i + 2``, so the samples stream through a pipeline with
 a lag of ``2 SWEEPS`` samples (and 4 more for the error estimate of the differences): every sample is computed by

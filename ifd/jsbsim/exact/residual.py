@@ -175,7 +175,7 @@ class ExactModel:
         self._thrust = tuple(f"propulsion/engine[{i}]/thrust-lbs" for i in range(fa.n_engines))
         self._Sb_over_I = self.mass.S_m2 * self.mass.b_m / np.diag(self.J_FRD)
         self._Sb_over_I_t = tuple(self._Sb_over_I.tolist())
-        self._names = {}  # (constraint, glider) -> free_names: asked at every evaluation
+        self._names = {}  # constraint -> free_names (the model's glider flag is fixed): asked at every evaluation
         names = (["ic/lat-gc-rad", "ic/long-gc-rad", "ic/h-sl-ft", "ic/vw-north-fps", "ic/vw-east-fps",
                   "ic/vw-down-fps", "ic/phi-rad", "ic/theta-rad", "ic/psi-true-rad", "ic/u-fps", "ic/v-fps",
                   "ic/w-fps", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec", *_CMD]
