@@ -239,8 +239,7 @@ class ExactPath:
         if jac is None:
             res = solve(self.model, req, self.level[k - 1][i].values if k else start, tol=self.tol)
         elif k < self.sweeps and self.smooth:
-            res = newton_step(self.model, req, start, jac, tol=self.tol, inverse=self.J_inv,
-                              settle=False)
+            res = newton_step(self.model, req, start, jac, tol=self.tol, inverse=self.J_inv)
         else:
             res = solve_near(self.model, req, start, jac, tol=self.tol)
         if jac is None and not res.converged and k == 0 and not res.reason.startswith("a control"):

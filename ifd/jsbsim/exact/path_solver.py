@@ -78,15 +78,15 @@ def _start(model: ExactModel, req: Requirement, start, names: tuple) -> np.ndarr
 
 
 def newton_step(model: ExactModel, req: Requirement, start, jacobian: np.ndarray, *, tol: float = TOL,
-                inverse: np.ndarray | None = None, settle: bool = True) -> Step | ExactResult:
-    """An intermediate sweep: one evaluation at ``start`` (full values, or the free unknowns; ``settle``: the
-    engines and JSBSim's memory settled, else a solver step's evaluation) and the Newton step with ``jacobian``
-    (none when the start is already inside the target; ``inverse``: the Jacobian's inverse, when the caller keeps
-    it); a start outside the Newton region is solved (:func:`solve_near`)."""
+                inverse: np.ndarray | None = None) -> Step | ExactResult:
+    """An intermediate sweep: one evaluation at ``start`` (full values, or the free unknowns), a solver step's, not
+    settled (only the last sweep's answer is certified), and the Newton step with ``jacobian`` (none when the start
+    is already inside the target; ``inverse``: the Jacobian's inverse, when the caller keeps it); a start outside
+    the Newton region is solved (:func:`solve_near`)."""
     names = model.free_names(req)
     x = _start(model, req, start, names)
     t0, p0, e0 = time.perf_counter(), model.passes, model.evaluations
-    ev = model.evaluate(req, x, settle=settle)
+    ev = model.evaluate(req, x)
     worst = ev.max_abs
     if worst > ONE_STEP_RESIDUAL:
         return _converge(model, req, x, ev, np.array(jacobian, dtype=float), names, tol, (t0, p0, e0))
