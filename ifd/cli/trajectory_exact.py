@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ifd.aircraft.parameters import Aircraft
+from ifd.io.limits import LIMITS
 from ifd.jsbsim.stock.identified_file import identify_and_load, parse_spec
 from ifd.jsbsim.stock.identify import Identification
 from ifd.jsbsim.stock.probe import _SURFACES, _deflection_map
@@ -24,6 +25,7 @@ from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
 from ifd.jsbsim.exact.path import ExactPath, PathInput, PathSample, exact_columns
 from ifd.jsbsim.exact.residual import ExactModel
 from ifd.jsbsim.exact.solver import TOL
+from . import CliError
 from .frame_csv import frame_csv
 
 if TYPE_CHECKING:
@@ -99,14 +101,15 @@ class ExactRows:
     """Takes the IFD's finished rows with their input rows (:meth:`add`), pushes each sample through the exact
     pipeline and writes the rows whose exact answer is finished, today's columns first (``write(text)``)."""
 
-    def __init__(self, setup: ExactSetup, write, sweeps: int):
-        self.setup, self.write = setup, write
+    def __init__(self, setup: ExactSetup, write, sweeps: int, source: str = "the path"):
+        self.setup, self.write, self.source = setup, write, source
         self.path = ExactPath(setup.model, setup.ident.propulsion, setup.maps, sweeps=sweeps)
         self.pending: deque = deque()
         self.stats = ExactStats()
         self.z0: float | None = None
         self.h0 = parse_altitude(setup)
         self.header = True
+        self.rows_in = 0  # input rows taken so far (the next block's first row is row rows_in + 1)
 
     def add(self, frame: pd.DataFrame, cols: dict) -> None:
         t0 = time.perf_counter()
@@ -136,10 +139,22 @@ class ExactRows:
         thrust, u = arr(("thrust_N",))[:, 0], arr(("delta_a_rad", "delta_e_rad", "delta_r_rad"))
         t, p_z = np.asarray(cols["t"], dtype=float), np.asarray(cols["p_W"], dtype=float)[:, 2]
         wind, f_ext, tau = z("w_W"), z("f_ext_W"), z("tau_ext_B")
-        return [PathInput(t=float(t[k]), altitude_m=self.h0 + float(p_z[k]) - self.z0, v_W=cols["v_W"][k],
+        altitude_m = self.h0 + p_z - self.z0
+        self._check_altitude(altitude_m)
+        self.rows_in += m
+        return [PathInput(t=float(t[k]), altitude_m=float(altitude_m[k]), v_W=cols["v_W"][k],
                           a_W=cols["a_W"][k], wind_W=wind[k], f_ext_W=f_ext[k], R_W_B=R[k], omega_B=omega[k],
                           omega_dot_B=omega_dot[k], thrust_N=float(thrust[k]), u_rad=u[k], tau_ext_B=tau[k])
                 for k in range(m)]
+
+    def _check_altitude(self, altitude_m: np.ndarray) -> None:
+        """One line naming the first row whose altitude leaves JSBSim's standard atmosphere (its tables, and the
+        bound every identification is held to): there JSBSim's residual means nothing, so no sample is solved."""
+        bound = LIMITS["altitude"]
+        for k, h in enumerate(altitude_m.tolist()):
+            if not bound.contains(h):
+                raise CliError(f"{self.source}: row {self.rows_in + k + 1}: the altitude the exact inverse flies it at "
+                               f"(the identification's {self.h0:g} m plus p_W_z - p_W_z[0]) {bound.complaint(h)}")
 
     def _base(self, m: int) -> pd.DataFrame:
         """The next ``m`` of the closed form's rows waiting for their exact answer (removed from the queue)."""

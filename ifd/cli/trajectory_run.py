@@ -204,7 +204,7 @@ def _run_exact(args: argparse.Namespace, blocks, ahead: list, given: dict) -> in
         rho = ident.rho_kgm3 if args.rho is None else args.rho
         g = float(np.linalg.norm(ident.g_W)) if args.g is None else args.g
         with atomic_stream(args.output) as fh:
-            ex = ExactRows(setup, lambda text: fh.write(text.encode("utf-8")), args.exact_sweeps)
+            ex = ExactRows(setup, lambda text: fh.write(text.encode("utf-8")), args.exact_sweeps, args.input)
             inv = StreamedInversion(setup.aircraft, rho, g, None, FileSpacing(args.input, args.chunk_rows),
                                     rows=ex.add)
             for block in blocks:

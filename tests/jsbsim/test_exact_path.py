@@ -161,6 +161,24 @@ def test_bad_input_is_one_line_exit_2(helix_csv, ifd_cli, tmp_path):
     assert not out.exists()
 
 
+def test_a_path_that_leaves_the_atmosphere_is_refused(ifd_cli, tmp_path):
+    """A dive whose altitude (the identification's 1000 m plus p_W_z - p_W_z[0]) goes below -400 m at row 9: one
+    line naming the row, exit 2, nothing written, also when the row lies in a later chunk than the first. Without
+    the check JSBSim's residual there moved between two evaluations and the rows read 'FCS not at rest'."""
+    t = np.arange(0.0, 12.0)
+    vz = -200.0  # W is North-West-Up: 200 m/s down, at 50 m/s ahead
+    rows = np.column_stack([t, 50.0 * t, 0 * t, vz * t, 50.0 + 0 * t, 0 * t, vz + 0 * t, 0 * t, 0 * t, 0 * t])
+    src = tmp_path / "dive.csv"
+    pd.DataFrame(rows, columns=["t"] + [f"{q}_W_{a}" for q in "pva" for a in "xyz"]).to_csv(src, index=False)
+    out = tmp_path / "o.csv"
+    for chunk in ("20000", "3"):
+        r = ifd_cli("trajectory", "--aircraft", "jsbsim:c172x", "--exact", "--input", str(src), "--output", str(out),
+                    "--chunk-rows", chunk)
+        assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+        assert "row 9:" in r.stderr and "altitude" in r.stderr and "got -600" in r.stderr
+        assert not out.exists()
+
+
 def test_an_external_moment_is_the_force_at_its_point(tmp_path):
     """``tau_ext_B`` columns: a straight level path with a force ``f`` at the CG and the moment ``r x f`` flies the
     exact trim of the same force applied at ``r`` (the residual's own lever arm): the two codes agree to 1e-9."""
