@@ -79,7 +79,9 @@ def print_comparison(res: StockComparison) -> None:
         print(f"IFD-infeasible at {100 * p.infeasible_fraction:.1f} % of the {p.samples} samples flown "
               f"({p.reason_text()}); flown with --allow-infeasible")
     f0 = next(iter(res.flights.values()))
-    print(f"{res.aircraft} (the unmodified JSBSim aircraft) on {res.path.get('path')}, {f0.total.duration_s:.4g} s "
+    on = res.path.get("path")
+    on = f"the path of {res.path.get('source')}" if on == "table" else on  # a CSV path: its file
+    print(f"{res.aircraft} (the unmodified JSBSim aircraft) on {on}, {f0.total.duration_s:.4g} s "
           f"at dt = {res.dt_s:.4g} s, anchor {res.anchor_height_m:.5g} m above sea level; the same controller:")
     for name, f in res.flights.items():
         t = f.total

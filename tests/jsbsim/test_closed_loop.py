@@ -9,7 +9,7 @@ from scipy.spatial.transform import Rotation
 
 from ifd.aircraft.parameters import load_aircraft
 from ifd.jsbsim.checks.path_residuals import path_residuals
-from ifd.jsbsim.fly.closed_loop import FlyError, _Lean, _setup_bridge, bank_error_deg, fly, mismatched
+from ifd.jsbsim.fly.closed_loop import FlyError, _Lean, _setup_bridge, bank_error_deg, fly, lost_reason, mismatched
 from ifd.jsbsim.xml.actuators import ActuatorLimits, set_rate_limits
 from ifd.jsbsim.xml.planet import SpherePlanet
 from ifd.paths.sampled import TablePath, TableWind
@@ -177,3 +177,10 @@ def test_a_table_wind_passes_through_its_samples_and_rates():
     tw = TableWind(t, wiggle, rates)
     _, got_dot, _ = tw.along_path(None, t - 10.0)
     assert np.abs(got_dot - rates).max() <= 1e-12  # the given rates at the samples
+
+
+@pytest.mark.parametrize("e_p", [float("nan"), float("inf")])
+def test_a_flight_whose_state_is_not_finite_says_so(e_p):
+    """A NaN position error is no distance above the limit: the stop reason names the failed integration."""
+    assert "not finite at t = 0.5 s" in lost_reason(e_p, 100.0, 0.5)
+    assert lost_reason(150.0, 100.0, 0.5) == "position error 150 m above 100 m at t = 0.5 s"

@@ -188,6 +188,14 @@ def _attitude_error_deg(R_d, R):
     return math.degrees(math.acos(max(-1.0, min(1.0, c))))
 
 
+def lost_reason(e_p_m: float, limit_m: float, t_s: float) -> str:
+    """Why a flight stops when its position error is not below ``limit_m``: the error, or JSBSim's state gone
+    non-finite (an error of NaN is no distance: the integration itself failed)."""
+    if not math.isfinite(e_p_m):
+        return f"JSBSim's state is not finite at t = {t_s:.3g} s (the integration failed: no position to compare)"
+    return f"position error {e_p_m:.3g} m above {limit_m:.3g} m at t = {t_s:.3g} s"
+
+
 def bank_error_deg(R_W_B, v_a_W, R_d, v_a_d):
     """Wind-axis bank error: the angle about the flow from the reference's lift direction to the flown one
     (eq. 7's ``e_L``, the wing normal with its flow component removed), per sample, in degrees."""
@@ -381,7 +389,7 @@ def _loop(bridge, lean, su: _Setup, wind, mode, limit, progress):
         rec["e_att"][k] = _attitude_error_deg(ref.R_W_B[k], R)
         rec["e_v"][k] = math.sqrt(v @ v) - math.sqrt(ref.v_W[k] @ ref.v_W[k])
         if not (e_p <= limit):
-            return rec, f"position error {e_p:.3g} m above {limit:.3g} m at t = {k * dt:.3g} s", k
+            return rec, lost_reason(e_p, limit, k * dt), k
         if p[2] <= wind.z_ground_m:
             return rec, f"hit the ground at t = {k * dt:.3g} s", k
         p1, v1, R1, om1 = predict(p, v, R, om, a_W, omd, dt)

@@ -37,7 +37,7 @@ from ifd.jsbsim.bridge.fdm import Bridge
 from ifd.jsbsim.bridge.units import FT_M, LBF_N
 from ifd.jsbsim.checks.open_loop import FLIGHT_PLANET_RADIUS_M
 from ifd.jsbsim.checks.stock_tether import TETHER_DIRECTION, TETHER_MAGNITUDE, _Tethered
-from ifd.jsbsim.fly.closed_loop import FlightPlan, InfeasiblePath, _attitude_error_deg, _Lean, wind_at
+from ifd.jsbsim.fly.closed_loop import FlightPlan, InfeasiblePath, _attitude_error_deg, _Lean, lost_reason, wind_at
 from ifd.jsbsim.fly.closed_loop_types import ErrorStats
 from ifd.jsbsim.exact.engines import SteadyEngines
 from ifd.jsbsim.exact.residual import ExactModel
@@ -269,7 +269,7 @@ def _fly_one(pl: _Plant, mode: str, limit_m: float, progress=None) -> StockFligh
         e_p[k] = math.sqrt(float(e @ e))
         e_att[k] = _attitude_error_deg(ex.R_W_B[i], R)
         if not e_p[k] <= limit_m:
-            stop, done = f"position error {e_p[k]:.3g} m above {limit_m:.3g} m at t = {k * pl.dt:.3g} s", k
+            stop, done = lost_reason(e_p[k], limit_m, k * pl.dt), k
             break
         p1, v1, R1, om1 = predict(p, v, R, om, a_W, omd, pl.dt)
         w1 = wind_at(pl.wind, p1, (k + 1) * pl.dt)
