@@ -24,8 +24,9 @@ from ifd.jsbsim.checks.open_loop import flight_along_parallel
 from ifd.jsbsim.checks.residuals import state_residual, trim_residuals
 from ifd.jsbsim.checks.signs import sign_checks
 from ifd.jsbsim.checks.suite import run_suite
-from ifd.jsbsim.checks.turn_trim import (TRIM_TOL_ACCEL_FT_S2, TRIM_TOL_ANGACC_RAD_S2, default_turn_speeds,
-                                         turn_trim_comparison)
+from ifd.jsbsim.checks.turn_trim import (TRIM_TOL_ACCEL_FT_S2, TRIM_TOL_ANGACC_RAD_S2, _ifd_turn,
+                                         default_turn_speeds, fgtrim_tolerance, longitudinal_jacobian,
+                                         longitudinal_residual, tolerance_band, turn_trim_comparison)
 from ifd.jsbsim.checks.verdict import judge
 from ifd.jsbsim.results import PlanetDesc, SignCheck, SuiteResult
 from ifd.jsbsim.xml import aircraft_xml as model
@@ -117,6 +118,26 @@ def test_turn_trim_agrees_within_jsbsims_tolerance_where_the_models_agree():
             assert abs(r.d_alpha_deg) <= r.tol_alpha_deg
             assert abs(r.d_thrust_N) <= r.tol_thrust_N
             assert abs(r.beta_deg_jsbsim) <= 1e-9
+
+
+def test_the_tolerance_band_is_what_fgtrim_accepts():
+    """The wings-level check's alpha band (FGTrim's tolerance through the differenced longitudinal Jacobian): the
+    IFD state moved to the band's edge (the move that reaches it, J^-1 of a corner of the tolerance box) leaves
+    every longitudinal residual in JSBSim within FGTrim's tolerance, and 1.2 times that move leaves one beyond it.
+    The detector of the wings-level check: what it accepts is what FGTrim accepts, to first order."""
+    ac, br, h = _ac(), _bridge(), 30.0
+    p_W = np.array([0.0, 0.0, h])
+    g = float(np.linalg.norm(br.environment(p_W)[1]))
+    _, _, _, v_W, ifd, _ = _ifd_turn(ac, br, 13.0, 0.0, g, h)
+    J, tol = longitudinal_jacobian(br, p_W, v_W, ifd), fgtrim_tolerance(ac)
+    band = tolerance_band(J, tol)
+    Jinv = np.linalg.inv(J)
+    move = Jinv @ (np.sign(Jinv[0]) * tol)
+    assert abs(move[0]) == pytest.approx(band[0], rel=1e-12)
+    r0 = longitudinal_residual(br, p_W, v_W, ifd)
+    edge = np.abs(longitudinal_residual(br, p_W, v_W, ifd, *move) - r0) / tol
+    beyond = np.abs(longitudinal_residual(br, p_W, v_W, ifd, *(1.2 * move)) - r0) / tol
+    assert edge.max() <= 1.01 and beyond.max() >= 1.15, (edge, beyond)
 
 
 def test_turn_trim_sideslip_where_the_models_differ():

@@ -57,6 +57,43 @@ def _ifd_turn(ac: Aircraft, bridge: Bridge, V: float, phi_js: float, g: float, h
     return r, psidot, mu_cl, v, ifd, mu_ifd
 
 
+#: The axes FGTrim trims alpha, thrust and elevator with: FLU x and z force, y moment of :func:`state_residual`.
+LONGITUDINAL = (0, 2, 4)
+
+
+def longitudinal_residual(bridge: Bridge, p_W, v_W, ifd, d_alpha: float = 0.0, d_T: float = 0.0,
+                          d_e: float = 0.0) -> np.ndarray:
+    """JSBSim's (m u_dot, m w_dot, I_yy q_dot) at the IFD state (one sample of ``ifd``) moved by ``d_alpha`` [rad]
+    (a pitch about body y, the velocity held), ``d_T`` [N] and ``d_e`` [rad] of elevator."""
+    c, s = math.cos(d_alpha), math.sin(d_alpha)
+    pitched = ifd.R_W_B[0] @ np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])  # FLU: alpha + d_alpha
+    u = np.array(ifd.u[0], dtype=float) + np.array([0.0, d_e, 0.0])
+    res = state_residual(bridge, p_W, v_W, pitched, ifd.omega_B[0], float(ifd.T[0]) + d_T, u, 0.0, _E3)
+    return res[list(LONGITUDINAL)]
+
+
+def fgtrim_tolerance(ac: Aircraft) -> np.ndarray:
+    """FGTrim's default tolerance on the longitudinal axes, as forces and moment: 1e-3 ft/s^2 times m (twice) and
+    1e-4 rad/s^2 times I_yy."""
+    return np.array([TRIM_TOL_ACCEL_FT_S2 * FT_M * ac.mass_kg] * 2 + [TRIM_TOL_ANGACC_RAD_S2 * ac.I_B[1, 1]])
+
+
+def longitudinal_jacobian(bridge: Bridge, p_W, v_W, ifd) -> np.ndarray:
+    """d(m u_dot, m w_dot, I_yy q_dot)/d(alpha, T, delta_e) of JSBSim at the IFD state, by forward differences."""
+    h = np.array([1e-6, 1e-6 * max(abs(float(ifd.T[0])), 1.0), 1e-6])
+    r0 = longitudinal_residual(bridge, p_W, v_W, ifd)
+    return np.column_stack([(longitudinal_residual(bridge, p_W, v_W, ifd, *(h[j] * np.eye(3)[j])) - r0) / h[j]
+                            for j in range(3)])
+
+
+def tolerance_band(J: np.ndarray, tol: np.ndarray) -> np.ndarray:
+    """How far (alpha [rad], T [N], delta_e [rad]) may lie from an exact trim while every longitudinal residual
+    stays within ``tol``, to first order: ``sum_j |J^-1|_ij tol_j``. One axis alone (the lift slope for alpha)
+    misses the coupling of the elevator's lift and the thrust's pitch moment: on JSBSim's pa28 at 50 m/s it made
+    an agreement of 0.57 of this band read 1.36 of its own."""
+    return np.abs(np.linalg.inv(J)) @ tol
+
+
 def _turn_row(bridge: Bridge, ac: Aircraft, V: float, phi_deg: float, height_m: float) -> TurnTrimRow:
     p_W = np.array([0.0, 0.0, height_m])
     bridge.set_tether_system(False)
@@ -73,8 +110,7 @@ def _turn_row(bridge: Bridge, ac: Aircraft, V: float, phi_deg: float, height_m: 
     # exactly): it is a JSBSim equilibrium too, with beta = 0
     res = state_residual(bridge, p_W, v, ifd.R_W_B[0], ifd.omega_B[0], float(ifd.T[0]), ifd.u[0], 0.0, _E3)
     Q = 0.5 * js.rho * V * V * ac.S_m2
-    dCL = float(np.asarray(ac.polar.dCL(float(ifd.alpha[0]))))
-    tol_F = TRIM_TOL_ACCEL_FT_S2 * FT_M * ac.mass_kg
+    band = tolerance_band(longitudinal_jacobian(bridge, p_W, v, ifd), fgtrim_tolerance(ac))
     return TurnTrimRow(
         speed_mps=V, phi_cmd_deg=phi_deg, radius_m=r if math.isfinite(r) else None, psidot_rad_s=psidot,
         phi_deg_jsbsim=math.degrees(phi_js), beta_deg_jsbsim=math.degrees(js.beta),
@@ -87,7 +123,7 @@ def _turn_row(bridge: Bridge, ac: Aircraft, V: float, phi_deg: float, height_m: 
         deflections_deg_ifd=tuple(math.degrees(float(x)) for x in ifd.u[0]),
         trim_residual_accel_ft_s2=tuple(float(x) for x in tr.derivatives_raw[:3]),
         trim_residual_angacc_rad_s2=tuple(float(x) for x in tr.derivatives_raw[3:]),
-        tol_alpha_deg=math.degrees(tol_F / (Q * dCL)), tol_thrust_N=tol_F,
+        tol_alpha_deg=math.degrees(band[0]), tol_thrust_N=float(band[1]),
         ifd_turn_residual_force_rel=float(np.linalg.norm(res[:3]) / (ac.mass_kg * g)),
         ifd_turn_residual_moment_rel=float(np.linalg.norm(res[3:]) / (Q * ac.b_m)))
 

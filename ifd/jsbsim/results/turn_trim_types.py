@@ -14,7 +14,8 @@ class TurnTrimRow:
     ``atan(V^2/(g r))``; ``radius_m`` (None: straight flight) and ``psidot_rad_s`` [rad/s]: the turn;
     ``d_alpha_deg``/``d_thrust_N``: JSBSim minus IFD; ``deflections_deg_*``: (aileron, elevator, rudder) [deg];
     ``trim_residual_*``: FGTrim's residual derivatives in JSBSim units (FRD, ft/s^2 and rad/s^2);
-    ``tol_alpha_deg``/``tol_thrust_N``: FGTrim's tolerance converted into alpha and thrust;
+    ``tol_alpha_deg``/``tol_thrust_N``: FGTrim's tolerance converted into alpha and thrust (first order, through
+    JSBSim's longitudinal Jacobian: :func:`ifd.jsbsim.checks.turn_trim.tolerance_band`);
     ``ifd_turn_residual_*_rel``: the IFD turn put into JSBSim, residual relative to m g and q S b.
     """
 
