@@ -2,6 +2,7 @@
 tolerance (carried through the Jacobian), cheaper in model passes, back to itself from a perturbed start, and the
 controls' limits as a reason."""
 import math
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -12,7 +13,8 @@ from hypothesis import strategies as st
 from ifd.jsbsim.exact import motions
 from ifd.jsbsim.exact.residual import ExactModel
 from ifd.jsbsim.exact.seed import NEUTRAL, start_from
-from ifd.jsbsim.exact.solver import AT_LIMIT, FCS_MOVING, THROTTLE_AT_1, TOL, _outside_limits, solve, start_vector
+from ifd.jsbsim.exact.solver import (AT_LIMIT, FCS_MOVING, NOT_CONVERGED, THROTTLE_AT_1, TOL, _outside_limits, solve,
+                                    start_vector)
 from ifd.jsbsim.exact.exact_trim import Motion, exact_trim
 from ifd.jsbsim.stock.probe import Condition
 from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
@@ -133,6 +135,32 @@ def test_a_need_far_beyond_a_stop_is_a_reason_not_a_number():
     assert "the elevator would need 1.2 " in text and "udot residual 1.000e-01" in text
     text, cat = _outside_limits({"rudder": -1.4}, {"rudder": -1.0}, ("rudder",), ev)
     assert cat == AT_LIMIT and "the rudder would need -1.4 " in text
+
+
+class _UndefinedBeyond:
+    """The c172x's exact model whose residual is NaN wherever the throttle exceeds 0.3 (as JSBSim's paraglider
+    gives NaN accelerations at 60 m/s): every other call is the real model's."""
+
+    def __init__(self, model):
+        self.model = model
+
+    def __getattr__(self, name):
+        return getattr(self.model, name)
+
+    def evaluate(self, req, x, settle=False):
+        ev = self.model.evaluate(req, x, settle=settle)
+        return replace(ev, residual=np.full(6, np.nan)) if ev.values["throttle"] > 0.3 else ev
+
+
+def test_a_residual_that_is_not_finite_is_said_so(c172x):
+    """Level c172x needs a throttle above 0.3: the solve meets only NaN there. Its reason names the NaN axes
+    instead of reading a limit or a moving FCS out of them (before: 'a control at its limit ... leaves the vdot
+    residual nan')."""
+    model, ref = c172x
+    assert ref.values["throttle"] > 0.3
+    res = solve(_UndefinedBeyond(model), motions.level(50.0, 1000.0), NEUTRAL)
+    assert not res.converged and res.category == NOT_CONVERGED
+    assert "accelerations are not finite at the best point (udot nan, vdot nan" in res.reason, res.reason
 
 
 def test_a_residual_that_moves_at_one_point_is_the_fcs_not_at_rest():

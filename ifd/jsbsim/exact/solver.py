@@ -308,12 +308,22 @@ def solve(model: ExactModel, req: Requirement, start: dict, *, jacobian=None, to
         if moved > REPEAT_TOL:  # the residual is no function of the unknowns: nothing above means anything
             reason, category = _moving_reason(moved, model.moving_states(req, x_best)), FCS_MOVING
     category = category or NOT_CONVERGED
+    if not np.isfinite(ev.residual).all():  # no limit, no FCS state can be read from an undefined model
+        reason, category = _undefined_reason(ev), NOT_CONVERGED
     J = c.J if c.J is not None else np.full((6, 6), np.nan)
     return ExactResult(aircraft=model.name, requirement=model.flown(req, x_best), values=ev.values, residual=ev.residual, evaluation=ev,
                        converged=converged, reason=reason, model_passes=model.passes - p0,
                        evaluations=model.evaluations - e0, jacobians=c.jacobians,
                        seconds=time.perf_counter() - t0, jacobian=J, free=c.names,
                        category=category)
+
+
+def _undefined_reason(ev: Evaluation) -> str:
+    """The reason of a best point where JSBSim's residual is not finite."""
+    bad = ", ".join(f"{a} {r}" for a, r in zip(_AXES, ev.residual.tolist()) if not math.isfinite(r))
+    return (f"not converged: JSBSim's accelerations are not finite at the best point ({bad}): its model is "
+            "undefined there (a table or a formula beyond its range), so neither a trim nor a limit can be read "
+            "from it")
 
 
 def _moving_reason(moved: float, states: list) -> str:
