@@ -15,7 +15,7 @@ import sys
 
 from ifd.io.jsonsafe import jsonable
 from ifd.jsbsim.fly.closed_loop import FlyError, InfeasiblePath
-from ifd.jsbsim.fly.stock_flight import FlyStockError, StockComparison, fly_stock, identified_anchor_m
+from ifd.jsbsim.fly.stock_flight import FlyStockError, NoExactTrim, StockComparison, fly_stock, identified_anchor_m
 from ifd.jsbsim.stock.identified_file import IdentifiedFileError, parse_spec
 from ifd.paths.sampled import TableWind
 from . import CliError
@@ -59,7 +59,7 @@ def run_stock(args, given: dict) -> int:
         res = fly_stock(args.aircraft, path, wind=wind, laps=args.revolutions, dt_s=args.dt,
                         anchor_height_m=args.anchor_height, allow_infeasible=args.allow_infeasible,
                         progress=_Progress())
-    except InfeasiblePath as exc:
+    except (InfeasiblePath, NoExactTrim) as exc:  # verdicts on the path, not user errors: exit 1, nothing flown
         raise CliError(str(exc), code=1) from None
     except (FlyError, FlyStockError) as exc:
         raise CliError(str(exc)) from None
@@ -78,6 +78,8 @@ def print_comparison(res: StockComparison) -> None:
     if p.feasible_fraction < 1.0:
         print(f"IFD-infeasible at {100 * p.infeasible_fraction:.1f} % of the {p.samples} samples flown "
               f"({p.reason_text()}); flown with --allow-infeasible")
+    if not res.exact.converged.all():
+        print(f"no exact trim (the unmodified aircraft) at {res.exact.unsolved_text()}; flown with --allow-infeasible")
     f0 = next(iter(res.flights.values()))
     on = res.path.get("path")
     on = f"the path of {res.path.get('source')}" if on == "table" else on  # a CSV path: its file

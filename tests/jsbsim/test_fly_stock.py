@@ -84,6 +84,27 @@ def test_an_infeasible_stock_flight_exits_1_unless_allowed(capsys):
     assert list(d)[:3] == ["infeasible_fraction", "infeasible_reasons", "flown_samples"] and d["infeasible_fraction"] > 0
 
 
+def test_a_path_the_exact_inverse_cannot_trim_exits_1_unless_allowed(capsys):
+    """pa28's 400 m helix at 50 m/s in a 3 m/s wind: the closed form on the identified model finds it feasible, but
+    a constant ground speed in wind needs air-relative acceleration (here +0.37 m/s^2 along the airflow at the
+    start), beyond the unmodified aircraft's full throttle (its governed propeller). Exit 1 naming the share and
+    the categories, nothing flown; --allow-infeasible flies it, the JSON leading with that share."""
+    argv = ["fly", "--aircraft", "jsbsim:pa28@50,1000", "--path", "helix", "--wind", "3", "--revolutions", "0.02"]
+    code = main(argv)
+    out, err = capsys.readouterr()
+    lines = [ln for ln in err.splitlines() if not ln.startswith("ifd fly: ") or "error" in ln]
+    assert code == 1 and out == "" and len(lines) == 1, err
+    assert "the exact inverse on the unmodified aircraft finds no trim within 1e-09 at" in lines[0]
+    assert "throttle at 1 at" in lines[0] and "nothing flown" in lines[0]
+    code = main(argv + ["--allow-infeasible", "--json"])
+    d = json.loads(capsys.readouterr()[0])
+    assert code == 0 and d["feasible_fraction"] == 1.0 and list(d)[:2] == ["exact_unsolved_fraction",
+                                                                         "exact_unsolved_by_category"]
+    assert d["exact_unsolved_fraction"] > 0.5 and d["exact_unsolved_by_category"]["throttle at 1"] > 0
+    assert sum(d["exact_unsolved_by_category"].values()) == d["exact_feedforward"]["samples"] - \
+        d["exact_feedforward"]["converged"]
+
+
 def test_a_trajectory_csv_is_flown_on_the_stock_aircraft(capsys, tmp_path):
     """One second of a descending helix (r = 400 m, 50 m/s) as a CSV with jerk and snap, flown on c172x: the three
     flights and the exact feed-forward's RMS below the closed-form's (measured 6 s of the same path: 0.24 against

@@ -38,13 +38,34 @@ class ExactAlong:
     alpha_rad: np.ndarray
     max_residual: np.ndarray  # (N,) scaled, as the exact trim's
     converged: np.ndarray  # (N,) bool
-    reasons: tuple  # the first reason of a sample that did not converge ("" when all did)
+    reasons: tuple  # the reason of every sample that did not converge (empty when all did)
     model_passes: int
     seconds: float
     last_sweep_change: float = 0.0  # the largest change of the unknowns in the last attitude <-> rate sweep
+    categories: tuple = ()  # per sample: the exact solve's category (ifd.jsbsim.exact.solver.CATEGORIES)
+
+    @property
+    def unsolved_fraction(self) -> float:
+        """The share of the samples without an exact solution within the tolerance."""
+        return 1.0 - float(np.count_nonzero(self.converged)) / max(1, self.converged.size)
+
+    def unsolved_by_category(self) -> dict:
+        """Category -> samples, over the samples that did not converge (most first)."""
+        counts: dict = {}
+        for ok, c in zip(self.converged.tolist(), self.categories):
+            if not ok:
+                counts[c] = counts.get(c, 0) + 1
+        return dict(sorted(counts.items(), key=lambda kv: -kv[1]))
+
+    def unsolved_text(self) -> str:
+        """``X % of the N samples (category at n, ...; first: REASON)``."""
+        cats = ", ".join(f"{c} at {n}" for c, n in self.unsolved_by_category().items())
+        return (f"{100 * self.unsolved_fraction:.1f} % of the {self.converged.size} samples ({cats}; first: "
+                f"{self.reasons[0] if self.reasons else 'none'})")
 
     def to_summary(self) -> dict:
         return dict(samples=int(self.throttle.size), converged=int(np.count_nonzero(self.converged)),
+                    unsolved_by_category=self.unsolved_by_category(),
                     max_residual=float(np.max(self.max_residual)), tolerance=TOL, model_passes=self.model_passes,
                     seconds=self.seconds, samples_per_s=self.throttle.size / self.seconds if self.seconds else None,
                     first_failure=self.reasons[0] if self.reasons else "", last_sweep_change=self.last_sweep_change,
@@ -86,6 +107,7 @@ class _Along:
         self.Q: list = []  # per sample: the anchor's W -> North-West-Up at the aircraft
         self.R, self.thr, self.cmd = np.empty((n, 3, 3)), np.empty(n), np.empty((n, 3))
         self.alpha, self.res, self.ok = np.empty(n), np.empty(n), np.zeros(n, bool)
+        self.category = [""] * n
         self.reasons: list[str] = []
         self.change = 0.0
 
@@ -95,7 +117,7 @@ class _Along:
             self.R[k] = self.Q[k].T @ d.R_W_B
             self.thr[k], self.alpha[k] = v["throttle"], v["alpha"]
             self.cmd[k] = (v["aileron"], v["elevator"], v["rudder"])
-            self.res[k], self.ok[k] = r.max_residual, r.converged
+            self.res[k], self.ok[k], self.category[k] = r.max_residual, r.converged, r.category
             self.change = max(self.change, d.changes[-1] if d.changes else 0.0)
             if not r.converged:
                 self.reasons.append(f"sample {k} (t = {t[k]:.3g} s): {r.reason}")
@@ -103,4 +125,5 @@ class _Along:
     def result(self, passes: int, seconds: float) -> ExactAlong:
         return ExactAlong(R_W_B=self.R, throttle=self.thr, commands=self.cmd, alpha_rad=self.alpha,
                           max_residual=self.res, converged=self.ok, reasons=tuple(self.reasons),
-                          model_passes=passes, seconds=seconds, last_sweep_change=self.change)
+                          model_passes=passes, seconds=seconds, last_sweep_change=self.change,
+                          categories=tuple(self.category))

@@ -21,6 +21,9 @@ feed-forwards compared on the same controller, the same gains and the same start
   the settled RPM is the lever's), then hands the propeller back to its governor, at rest there.
 * Every flight starts at the exact state of the first sample (the same for all three). Saturation: the fraction of
   steps whose asked throttle or surface command was outside its range [0, 1], [-1, 1] (clipped).
+* Refused before any step unless ``allow_infeasible``: a path the closed form marks infeasible on the identified
+  model (:class:`InfeasiblePath`), and one the exact inverse finds no trim for at some sample on the unmodified
+  aircraft (:class:`NoExactTrim`: the real aircraft beyond a stop where the identified model is not).
 """
 from __future__ import annotations
 
@@ -37,10 +40,12 @@ from ifd.jsbsim.bridge.fdm import Bridge
 from ifd.jsbsim.bridge.units import FT_M, LBF_N
 from ifd.jsbsim.checks.open_loop import FLIGHT_PLANET_RADIUS_M
 from ifd.jsbsim.checks.stock_tether import TETHER_DIRECTION, TETHER_MAGNITUDE, _Tethered
-from ifd.jsbsim.fly.closed_loop import FlightPlan, InfeasiblePath, _attitude_error_deg, _Lean, lost_reason, wind_at
+from ifd.jsbsim.fly.closed_loop import (FlightPlan, FlyError, InfeasiblePath, _attitude_error_deg, _Lean, lost_reason,
+                                       wind_at)
 from ifd.jsbsim.fly.closed_loop_types import ErrorStats
 from ifd.jsbsim.exact.engines import SteadyEngines
 from ifd.jsbsim.exact.residual import ExactModel
+from ifd.jsbsim.exact.solver import TOL
 from ifd.jsbsim.fly.exact_feedforward import ExactAlong, exact_along
 from ifd.jsbsim.stock.identified_file import parse_spec
 from ifd.jsbsim.stock.identify import identify
@@ -59,6 +64,17 @@ _CMD = ("fcs/aileron-cmd-norm", "fcs/elevator-cmd-norm", "fcs/rudder-cmd-norm")
 
 class FlyStockError(ValueError):
     """A stock-aircraft flight that cannot be set up (one line)."""
+
+
+class NoExactTrim(FlyError):
+    """The exact inverse finds no trim within its tolerance at samples of the flight on the unmodified aircraft
+    (refused before any step unless ``allow_infeasible``): the path is infeasible on the real aircraft there, whatever
+    the identified model says."""
+
+    def __init__(self, exact: ExactAlong):
+        self.exact = exact
+        super().__init__(f"the exact inverse on the unmodified aircraft finds no trim within {TOL:g} at "
+                         f"{exact.unsolved_text()}; nothing flown (--allow-infeasible flies it anyway)")
 
 
 @dataclass(frozen=True)
@@ -106,6 +122,9 @@ class StockComparison:
         if self.plan.feasible_fraction < 1.0:  # flown with allow_infeasible: the infeasible share first
             lead = dict(infeasible_fraction=self.plan.infeasible_fraction, infeasible_reasons=dict(self.plan.reasons),
                         flown_samples=self.plan.samples)
+        if not self.exact.converged.all():  # and the share the exact inverse finds no trim at
+            lead |= dict(exact_unsolved_fraction=self.exact.unsolved_fraction,
+                         exact_unsolved_by_category=self.exact.unsolved_by_category())
         return {**lead, **self._summary()}
 
     def _summary(self) -> dict:
@@ -366,6 +385,8 @@ def fly_stock(spec: str, path, *, wind=None, laps: float = 1.0, dt_s: float = 1 
                 return None if progress is None else (lambda f: progress(a + (b - a) * f))
 
             exact = exact_along(model, ident, tc.maps, br, ff, f_ext, progress=part(0.0, 0.5))
+            if not allow_infeasible and not exact.converged.all():
+                raise NoExactTrim(exact)
             pl = _Plant(tc=tc, steady=steady, br=br, ident=ident, path=path, wind=wind, dt=dt_s, n=n, idx=idx, ff=ff,
                         exact=exact,
                         cf_throttle=np.array([_throttle(ident.propulsion, float(T)) for T in ff.ifd.T]),
