@@ -76,6 +76,9 @@ def run(args) -> int:
     fa = open_aircraft(args.jsbsim_aircraft, cond)  # one JSBSim refuses is refused before any progress output
     try:
         _check_envelope(fa, cond)
+        if given["climb_deg"] and not fa.n_engines:
+            raise CliError(f"--climb-deg: {fa.name} has no engine: its steady flight is the glide whose angle the "
+                           "exact trim solves (an answer, not an input)")
     finally:
         fa.close()
     rad = lambda x: None if x is None else math.radians(x)  # noqa: E731

@@ -23,6 +23,9 @@ BASE = ["trim", "--jsbsim-aircraft", "c172x", "--speed-mps", "50", "--altitude-m
     (BASE + ["--bank-deg", "30", "--load-factor", "2"], "not allowed with"),
     (BASE + ["--constraint", "beta1"], "--constraint"),
     (BASE + ["--climb-deg", "nan"], "--climb-deg"),
+    # a glider's flight-path angle is what its trim solves: a climb asked of it would be silently replaced
+    (["trim", "--jsbsim-aircraft", "SGS", "--speed-mps", "25", "--altitude-m", "1000", "--climb-deg", "3"],
+     "--climb-deg: SGS has no engine"),
 ])
 def test_bad_input_is_one_line_exit_2_and_nothing_written(capsys, argv, needle):
     assert main(argv) == 2
