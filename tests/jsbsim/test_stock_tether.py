@@ -104,13 +104,21 @@ def test_tether_force_is_added_to_every_kind_of_external_reactions():
         FT.with_tether(base.format('<external_reactions><force name="tether"/></external_reactions>'), cg)
 
 
-def test_an_aircraft_that_cannot_carry_the_circle_is_one_line_exit_2(ifd_cli):
-    """A circle the real aircraft's engines cannot fly (737, a tight fast circle): one line, exit 2, nothing else."""
-    out = ifd_cli("check", "--aircraft", "jsbsim:737", "--tether-length", "2000", "--radius", "1500", "--speed", "180",
-                  "--revolutions", "0", "--points", "2")
-    assert out.returncode == 2, out.stderr
-    assert out.stdout == "" and len(out.stderr.strip().splitlines()) == 1
-    assert "full throttle gives" in out.stderr and "Traceback" not in out.stderr
+def test_an_aircraft_that_cannot_carry_the_circle_is_judged_not_refused(ifd_cli):
+    """A circle the real aircraft's engines cannot fly (737, a tight fast circle; c310 on a 300 m circle at 50 m/s):
+    a verdict, not a user error. The closed form's state is flown at full throttle (said, with both thrusts), and
+    the exact state on the unmodified aircraft, which is judged, finds no trim: FAIL, exit 1 (both used to be
+    refused in one line, exit 2, as if the input were wrong)."""
+    for argv in (("jsbsim:737", "2000", "1500", "180"), ("jsbsim:c310", "400", "300", "50")):
+        spec, L, r, v = argv
+        out = ifd_cli("check", "--aircraft", spec, "--tether-length", L, "--radius", r, "--speed", v,
+                      "--revolutions", "0", "--points", "2")
+        assert out.returncode == 1, out.stderr
+        assert "is beyond full throttle's" in out.stdout and "flown at full throttle" in out.stdout
+        judged = [ln for ln in out.stdout.splitlines()
+                  if ln.lstrip().startswith("[") and "real aircraft: exact tethered state" in ln]
+        assert len(judged) == 1 and judged[0].lstrip().startswith("[FAIL]") and "its stop 1" in judged[0], judged
+        assert "Traceback" not in out.stderr
 
 
 def test_check_json_carries_the_real_aircraft_and_exits_0(ifd_cli):

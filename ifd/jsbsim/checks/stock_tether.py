@@ -54,8 +54,18 @@ IN_M = FT_M / 12.0
 TETHER_MAGNITUDE = "external_reactions/tether/magnitude"
 TETHER_DIRECTION = tuple(f"external_reactions/tether/{c}" for c in "xyz")
 _AXIS_PROPS = {"DRAG": "drag", "SIDE": "side", "LIFT": "lift", "ROLL": "roll", "PITCH": "pitch", "YAW": "yaw"}
+
+
 class ForeignTetherError(ValueError):
     """A JSBSim aircraft that cannot carry the tethered-circle check (one line, exit 2)."""
+
+
+class BeyondFullThrottle(ForeignTetherError):
+    """The closed form's thrust is beyond what the real aircraft's full throttle gives at the circle's state."""
+
+    def __init__(self, name: str, T_N: float, T_max_N: float):
+        self.T_N, self.T_max_N = T_N, T_max_N
+        super().__init__(f"{name}: the circle needs {T_N:.5g} N of thrust, full throttle gives {T_max_N:.5g} N there")
 
 
 # --- the copy with the tether -------------------------------------------------------------------
@@ -256,8 +266,7 @@ class _Tethered:
         lo, hi = 0.0, 1.0
         f_lo, f_hi = self.thrust_at(x, lo) - T_N, self.thrust_at(x, hi) - T_N
         if f_hi < 0:
-            raise ForeignTetherError(f"{self.fa.name}: the circle needs {T_N:.5g} N of thrust, full throttle gives "
-                                     f"{f_hi + T_N:.5g} N there")
+            raise BeyondFullThrottle(self.fa.name, T_N, f_hi + T_N)
         if f_lo > 0:
             return 0.0  # idle thrust exceeds the IFD thrust: the excess is a propulsion residual
         return illinois(lambda t: self.thrust_at(x, t) - T_N, lo, hi, f_lo, f_hi, ftol=1e-9 * max(T_N, 1.0),
@@ -340,7 +349,7 @@ def real_aircraft_check(spec: str, ac: Aircraft, circle: Circle, *, points: int 
             funcs = axis_functions(tc.xml_text)
             cs = prepare(br, ac, circle)
             F = cs.F_ext
-            rows, split, axes, throttle = [], None, None, None
+            rows, split, axes, throttle, throttle_note = [], None, None, None, ""
             for psi in phases(points):
                 st = cs.state_at(psi)
                 ex, g_W = exact_ifd_state(br, ac, st, cs.omega_W)
@@ -348,7 +357,12 @@ def real_aircraft_check(spec: str, ac: Aircraft, circle: Circle, *, points: int 
                 R, w, u, T = ex.R_W_B[0], ex.omega_B[0], ex.u[0], float(ex.T[0])
                 x = inputs_at(br, st["p_W"], st["v_W"], R, w, u, F, -st["e_r_W"])
                 if throttle is None:  # the same flight condition at every phase: solved once
-                    throttle = tc.solve_throttle(x, T)
+                    try:
+                        throttle = tc.solve_throttle(x, T)
+                    except BeyondFullThrottle as exc:  # flown at the stop: the split shows the shortfall, and
+                        throttle = 1.0  # the exact state below says whether the real aircraft flies the circle
+                        throttle_note = (f"the closed form's thrust {exc.T_N:.5g} N is beyond full throttle's "
+                                         f"{exc.T_max_N:.5g} N: flown at full throttle")
                 r = tc.evaluate(x, throttle)
                 ex_state = {"R_W_B": R, "omega_B": w, "v_B": R.T @ st["v_W"], "g_W": g_W, "T": T,
                             "f_ext_W": -F * st["e_r_W"]}
@@ -365,6 +379,7 @@ def real_aircraft_check(spec: str, ac: Aircraft, circle: Circle, *, points: int 
                                  clockwise=bool(circle.clockwise))
             return RealTetherCheck(
                 aircraft=tc.fa.name, spec=spec, condition=cond, throttle=float(throttle), ifd_thrust_N=scalar(sol.T),
+                throttle_note=throttle_note,
                 tension_N=F, alpha_deg=math.degrees(scalar(sol.alpha)), bank_deg=math.degrees(scalar(sol.mu)),
                 planet_radius_m=planet.radius_m, anchor_height_m=anchor_height_m,
                 force_scale_N=ac.mass_kg * cs.g, moment_scale_Nm=scalar(sol.q) * ac.S_m2 * ac.b_m,

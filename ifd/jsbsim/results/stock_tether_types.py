@@ -156,6 +156,7 @@ class RealTetherCheck:
     axes: tuple[AxisSplit, ...]
     note: str = TOLERANCE_NOTE
     exact: object = None  # ifd.jsbsim.exact.tether.ExactTether: the exact state, judged
+    throttle_note: str = ""  # why the throttle is not the closed form's thrust's (beyond full throttle), else ""
 
     @property
     def max_force_residual_rel(self) -> float:
@@ -173,5 +174,5 @@ class RealTetherCheck:
                 "moment_scale_Nm": self.moment_scale_Nm, "max_force_residual_rel": self.max_force_residual_rel,
                 "max_moment_residual_rel": self.max_moment_residual_rel,
                 "phases": [p.to_summary() for p in self.phases], "by_source": self.split.to_summary(),
-                "by_axis": [a.to_summary() for a in self.axes], "note": self.note,
+                "by_axis": [a.to_summary() for a in self.axes], "note": self.note, "throttle_note": self.throttle_note,
                 "exact": None if self.exact is None else self.exact.to_summary()}
