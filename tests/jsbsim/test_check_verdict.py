@@ -7,8 +7,8 @@ import math
 
 import pytest
 
-from ifd.jsbsim.checks.verdict import BEYOND, beyond, condition
-from ifd.jsbsim.results import Condition, Judgement, PlanetDesc, SignCheck, SuiteResult, Verdict
+from ifd.jsbsim.checks.verdict import BEYOND, _turn_trim, beyond, condition
+from ifd.jsbsim.results import Condition, Judgement, PlanetDesc, SignCheck, SuiteResult, TurnTrimRow, Verdict
 
 pytestmark = pytest.mark.jsbsim
 SHORT = ("--points", "2", "--revolutions", "0")
@@ -32,6 +32,30 @@ def test_beyond_validity_is_said_only_where_the_condition_is_infeasible():
     assert beyond("36 phases", Condition(True)) == "36 phases"
     text = beyond("36 phases", Condition(False, ("alpha_beyond_validity",), 15.75))
     assert text.startswith("36 phases; " + BEYOND) and "alpha 15.75 deg" in text
+
+
+def test_a_failed_fgtrim_is_judged_by_the_ifds_turn():
+    """Hand-set grid points where FGTrim failed: where the IFD finds the turn infeasible (it agrees), or where the
+    IFD's turn holds in JSBSim (a steady turn exists: FGTrim's own failure), the count stays 0 and the detail says
+    why; where neither, the point counts (1e-6 m g is beyond the 1e-9 tolerance). The IFD's turn at a failed point
+    joins the like-for-like 'IFD turn in JSBSim' check, so a residual there fails that check too."""
+    tol = {"jsbsim_force_residual_rel": 1e-9, "jsbsim_moment_residual_rel": 1e-9}
+    fail = "JSBSim turn trim failed at V = 80.0 m/s, phi = 30.0 deg (Sorry, wdot doesn't appear to be trimmable)"
+
+    def row(**kw):
+        return TurnTrimRow(80.0, 30.0, trim_failure=fail, **kw)
+
+    infeasible = row(ifd_infeasible="thrust_above_max")
+    holds = row(ifd_infeasible="", ifd_turn_residual_force_rel=1.3e-13, ifd_turn_residual_moment_rel=5.8e-17)
+    neither = row(ifd_infeasible="", ifd_turn_residual_force_rel=1e-6, ifd_turn_residual_moment_rel=1e-17)
+    for rows, count in (((infeasible,), 0), ((holds,), 0), ((neither,), 1), ((infeasible, holds, neither), 1)):
+        out = {j.name: j for j in _turn_trim(rows, tol, earth=False)}
+        converged = out["turn trim converged"]
+        assert converged.value == count and converged.ok == (count == 0), converged
+    detail = {j.name: j for j in _turn_trim((infeasible, holds), tol, earth=False)}["turn trim converged"].detail
+    assert "infeasible too (thrust_above_max)" in detail and "a steady turn exists, FGTrim did not find it" in detail
+    in_jsbsim = {j.name: j for j in _turn_trim((holds, neither), tol, earth=False)}["IFD turn in JSBSim"]
+    assert not in_jsbsim.ok and in_jsbsim.value == 1e-6
 
 
 def test_an_unsolved_circle_is_a_condition_not_known():

@@ -94,22 +94,34 @@ def tolerance_band(J: np.ndarray, tol: np.ndarray) -> np.ndarray:
     return np.abs(np.linalg.inv(J)) @ tol
 
 
+def _ifd_turn_residual(bridge: Bridge, ac: Aircraft, p_W, v_W, ifd, g: float, V: float) -> tuple[float, float]:
+    """The IFD turn put into JSBSim at ``p_W``: its force and moment residual relative to m g and q S b."""
+    res = state_residual(bridge, p_W, v_W, ifd.R_W_B[0], ifd.omega_B[0], float(ifd.T[0]), ifd.u[0], 0.0, _E3)
+    rho, _ = bridge.environment(p_W)
+    Q = 0.5 * rho * V * V * ac.S_m2
+    return float(np.linalg.norm(res[:3]) / (ac.mass_kg * g)), float(np.linalg.norm(res[3:]) / (Q * ac.b_m))
+
+
 def _turn_row(bridge: Bridge, ac: Aircraft, V: float, phi_deg: float, height_m: float) -> TurnTrimRow:
     p_W = np.array([0.0, 0.0, height_m])
     bridge.set_tether_system(False)
     _, g_W = bridge.environment(p_W)
     g = float(np.linalg.norm(g_W))
     tr = bridge.trim_turn(V, math.radians(phi_deg), height_m)
-    if not tr.ok:
+    if not tr.ok:  # the IFD's turn at the same speed and turn rate: infeasible (FGTrim's failure agrees with it),
+        # or a JSBSim equilibrium (a steady turn exists: the failure is FGTrim's own), or neither (a failure)
+        _, _, _, v, ifd, _ = _ifd_turn(ac, bridge, V, math.radians(phi_deg), g, height_m)
+        f_rel, m_rel = _ifd_turn_residual(bridge, ac, p_W, v, ifd, g, V)
         return TurnTrimRow(V, phi_deg, trim_failure=f"JSBSim turn trim failed at V = {V} m/s, phi = {phi_deg} deg "
-                                                     f"({tr.why})")
+                                                     f"({tr.why})",
+                           ifd_infeasible=", ".join(ifd.reasons[0]) if not ifd.feasible[0] else "",
+                           ifd_turn_residual_force_rel=f_rel, ifd_turn_residual_moment_rel=m_rel)
     js = tr.state
     phi_js = js.euler_frd[0]
     r, psidot, mu_cl, v, ifd, mu_ifd = _ifd_turn(ac, bridge, V, phi_js, g, height_m)
     # the IFD turn put into JSBSim where FGTrim flew (on the anchor's vertical, so gravity is -g e3
     # exactly): it is a JSBSim equilibrium too, with beta = 0
-    res = state_residual(bridge, p_W, v, ifd.R_W_B[0], ifd.omega_B[0], float(ifd.T[0]), ifd.u[0], 0.0, _E3)
-    Q = 0.5 * js.rho * V * V * ac.S_m2
+    f_rel, m_rel = _ifd_turn_residual(bridge, ac, p_W, v, ifd, g, V)
     band = tolerance_band(longitudinal_jacobian(bridge, p_W, v, ifd), fgtrim_tolerance(ac))
     return TurnTrimRow(
         speed_mps=V, phi_cmd_deg=phi_deg, radius_m=r if math.isfinite(r) else None, psidot_rad_s=psidot,
@@ -124,8 +136,7 @@ def _turn_row(bridge: Bridge, ac: Aircraft, V: float, phi_deg: float, height_m: 
         trim_residual_accel_ft_s2=tuple(float(x) for x in tr.derivatives_raw[:3]),
         trim_residual_angacc_rad_s2=tuple(float(x) for x in tr.derivatives_raw[3:]),
         tol_alpha_deg=math.degrees(band[0]), tol_thrust_N=float(band[1]),
-        ifd_turn_residual_force_rel=float(np.linalg.norm(res[:3]) / (ac.mass_kg * g)),
-        ifd_turn_residual_moment_rel=float(np.linalg.norm(res[3:]) / (Q * ac.b_m)))
+        ifd_turn_residual_force_rel=f_rel, ifd_turn_residual_moment_rel=m_rel)
 
 
 def turn_trim_comparison(bridge: Bridge, ac: Aircraft, speeds=None, banks_deg=(0.0, 15.0, 30.0),

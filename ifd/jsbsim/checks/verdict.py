@@ -5,9 +5,11 @@
   Earth: after subtracting the rotating-Earth terms, which the IFD does not model);
 * flight: the largest radius deviation at the finest time step [m];
 * sign experiments: every one holds;
-* turn trim: FGTrim converged at every grid point; wings level, JSBSim's alpha and thrust equal the IFD's within
-  FGTrim's own tolerance; the IFD's turn put into JSBSim is an equilibrium within the residual tolerances (on
-  JSBSim's rotating Earth neither holds: the IFD knows no Earth rotation, and the detail says so);
+* turn trim: FGTrim converged at every grid point where the IFD's turn is feasible and not itself a JSBSim
+  equilibrium (there a steady turn exists and the failure is FGTrim's own); wings level, JSBSim's alpha and thrust
+  equal the IFD's within FGTrim's own tolerance; the IFD's turn put into JSBSim is an equilibrium within the
+  residual tolerances (on JSBSim's rotating Earth neither holds: the IFD knows no Earth rotation, and the detail
+  says so);
 * the real aircraft (``jsbsim:NAME``): the exact state of the tethered circle on the unmodified aircraft, its six
   scaled residuals at 1e-9 (the closed form's model-form error beside it, information).
 A part that raised fails its judgement with the reason. A judgement computed at a circle the IFD finds infeasible
@@ -60,11 +62,29 @@ def _residuals(tr: TrimResiduals, tol: dict, cond: Condition) -> list[Judgement]
                       m <= tol["jsbsim_moment_residual_rel"], beyond(f"{len(tr.residuals)} phases, {how}", cond))]
 
 
+def _explained(r, tol: dict) -> str:
+    """Why FGTrim's failure at grid point ``r`` is no failure of the model, or "": where the IFD finds the same turn
+    infeasible FGTrim's failure agrees with it; where the IFD's turn is a JSBSim equilibrium within the residual
+    tolerances a steady turn exists, and the failure is FGTrim's own."""
+    if r.ifd_infeasible:
+        return f"the IFD finds the turn infeasible too ({r.ifd_infeasible})"
+    f, m = r.ifd_turn_residual_force_rel, r.ifd_turn_residual_moment_rel
+    if f is not None and f <= tol["jsbsim_force_residual_rel"] and m <= tol["jsbsim_moment_residual_rel"]:
+        return (f"the IFD's turn holds in JSBSim ({f:.2g} m g, {m:.2g} q S b): a steady turn exists, FGTrim did "
+                "not find it")
+    return ""
+
+
 def _turn_trim(rows, tol: dict, earth: bool) -> list[Judgement]:
     why = "; the IFD knows no Earth rotation, JSBSim's rotating Earth adds it" if earth else ""
     ok_rows = [r for r in rows if r.trim_ok]
-    out = [Judgement("turn trim converged", float(len(rows) - len(ok_rows)), 0.0, "failed grid points",
-                     len(ok_rows) == len(rows), "; ".join(r.trim_failure for r in rows if not r.trim_ok))]
+    explained = {id(r): _explained(r, tol) for r in rows if not r.trim_ok}
+    failed = [r for r in rows if not r.trim_ok and not explained[id(r)]]
+    detail = "; ".join(r.trim_failure + (f", where {explained[id(r)]}" if explained[id(r)] else "")
+                       for r in rows if not r.trim_ok)
+    out = [Judgement("turn trim converged", float(len(failed)), 0.0,
+                     "failed grid points that neither an infeasible IFD turn nor its JSBSim equilibrium explains",
+                     not failed, detail)]
     level = [r for r in ok_rows if r.phi_cmd_deg == 0.0]
     if level:
         worst = max(level, key=lambda r: max(abs(r.d_alpha_deg) / r.tol_alpha_deg, abs(r.d_thrust_N) / r.tol_thrust_N))
@@ -72,13 +92,14 @@ def _turn_trim(rows, tol: dict, earth: bool) -> list[Judgement]:
         out.append(Judgement("turn trim wings level", ratio, 1.0, "x FGTrim tolerance", ratio <= 1.0,
                              f"V = {worst.speed_mps:g} m/s: d_alpha {worst.d_alpha_deg:.3g} deg, "
                              f"d_thrust {worst.d_thrust_N:.3g} N{why}"))
-    if ok_rows:
-        f = max(r.ifd_turn_residual_force_rel for r in ok_rows)
-        m = max(r.ifd_turn_residual_moment_rel for r in ok_rows)
+    judged = [r for r in rows if r.trim_ok or (not r.ifd_infeasible and r.ifd_turn_residual_force_rel is not None)]
+    if judged:  # every feasible IFD turn, FGTrim's failures included: the like-for-like check
+        f = max(r.ifd_turn_residual_force_rel for r in judged)
+        m = max(r.ifd_turn_residual_moment_rel for r in judged)
         ok = f <= tol["jsbsim_force_residual_rel"] and m <= tol["jsbsim_moment_residual_rel"]
         out.append(Judgement("IFD turn in JSBSim", max(f, m), min(tol["jsbsim_force_residual_rel"],
                              tol["jsbsim_moment_residual_rel"]), "m g | q S b", ok,
-                             f"force {f:.3g} m g, moment {m:.3g} q S b over {len(ok_rows)} turns, each at beta = 0 "
+                             f"force {f:.3g} m g, moment {m:.3g} q S b over {len(judged)} turns, each at beta = 0 "
                              f"in both models (the like-for-like check of the banked turns){why}"))
     return out
 

@@ -16,7 +16,8 @@ class TurnTrimRow:
     ``trim_residual_*``: FGTrim's residual derivatives in JSBSim units (FRD, ft/s^2 and rad/s^2);
     ``tol_alpha_deg``/``tol_thrust_N``: FGTrim's tolerance converted into alpha and thrust (first order, through
     JSBSim's longitudinal Jacobian: :func:`ifd.jsbsim.checks.turn_trim.tolerance_band`);
-    ``ifd_turn_residual_*_rel``: the IFD turn put into JSBSim, residual relative to m g and q S b.
+    ``ifd_turn_residual_*_rel``: the IFD turn put into JSBSim, residual relative to m g and q S b;
+    ``ifd_infeasible``: where FGTrim failed, why the IFD finds the same turn infeasible ("" where it is feasible).
     """
 
     speed_mps: float
@@ -44,6 +45,7 @@ class TurnTrimRow:
     tol_thrust_N: float | None = None
     ifd_turn_residual_force_rel: float | None = None
     ifd_turn_residual_moment_rel: float | None = None
+    ifd_infeasible: str | None = None  # where FGTrim failed: the IFD's reasons the turn is infeasible ("" feasible)
 
     @property
     def trim_ok(self) -> bool:
@@ -53,8 +55,11 @@ class TurnTrimRow:
         out = dict(speed_mps=self.speed_mps, phi_cmd_deg=self.phi_cmd_deg, trim_ok=self.trim_ok)
         if not self.trim_ok:
             out["trim_failure"] = self.trim_failure
+            out["ifd_infeasible"] = self.ifd_infeasible
             return out
         for f in fields(self)[3:]:  # every field after the grid point and trim_failure, in declaration order
+            if f.name == "ifd_infeasible":  # a failed trim's only
+                continue
             v = getattr(self, f.name)
             out[f.name] = list(v) if isinstance(v, tuple) else v
         return out
