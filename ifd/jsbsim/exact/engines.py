@@ -199,6 +199,8 @@ class SteadyEngines:
         d = 0.01 if hx < 0 else -0.01
         while abs(hx) > tol:
             x2 = min(max(x + d, lo), hi)
+            if x2 == x:  # already on the stop it would step beyond: the governor rests there (JSBSim is at x)
+                return x
             h2 = h(x2)
             if abs(h2) <= tol:
                 return x2
