@@ -6,7 +6,7 @@ import math
 import pytest
 
 from ifd.jsbsim.exact.engines import EngineError
-from ifd.jsbsim.exact.solver import FCS_MOVING, THROTTLE_AT_1, TOL
+from ifd.jsbsim.exact.solver import FCS_MOVING, NOT_CONVERGED, THROTTLE_AT_1, TOL
 from ifd.jsbsim.exact.exact_trim import Motion, exact_trim
 from ifd.jsbsim.stock.probe import Condition
 
@@ -83,3 +83,19 @@ def test_an_fcs_that_moves_at_zero_time_step_is_marched_to_rest():
     assert run.fgtrim.trim.converged and run.fgtrim_holds is False
     assert float((abs(run.fgtrim_in_exact.residual) / run.fgtrim.tolerance).max()) > 2.0
     assert "but its answer is no trim with the engines settled and the FCS at rest" in run.verdict()
+
+
+@pytest.mark.parametrize("V", [75.0, 87.72])
+def test_beyond_full_power_is_never_read_off_a_windmilling_or_stopped_engine(V):
+    """c310 level at 1000 m with its gear down (as it loads) needs more than full power at 75 and 87.7 m/s. The
+    search may lead its piston engines to a stopped propeller or to windmilling on the fine-pitch stop, where more
+    throttle gives less thrust. The answer is the throttle's upper stop, or 'not converged' with the engines' state
+    said; never a limit read off such an engine (before: 'the throttle would need -0.68 (its stop 0)' at 87.7 m/s,
+    'the throttle at its stop 0' with both engines stopped at 75 m/s)."""
+    run = exact_trim("c310", Condition(V, 1000.0), Motion(V, 1000.0), with_fgtrim=False)
+    assert not run.converged
+    assert run.exact.category in (THROTTLE_AT_1, NOT_CONVERGED), run.reason
+    if run.exact.category == NOT_CONVERGED:
+        assert "windmilling on its fine-pitch stop" in run.reason or "0 rpm at the best point" in run.reason
+    else:
+        assert "its stop 1" in run.reason and "its stop 0" not in run.reason

@@ -58,11 +58,12 @@ class SteadyEngines:
         self.fa = fa
         self.governors: tuple[Governor, ...] = ()
         self.steady_calls = 0
+        self.restarts = 0  # settlings that found a stopped propeller and started its engine again
         self.fast = False
         self._slope: dict[int, float] = {}  # d(rpm_req - RPM)/d(blade angle) of the last solve, per engine
         self._thrust = tuple(f"propulsion/engine[{i}]/thrust-lbs" for i in range(fa.n_engines))
-        self._rpm = tuple(f"propulsion/engine[{i}]/propeller-rpm" for i in range(fa.n_engines)
-                          if fa.has(f"propulsion/engine[{i}]/propeller-rpm"))
+        self._rpm_engines = tuple(i for i in range(fa.n_engines) if fa.has(f"propulsion/engine[{i}]/propeller-rpm"))
+        self._rpm = tuple(f"propulsion/engine[{i}]/propeller-rpm" for i in self._rpm_engines)
 
     # --- the governor's numbers, from one governor step -----------------------------------------
     def probe_governors(self) -> tuple[Governor, ...]:
@@ -159,12 +160,39 @@ class SteadyEngines:
         return self.fa.get(f"propulsion/engine[{g.engine}]/propeller-rpm")
 
     def settle(self) -> None:
-        """The engines at steady state at the last model pass's inflow: marched, governors at their fixed point."""
+        """The engines at steady state at the last model pass's inflow: marched, governors at their fixed point. An
+        engine whose propeller stopped there (0 rpm: JSBSim's piston engine then stops for good, and a search that
+        once led it there would go on with a dead engine) is started again and settled once more."""
         if not self.fa.n_engines:
             return
+        self._settle()
+        if self._rpm and self._restart_stopped():
+            self._settle()
+
+    def _settle(self) -> None:
         self.march()
         for g in self.governors:
             self._solve_governor(g)
+
+    def _restart_stopped(self) -> bool:
+        """Start every engine whose propeller turns at 0 rpm again (``FGEngine::InitRunning``: running, 2 x its idle
+        RPM), then one pass at zero time step so that JSBSim takes the FCS's mixture and throttle again (InitRunning
+        sets its own mixture). Whether any was."""
+        fa = self.fa
+        stopped = [i for i, rpm in zip(self._rpm_engines, fa.values(self._rpm)) if not rpm > 0.0]
+        if not stopped:
+            return False
+        prop = fa.fdm.get_propulsion()
+        for i in stopped:
+            prop.get_engine(i).init_running()
+        dt0 = fa.fdm.get_delta_t()
+        fa.fdm.set_dt(0.0)
+        try:
+            fa.fdm.run()
+        finally:
+            fa.fdm.set_dt(dt0)
+        self.restarts += 1
+        return True
 
     def _solve_governor(self, g: Governor) -> float:
         """The blade angle [deg] at which the settled RPM is ``rpm_req`` (a stop when none is in range).

@@ -24,7 +24,7 @@ from .attitude import flow_angles
 from .requirement import Requirement
 from .residual import LIMITS, ExactModel
 from .fcs_march import FcsMarch
-from .solver import FCS_MOVING, NO_TRIM, NOT_CONVERGED, ExactResult, solve, start_vector
+from .solver import AT_LIMIT, FCS_MOVING, NO_TRIM, NOT_CONVERGED, THROTTLE_AT_1, ExactResult, solve, start_vector
 
 _PROP_ITER = 6
 
@@ -121,6 +121,45 @@ def _marched(model: ExactModel, req: Requirement, cf: ClosedForm | None) -> Exac
 
 
 def solve_seeded(model: ExactModel, req: Requirement, cf: ClosedForm | None) -> ExactResult:
+    """:func:`_solve_seeded`; where it ends on a control's limit but its best point has an engine in a state the
+    search itself may have led it to (:func:`_engine_doubt`), the reason says so and the category is 'not
+    converged', not a limit."""
+    ex = _solve_seeded(model, req, cf)
+    doubt = _engine_doubt(model, ex) if ex.category in (AT_LIMIT, THROTTLE_AT_1) else ""
+    return replace(ex, reason=f"{ex.reason} ({doubt})", category=NOT_CONVERGED) if doubt else ex
+
+
+def _engine_doubt(model: ExactModel, ex: ExactResult) -> str:
+    """Why the engines at an unconverged best point may not be the aircraft's steady state, or "". JSBSim's piston
+    engine and propeller can have more than one steady RPM at a state, and the march settles on the one nearest the
+    RPM it starts from: the search's path decides. Two marks of it: a propeller at 0 rpm even after the settling
+    started its engine anew (:meth:`SteadyEngines.settle`), and a constant-speed propeller on its fine-pitch stop with
+    negative thrust (windmilling). Seen on c310 level at 87.7 m/s, 1000 m, gear down: 'the throttle would need
+    -0.68' while the aircraft decelerates at 0.37 g (at 75 m/s both engines had stopped: 'the throttle at its stop
+    0'; started anew they give 'the throttle at its stop 1')."""
+    if ex.converged or not model.fa.n_engines:
+        return ""
+    fa, e = model.fa, ex.evaluation.engines
+    with_rpm = [i for i in range(fa.n_engines) if fa.has(f"propulsion/engine[{i}]/propeller-rpm")]
+    stopped = [i for i, rpm in zip(with_rpm, e.get("propeller_rpm", [])) if not rpm > 0.0]
+    with_blades = [i for i in range(fa.n_engines) if fa.has(f"propulsion/engine[{i}]/blade-angle")]
+    blade = dict(zip(with_blades, e.get("blade_angle_deg", [])))
+    windmilling = [g.engine for g in model.engines.governors if g.engine not in stopped and g.engine in blade
+                   and blade[g.engine] <= g.pitch_min_deg + 1e-9 and ex.evaluation.thrust_N[g.engine] < 0.0]
+    said = []
+    if stopped:
+        said.append(f"engine {', '.join(map(str, stopped))} stopped (0 rpm at the best point, also when started "
+                    "anew)")
+    if windmilling:
+        said.append(f"engine {', '.join(map(str, windmilling))} windmilling on its fine-pitch stop with negative "
+                    "thrust")
+    if not said:
+        return ""
+    return ("; ".join(said) + ": JSBSim's engine and propeller have more than one steady RPM there and the search's "
+            "path chose this one, so no limit of the aircraft is shown")
+
+
+def _solve_seeded(model: ExactModel, req: Requirement, cf: ClosedForm | None) -> ExactResult:
     """The exact solve from the closed form's start and, when that does not converge, once more from the neutral
     start (the closed form may start on the wrong side of a kink or a stop). The converged one wins; else, where a
     residual moved at a fixed point (the FCS not at rest: then the other's stop is no evidence either), the solve
