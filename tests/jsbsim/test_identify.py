@@ -197,7 +197,9 @@ def test_a_folder_of_other_things_is_refused_before_anything_is_copied(tmp_path,
     (home / "plane.xml").write_text("<fdm_config/>")
     for k in range(6):
         (home / f"notes{k}.txt").write_text("x")
-    ours = lambda: {p for p in os.listdir(tempfile.gettempdir()) if p.startswith("ifd-foreign-")}  # noqa: E731
+    # this process's own folders only (ifd-foreign-<pid>-...): a parallel worker makes and removes its own meanwhile
+    ours = lambda: {p for p in os.listdir(tempfile.gettempdir())  # noqa: E731
+                    if p.startswith(f"ifd-foreign-{os.getpid()}-")}
     before = ours()
     with pytest.raises(ForeignError, match=r"home: holds more than 5 files") as exc:
         ForeignAircraft(str(home / "plane.xml"))
