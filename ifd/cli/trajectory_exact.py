@@ -151,10 +151,12 @@ class ExactRows:
         """One line naming the first row whose altitude leaves JSBSim's standard atmosphere (its tables, and the
         bound every identification is held to): there JSBSim's residual means nothing, so no sample is solved."""
         bound = LIMITS["altitude"]
-        for k, h in enumerate(altitude_m.tolist()):
-            if not bound.contains(h):
-                raise CliError(f"{self.source}: row {self.rows_in + k + 1}: the altitude the exact inverse flies it at "
-                               f"(the identification's {self.h0:g} m plus p_W_z - p_W_z[0]) {bound.complaint(h)}")
+        bad = np.flatnonzero(bound.outside(altitude_m))
+        if bad.size:
+            k = int(bad[0])
+            raise CliError(f"{self.source}: row {self.rows_in + k + 1}: the altitude the exact inverse flies it at "
+                           f"(the identification's {self.h0:g} m plus p_W_z - p_W_z[0]) "
+                           f"{bound.complaint(float(altitude_m[k]))}")
 
     def _base(self, m: int) -> pd.DataFrame:
         """The next ``m`` of the closed form's rows waiting for their exact answer (removed from the queue)."""

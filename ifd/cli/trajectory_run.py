@@ -136,9 +136,7 @@ def _numeric(frame, path, offset: int = 0) -> np.ndarray:
 def _bounded(values: np.ndarray, quantity: str, columns: list[str], path: str, offset: int) -> None:
     """One line naming the first cell (column and row) of ``values`` outside the bounds of ``quantity``."""
     b = LIMITS[quantity]
-    lo = -np.inf if b.lo is None else b.lo
-    hi = np.inf if b.hi is None else b.hi
-    bad = ((values < lo) if b.lo_inclusive else (values <= lo)) | ((values > hi) if b.hi_inclusive else (values >= hi))
+    bad = b.outside(values)
     if bad.any():
         i, k = (int(x[0]) for x in np.nonzero(bad.reshape(len(values), -1)))
         raise CliError(f"{path}: column {columns[k]} at row {offset + i + 1} {b.complaint(float(values.reshape(len(values), -1)[i, k]))}")

@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 
 class LimitError(ValueError):
     """A number outside its quantity's physical bounds (one line: where, the value, the bound)."""
@@ -49,6 +51,14 @@ class Bound:
         if self.integer and self.hi is not None:  # compare whole numbers exactly (2**64 is not 2**64 - 1 as floats)
             return int(value) <= self.hi if self.hi_inclusive else int(value) < self.hi
         return self.hi is None or (x <= self.hi if self.hi_inclusive else x < self.hi)
+
+    def outside(self, values: np.ndarray) -> np.ndarray:
+        """Element by element, whether a float array's values are not inside the bounds (non-finite ones included):
+        :meth:`contains` for arrays of a quantity that is not integer."""
+        lo = -np.inf if self.lo is None else self.lo
+        hi = np.inf if self.hi is None else self.hi
+        return (~np.isfinite(values) | ((values < lo) if self.lo_inclusive else (values <= lo))
+                | ((values > hi) if self.hi_inclusive else (values >= hi)))
 
     def interval(self) -> str:
         """The bounds as an interval with the unit, e.g. ``[1, 1000] m/s``."""

@@ -329,3 +329,12 @@ def test_a_bound_compares_whole_numbers_exactly_and_names_huge_ones():
     assert LIMITS["height"].interval() == "[0, 10000) m" and not LIMITS["height"].contains(10_000.0)
     with pytest.raises(LimitError, match=r"^here must be a number in \[1, 1000\] m/s \(.*\), got nan$"):
         speed.check(math.nan, "here")
+
+
+@given(st.sampled_from(sorted(k for k, b in LIMITS.items() if not b.integer)),
+       st.lists(st.floats(allow_nan=True, allow_infinity=True, width=64), min_size=1, max_size=8))
+def test_a_bounds_array_test_is_its_scalar_test(quantity, xs):
+    """``Bound.outside`` (the row checks of trajectory files and of the exact inverse's altitudes) marks exactly
+    the values ``Bound.contains`` refuses, open and closed ends and non-finite values alike."""
+    b = LIMITS[quantity]
+    assert b.outside(np.array(xs, dtype=float)).tolist() == [not b.contains(x) for x in xs]
