@@ -62,8 +62,11 @@ class SteadyEngines:
         self.fast = False
         self._slope: dict[int, float] = {}  # d(rpm_req - RPM)/d(blade angle) of the last solve, per engine
         self._thrust = tuple(f"propulsion/engine[{i}]/thrust-lbs" for i in range(fa.n_engines))
-        self._rpm_engines = tuple(i for i in range(fa.n_engines) if fa.has(f"propulsion/engine[{i}]/propeller-rpm"))
-        self._rpm = tuple(f"propulsion/engine[{i}]/propeller-rpm" for i in self._rpm_engines)
+        #: the engines with a propeller (the order of :meth:`state`'s ``propeller_rpm``) and with a blade angle (of
+        #: its ``blade_angle_deg``)
+        self.rpm_engines = tuple(i for i in range(fa.n_engines) if fa.has(f"propulsion/engine[{i}]/propeller-rpm"))
+        self.blade_engines = tuple(i for i in range(fa.n_engines) if fa.has(f"propulsion/engine[{i}]/blade-angle"))
+        self._rpm = tuple(f"propulsion/engine[{i}]/propeller-rpm" for i in self.rpm_engines)
 
     # --- the governor's numbers, from one governor step -----------------------------------------
     def probe_governors(self) -> tuple[Governor, ...]:
@@ -179,7 +182,7 @@ class SteadyEngines:
         RPM), then one pass at zero time step so that JSBSim takes the FCS's mixture and throttle again (InitRunning
         sets its own mixture). Whether any was."""
         fa = self.fa
-        stopped = [i for i, rpm in zip(self._rpm_engines, fa.values(self._rpm)) if not rpm > 0.0]
+        stopped = self.stopped(fa.values(self._rpm))
         if not stopped:
             return False
         prop = fa.fdm.get_propulsion()
@@ -193,6 +196,10 @@ class SteadyEngines:
             fa.fdm.set_dt(dt0)
         self.restarts += 1
         return True
+
+    def stopped(self, rpm) -> list[int]:
+        """The engines whose propeller does not turn, of ``rpm`` (in :attr:`rpm_engines` order)."""
+        return [i for i, r in zip(self.rpm_engines, rpm) if not r > 0.0]
 
     def _solve_governor(self, g: Governor) -> float:
         """The blade angle [deg] at which the settled RPM is ``rpm_req`` (a stop when none is in range).
@@ -245,8 +252,7 @@ class SteadyEngines:
         """Thrust [lbf], propeller RPM and blade angles [deg] of every engine now (for the record)."""
         fa = self.fa
         out = {"thrust_lbf": [fa.get(n) for n in self._thrust], "propeller_rpm": [fa.get(n) for n in self._rpm]}
-        out["blade_angle_deg"] = [fa.get(f"propulsion/engine[{i}]/blade-angle") for i in range(fa.n_engines)
-                                  if fa.has(f"propulsion/engine[{i}]/blade-angle")]
+        out["blade_angle_deg"] = [fa.get(f"propulsion/engine[{i}]/blade-angle") for i in self.blade_engines]
         out["governor_rpm_req"] = [g.rpm_req for g in self.governors]
         return out
 

@@ -139,12 +139,10 @@ def _engine_doubt(model: ExactModel, ex: ExactResult) -> str:
     0'; started anew they give 'the throttle at its stop 1')."""
     if ex.converged or not model.fa.n_engines:
         return ""
-    fa, e = model.fa, ex.evaluation.engines
-    with_rpm = [i for i in range(fa.n_engines) if fa.has(f"propulsion/engine[{i}]/propeller-rpm")]
-    stopped = [i for i, rpm in zip(with_rpm, e.get("propeller_rpm", [])) if not rpm > 0.0]
-    with_blades = [i for i in range(fa.n_engines) if fa.has(f"propulsion/engine[{i}]/blade-angle")]
-    blade = dict(zip(with_blades, e.get("blade_angle_deg", [])))
-    windmilling = [g.engine for g in model.engines.governors if g.engine not in stopped and g.engine in blade
+    engines, e = model.engines, ex.evaluation.engines
+    stopped = engines.stopped(e.get("propeller_rpm", []))
+    blade = dict(zip(engines.blade_engines, e.get("blade_angle_deg", [])))
+    windmilling = [g.engine for g in engines.governors if g.engine not in stopped and g.engine in blade
                    and blade[g.engine] <= g.pitch_min_deg + 1e-9 and ex.evaluation.thrust_N[g.engine] < 0.0]
     said = []
     if stopped:
