@@ -245,8 +245,7 @@ def _print_real(rc: RealTetherCheck) -> None:
     s = rc.split
     print(f"5. the same circle on JSBSim's own {rc.aircraft} (a tethered copy of its definition, non-rotating sphere "
           f"R = {rc.planet_radius_m:g} m, anchor {rc.anchor_height_m:.6g} m): {rc.note}")
-    beyond = f" ({rc.throttle_note})" if rc.throttle_note else ""
-    print(f"   throttle {rc.throttle:.6g} for the IFD thrust {rc.ifd_thrust_N:.6g} N{beyond}; largest residual over "
+    print(f"   {rc.throttle_text()}; largest residual over "
           f"{len(rc.phases)} phases: force {rc.max_force_residual_rel:.3g} m g, moment {rc.max_moment_residual_rel:.3g} "
           "q S b")
     print("   by source at phase 0 (JSBSim - IFD)  force FRD x y z [N] | drag side lift [N] | moment roll pitch yaw [N m]")

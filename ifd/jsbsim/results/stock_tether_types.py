@@ -158,6 +158,11 @@ class RealTetherCheck:
     exact: object = None  # ifd.jsbsim.exact.tether.ExactTether: the exact state, judged
     throttle_note: str = ""  # why the throttle is not the closed form's thrust's (beyond full throttle), else ""
 
+    def throttle_text(self) -> str:
+        """``throttle T for the IFD thrust F N`` and, where the thrust was beyond full throttle, why in brackets."""
+        beyond = f" ({self.throttle_note})" if self.throttle_note else ""
+        return f"throttle {self.throttle:.6g} for the IFD thrust {self.ifd_thrust_N:.6g} N{beyond}"
+
     @property
     def max_force_residual_rel(self) -> float:
         return float(max(np.linalg.norm(p.force_N) for p in self.phases) / self.force_scale_N)

@@ -52,8 +52,7 @@ def render(ctx: Context) -> Section:
         "jsbsim_real_aircraft", TITLE,
         paragraphs=(f"The case's circle on JSBSim's own {rc.aircraft} ({rc.spec}): a tethered copy of its definition "
                     f"on the non-rotating sphere R = {rc.planet_radius_m:g} m, anchor {rc.anchor_height_m:.6g} m, "
-                    f"throttle {rc.throttle:.6g} for the IFD thrust {rc.ifd_thrust_N:.6g} N"
-                    f"{f' ({rc.throttle_note})' if rc.throttle_note else ''} (alpha "
+                    f"{rc.throttle_text()} (alpha "
                     f"{rc.alpha_deg:.4g} deg, bank {rc.bank_deg:.4g} deg). The residuals are {rc.note}.",),
         tables=(Table("jsbsim_real_by_source", "By source at phase 0: JSBSim - IFD",
                       ["source", "F_x_FRD_N", "F_y_FRD_N", "F_z_FRD_N", "drag_N", "side_N", "lift_N",
