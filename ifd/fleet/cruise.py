@@ -13,6 +13,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from ifd.jsbsim.bridge.quiet_import import reraise_interrupt
 from ifd.jsbsim.bridge.units import FT_M
 from ifd.jsbsim.stock.stock_fdm import ForeignAircraft
 
@@ -52,7 +53,8 @@ def cruise_from_files(fa: ForeignAircraft) -> Cruise | None:
             if not fa.fdm.load_ic(p.name, True):
                 continue
             vt, h, agl, mach = (fa.get(k) for k in ("ic/vt-fps", "ic/h-sl-ft", "ic/h-agl-ft", "ic/mach"))
-        except Exception:  # noqa: BLE001 - JSBSim raises its own BaseError subclasses on a file it cannot read
+        except Exception as exc:  # noqa: BLE001 - JSBSim raises its own BaseError subclasses on a file it cannot read
+            reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
             continue
         if vt * FT_M >= MIN_SPEED_MPS and agl * FT_M >= MIN_AGL_M and mach <= MAX_MACH:
             return Cruise(vt * FT_M, h * FT_M, f"initialisation file {p.name}")

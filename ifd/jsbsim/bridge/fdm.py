@@ -33,7 +33,7 @@ from ifd.aircraft.parameters import Aircraft
 from ifd.io.atomic import private_temp_dir
 from ifd.jsbsim.bridge.geodesy import WGS84_A_FT, WGS84_B_FT, T_ec2l, geodetic_latitude, sea_level_radius
 from ifd.jsbsim.bridge.loading import PrivateModelFolder, jsbsim_reason, load_error, load_model, run_ic
-from ifd.jsbsim.bridge.quiet_import import CollectingLogger, JSBSimError, import_jsbsim
+from ifd.jsbsim.bridge.quiet_import import CollectingLogger, JSBSimError, import_jsbsim, reraise_interrupt
 from ifd.jsbsim.bridge.state import JSBSimState, TurnTrimState
 from ifd.jsbsim.bridge.transfer import euler321_one, flip_frd, ic_rows
 from ifd.jsbsim.bridge.units import FT_M, LBF_N, LBFFT_NM, SLUG_KG, SLUGFT2_KGM2, SLUGFT3_KGM3
@@ -92,6 +92,7 @@ class Bridge(PrivateModelFolder):
                 if not fdm.load_planet(str(planet_path), False):
                     raise JSBSimError(f"JSBSim could not load the planet {planet_path}: " + jsbsim_reason())
         except Exception as exc:  # jsbsim raises its own BaseError subclasses: one line (ifd.jsbsim.bridge.loading)
+            reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
             self.close()
             raise load_error(exc, aircraft.name, JSBSimError) from None
         self.fdm = fdm
@@ -279,6 +280,7 @@ class Bridge(PrivateModelFolder):
             ok = jsbsim.FGTrim(self.fdm, jsbsim.TrimMode.TURN).do_trim()
             why = "" if ok else self._last_message()
         except Exception as exc:  # TrimFailureError
+            reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
             ok, why = False, " ".join(str(exc).split())
         state = self.read()
         deriv = self.derivatives_raw()

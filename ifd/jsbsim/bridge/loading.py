@@ -6,7 +6,7 @@ from __future__ import annotations
 import contextlib
 import shutil
 
-from ifd.jsbsim.bridge.quiet_import import CollectingLogger
+from ifd.jsbsim.bridge.quiet_import import CollectingLogger, reraise_interrupt
 
 
 class PrivateModelFolder(contextlib.AbstractContextManager):
@@ -58,6 +58,7 @@ def run_ic(fdm, error: type[Exception], where: str) -> None:
     try:
         ok = fdm.run_ic()
     except Exception as exc:  # jsbsim raises its own BaseError subclasses
+        reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
         raise error(f"JSBSim run_ic failed{where}: {' '.join(str(exc).split())}") from None
     if ok is False:
         raise error(f"JSBSim run_ic failed{where}: {jsbsim_reason()}")

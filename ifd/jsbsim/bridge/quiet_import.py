@@ -15,6 +15,17 @@ class JSBSimError(ValueError):
     """JSBSim refused a model, a state or a trim (one-line reason)."""
 
 
+def reraise_interrupt(exc: BaseException) -> None:
+    """Raise the Ctrl-C or SIGTERM hidden in ``exc``, if any; call it first in every ``except Exception`` that a
+    JSBSim call can reach. Python runs a signal's handler at the next bytecode, which during a JSBSim call is often
+    inside one of JSBSim's calls into Python (the log records of :class:`CollectingLogger`, thousands in a trim);
+    the binding then returns a SystemError whose cause is the interrupt. Taken for JSBSim's own error, the signal
+    was lost: SIGTERM during the report's FGTrim runs let the report finish and exit 0."""
+    inner = exc.__cause__ or exc.__context__
+    if isinstance(exc, SystemError) and isinstance(inner, KeyboardInterrupt):
+        raise inner from None
+
+
 def import_jsbsim():
     global _jsbsim
     if _jsbsim is None:

@@ -12,7 +12,7 @@ import time
 
 from ifd.aircraft.parameters import Aircraft
 from ifd.jsbsim.bridge.fdm import Bridge
-from ifd.jsbsim.bridge.quiet_import import jsbsim_version
+from ifd.jsbsim.bridge.quiet_import import jsbsim_version, reraise_interrupt
 from ifd.jsbsim.checks.circle import Circle, NoIFDSolution
 from ifd.jsbsim.checks.open_loop import FLIGHT_PLANET_RADIUS_M, flight_along_parallel
 from ifd.jsbsim.checks.residuals import branch_residuals, residual_sweep, trim_residuals
@@ -42,6 +42,7 @@ class _Parts:
         except NoIFDSolution:  # the circle itself is the input error: no part can check it
             raise
         except Exception as exc:  # noqa: BLE001 - recorded per part, the other parts still run
+            reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
             self.errors[name] = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
             return None
 

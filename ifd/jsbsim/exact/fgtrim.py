@@ -22,6 +22,7 @@ from ifd.jsbsim.stock.trim_vs_ifd import TrimResult, run_fgtrim, stock_aircraft
 from ifd.numerics.frames import D
 from .requirement import Requirement
 from .residual import G0
+from ifd.jsbsim.bridge.quiet_import import reraise_interrupt
 
 #: FGTrim's own tolerances (FGTrimAxis) in SI: udot..wdot [m/s^2], pdot..rdot [rad/s^2].
 FGTRIM_TOL_SI = np.array([TRIM_TOL_FT_S2 * FT_M] * 3 + [TRIM_TOL_RAD_S2] * 3)
@@ -99,7 +100,8 @@ def fgtrim_seconds(fa: ForeignAircraft, cond: Condition, *, gamma_rad: float, ph
     t0 = time.perf_counter()
     try:
         fa.fdm["simulation/do_simple_trim"] = TRIM_MODES[mode]
-    except Exception:  # noqa: BLE001 - jsbsim's TrimFailureError: the time is what is measured
+    except Exception as exc:  # noqa: BLE001 - jsbsim's TrimFailureError: the time is what is measured
+        reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
         pass
     finally:
         fa.fdm.set_trim_status(True)

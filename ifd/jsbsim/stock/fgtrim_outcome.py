@@ -13,7 +13,7 @@ from __future__ import annotations
 import contextlib
 from dataclasses import dataclass
 
-from ifd.jsbsim.bridge.quiet_import import CollectingLogger, buffered_logger, import_jsbsim
+from ifd.jsbsim.bridge.quiet_import import CollectingLogger, buffered_logger, import_jsbsim, reraise_interrupt
 
 #: FGTrim's modes as ``simulation/do_simple_trim`` takes them.
 TRIM_MODES = {"longitudinal": 0, "full": 1, "turn": 5}
@@ -80,6 +80,7 @@ def counted_trim(fdm, mode: str) -> tuple[bool, str, int]:
             fdm["simulation/do_simple_trim"] = TRIM_MODES[mode]
             ok, exc = True, None
         except Exception as e:  # noqa: BLE001 - jsbsim's TrimFailureError (a BaseError subclass)
+            reraise_interrupt(e)  # a signal inside a JSBSim callback is no JSBSim error
             ok, exc = False, e
     if ok:
         return True, "trim successful", counter.passes

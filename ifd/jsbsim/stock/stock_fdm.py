@@ -40,7 +40,7 @@ import numpy as np
 
 from ifd.io.atomic import private_temp_dir
 from ifd.jsbsim.bridge.loading import PrivateModelFolder, load_error, load_model, run_ic
-from ifd.jsbsim.bridge.quiet_import import CollectingLogger, JSBSimError, import_jsbsim
+from ifd.jsbsim.bridge.quiet_import import CollectingLogger, JSBSimError, import_jsbsim, reraise_interrupt
 from ifd.jsbsim.bridge.units import FT_M, LBF_N, LBFFT_NM, SLUGFT2_KGM2, SLUGFT3_KGM3, SLUG_KG
 from ifd.jsbsim.stock.engine_control import EngineControls
 from ifd.jsbsim.stock.fgtrim_outcome import TRIM_MODES, TRIM_TOL_FT_S2, TRIM_TOL_RAD_S2, TrimOutcome, counted_trim
@@ -106,6 +106,7 @@ class ForeignAircraft(PrivateModelFolder, EngineControls):
             load_model(fdm, self.name, ForeignError)
             fdm.disable_output()  # the model's own <output> elements would write files
         except Exception as exc:  # jsbsim raises its own BaseError subclasses: one line (ifd.jsbsim.bridge.loading)
+            reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
             err = load_error(exc, self.name, ForeignError, keep=(JSBSimError,))
             copy = re.compile(rf"\S*{re.escape(self._tmp.name)}/aircraft/{re.escape(self.name)}")
             self.close()  # JSBSim's messages name the copy it read, gone now: name the user's folder instead

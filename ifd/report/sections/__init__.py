@@ -12,6 +12,7 @@ import time
 import traceback
 from pathlib import Path
 
+from ifd.jsbsim.bridge.quiet_import import reraise_interrupt
 from ifd.jsbsim.checks.verdict import BEYOND
 from ifd.report.content import FAIL, PASS, Check, Section, without_margin
 from ifd.report.sections import (eta0, fly_circle, fly_feedforward, fly_figure_eight, fly_robustness, frd,
@@ -41,6 +42,7 @@ def produce(ctx: Context, spec: SectionSpec) -> Section:
         sec = Section(spec.id, spec.title, "not_available", str(exc),
                       checks=tuple(Check.not_run(i, t, f"not available: {exc}") for i, t in spec.checks))
     except Exception as exc:  # noqa: BLE001 - a section bug is shown, and fails its checks
+        reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
         tb = traceback.extract_tb(exc.__traceback__)
         where = f" at {Path(tb[-1].filename).name}:{tb[-1].lineno}" if tb else ""
         msg = f"{type(exc).__name__}: {exc}{where}"
@@ -56,7 +58,8 @@ def validity_note(ctx: Context) -> str:
     try:
         fc, sw = ctx.flight_condition, ctx.sweep
         alpha = float(sw.summaries[sw.focus_index]["alpha_deg"])
-    except Exception:  # noqa: BLE001 - no flight condition: the sections that need it say why
+    except Exception as exc:  # noqa: BLE001 - no flight condition: the sections that need it say why
+        reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
         return ""
     if fc.feasible:
         return ""

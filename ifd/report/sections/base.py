@@ -7,6 +7,7 @@ from typing import Callable
 import numpy as np
 
 from ifd.report.content import FAIL, Check, Section
+from ifd.jsbsim.bridge.quiet_import import reraise_interrupt
 
 
 class NotAvailable(Exception):
@@ -58,6 +59,7 @@ def circle_trim(ctx, suite: Callable, checks: tuple[tuple[str, str], ...],
         if tr is None:
             raise RuntimeError(next((js.errors[p] for p in parts if js.errors.get(p)), "no trim residuals"))
     except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: these checks fail, the rest of the section stands
+        reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
         return None, tuple(Check(i, t, FAIL, detail=f"JSBSim failed: {exc}") for i, t in checks)
     return tr, ()
 

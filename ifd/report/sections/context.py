@@ -28,6 +28,7 @@ from ...jsbsim.results import RealTetherCheck, SuiteResult
 from ifd.jsbsim.checks.suite import run_suite
 from ..case import Case
 from .base import NotAvailable
+from ifd.jsbsim.bridge.quiet_import import reraise_interrupt
 
 
 #: Phases of the small JSBSim runs (the untethered circle, the nearest feasible circle): residuals only.
@@ -56,6 +57,7 @@ class _Result:
                 with ctx.step(self.step):
                     ctx._cache[self.name] = (True, self.fn(ctx))
             except Exception as exc:  # noqa: BLE001 - kept, re-raised to each reader
+                reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
                 ctx._cache[self.name] = (False, exc)
         ok, val = ctx._cache[self.name]
         if not ok:
@@ -171,6 +173,7 @@ class Context:
         try:
             suite = self.jsbsim
         except Exception as exc:  # noqa: BLE001 - shown as a failed JSBSim row, the numpy rows stand
+            reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
             return live_conventions(exc)
         return live_conventions(suite)
 

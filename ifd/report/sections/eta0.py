@@ -9,6 +9,7 @@ from .. import figures
 from ifd.report.content import FAIL, INFO, Check, Figure, Section, Table
 from .base import NotAvailable, SectionSpec, circle_trim, residual_checks, short
 from .context import Context
+from ifd.jsbsim.bridge.quiet_import import reraise_interrupt
 
 TITLE = "No tether (eta = 0): IFD, classical turn and JSBSim's turn trim"
 CHECKS = (("eta0_jsbsim_force", "the case's circle untethered (eta = 0) in JSBSim: trim residual, forces / (m g)"),
@@ -87,6 +88,7 @@ def _turn_trim_rows(ctx: Context) -> tuple[list[TurnTrimRow] | None, tuple[str, 
         return None, (f"JSBSim turn trim: not available: {exc}",), (
             Check.not_run("turn_trim_alpha", title, f"not available: {exc}"),)
     except Exception as exc:  # noqa: BLE001 - the JSBSim run failed: that check fails, the IFD part stands
+        reraise_interrupt(exc)  # a signal inside a JSBSim callback is no JSBSim error
         return None, (f"JSBSim turn trim failed: {type(exc).__name__}: {exc}",), (
             Check("turn_trim_alpha", title, FAIL, detail=f"JSBSim checks failed: {exc}"),)
     why = js.errors.get("turn_trim_comparison") or js.errors.get("bridge")
